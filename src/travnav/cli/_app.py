@@ -1,0 +1,10 @@
+"""The typer application every command module registers on."""
+
+import typer
+
+app = typer.Typer(
+    name="travnav",
+    help="Navigate through obstacles you are told you may pass (action-aware costmap + A*).",
+    no_args_is_help=True,
+    add_completion=False,
+)

@@ -1,0 +1,93 @@
+"""Costmap2D: a uint8 grid of nav2 costs with world<->map conversions.
+
+Layout matches nav2's ``Costmap2D``: cell (mx, my) covers
+``[origin_x + mx*res, origin_x + (mx+1)*res)`` in x, and likewise in y; the array is indexed
+``data[my, mx]`` (row = y, so row 0 is the *bottom* of the map, unlike an image, whose row 0
+is the top). The origin has yaw 0, as nav2 requires of costmaps.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from travnav.costmap.cost_values import COST_DTYPE, NO_INFORMATION
+from travnav.errors import InputError
+
+
+@dataclass
+class Costmap2D:
+    """A grid of costs. ``data`` has shape (size_y, size_x) and dtype uint8."""
+
+    data: np.ndarray
+    resolution: float
+    origin_x: float = 0.0
+    origin_y: float = 0.0
+    frame_id: str = field(default="map")
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.resolution) and self.resolution > 0):
+            raise InputError(f"Costmap2D: resolution must be a finite number > 0, got {self.resolution!r}")
+        if not (np.isfinite(self.origin_x) and np.isfinite(self.origin_y)):
+            raise InputError(f"Costmap2D: origin must be finite, got ({self.origin_x}, {self.origin_y})")
+        data = np.asarray(self.data)
+        if data.ndim != 2 or data.shape[0] == 0 or data.shape[1] == 0:
+            raise InputError(f"Costmap2D: data must be a non-empty 2D array, got shape {data.shape}")
+        if data.dtype != COST_DTYPE:
+            raise InputError(f"Costmap2D: data must be uint8 nav2 costs, got dtype {data.dtype}")
+        self.data = np.ascontiguousarray(data)
+        self.resolution = float(self.resolution)
+        self.origin_x = float(self.origin_x)
+        self.origin_y = float(self.origin_y)
+
+    @classmethod
+    def filled(cls, size_x: int, size_y: int, resolution: float, origin_x: float = 0.0,
+               origin_y: float = 0.0, value: int = int(NO_INFORMATION)) -> Costmap2D:
+        """A map of ``size_x`` x ``size_y`` cells, every cell set to ``value``."""
+        if size_x <= 0 or size_y <= 0:
+            raise InputError(f"Costmap2D: size must be positive, got {size_x}x{size_y}")
+        return cls(np.full((size_y, size_x), value, dtype=COST_DTYPE), resolution, origin_x, origin_y)
+
+    @property
+    def size_x(self) -> int:
+        return int(self.data.shape[1])
+
+    @property
+    def size_y(self) -> int:
+        return int(self.data.shape[0])
+
+    @property
+    def size_in_meters(self) -> tuple[float, float]:
+        return self.size_x * self.resolution, self.size_y * self.resolution
+
+    def copy(self) -> Costmap2D:
+        return Costmap2D(self.data.copy(), self.resolution, self.origin_x, self.origin_y, self.frame_id)
+
+    def world_to_map(self, wx: float, wy: float) -> tuple[int, int] | None:
+        """Cell (mx, my) holding world point (wx, wy), or None when it lies outside the map."""
+        mx = int(np.floor((wx - self.origin_x) / self.resolution))
+        my = int(np.floor((wy - self.origin_y) / self.resolution))
+        if 0 <= mx < self.size_x and 0 <= my < self.size_y:
+            return mx, my
+        return None
+
+    def map_to_world(self, mx: float, my: float) -> tuple[float, float]:
+        """World coordinates of the centre of cell (mx, my)."""
+        return (self.origin_x + (mx + 0.5) * self.resolution,
+                self.origin_y + (my + 0.5) * self.resolution)
+
+    def world_to_map_array(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Vectorised world->map for an (N, 2) array: (mx, my, inside) with int64 indices."""
+        xy = np.asarray(xy, dtype=np.float64)
+        mx = np.floor((xy[:, 0] - self.origin_x) / self.resolution).astype(np.int64)
+        my = np.floor((xy[:, 1] - self.origin_y) / self.resolution).astype(np.int64)
+        inside = (mx >= 0) & (mx < self.size_x) & (my >= 0) & (my < self.size_y)
+        return mx, my, inside
+
+    def cost_at(self, wx: float, wy: float) -> int:
+        """Cost at a world point; NO_INFORMATION outside the map (when in doubt, unknown)."""
+        cell = self.world_to_map(wx, wy)
+        if cell is None:
+            return int(NO_INFORMATION)
+        return int(self.data[cell[1], cell[0]])
