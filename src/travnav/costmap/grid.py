@@ -28,12 +28,15 @@ class Costmap2D:
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.resolution) and self.resolution > 0):
-            raise InputError(f"Costmap2D: resolution must be a finite number > 0, got {self.resolution!r}")
+            raise InputError("Costmap2D: resolution must be a finite number > 0, "
+                             f"got {self.resolution!r}")
         if not (np.isfinite(self.origin_x) and np.isfinite(self.origin_y)):
-            raise InputError(f"Costmap2D: origin must be finite, got ({self.origin_x}, {self.origin_y})")
+            raise InputError("Costmap2D: origin must be finite, "
+                             f"got ({self.origin_x}, {self.origin_y})")
         data = np.asarray(self.data)
         if data.ndim != 2 or data.shape[0] == 0 or data.shape[1] == 0:
-            raise InputError(f"Costmap2D: data must be a non-empty 2D array, got shape {data.shape}")
+            raise InputError("Costmap2D: data must be a non-empty 2D array, "
+                             f"got shape {data.shape}")
         if data.dtype != COST_DTYPE:
             raise InputError(f"Costmap2D: data must be uint8 nav2 costs, got dtype {data.dtype}")
         self.data = np.ascontiguousarray(data)
@@ -47,7 +50,8 @@ class Costmap2D:
         """A map of ``size_x`` x ``size_y`` cells, every cell set to ``value``."""
         if size_x <= 0 or size_y <= 0:
             raise InputError(f"Costmap2D: size must be positive, got {size_x}x{size_y}")
-        return cls(np.full((size_y, size_x), value, dtype=COST_DTYPE), resolution, origin_x, origin_y)
+        data = np.full((size_y, size_x), value, dtype=COST_DTYPE)
+        return cls(data, resolution, origin_x, origin_y)
 
     @property
     def size_x(self) -> int:
@@ -62,7 +66,8 @@ class Costmap2D:
         return self.size_x * self.resolution, self.size_y * self.resolution
 
     def copy(self) -> Costmap2D:
-        return Costmap2D(self.data.copy(), self.resolution, self.origin_x, self.origin_y, self.frame_id)
+        return Costmap2D(self.data.copy(), self.resolution, self.origin_x, self.origin_y,
+                         self.frame_id)
 
     def world_to_map(self, wx: float, wy: float) -> tuple[int, int] | None:
         """Cell (mx, my) holding world point (wx, wy), or None when it lies outside the map."""

@@ -1,0 +1,188 @@
+"""LayeredCostmap: static -> obstacle -> action-aware (overwrite) -> inflation.
+
+The order is the design (nav2 would combine every layer by maximum, where a FREE 0 can never
+lower a LETHAL 254):
+
+1. static layer: the SLAM map, *overwrites* the update window of the master grid;
+2. obstacle layer: untraversable points mark LETHAL, beams clear; combined by maximum;
+3. action-aware layer: cells cleared by traversable points are *overwritten* FREE, even over
+   the static map's walls (the paper's contribution); skipped when ``action_aware`` is off,
+   which is the paper's baseline (every point untraversable);
+4. inflation layer: nav2's cost decay around the LETHAL cells that remain.
+
+Each update only rewrites the window its evidence touched (grown by the inflation radius),
+like nav2's update bounds, so a scan on a 2000x2000 map touches thousands of cells, not
+millions.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from travnav.costmap.cost_values import NO_INFORMATION
+from travnav.costmap.grid import Costmap2D
+from travnav.costmap.layers import (
+    ActionAwareLayer,
+    Bounds,
+    InflationLayer,
+    Layer,
+    Observation,
+    ObstacleLayer,
+    StaticLayer,
+)
+from travnav.errors import InputError
+
+
+class CostmapConfig(BaseModel):
+    """Parameters, named and defaulted as nav2's (robot_radius as nav2's tutorials' 0.22 m)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    robot_radius: float = Field(0.22, ge=0.0)
+    inflation_radius: float = Field(0.55, ge=0.0)
+    cost_scaling_factor: float = Field(10.0, ge=0.0)
+    inflate_unknown: bool = False
+    obstacle_min_range: float = Field(0.0, ge=0.0)
+    obstacle_max_range: float = Field(2.5, gt=0.0)
+    raytrace_min_range: float = Field(0.0, ge=0.0)
+    raytrace_max_range: float = Field(3.0, gt=0.0)
+    min_obstacle_height: float = 0.0
+    max_obstacle_height: float = 2.0
+    action_aware: bool = True
+    traversable_depth_m: float = Field(0.0, ge=0.0)
+
+    @model_validator(mode="after")
+    def _ranges(self) -> CostmapConfig:
+        if self.obstacle_min_range > self.obstacle_max_range:
+            raise ValueError("obstacle_min_range must be <= obstacle_max_range")
+        if self.raytrace_min_range > self.raytrace_max_range:
+            raise ValueError("raytrace_min_range must be <= raytrace_max_range")
+        if self.min_obstacle_height > self.max_obstacle_height:
+            raise ValueError("min_obstacle_height must be <= max_obstacle_height")
+        return self
+
+
+@dataclass(frozen=True)
+class UpdateStats:
+    """What one update did: points in, points dropped and why, cells touched, time."""
+
+    n_points: int
+    n_nonfinite: int
+    n_height_filtered: int
+    n_traversable: int
+    n_marked: int
+    n_cleared: int
+    bounds: Bounds
+    time_ms: float
+
+
+class LayeredCostmap:
+    """The action-aware layered costmap over a static map (map frame, metres)."""
+
+    def __init__(self, static_map: Costmap2D, config: CostmapConfig | None = None) -> None:
+        self.config = config or CostmapConfig()
+        c = self.config
+        m = static_map
+        self.static_layer = StaticLayer(m)
+        self.obstacle_layer = ObstacleLayer(
+            m.size_x, m.size_y, m.resolution, m.origin_x, m.origin_y,
+            obstacle_min_range=c.obstacle_min_range, obstacle_max_range=c.obstacle_max_range,
+            raytrace_min_range=c.raytrace_min_range, raytrace_max_range=c.raytrace_max_range)
+        self.action_aware_layer = ActionAwareLayer(
+            m.data, m.resolution, m.origin_x, m.origin_y,
+            obstacle_min_range=c.obstacle_min_range, obstacle_max_range=c.obstacle_max_range,
+            traversable_depth_m=c.traversable_depth_m)
+        self.action_aware_layer.enabled = c.action_aware
+        self.inflation_layer = InflationLayer(m.resolution, c.robot_radius, c.inflation_radius,
+                                              c.cost_scaling_factor, c.inflate_unknown)
+        self.layers: list[Layer] = [self.static_layer, self.obstacle_layer,
+                                    self.action_aware_layer, self.inflation_layer]
+        self._master = Costmap2D.filled(m.size_x, m.size_y, m.resolution, m.origin_x, m.origin_y,
+                                        int(NO_INFORMATION))
+        self.last_stats: UpdateStats | None = None
+        self._update(None)
+
+    @property
+    def action_aware(self) -> bool:
+        """False is the paper's baseline: every point is treated as untraversable."""
+        return self.action_aware_layer.enabled
+
+    @property
+    def costmap(self) -> Costmap2D:
+        """The master costmap (live: ``.copy()`` it to keep a snapshot)."""
+        return self._master
+
+    @property
+    def cleared(self) -> np.ndarray:
+        """(size_y, size_x) bool grid of the cells the action-aware layer holds FREE."""
+        return self.action_aware_layer.cleared
+
+    def update(self, sensor_origin: np.ndarray, points: np.ndarray, traversable: np.ndarray,
+               hit: np.ndarray | None = None) -> UpdateStats:
+        """Fold one segmented sensor frame (map-frame points) into the costmap.
+
+        ``points`` (N, 3) in metres in the map frame; ``traversable`` (N,) from segmentation;
+        ``hit`` (N,) False for beams that returned nothing (used for clearing only; default all
+        True). Non-finite points are dropped and counted; points outside
+        [min_obstacle_height, max_obstacle_height] are dropped as in nav2's observation buffer.
+        """
+        t0 = time.perf_counter()
+        origin = np.asarray(sensor_origin, dtype=np.float64).reshape(-1)
+        if origin.shape != (3,) or not np.isfinite(origin).all():
+            raise InputError(f"costmap update: sensor_origin must be 3 finite numbers (x, y, z), "
+                             f"got {np.asarray(sensor_origin).tolist()!r}")
+        pts = np.asarray(points, dtype=np.float64)
+        if pts.ndim != 2 or pts.shape[1] != 3:
+            raise InputError(f"costmap update: points must have shape (N, 3), got {pts.shape}")
+        n = pts.shape[0]
+        trav = np.asarray(traversable)
+        if trav.shape != (n,):
+            raise InputError(f"costmap update: traversable must have shape ({n},) to match "
+                             f"the points, got {trav.shape}")
+        trav = trav.astype(np.bool_)
+        hits = np.ones(n, dtype=np.bool_) if hit is None else np.asarray(hit)
+        if hits.shape != (n,):
+            raise InputError(f"costmap update: hit must have shape ({n},), got {hits.shape}")
+        hits = hits.astype(np.bool_)
+        finite = np.isfinite(pts).all(axis=1)
+        c = self.config
+        in_height = (pts[:, 2] >= c.min_obstacle_height) & (pts[:, 2] <= c.max_obstacle_height)
+        keep = finite & np.where(finite, in_height, False)
+        if not keep.all():
+            pts, trav, hits = pts[keep], trav[keep], hits[keep]
+        if not self.action_aware:
+            trav = np.zeros(pts.shape[0], dtype=np.bool_)
+        pts = np.ascontiguousarray(pts)
+        obs = Observation(origin=origin, points=pts, traversable=trav, hit=hits)
+        bounds = self._update(obs)
+        stats = UpdateStats(
+            n_points=n, n_nonfinite=int(n - finite.sum()),
+            n_height_filtered=int(finite.sum() - keep.sum()), n_traversable=int(trav.sum()),
+            n_marked=self.obstacle_layer.last_marked,
+            n_cleared=self.action_aware_layer.last_cleared if self.action_aware else 0,
+            bounds=bounds, time_ms=(time.perf_counter() - t0) * 1e3)
+        self.last_stats = stats
+        return stats
+
+    def _update(self, obs: Observation | None) -> Bounds:
+        bounds = Bounds.empty()
+        for layer in self.layers:
+            bounds = layer.update_bounds(obs, bounds)
+        m = self._master
+        bounds = bounds.clipped(m.size_x, m.size_y)
+        if bounds.is_empty:
+            return bounds
+        m.data[bounds.slices] = NO_INFORMATION
+        for layer in self.layers:
+            layer.update_costs(m.data, bounds)
+        return bounds
+
+    def reset(self) -> None:
+        """Forget all sensor evidence; back to the static map."""
+        for layer in self.layers:
+            layer.reset()
+        self._update(None)

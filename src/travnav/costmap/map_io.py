@@ -1,0 +1,223 @@
+"""map_server maps: read and write the PGM/PNG image + YAML pair that nav2's map_server
+and map_saver use, and turn it into costs as nav2's static layer does.
+
+Reading follows nav2_map_server's ``loadMapFromFile``: the pixel shade s in [0, 1] (mean of
+the colour channels) gives occupancy ``occ = s if negate else 1 - s``; in ``trinary`` mode
+occ > occupied_thresh is occupied, occ < free_thresh is free, anything else unknown; ``scale``
+keeps the grey levels in between (and a pixel that is not opaque is unknown); ``raw`` takes the
+pixel value as the occupancy percentage (0..100, other values unknown). Image row 0 is the top
+of the map (maximum y). The occupancy grid is then turned into costs like nav2's static layer
+(``StaticLayer::interpretValue``, ``track_unknown_space: true``, ``lethal_cost_threshold: 100``):
+unknown -> 255, occupancy >= 100 -> 254, trinary maps -> 0 otherwise, scale maps ->
+``occ/100 * 254``.
+
+Writing follows map_saver's trinary output (occupied 0, free 254, unknown 205, a ``P5`` PGM),
+so ``save_map`` then ``load_map`` gives the same costs back for a static map (values 0, 254,
+255), and loading then saving a map_saver map reproduces the file byte for byte.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import yaml
+from PIL import Image, UnidentifiedImageError
+
+from travnav.costmap.cost_values import (
+    COST_DTYPE,
+    FREE_SPACE,
+    INSCRIBED_INFLATED_OBSTACLE,
+    LETHAL_OBSTACLE,
+    NO_INFORMATION,
+)
+from travnav.costmap.grid import Costmap2D
+from travnav.errors import ConfigError
+
+MapMode = Literal["trinary", "scale", "raw"]
+
+# map_saver's pixel values for trinary images.
+PGM_OCCUPIED = 0
+PGM_FREE = 254
+PGM_UNKNOWN = 205
+OCC_UNKNOWN = -1
+
+
+@dataclass(frozen=True)
+class MapMetadata:
+    """The fields of a map_server YAML file."""
+
+    image: str
+    resolution: float
+    origin: tuple[float, float, float]
+    negate: bool = False
+    occupied_thresh: float = 0.65
+    free_thresh: float = 0.196
+    mode: MapMode = "trinary"
+
+
+def _number(doc: dict, key: str, source: str) -> float:
+    if key not in doc:
+        raise ConfigError("missing required field", source=source, field=key)
+    value = doc[key]
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise ConfigError("must be a finite number", source=source, field=key, value=value)
+    return float(value)
+
+
+def read_map_yaml(yaml_path: str | Path) -> MapMetadata:
+    """Parse and validate a map_server YAML file; errors name the file and field."""
+    source = str(yaml_path)
+    try:
+        text = Path(yaml_path).read_text()
+    except OSError as exc:
+        raise ConfigError(f"cannot read map YAML: {exc.strerror}", source=source) from exc
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"not valid YAML: {exc}", source=source) from exc
+    if not isinstance(doc, dict):
+        raise ConfigError("a map YAML must be a mapping of fields", source=source, value=doc)
+    image = doc.get("image")
+    if not isinstance(image, str) or not image:
+        raise ConfigError("missing or empty image file name", source=source, field="image",
+                          value=image)
+    resolution = _number(doc, "resolution", source)
+    if resolution <= 0:
+        raise ConfigError("must be > 0", source=source, field="resolution", value=resolution)
+    origin = doc.get("origin")
+    if (not isinstance(origin, list | tuple) or len(origin) != 3
+            or not all(isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+                       for v in origin)):
+        raise ConfigError("must be a list of three finite numbers [x, y, yaw]", source=source,
+                          field="origin", value=origin)
+    if abs(float(origin[2])) > 1e-9:
+        raise ConfigError("costmaps need an origin yaw of 0 (nav2 ignores map yaw)",
+                          source=source, field="origin", value=origin)
+    negate = doc.get("negate", 0)
+    if negate not in (0, 1, True, False):
+        raise ConfigError("must be 0 or 1", source=source, field="negate", value=negate)
+    occ = _number(doc, "occupied_thresh", source) if "occupied_thresh" in doc else 0.65
+    free = _number(doc, "free_thresh", source) if "free_thresh" in doc else 0.196
+    if not (0.0 <= free <= occ <= 1.0):
+        raise ConfigError("need 0 <= free_thresh <= occupied_thresh <= 1", source=source,
+                          field="free_thresh", value=(free, occ))
+    mode = doc.get("mode", "trinary")
+    if mode not in ("trinary", "scale", "raw"):
+        raise ConfigError("must be one of trinary, scale, raw", source=source, field="mode",
+                          value=mode)
+    return MapMetadata(image=image, resolution=resolution,
+                       origin=(float(origin[0]), float(origin[1]), float(origin[2])),
+                       negate=bool(negate), occupied_thresh=occ, free_thresh=free, mode=mode)
+
+
+def image_to_occupancy(pixels: np.ndarray, alpha: np.ndarray | None,
+                       meta: MapMetadata) -> np.ndarray:
+    """Occupancy (int8-like values -1, 0..100) for image pixels, as nav2's map_server computes it.
+
+    ``pixels`` is the mean of the colour channels in 0..255 with image row 0 at the top; the
+    result is flipped so row 0 is the bottom (minimum y), as Costmap2D expects.
+    """
+    pixels = pixels.astype(np.float64)
+    occ_grid = np.full(pixels.shape, OCC_UNKNOWN, dtype=np.int16)
+    if meta.mode == "raw":
+        value = np.rint(pixels)
+        ok = (value >= 0) & (value <= 100)
+        occ_grid[ok] = value[ok].astype(np.int16)
+    else:
+        shade = pixels / 255.0
+        occ = shade if meta.negate else 1.0 - shade
+        occupied = occ > meta.occupied_thresh
+        free = occ < meta.free_thresh
+        occ_grid[occupied] = 100
+        occ_grid[free] = 0
+        if meta.mode == "scale":
+            middle = ~occupied & ~free
+            span = max(meta.occupied_thresh - meta.free_thresh, 1e-12)
+            occ_grid[middle] = np.rint((occ[middle] - meta.free_thresh) / span * 100.0)
+            if alpha is not None:
+                occ_grid[alpha < 255] = OCC_UNKNOWN
+    return occ_grid[::-1].copy()
+
+
+def occupancy_to_cost(occ_grid: np.ndarray, trinary: bool) -> np.ndarray:
+    """nav2 static layer interpretValue with track_unknown_space and lethal threshold 100."""
+    cost = np.empty(occ_grid.shape, dtype=COST_DTYPE)
+    unknown = occ_grid == OCC_UNKNOWN
+    lethal = occ_grid >= 100
+    if trinary:
+        cost[:] = FREE_SPACE
+    else:
+        scaled = np.clip(occ_grid, 0, 100).astype(np.float64) / 100.0 * float(LETHAL_OBSTACLE)
+        cost[:] = scaled.astype(COST_DTYPE)
+    cost[lethal] = LETHAL_OBSTACLE
+    cost[unknown] = NO_INFORMATION
+    return cost
+
+
+def load_map(yaml_path: str | Path) -> Costmap2D:
+    """Load a map_server map (YAML + PGM/PNG) as a Costmap2D of nav2 static-layer costs."""
+    meta = read_map_yaml(yaml_path)
+    image_path = Path(meta.image)
+    if not image_path.is_absolute():
+        image_path = Path(yaml_path).parent / image_path
+    try:
+        with Image.open(image_path) as img:
+            img.load()
+            alpha = None
+            if img.mode in ("LA", "RGBA", "PA"):
+                alpha = np.asarray(img.getchannel("A"))
+            if img.mode in ("I", "I;16", "F"):
+                raise ConfigError(f"unsupported image mode {img.mode}; use 8-bit grey or RGB",
+                                  source=str(image_path))
+            rgb = np.asarray(img.convert("RGB"), dtype=np.float64)
+    except FileNotFoundError as exc:
+        raise ConfigError("image file not found", source=str(yaml_path), field="image",
+                          value=str(image_path)) from exc
+    except (UnidentifiedImageError, OSError) as exc:
+        raise ConfigError(f"cannot read map image: {exc}", source=str(image_path)) from exc
+    pixels = rgb.mean(axis=2)
+    occ_grid = image_to_occupancy(pixels, alpha, meta)
+    cost = occupancy_to_cost(occ_grid, trinary=meta.mode == "trinary")
+    return Costmap2D(cost, meta.resolution, meta.origin[0], meta.origin[1])
+
+
+def _pgm_bytes(pixels: np.ndarray, resolution: float) -> bytes:
+    height, width = pixels.shape
+    header = f"P5\n# CREATOR: map_saver.cpp {resolution:.3f} m/pix\n{width} {height}\n255\n"
+    return header.encode("ascii") + np.ascontiguousarray(pixels, dtype=np.uint8).tobytes()
+
+
+def save_map(costmap: Costmap2D, yaml_path: str | Path, *, image_name: str | None = None,
+             occupied_thresh: float = 0.65, free_thresh: float = 0.196) -> Path:
+    """Write ``costmap`` as a map_server trinary map (PGM + YAML) that nav2 can load.
+
+    Cells with cost >= 253 (inscribed or lethal) are occupied, 255 unknown, everything else
+    free; intermediate inflation costs are not kept (nav2's map format has no place for them).
+    ``free_thresh`` defaults to ROS 1's 0.196, not nav2 map_saver's 0.25: with 0.25 the unknown
+    grey 205 (occupancy 0.196) reloads as *free* (a known nav2 trap, slam_toolbox#587), and
+    unknown space must stay unknown.
+    Returns the path of the image written beside the YAML.
+    """
+    yaml_path = Path(yaml_path)
+    image_name = image_name or yaml_path.with_suffix(".pgm").name
+    data = costmap.data[::-1]
+    pixels = np.full(data.shape, PGM_FREE, dtype=np.uint8)
+    pixels[data >= INSCRIBED_INFLATED_OBSTACLE] = PGM_OCCUPIED
+    pixels[data == NO_INFORMATION] = PGM_UNKNOWN
+    image_path = yaml_path.parent / image_name
+    image_path.write_bytes(_pgm_bytes(pixels, costmap.resolution))
+    doc = (
+        f"image: {image_name}\n"
+        f"mode: trinary\n"
+        f"resolution: {costmap.resolution:g}\n"
+        f"origin: [{costmap.origin_x:g}, {costmap.origin_y:g}, 0]\n"
+        f"negate: 0\n"
+        f"occupied_thresh: {occupied_thresh:g}\n"
+        f"free_thresh: {free_thresh:g}\n"
+    )
+    yaml_path.write_text(doc)
+    return image_path
