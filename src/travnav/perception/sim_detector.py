@@ -1,0 +1,189 @@
+"""A simulated open-vocabulary detector: plays the VLM's part from the renderer's object-id image.
+
+For each prompt phrase it returns a box (and pixel mask) for every visible object whose name or
+one of its aliases matches the phrase, with a seeded noise model (box jitter, missed
+detections, a wide object split into two boxes as the paper saw with a curtain, false positives
+on a nearby object). It implements the :class:`~travnav.perception.types.Detector` protocol.
+
+The detector only sees what the simulator rendered: call :meth:`SimDetector.observe` with the
+RGB image and its object-id image, then :meth:`detect` with that same RGB array.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from travnav.errors import BackendError, InputError
+from travnav.perception.types import Detection
+
+_ARTICLES = {"a", "an", "the", "this", "that", "these", "those", "some", "my", "your"}
+
+
+def _singular(word: str) -> str:
+    """Crude English singular for head-noun matching (curtains -> curtain, boxes -> box)."""
+    if len(word) > 4 and word.endswith("ies"):
+        return word[:-3] + "y"
+    if len(word) > 3 and word.endswith(("ches", "shes", "xes", "sses")):
+        return word[:-2]
+    if len(word) > 3 and word.endswith("s") and not word.endswith(("ss", "us", "is")):
+        return word[:-1]
+    return word
+
+
+def phrase_words(phrase: str) -> list[str]:
+    """Lower-case words of a noun phrase without articles, plural folded to singular."""
+    words = [w for w in re.findall(r"[a-z0-9]+", phrase.lower()) if w not in _ARTICLES]
+    return [_singular(w) for w in words]
+
+
+def phrase_matches(prompt: str, name: str) -> bool:
+    """True when ``prompt`` names ``name``: same head noun (last word) and every modifier of the
+    prompt appears in the name ("curtain" matches "blue curtain"; "red curtain" does not)."""
+    pw, nw = phrase_words(prompt), phrase_words(name)
+    if not pw or not nw or pw[-1] != nw[-1]:
+        return False
+    return set(pw[:-1]) <= set(nw)
+
+
+@dataclass(frozen=True)
+class DetectorNoise:
+    """Seeded noise. Zero (a perfect detector) by default.
+
+    jitter: std of box centre/size noise in pixels; miss: probability a true detection is
+    dropped; split: probability a wide object (wider than ``split_min_frac`` of the image) comes
+    back as two boxes; fp: probability per prompt of a false positive on a nearby visible
+    object; seed: the random seed.
+    """
+
+    jitter: float = 0.0
+    miss: float = 0.0
+    split: float = 0.0
+    split_min_frac: float = 0.25
+    fp: float = 0.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ("miss", "split", "fp"):
+            v = getattr(self, name)
+            if not 0.0 <= v <= 1.0:
+                raise InputError(f"detector noise {name!r} must be a probability in [0, 1], "
+                                 f"got {v}")
+        if self.jitter < 0 or not 0 < self.split_min_frac <= 1:
+            raise InputError(f"detector noise: jitter must be >= 0 and split_min_frac in (0, 1], "
+                             f"got jitter={self.jitter}, split_min_frac={self.split_min_frac}")
+
+    @classmethod
+    def parse(cls, text: str) -> DetectorNoise:
+        """Parse "jitter=2,miss=0.1,split=0.5,fp=0.05,seed=3" (any subset; "" or "none" = 0)."""
+        text = text.strip()
+        if text in ("", "none", "0"):
+            return cls()
+        known = {f.name: f.type for f in fields(cls)}
+        kw: dict[str, float | int] = {}
+        for item in text.split(","):
+            key, sep, val = item.partition("=")
+            key = key.strip()
+            if not sep or key not in known:
+                raise InputError(f"--detector-noise: expected key=value with keys "
+                                 f"{', '.join(known)}, got {item.strip()!r}")
+            try:
+                kw[key] = int(val) if key == "seed" else float(val)
+            except ValueError:
+                raise InputError(f"--detector-noise: {key} must be a number, got {val!r}") from None
+        return cls(**kw)
+
+
+@dataclass(frozen=True)
+class CatalogueEntry:
+    """A detectable object: its name and the other words a detector would match it by."""
+
+    name: str
+    aliases: tuple[str, ...] = ()
+
+    def matches(self, prompt: str) -> bool:
+        return any(phrase_matches(prompt, n) for n in (self.name, *self.aliases))
+
+
+class SimDetector:
+    """Detector over rendered object-id images. ``catalogue[i]`` describes object id ``i``."""
+
+    def __init__(self, catalogue: Sequence[CatalogueEntry], noise: DetectorNoise | None = None,
+                 min_pixels: int = 12) -> None:
+        self.catalogue = list(catalogue)
+        self.noise = noise or DetectorNoise()
+        self.min_pixels = int(min_pixels)
+        self._rng = np.random.default_rng(self.noise.seed)
+        self._image: np.ndarray | None = None
+        self._ids: np.ndarray | None = None
+
+    def observe(self, image: np.ndarray, object_ids: np.ndarray) -> None:
+        """Register the object-id image rendered together with ``image``."""
+        if object_ids.shape != image.shape[:2]:
+            raise InputError(f"SimDetector.observe: object_ids shape {object_ids.shape} does not "
+                             f"match the image's {image.shape[:2]}")
+        self._image, self._ids = image, object_ids
+
+    def detect(self, image: np.ndarray, prompts: list[str]) -> list[Detection]:
+        if self._ids is None or image is not self._image:
+            raise BackendError("SimDetector can only detect on the image last passed to observe() "
+                               "(it reads the renderer's object-id image, not pixels)")
+        ids = self._ids
+        W = ids.shape[1]
+        visible = {int(i): ids == i for i in np.unique(ids) if 0 <= i < len(self.catalogue)}
+        visible = {i: m for i, m in visible.items() if int(m.sum()) >= self.min_pixels}
+        out: list[Detection] = []
+        nz = self.noise
+        for prompt in prompts:
+            matched = [i for i in sorted(visible) if self.catalogue[i].matches(prompt)]
+            dets: list[Detection] = []
+            for i in matched:
+                if nz.miss and self._rng.random() < nz.miss:
+                    continue
+                mask = visible[i]
+                cols = np.flatnonzero(mask.any(axis=0))
+                if (nz.split and cols[-1] - cols[0] + 1 >= nz.split_min_frac * W
+                        and self._rng.random() < nz.split):
+                    cut = int(cols[0] + (cols[-1] - cols[0]) * self._rng.uniform(0.35, 0.65))
+                    left, right = mask.copy(), mask.copy()
+                    left[:, cut:] = False
+                    right[:, :cut] = False
+                    parts = [m for m in (left, right) if m.sum() >= self.min_pixels]
+                else:
+                    parts = [mask]
+                dets.extend(self._box(prompt, m, 0.9) for m in parts)
+            if nz.fp and self._rng.random() < nz.fp:
+                others = [i for i in visible if i not in matched]
+                if others:
+                    dets.append(self._box(prompt, visible[self._nearest(others, matched, visible)],
+                                          0.35))
+            out.extend(dets)
+        return out
+
+    @staticmethod
+    def _centre(mask: np.ndarray) -> np.ndarray:
+        ys, xs = np.nonzero(mask)
+        return np.array([xs.mean(), ys.mean()])
+
+    def _nearest(self, others: list[int], matched: list[int], visible: dict) -> int:
+        """The visible non-matching object closest (in the image) to a matched one."""
+        if not matched:
+            return others[int(self._rng.integers(len(others)))]
+        ref = np.mean([self._centre(visible[i]) for i in matched], axis=0)
+        return min(others, key=lambda i: float(np.linalg.norm(self._centre(visible[i]) - ref)))
+
+    def _box(self, label: str, mask: np.ndarray, score: float) -> Detection:
+        ys, xs = np.nonzero(mask)
+        x0, x1, y0, y1 = xs.min(), xs.max(), ys.min(), ys.max()
+        cx, cy = (x0 + x1) / 2.0, (y0 + y1) / 2.0
+        w, h = float(x1 - x0 + 1), float(y1 - y0 + 1)
+        j = self.noise.jitter
+        if j:
+            cx, cy = cx + self._rng.normal(0, j), cy + self._rng.normal(0, j)
+            w = max(1.0, w + self._rng.normal(0, j))
+            h = max(1.0, h + self._rng.normal(0, j))
+        return Detection(label=label, cx=float(cx), cy=float(cy), w=float(w), h=float(h),
+                         score=score, mask=mask.copy())

@@ -1,0 +1,330 @@
+"""Scenario files: the world, robot, sensors, goal and instruction of one simulated run.
+
+A scenario is a YAML file validated by the pydantic models below (schema: docs/scenarios.md).
+Every validation error becomes a :class:`travnav.errors.ConfigError` that names the file, the
+dotted field and the offending value. Units are REP-103: metres and radians, x forward, y left,
+z up; world coordinates have their origin at the room's lower-left inner corner.
+"""
+
+from __future__ import annotations
+
+import math
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Literal
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from travnav.errors import ConfigError
+
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNeg = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Unit = Annotated[float, Field(ge=0, le=1)]
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Pose2D(_Model):
+    """A planar pose: position (x, y) in metres and heading yaw in radians (0 = +x)."""
+
+    x: Finite
+    y: Finite
+    yaw: Finite = 0.0
+
+
+class Size3D(_Model):
+    """Box extents: l along the object's x, w along its y, h up. A cylinder uses l as its
+    diameter (w must equal l or be omitted)."""
+
+    l: Positive  # noqa: E741 - the scenario files' own name for length
+    w: Positive | None = None
+    h: Positive
+
+
+class Wall(_Model):
+    """An interior wall segment from ``start`` to ``end`` (metres); not a detectable object."""
+
+    start: tuple[Finite, Finite]
+    end: tuple[Finite, Finite]
+    thickness: Positive = 0.1
+    height: Positive = 2.0
+
+    @model_validator(mode="after")
+    def _not_degenerate(self) -> Wall:
+        if math.dist(self.start, self.end) <= 0:
+            raise ValueError("wall start and end must differ")
+        return self
+
+
+class WorldObject(_Model):
+    """A physical object. ``solid`` objects block the robot; soft ones (curtain, grass) block
+    the LiDAR and camera like anything else but the robot may pass them."""
+
+    name: str = Field(min_length=1)
+    aliases: tuple[str, ...] = ()
+    shape: Literal["box", "cylinder"] = "box"
+    pose: Pose2D
+    size: Size3D
+    colour: tuple[Unit, Unit, Unit, Unit] = (0.6, 0.6, 0.6, 1.0)
+    texture: Literal["none", "stripes", "checker", "noise"] = "none"
+    solid: bool = True
+
+    @property
+    def length(self) -> float:
+        return float(self.size.l)
+
+    @property
+    def width(self) -> float:
+        if self.shape == "cylinder" or self.size.w is None:
+            return float(self.size.l)
+        return float(self.size.w)
+
+    @model_validator(mode="after")
+    def _shape_size(self) -> WorldObject:
+        if self.shape == "box" and self.size.w is None:
+            raise ValueError("a box needs size.w")
+        if self.shape == "cylinder" and self.size.w is not None and self.size.w != self.size.l:
+            raise ValueError("a cylinder's size.w must equal size.l (its diameter) or be omitted")
+        return self
+
+
+class World(_Model):
+    """The room: an axis-aligned rectangle [0, size_x] x [0, size_y] with perimeter walls."""
+
+    size: tuple[Positive, Positive]
+    wall_thickness: Positive = 0.1
+    wall_height: Positive = 2.0
+    walls: tuple[Wall, ...] = ()
+    floor_colour: tuple[Unit, Unit, Unit, Unit] = (0.85, 0.85, 0.8, 1.0)
+    wall_colour: tuple[Unit, Unit, Unit, Unit] = (0.95, 0.95, 0.92, 1.0)
+
+
+class MapSpec(_Model):
+    """The static (SLAM) map: generated from the world at ``resolution`` with ``margin`` metres
+    of unknown around the room, or read from a map_server YAML ``file`` (relative to the
+    scenario file)."""
+
+    resolution: Positive = 0.05
+    margin: NonNeg = 0.25
+    file: str | None = None
+
+
+class Robot(_Model):
+    radius: Positive = 0.2
+    start: Pose2D
+    max_speed: Positive = 0.5
+    max_yaw_rate: Positive = 1.5
+
+
+class SensorPose(_Model):
+    """A sensor's pose on the robot's base_link (REP-103 body frame, metres and radians)."""
+
+    xyz: tuple[Finite, Finite, Finite] = (0.0, 0.0, 0.0)
+    rpy: tuple[Finite, Finite, Finite] = (0.0, 0.0, 0.0)
+
+    def matrix(self) -> np.ndarray:
+        """4x4 base_link <- sensor transform."""
+        return _xyz_rpy_matrix(self.xyz, self.rpy)
+
+
+class Lidar(_Model):
+    """A planar LiDAR at ``height`` above the floor; beams evenly spaced over ``fov`` centred
+    on the sensor's x axis."""
+
+    height: Positive = 0.3
+    x: Finite = 0.0
+    y: Finite = 0.0
+    fov: Annotated[float, Field(gt=0, le=2 * math.pi)] = math.radians(100.0)
+    beams: Annotated[int, Field(ge=1, le=16000)] = 400
+    min_range: NonNeg = 0.05
+    max_range: Positive = 8.0
+    noise_std: NonNeg = 0.0
+    seed: int = 0
+
+    @model_validator(mode="after")
+    def _ranges(self) -> Lidar:
+        if self.min_range >= self.max_range:
+            raise ValueError("min_range must be < max_range")
+        return self
+
+    @property
+    def pose(self) -> SensorPose:
+        return SensorPose(xyz=(self.x, self.y, self.height))
+
+
+class Camera(_Model):
+    """A pinhole camera (no distortion: the renderer has none). ``pose`` is the camera body
+    frame (x forward, REP-103) on the robot; the optical frame follows from it."""
+
+    fx: Positive
+    fy: Positive
+    cx: Finite
+    cy: Finite
+    width: Annotated[int, Field(ge=8, le=4096)]
+    height: Annotated[int, Field(ge=8, le=4096)]
+    pose: SensorPose = SensorPose(xyz=(0.0, 0.0, 0.5))
+    near: Positive = 0.05
+    far: Positive = 20.0
+
+    @model_validator(mode="after")
+    def _clip(self) -> Camera:
+        if self.near >= self.far:
+            raise ValueError("near must be < far")
+        return self
+
+
+class Sensors(_Model):
+    lidar: Lidar = Lidar()
+    camera: Camera
+    T_cam_lidar: tuple[tuple[float, float, float, float], ...] | None = Field(
+        default=None, description="optional 4x4 optical<-lidar; derived from the poses if omitted")
+
+    @field_validator("T_cam_lidar")
+    @classmethod
+    def _is_rigid(cls, v):
+        if v is None:
+            return v
+        m = np.asarray(v, dtype=float)
+        if m.shape != (4, 4) or not np.all(np.isfinite(m)):
+            raise ValueError("T_cam_lidar must be a finite 4x4 matrix")
+        r = m[:3, :3]
+        if not np.allclose(r @ r.T, np.eye(3), atol=1e-6) or not np.allclose(m[3], [0, 0, 0, 1]):
+            raise ValueError("T_cam_lidar must be a rigid transform (orthonormal rotation)")
+        return v
+
+
+class Goal(_Model):
+    x: Finite
+    y: Finite
+    tolerance: Positive = 0.3
+
+
+class Expected(_Model):
+    """What the tests assert for this scenario."""
+
+    baseline_path_found: bool = False
+    action_aware_reaches_goal: bool = True
+
+
+class SimSettings(_Model):
+    dt: Positive = 0.5
+    max_steps: Annotated[int, Field(ge=1)] = 80
+    max_look_turns: Annotated[int, Field(ge=0)] = 8
+
+
+class Scenario(_Model):
+    """One scenario file."""
+
+    name: str = Field(min_length=1)
+    description: str = ""
+    world: World
+    objects: tuple[WorldObject, ...] = ()
+    map: MapSpec = MapSpec()
+    robot: Robot
+    sensors: Sensors
+    goal: Goal
+    instruction: str = Field(min_length=1)
+    expected: Expected = Expected()
+    sim: SimSettings = SimSettings()
+    source: str | None = Field(default=None, exclude=True, description="file it was read from")
+
+    @model_validator(mode="after")
+    def _inside_room(self) -> Scenario:
+        sx, sy = self.world.size
+        for label, px, py in (("robot.start", self.robot.start.x, self.robot.start.y),
+                              ("goal", self.goal.x, self.goal.y)):
+            if not (0 < px < sx and 0 < py < sy):
+                raise ValueError(f"{label} ({px}, {py}) lies outside the room [0,{sx}]x[0,{sy}]")
+        return self
+
+    def T_base_lidar(self) -> np.ndarray:  # noqa: N802
+        return self.sensors.lidar.pose.matrix()
+
+    def T_base_camera_body(self) -> np.ndarray:  # noqa: N802
+        return self.sensors.camera.pose.matrix()
+
+    def T_cam_lidar(self) -> np.ndarray:  # noqa: N802
+        """4x4 optical-frame <- LiDAR transform: given, or derived from the two poses."""
+        if self.sensors.T_cam_lidar is not None:
+            return np.asarray(self.sensors.T_cam_lidar, dtype=np.float64)
+        T_base_optical = self.T_base_camera_body() @ np.linalg.inv(T_OPTICAL_FROM_BODY)
+        return np.linalg.inv(T_base_optical) @ self.T_base_lidar()
+
+
+# Rotation taking REP-103 body coordinates (x fwd, y left, z up) to optical ones (x right,
+# y down, z fwd). Kept here as well as in travnav.geometry so scenario loading needs no later
+# module; tests check the two agree.
+T_OPTICAL_FROM_BODY = np.array([[0.0, -1.0, 0.0, 0.0],
+                                [0.0, 0.0, -1.0, 0.0],
+                                [1.0, 0.0, 0.0, 0.0],
+                                [0.0, 0.0, 0.0, 1.0]])
+
+
+def _xyz_rpy_matrix(xyz, rpy) -> np.ndarray:
+    """4x4 from translation and fixed-axis roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll))."""
+    r, p, y = rpy
+    cr, sr, cp, sp = math.cos(r), math.sin(r), math.cos(p), math.sin(p)
+    cy, sy = math.cos(y), math.sin(y)
+    T = np.eye(4)
+    T[:3, :3] = [[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                 [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                 [-sp, cp * sr, cp * cr]]
+    T[:3, 3] = xyz
+    return T
+
+
+def parse_scenario(data: object, source: str = "<scenario>") -> Scenario:
+    """Validate a scenario mapping; errors become ConfigError(source, field, value)."""
+    if not isinstance(data, dict):
+        raise ConfigError("a scenario must be a YAML mapping", source=source,
+                          value=type(data).__name__)
+    try:
+        sc = Scenario.model_validate({**data, "source": source})
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        loc = ".".join(str(p) for p in err.get("loc", ())) or None
+        more = f" (and {exc.error_count() - 1} more errors)" if exc.error_count() > 1 else ""
+        raise ConfigError(err.get("msg", "invalid value") + more, source=source, field=loc,
+                          value=err.get("input")) from None
+    return sc
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario YAML file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(f"cannot read scenario: {exc.strerror}", source=str(path)) from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"not valid YAML: {exc}", source=str(path)) from None
+    return parse_scenario(data, source=str(path))
+
+
+def scenario_dir() -> Path:
+    """The folder of the shipped scenarios (package data)."""
+    return Path(str(resources.files("travnav") / "scenarios"))
+
+
+def list_scenarios() -> list[str]:
+    """Names of the shipped scenarios, sorted."""
+    return sorted(p.stem for p in scenario_dir().glob("*.yaml"))
+
+
+def scenario_path(name_or_path: str | Path) -> Path:
+    """A shipped scenario's file by name, or the given path if it is a file."""
+    p = Path(name_or_path)
+    if p.suffix in (".yaml", ".yml") and p.exists():
+        return p
+    cand = scenario_dir() / f"{name_or_path}.yaml"
+    if cand.exists():
+        return cand
+    raise ConfigError(f"unknown scenario; shipped: {', '.join(list_scenarios())}",
+                      value=str(name_or_path))

@@ -1,0 +1,67 @@
+"""The static map a SLAM run would have produced of a scenario's world.
+
+Walls and *all* objects are occupied, soft ones included (Cartographer saw the curtain as a
+wall: that is the problem the action-aware layer solves); the room's inside is free and
+everything outside the walls is unknown. A cell is occupied when its centre lies within half a
+cell of a footprint (the object touches the cell)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE, NO_INFORMATION
+from travnav.costmap.grid import Costmap2D
+from travnav.sim.scenario import Scenario
+from travnav.sim.shapes import Footprint, all_footprints
+
+
+def cell_centres(costmap: Costmap2D) -> np.ndarray:
+    """(size_y*size_x, 2) world coordinates of every cell centre, row-major like data."""
+    xs = costmap.origin_x + (np.arange(costmap.size_x) + 0.5) * costmap.resolution
+    ys = costmap.origin_y + (np.arange(costmap.size_y) + 0.5) * costmap.resolution
+    gx, gy = np.meshgrid(xs, ys)
+    return np.stack([gx.ravel(), gy.ravel()], axis=1)
+
+
+def footprint_mask(costmap: Costmap2D, footprints: list[Footprint],
+                   dilate: float = 0.0) -> np.ndarray:
+    """Boolean grid of the cells whose centre lies within ``dilate`` metres of any footprint."""
+    c = cell_centres(costmap)
+    mask = np.zeros(len(c), dtype=bool)
+    for f in footprints:
+        mask |= f.signed_distance(c) <= dilate
+    return mask.reshape(costmap.size_y, costmap.size_x)
+
+
+def generate_static_map(sc: Scenario) -> Costmap2D:
+    """Rasterise the scenario's world into a map_server-style Costmap2D (0 / 254 / 255)."""
+    res = sc.map.resolution
+    sx, sy = sc.world.size
+    pad = sc.map.margin + sc.world.wall_thickness
+    nx = int(np.ceil((sx + 2 * pad) / res))
+    ny = int(np.ceil((sy + 2 * pad) / res))
+    cm = Costmap2D.filled(nx, ny, res, origin_x=-pad, origin_y=-pad, value=int(NO_INFORMATION))
+    c = cell_centres(cm)
+    inside = ((c[:, 0] > 0) & (c[:, 0] < sx) & (c[:, 1] > 0) & (c[:, 1] < sy)).reshape(ny, nx)
+    cm.data[inside] = FREE_SPACE
+    cm.data[footprint_mask(cm, all_footprints(sc), dilate=res / 2)] = LETHAL_OBSTACLE
+    return cm
+
+
+def solid_mask(sc: Scenario, costmap: Costmap2D) -> np.ndarray:
+    """Cells whose centre lies inside a solid footprint (walls and solid objects): the cells the
+    action-aware layer must never clear (the cleared_solid_cells safety metric)."""
+    return footprint_mask(costmap, [f for f in all_footprints(sc) if f.solid], dilate=0.0)
+
+
+def static_map_for(sc: Scenario) -> Costmap2D:
+    """The scenario's static map: its ``map.file`` if given (map_server YAML, relative to the
+    scenario file), else generated from the world."""
+    if sc.map.file is None:
+        return generate_static_map(sc)
+    from travnav.costmap import load_map  # the lead's map_server reader
+
+    base = Path(sc.source).parent if sc.source else Path.cwd()
+    return load_map(base / sc.map.file)
