@@ -1,0 +1,368 @@
+"""Layer rules of the action-aware layered costmap, checked against nav2's semantics."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy import ndimage
+
+from travnav.costmap import (
+    FREE_SPACE,
+    INSCRIBED_INFLATED_OBSTACLE,
+    LETHAL_OBSTACLE,
+    NO_INFORMATION,
+    Costmap2D,
+    CostmapConfig,
+    LayeredCostmap,
+    inflate,
+)
+from travnav.costmap.layers import Bounds
+from travnav.costmap.layers.inflation_layer import compute_cost, inflation_kernel
+from travnav.costmap.layers.obstacle_layer import raytrace_line
+from travnav.costmap.render import COLOURS, costmap_to_rgb
+from travnav.errors import InputError
+
+RES = 0.05
+
+
+def room(width: int = 120, height: int = 80, curtain_x: int | None = 60) -> Costmap2D:
+    """A walled room; an optional full-height 'curtain' column splits it (a SLAM map)."""
+    d = np.zeros((height, width), np.uint8)
+    d[0, :] = d[-1, :] = d[:, 0] = d[:, -1] = LETHAL_OBSTACLE
+    if curtain_x is not None:
+        d[:, curtain_x] = LETHAL_OBSTACLE
+    return Costmap2D(d, RES)
+
+
+def fan(origin: tuple[float, float], x_hit: float, n: int = 181, z: float = 0.3,
+        half_angle: float = 0.9) -> np.ndarray:
+    """Points of a scan fan hitting the vertical line x = x_hit."""
+    ang = np.linspace(-half_angle, half_angle, n)
+    dx = x_hit - origin[0]
+    return np.stack([np.full(n, x_hit), origin[1] + np.tan(ang) * dx, np.full(n, z)], axis=1)
+
+
+def connected(costmap: Costmap2D, a: tuple[float, float], b: tuple[float, float]) -> bool:
+    """Are a and b joined through cells the robot centre may enter (< 253), 8-connected?"""
+    labels, _ = ndimage.label(costmap.data < INSCRIBED_INFLATED_OBSTACLE, np.ones((3, 3)))
+    ca, cb = costmap.world_to_map(*a), costmap.world_to_map(*b)
+    return bool(labels[ca[1], ca[0]] != 0 and labels[ca[1], ca[0]] == labels[cb[1], cb[0]])
+
+
+# --- inflation ---------------------------------------------------------------------------
+
+def test_inflation_values_match_nav2_formula() -> None:
+    # inscribed 0.2 m, factor 10: 92 at 0.3 m, 7 at 0.55 m (the issue's check values).
+    assert compute_cost(6, RES, 0.2, 10.0) == 92
+    assert compute_cost(11, RES, 0.2, 10.0) == 7
+    assert compute_cost(0, RES, 0.2, 10.0) == LETHAL_OBSTACLE
+    assert compute_cost(4, RES, 0.2, 10.0) == INSCRIBED_INFLATED_OBSTACLE
+    k = inflation_kernel(RES, 0.2, 0.55, 10.0)
+    r = (k.shape[0] - 1) // 2
+    assert r == 11
+    assert k[r, r + 11] == 7 and k[r + 11, r + 1] == 0  # beyond 0.55 m: no cost
+
+
+def _reference_inflation(data: np.ndarray, res: float, inscribed: float, radius: float,
+                         factor: float, inflate_unknown: bool) -> np.ndarray:
+    """Independent reference: exact Euclidean distance transform + nav2's combination rule."""
+    lethal = data == LETHAL_OBSTACLE
+    out = data.copy()
+    if not lethal.any():
+        return out
+    dist = ndimage.distance_transform_edt(~lethal)
+    cost = np.zeros(data.shape, np.int64)
+    for idx in np.ndindex(data.shape):
+        d = dist[idx]
+        if d * res <= radius + 1e-9:
+            cost[idx] = compute_cost(d, res, inscribed, factor)
+    unknown = data == NO_INFORMATION
+    strong = cost >= INSCRIBED_INFLATED_OBSTACLE
+    take_unknown = unknown & (strong | (inflate_unknown & (cost > 0)))
+    out[take_unknown] = cost[take_unknown]
+    known = ~unknown
+    out[known] = np.maximum(data[known], cost[known]).astype(np.uint8)
+    return out
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(3, 40), st.integers(3, 40),
+       st.floats(0.0, 0.3), st.floats(0.05, 0.6), st.sampled_from([1.0, 3.0, 10.0]),
+       st.booleans())
+def test_inflate_matches_distance_transform_reference(seed, w, h, inscribed, radius, factor,
+                                                       inflate_unknown) -> None:
+    rng = np.random.default_rng(seed)
+    data = rng.choice(np.array([0, 0, 0, 0, 40, 254, 255], np.uint8), size=(h, w))
+    cm = Costmap2D(data, RES)
+    got = inflate(cm, inscribed, radius, factor, inflate_unknown).data
+    want = _reference_inflation(data, RES, inscribed, radius, factor, inflate_unknown)
+    np.testing.assert_array_equal(got, want)
+
+
+def test_cleared_cells_are_not_inflation_sources() -> None:
+    lc = LayeredCostmap(room(), CostmapConfig(robot_radius=0.2))
+    origin = np.array([1.5, 2.0, 0.3])
+    lc.update(origin, fan((1.5, 2.0), 60 * RES + RES / 2), np.ones(181, bool))
+    cm = lc.costmap
+    # The curtain cells in view and their neighbours are free (not inscribed) now.
+    row = cm.data[40, 55:66]
+    assert (row == FREE_SPACE).all(), row
+
+
+# --- raytracing --------------------------------------------------------------------------
+
+def _nav2_raytrace_reference(x0, y0, x1, y1, max_len=2**31, min_len=0) -> list[tuple[int, int]]:
+    """A line-by-line Python transcription of nav2 Costmap2D::raytraceLine + bresenham2D."""
+    dx_full, dy_full = x1 - x0, y1 - y0
+    dist = math.hypot(dx_full, dy_full)
+    if dist < min_len:
+        return []
+    if dist > 0:
+        sx, sy = int(x0 + dx_full / dist * min_len), int(y0 + dy_full / dist * min_len)
+    else:
+        sx, sy = x0, y0
+    dx, dy = x1 - sx, y1 - sy
+    adx, ady = abs(dx), abs(dy)
+    ox, oy = (dx > 0) - (dx < 0), (dy > 0) - (dy < 0)
+    scale = 1.0 if dist == 0 else min(1.0, max_len / dist)
+    cells = []
+    x, y = sx, sy
+    if adx >= ady:
+        err, end = adx // 2, min(int(scale * adx), adx)
+        for _ in range(end):
+            cells.append((x, y))
+            x += ox
+            err += ady
+            if err >= adx:
+                y += oy
+                err -= adx
+    else:
+        err, end = ady // 2, min(int(scale * ady), ady)
+        for _ in range(end):
+            cells.append((x, y))
+            y += oy
+            err += adx
+            if err >= ady:
+                x += ox
+                err -= ady
+    cells.append((x, y))
+    return cells
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, 39), st.integers(0, 29), st.integers(0, 39), st.integers(0, 29),
+       st.integers(0, 60), st.integers(0, 10))
+def test_raytrace_line_is_nav2s(x0, y0, x1, y1, max_len, min_len) -> None:
+    grid = np.full((30, 40), 7, np.uint8)
+    bb = np.array([2**62, 2**62, -(2**62), -(2**62)], np.int64)
+    raytrace_line(grid, np.uint8(0), x0, y0, x1, y1, max_len, min_len, bb)
+    want = _nav2_raytrace_reference(x0, y0, x1, y1, max_len, min_len)
+    got = {(int(x), int(y)) for y, x in zip(*np.nonzero(grid == 0), strict=True)}
+    assert got == set(want)
+    if min_len == 0 and max_len >= math.hypot(x1 - x0, y1 - y0):
+        # Full lines: start and end cell included, 8-connected, one cell per major step.
+        assert want[0] == (x0, y0) and want[-1] == (x1, y1)
+        assert len(want) == max(abs(x1 - x0), abs(y1 - y0)) + 1
+        steps = np.abs(np.diff(np.array(want), axis=0))
+        assert (steps <= 1).all()
+
+
+# --- obstacle layer ----------------------------------------------------------------------
+
+def open_map(w: int = 100, h: int = 100, value: int = NO_INFORMATION) -> Costmap2D:
+    return Costmap2D.filled(w, h, RES, value=value)
+
+
+def test_marking_and_raytrace_clearing() -> None:
+    lc = LayeredCostmap(open_map(), CostmapConfig(robot_radius=0.0, inflation_radius=0.0))
+    origin = np.array([1.025, 2.525, 0.2])
+    hit = np.array([[2.025, 2.525, 0.2]])
+    lc.update(origin, hit, np.array([False]))
+    row = lc.costmap.data[50]
+    assert row[40] == LETHAL_OBSTACLE  # the hit cell: a mark beats the clear of its own beam
+    assert (row[20:40] == FREE_SPACE).all()  # the beam cleared unknown cells to free
+    assert row[41] == NO_INFORMATION and row[19] == NO_INFORMATION
+    # The obstacle moves away: a longer beam through the old cell clears it.
+    lc.update(origin, np.array([[2.525, 2.525, 0.2]]), np.array([False]))
+    assert lc.costmap.data[50, 40] == FREE_SPACE and lc.costmap.data[50, 50] == LETHAL_OBSTACLE
+
+
+def test_mark_beats_clear_within_one_update() -> None:
+    lc = LayeredCostmap(open_map(), CostmapConfig(robot_radius=0.0, inflation_radius=0.0))
+    origin = np.array([1.025, 2.525, 0.2])
+    # One beam ends at x=2.0; a second, longer beam passes through the first one's cell.
+    pts = np.array([[2.025, 2.525, 0.2], [3.025, 2.525, 0.2]])
+    lc.update(origin, pts, np.array([False, False]))
+    assert lc.costmap.data[50, 40] == LETHAL_OBSTACLE
+    assert lc.costmap.data[50, 60] == LETHAL_OBSTACLE
+
+
+def test_ranges_limit_marking_and_clearing() -> None:
+    cfg = CostmapConfig(robot_radius=0.0, inflation_radius=0.0, obstacle_max_range=1.0,
+                        raytrace_max_range=0.5)
+    lc = LayeredCostmap(open_map(), cfg)
+    origin = np.array([0.025, 2.525, 0.0])
+    lc.update(origin, np.array([[2.025, 2.525, 0.0], [0.525, 2.525, 0.0]]),
+              np.array([False, False]))
+    row = lc.costmap.data[50]
+    assert row[40] == NO_INFORMATION  # 2 m away: beyond obstacle_max_range, not marked
+    assert row[10] == LETHAL_OBSTACLE  # 0.5 m: marked
+    assert (row[0:11] != NO_INFORMATION).all() and row[11] == NO_INFORMATION  # 0.5 m cleared
+
+
+def test_off_map_end_points_are_pulled_onto_the_edge() -> None:
+    lc = LayeredCostmap(open_map(), CostmapConfig(robot_radius=0.0, inflation_radius=0.0,
+                                                   raytrace_max_range=100.0))
+    lc.update(np.array([2.525, 2.525, 0.0]), np.array([[10.0, 2.525, 0.0]]), np.array([False]))
+    assert (lc.costmap.data[50, 50:] == FREE_SPACE).all()
+
+
+def test_height_filter_and_nonfinite_points_are_dropped_with_counts() -> None:
+    lc = LayeredCostmap(open_map(), CostmapConfig(robot_radius=0.0, inflation_radius=0.0,
+                                                   min_obstacle_height=0.1))
+    pts = np.array([[2.0, 2.5, 0.05], [2.0, 2.0, np.nan], [np.inf, 1.0, 0.3], [2.0, 3.0, 0.3]])
+    stats = lc.update(np.array([1.0, 2.5, 0.3]), pts, np.zeros(4, bool))
+    assert stats.n_points == 4 and stats.n_nonfinite == 2 and stats.n_height_filtered == 1
+    assert stats.n_marked == 1
+
+
+def test_no_hit_beams_only_clear() -> None:
+    lc = LayeredCostmap(open_map(), CostmapConfig(robot_radius=0.0, inflation_radius=0.0))
+    lc.update(np.array([1.025, 2.525, 0.2]), np.array([[2.025, 2.525, 0.2]]), np.array([False]),
+              hit=np.array([False]))
+    assert lc.costmap.data[50, 40] == FREE_SPACE
+
+
+@pytest.mark.parametrize(("args", "match"), [
+    (([0, 0], np.zeros((1, 3)), [False]), "sensor_origin"),
+    (([0, 0, np.nan], np.zeros((1, 3)), [False]), "sensor_origin"),
+    (([0, 0, 0], np.zeros((1, 2)), [False]), r"shape \(N, 3\)"),
+    (([0, 0, 0], np.zeros((2, 3)), [False]), "traversable"),
+])
+def test_bad_update_input_is_rejected_clearly(args, match) -> None:
+    lc = LayeredCostmap(open_map(10, 10))
+    with pytest.raises(InputError, match=match):
+        lc.update(*args)
+
+
+def test_empty_scan_changes_nothing() -> None:
+    lc = LayeredCostmap(room())
+    before = lc.costmap.data.copy()
+    stats = lc.update(np.array([1.0, 1.0, 0.3]), np.zeros((0, 3)), np.zeros(0, bool))
+    assert stats.bounds.is_empty
+    np.testing.assert_array_equal(lc.costmap.data, before)
+
+
+# --- action-aware layer ------------------------------------------------------------------
+
+START, GOAL = (1.5, 2.0), (4.5, 2.0)
+CURTAIN_HIT_X = 60 * RES + RES / 2
+
+
+def test_baseline_cannot_pass_the_curtain_action_aware_can() -> None:
+    for action_aware, expect in ((False, False), (True, True)):
+        lc = LayeredCostmap(room(), CostmapConfig(action_aware=action_aware))
+        trav = np.ones(181, bool)  # segmentation says every point is on the curtain
+        lc.update(np.array([*START, 0.3]), fan(START, CURTAIN_HIT_X), trav)
+        assert connected(lc.costmap, START, GOAL) is expect
+    assert lc.cleared.sum() > 0
+
+
+def test_static_map_wall_is_cleared_and_remembered_out_of_view() -> None:
+    lc = LayeredCostmap(room())
+    lc.update(np.array([*START, 0.3]), fan(START, CURTAIN_HIT_X), np.ones(181, bool))
+    assert lc.costmap.data[40, 60] == FREE_SPACE
+    # Later frames see nothing of the curtain (robot turned away): it stays passable.
+    for _ in range(3):
+        lc.update(np.array([*START, 0.3]), np.array([[0.3, 2.0, 0.3]]), np.array([False]))
+    assert lc.costmap.data[40, 60] == FREE_SPACE
+    assert connected(lc.costmap, START, GOAL)
+
+
+def test_untraversable_evidence_marks_a_cleared_cell_again() -> None:
+    lc = LayeredCostmap(room())
+    pts = fan(START, CURTAIN_HIT_X)
+    lc.update(np.array([*START, 0.3]), pts, np.ones(len(pts), bool))
+    # Now the same cell is seen as untraversable (someone parked a chair in the doorway).
+    lc.update(np.array([*START, 0.3]), pts[90:91], np.array([False]))
+    cell = lc.costmap.world_to_map(*pts[90, :2])
+    assert lc.costmap.data[cell[1], cell[0]] == LETHAL_OBSTACLE
+    assert not lc.cleared[cell[1], cell[0]]
+
+
+def test_lethal_wins_over_traversable_in_the_same_update_and_cell() -> None:
+    lc = LayeredCostmap(room())
+    p = np.array([[CURTAIN_HIT_X, 2.0, 0.3], [CURTAIN_HIT_X, 2.01, 0.3]])
+    lc.update(np.array([*START, 0.3]), p, np.array([True, False]))
+    cell = lc.costmap.world_to_map(CURTAIN_HIT_X, 2.0)
+    assert lc.costmap.data[cell[1], cell[0]] == LETHAL_OBSTACLE
+
+
+def test_traversable_depth_clears_a_thick_mapped_curtain_only_through_static_lethal() -> None:
+    static = room()
+    static.data[:, 61:63] = LETHAL_OBSTACLE  # the SLAM map saw the curtain 3 cells thick
+    static.data[60:70, 64] = LETHAL_OBSTACLE  # a wall one free cell behind it
+    for depth, passable in ((0.0, False), (0.15, True)):
+        lc = LayeredCostmap(static, CostmapConfig(traversable_depth_m=depth))
+        lc.update(np.array([*START, 0.3]), fan(START, CURTAIN_HIT_X), np.ones(181, bool))
+        assert connected(lc.costmap, START, GOAL) is passable
+        assert not lc.cleared[:, 63:].any()  # never beyond the mapped curtain
+
+
+def test_point_without_evidence_is_never_traversable_in_baseline() -> None:
+    lc = LayeredCostmap(room(curtain_x=None), CostmapConfig(action_aware=False))
+    stats = lc.update(np.array([*START, 0.3]), fan(START, CURTAIN_HIT_X), np.ones(181, bool))
+    assert stats.n_traversable == 0 and stats.n_marked > 0
+    assert not lc.cleared.any()
+
+
+# --- update bounds -------------------------------------------------------------------------
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(1, 6), st.booleans())
+def test_incremental_updates_equal_a_full_recompute(seed, n_updates, action_aware) -> None:
+    rng = np.random.default_rng(seed)
+    static = rng.choice(np.array([0, 0, 0, 254, 255], np.uint8), size=(60, 70))
+    cfg = CostmapConfig(action_aware=action_aware, robot_radius=0.1, inflation_radius=0.3,
+                        traversable_depth_m=float(rng.choice([0.0, 0.1])))
+    lc = LayeredCostmap(Costmap2D(static, RES), cfg)
+    for _ in range(n_updates):
+        origin = np.array([rng.uniform(0, 3.5), rng.uniform(0, 3.0), 0.2])
+        n = int(rng.integers(0, 60))
+        ang = rng.uniform(-np.pi, np.pi, n)
+        rng_m = rng.uniform(0.05, 4.0, n)
+        pts = np.stack([origin[0] + rng_m * np.cos(ang), origin[1] + rng_m * np.sin(ang),
+                        np.full(n, 0.2)], axis=1)
+        lc.update(origin, pts, rng.random(n) < 0.5, hit=rng.random(n) < 0.9)
+    incremental = lc.costmap.data.copy()
+    full = Bounds(0, 0, 70, 60)
+    master = np.full_like(incremental, NO_INFORMATION)
+    for layer in lc.layers:
+        layer.update_costs(master, full)
+    np.testing.assert_array_equal(incremental, master)
+
+
+def test_a_scan_update_touches_a_window_not_the_whole_map() -> None:
+    big = Costmap2D.filled(2000, 2000, RES, value=FREE_SPACE)
+    lc = LayeredCostmap(big)
+    ang = np.linspace(-np.pi, np.pi, 720, endpoint=False)
+    o = np.array([50.0, 50.0, 0.3])
+    pts = np.stack([o[0] + 2.0 * np.cos(ang), o[1] + 2.0 * np.sin(ang), np.full(720, 0.3)], 1)
+    stats = lc.update(o, pts, np.zeros(720, bool))
+    assert 0 < stats.bounds.area < 200 * 200  # ~ (2 * 3 m range + 2 * 0.55 m) / 0.05 m squared
+    assert stats.n_marked == 720
+
+
+def test_render_colours() -> None:
+    cm = Costmap2D(np.array([[0, 100, 253], [254, 255, 0]], np.uint8), RES)
+    cleared = np.array([[False, False, False], [False, False, True]])
+    rgb = costmap_to_rgb(cm, cleared)
+    assert rgb.shape == (2, 3, 3)
+    # Row 0 of the picture is the top of the map (the last costmap row).
+    assert tuple(rgb[0, 0]) == COLOURS["lethal"] and tuple(rgb[0, 1]) == COLOURS["unknown"]
+    assert tuple(rgb[0, 2]) == COLOURS["cleared"] and tuple(rgb[1, 0]) == COLOURS["free"]
+    assert tuple(rgb[1, 2]) == COLOURS["inscribed"]
