@@ -1,0 +1,219 @@
+"""Word lists for the rules backend: informal spellings, closed-class words, cue phrases.
+
+Hand-written on purpose: no offline English chunker with bundled data installs from PyPI
+(spaCy's ``en_core_web_sm`` is not published there, only unofficial re-uploads, and NLTK's
+tagger data is a run-time download), so the rules backend uses this lexicon and the small
+grammar in :mod:`travnav.instruction.chunker`. Cue phrases are stored in lemma form; verbs are
+matched through :func:`lemma`, so "crossed", "avoiding", "went" match "cross", "avoid", "go".
+"""
+
+from __future__ import annotations
+
+
+def words(text: str) -> frozenset[str]:
+    """The set of whitespace-separated words in ``text``."""
+    return frozenset(text.split())
+
+# Informal spellings and speech/typing shortcuts -> normal form. "4"/"2" are only rewritten
+# when a determiner or pronoun follows (see chunker.normalise), so "4 chairs" stays a number.
+INFORMAL: dict[str, str] = {
+    "thru": "through", "thro": "through", "throught": "through", "threw": "through",
+    "accross": "across", "acros": "across", "arround": "around", "aroud": "around",
+    "u": "you", "ur": "your", "pls": "please", "plz": "please", "plse": "please",
+    "dont": "don't", "cant": "can't", "wont": "won't", "shouldnt": "shouldn't",
+    "mustnt": "mustn't", "isnt": "isn't", "arent": "aren't", "doesnt": "doesn't",
+    "didnt": "didn't", "its": "its", "ok": "okay", "k": "okay", "b4": "before",
+    "w/": "with", "abt": "about", "gonna": "going", "wanna": "want",
+    "carefull": "careful", "avoiding": "avoiding", "twds": "towards",
+}
+NUMBER_WORDS_BEFORE_NP: dict[str, str] = {"4": "for", "2": "to"}
+
+DETERMINERS = words(
+    "the a an this that these those my your our their his her its some any all each every "
+    "both either neither another other which whatever"
+)
+QUANTIFIERS = words(
+    "one two three four five six seven eight nine ten few several many much more most "
+    "lots lot couple pair bunch"
+)
+# Non-visual words that do not help a detector ("the damn chair" -> "chair").
+NON_DISTINGUISHING = words(
+    "very really quite so too damn stupid nice lovely little poor big-ass same whole entire "
+    "particular certain usual"
+)
+PRONOUNS_REF = words("it them those these that this one ones")
+PRONOUNS_OTHER = words(
+    "i me you we us he him she her they myself yourself ourselves itself themselves "
+    "someone somebody something anyone anything everyone everything nothing nobody "
+    "there here what who whom where when why how"
+)
+PREPOSITIONS = words(
+    "to for of in on at by with from into onto through across over under underneath beneath "
+    "below above behind near beside besides next past around round towards toward between "
+    "along beyond inside outside off up down out than like without after before until via "
+    "against among amid upon within throughout except about"
+)
+CONJUNCTIONS = words(
+    "and or but then so because while although though if when unless nor yet plus as"
+)
+AUXILIARIES = words(
+    "is are was were be been being am 's 're can could may might must should will would shall "
+    "do does did has have had don't doesn't didn't can't won't shouldn't mustn't isn't aren't "
+    "wasn't weren't cannot"
+)
+ADVERBS = words(
+    "please carefully slowly quickly gently now too also just first then there here again "
+    "instead ahead straight directly right left forward forwards back backwards away safely "
+    "easily immediately always ever only even still already soon later maybe perhaps "
+    "definitely really very simply kindly thanks thank okay yes no not never carefully"
+)
+# Nouns ending in -ly (everything else ending in -ly, over 4 letters, is taken as an adverb).
+LY_NOUNS = words(
+    "family assembly supply belly jelly lily bully rally ally fly butterfly holly gully dolly "
+    "trolly reply anomaly monopoly melancholy"
+)
+NEGATORS = words(
+    "not don't doesn't didn't never can't cannot shouldn't mustn't won't isn't aren't "
+    "wasn't weren't nor"
+)
+# After a negator these cancel it: "don't forget to go through", "don't hesitate to cross".
+NEGATION_CANCELLERS = words("forget hesitate afraid worry fear")
+# Tokens that may sit between a negator and the cue it negates: "do not ever go",
+# "you are not allowed to cross", "it is not safe to go".
+NEGATION_GAP = words(
+    "you ever please allowed permitted supposed safe okay fine alright good wise to be try "
+    "trying want need needed meant able going go i we robot just really even is are it "
+    "it's 's"
+)
+
+# Verbs of moving oneself: with through/across/over/under/via they make a traversal cue,
+# with to/towards/into a goal, with around/past/by a caution cue.
+MOTION_VERBS = words(
+    "go walk pass move push squeeze drive run roll head cut get come navigate proceed continue "
+    "travel ride step crawl duck wade plough plow barge brush break bash force climb make take "
+    "turn steer hop jump slip sneak tread roam wander cruise pull"
+)
+TRAVERSE_PREPS = words("through across over under underneath beneath via")
+SURFACE_PREPS = words("on onto")  # traversal only for surface verbs below
+SURFACE_VERBS = words("walk step drive roll ride tread run go move")
+GOAL_PREPS = words("to towards toward into")
+AROUND_PREPS = words("around round past by")
+
+# Transitive cue verbs (lemma) and the mode they give their object.
+TRANSITIVE_CUES: dict[str, str] = {
+    # traversal
+    "cross": "traverse", "traverse": "traverse", "penetrate": "traverse",
+    # caution
+    "avoid": "avoid", "mind": "avoid", "dodge": "avoid", "evade": "avoid", "bypass": "avoid",
+    "circumvent": "avoid", "skirt": "avoid", "hit": "avoid", "touch": "avoid",
+    "bump": "avoid", "collide": "avoid", "crash": "avoid", "knock": "avoid", "damage": "avoid",
+    "disturb": "avoid", "beware": "avoid", "watch": "avoid", "pass": "avoid",
+    "approach": "goal", "reach": "goal", "enter": "goal", "find": "goal", "visit": "goal",
+    # carried objects, not landmarks: "bring the medicine to the bed"
+    "bring": "cargo", "deliver": "cargo", "carry": "cargo", "fetch": "cargo",
+    "transport": "cargo", "hand": "cargo", "give": "cargo", "drop": "cargo",
+}
+# Multi-word cue phrases (lemma of the first word, rest literal) -> mode. Longest match wins.
+PHRASE_CUES: dict[tuple[str, ...], str] = {
+    ("watch", "out", "for"): "avoid", ("watch", "out", "of"): "avoid", ("watch", "out"): "avoid",
+    ("look", "out", "for"): "avoid", ("look", "out"): "avoid", ("watch", "for"): "avoid",
+    ("beware", "of"): "avoid", ("be", "aware", "of"): "avoid", ("pay", "attention", "to"): "avoid",
+    ("keep", "an", "eye", "on"): "avoid", ("take", "care", "of"): "avoid",
+    ("take", "care", "with"): "avoid", ("take", "care", "around"): "avoid",
+    ("stay", "away", "from"): "avoid", ("keep", "away", "from"): "avoid",
+    ("get", "away", "from"): "avoid", ("move", "away", "from"): "avoid",
+    ("stay", "clear", "of"): "avoid", ("keep", "clear", "of"): "avoid",
+    ("steer", "clear", "of"): "avoid", ("stay", "off"): "avoid", ("keep", "off"): "avoid",
+    ("stay", "out", "of"): "avoid", ("keep", "out", "of"): "avoid",
+    ("keep", "your", "distance", "from"): "avoid", ("keep", "distance", "from"): "avoid",
+    ("keep", "a", "distance", "from"): "avoid", ("keep", "a", "safe", "distance", "from"): "avoid",
+    ("bump", "into"): "avoid", ("run", "into"): "avoid", ("crash", "into"): "avoid",
+    ("collide", "with"): "avoid", ("knock", "over"): "avoid", ("knock", "into"): "avoid",
+    ("drive", "into"): "avoid", ("walk", "into"): "avoid", ("hit",): "avoid",
+    ("step", "on"): "traverse", ("push", "aside"): "traverse", ("part",): "traverse",
+    ("make", "your", "way", "through"): "traverse", ("make", "way", "through"): "traverse",
+    ("head", "for"): "goal", ("make", "your", "way", "to"): "goal",
+    ("return", "to"): "goal", ("come", "back", "to"): "goal", ("go", "back", "to"): "goal",
+}
+# Adjectives/phrases that start a caution cue: "be careful of", "careful with", "cautious around".
+CAREFUL_WORDS = words("careful cautious wary mindful attentive")
+CAREFUL_PREPS = words("of with around near about by")
+
+# Predicates after a subject: "the curtain can be crossed", "the fence is fragile".
+PASSIVE_TRAVERSE = words(
+    "crossed traversed passed pushed driven walked gone stepped moved brushed penetrated "
+    "parted ridden rolled"
+)
+TRAVERSE_ADJECTIVES = words("passable traversable crossable penetrable pushable")
+AVOID_ADJECTIVES = words(
+    "fragile dangerous solid hard impassable untraversable blocked delicate sharp hot "
+    "expensive breakable unstable slippery off-limits"
+)
+PERMISSION_ADJECTIVES = words("fine okay safe alright allowed free good permitted")
+OBSTACLE_NOUNS = words("obstacle obstacles hazard hazards problem")
+
+# Words that start a correction of what was just said.
+CORRECTION_STARTS = words("actually sorry correction wait oops")
+CORRECTION_PHRASES: tuple[tuple[str, ...], ...] = (
+    ("i", "mean"), ("scratch", "that"), ("make", "that"), ("on", "second", "thought"),
+    ("no", "wait"),
+)
+# "X, not the Y", "X instead of Y", "all but the Y": the next noun phrase is excluded.
+EXCLUSION_PHRASES: tuple[tuple[str, ...], ...] = (
+    ("not",), ("but", "not"), ("and", "not"), ("rather", "than"), ("instead", "of"),
+    ("except", "for"), ("except",), ("other", "than"), ("apart", "from"), ("never",),
+)
+
+# Common verbs (lemma) that end a noun phrase when they follow its words: "the curtain turn".
+COMMON_VERBS = words(
+    "go walk pass move push squeeze drive run roll head cut get come navigate proceed continue "
+    "travel ride step crawl cross traverse avoid mind dodge watch look be keep stay steer turn "
+    "stop wait make take bring deliver carry fetch find reach follow enter exit leave return "
+    "open close pick drop put hit touch bump use try feel let park slow speed hurry check see "
+    "give hand tell ask need want can could may might must should will would is are was "
+    "were beware circumvent bypass skirt approach visit avoid"
+)
+
+# Verbs that, after a noun, start a new clause rather than continue a compound noun.
+CLAUSE_VERBS = words(
+    "go walk pass move push squeeze drive cross traverse avoid mind dodge stay keep proceed "
+    "continue navigate be come enter reach bring deliver carry take turn stop wait watch look "
+    "beware"
+)
+
+IRREGULAR_LEMMAS: dict[str, str] = {
+    "went": "go", "gone": "go", "goes": "go", "going": "go", "ran": "run", "running": "run",
+    "drove": "drive", "driven": "drive", "rode": "ride", "ridden": "ride", "took": "take",
+    "taken": "take", "brought": "bring", "came": "come", "got": "get", "gotten": "get",
+    "made": "make", "kept": "keep", "found": "find", "left": "leave", "stepping": "step",
+    "stepped": "step", "hitting": "hit", "cutting": "cut", "getting": "get", "is": "be",
+    "are": "be", "was": "be", "were": "be", "been": "be", "am": "be", "'s": "be", "'re": "be",
+    "gave": "give", "given": "give", "broke": "break", "broken": "break", "wove": "weave",
+    "trod": "tread", "trodden": "tread", "dropped": "drop", "dropping": "drop", "hopping": "hop",
+    "slipped": "slip", "slipping": "slip", "plodded": "plod",
+}
+
+KNOWN_LEMMAS = (MOTION_VERBS | COMMON_VERBS | frozenset(TRANSITIVE_CUES)
+                | frozenset(p[0] for p in PHRASE_CUES))
+
+
+def lemma(word: str) -> str:
+    """Verb lemma of ``word`` when it is an inflection of a known verb, else ``word``."""
+    w = word.lower()
+    if w in IRREGULAR_LEMMAS:
+        return IRREGULAR_LEMMAS[w]
+    if w in KNOWN_LEMMAS:
+        return w
+    candidates = []
+    for suffix in ("ing", "ed", "es", "s"):
+        if w.endswith(suffix) and len(w) > len(suffix) + 2:
+            stem = w[: -len(suffix)]
+            candidates += [stem, stem + "e"]
+            if len(stem) > 2 and stem[-1] == stem[-2]:
+                candidates.append(stem[:-1])
+            if suffix == "ed" and stem.endswith("i"):
+                candidates.append(stem[:-1] + "y")
+    for c in candidates:
+        if c in KNOWN_LEMMAS:
+            return c
+    return w

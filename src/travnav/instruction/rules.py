@@ -1,0 +1,558 @@
+"""The offline, deterministic rules backend.
+
+One left-to-right pass over the tokens keeps a small clause state: the cue that governs the
+next noun phrase (traverse / avoid / goal / cargo / location), whether it is negated, and
+the subjects of the clause (for "the curtain can be crossed"). Noun phrases come from the
+grammar chunker in :mod:`travnav.instruction.chunker`.
+
+Safety rules, in order of precedence:
+- a landmark is traversable only when a traversal cue governs it and no negation does;
+- a name stated twice keeps traversable only if every statement says so, unless a correction
+  ("actually", "no, ...", "I mean") came between, in which case the later statement wins;
+- a corrected statement's landmarks drop to untraversable;
+- noun phrases no cue governs (locations, carried objects, "the patient is behind it") are
+  not reported; the destination is reported as ``goal``, not as a landmark.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from travnav.instruction import lexicon as lx
+from travnav.instruction.chunker import NounPhrase, Token, chunk_at, is_content, tokenize
+from travnav.instruction.types import Landmark, ParseResult
+
+_HARD = frozenset(".!?;:()")
+_SOFT_PUNCT = frozenset(",-\u2014\u2013")
+_COORD_WORDS = lx.words("and or then plus nor also")
+_COPULA = lx.words("is are was were 's 're be been am")
+_LANDMARK_MODES = ("traverse", "avoid")
+_PREP_SKIP_ADVERBS = lx.words(
+    "straight right directly carefully slowly gently just please back quickly safely "
+    "through"
+)
+
+
+@dataclass
+class _Mention:
+    name: str
+    head: str
+    modifiers: tuple[str, ...]
+    span: tuple[int, int]
+    role: str  # traverse | avoid | goal | cargo | loc | subject | none
+
+
+@dataclass
+class _Entry:
+    name: str
+    traversable: bool
+    cue: str | None
+    span: tuple[int, int]
+    stamp: int  # index of the statement that last set it
+
+
+@dataclass
+class _Clause:
+    mode: str | None = None
+    neg: bool = False
+    cue: str | None = None
+    motion: str | None = None  # lemma of the clause's motion verb
+    motion_text: str | None = None
+    motion_neg: bool = False
+    cue_has_object: bool = False
+    coord_ok: bool = False
+    subjects: list[_Mention] = field(default_factory=list)
+    mentions: list[_Mention] = field(default_factory=list)
+    has_verb: bool = False
+
+
+class RulesParser:
+    """Lexicon + grammar parser; see the module docstring. Stateless and thread-safe."""
+
+    name = "rules"
+
+    def parse(self, text: str) -> ParseResult:
+        return _Run(text).run()
+
+
+class _Run:
+    """State of one parse."""
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+        self.toks: list[Token] = tokenize(text)
+        self.entries: dict[str, _Entry] = {}
+        self.mentions: list[_Mention] = []
+        self.goal: str | None = None
+        self.stamp = 0
+        self.last_correction = -1
+        self.last_group: list[str] = []  # entry keys set by the latest cue
+        self.last_group_mode: tuple[str, bool, str | None] | None = None
+        self.inherit: tuple[str, bool, str | None] | None = None
+        self.exclude_cue: str | None = None
+        self.c = _Clause()
+
+    # ----------------------------------------------------------------- helpers
+    def norm(self, i: int) -> str:
+        return self.toks[i].norm if 0 <= i < len(self.toks) else ""
+
+    def span_text(self, a: int, b: int) -> str:
+        """Original text of tokens a..b inclusive."""
+        return self.text[self.toks[a].start:self.toks[b].end]
+
+    def starts_np(self, i: int) -> bool:
+        """Whether a noun phrase (or a reference pronoun) starts at token i."""
+        n = self.norm(i)
+        if not n:
+            return False
+        if n in lx.DETERMINERS or n in lx.PRONOUNS_REF or n.isdigit() or n in lx.QUANTIFIERS:
+            return True
+        return is_content(self.toks[i]) and lx.lemma(n) not in lx.KNOWN_LEMMAS and \
+            n not in lx.CAREFUL_WORDS and n not in lx.CORRECTION_STARTS
+
+    def negated_before(self, i: int) -> bool:
+        """A negator shortly before token i, within the clause ("you are not allowed to ...")."""
+        j = i - 1
+        steps = 0
+        while j >= 0 and steps < 6:
+            n = self.norm(j)
+            if n in lx.NEGATORS or (n == "no" and steps == 0):
+                nxt = self.norm(j + 1)
+                return nxt not in lx.NEGATION_CANCELLERS
+            if n in lx.NEGATION_GAP or (n in lx.AUXILIARIES and n not in lx.NEGATORS) \
+                    or n in ("do", "please"):
+                j -= 1
+                steps += 1
+                continue
+            return False
+        return False
+
+    def new_clause(self) -> None:
+        self.end_clause()
+        self.c = _Clause()
+
+    def end_clause(self) -> None:
+        """A cue left without an object applies to the clause's subject ("X can be crossed")."""
+        c = self.c
+        if c.mode in _LANDMARK_MODES and not c.cue_has_object and c.subjects and \
+                c.mentions and c.mentions[-1] is c.subjects[-1]:
+            self.begin_group((c.mode, c.neg, c.cue))
+            for m in c.subjects:
+                self.assign(m, c.mode == "traverse" and not c.neg, c.cue)
+
+    def begin_group(self, mode: tuple[str, bool, str | None]) -> None:
+        self.stamp += 1
+        self.last_group = []
+        self.last_group_mode = mode
+
+    def set_cue(self, mode: str, neg: bool, cue: str) -> None:
+        c = self.c
+        if c.mode in _LANDMARK_MODES and not c.cue_has_object:
+            self.end_clause()  # an earlier dangling cue in the same clause
+        c.mode, c.neg, c.cue = mode, neg, cue
+        c.cue_has_object = False
+        c.coord_ok = False
+        c.has_verb = True
+        self.inherit = None
+        self.begin_group((mode, neg, cue))
+
+    def assign(self, m: _Mention, traversable: bool, cue: str | None) -> None:
+        key = m.name.lower()
+        e = self.entries.get(key)
+        if e is None:
+            self.entries[key] = _Entry(m.name, traversable, cue, m.span, self.stamp)
+        elif e.stamp < self.last_correction <= self.stamp:
+            e.traversable, e.cue, e.stamp = traversable, cue, self.stamp
+        else:
+            e.traversable = e.traversable and traversable
+            if not traversable:
+                e.cue = cue
+            e.stamp = self.stamp
+        if key not in self.last_group:
+            self.last_group.append(key)
+
+    def antecedent(self, plural: bool) -> list[_Mention]:
+        """Mentions a pronoun refers to: the latest (plural: its coordinated group)."""
+        cands = [m for m in self.mentions if m.role not in ("loc", "cargo")]
+        if not cands:
+            return []
+        if not plural:
+            return [cands[-1]]
+        last_role = cands[-1].role
+        group = []
+        for m in reversed(cands):
+            if m.role != last_role:
+                break
+            group.append(m)
+        return list(reversed(group))[-4:]
+
+    # ----------------------------------------------------------------- main loop
+    def run(self) -> ParseResult:
+        i = 0
+        n = len(self.toks)
+        while i < n:
+            i = self.step(i)
+        self.end_clause()
+        landmarks = tuple(
+            Landmark(e.name, e.traversable, e.cue, e.span)
+            for e in sorted(self.entries.values(), key=lambda e: e.span[0])
+        )
+        return ParseResult(self.text, landmarks, self.goal)
+
+    def step(self, i: int) -> int:
+        t = self.toks[i]
+        n = t.norm
+        c = self.c
+        if n in _HARD:
+            self.new_clause()
+            return i + 1
+        k = self.match_correction(i)
+        if k is not None:
+            return self.correct(k)
+        k = self.match_exclusion(i)
+        if k is not None:
+            first = i
+            while self.norm(first) in _SOFT_PUNCT:
+                first += 1
+            self.exclude_cue = self.span_text(first, k - 1)
+            return k
+        if n in _SOFT_PUNCT or n in lx.CONJUNCTIONS:
+            return self.soft_boundary(i)
+        if c.subjects and n in lx.AUXILIARIES and n not in lx.NEGATORS:
+            k = self.predicate(i)
+            if k is not None:
+                return k
+        if n == "in" and self.norm(i + 1) == "the" and self.norm(i + 2) == "way":
+            self.in_the_way(i)
+            return i + 3
+        k = self.match_cue(i)
+        if k is not None:
+            return k
+        if n in lx.PREPOSITIONS:
+            return self.preposition(i)
+        demonstrative_det = n in ("that", "this", "those", "these") and i + 1 < len(self.toks) \
+            and is_content(self.toks[i + 1])
+        if n in lx.PRONOUNS_REF and not demonstrative_det:
+            return self.pronoun(i)
+        if self.starts_np(i):
+            np = chunk_at(self.toks, i, text=self.text)
+            if np is not None:
+                return self.noun_phrase(np)
+        if lx.lemma(n) in lx.KNOWN_LEMMAS:
+            c.has_verb = True
+        c.coord_ok = False
+        return i + 1
+
+    # ----------------------------------------------------------------- pieces
+    def match_correction(self, i: int) -> int | None:
+        n = self.norm(i)
+        for phrase in lx.CORRECTION_PHRASES:
+            if tuple(self.norm(i + k) for k in range(len(phrase))) == phrase:
+                return i + len(phrase)
+        if n in lx.CORRECTION_STARTS:
+            return i + 1
+        if n == "no" and (self.norm(i + 1) in _SOFT_PUNCT or self.norm(i + 1) in _HARD
+                          or self.norm(i + 1) in lx.CORRECTION_STARTS or i + 1 >= len(self.toks)):
+            return i + 1
+        return None
+
+    def correct(self, k: int) -> int:
+        """Retract the latest statement; the next bare noun phrase takes over its cue."""
+        self.end_clause()
+        for key in self.last_group:
+            e = self.entries[key]
+            if e.traversable:
+                e.traversable = False
+                e.cue = f"{e.cue} (corrected)" if e.cue else "corrected"
+        self.inherit = self.last_group_mode
+        self.stamp += 1
+        self.last_correction = self.stamp
+        self.c = _Clause()
+        # swallow "no", commas after the marker: "actually no, ..."
+        while self.norm(k) in ("no", ",", "-", "\u2014", "wait", "sorry", "actually"):
+            k += 1
+        return k
+
+    def match_exclusion(self, i: int) -> int | None:
+        """'not the Y', 'instead of the Y', 'except the Y' -> end index of the phrase."""
+        j = i
+        while self.norm(j) in _SOFT_PUNCT:
+            j += 1
+        for phrase in lx.EXCLUSION_PHRASES:
+            m = len(phrase)
+            if tuple(self.norm(j + k) for k in range(m)) == phrase:
+                nxt = self.norm(j + m)
+                if nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF:
+                    if phrase == ("not",) and self.norm(j - 1) in ("do", "does", "did"):
+                        return None
+                    return j + m
+        return None
+
+    def soft_boundary(self, i: int) -> int:
+        """Comma/conjunction: coordination when a noun phrase follows, else a new clause."""
+        j = i
+        words = []
+        while j < len(self.toks) and (self.norm(j) in _SOFT_PUNCT or self.norm(j) in
+                                      lx.CONJUNCTIONS or (self.norm(j) == "well"
+                                                          and self.norm(j - 1) == "as")):
+            words.append(self.norm(j))
+            j += 1
+        coordinating = all(w in _SOFT_PUNCT or w in _COORD_WORDS or w in ("as", "well")
+                           for w in words)
+        if coordinating and self.c.coord_ok and self.starts_np(j) and \
+                self.match_correction(j) is None:
+            self.c.coord_ok = False
+            return j  # keep the cue: "the curtain and the grass"
+        self.new_clause()
+        return j
+
+    def predicate(self, i: int) -> int | None:
+        """After a subject: 'is traversable', 'is fragile', 'is not', 'is fine to ...'."""
+        c = self.c
+        j = i
+        is_copula = self.norm(i) in _COPULA
+        neg = False
+        j = i + 1
+        if self.norm(j) in lx.NEGATORS:
+            neg = True
+            j += 1
+        nj = self.norm(j)
+        if is_copula and (nj in _HARD or nj in _SOFT_PUNCT or nj in lx.CONJUNCTIONS or not nj) \
+                and neg:
+            self.begin_group(("avoid", True, self.span_text(i, j - 1)))
+            for m in c.subjects:
+                self.assign(m, False, self.span_text(i, j - 1))
+            c.subjects = []
+            return j
+        if is_copula:
+            k = j
+            while self.norm(k) in ("a", "an", "no", "very", "really", "quite", "totally",
+                                   "completely", "easily", "safely"):
+                if self.norm(k) == "no":
+                    neg = not neg
+                k += 1
+            word = self.norm(k)
+            mode = None
+            if word in lx.TRAVERSE_ADJECTIVES:
+                mode = "traverse"
+            elif word in lx.AVOID_ADJECTIVES:
+                mode = "avoid"
+            elif word in lx.OBSTACLE_NOUNS:
+                mode = "traverse" if neg else "avoid"
+                neg = False
+            elif word in lx.PERMISSION_ADJECTIVES:
+                # "is fine to go through": let the cue that follows decide (negation is found
+                # by looking back from it); a cue without object then applies to the subject.
+                k += 1
+                if self.norm(k) == "to":
+                    k += 1
+                return k
+            if mode is not None:
+                cue = self.span_text(i, k)
+                self.begin_group((mode, neg, cue))
+                for m in c.subjects:
+                    self.assign(m, mode == "traverse" and not neg, cue)
+                c.subjects = []
+                c.mode = None
+                return k + 1
+        return None
+
+    def in_the_way(self, i: int) -> None:
+        """'the chair (that is) in the way': an obstacle."""
+        ms = [m for m in self.c.mentions if m.role in ("subject", "none")]
+        if ms:
+            self.begin_group(("avoid", False, "in the way"))
+            self.assign(ms[-1], False, self.span_text(i, i + 2))
+
+    def match_cue(self, i: int) -> int | None:
+        """Cue phrases at token i: sets the clause's cue and returns the next index."""
+        n = self.norm(i)
+        lem = lx.lemma(n)
+        c = self.c
+        # "be careful with", "careful of"
+        if n in lx.CAREFUL_WORDS:
+            start = i - 1 if self.norm(i - 1) == "be" else i
+            k = i + 1
+            if self.norm(k) in ("not", "to"):
+                return None
+            if self.norm(k) in lx.CAREFUL_PREPS:
+                k += 1
+            self.set_cue("avoid", False, self.span_text(start, k - 1))
+            return k
+        best: tuple[int, str] | None = None
+        for phrase, mode in lx.PHRASE_CUES.items():
+            m = len(phrase)
+            if lem == phrase[0] and all(self.norm(i + k) == phrase[k] for k in range(1, m)) \
+                    and (best is None or m > best[0]):
+                best = (m, mode)
+        if lem in lx.MOTION_VERBS:
+            k = i + 1
+            while self.norm(k) in _PREP_SKIP_ADVERBS and self.norm(k) != "through":
+                k += 1
+            p = self.norm(k)
+            mode = None
+            if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and lem in lx.SURFACE_VERBS):
+                mode = "traverse"
+            elif p in lx.GOAL_PREPS or (p == "for" and lem == "head"):
+                mode = "goal"
+            elif p in lx.AROUND_PREPS:
+                mode = "avoid"
+            if mode is not None and (best is None or k + 1 - i >= best[0]):
+                neg = self.negated_before(i)
+                c.motion, c.motion_text, c.motion_neg = lem, self.span_text(i, i), neg
+                self.set_cue(mode, neg, self._cue_text(i, k))
+                return k + 1
+        if best is not None:
+            m, mode = best
+            self.set_cue(mode, self.negated_before(i), self._cue_text(i, i + m - 1))
+            return i + m
+        if lem in lx.TRANSITIVE_CUES:
+            mode = lx.TRANSITIVE_CUES[lem]
+            neg = self.negated_before(i)
+            if mode == "cargo" or lem in lx.MOTION_VERBS:
+                c.motion, c.motion_text, c.motion_neg = lem, self.span_text(i, i), neg
+            self.set_cue(mode, neg, self._cue_text(i, i))
+            return i + 1
+        if lem in lx.MOTION_VERBS:
+            c.motion, c.motion_text = lem, self.span_text(i, i)
+            c.motion_neg = self.negated_before(i)
+            c.has_verb = True
+            return i + 1
+        return None
+
+    def _cue_text(self, a: int, b: int) -> str:
+        """Cue as written, with its negator when there is one ("do not go through")."""
+        j = a - 1
+        steps = 0
+        while j >= 0 and steps < 6:
+            nj = self.norm(j)
+            if nj in lx.NEGATORS or nj == "no":
+                if nj == "not" and self.norm(j - 1) in ("do", "does", "did", "must", "should",
+                                                        "can", "may", "are", "is"):
+                    j -= 1
+                return self.span_text(j, b)
+            if nj in lx.NEGATION_GAP or nj in lx.AUXILIARIES or nj in ("do", "please"):
+                j -= 1
+                steps += 1
+                continue
+            break
+        return self.span_text(a, b)
+
+    def preposition(self, i: int) -> int:
+        """A preposition outside a cue phrase: its meaning depends on the clause's verb."""
+        c = self.c
+        p = self.norm(i)
+        mode = "loc"
+        if c.motion is not None:
+            if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and c.motion in lx.SURFACE_VERBS):
+                mode = "traverse"
+            elif p in lx.GOAL_PREPS:
+                mode = "goal"
+            elif p in lx.AROUND_PREPS:
+                mode = "avoid"
+        elif not c.has_verb and not c.mentions:
+            if p in ("through", "via", "across"):
+                mode = "traverse"
+            elif p in ("to", "towards", "toward"):
+                mode = "goal"
+        if mode == "loc":
+            c.mode = "loc"
+            c.coord_ok = False
+            return i + 1
+        neg = c.motion_neg if c.motion is not None else self.negated_before(i)
+        verb = f"{c.motion_text} " if c.motion_text else ""
+        self.set_cue(mode, neg, f"{verb}{self.toks[i].text}")
+        return i + 1
+
+    def pronoun(self, i: int) -> int:
+        n = self.norm(i)
+        c = self.c
+        if n in ("one", "ones"):
+            np = chunk_at(self.toks, i, text=self.text)
+            if np is not None and np.last > i:
+                return self.noun_phrase(np)
+        refs = self.antecedent(plural=n in ("them", "those", "these", "ones"))
+        nxt = self.norm(i + 1)
+        if nxt in lx.AUXILIARIES and nxt not in lx.NEGATORS:
+            c.subjects = list(refs)
+            c.mentions.extend(refs)
+            return i + 1
+        for m in refs:
+            self.governed(_Mention(m.name, m.head, m.modifiers, m.span, m.role), record=False)
+        c.coord_ok = bool(refs)
+        return i + 1
+
+    def noun_phrase(self, np: NounPhrase) -> int:
+        name, head, mods, span = np.name, np.head, np.modifiers, np.span
+        if head in ("one", "ones"):
+            refs = self.antecedent(plural=False)
+            if refs:
+                ref = refs[0]
+                name = " ".join((*name.split()[:-1], ref.head)) if mods else ref.name
+                head = ref.head
+            elif not mods:
+                return np.last + 1
+        m = _Mention(name, head, mods, span, "none")
+        nxt = self.norm(np.last + 1)
+        c = self.c
+        if nxt in lx.AUXILIARIES and nxt not in lx.NEGATORS and nxt not in ("do", "does") and \
+                self.exclude_cue is None:
+            # a subject: "the curtain can be crossed", "the patient is behind it"
+            if c.mode is not None:
+                self.new_clause()
+                c = self.c
+            m.role = "subject"
+            c.subjects.append(m)
+            c.mentions.append(m)
+            self.mentions.append(m)
+            return np.last + 1
+        self.governed(m)
+        return np.last + 1
+
+    def governed(self, m: _Mention, record: bool = True) -> None:
+        """Give a noun phrase the role the current cue gives it."""
+        c = self.c
+        if self.exclude_cue is not None:
+            cue = self.exclude_cue
+            self.exclude_cue = None
+            self.begin_group(("avoid", True, cue))
+            c.mode, c.neg, c.cue, c.cue_has_object = "avoid", True, cue, True
+            m.role = "avoid"
+            self.assign(m, False, cue)
+        elif c.mode in _LANDMARK_MODES:
+            m.role = c.mode
+            c.cue_has_object = True
+            self.assign(m, c.mode == "traverse" and not c.neg, c.cue)
+        elif c.mode == "goal":
+            c.cue_has_object = True
+            if c.neg:
+                m.role = "avoid"
+                self.assign(m, False, c.cue)
+            else:
+                m.role = "goal"
+                self.goal = m.name
+        elif c.mode == "cargo":
+            m.role = "cargo"
+        elif c.mode == "loc":
+            m.role = "loc"
+        elif self.inherit is not None:
+            mode, neg, cue = self.inherit
+            c.mode, c.neg, c.cue, c.cue_has_object = mode, neg, cue, True
+            self.begin_group((mode, neg, cue))
+            self.inherit = None
+            if mode in _LANDMARK_MODES:
+                m.role = mode
+                self.assign(m, mode == "traverse" and not neg, cue)
+            elif mode == "goal" and not neg:
+                m.role = "goal"
+                self.goal = m.name
+        else:
+            m.role = "subject"
+            c.subjects.append(m)
+        c.coord_ok = True
+        c.mentions.append(m)
+        if record:
+            self.mentions.append(m)
+
+
+__all__ = ["RulesParser"]
