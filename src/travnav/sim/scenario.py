@@ -211,6 +211,18 @@ class Expected(_Model):
     action_aware_reaches_goal: bool = True
 
 
+class CostmapSpec(_Model):
+    """Costmap settings for this scenario (the rest are travnav.costmap.CostmapConfig's
+    defaults; the robot radius comes from ``robot.radius``). The ranges are larger than nav2's
+    2.5/3.0 m defaults so the robot sees across a room."""
+
+    obstacle_max_range: Positive = 5.0
+    raytrace_max_range: Positive = 6.0
+    inflation_radius: NonNeg = 0.55
+    cost_scaling_factor: NonNeg = 10.0
+    traversable_depth_m: NonNeg = 0.0
+
+
 class SimSettings(_Model):
     dt: Positive = 0.5
     max_steps: Annotated[int, Field(ge=1)] = 80
@@ -230,6 +242,7 @@ class Scenario(_Model):
     goal: Goal
     instruction: str = Field(min_length=1)
     expected: Expected = Expected()
+    costmap: CostmapSpec = CostmapSpec()
     sim: SimSettings = SimSettings()
     source: str | None = Field(default=None, exclude=True, description="file it was read from")
 

@@ -1,0 +1,106 @@
+"""The simulated detector: phrase matching on head noun and modifiers, boxes and masks from the
+object-id image, and its seeded noise model."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from travnav.errors import BackendError, InputError
+from travnav.perception.sim_detector import (
+    CatalogueEntry,
+    DetectorNoise,
+    SimDetector,
+    phrase_matches,
+)
+from travnav.perception.types import Detector
+
+
+@pytest.mark.parametrize("prompt,name,ok", [
+    ("curtain", "blue curtain", True),
+    ("the curtains", "blue curtain", True),
+    ("blue curtain", "blue curtain", True),
+    ("red curtain", "blue curtain", False),
+    ("orange wooden wall", "orange wooden wall", True),
+    ("wall", "orange wooden wall", True),
+    ("orange wooden wall", "wall", False),
+    ("chair", "chair", True),
+    ("chair", "armchair", False),
+    ("warning sign", "sign", False),
+    ("sign", "yellow warning sign", True),
+    ("", "chair", False),
+])
+def test_phrase_matching(prompt, name, ok):
+    assert phrase_matches(prompt, name) is ok
+
+
+def _ids():
+    ids = np.full((60, 100), -1, dtype=np.int32)
+    ids[10:50, 5:85] = 0  # wide curtain
+    ids[20:40, 88:96] = 1  # chair
+    ids[0:5, 0:100] = -2  # room structure
+    return ids
+
+
+CAT = [CatalogueEntry("blue curtain", ("curtain", "drape")), CatalogueEntry("chair", ("seat",))]
+
+
+def test_boxes_and_masks_from_the_object_id_image():
+    det = SimDetector(CAT)
+    assert isinstance(det, Detector)
+    img = np.zeros((60, 100, 3), np.uint8)
+    ids = _ids()
+    det.observe(img, ids)
+    out = det.detect(img, ["curtain", "chair", "table", "wall"])
+    assert [d.label for d in out] == ["curtain", "chair"]
+    c = out[0]
+    assert c.xyxy == (4.5, 9.5, 84.5, 49.5)
+    assert c.mask is not None and np.array_equal(c.mask, ids == 0)
+    assert out[1].cx == pytest.approx(91.5) and out[1].w == 8
+
+
+def test_detect_refuses_images_it_did_not_observe():
+    det = SimDetector(CAT)
+    with pytest.raises(BackendError):
+        det.detect(np.zeros((60, 100, 3), np.uint8), ["chair"])
+    det.observe(np.zeros((60, 100, 3), np.uint8), _ids())
+    with pytest.raises(BackendError):
+        det.detect(np.zeros((60, 100, 3), np.uint8), ["chair"])
+    with pytest.raises(InputError):
+        det.observe(np.zeros((60, 100, 3), np.uint8), np.zeros((10, 10), np.int32))
+
+
+def test_noise_is_seeded_and_does_what_it_says():
+    img = np.zeros((60, 100, 3), np.uint8)
+
+    def run(noise, n=40):
+        det = SimDetector(CAT, noise)
+        det.observe(img, _ids())
+        return [det.detect(img, ["curtain", "chair"]) for _ in range(n)]
+
+    a = run(DetectorNoise(jitter=2.0, miss=0.3, split=0.5, fp=0.3, seed=7))
+    b = run(DetectorNoise(jitter=2.0, miss=0.3, split=0.5, fp=0.3, seed=7))
+    assert [[(d.label, d.cx, d.w) for d in f] for f in a] == \
+           [[(d.label, d.cx, d.w) for d in f] for f in b]
+    # splitting: some frames return the wide curtain as two boxes side by side
+    split = [f for f in run(DetectorNoise(split=1.0, seed=1), 5)]
+    curt = [d for d in split[0] if d.label == "curtain"]
+    assert len(curt) == 2 and curt[0].xyxy[2] <= curt[1].xyxy[0] + 1
+    # misses: with miss=1 nothing comes back
+    assert all(f == [] for f in run(DetectorNoise(miss=1.0), 5))
+    # false positives land on the other visible object with a low score
+    fps = run(DetectorNoise(fp=1.0, seed=3), 3)[0]
+    fp = [d for d in fps if d.label == "chair" and d.score < 0.5]
+    assert fp and np.array_equal(fp[0].mask, _ids() == 0)
+
+
+def test_noise_parsing():
+    assert DetectorNoise.parse("") == DetectorNoise()
+    n = DetectorNoise.parse("jitter=2, miss=0.1,split=0.5,fp=0.05,seed=3")
+    assert (n.jitter, n.miss, n.split, n.fp, n.seed) == (2.0, 0.1, 0.5, 0.05, 3)
+    with pytest.raises(InputError, match="keys"):
+        DetectorNoise.parse("wobble=3")
+    with pytest.raises(InputError, match="number"):
+        DetectorNoise.parse("miss=lots")
+    with pytest.raises(InputError, match="probability"):
+        DetectorNoise.parse("miss=1.5")
