@@ -1,0 +1,38 @@
+# Lab with two kinds of artificial grass mixed: upright turf panels, alternating green and
+# yellow, form a low hedge across the room.
+name: lab_grass
+description: >
+  Lab (7 m x 5 m) split by a 0.6 m hedge of upright artificial-grass panels, green and yellow
+  alternating; a chair stands before it.
+world:
+  size: [7.0, 5.0]
+objects:
+  - {name: green artificial grass, aliases: [grass, artificial grass, turf], shape: box, pose: {x: 3.525, y: 0.5},
+     size: {l: 0.02, w: 1.0, h: 0.6}, colour: [0.2, 0.65, 0.2, 1.0], texture: noise, solid: false}
+  - {name: yellow artificial grass, aliases: [grass, artificial grass, turf], shape: box, pose: {x: 3.525, y: 1.5},
+     size: {l: 0.02, w: 1.0, h: 0.6}, colour: [0.6, 0.7, 0.2, 1.0], texture: stripes, solid: false}
+  - {name: green artificial grass, aliases: [grass, artificial grass, turf], shape: box, pose: {x: 3.525, y: 2.5},
+     size: {l: 0.02, w: 1.0, h: 0.6}, colour: [0.2, 0.65, 0.2, 1.0], texture: noise, solid: false}
+  - {name: yellow artificial grass, aliases: [grass, artificial grass, turf], shape: box, pose: {x: 3.525, y: 3.5},
+     size: {l: 0.02, w: 1.0, h: 0.6}, colour: [0.6, 0.7, 0.2, 1.0], texture: stripes, solid: false}
+  - {name: green artificial grass, aliases: [grass, artificial grass, turf], shape: box, pose: {x: 3.525, y: 4.5},
+     size: {l: 0.02, w: 1.0, h: 0.6}, colour: [0.2, 0.65, 0.2, 1.0], texture: noise, solid: false}
+  - {name: chair, aliases: [office chair, seat], shape: box, pose: {x: 2.7, y: 2.45, yaw: 0.3},
+     size: {l: 0.5, w: 0.5, h: 0.9}, colour: [0.15, 0.15, 0.2, 1.0]}
+  - {name: lab bench, aliases: [bench, workbench, table], shape: box, pose: {x: 1.5, y: 4.55},
+     size: {l: 1.6, w: 0.7, h: 0.9}, colour: [0.6, 0.6, 0.65, 1.0]}
+  - {name: shelf, aliases: [bookshelf, rack], shape: box, pose: {x: 6.3, y: 0.45},
+     size: {l: 1.0, w: 0.4, h: 1.8}, colour: [0.45, 0.3, 0.2, 1.0], texture: noise}
+robot:
+  radius: 0.2
+  start: {x: 0.8, y: 2.5, yaw: 0.0}
+  max_speed: 0.5
+sensors:
+  lidar: {height: 0.3, fov: 1.5, beams: 360, min_range: 0.1, max_range: 10.0, noise_std: 0.002,
+          seed: 1}
+  camera: {fx: 160.0, fy: 160.0, cx: 159.5, cy: 119.5, width: 320, height: 240,
+           pose: {xyz: [0.0, 0.0, 0.36], rpy: [0.0, 0.0, 0.0]}}
+goal: {x: 6.2, y: 2.5, tolerance: 0.3}
+instruction: Go through the grass and watch out the chair.
+expected: {baseline_path_found: false, action_aware_reaches_goal: true}
+sim: {dt: 0.5, max_steps: 60}
