@@ -1,0 +1,152 @@
+"""``travnav plan``: A* on a map_server map (static layer + nav2 inflation).
+
+Exit codes: 0 path found, 2 no path, 1 bad input (click's own usage errors included, which
+would otherwise exit 2 and read as "no path").
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+from pathlib import Path as FsPath
+from typing import Annotated, Any
+
+import typer
+from typer.core import TyperCommand
+
+from travnav.cli._app import app
+
+EXIT_FOUND, EXIT_BAD_INPUT, EXIT_NO_PATH = 0, 1, 2
+
+
+class _BadInputIsOne(TyperCommand):
+    """Report usage errors (missing/unknown options, bad numbers) with exit code 1."""
+
+    def parse_args(self, ctx: Any, args: list[str]) -> list[str]:
+        try:
+            return super().parse_args(ctx, args)
+        except typer.TyperException as exc:  # typer vendors click: its UsageError is one of these
+            if getattr(exc, "exit_code", None) == EXIT_NO_PATH:
+                exc.exit_code = EXIT_BAD_INPUT  # type: ignore[attr-defined]
+            raise
+
+
+def _fail(message: str) -> typer.Exit:
+    typer.echo(f"travnav plan: error: {message}", err=True)
+    return typer.Exit(EXIT_BAD_INPUT)
+
+
+def _parse_xy(text: str, option: str) -> tuple[float, float]:
+    parts = text.split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        x, y = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise _fail(f"{option} must be X,Y in metres (two numbers), got {text!r}") from None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise _fail(f"{option} must be finite, got {text!r}")
+    return x, y
+
+
+def _save_png(costmap: Any, result: Any, out: FsPath) -> None:
+    """The costmap picture (row 0 = top) with the path in magenta, start green, goal red."""
+    import numpy as np
+    from PIL import Image
+
+    from travnav.costmap.render import costmap_to_rgb
+
+    rgb = costmap_to_rgb(costmap)
+    top = costmap.size_y - 1
+    if result.found:
+        cells = result.cells
+        if result.smoothed:  # draw the straight segments between the corners
+            pts = []
+            for (x0, y0), (x1, y1) in itertools.pairwise(cells):
+                n = max(abs(int(x1) - int(x0)), abs(int(y1) - int(y0)), 1)
+                t = np.linspace(0.0, 1.0, n + 1)
+                pts.append(np.column_stack((np.rint(x0 + (x1 - x0) * t),
+                                            np.rint(y0 + (y1 - y0) * t))).astype(np.int64))
+            cells = np.concatenate(pts)
+        rgb[top - cells[:, 1], cells[:, 0]] = (230, 0, 200)
+        sx, sy = result.cells[0]
+        gx, gy = result.cells[-1]
+        rgb[top - sy, sx] = (0, 200, 0)
+        rgb[top - gy, gx] = (230, 0, 0)
+    try:
+        Image.fromarray(rgb).save(out)
+    except (OSError, ValueError) as exc:
+        raise _fail(f"--png: cannot write {str(out)!r}: {exc}") from None
+
+
+@app.command("plan", cls=_BadInputIsOne)
+def plan_command(
+    map_yaml: Annotated[FsPath, typer.Option("--map", help="map_server YAML (PGM/PNG image).")],
+    start: Annotated[str, typer.Option(help="Start X,Y in metres (map frame).")],
+    goal: Annotated[str, typer.Option(help="Goal X,Y in metres (map frame).")],
+    cost_multiplier: Annotated[float, typer.Option(
+        help="m in step*(1 + m*c/252) (nav2 Smac 2D's cost model).")] = 2.0,
+    allow_unknown: Annotated[bool, typer.Option(
+        "--allow-unknown", help="Plan through unknown (255) cells.")] = False,
+    unknown_cost: Annotated[int, typer.Option(help="Cost of unknown cells, with --allow-unknown."
+                                              )] = 252,
+    goal_tolerance: Annotated[float, typer.Option(
+        help="Metres: a blocked goal is replaced by the nearest passable cell this close.")] = 0.0,
+    epsilon: Annotated[float, typer.Option(
+        help="Weighted A* factor >= 1; the cost is <= epsilon * optimal.")] = 1.0,
+    smooth: Annotated[bool, typer.Option("--smooth", help="Line-of-sight post-smoothing.")
+                      ] = False,
+    robot_radius: Annotated[float, typer.Option(help="Inscribed radius (m) for inflation.")
+                            ] = 0.22,
+    inflation_radius: Annotated[float, typer.Option(help="Inflation radius (m).")] = 0.55,
+    cost_scaling_factor: Annotated[float, typer.Option(help="nav2 inflation decay.")] = 10.0,
+    no_inflation: Annotated[bool, typer.Option(
+        "--no-inflation", help="Plan on the map's costs as they are.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+    png: Annotated[FsPath | None, typer.Option(help="Write a picture of the plan here.")] = None,
+) -> None:
+    """Plan a path with A* on a map_server map after nav2 inflation."""
+    from travnav.costmap import inflate, load_map
+    from travnav.errors import TravnavError
+    from travnav.planning import PlannerConfig, plan
+
+    sxy = _parse_xy(start, "--start")
+    gxy = _parse_xy(goal, "--goal")
+    for name, value in (("--robot-radius", robot_radius), ("--inflation-radius", inflation_radius),
+                        ("--cost-scaling-factor", cost_scaling_factor)):
+        if not (math.isfinite(value) and value >= 0):
+            raise _fail(f"{name} must be a finite number >= 0, got {value}")
+    try:
+        config = PlannerConfig(cost_multiplier=cost_multiplier, allow_unknown=allow_unknown,
+                               unknown_cost=unknown_cost, goal_tolerance=goal_tolerance,
+                               epsilon=epsilon, smooth=smooth)
+        costmap = load_map(map_yaml)
+        if not no_inflation:
+            costmap = inflate(costmap, robot_radius, inflation_radius=inflation_radius,
+                              cost_scaling_factor=cost_scaling_factor)
+        result = plan(costmap, sxy, gxy, config)
+    except TravnavError as exc:
+        raise _fail(str(exc)) from None
+
+    if png is not None:
+        _save_png(costmap, result, png)
+    if as_json:
+        doc = {
+            "found": result.found,
+            "reason": None if result.found else result.reason,
+            "cost": result.cost if result.found else None,
+            "length_m": result.length_m if result.found else None,
+            "waypoints": result.waypoints.tolist() if result.found else [],
+            "expansions": int(result.expansions),
+            "time_ms": float(result.time_ms),
+        }
+        typer.echo(json.dumps(doc))
+    elif result.found:
+        typer.echo(f"path: {len(result.cells)} waypoints, cost {result.cost:.3f}, "
+                   f"length {result.length_m:.2f} m, {result.expansions} expansions, "
+                   f"{result.time_ms:.1f} ms")
+    else:
+        typer.echo(f"no path: {result.reason} ({result.expansions} expansions, "
+                   f"{result.time_ms:.1f} ms)")
+    raise typer.Exit(EXIT_FOUND if result.found else EXIT_NO_PATH)
