@@ -128,7 +128,7 @@ def main(argv: list[str] | None = None) -> int:
     for name, s in runs[:1]:
         con.print(f"[bold]{name}: per-instruction misses ({len(s.failures)})[/bold]")
         for f in s.failures:
-            con.print(f"  {f}", highlight=False)
+            con.print(f"  {f}", highlight=False, markup=False)
     table = Table(title=f"{args.file.name}: {len(rows)} instructions")
     for col in ("backend", "exact match", "missed", "wrong attribute", "extra",
                 "false traversable", "ms / instruction"):

@@ -124,7 +124,8 @@ def chunk_at(tokens: list[Token], i: int, *, text: str) -> NounPhrase | None:
             words.append(j)
             j += 1
             break
-        if t.norm in ("left", "right") and j + 1 < n and is_content(tokens[j + 1]) and (
+        if t.norm in ("left", "right") and j + 1 < n and (
+                is_content(tokens[j + 1]) or tokens[j + 1].norm in ("one", "ones")) and (
                 had_det or words):
             words.append(j)  # "the left door"
             j += 1

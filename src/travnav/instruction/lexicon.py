@@ -22,7 +22,9 @@ INFORMAL: dict[str, str] = {
     "u": "you", "ur": "your", "pls": "please", "plz": "please", "plse": "please",
     "dont": "don't", "cant": "can't", "wont": "won't", "shouldnt": "shouldn't",
     "mustnt": "mustn't", "isnt": "isn't", "arent": "aren't", "doesnt": "doesn't",
-    "didnt": "didn't", "its": "its", "ok": "okay", "k": "okay", "b4": "before",
+    "didnt": "didn't", "da": "the", "tha": "the", "teh": "the", "dat": "that", "dem": "them",
+    "n": "and", "&": "and", "+": "and", "cuz": "because", "coz": "because", "thx": "thanks",
+    "ok": "okay", "k": "okay", "b4": "before",
     "w/": "with", "abt": "about", "gonna": "going", "wanna": "want",
     "carefull": "careful", "avoiding": "avoiding", "twds": "towards",
 }
@@ -65,7 +67,8 @@ ADVERBS = words(
     "please carefully slowly quickly gently now too also just first then there here again "
     "instead ahead straight directly right left forward forwards back backwards away safely "
     "easily immediately always ever only even still already soon later maybe perhaps "
-    "definitely really very simply kindly thanks thank okay yes no not never carefully"
+    "definitely really very simply kindly thanks thank okay yes no not never carefully rather "
+    "though either both too"
 )
 # Nouns ending in -ly (everything else ending in -ly, over 4 letters, is taken as an adverb).
 LY_NOUNS = words(
@@ -98,6 +101,8 @@ SURFACE_PREPS = words("on onto")  # traversal only for surface verbs below
 SURFACE_VERBS = words("walk step drive roll ride tread run go move")
 GOAL_PREPS = words("to towards toward into")
 AROUND_PREPS = words("around round past by")
+# "go near the oven", "drive close to the wall": a destination, or when negated an obstacle.
+NEAR_PREPS = words("near beside")
 
 # Transitive cue verbs (lemma) and the mode they give their object.
 TRANSITIVE_CUES: dict[str, str] = {
@@ -171,7 +176,7 @@ COMMON_VERBS = words(
     "stop wait make take bring deliver carry fetch find reach follow enter exit leave return "
     "open close pick drop put hit touch bump use try feel let park slow speed hurry check see "
     "give hand tell ask need want can could may might must should will would is are was "
-    "were beware circumvent bypass skirt approach visit avoid"
+    "were beware circumvent bypass skirt approach visit avoid ignore"
 )
 
 # Verbs that, after a noun, start a new clause rather than continue a compound noun.

@@ -90,6 +90,7 @@ class _Run:
         self.last_group_mode: tuple[str, bool, str | None] | None = None
         self.inherit: tuple[str, bool, str | None] | None = None
         self.exclude_cue: str | None = None
+        self.pending_caution: str | None = None
         self.c = _Clause()
 
     # ----------------------------------------------------------------- helpers
@@ -235,8 +236,16 @@ class _Run:
         if n in lx.PRONOUNS_REF and not demonstrative_det:
             return self.pronoun(i)
         if self.starts_np(i):
+            bare = n not in lx.DETERMINERS and n not in lx.QUANTIFIERS
+            if bare and self.norm(i - 1) in _COPULA and self.norm(i - 2) != "there":
+                c.coord_ok = False  # predicate adjective: "the vines are harmless"
+                return i + 1
             np = chunk_at(self.toks, i, text=self.text)
             if np is not None:
+                nxt = self.norm(np.last + 1)
+                if bare and (nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF):
+                    c.has_verb = True  # an unknown verb before its object: "ignore the X"
+                    return i + 1
                 return self.noun_phrase(np)
         if lx.lemma(n) in lx.KNOWN_LEMMAS:
             c.has_verb = True
@@ -303,7 +312,15 @@ class _Run:
                 self.match_correction(j) is None:
             self.c.coord_ok = False
             return j  # keep the cue: "the curtain and the grass"
+        old = self.c
+        dangling_caution = old.mode == "avoid" and not old.cue_has_object and not old.subjects
         self.new_clause()
+        if coordinating and old.motion is not None and self.norm(j) in lx.PREPOSITIONS:
+            # "walk through the mist then past the statue": the verb carries over
+            self.c.motion, self.c.motion_text = old.motion, old.motion_text
+            self.c.motion_neg = old.motion_neg
+        if dangling_caution:
+            self.pending_caution = old.cue  # "Careful, there are toys on the floor."
         return j
 
     def predicate(self, i: int) -> int | None:
@@ -347,6 +364,9 @@ class _Run:
                 if self.norm(k) == "to":
                     k += 1
                 return k
+            if mode == "avoid" and neg:
+                c.subjects = []  # "is not solid" states nothing either way
+                return k + 1
             if mode is not None:
                 cue = self.span_text(i, k)
                 self.begin_group((mode, neg, cue))
@@ -393,7 +413,7 @@ class _Run:
             mode = None
             if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and lem in lx.SURFACE_VERBS):
                 mode = "traverse"
-            elif p in lx.GOAL_PREPS or (p == "for" and lem == "head"):
+            elif p in lx.GOAL_PREPS or p in lx.NEAR_PREPS or (p == "for" and lem == "head"):
                 mode = "goal"
             elif p in lx.AROUND_PREPS:
                 mode = "avoid"
@@ -446,7 +466,7 @@ class _Run:
         if c.motion is not None:
             if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and c.motion in lx.SURFACE_VERBS):
                 mode = "traverse"
-            elif p in lx.GOAL_PREPS:
+            elif p in lx.GOAL_PREPS or p in lx.NEAR_PREPS:
                 mode = "goal"
             elif p in lx.AROUND_PREPS:
                 mode = "avoid"
@@ -546,6 +566,13 @@ class _Run:
             elif mode == "goal" and not neg:
                 m.role = "goal"
                 self.goal = m.name
+        elif self.pending_caution is not None:
+            cue = self.pending_caution
+            self.pending_caution = None
+            self.begin_group(("avoid", False, cue))
+            c.mode, c.neg, c.cue, c.cue_has_object = "avoid", False, cue, True
+            m.role = "avoid"
+            self.assign(m, False, cue)
         else:
             m.role = "subject"
             c.subjects.append(m)
