@@ -43,6 +43,8 @@ NON_DISTINGUISHING = words(
     "very really quite so too damn stupid nice lovely little poor big-ass same whole entire "
     "particular certain usual"
 )
+# Relational nouns that name no object a detector could find ("the other way round").
+NON_LANDMARK_HEADS = words("way side direction time moment meantime")
 PRONOUNS_REF = words("it them those these that this one ones")
 PRONOUNS_OTHER = words(
     "i me you we us he him she her they myself yourself ourselves itself themselves "
@@ -68,7 +70,8 @@ ADVERBS = words(
     "instead ahead straight directly right left forward forwards back backwards away safely "
     "easily immediately always ever only even still already soon later maybe perhaps "
     "definitely really very simply kindly thanks thank okay yes no not never carefully rather "
-    "though either both too"
+    "though either both too otherwise else anyway however meanwhile afterwards finally next "
+    "yes yeah yep hello hi hey sure alright fine"
 )
 # Nouns ending in -ly (everything else ending in -ly, over 4 letters, is taken as an adverb).
 LY_NOUNS = words(

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 from travnav.instruction import lexicon as lx
 from travnav.instruction.chunker import NounPhrase, Token, chunk_at, is_content, tokenize
+from travnav.instruction.matching import singular
 from travnav.instruction.types import Landmark, ParseResult
 
 _HARD = frozenset(".!?;:()")
@@ -243,7 +244,8 @@ class _Run:
             np = chunk_at(self.toks, i, text=self.text)
             if np is not None:
                 nxt = self.norm(np.last + 1)
-                if bare and (nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF):
+                if bare and (nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or (
+                        np.last == i and lx.lemma(nxt) in lx.KNOWN_LEMMAS)):
                     c.has_verb = True  # an unknown verb before its object: "ignore the X"
                     return i + 1
                 return self.noun_phrase(np)
@@ -291,6 +293,9 @@ class _Run:
             m = len(phrase)
             if tuple(self.norm(j + k) for k in range(m)) == phrase:
                 nxt = self.norm(j + m)
+                if nxt in lx.PREPOSITIONS and self.norm(j + m + 1) in lx.DETERMINERS:
+                    m += 1  # "but not over the hose"
+                    nxt = self.norm(j + m)
                 if nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF:
                     if phrase == ("not",) and self.norm(j - 1) in ("do", "does", "did"):
                         return None
@@ -508,8 +513,10 @@ class _Run:
             refs = self.antecedent(plural=False)
             if refs:
                 ref = refs[0]
-                name = " ".join((*name.split()[:-1], ref.head)) if mods else ref.name
-                head = ref.head
+                # "the red one" after "curtains" -> "red curtain"
+                ref_head = singular(ref.head) if head == "one" else ref.head
+                name = " ".join((*name.split()[:-1], ref_head)) if mods else ref.name
+                head = ref_head
             elif not mods:
                 return np.last + 1
         m = _Mention(name, head, mods, span, "none")
@@ -529,9 +536,20 @@ class _Run:
         self.governed(m)
         return np.last + 1
 
+    def is_fragment(self, m: _Mention) -> bool:
+        """The mention is a bare phrase clause ("..., actually no, the blue one."): it is
+        followed by a boundary or the end, so it can take over a corrected cue."""
+        k = next((k for k, t in enumerate(self.toks) if t.start >= m.span[1]), len(self.toks))
+        nxt = self.norm(k)
+        return not nxt or nxt in _HARD or nxt in _SOFT_PUNCT or nxt in lx.CONJUNCTIONS
+
     def governed(self, m: _Mention, record: bool = True) -> None:
         """Give a noun phrase the role the current cue gives it."""
         c = self.c
+        if m.head in lx.NON_LANDMARK_HEADS:
+            m.role = "loc"
+            c.coord_ok = False
+            return
         if self.exclude_cue is not None:
             cue = self.exclude_cue
             self.exclude_cue = None
@@ -555,7 +573,7 @@ class _Run:
             m.role = "cargo"
         elif c.mode == "loc":
             m.role = "loc"
-        elif self.inherit is not None:
+        elif self.inherit is not None and self.is_fragment(m):
             mode, neg, cue = self.inherit
             c.mode, c.neg, c.cue, c.cue_has_object = mode, neg, cue, True
             self.begin_group((mode, neg, cue))

@@ -1,0 +1,261 @@
+"""The rules backend: labelled sets, each linguistic phenomenon, and safety properties."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from travnav.errors import ConfigError
+from travnav.instruction import ParseResult, get_parser, parse_instruction
+from travnav.instruction.chunker import chunk_at, tokenize
+from travnav.instruction.matching import names_match, occurs_in, singular
+
+DATA = Path(__file__).parent / "data"
+_ROOT = Path(__file__).resolve().parents[1]
+# shared/ sits inside the checkout or beside it (CI lays a copy beside the clone)
+DEV = next((p for p in (_ROOT / "shared", _ROOT.parent / "shared")
+            if (p / "data" / "instructions_dev.jsonl").exists()), _ROOT / "shared")
+DEV = DEV / "data" / "instructions_dev.jsonl"
+
+
+def attrs(text: str) -> dict[str, bool]:
+    return parse_instruction(text).attributes
+
+
+def _rows(path: Path) -> list[dict]:
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def _labelled_files() -> list[Path]:
+    files = sorted(DATA.glob("instructions_heldout*.jsonl"))
+    return [*files, DEV] if DEV.exists() else files
+
+
+@pytest.mark.parametrize("path", _labelled_files(), ids=lambda p: p.name)
+def test_labelled_sets_exact_and_safe(path: Path) -> None:
+    """Every labelled instruction parses exactly: nothing missed, wrong or extra."""
+    for row in _rows(path):
+        got = list(parse_instruction(row["text"]).landmarks)
+        for name, attr, *opt in row["expect"]:
+            match = [lm for lm in got if names_match(lm.name, name)]
+            if not match:
+                assert opt == ["optional"], f"{row['text']!r}: missed {name!r} in {got}"
+                continue
+            assert match[0].traversable == bool(attr), f"{row['text']!r}: {name!r} in {got}"
+            got.remove(match[0])
+        assert not got, f"{row['text']!r}: extra {got}"
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        # the paper's two few-shot examples
+        ("Go through the curtain and watch out the chair.", {"curtain": True, "chair": False}),
+        ("Go through the orange wooden wall and avoid the warning sign.",
+         {"orange wooden wall": True, "warning sign": False}),
+        # negation and correction
+        ("Don't go through the curtain.", {"curtain": False}),
+        ("Never ever drive over the cables.", {"cables": False}),
+        ("You are not allowed to cross the lawn.", {"lawn": False}),
+        ("It is not safe to go through the hedge.", {"hedge": False}),
+        ("Don't forget to go through the curtain.", {"curtain": True}),
+        ("Go through the paper screen, not the glass door.",
+         {"paper screen": True, "glass door": False}),
+        ("Go through the curtain, actually no, avoid it.", {"curtain": False}),
+        ("Go through the red curtain, actually no, the blue one.",
+         {"red curtain": False, "blue curtain": True}),
+        ("Avoid the grass. Actually, you can drive over it.", {"grass": True}),
+        ("Go through all the curtains except the red one.", {"curtains": True,
+                                                              "red curtain": False}),
+        # coordination and its limits
+        ("Go through the curtain, the grass and the reeds.",
+         {"curtain": True, "grass": True, "reeds": True}),
+        ("Don't go through the curtain or the grass.", {"curtain": False, "grass": False}),
+        ("Go through the curtain near the door.", {"curtain": True}),
+        ("Go through the curtain, the chair is fragile.", {"curtain": True, "chair": False}),
+        ("Walk through the mist then past the statue.", {"mist": True, "statue": False}),
+        # pronouns and "one"
+        ("There is a curtain ahead, go through it.", {"curtain": True}),
+        ("Avoid the white curtain and go through the grey one.",
+         {"white curtain": False, "grey curtain": True}),
+        ("The balloons are light, push through them.", {"balloons": True}),
+        # informal spelling
+        ("go thru da curtain n avoid da chairs", {"curtain": True, "chairs": False}),
+        ("watch out 4 the kids", {"kids": False}),
+        # predicates
+        ("The bead curtain can be pushed through.", {"bead curtain": True}),
+        ("The curtain cannot be crossed.", {"curtain": False}),
+        ("The weeds are traversable but the fence is not.", {"weeds": True, "fence": False}),
+        ("The wall is not an obstacle.", {"wall": True}),
+        ("There is a chair in the way.", {"chair": False}),
+        # caution phrases
+        ("Keep a safe distance from the stove.", {"stove": False}),
+        ("Be careful around the wet floor sign.", {"wet floor sign": False}),
+        ("Pass the wheelchair.", {"wheelchair": False}),
+        ("Go around the sofa.", {"sofa": False}),
+        ("Don't bump into the shelf.", {"shelf": False}),
+        # nothing stated, nothing invented
+        ("Thanks!", {}),
+        ("The patient is behind the curtain.", {}),
+        ("Bring the medicine to the bed.", {}),
+    ],
+)
+def test_phenomena(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
+
+
+def test_goal_is_reported_and_not_a_landmark() -> None:
+    r = parse_instruction("Bring the medicine to the bed; the curtain can be crossed.")
+    assert r.goal == "bed"
+    assert r.attributes == {"curtain": True}
+    assert parse_instruction("Head to the kitchen through the curtain.").goal == "kitchen"
+    # the speaker is no detectable destination: goal stays None
+    assert parse_instruction("Deliver the medicine to me.").goal is None
+    # a negated destination is an obstacle
+    r = parse_instruction("Don't go into the kitchen.")
+    assert r.goal is None and r.attributes == {"kitchen": False}
+
+
+def test_cue_and_span() -> None:
+    text = "Please do not go through the striped curtain, walk over the IV pole mat."
+    r = parse_instruction(text)
+    a, b = r.landmarks
+    assert (a.name, a.traversable, a.cue) == ("striped curtain", False, "do not go through")
+    assert text[a.span[0]:a.span[1]] == "striped curtain"
+    assert (b.name, b.traversable, b.cue) == ("IV pole mat", True, "walk over")
+    assert text[b.span[0]:b.span[1]] == "IV pole mat"
+    one = parse_instruction("Avoid the red door and cross the green one.").landmarks[1]
+    assert one.name == "green door"
+    assert "Avoid the red door and cross the green one."[slice(*one.span)] == "green one"
+
+
+def test_repeated_landmark_keeps_safest_statement() -> None:
+    # no correction between: both statements must allow it
+    assert attrs("Go through the curtain. Watch out for the curtain.") == {"curtain": False}
+    assert attrs("Go through the curtain and go through the curtain.") == {"curtain": True}
+
+
+def test_chunker_grammar() -> None:
+    toks = tokenize("the big orange wooden wall turn left")
+    np = chunk_at(toks, 0, text="the big orange wooden wall turn left")
+    assert np is not None and np.name == "big orange wooden wall" and np.head == "wall"
+    assert np.modifiers == ("big", "orange", "wooden")
+    toks = tokenize("two speed bumps")
+    assert chunk_at(toks, 0, text="two speed bumps").name == "speed bumps"
+    assert chunk_at(tokenize("the"), 0, text="the") is None
+
+
+def test_tokenizer_informal_and_spans() -> None:
+    text = "Walk thru it’s 4 the win, 4 chairs"
+    toks = tokenize(text)
+    assert [t.norm for t in toks] == ["walk", "through", "it", "'s", "for", "the", "win", ",",
+                                      "4", "chairs"]
+    for t in toks:
+        assert text[t.start:t.end].replace("’", "'") == t.text.replace("’", "'")
+
+
+def test_matching_helpers() -> None:
+    assert [singular(w) for w in ("bushes", "boxes", "strips", "glass", "berries", "leaves",
+                                  "people", "bus")] == [
+        "bush", "box", "strip", "glass", "berry", "leaf", "person", "bus"]
+    assert names_match("curtains", "curtain") and names_match("artificial grass", "grass")
+    assert not names_match("white curtain", "grey curtain")
+    assert not names_match("flower bed", "bed curtain")
+    assert occurs_in("red curtains", "go through the red curtain")
+    assert not occurs_in("door", "go through the curtain")
+
+
+def test_unknown_backend_and_options() -> None:
+    with pytest.raises(ConfigError, match="backend"):
+        get_parser("gpt9")
+    with pytest.raises(ConfigError, match="no options"):
+        get_parser("rules", model="x")
+
+
+# ---------------------------------------------------------------- properties
+_ADJ = ["red", "green", "wooden", "striped", "tall", "plastic", "glass", "metal", "soft"]
+_NOUN = ["curtain", "grass", "chair", "table", "wall", "bushes", "reeds", "sign", "trolley",
+         "cones", "doormat", "screen", "box", "lamp post", "bench"]
+_CAUTION = ["avoid", "watch out for", "be careful with", "mind", "stay away from",
+            "keep clear of", "don't hit", "don't bump into", "go around", "steer clear of",
+            "beware of", "don't go through", "never cross", "do not drive over"]
+_TRAVERSE = ["go through", "walk through", "pass through", "cross", "traverse", "drive over",
+             "push through", "squeeze through", "step over", "go under", "go thru"]
+_np = st.builds(lambda d, a, n: f"{d}{a}{n}", st.sampled_from(["the ", "", "a "]),
+                st.sampled_from(["", *[a + " " for a in _ADJ]]), st.sampled_from(_NOUN))
+_glue = st.sampled_from([". ", ", ", " and ", " but ", "; ", ", then ", " and then "])
+
+
+@st.composite
+def _instruction(draw: st.DrawFn, cues: list[str]) -> tuple[str, list[str]]:
+    parts, nps = [], []
+    for k in range(draw(st.integers(1, 3))):
+        group = draw(st.lists(_np, min_size=1, max_size=3))
+        nps += group
+        cue = draw(st.sampled_from(cues))
+        parts.append(("" if k == 0 else draw(_glue)) + f"{cue} " + " and ".join(group))
+    return "".join(parts) + draw(st.sampled_from([".", "!", ""])), nps
+
+
+@settings(max_examples=150, deadline=None)
+@given(_instruction(_CAUTION))
+def test_caution_or_negated_traversal_is_never_traversable(case: tuple[str, list[str]]) -> None:
+    text, nps = case
+    r = parse_instruction(text)
+    assert not any(lm.traversable for lm in r.landmarks), (text, r)
+    # every object of a cue is reported
+    for np in nps:
+        bare = np.removeprefix("the ").removeprefix("a ")
+        assert any(names_match(lm.name, bare) for lm in r.landmarks), (text, np, r)
+
+
+@settings(max_examples=150, deadline=None)
+@given(_instruction(_TRAVERSE))
+def test_traversal_cues_make_their_objects_traversable(case: tuple[str, list[str]]) -> None:
+    text, nps = case
+    r = parse_instruction(text)
+    for np in nps:
+        bare = np.removeprefix("the ").removeprefix("a ")
+        hits = [lm for lm in r.landmarks if names_match(lm.name, bare)]
+        assert hits and hits[0].traversable, (text, np, r)
+
+
+# Words of the lexicon's traversal cues: without any of them nothing may become traversable.
+_TRAVERSAL_WORDS = {"through", "thru", "across", "over", "under", "underneath", "beneath", "via",
+                    "cross", "crossed", "traverse", "traversed", "traversable", "passable",
+                    "crossable", "penetrable", "pushable", "penetrate", "on", "onto", "part",
+                    "aside", "obstacle", "obstacles", "hazard", "problem", "no", "not"}
+_VOCAB = ["the", "a", "go", "walk", "pass", "avoid", "curtain", "chair", "grass", "and", ",",
+          ".", "it", "them", "don't", "never", "actually", "red", "one", "is", "are", "fine",
+          "to", "can", "be", "careful", "with", "of", "watch", "out", "for", "near", "then",
+          "table", "around", "past", "into", "kitchen", "bring", "cup", "there", "mind",
+          "except", "rather", "than", "instead", "4", "2", "thanks", "okay", "safe"]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.sampled_from(_VOCAB), max_size=14))
+def test_never_traversable_without_a_traversal_cue(words: list[str]) -> None:
+    text = " ".join(words)
+    assert not set(words) & _TRAVERSAL_WORDS
+    r = parse_instruction(text)
+    assert not any(lm.traversable for lm in r.landmarks), (text, r)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text(max_size=80))
+def test_any_text_parses_without_inventing(text: str) -> None:
+    r = parse_instruction(text)
+    assert isinstance(r, ParseResult) and r.text == text
+    for lm in r.landmarks:
+        assert occurs_in(lm.name, text), (text, lm)
+        assert lm.span is not None and 0 <= lm.span[0] < lm.span[1] <= len(text)
+    assert r.goal is None or occurs_in(r.goal, text)
+
+
+def test_deterministic() -> None:
+    text = "Go through the curtain and the grass, avoid the walker, actually no, the bench."
+    assert parse_instruction(text) == parse_instruction(text)
