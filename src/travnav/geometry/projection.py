@@ -1,0 +1,240 @@
+"""Project 3D points (LiDAR frame) into a camera image, in one fused numba pass.
+
+``cv2.projectPoints`` gives the same numbers (the tests check it) but always computes the
+Jacobian and is ~100x slower on bulk points, so the hot path is this hand-written kernel:
+transform, divide, distort, and validity/pixel index in a single read of the points.
+
+Validity: a point is ``valid`` iff all three coordinates are finite, its optical depth
+``z > DEPTH_EPS`` (1e-6 m; points at or behind the camera plane have no image), its normalised
+radius is within :attr:`PinholeCamera.max_radius` (the distortion is monotonic there), and it
+lands inside the image, ``0 <= u < width`` and ``0 <= v < height``. Pixel ``(i, j)`` covers
+``[i, i+1) x [j, j+1)``, so a valid point's pixel is ``(floor(u), floor(v))``.
+(OpenCV puts pixel centres at integers; the half-pixel difference is far below box accuracy.)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from travnav.errors import InputError
+from travnav.geometry.camera import PinholeCamera
+from travnav.geometry.transforms import check_transform
+
+#: Smallest optical depth (m) a point must exceed to be projected.
+DEPTH_EPS = 1e-6
+
+
+@dataclass(frozen=True)
+class Projection:
+    """Per-point projection result (all arrays length N, aligned with the input points).
+
+    ``u, v`` pixel coordinates and ``depth`` (optical z, m) are float64 and only meaningful
+    where ``valid``; ``finite`` says all three input coordinates were finite and
+    ``n_nonfinite`` counts the points that were not. ``pixel`` is the flat pixel index
+    ``floor(v) * width + floor(u)`` of a valid point and -1 otherwise (what segmentation
+    looks up); ``width, height`` are the image size.
+    """
+
+    u: np.ndarray
+    v: np.ndarray
+    depth: np.ndarray
+    valid: np.ndarray
+    finite: np.ndarray
+    n_nonfinite: int
+    pixel: np.ndarray
+    width: int
+    height: int
+
+    def __len__(self) -> int:
+        return int(self.u.shape[0])
+
+    @property
+    def n_valid(self) -> int:
+        return int(np.count_nonzero(self.valid))
+
+    @classmethod
+    def from_uv(cls, u: np.ndarray, v: np.ndarray, depth: np.ndarray, width: int,
+                height: int) -> Projection:
+        """A projection from already-projected pixel coordinates (tests, other sensors),
+        with validity by the same rule as :func:`project` (finite, depth > eps, in image)."""
+        u, v, depth = (np.asarray(a, dtype=np.float64).ravel() for a in (u, v, depth))
+        if not (u.shape == v.shape == depth.shape):
+            raise InputError(f"u, v, depth must have the same length, got {u.shape[0]}, "
+                             f"{v.shape[0]}, {depth.shape[0]}")
+        finite = np.isfinite(u) & np.isfinite(v) & np.isfinite(depth)
+        with np.errstate(invalid="ignore"):
+            valid = (finite & (depth > DEPTH_EPS) & (u >= 0) & (u < width) & (v >= 0)
+                     & (v < height))
+        pixel = np.full(u.shape[0], -1, dtype=np.int32)
+        pixel[valid] = (np.floor(v[valid]).astype(np.int64) * width
+                        + np.floor(u[valid]).astype(np.int64))
+        return cls(u, v, depth, valid, finite, int(u.shape[0] - np.count_nonzero(finite)),
+                   pixel, int(width), int(height))
+
+
+# Performance notes (measured on this project's 2-core Xeon, 1e6 points):
+# - error_model="numpy": IEEE division (1/0 = inf) instead of Python's ZeroDivisionError
+#   check, so the loop bodies are branch-free and LLVM vectorises them; "contract" allows fused
+#   multiply-adds (last-bit differences only). No "nnan"/"ninf": NaN handling matters here.
+# - The (N, 3) input is transposed chunk by chunk into three small contiguous buffers: the
+#   vectoriser handles the stride-3 loads badly (15 ms -> 3 ms), and the chunk's outputs are
+#   written through slices indexed from 0 so numba's negative-index wraparound can't block it.
+_JIT = {"cache": True, "nogil": True, "error_model": "numpy", "fastmath": {"contract"}}
+_CHUNK = 1024
+
+
+@numba.njit(inline="always", **_JIT)
+def _pinhole_chunk(bx, by, bz, m, R, t, fx, fy, cx, cy, skew, c, r_max2, eps, width, height,
+                   u_out, v_out, z_out, valid_out, finite_out, pixel_out):  # pragma: no cover
+    """Transform + distortion + validity of one chunk (outputs are the chunk's slices).
+
+    model: plumb_bob / rational_polynomial as OpenCV's projectPoints (none = zero D); the
+    equidistant branch follows OpenCV's fisheye::projectPoints.
+    """
+    r00, r01, r02 = R[0, 0], R[0, 1], R[0, 2]
+    r10, r11, r12 = R[1, 0], R[1, 1], R[1, 2]
+    r20, r21, r22 = R[2, 0], R[2, 1], R[2, 2]
+    t0, t1, t2 = t[0], t[1], t[2]
+    k1, k2, p1, p2, k3, k4, k5, k6 = c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]
+    fw = np.float64(width)
+    fh = np.float64(height)
+    for j in range(m):
+        X0, Y0, Z0 = bx[j], by[j], bz[j]
+        X = r00 * X0 + r01 * Y0 + r02 * Z0 + t0
+        Y = r10 * X0 + r11 * Y0 + r12 * Z0 + t1
+        Z = r20 * X0 + r21 * Y0 + r22 * Z0 + t2
+        # A non-finite input coordinate makes X, Y and Z all NaN or inf (R, t are finite).
+        fin = abs(Z) < np.inf
+        iz = 1.0 / Z if (eps < Z) & fin else np.nan  # NaN fails every check below
+        x = X * iz
+        y = Y * iz
+        r2 = x * x + y * y
+        num = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
+        radial = num / (1.0 + r2 * (k4 + r2 * (k5 + r2 * k6)))
+        a1 = 2.0 * x * y
+        xd = x * radial + p1 * a1 + p2 * (r2 + 2.0 * x * x)
+        yd = y * radial + p1 * (r2 + 2.0 * y * y) + p2 * a1
+        uu = fx * xd + skew * yd + cx
+        vv = fy * yd + cy
+        ok = (r2 <= r_max2) & (uu >= 0.0) & (uu < fw) & (vv >= 0.0) & (vv < fh)
+        u_out[j] = uu
+        v_out[j] = vv
+        z_out[j] = Z
+        finite_out[j] = fin
+        valid_out[j] = ok
+        # Zero before the integer conversion so NaN/inf never reach it; masked by ``ok``.
+        q = np.int32(vv if ok else 0.0) * np.int32(width) + np.int32(uu if ok else 0.0)
+        pixel_out[j] = q if ok else np.int32(-1)
+
+
+@numba.njit(inline="always", **_JIT)
+def _equidistant_chunk(bx, by, bz, m, R, t, fx, fy, cx, cy, skew, c, r_max2, eps, width,
+                       height, u_out, v_out, z_out, valid_out, finite_out,
+                       pixel_out):  # pragma: no cover
+    """As :func:`_pinhole_chunk` for the equidistant (fisheye) model."""
+    r00, r01, r02 = R[0, 0], R[0, 1], R[0, 2]
+    r10, r11, r12 = R[1, 0], R[1, 1], R[1, 2]
+    r20, r21, r22 = R[2, 0], R[2, 1], R[2, 2]
+    t0, t1, t2 = t[0], t[1], t[2]
+    k1, k2, k3, k4 = c[0], c[1], c[2], c[3]
+    fw = np.float64(width)
+    fh = np.float64(height)
+    for j in range(m):
+        X0, Y0, Z0 = bx[j], by[j], bz[j]
+        X = r00 * X0 + r01 * Y0 + r02 * Z0 + t0
+        Y = r10 * X0 + r11 * Y0 + r12 * Z0 + t1
+        Z = r20 * X0 + r21 * Y0 + r22 * Z0 + t2
+        fin = abs(Z) < np.inf
+        iz = 1.0 / Z if (eps < Z) & fin else np.nan
+        x = X * iz
+        y = Y * iz
+        r2 = x * x + y * y
+        r = np.sqrt(r2)
+        theta = np.arctan(r)
+        t2_ = theta * theta
+        theta_d = theta * (1.0 + t2_ * (k1 + t2_ * (k2 + t2_ * (k3 + t2_ * k4))))
+        scale = theta_d / r if r > 1e-8 else 1.0
+        xd = x * scale
+        yd = y * scale
+        uu = fx * xd + skew * yd + cx
+        vv = fy * yd + cy
+        ok = (r2 <= r_max2) & (uu >= 0.0) & (uu < fw) & (vv >= 0.0) & (vv < fh)
+        u_out[j] = uu
+        v_out[j] = vv
+        z_out[j] = Z
+        finite_out[j] = fin
+        valid_out[j] = ok
+        q = np.int32(vv if ok else 0.0) * np.int32(width) + np.int32(uu if ok else 0.0)
+        pixel_out[j] = q if ok else np.int32(-1)
+
+
+@numba.njit(**_JIT)
+def _project_kernel(P, R, t, model, fx, fy, cx, cy, skew, c, r_max2, eps, width, height,
+                    u, v, z, valid, finite, pixel):  # pragma: no cover - compiled
+    """Chunked driver: transpose a chunk of P into contiguous buffers, then project it."""
+    n = P.shape[0]
+    bx = np.empty(_CHUNK)
+    by = np.empty(_CHUNK)
+    bz = np.empty(_CHUNK)
+    for ci in range((n + _CHUNK - 1) // _CHUNK):
+        s = ci * _CHUNK
+        m = min(_CHUNK, n - s)
+        Pc = P[s:s + m]
+        for j in range(m):
+            bx[j] = Pc[j, 0]
+            by[j] = Pc[j, 1]
+            bz[j] = Pc[j, 2]
+        e = s + m
+        if model == 2:
+            _equidistant_chunk(bx, by, bz, m, R, t, fx, fy, cx, cy, skew, c, r_max2, eps,
+                               width, height, u[s:e], v[s:e], z[s:e], valid[s:e], finite[s:e],
+                               pixel[s:e])
+        else:
+            _pinhole_chunk(bx, by, bz, m, R, t, fx, fy, cx, cy, skew, c, r_max2, eps, width,
+                           height, u[s:e], v[s:e], z[s:e], valid[s:e], finite[s:e], pixel[s:e])
+
+
+def as_points(points: object, name: str = "points") -> np.ndarray:
+    """``points`` as a C-contiguous float64 (N, 3) array (no copy when it already is one)."""
+    if isinstance(points, np.ndarray) and points.dtype.kind not in "biuf":
+        raise InputError(f"{name} must be a real numeric array, got dtype {points.dtype}")
+    try:
+        P = np.ascontiguousarray(points, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"{name} must be a numeric (N, 3) array, got {type(points).__name__}") \
+            from exc
+    if P.ndim != 2 or P.shape[1] != 3:
+        raise InputError(f"{name} must have shape (N, 3), got {P.shape}")
+    return P
+
+
+def project(points: np.ndarray, camera: PinholeCamera, T_cam_src: np.ndarray) -> Projection:
+    """Project ``points`` (N, 3) given in the source (LiDAR) frame into ``camera``.
+
+    ``T_cam_src`` maps source coordinates to the camera's optical frame (z forward, x right,
+    y down); build it with :func:`travnav.geometry.camera_extrinsic` from a REP-103 mount
+    pose. Non-finite points are kept in place (not valid, ``finite`` False) and counted.
+    """
+    if not isinstance(camera, PinholeCamera):
+        raise InputError(f"camera must be a PinholeCamera, got {type(camera).__name__}")
+    P = as_points(points)
+    T = check_transform(T_cam_src, "T_cam_src")
+    n = P.shape[0]
+    if camera.width * camera.height >= 2**31:
+        raise InputError(f"image {camera.width}x{camera.height} too large for int32 pixels")
+    u = np.empty(n)
+    v = np.empty(n)
+    z = np.empty(n)
+    valid = np.empty(n, dtype=np.bool_)
+    finite = np.empty(n, dtype=np.bool_)
+    pixel = np.empty(n, dtype=np.int32)
+    r_max2 = camera.max_radius ** 2
+    _project_kernel(P, np.ascontiguousarray(T[:3, :3]), np.ascontiguousarray(T[:3, 3]),
+                    camera.model_code, camera.fx, camera.fy, camera.cx, camera.cy, camera.skew,
+                    camera.coefficients8, r_max2, DEPTH_EPS, camera.width, camera.height,
+                    u, v, z, valid, finite, pixel)
+    n_bad = n - int(np.count_nonzero(finite))
+    return Projection(u, v, z, valid, finite, n_bad, pixel, camera.width, camera.height)
