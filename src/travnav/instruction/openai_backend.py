@@ -1,0 +1,282 @@
+"""The ``openai`` backend: any OpenAI-compatible chat-completions endpoint.
+
+OpenAI itself, or a local model served by vLLM, Ollama or llama.cpp's ``llama-server``: all
+speak ``POST {base_url}/chat/completions``. The prompt is the paper's few-shot prompt (two
+worked examples) asking for each landmark and 1 (traversable) / 0 (not); the reply format is
+pinned with ``response_format`` (JSON schema). The reply is then checked here, because an
+LLM must not be trusted with safety: malformed replies are retried then rejected, entries
+with wrong types are dropped, and landmarks whose words do not occur in the instruction are
+dropped, each with the reason logged. The API key is sent only in the Authorization header
+and is redacted from every log line and error.
+
+Stdlib ``urllib`` on purpose: one POST does not justify an HTTP client dependency.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import re
+import time
+import urllib.error
+import urllib.request
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, ValidationError, field_validator
+
+from travnav.errors import BackendError, ConfigError
+from travnav.instruction import lexicon as lx
+from travnav.instruction.matching import occurs_in
+from travnav.instruction.types import Landmark, ParseResult
+
+log = logging.getLogger(__name__)
+
+DEFAULT_BASE_URL = "https://api.openai.com/v1"
+DEFAULT_MODEL = "gpt-3.5-turbo"  # the paper's model
+
+SYSTEM_PROMPT = """You help a mobile robot navigate. The user gives an instruction. List every \
+landmark (an object the robot may see) whose traversability the instruction states, in the \
+order they appear, with traversable 1 if the instruction lets the robot go through, over or \
+under it (for example "go through", "cross", "drive over"), and 0 if the robot must avoid it or \
+be careful of it, or if the instruction forbids traversing it. Use the noun phrase as written, \
+with its colour/material modifiers and without articles; replace pronouns by what they refer \
+to. Do not list landmarks the instruction does not mention. If the instruction names a \
+destination ("go to the kitchen", "bring it to the bed"), give it as goal and not as a \
+landmark; otherwise goal is null. Give the cue: the words of the instruction that decided \
+the landmark's value.
+
+Example 1
+Instruction: Go through the curtain and watch out the chair.
+Answer: {"landmarks": [{"name": "curtain", "traversable": 1, "cue": "Go through"}, \
+{"name": "chair", "traversable": 0, "cue": "watch out"}], "goal": null}
+
+Example 2
+Instruction: Go through the orange wooden wall and be careful of the warning sign, \
+then go to the bed.
+Answer: {"landmarks": [{"name": "orange wooden wall", "traversable": 1, "cue": "Go through"}, \
+{"name": "warning sign", "traversable": 0, "cue": "be careful of"}], "goal": "bed"}
+
+Answer with the JSON object only."""
+
+RESPONSE_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "properties": {
+        "landmarks": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "properties": {
+                    "name": {"type": "string"},
+                    "traversable": {"type": "integer", "enum": [0, 1]},
+                    "cue": {"type": ["string", "null"]},
+                },
+                "required": ["name", "traversable", "cue"],
+                "additionalProperties": False,
+            },
+        },
+        "goal": {"type": ["string", "null"]},
+    },
+    "required": ["landmarks", "goal"],
+    "additionalProperties": False,
+}
+
+
+class _ReplyLandmark(BaseModel):
+    """One entry of the reply; strict so "yes"/"1" strings or 0.7 are rejected."""
+
+    model_config = ConfigDict(strict=True, extra="ignore")
+    name: str
+    traversable: int | bool
+    cue: str | None = None
+
+    @field_validator("traversable")
+    @classmethod
+    def _zero_or_one(cls, v: int | bool) -> int | bool:
+        if isinstance(v, bool) or v in (0, 1):
+            return v
+        raise ValueError(f"traversable must be 0 or 1, got {v!r}")
+
+    @field_validator("name")
+    @classmethod
+    def _non_empty(cls, v: str) -> str:
+        if not v.strip():
+            raise ValueError("empty name")
+        return v.strip()
+
+
+class _Reply(BaseModel):
+    model_config = ConfigDict(strict=True, extra="ignore")
+    landmarks: list[dict[str, Any]]
+    goal: str | None = None
+
+
+class _RetryableError(Exception):
+    """A failure worth another try (network, 429/5xx, malformed reply)."""
+
+
+class OpenAIParser:
+    """Instruction parser over an OpenAI-compatible chat-completions endpoint.
+
+    Options (each falls back to an environment variable, then a default): ``model``
+    (``OPENAI_MODEL``, "gpt-3.5-turbo"), ``base_url`` (``OPENAI_BASE_URL``, OpenAI's), ``api_key``
+    (``OPENAI_API_KEY``; optional, local servers need none). ``timeout`` seconds per request,
+    ``max_retries`` extra tries on network errors, HTTP 429/5xx and malformed replies, with
+    exponential ``backoff`` seconds (0.5, 1, 2, ...). ``structured=False`` leaves out
+    ``response_format`` for servers that reject it (the reply is validated either way).
+    """
+
+    name = "openai"
+
+    def __init__(self, model: str | None = None, base_url: str | None = None,
+                 api_key: str | None = None, timeout: float = 30.0, max_retries: int = 2,
+                 backoff: float = 0.5, temperature: float = 0.0, structured: bool = True) -> None:
+        self.model = model or os.environ.get("OPENAI_MODEL") or DEFAULT_MODEL
+        self.base_url = (base_url or os.environ.get("OPENAI_BASE_URL") or DEFAULT_BASE_URL)
+        self.base_url = self.base_url.rstrip("/")
+        if not re.match(r"^https?://", self.base_url):
+            raise ConfigError("base URL must start with http:// or https://", field="base_url",
+                              value=self.base_url)
+        self._api_key = api_key if api_key is not None else os.environ.get("OPENAI_API_KEY")
+        if timeout <= 0:
+            raise ConfigError("must be > 0", field="timeout", value=timeout)
+        if max_retries < 0:
+            raise ConfigError("must be >= 0", field="max_retries", value=max_retries)
+        self.timeout = float(timeout)
+        self.max_retries = int(max_retries)
+        self.backoff = float(backoff)
+        self.temperature = float(temperature)
+        self.structured = structured
+
+    def __repr__(self) -> str:  # never the key
+        key = "set" if self._api_key else "none"
+        return f"OpenAIParser(model={self.model!r}, base_url={self.base_url!r}, api_key={key})"
+
+    # ------------------------------------------------------------------ HTTP
+    def _redact(self, message: str) -> str:
+        if self._api_key:
+            message = message.replace(self._api_key, "***")
+        return message
+
+    def _request_body(self, text: str) -> dict[str, Any]:
+        body: dict[str, Any] = {
+            "model": self.model,
+            "temperature": self.temperature,
+            "messages": [
+                {"role": "system", "content": SYSTEM_PROMPT},
+                {"role": "user", "content": f"Instruction: {text}\nAnswer:"},
+            ],
+        }
+        if self.structured:
+            body["response_format"] = {
+                "type": "json_schema",
+                "json_schema": {"name": "landmarks", "strict": True, "schema": RESPONSE_SCHEMA},
+            }
+        return body
+
+    def _post(self, body: dict[str, Any]) -> dict[str, Any]:
+        url = f"{self.base_url}/chat/completions"
+        headers = {"Content-Type": "application/json", "Accept": "application/json"}
+        if self._api_key:
+            headers["Authorization"] = f"Bearer {self._api_key}"
+        req = urllib.request.Request(url, data=json.dumps(body).encode(), headers=headers,
+                                     method="POST")
+        try:
+            with urllib.request.urlopen(req, timeout=self.timeout) as resp:
+                raw = resp.read()
+        except urllib.error.HTTPError as e:
+            detail = self._redact(e.read()[:300].decode("utf-8", "replace"))
+            msg = f"{url}: HTTP {e.code} {e.reason}: {detail}"
+            if e.code == 429 or e.code >= 500:
+                raise _RetryableError(msg) from None
+            raise BackendError(self._redact(msg)) from None
+        except (urllib.error.URLError, TimeoutError, ConnectionError) as e:
+            reason = getattr(e, "reason", e)
+            raise _RetryableError(self._redact(f"{url}: unreachable ({reason})")) from None
+        try:
+            payload = json.loads(raw)
+            content = payload["choices"][0]["message"]["content"]
+        except (ValueError, KeyError, IndexError, TypeError):
+            raise _RetryableError(f"{url}: not a chat-completions response: "
+                             f"{self._redact(raw[:200].decode('utf-8', 'replace'))!r}") from None
+        if not isinstance(content, str):
+            raise _RetryableError(f"{url}: message content is not text")
+        try:
+            data = json.loads(_strip_fences(content))
+        except ValueError:
+            raise _RetryableError(f"{url}: reply is not JSON: "
+                             f"{self._redact(content[:200])!r}") from None
+        if not isinstance(data, dict):
+            raise _RetryableError(
+                f"{url}: reply is not a JSON object: {self._redact(content[:200])!r}")
+        try:
+            return _Reply.model_validate(data).model_dump()
+        except ValidationError as e:
+            raise _RetryableError(f"{url}: reply does not match the schema: "
+                             f"{self._redact(_short(e))}") from None
+
+    # ------------------------------------------------------------------ parse
+    def parse(self, text: str) -> ParseResult:
+        """Ask the endpoint, validate the reply, drop what the instruction does not support."""
+        body = self._request_body(text)
+        last = ""
+        for attempt in range(self.max_retries + 1):
+            try:
+                reply = self._post(body)
+                break
+            except _RetryableError as e:
+                last = str(e)
+                log.warning("openai backend: attempt %d/%d failed: %s", attempt + 1,
+                            self.max_retries + 1, last)
+                if attempt < self.max_retries:
+                    time.sleep(self.backoff * (2 ** attempt))
+        else:
+            raise BackendError(self._redact(
+                f"openai backend gave no usable reply after {self.max_retries + 1} tries: {last}"))
+        return self._to_result(text, reply)
+
+    def _to_result(self, text: str, reply: dict[str, Any]) -> ParseResult:
+        entries: dict[str, Landmark] = {}
+        for k, item in enumerate(reply["landmarks"]):
+            try:
+                lm = _ReplyLandmark.model_validate(item)
+            except ValidationError as e:
+                log.warning("openai backend: dropped landmark %d: %s", k, self._redact(_short(e)))
+                continue
+            name = re.sub(r"^(the|a|an)\s+", "", lm.name, flags=re.IGNORECASE)
+            if name.lower() in lx.PRONOUNS_REF or name.lower() in lx.PRONOUNS_OTHER:
+                log.warning("openai backend: dropped landmark %r: a pronoun, not a name", name)
+                continue
+            if not occurs_in(name, text):
+                log.warning("openai backend: dropped landmark %r: not in the instruction", name)
+                continue
+            cue = lm.cue if lm.cue and lm.cue.lower() in text.lower() else None
+            trav = bool(lm.traversable)
+            key = name.lower()
+            if key in entries:  # stated twice: traversable only if both say so
+                trav = trav and entries[key].traversable
+            entries[key] = Landmark(name, trav, cue, _find_span(name, text))
+        goal = reply.get("goal")
+        if goal is not None:
+            goal = re.sub(r"^(the|a|an)\s+", "", goal.strip(), flags=re.IGNORECASE)
+            if not goal or not occurs_in(goal, text):
+                log.warning("openai backend: dropped goal %r: not in the instruction", goal)
+                goal = None
+        return ParseResult(text, tuple(entries.values()), goal)
+
+
+def _strip_fences(content: str) -> str:
+    """Small models wrap JSON in ```json fences even when told not to."""
+    m = re.match(r"^\s*```(?:json)?\s*(.*?)\s*```\s*$", content, flags=re.DOTALL)
+    return m.group(1) if m else content
+
+
+def _short(e: ValidationError) -> str:
+    return "; ".join(f"{'.'.join(map(str, err['loc']))}: {err['msg']}" for err in e.errors())
+
+
+def _find_span(name: str, text: str) -> tuple[int, int] | None:
+    """Span of ``name`` in ``text`` (case-insensitive, tolerant of a plural s), else None."""
+    m = re.search(r"\b" + r"\s+".join(re.escape(w) for w in name.split()) + r"(?:e?s)?\b", text,
+                  flags=re.IGNORECASE)
+    return (m.start(), m.end()) if m else None
