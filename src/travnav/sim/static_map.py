@@ -51,9 +51,16 @@ def generate_static_map(sc: Scenario) -> Costmap2D:
 
 
 def solid_mask(sc: Scenario, costmap: Costmap2D) -> np.ndarray:
-    """Cells whose centre lies inside a solid footprint (walls and solid objects): the cells the
-    action-aware layer must never clear (the cleared_solid_cells safety metric)."""
-    return footprint_mask(costmap, [f for f in all_footprints(sc) if f.solid], dilate=0.0)
+    """Cells that are solid through and through: the centre lies inside a solid footprint
+    (walls and solid objects) and no soft object touches the cell. The action-aware layer must
+    never clear these (the cleared_solid_cells safety metric). A cell where a curtain meets a
+    wall holds curtain too, so a traversable curtain point may rightly clear it."""
+    fps = all_footprints(sc)
+    solid = footprint_mask(costmap, [f for f in fps if f.solid], dilate=0.0)
+    soft = [f for f in fps if not f.solid]
+    if soft:
+        solid &= ~footprint_mask(costmap, soft, dilate=costmap.resolution / 2 + 1e-9)
+    return solid
 
 
 def static_map_for(sc: Scenario) -> Costmap2D:

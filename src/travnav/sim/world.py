@@ -45,11 +45,15 @@ class CameraFrame:
 class Scan:
     """One planar scan. ``hit`` is False for beams with no return within max range: their
     ``ranges`` are inf and their points lie at max range (use them for clearing only).
+    ``too_close`` marks beams whose return was nearer than min_range (or whose window an
+    object covers): like a real LiDAR they carry no measurement, so their points are NaN
+    (dropped downstream) - they must neither clear nor see past what blocks them.
     ``object_ids`` is ground truth for metrics, never for the pipeline."""
 
     angles: np.ndarray
     ranges: np.ndarray
     hit: np.ndarray
+    too_close: np.ndarray
     points_lidar: np.ndarray
     points_world: np.ndarray
     origin_world: np.ndarray
@@ -222,22 +226,39 @@ class SimWorld:
                            np.zeros_like(self.beam_angles)], axis=1)
         dirs_w = dirs_l @ T[:3, :3].T
         origin = T[:3, 3].copy()
-        starts = origin + dirs_w * lid.min_range
         ends = origin + dirs_w * lid.max_range
-        res = p.rayTestBatch(starts.tolist(), ends.tolist(), physicsClientId=self._cid)
+        res = p.rayTestBatch([origin.tolist()] * len(ends), ends.tolist(),
+                             physicsClientId=self._cid)
         uid = np.array([r[0] for r in res], dtype=np.int64)
         frac = np.array([r[2] for r in res], dtype=np.float64)
-        hit = uid >= 0
-        ranges = lid.min_range + frac * (lid.max_range - lid.min_range)
+        ranges = frac * lid.max_range
         if lid.noise_std > 0:
             ranges = ranges + self._rng.normal(0.0, lid.noise_std, size=ranges.shape)
-            ranges = np.clip(ranges, lid.min_range, lid.max_range)
+        returned = uid >= 0
+        too_close = returned & (ranges < lid.min_range)
+        if self._origin_covered(origin):
+            too_close[:] = True  # the sensor sits inside an object: its window is covered
+        hit = returned & ~too_close
+        ranges = np.where(hit, np.minimum(ranges, lid.max_range), np.inf)
         geom_r = np.where(hit, ranges, lid.max_range)
+        geom_r[too_close] = np.nan
         pts_l = dirs_l * geom_r[:, None]
         pts_w = pts_l @ T[:3, :3].T + origin
-        return Scan(angles=self.beam_angles.copy(), ranges=np.where(hit, ranges, np.inf), hit=hit,
-                    points_lidar=pts_l, points_world=pts_w, origin_world=origin,
+        return Scan(angles=self.beam_angles.copy(), ranges=np.where(too_close, np.nan, ranges),
+                    hit=hit, too_close=too_close, points_lidar=pts_l, points_world=pts_w,
+                    origin_world=origin,
                     object_ids=np.where(hit, self._ids(uid), NOTHING).astype(np.int32))
+
+    def _origin_covered(self, origin: np.ndarray) -> bool:
+        """True when the LiDAR's origin lies inside an object (e.g. mid-way through a curtain):
+        Bullet reports no hit for rays that start inside a shape, a real sensor sees nothing."""
+        from travnav.sim.shapes import object_footprint
+
+        for i, obj in enumerate(self.scenario.objects):
+            if origin[2] <= obj.size.h and object_footprint(obj, i).signed_distance(
+                    origin[None, :2])[0] <= 0.0:
+                return True
+        return False
 
     # -- lifetime -------------------------------------------------------------------------
     def close(self) -> None:

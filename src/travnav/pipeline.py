@@ -1,0 +1,106 @@
+"""The per-frame glue of the paper's Algorithm 1: image + scan -> detections -> projection ->
+segmentation -> costmap update, and planning on the result.
+
+It depends only on the stage interfaces (Detector, ParseResult, PinholeCamera, LayeredCostmap),
+so the simulator and (later) ROS bag replay drive the same code. The detections of a frame are
+applied to the scan taken with that frame's image, never to another scan.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from travnav.costmap import LayeredCostmap, UpdateStats
+from travnav.errors import InputError
+from travnav.geometry import PinholeCamera, Projection, apply_transform, project
+from travnav.instruction.types import ParseResult
+from travnav.perception.types import Detection, Detector
+from travnav.planning import NoPath, Path, PlannerConfig, plan
+
+
+@dataclass(frozen=True)
+class FrameResult:
+    """What one frame did: its detections, the per-point projection and traversability (of
+    the points as given, LiDAR frame), the points in the world frame and the costmap update."""
+
+    detections: list[Detection]
+    projection: Projection
+    traversable: np.ndarray
+    untraversable: np.ndarray
+    points_world: np.ndarray
+    hit: np.ndarray
+    stats: UpdateStats
+    timings_ms: dict[str, float] = field(default_factory=dict)
+
+
+class FramePipeline:
+    """Runs detect -> project -> segment -> costmap update for one (image, scan) pair.
+
+    ``segmentation_options`` is passed to :func:`travnav.segmentation.segment` as is (None =
+    its defaults). ``parse`` is parsed once, before the first frame (Algorithm 1, line 1).
+    """
+
+    def __init__(self, detector: Detector, parse: ParseResult, camera: PinholeCamera,
+                 T_cam_lidar: np.ndarray, costmap: LayeredCostmap,
+                 segmentation_options: object | None = None,
+                 planner_config: PlannerConfig | None = None) -> None:
+        self.detector = detector
+        self.parse = parse
+        self.prompts: list[str] = [lm.name for lm in parse.landmarks]
+        self.attributes: Mapping[str, bool] = parse.attributes
+        self.camera = camera
+        self.T_cam_lidar = np.asarray(T_cam_lidar, dtype=np.float64)
+        if self.T_cam_lidar.shape != (4, 4):
+            raise InputError(f"FramePipeline: T_cam_lidar must be 4x4, "
+                             f"got {self.T_cam_lidar.shape}")
+        self.costmap = costmap
+        self.segmentation_options = segmentation_options
+        self.planner_config = planner_config or PlannerConfig()
+
+    def process(self, image: np.ndarray, points_lidar: np.ndarray, T_world_lidar: np.ndarray,
+                hit: np.ndarray | None = None) -> FrameResult:
+        """Fold one frame into the costmap. ``points_lidar`` (N, 3) were measured together with
+        ``image``; ``hit`` (N,) False marks no-return beams (clearing only, never traversable)."""
+        from travnav.segmentation import segment  # geometry engineer's stage
+
+        t0 = time.perf_counter()
+        pts = np.asarray(points_lidar, dtype=np.float64)
+        if pts.ndim != 2 or pts.shape[1] != 3:
+            raise InputError(f"FramePipeline.process: points must be (N, 3), got {pts.shape}")
+        hits = np.ones(len(pts), bool) if hit is None else np.asarray(hit, dtype=bool)
+        if hits.shape != (len(pts),):
+            raise InputError(f"FramePipeline.process: hit must be ({len(pts)},), got {hits.shape}")
+        dets: list[Detection] = self.detector.detect(image, self.prompts) if self.prompts else []
+        t1 = time.perf_counter()
+        proj = project(pts, self.camera, self.T_cam_lidar)
+        seg = segment(proj, dets, self.attributes, self.segmentation_options)
+        trav = np.asarray(seg.traversable, dtype=bool) & hits
+        untrav = np.asarray(seg.untraversable, dtype=bool) & hits
+        t2 = time.perf_counter()
+        pts_w = apply_transform(np.asarray(T_world_lidar, dtype=np.float64), pts)
+        stats = self.costmap.update(np.asarray(T_world_lidar, dtype=np.float64)[:3, 3], pts_w,
+                                    trav, hit=hits)
+        t3 = time.perf_counter()
+        return FrameResult(detections=list(dets), projection=proj, traversable=trav,
+                           untraversable=untrav, points_world=pts_w, hit=hits, stats=stats,
+                           timings_ms={"detect": (t1 - t0) * 1e3, "segment": (t2 - t1) * 1e3,
+                                       "costmap": (t3 - t2) * 1e3})
+
+    def plan(self, start_xy: tuple[float, float], goal_xy: tuple[float, float]) -> Path | NoPath:
+        """A* on the current (inflated) master costmap."""
+        return plan(self.costmap.costmap, start_xy, goal_xy, self.planner_config)
+
+
+def landmark_prompts(parse: ParseResult) -> list[str]:
+    """The detector prompts of a parse: its landmarks' names, in order."""
+    return [lm.name for lm in parse.landmarks]
+
+
+def traversable_labels(detections: Sequence[Detection],
+                       attributes: Mapping[str, bool]) -> list[bool]:
+    """Per detection, whether its label is a traversable landmark (unknown labels: no)."""
+    return [bool(attributes.get(d.label, False)) for d in detections]

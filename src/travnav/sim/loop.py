@@ -1,0 +1,262 @@
+"""The closed navigation loop in simulation (the paper's Algorithm 1).
+
+Parse the instruction once; then each step: sense (scan + image from the same pose), detect the
+landmarks, segment the points, update the costmap, replan, and move along the plan with a
+speed-limited follower, until the robot is within the goal tolerance or the step budget ends.
+When no path exists the robot turns in place (a bounded number of times) to look for the
+landmarks it was told about before it gives up; it never moves into unknown or lethal cells.
+
+Collisions are checked against solid footprints (walls and solid objects) with the robot's
+radius; passing a soft object is allowed. Metrics are ground truth from the scenario, never fed
+back to the pipeline.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from travnav.costmap import CostmapConfig, LayeredCostmap
+from travnav.costmap.cost_values import INSCRIBED_INFLATED_OBSTACLE
+from travnav.geometry import PinholeCamera
+from travnav.instruction.types import ParseResult
+from travnav.perception.sim_detector import CatalogueEntry, DetectorNoise, SimDetector
+from travnav.perception.types import Detection
+from travnav.pipeline import FramePipeline
+from travnav.planning import Path, PlannerConfig
+from travnav.sim.scenario import Scenario
+from travnav.sim.shapes import Footprint, all_footprints, min_distance
+from travnav.sim.static_map import solid_mask, static_map_for
+from travnav.sim.world import SimWorld
+
+MODES = ("baseline", "action_aware")
+
+
+@dataclass
+class Snapshot:
+    """One frame kept for the figures."""
+
+    rgb: np.ndarray
+    detections: list[Detection]
+    points_world: np.ndarray
+    traversable: np.ndarray
+    pose: tuple[float, float, float]
+
+
+@dataclass
+class RunResult:
+    """One run of one mode. :meth:`report` gives the report.json record."""
+
+    mode: str
+    path_found: bool = False
+    reached_goal: bool = False
+    collisions: int = 0
+    path_length_m: float | None = None
+    steps: int = 0
+    min_clearance_m: float | None = None
+    cleared_solid_cells: int = 0
+    wall_time_s: float = 0.0
+    gave_up: str | None = None
+    trajectory: list[tuple[float, float, float]] = field(default_factory=list)
+    first_plan: np.ndarray | None = None
+    last_plan: np.ndarray | None = None
+    snapshot: Snapshot | None = None
+    final_costmap: object | None = None
+    final_cleared: np.ndarray | None = None
+
+    def report(self) -> dict:
+        length = None if self.path_length_m is None else round(self.path_length_m, 3)
+        return {"path_found": self.path_found, "reached_goal": self.reached_goal,
+                "collisions": int(self.collisions),
+                "path_length_m": length,
+                "steps": int(self.steps),
+                "min_clearance_m": (None if self.min_clearance_m is None
+                                    else round(self.min_clearance_m, 3)),
+                "cleared_solid_cells": int(self.cleared_solid_cells),
+                "wall_time_s": round(self.wall_time_s, 3)}
+
+
+def parse_instruction_text(text: str, backend: str = "rules") -> ParseResult:
+    """Parse once with the instruction stage (its ``rules`` backend by default)."""
+    import travnav.instruction as ins
+
+    if hasattr(ins, "parse_instruction"):
+        return ins.parse_instruction(text, backend=backend)
+    from travnav.instruction.rules import RulesParser  # until the public entry point lands
+
+    return RulesParser().parse(text)
+
+
+def pinhole_of(sc: Scenario) -> PinholeCamera:
+    c = sc.sensors.camera
+    return PinholeCamera(fx=c.fx, fy=c.fy, cx=c.cx, cy=c.cy, width=c.width, height=c.height)
+
+
+def costmap_config(sc: Scenario, action_aware: bool) -> CostmapConfig:
+    """The scenario's costmap settings; obstacle heights admit the 2D LiDAR's plane."""
+    cm = sc.costmap
+    lid = sc.sensors.lidar
+    return CostmapConfig(robot_radius=sc.robot.radius, inflation_radius=cm.inflation_radius,
+                         cost_scaling_factor=cm.cost_scaling_factor,
+                         obstacle_min_range=lid.min_range,
+                         obstacle_max_range=cm.obstacle_max_range,
+                         raytrace_max_range=cm.raytrace_max_range,
+                         min_obstacle_height=min(0.0, lid.height - 0.05),
+                         max_obstacle_height=max(2.0, lid.height + 0.05),
+                         traversable_depth_m=cm.traversable_depth_m, action_aware=action_aware)
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+class _Monitor:
+    """Ground-truth collision and clearance bookkeeping along the driven path."""
+
+    def __init__(self, sc: Scenario, avoid: list[int]) -> None:
+        fps = all_footprints(sc)
+        self.radius = sc.robot.radius
+        self.solid: list[Footprint] = [f for f in fps if f.solid]
+        self.untraversable = [f for f in fps if f.index >= 0 and (f.solid or f.index in avoid)]
+        self.in_contact = False
+        self.collisions = 0
+        self.min_clearance: float | None = None
+
+    def visit(self, xy: np.ndarray) -> None:
+        xy = np.atleast_2d(xy)
+        contact = min_distance(self.solid, xy) < self.radius - 1e-9
+        for c in contact:
+            if c and not self.in_contact:
+                self.collisions += 1
+            self.in_contact = bool(c)
+        if self.untraversable:
+            d = float(np.min(min_distance(self.untraversable, xy))) - self.radius
+            self.min_clearance = d if self.min_clearance is None else min(self.min_clearance, d)
+
+
+def _follow(pose: tuple[float, float, float], path: Path, sc: Scenario, costmap,
+            dt: float) -> tuple[tuple[float, float, float], np.ndarray]:
+    """One follower step along ``path``: turn towards it (bounded yaw rate) and, when roughly
+    facing it, advance up to max_speed*dt along the polyline. Returns the new pose and the
+    sampled positions passed. Stops short of any cell that is unknown or lethal now."""
+    x, y, yaw = pose
+    pts = np.vstack([[x, y], path.waypoints[1:]]) if len(path.waypoints) > 1 else np.array([[x, y]])
+    seg = np.diff(pts, axis=0)
+    seglen = np.hypot(seg[:, 0], seg[:, 1])
+    cum = np.concatenate([[0.0], np.cumsum(seglen)])
+    total = float(cum[-1])
+
+    def at(s: float) -> np.ndarray:
+        s = min(max(s, 0.0), total)
+        i = min(int(np.searchsorted(cum, s, side="right")) - 1, len(seglen) - 1)
+        if i < 0 or seglen[i] == 0:
+            return pts[min(i + 1, len(pts) - 1)]
+        return pts[i] + seg[i] * ((s - cum[i]) / seglen[i])
+
+    if total < 1e-9:
+        return pose, np.array([[x, y]])
+    look = at(min(0.3, total))
+    err = _wrap(math.atan2(look[1] - y, look[0] - x) - yaw)
+    max_turn = sc.robot.max_yaw_rate * dt
+    yaw = _wrap(yaw + max(-max_turn, min(max_turn, err)))
+    if abs(err) > math.radians(35):
+        return (x, y, yaw), np.array([[x, y]])  # turn in place first
+    dist = min(sc.robot.max_speed * dt, total)
+    samples = [np.array([x, y])]
+    n = max(2, int(math.ceil(dist / 0.02)) + 1)
+    for s in np.linspace(0.0, dist, n)[1:]:
+        q = at(float(s))
+        c = costmap.cost_at(float(q[0]), float(q[1]))
+        if c >= INSCRIBED_INFLATED_OBSTACLE:  # lethal, inscribed or unknown: never enter
+            break
+        samples.append(q)
+    end = samples[-1]
+    if len(samples) > 1:
+        d = samples[-1] - samples[-2]
+        if np.hypot(*d) > 1e-9:
+            heading = math.atan2(d[1], d[0])
+            yaw = _wrap(yaw + max(-max_turn, min(max_turn, _wrap(heading - yaw))))
+    return (float(end[0]), float(end[1]), yaw), np.array(samples)
+
+
+def run_scenario(sc: Scenario, mode: str, parse: ParseResult,
+                 noise: DetectorNoise | None = None, max_steps: int | None = None,
+                 segmentation_options: object | None = None,
+                 on_step: Callable[[int, int], None] | None = None) -> RunResult:
+    """Run the loop once in ``mode`` ("baseline": action-aware layer off; "action_aware")."""
+    if mode not in MODES:
+        raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
+    t_start = time.perf_counter()
+    res = RunResult(mode=mode)
+    budget = max_steps or sc.sim.max_steps
+    static = static_map_for(sc)
+    layered = LayeredCostmap(static, costmap_config(sc, action_aware=(mode == "action_aware")))
+    solid = solid_mask(sc, static)
+    ever_cleared = np.zeros(static.data.shape, dtype=bool)
+    catalogue = [CatalogueEntry(o.name, o.aliases) for o in sc.objects]
+    detector = SimDetector(catalogue, noise)
+    avoid = [i for i, e in enumerate(catalogue)
+             if any(e.matches(lm.name) for lm in parse.landmarks if not lm.traversable)]
+    mon = _Monitor(sc, avoid)
+    pipe = FramePipeline(detector, parse, pinhole_of(sc), sc.T_cam_lidar(), layered,
+                         segmentation_options=segmentation_options,
+                         planner_config=PlannerConfig(goal_tolerance=sc.goal.tolerance))
+    pose = (sc.robot.start.x, sc.robot.start.y, sc.robot.start.yaw)
+    goal = (sc.goal.x, sc.goal.y)
+    res.trajectory.append(pose)
+    mon.visit(np.array(pose[:2]))
+    driven = 0.0
+    looks = 0
+    look_step = 2 * math.pi / max(1, sc.sim.max_look_turns)
+    with SimWorld(sc) as world:
+        for step in range(budget):
+            if math.dist(pose[:2], goal) <= sc.goal.tolerance:
+                res.reached_goal = True
+                break
+            res.steps = step + 1
+            frame = world.render(pose)
+            scan = world.scan(pose)  # same pose, same instant as the image
+            detector.observe(frame.rgb, frame.object_ids)
+            fr = pipe.process(frame.rgb, scan.points_lidar, world.T_world_lidar(pose),
+                              hit=scan.hit)
+            ever_cleared |= layered.cleared
+            if res.snapshot is None or (fr.traversable.sum() > res.snapshot.traversable.sum()
+                                        and step < 3):
+                res.snapshot = Snapshot(frame.rgb, fr.detections, fr.points_world[fr.hit],
+                                        fr.traversable[fr.hit], pose)
+            result = pipe.plan(pose[:2], goal)
+            if result.found:
+                res.path_found = True
+                if res.first_plan is None:
+                    res.first_plan = result.waypoints.copy()
+                res.last_plan = result.waypoints.copy()
+                looks = 0
+                new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
+                mon.visit(passed)
+                driven += float(np.sum(np.hypot(*np.diff(passed, axis=0).T))) if len(passed) > 1 \
+                    else 0.0
+                pose = new_pose
+            elif looks < sc.sim.max_look_turns:
+                looks += 1  # no path: turn in place to look for the told-about landmarks
+                pose = (pose[0], pose[1], _wrap(pose[2] + look_step))
+            else:
+                res.gave_up = getattr(result, "reason", "no_path")
+                break
+            res.trajectory.append(pose)
+            if on_step is not None:
+                on_step(step + 1, budget)
+        else:
+            if math.dist(pose[:2], goal) <= sc.goal.tolerance:
+                res.reached_goal = True
+    res.collisions = mon.collisions
+    res.min_clearance_m = mon.min_clearance
+    res.path_length_m = driven if res.path_found else None
+    res.cleared_solid_cells = int(np.count_nonzero(ever_cleared & solid))
+    res.final_costmap = layered.costmap.copy()
+    res.final_cleared = layered.cleared.copy()
+    res.wall_time_s = time.perf_counter() - t_start
+    return res
