@@ -260,3 +260,31 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult,
     res.final_cleared = layered.cleared.copy()
     res.wall_time_s = time.perf_counter() - t_start
     return res
+
+
+@dataclass
+class ScenarioOutcome:
+    """Both runs of one scenario; :meth:`report` is report.json."""
+
+    scenario: Scenario
+    parse: ParseResult
+    runs: dict[str, RunResult]
+
+    def report(self) -> dict:
+        return {"scenario": self.scenario.name, "instruction": self.parse.text,
+                "landmarks": [lm.to_dict() for lm in self.parse.landmarks],
+                "runs": {mode: run.report() for mode, run in self.runs.items()}}
+
+
+def run_both(sc: Scenario, instruction: str | None = None, noise: DetectorNoise | None = None,
+             max_steps: int | None = None, segmentation_options: object | None = None,
+             on_step: Callable[[str, int, int], None] | None = None) -> ScenarioOutcome:
+    """Parse the instruction (the scenario's unless given) once, then run baseline and
+    action-aware with identical sensors and seeds."""
+    parse = parse_instruction_text(instruction if instruction is not None else sc.instruction)
+    runs: dict[str, RunResult] = {}
+    for mode in MODES:
+        cb = None if on_step is None else (lambda i, n, m=mode: on_step(m, i, n))
+        runs[mode] = run_scenario(sc, mode, parse, noise=noise, max_steps=max_steps,
+                                  segmentation_options=segmentation_options, on_step=cb)
+    return ScenarioOutcome(sc, parse, runs)

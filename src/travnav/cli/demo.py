@@ -1,0 +1,125 @@
+"""`travnav demo` and `travnav run`: the closed loop in simulation, baseline vs action-aware."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from travnav.cli._app import app
+
+
+def _fmt(v: object, unit: str = "") -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        return f"{v:.2f}{unit}"
+    return f"{v}{unit}"
+
+
+def _run_one(path: Path, out: Path | None, instruction: str | None, noise_text: str,
+             max_steps: int | None, progress) -> dict:
+    from travnav.perception.sim_detector import DetectorNoise
+    from travnav.sim.figures import write_figures
+    from travnav.sim.loop import MODES, run_both
+    from travnav.sim.scenario import load_scenario
+
+    sc = load_scenario(path)
+    noise = DetectorNoise.parse(noise_text)
+    budget = max_steps or sc.sim.max_steps
+    tasks = {m: progress.add_task(f"{sc.name} ({m})", total=budget) for m in MODES}
+
+    def on_step(mode: str, i: int, n: int) -> None:
+        progress.update(tasks[mode], completed=i)
+
+    outcome = run_both(sc, instruction=instruction, noise=noise, max_steps=max_steps,
+                       on_step=on_step)
+    for m in MODES:
+        progress.update(tasks[m], completed=budget)
+    report = outcome.report()
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
+        write_figures(out, outcome.runs, outcome.parse.attributes, (sc.goal.x, sc.goal.y))
+    return report
+
+
+def _table(reports: list[dict]):
+    from rich.table import Table
+
+    t = Table(title="travnav: baseline vs action-aware costmap")
+    for col in ("scenario", "run", "path", "goal", "steps", "length", "time", "collisions",
+                "min clearance", "cleared solid"):
+        t.add_column(col, justify="left" if col in ("scenario", "run") else "right")
+    for rep in reports:
+        for mode, r in rep["runs"].items():
+            t.add_row(rep["scenario"], mode, _fmt(r["path_found"]), _fmt(r["reached_goal"]),
+                      _fmt(r["steps"]), _fmt(r["path_length_m"], " m"),
+                      _fmt(r["wall_time_s"], " s"), _fmt(r["collisions"]),
+                      _fmt(r["min_clearance_m"], " m"), _fmt(r["cleared_solid_cells"]))
+    return t
+
+
+def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str,
+        max_steps: int | None, nested: bool) -> None:
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from travnav.errors import TravnavError
+
+    console = Console()
+    if not console.is_terminal:
+        console = Console(width=max(console.width, 120))
+    reports = []
+    try:
+        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                      TimeElapsedColumn(), console=console, transient=False) as progress:
+            for p in paths:
+                sub = None if out is None else (out / p.stem if nested else out)
+                reports.append(_run_one(p, sub, instruction, noise, max_steps, progress))
+    except TravnavError as exc:
+        console.print(f"[red]error:[/red] {exc}")
+        raise typer.Exit(1) from None
+    console.print(_table(reports))
+    if out is not None:
+        console.print(f"report and figures in {out}")
+
+
+@app.command()
+def demo(
+    scenario: Annotated[str, typer.Argument(help="shipped scenario name")] = "hospital_ward",
+    out: Annotated[Path | None, typer.Option("--out", help="write report.json + PNGs here")] = None,
+    all_: Annotated[bool, typer.Option("--all", help="run every shipped scenario")] = False,
+    detector_noise: Annotated[str, typer.Option(
+        "--detector-noise", help="e.g. jitter=2,miss=0.1,split=0.5,fp=0.05,seed=3")] = "",
+    max_steps: Annotated[int | None, typer.Option("--max-steps", min=1)] = None,
+) -> None:
+    """Run a shipped scenario (default hospital_ward) twice: baseline and action-aware."""
+    from travnav.errors import TravnavError
+    from travnav.sim.scenario import list_scenarios, scenario_path
+
+    try:
+        paths = ([scenario_path(n) for n in list_scenarios()] if all_
+                 else [scenario_path(scenario)])
+    except TravnavError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(1) from None
+    _go(paths, out, None, detector_noise, max_steps, nested=all_)
+
+
+@app.command()
+def run(
+    file: Annotated[Path, typer.Argument(help="scenario YAML file (schema: docs/scenarios.md)")],
+    instruction: Annotated[str | None, typer.Option(
+        "--instruction", help="override the scenario's instruction")] = None,
+    out: Annotated[Path | None, typer.Option("--out", help="write report.json + PNGs here")] = None,
+    detector_noise: Annotated[str, typer.Option(
+        "--detector-noise", help="e.g. jitter=2,miss=0.1,split=0.5,fp=0.05,seed=3")] = "",
+    max_steps: Annotated[int | None, typer.Option("--max-steps", min=1)] = None,
+) -> None:
+    """Run a scenario file twice: baseline and action-aware."""
+    _go([file], out, instruction, detector_noise, max_steps, nested=False)
