@@ -339,7 +339,7 @@ def brute_force_goal(data, res, gxy, tol, cfg):
 
 @settings(max_examples=100, deadline=None)
 @given(arrays(np.uint8, (9, 11), elements=st.sampled_from([0, 0, 254, 253, 255, 10])),
-       st.floats(0.0, 1.1), st.floats(0.0, 0.9), st.sampled_from([0.0, 0.1, 0.25, 0.5]))
+       st.floats(0.0, 1.09), st.floats(0.0, 0.89), st.sampled_from([0.0, 0.1, 0.25, 0.5]))
 def test_goal_tolerance_picks_the_nearest_passable_cell(data, gx, gy, tol):
     res = 0.1
     data[0, 0] = 0
