@@ -98,6 +98,8 @@ def test_labelled_sets_exact_and_safe(path: Path) -> None:
         ("Pass the wheelchair.", {"wheelchair": False}),
         ("Go around the sofa.", {"sofa": False}),
         ("Don't bump into the shelf.", {"shelf": False}),
+        ("Avoid the trash can and the watering can.", {"trash can": False,
+                                                       "watering can": False}),
         # nothing stated, nothing invented
         ("Thanks!", {}),
         ("The patient is behind the curtain.", {}),

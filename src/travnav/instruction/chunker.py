@@ -130,6 +130,11 @@ def chunk_at(tokens: list[Token], i: int, *, text: str) -> NounPhrase | None:
             words.append(j)  # "the left door"
             j += 1
             continue
+        if t.norm == "can" and words and (j + 1 >= n or tokens[j + 1].is_punct or tokens[
+                j + 1].norm in lx.CONJUNCTIONS or tokens[j + 1].norm in lx.PREPOSITIONS):
+            words.append(j)  # the noun "can": "the trash can", "watering can."
+            j += 1
+            break
         if not is_content(t):
             break
         if words and _starts_clause(t.norm):
