@@ -1,0 +1,84 @@
+"""numba kernels of the segmentation rule: rasterise the detection regions into a per-pixel
+lookup table, then classify each point by its pixel. Cost O(N + total region area) rather
+than the O(N x M) of testing every point against every box (290 ms vs ~8 ms at 1e6 x 50)."""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+#: Lookup-table codes: -1 = pixel in no region; d >= 0 = only traversable regions, the
+#: deciding one is detection d; -2 - d = at least one untraversable region, the deciding one
+#: is detection d.
+NO_REGION = -1
+
+
+@numba.njit(cache=True, nogil=True)
+def _rasterise(order, traversable, x0, x1, y0, y1, is_mask, mask_pix, mask_off, width,
+               height):  # pragma: no cover - compiled
+    """Per-pixel code (see NO_REGION). Regions are visited in ``order`` (highest score
+    first), so the deciding detection of a pixel is the best-scoring region of the kind that
+    decides it: any untraversable region beats every traversable one (the paper's eq. 3)."""
+    lut = np.full(width * height + 1, NO_REGION, dtype=np.int32)  # +1: see _classify
+    for k in range(order.shape[0]):
+        d = order[k]
+        if is_mask[d]:
+            for q in range(mask_off[d], mask_off[d + 1]):
+                p = mask_pix[q]
+                c = lut[p]
+                if traversable[d]:
+                    if c == NO_REGION:
+                        lut[p] = d
+                elif c >= NO_REGION:
+                    lut[p] = -2 - d
+        else:
+            for row in range(y0[d], y1[d]):
+                base = row * width
+                for col in range(x0[d], x1[d]):
+                    p = base + col
+                    c = lut[p]
+                    if traversable[d]:
+                        if c == NO_REGION:
+                            lut[p] = d
+                    elif c >= NO_REGION:
+                        lut[p] = -2 - d
+    return lut
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _classify(pixel, finite, lut, trav_out, untrav_out, decided_out):  # pragma: no cover
+    """Traversable iff the point's pixel holds only traversable regions; every other finite
+    point (no region, an untraversable region, not valid) is untraversable.
+
+    Branch-free so LLVM vectorises it (7 ms -> 2.5 ms at 1e6 points): ``lut`` has one extra
+    NO_REGION entry at the end that invalid points (pixel -1) look up; the unsigned index
+    avoids numba's negative-index wraparound. Returns the number of pixel indices outside the
+    image (a malformed Projection); they are treated as in no region.
+    """
+    npix = lut.shape[0] - 1
+    n_bad = 0
+    for i in range(pixel.shape[0]):
+        p = pixel[i]
+        n_bad += np.int64(p >= npix) + np.int64(p < -1)
+        q = np.uint32(p) if (p >= 0) & (p < npix) else np.uint32(npix)
+        c = lut[q]
+        trav = c >= 0
+        trav_out[i] = trav
+        untrav_out[i] = finite[i] & ~trav
+        # c >= -1 is itself the decider (or -1); c <= -2 encodes detection -2 - c.
+        decided_out[i] = max(c, np.int32(-2) - c)
+    return n_bad
+
+
+@numba.njit(cache=True, nogil=True)
+def segment_kernel(pixel, finite, order, traversable, x0, x1, y0, y1, is_mask, mask_pix,
+                   mask_off, width, height):  # pragma: no cover - compiled
+    """Rasterise, then classify: (traversable, untraversable, decided_by, n_bad_pixels)."""
+    lut = _rasterise(order, traversable, x0, x1, y0, y1, is_mask, mask_pix, mask_off, width,
+                     height)
+    n = pixel.shape[0]
+    trav = np.empty(n, dtype=np.bool_)
+    untrav = np.empty(n, dtype=np.bool_)
+    decided = np.empty(n, dtype=np.int32)
+    n_bad = _classify(pixel, finite, lut, trav, untrav, decided)
+    return trav, untrav, decided, n_bad

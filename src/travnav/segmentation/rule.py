@@ -1,0 +1,276 @@
+"""The paper's point segmentation rule (its eq. 3) and two opt-in refinements.
+
+A point is **traversable** iff it is valid (projected into the image), lies inside at least
+one detection region, and *every* region containing it belongs to a traversable landmark
+(``attributes[label]`` is True). Everything else that is finite is **untraversable**: points
+in an untraversable region, in a traversable and an untraversable region at once, in no
+region (the environment), outside the image or behind the camera. A label missing from
+``attributes`` counts as untraversable (safety).
+
+Region membership (pixel convention of :mod:`travnav.geometry.projection`): a valid point
+belongs to the pixel ``(floor(u), floor(v))``, and a box ``(x_min, y_min, x_max, y_max)``
+covers the pixels whose *centre* ``(i + 0.5, j + 0.5)`` lies in the half-open
+``[x_min, x_max) x [y_min, y_max)``; boxes are clipped to the image. With ``use_masks`` a
+detection's mask (``mask[j, i]`` True) replaces its box.
+
+``decided_by[i]`` is the detection that decided point ``i``: for a traversable point the
+highest-scoring traversable region containing it; for a point in an untraversable region
+the highest-scoring untraversable region containing it; -1 for points in no region.
+:meth:`Segmentation.detections_at` lists every region containing a point.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from travnav.errors import InputError
+from travnav.geometry.projection import Projection
+from travnav.perception.types import Detection
+from travnav.segmentation._raster import segment_kernel
+from travnav.segmentation.depth_gate import depth_gate
+
+
+@dataclass(frozen=True)
+class SegmentationOptions:
+    """Refinements beyond the paper, all off by default (the paper's rule).
+
+    ``use_masks``: use a detection's pixel mask instead of its box where it has one.
+    ``depth_gate_m``: inside a traversable region only points within this many metres of the
+    region's nearest dense depth cluster stay traversable (see
+    :func:`travnav.segmentation.depth_gate.depth_gate`), so a wall seen through or beside a
+    loose box is not cleared. ``depth_gate_min_points`` / ``depth_gate_min_fraction``: how
+    dense (absolute / as a fraction of the region's points) a cluster must be.
+    """
+
+    use_masks: bool = False
+    depth_gate_m: float | None = None
+    depth_gate_min_points: int = 3
+    depth_gate_min_fraction: float = 0.1
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.use_masks, (bool, np.bool_)):
+            raise InputError(f"SegmentationOptions.use_masks must be a bool, got "
+                             f"{self.use_masks!r}")
+        gate = self.depth_gate_m
+        if gate is not None and (isinstance(gate, bool) or not isinstance(gate, (int, float))
+                                 or not math.isfinite(gate) or gate <= 0):
+            raise InputError(f"SegmentationOptions.depth_gate_m must be None or a finite "
+                             f"number > 0 (metres), got {gate!r}")
+        n = self.depth_gate_min_points
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise InputError(f"SegmentationOptions.depth_gate_min_points must be an integer "
+                             f">= 1, got {n!r}")
+        f = self.depth_gate_min_fraction
+        if isinstance(f, bool) or not isinstance(f, (int, float)) or not 0 <= f <= 1:
+            raise InputError(f"SegmentationOptions.depth_gate_min_fraction must be in [0, 1], "
+                             f"got {f!r}")
+
+
+@dataclass(frozen=True)
+class _Regions:
+    """Detection regions as pixel rectangles (exclusive ends) or flat mask pixel lists."""
+
+    traversable: np.ndarray  # bool (M,)
+    x0: np.ndarray
+    x1: np.ndarray
+    y0: np.ndarray
+    y1: np.ndarray
+    is_mask: np.ndarray  # bool (M,)
+    mask_pix: np.ndarray  # int32, concatenated flat pixel indices of the masks
+    mask_off: np.ndarray  # int64 (M + 1,), mask d is mask_pix[mask_off[d]:mask_off[d + 1]]
+    width: int
+
+
+@dataclass(frozen=True)
+class Segmentation:
+    """Per-point result of :func:`segment` (arrays aligned with the projected points).
+
+    ``traversable`` and ``untraversable`` are disjoint; their union is the finite points.
+    ``decided_by`` (int32) is the deciding detection's index into the ``detections`` given
+    to :func:`segment`, -1 for none. ``gated`` marks points of a traversable region that the
+    depth gate turned untraversable (their ``decided_by`` is that region);
+    ``gate_depths`` maps each gated region's index to its cluster depth (m).
+    """
+
+    traversable: np.ndarray
+    untraversable: np.ndarray
+    decided_by: np.ndarray
+    gated: np.ndarray
+    n_traversable: int
+    n_untraversable: int
+    n_nonfinite: int
+    n_gated: int
+    gate_depths: dict[int, float] = field(default_factory=dict)
+    _pixel: np.ndarray | None = field(default=None, repr=False, compare=False)
+    _regions: _Regions | None = field(default=None, repr=False, compare=False)
+
+    def __len__(self) -> int:
+        return int(self.traversable.shape[0])
+
+    def detections_at(self, i: int) -> tuple[int, ...]:
+        """Indices of every detection region containing point ``i`` (empty if none or if
+        the point is not valid), in input order. O(M) for one point: for explanations."""
+        if self._pixel is None or self._regions is None:
+            return ()
+        p = int(self._pixel[i])
+        if p < 0:
+            return ()
+        r = self._regions
+        px, py = p % r.width, p // r.width
+        hits = []
+        for d in range(r.traversable.shape[0]):
+            if r.is_mask[d]:
+                pix = r.mask_pix[r.mask_off[d]:r.mask_off[d + 1]]
+                k = int(np.searchsorted(pix, p))
+                inside = k < pix.shape[0] and int(pix[k]) == p
+            else:
+                inside = bool(r.x0[d] <= px < r.x1[d] and r.y0[d] <= py < r.y1[d])
+            if inside:
+                hits.append(d)
+        return tuple(hits)
+
+
+def _is_traversable(label: str, attributes: Mapping[str, bool]) -> bool:
+    """attributes[label] is True/1; a missing label is untraversable (safety)."""
+    if label not in attributes:
+        return False
+    value = attributes[label]
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)) and int(value) in (0, 1):
+        return bool(value)
+    raise InputError(f"attributes[{label!r}] must be a bool (traversable), got {value!r}")
+
+
+def _number(i: int, name: str, value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InputError(f"detections[{i}].{name} must be a number, got {value!r}")
+    x = float(value)
+    if not math.isfinite(x):
+        raise InputError(f"detections[{i}].{name} must be finite, got {value!r}")
+    return x
+
+
+def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool], width: int,
+             height: int, use_masks: bool) -> tuple[_Regions, np.ndarray]:
+    """Validate the detections and turn them into clipped pixel regions; also returns the
+    processing order (highest score first, stable)."""
+    m = len(detections)
+    trav = np.zeros(m, dtype=np.bool_)
+    bounds = np.zeros((4, m), dtype=np.int64)
+    is_mask = np.zeros(m, dtype=np.bool_)
+    scores = np.zeros(m)
+    masks: list[np.ndarray] = []
+    offsets = np.zeros(m + 1, dtype=np.int64)
+    for i, det in enumerate(detections):
+        if not isinstance(det, Detection):
+            raise InputError(f"detections[{i}] must be a Detection, got {type(det).__name__}")
+        if not isinstance(det.label, str):
+            raise InputError(f"detections[{i}].label must be a string, got {det.label!r}")
+        cx, cy = _number(i, "cx", det.cx), _number(i, "cy", det.cy)
+        w, h = _number(i, "w", det.w), _number(i, "h", det.h)
+        scores[i] = _number(i, "score", det.score)
+        for name, size in (("w", w), ("h", h)):
+            if size <= 0:
+                raise InputError(f"detections[{i}] ({det.label!r}): box {name} must be > 0 "
+                                 f"pixels, got {size!r}")
+        trav[i] = _is_traversable(det.label, attributes)
+        if use_masks and det.mask is not None:
+            mask = np.asarray(det.mask)
+            if mask.shape != (height, width):
+                raise InputError(f"detections[{i}] ({det.label!r}): mask shape {mask.shape} "
+                                 f"does not match the image ({height}, {width})")
+            if mask.dtype != np.bool_:
+                if mask.dtype.kind not in "iu" or not np.isin(mask, (0, 1)).all():
+                    raise InputError(f"detections[{i}] ({det.label!r}): mask must be boolean "
+                                     f"(or 0/1), got dtype {mask.dtype}")
+                mask = mask.astype(np.bool_)
+            pix = np.flatnonzero(mask).astype(np.int32)
+            is_mask[i] = True
+            masks.append(pix)
+            offsets[i + 1] = offsets[i] + pix.shape[0]
+            continue
+        offsets[i + 1] = offsets[i]
+        # Pixel i is covered iff x_min <= i + 0.5 < x_max, i.e. ceil(x_min - 0.5) <= i <
+        # ceil(x_max - 0.5); clip in float first so huge boxes cannot overflow the int cast.
+        edges = np.ceil(np.array([cx - w / 2, cx + w / 2, cy - h / 2, cy + h / 2]) - 0.5)
+        np.clip(edges, 0, [width, width, height, height], out=edges)
+        bounds[:, i] = edges.astype(np.int64)
+    mask_pix = np.concatenate(masks) if masks else np.zeros(0, dtype=np.int32)
+    order = np.argsort(-scores, kind="stable").astype(np.int64)
+    regions = _Regions(trav, bounds[0], bounds[1], bounds[2], bounds[3], is_mask, mask_pix,
+                       offsets, width)
+    return regions, order
+
+
+def _check_projection(projection: Projection) -> None:
+    if not isinstance(projection, Projection):
+        raise InputError(f"projection must be a travnav.geometry.Projection, got "
+                         f"{type(projection).__name__}")
+    n = projection.pixel.shape[0]
+    for name in ("u", "v", "depth", "valid", "finite"):
+        arr = getattr(projection, name)
+        if arr.ndim != 1 or arr.shape[0] != n:
+            raise InputError(f"projection.{name} has shape {arr.shape}, expected ({n},)")
+    if projection.pixel.dtype != np.int32 or projection.finite.dtype != np.bool_:
+        raise InputError("projection.pixel must be int32 and projection.finite bool; build "
+                         "it with travnav.geometry.project or Projection.from_uv")
+
+
+def segment(projection: Projection, detections: Sequence[Detection],
+            attributes: Mapping[str, bool],
+            options: SegmentationOptions | None = None) -> Segmentation:
+    """Split projected points into traversable / untraversable by the detections (eq. 3).
+
+    ``attributes`` maps a landmark name (a detection's label) to traversable True/False,
+    e.g. ``ParseResult.attributes``. See the module docstring for the exact rule.
+    """
+    opts = options if options is not None else SegmentationOptions()
+    if not isinstance(opts, SegmentationOptions):
+        raise InputError(f"options must be SegmentationOptions, got {type(opts).__name__}")
+    _check_projection(projection)
+    if not isinstance(attributes, Mapping):
+        raise InputError(f"attributes must be a mapping name -> bool, got "
+                         f"{type(attributes).__name__}")
+    if isinstance(detections, (str, bytes)) or not isinstance(detections, Sequence):
+        raise InputError(f"detections must be a sequence of Detection, got "
+                         f"{type(detections).__name__}")
+    n = projection.pixel.shape[0]
+    finite = projection.finite
+    n_nonfinite = int(n - np.count_nonzero(finite))
+    regions, order = _regions(detections, attributes, projection.width, projection.height,
+                              opts.use_masks)
+    if len(detections) == 0:  # fast path: everything finite is the environment
+        trav = np.zeros(n, dtype=np.bool_)
+        untrav = finite.copy()
+        decided = np.full(n, -1, dtype=np.int32)
+    else:
+        trav, untrav, decided = _run(projection, regions, order)
+    gated = np.zeros(n, dtype=np.bool_)
+    gate_depths: dict[int, float] = {}
+    if opts.depth_gate_m is not None and trav.any():
+        gated, gate_depths = depth_gate(trav, decided, projection.depth, opts.depth_gate_m,
+                                        opts.depth_gate_min_points,
+                                        opts.depth_gate_min_fraction)
+        trav &= ~gated
+        untrav |= gated
+    n_trav = int(np.count_nonzero(trav))
+    return Segmentation(trav, untrav, decided, gated, n_trav, int(n - n_nonfinite - n_trav),
+                        n_nonfinite, int(np.count_nonzero(gated)), gate_depths,
+                        projection.pixel, regions)
+
+
+def _run(projection: Projection, regions: _Regions,
+         order: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    trav, untrav, decided, n_bad = segment_kernel(
+        projection.pixel, projection.finite, order, regions.traversable, regions.x0,
+        regions.x1, regions.y0, regions.y1, regions.is_mask, regions.mask_pix,
+        regions.mask_off, projection.width, projection.height)
+    if n_bad:
+        raise InputError(f"projection.pixel holds {n_bad} indices outside the "
+                         f"{projection.width}x{projection.height} image")
+    return trav, untrav, decided

@@ -1,0 +1,211 @@
+"""segment(): the paper's eq. 3 against a naive O(N x M) reference, the overlap and safety
+rules, the box pixel convention, decided_by, and bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from travnav.errors import InputError
+from travnav.geometry import PinholeCamera, Projection, project
+from travnav.instruction.types import Landmark, ParseResult
+from travnav.perception.types import Detection
+from travnav.segmentation import Segmentation, segment
+
+W, H = 64, 48
+
+
+def _proj(u, v, depth=None, width: int = W, height: int = H) -> Projection:
+    u = np.asarray(u, dtype=float)
+    return Projection.from_uv(u, v, np.ones_like(u) if depth is None else depth, width, height)
+
+
+def reference(proj: Projection, dets: list[Detection], attributes: dict, use_masks: bool = False
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Eq. 3 written out point by point, box by box (the slow, obvious way)."""
+    n = len(proj)
+    trav = np.zeros(n, bool)
+    decided = np.full(n, -1)
+    for i in range(n):
+        if not proj.valid[i]:
+            continue
+        px, py = np.floor(proj.u[i]), np.floor(proj.v[i])
+        inside = []
+        for d, det in enumerate(dets):
+            if use_masks and det.mask is not None:
+                hit = bool(det.mask[int(py), int(px)])
+            else:
+                x0, y0, x1, y1 = det.xyxy
+                hit = x0 <= px + 0.5 < x1 and y0 <= py + 0.5 < y1
+            if hit:
+                inside.append(d)
+        if not inside:
+            continue
+        bad = [d for d in inside if attributes.get(dets[d].label) is not True]
+        pool = bad or inside
+        decided[i] = max(pool, key=lambda d: (dets[d].score, -d))
+        trav[i] = not bad
+    return trav, proj.finite & ~trav, decided
+
+
+coord = st.integers(-40, 2 * (W + 20)).map(lambda k: k / 2)  # half-pixel steps hit edges
+size = st.one_of(st.integers(1, 160).map(lambda k: k / 2), st.floats(0.01, 120))
+detection = st.builds(Detection, label=st.sampled_from(["curtain", "chair", "door", "stranger"]),
+                      cx=coord, cy=coord, w=size, h=size,
+                      score=st.sampled_from([0.3, 0.5, 0.9]))
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(detection, max_size=8), st.booleans(), st.integers(0, 2**32 - 1))
+def test_matches_naive_reference(dets, door_traversable, seed) -> None:
+    rng = np.random.default_rng(seed)
+    n = 300
+    u = rng.uniform(-10, W + 10, n)
+    v = rng.uniform(-10, H + 10, n)
+    u[:50] = np.round(u[:50] * 2) / 2  # on pixel edges and centres
+    depth = rng.uniform(-2, 10, n)
+    u[rng.random(n) < 0.05] = np.nan
+    proj = _proj(u, v, depth)
+    attributes = {"curtain": True, "chair": False, "door": door_traversable}
+    seg = segment(proj, dets, attributes)
+    trav, untrav, decided = reference(proj, dets, attributes)
+    np.testing.assert_array_equal(seg.traversable, trav)
+    np.testing.assert_array_equal(seg.untraversable, untrav)
+    np.testing.assert_array_equal(seg.decided_by, decided)
+    assert seg.n_traversable == trav.sum() and seg.n_untraversable == untrav.sum()
+    assert seg.n_nonfinite == proj.n_nonfinite
+    assert not (seg.traversable & seg.untraversable).any()
+    for i in rng.choice(n, 10):
+        expected = tuple(d for d, det in enumerate(dets)
+                         if proj.valid[i] and det.xyxy[0] <= np.floor(u[i]) + 0.5 < det.xyxy[2]
+                         and det.xyxy[1] <= np.floor(v[i]) + 0.5 < det.xyxy[3])
+        assert seg.detections_at(int(i)) == expected
+
+
+def test_overlap_rule_untraversable_box_wins() -> None:
+    curtain = Detection("curtain", 20, 20, 20, 20, score=0.9)  # x 10..30
+    chair = Detection("chair", 30, 20, 10, 10, score=0.4)  # x 25..35
+    proj = _proj([15.2, 27.5, 33.0, 50.0], [20.0, 20.0, 20.0, 20.0])
+    seg = segment(proj, [curtain, chair], {"curtain": True, "chair": False})
+    np.testing.assert_array_equal(seg.traversable, [True, False, False, False])
+    np.testing.assert_array_equal(seg.untraversable, [False, True, True, True])
+    # Overlap point: the lower-scoring chair decides, it is the untraversable one.
+    np.testing.assert_array_equal(seg.decided_by, [0, 1, 1, -1])
+    assert seg.detections_at(1) == (0, 1)
+
+
+def test_unknown_label_and_non_traversable_attribute_are_untraversable() -> None:
+    proj = _proj([5.5, 5.5], [5.5, 5.5])
+    for attributes in ({}, {"curtain": False}, {"other": True}):
+        seg = segment(proj, [Detection("curtain", 5, 5, 10, 10)], attributes)
+        assert not seg.traversable.any() and seg.untraversable.all()
+        np.testing.assert_array_equal(seg.decided_by, [0, 0])
+    seg = segment(proj, [Detection("curtain", 5, 5, 10, 10)], {"curtain": np.bool_(True)})
+    assert seg.traversable.all()
+
+
+def test_landmark_attributes_from_parse_result() -> None:
+    parsed = ParseResult("go through the curtain, avoid the chair",
+                         (Landmark("curtain", True), Landmark("chair", False)))
+    proj = _proj([5.5, 25.5], [5.5, 5.5])
+    dets = [Detection("curtain", 5, 5, 10, 10), Detection("chair", 25, 5, 10, 10)]
+    seg = segment(proj, dets, parsed.attributes)
+    np.testing.assert_array_equal(seg.traversable, [True, False])
+
+
+def test_box_pixel_convention_is_centre_in_half_open_box() -> None:
+    # Box x in [10, 20): pixels 10..19 (centres 10.5..19.5); 9 and 20 are out.
+    det = Detection("curtain", 15, 15, 10, 10)
+    u = np.array([9.99, 10.0, 19.99, 20.0, 15.0])
+    seg = segment(_proj(u, np.full(5, 15.0)), [det], {"curtain": True})
+    np.testing.assert_array_equal(seg.traversable, [False, True, True, False, True])
+    # Box x in [10.6, 20.4): pixel 10's centre 10.5 is outside, pixel 19's 19.5 inside, 20's
+    # centre 20.5 outside.
+    det = Detection("curtain", 15.5, 15, 9.8, 10)
+    seg = segment(_proj([10.9, 11.0, 19.2, 20.1], np.full(4, 15.0)), [det], {"curtain": True})
+    np.testing.assert_array_equal(seg.traversable, [False, True, True, False])
+    # A box narrower than a pixel that contains no pixel centre covers nothing.
+    det = Detection("curtain", 15.2, 15.2, 0.2, 0.2)
+    assert not segment(_proj([15.1], [15.1]), [det], {"curtain": True}).traversable.any()
+
+
+def test_boxes_outside_or_across_the_image_border_are_clipped() -> None:
+    dets = [Detection("curtain", -100, 10, 20, 20), Detection("curtain", 10, 1000, 20, 20),
+            Detection("curtain", 0, 0, 10, 10), Detection("curtain", 5e300, 5, 1e301, 10)]
+    proj = _proj([1.5, 4.9, 5.0, 63.5], [1.5, 4.9, 1.0, 1.0])
+    seg = segment(proj, dets, {"curtain": True})
+    np.testing.assert_array_equal(seg.traversable, [True, True, True, True])
+    np.testing.assert_array_equal(seg.decided_by, [2, 2, 3, 3])
+    # Points outside the image are never inside a box, even where the box extends.
+    seg = segment(_proj([-0.5, 64.0], [1.0, 1.0]), dets, {"curtain": True})
+    assert not seg.traversable.any() and seg.untraversable.all()
+
+
+def test_points_behind_camera_cannot_be_in_a_box() -> None:
+    cam = PinholeCamera(50, 50, 32, 24, width=W, height=H)
+    pts = np.array([[0.0, 0.0, 2.0], [0.0, 0.0, -2.0], [np.nan, 0, 1], [0, 0, 1e-9]])
+    seg = segment(project(pts, cam, np.eye(4)), [Detection("curtain", 32, 24, 64, 48)],
+                  {"curtain": True})
+    np.testing.assert_array_equal(seg.traversable, [True, False, False, False])
+    np.testing.assert_array_equal(seg.untraversable, [False, True, False, True])
+    assert seg.n_nonfinite == 1 and seg.n_untraversable == 2
+
+
+def test_no_detections_everything_finite_is_the_environment() -> None:
+    proj = _proj([1.0, np.nan, 100.0], [1.0, 1.0, 1.0])
+    seg = segment(proj, [], {"curtain": True})
+    np.testing.assert_array_equal(seg.untraversable, [True, False, True])
+    np.testing.assert_array_equal(seg.decided_by, [-1, -1, -1])
+    assert seg.n_nonfinite == 1 and seg.detections_at(0) == ()
+
+
+@pytest.mark.parametrize("dets", [[], [Detection("curtain", 5, 5, 10, 10)]])
+def test_empty_point_array(dets) -> None:
+    seg = segment(_proj([], []), dets, {"curtain": True})
+    assert isinstance(seg, Segmentation) and len(seg) == 0
+    assert seg.n_traversable == seg.n_untraversable == seg.n_nonfinite == 0
+
+
+@pytest.mark.parametrize(
+    ("det", "match"),
+    [
+        (Detection("curtain", 5, 5, 0.0, 3), r"detections\[1\] \('curtain'\): box w must be > 0"
+                                             r" pixels, got 0\.0"),
+        (Detection("curtain", 5, 5, 3, -2.0), r"detections\[1\].*box h must be > 0.*-2\.0"),
+        (Detection("curtain", 5, 5, float("nan"), 3), r"detections\[1\]\.w must be finite"),
+        (Detection("curtain", float("inf"), 5, 3, 3), r"detections\[1\]\.cx must be finite"),
+        (Detection("curtain", 5, 5, 3, 3, score=float("nan")), r"detections\[1\]\.score"),
+        (Detection("curtain", "5", 5, 3, 3), r"detections\[1\]\.cx must be a number"),
+        (Detection(3, 5, 5, 3, 3), r"detections\[1\]\.label must be a string"),
+        ((5, 5, 3, 3), r"detections\[1\] must be a Detection"),
+    ],
+)
+def test_bad_detections_name_index_and_value(det, match: str) -> None:
+    ok = Detection("chair", 5, 5, 3, 3)
+    with pytest.raises(InputError, match=match):
+        segment(_proj([1.0], [1.0]), [ok, det], {"curtain": True})
+
+
+def test_bad_arguments() -> None:
+    proj = _proj([1.0], [1.0])
+    det = [Detection("curtain", 5, 5, 3, 3)]
+    with pytest.raises(InputError, match=r"attributes\['curtain'\] must be a bool"):
+        segment(proj, det, {"curtain": "yes"})
+    with pytest.raises(InputError, match="attributes must be a mapping"):
+        segment(proj, det, [("curtain", True)])  # type: ignore[arg-type]
+    with pytest.raises(InputError, match="projection must be"):
+        segment({"u": [1.0]}, det, {})  # type: ignore[arg-type]
+    with pytest.raises(InputError, match="detections must be a sequence"):
+        segment(proj, det[0], {})  # type: ignore[arg-type]
+    with pytest.raises(InputError, match="options must be"):
+        segment(proj, det, {}, {"use_masks": True})  # type: ignore[arg-type]
+    broken = Projection(proj.u, proj.v, proj.depth[:0], proj.valid, proj.finite, 0,
+                        proj.pixel, W, H)
+    with pytest.raises(InputError, match=r"projection\.depth has shape \(0,\)"):
+        segment(broken, det, {})
+    outside = Projection(proj.u, proj.v, proj.depth, proj.valid, proj.finite, 0,
+                         np.array([W * H + 5], dtype=np.int32), W, H)
+    with pytest.raises(InputError, match="1 indices outside the 64x48 image"):
+        segment(outside, det, {})
