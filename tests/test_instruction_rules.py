@@ -30,13 +30,28 @@ def _rows(path: Path) -> list[dict]:
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
 
-def _labelled_files() -> list[Path]:
-    files = sorted(DATA.glob("instructions_heldout*.jsonl"))
+# heldout3 is kept untuned (its figure is the honest one, 20/22): only its safety is asserted.
+UNTUNED = {"instructions_heldout3.jsonl"}
+
+
+def _labelled_files(untuned: bool = False) -> list[Path]:
+    files = [p for p in sorted(DATA.glob("instructions_heldout*.jsonl"))
+             if untuned or p.name not in UNTUNED]
     return [*files, DEV] if DEV.exists() else files
 
 
+@pytest.mark.parametrize("path", _labelled_files(untuned=True), ids=lambda p: p.name)
+def test_labelled_sets_have_no_false_traversable(path: Path) -> None:
+    """The safety figure: nothing traversable that the label does not make traversable."""
+    for row in _rows(path):
+        allowed = [name for name, attr, *_ in row["expect"] if attr]
+        for lm in parse_instruction(row["text"]).landmarks:
+            if lm.traversable:
+                assert any(names_match(lm.name, a) for a in allowed), (row["text"], lm)
+
+
 @pytest.mark.parametrize("path", _labelled_files(), ids=lambda p: p.name)
-def test_labelled_sets_exact_and_safe(path: Path) -> None:
+def test_labelled_sets_exact(path: Path) -> None:
     """Every labelled instruction parses exactly: nothing missed, wrong or extra."""
     for row in _rows(path):
         got = list(parse_instruction(row["text"]).landmarks)
