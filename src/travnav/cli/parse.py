@@ -30,6 +30,9 @@ def parse_command(
     model: Annotated[str | None, typer.Option(help="openai: model name.")] = None,
     base_url: Annotated[str | None, typer.Option(help="openai: endpoint base URL.")] = None,
     timeout: Annotated[float, typer.Option(help="openai: seconds per request.")] = 30.0,
+    structured: Annotated[bool, typer.Option(
+        help="openai: send response_format (JSON schema); --no-structured for servers "
+             "that reject it.")] = True,
     model_dir: Annotated[Path | None, typer.Option(
         help="--audio: a faster-whisper model directory (default: packaged Whisper base).")
     ] = None,
@@ -43,7 +46,8 @@ def parse_command(
         _fail("give exactly one of TEXT, --jsonl FILE or --audio FILE")
     options: dict = {}
     if backend == "openai":
-        options = {"model": model, "base_url": base_url, "timeout": timeout}
+        options = {"model": model, "base_url": base_url, "timeout": timeout,
+                   "structured": structured}
         options = {k: v for k, v in options.items() if v is not None}
     try:
         parser = get_parser(backend, **options)
