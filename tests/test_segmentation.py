@@ -12,7 +12,7 @@ from travnav.errors import InputError
 from travnav.geometry import PinholeCamera, Projection, project
 from travnav.instruction.types import Landmark, ParseResult
 from travnav.perception.types import Detection
-from travnav.segmentation import Segmentation, segment
+from travnav.segmentation import Segmentation, SegmentationOptions, segment
 
 W, H = 64, 48
 
@@ -209,3 +209,26 @@ def test_bad_arguments() -> None:
                          np.array([W * H + 5], dtype=np.int32), W, H)
     with pytest.raises(InputError, match="1 indices outside the 64x48 image"):
         segment(outside, det, {})
+
+
+mask_st = st.integers(0, 2**32 - 1).map(
+    lambda s: np.random.default_rng(s).random((H, W)) < 0.3)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.sampled_from(["curtain", "chair", "door"]), st.booleans(),
+                          st.floats(0, W), st.floats(0, H), st.floats(1, 40), mask_st),
+                max_size=5),
+       st.integers(0, 2**32 - 1))
+def test_mask_mode_matches_reference(specs, seed) -> None:
+    dets = [Detection(lbl, cx, cy, w, w, mask=m if has else None)
+            for lbl, has, cx, cy, w, m in specs]
+    rng = np.random.default_rng(seed)
+    proj = _proj(rng.uniform(-5, W + 5, 300), rng.uniform(-5, H + 5, 300),
+                 rng.uniform(-1, 5, 300))
+    attributes = {"curtain": True, "chair": False, "door": True}
+    seg = segment(proj, dets, attributes, SegmentationOptions(use_masks=True))
+    trav, untrav, decided = reference(proj, dets, attributes, use_masks=True)
+    np.testing.assert_array_equal(seg.traversable, trav)
+    np.testing.assert_array_equal(seg.untraversable, untrav)
+    np.testing.assert_array_equal(seg.decided_by, decided)
