@@ -92,6 +92,8 @@ NEGATION_GAP = words(
     "it's 's"
 )
 
+# "avoid going through", "refrain from crossing": these negate a traversal cue right after.
+AVOIDING_VERBS = words("avoid stop quit refrain prevent forbid resist skip cease")
 # Verbs of moving oneself: with through/across/over/under/via they make a traversal cue,
 # with to/towards/into a goal, with around/past/by a caution cue.
 MOTION_VERBS = words(
@@ -179,7 +181,8 @@ COMMON_VERBS = words(
     "stop wait make take bring deliver carry fetch find reach follow enter exit leave return "
     "open close pick drop put hit touch bump use try feel let park slow speed hurry check see "
     "give hand tell ask need want can could may might must should will would is are was "
-    "were beware circumvent bypass skirt approach visit avoid ignore"
+    "were beware circumvent bypass skirt approach visit avoid ignore refrain quit prevent "
+    "forbid resist cease think"
 )
 
 # Verbs that, after a noun, start a new clause rather than continue a compound noun.

@@ -113,7 +113,29 @@ class _Run:
             n not in lx.CAREFUL_WORDS and n not in lx.CORRECTION_STARTS
 
     def negated_before(self, i: int) -> bool:
-        """A negator shortly before token i, within the clause ("you are not allowed to ...")."""
+        """Whether the cue at token i is negated: a negator shortly before it ("you are not
+        allowed to ..."), anywhere earlier in its clause ("under no circumstances go ..."),
+        or an avoiding verb right before it ("avoid going through", "refrain from crossing").
+        Erring towards negation is the safe side."""
+        prev = self.norm(i - 1)
+        if lx.lemma(prev) in lx.AVOIDING_VERBS or (
+                prev == "from" and lx.lemma(self.norm(i - 2)) in lx.AVOIDING_VERBS):
+            return True
+        return self._negator_near(i) or self._negator_in_clause(i)
+
+    def _negator_in_clause(self, i: int) -> bool:
+        j = i - 1
+        while j >= 0:
+            n = self.norm(j)
+            if n in _HARD or n in _SOFT_PUNCT or n in lx.CONJUNCTIONS or \
+                    n in lx.CORRECTION_STARTS:
+                return False
+            if n in lx.NEGATORS or (n == "no" and not self.toks[j + 1].is_punct):
+                return self.norm(j + 1) not in lx.NEGATION_CANCELLERS
+            j -= 1
+        return False
+
+    def _negator_near(self, i: int) -> bool:
         j = i - 1
         steps = 0
         while j >= 0 and steps < 6:
