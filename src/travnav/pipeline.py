@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -42,12 +42,17 @@ class FramePipeline:
 
     ``segmentation_options`` is passed to :func:`travnav.segmentation.segment` as is (None =
     its defaults). ``parse`` is parsed once, before the first frame (Algorithm 1, line 1).
+    ``avoid_margin_px`` grows the box (and mask) of every detection that is *not* a
+    traversable landmark by that many pixels on each side before segmentation: a detector's
+    box ends within a pixel of the object's true silhouette, and the LiDAR points on the
+    object's very edge must not fall into a neighbouring traversable box (safety first).
     """
 
     def __init__(self, detector: Detector, parse: ParseResult, camera: PinholeCamera,
                  T_cam_lidar: np.ndarray, costmap: LayeredCostmap,
                  segmentation_options: object | None = None,
-                 planner_config: PlannerConfig | None = None) -> None:
+                 planner_config: PlannerConfig | None = None,
+                 avoid_margin_px: float = 2.0) -> None:
         self.detector = detector
         self.parse = parse
         self.prompts: list[str] = [lm.name for lm in parse.landmarks]
@@ -60,6 +65,9 @@ class FramePipeline:
         self.costmap = costmap
         self.segmentation_options = segmentation_options
         self.planner_config = planner_config or PlannerConfig()
+        if not (np.isfinite(avoid_margin_px) and avoid_margin_px >= 0):
+            raise InputError(f"FramePipeline: avoid_margin_px must be >= 0, got {avoid_margin_px}")
+        self.avoid_margin_px = float(avoid_margin_px)
 
     def process(self, image: np.ndarray, points_lidar: np.ndarray, T_world_lidar: np.ndarray,
                 hit: np.ndarray | None = None) -> FrameResult:
@@ -77,7 +85,7 @@ class FramePipeline:
         dets: list[Detection] = self.detector.detect(image, self.prompts) if self.prompts else []
         t1 = time.perf_counter()
         proj = project(pts, self.camera, self.T_cam_lidar)
-        seg = segment(proj, dets, self.attributes, self.segmentation_options)
+        seg = segment(proj, self._with_margins(dets), self.attributes, self.segmentation_options)
         trav = np.asarray(seg.traversable, dtype=bool) & hits
         untrav = np.asarray(seg.untraversable, dtype=bool) & hits
         t2 = time.perf_counter()
@@ -89,6 +97,24 @@ class FramePipeline:
                            untraversable=untrav, points_world=pts_w, hit=hits, stats=stats,
                            timings_ms={"detect": (t1 - t0) * 1e3, "segment": (t2 - t1) * 1e3,
                                        "costmap": (t3 - t2) * 1e3})
+
+    def _with_margins(self, dets: list[Detection]) -> list[Detection]:
+        m = self.avoid_margin_px
+        if m <= 0:
+            return dets
+        out = []
+        for d in dets:
+            if self.attributes.get(d.label, False):
+                out.append(d)
+                continue
+            mask = d.mask
+            if mask is not None:
+                from scipy.ndimage import binary_dilation
+
+                r = int(np.ceil(m))
+                mask = binary_dilation(mask, structure=np.ones((2 * r + 1, 2 * r + 1), bool))
+            out.append(replace(d, w=d.w + 2 * m, h=d.h + 2 * m, mask=mask))
+        return out
 
     def plan(self, start_xy: tuple[float, float], goal_xy: tuple[float, float]) -> Path | NoPath:
         """A* on the current (inflated) master costmap."""

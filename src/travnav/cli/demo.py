@@ -22,8 +22,9 @@ def _fmt(v: object, unit: str = "") -> str:
 
 
 def _run_one(path: Path, out: Path | None, instruction: str | None, noise_text: str,
-             max_steps: int | None, progress) -> dict:
+             max_steps: int | None, use_masks: bool, progress) -> dict:
     from travnav.perception.sim_detector import DetectorNoise
+    from travnav.segmentation import SegmentationOptions
     from travnav.sim.figures import write_figures
     from travnav.sim.loop import MODES, run_both
     from travnav.sim.scenario import load_scenario
@@ -37,6 +38,7 @@ def _run_one(path: Path, out: Path | None, instruction: str | None, noise_text: 
         progress.update(tasks[mode], completed=i)
 
     outcome = run_both(sc, instruction=instruction, noise=noise, max_steps=max_steps,
+                       segmentation_options=SegmentationOptions(use_masks=use_masks),
                        on_step=on_step)
     for m in MODES:
         progress.update(tasks[m], completed=budget)
@@ -65,7 +67,7 @@ def _table(reports: list[dict]):
 
 
 def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str,
-        max_steps: int | None, nested: bool) -> None:
+        max_steps: int | None, use_masks: bool, nested: bool) -> None:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -80,7 +82,8 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
                       TimeElapsedColumn(), console=console, transient=False) as progress:
             for p in paths:
                 sub = None if out is None else (out / p.stem if nested else out)
-                reports.append(_run_one(p, sub, instruction, noise, max_steps, progress))
+                reports.append(_run_one(p, sub, instruction, noise, max_steps, use_masks,
+                                        progress))
     except TravnavError as exc:
         console.print(f"[red]error:[/red] {exc}")
         raise typer.Exit(1) from None
@@ -97,6 +100,10 @@ def demo(
     detector_noise: Annotated[str, typer.Option(
         "--detector-noise", help="e.g. jitter=2,miss=0.1,split=0.5,fp=0.05,seed=3")] = "",
     max_steps: Annotated[int | None, typer.Option("--max-steps", min=1)] = None,
+    boxes: Annotated[bool, typer.Option(
+        "--boxes", help="the paper's rule: segment by boxes only, ignoring the detector's "
+                        "masks (less safe: an unmentioned object before a traversable one is "
+                        "cleared)")] = False,
 ) -> None:
     """Run a shipped scenario (default hospital_ward) twice: baseline and action-aware."""
     from travnav.errors import TravnavError
@@ -108,7 +115,7 @@ def demo(
     except TravnavError as exc:
         typer.echo(f"error: {exc}", err=True)
         raise typer.Exit(1) from None
-    _go(paths, out, None, detector_noise, max_steps, nested=all_)
+    _go(paths, out, None, detector_noise, max_steps, not boxes, nested=all_)
 
 
 @app.command()
@@ -120,6 +127,10 @@ def run(
     detector_noise: Annotated[str, typer.Option(
         "--detector-noise", help="e.g. jitter=2,miss=0.1,split=0.5,fp=0.05,seed=3")] = "",
     max_steps: Annotated[int | None, typer.Option("--max-steps", min=1)] = None,
+    boxes: Annotated[bool, typer.Option(
+        "--boxes", help="the paper's rule: segment by boxes only, ignoring the detector's "
+                        "masks (less safe: an unmentioned object before a traversable one is "
+                        "cleared)")] = False,
 ) -> None:
     """Run a scenario file twice: baseline and action-aware."""
-    _go([file], out, instruction, detector_noise, max_steps, nested=False)
+    _go([file], out, instruction, detector_noise, max_steps, not boxes, nested=False)

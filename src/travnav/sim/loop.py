@@ -187,7 +187,17 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult,
                  noise: DetectorNoise | None = None, max_steps: int | None = None,
                  segmentation_options: object | None = None,
                  on_step: Callable[[int, int], None] | None = None) -> RunResult:
-    """Run the loop once in ``mode`` ("baseline": action-aware layer off; "action_aware")."""
+    """Run the loop once in ``mode`` ("baseline": action-aware layer off; "action_aware").
+
+    ``segmentation_options`` default: segment by the detector's pixel masks where it gives them
+    (the simulated detector does). The paper's box rule (``SegmentationOptions()``) clears an
+    unmentioned object standing in front of a traversable one, because its points fall inside
+    the traversable box; masks do not (tests/test_scenarios_run.py shows both).
+    """
+    if segmentation_options is None:
+        from travnav.segmentation import SegmentationOptions
+
+        segmentation_options = SegmentationOptions(use_masks=True)
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
     t_start = time.perf_counter()

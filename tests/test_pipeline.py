@@ -1,0 +1,124 @@
+"""The per-frame glue: detections of a frame are applied to that frame's scan, traversable
+points clear the static map only with the action-aware layer on, and the safety margin keeps
+the edge of an object to avoid out of a neighbouring traversable box."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from travnav.costmap import Costmap2D, CostmapConfig, LayeredCostmap
+from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE
+from travnav.errors import InputError
+from travnav.geometry import T_OPTICAL_FROM_BODY, PinholeCamera
+from travnav.instruction.types import Landmark, ParseResult
+from travnav.perception.types import Detection
+from travnav.pipeline import FramePipeline
+
+CAM = PinholeCamera(fx=100.0, fy=100.0, cx=50.0, cy=50.0, width=100, height=100)
+PARSE = ParseResult("go through the curtain and watch out for the chair",
+                    (Landmark("curtain", True), Landmark("chair", False)))
+
+
+class ScriptedDetector:
+    """Returns the detections scripted for each image object, and records what it saw."""
+
+    def __init__(self):
+        self.script: dict[int, list[Detection]] = {}
+        self.seen: list[tuple[int, list[str]]] = []
+
+    def detect(self, image, prompts):
+        self.seen.append((id(image), list(prompts)))
+        return self.script.get(id(image), [])
+
+
+def _static() -> Costmap2D:
+    cm = Costmap2D.filled(100, 100, 0.05, -2.5, -2.5, value=int(FREE_SPACE))
+    mx = int((2.0 - cm.origin_x) / cm.resolution)  # a "curtain" the SLAM map saw at x = 2.0
+    cm.data[:, mx] = LETHAL_OBSTACLE
+    return cm
+
+
+def _scan(n=41):
+    # a scan line on the curtain at x = 2.01 m, y from -0.8 to 0.8 (u = 50 -/+ 40 px)
+    y = np.linspace(-0.8, 0.8, n)
+    return np.stack([np.full(n, 2.01), y, np.zeros(n)], axis=1)
+
+
+def _pipe(action_aware=True, margin=2.0):
+    det = ScriptedDetector()
+    lc = LayeredCostmap(_static(), CostmapConfig(robot_radius=0.1, action_aware=action_aware,
+                                                 min_obstacle_height=-1.0))
+    return det, lc, FramePipeline(det, PARSE, CAM, T_OPTICAL_FROM_BODY, lc,
+                                  avoid_margin_px=margin)
+
+
+def _cells(lc, pts):
+    return [lc.costmap.world_to_map(x, y) for x, y, _ in pts]
+
+
+def test_traversable_box_clears_the_static_map_and_baseline_does_not():
+    pts = _scan()
+    for aware in (True, False):
+        det, lc, pipe = _pipe(action_aware=aware)
+        img = np.zeros((100, 100, 3), np.uint8)
+        det.script[id(img)] = [Detection("curtain", 50, 50, 60, 60)]  # u in [20, 80]
+        fr = pipe.process(img, pts, np.eye(4))
+        inside = np.abs(100 * pts[:, 1] / 2.01) < 30  # u within the box [20, 80]
+        np.testing.assert_array_equal(fr.traversable, inside)
+        # cells well inside the box (an edge cell shared with an untraversable point is marked)
+        inner = np.abs(100 * pts[:, 1] / 2.01) < 25
+        cleared = [lc.cleared[c[1], c[0]] for c in _cells(lc, pts[inner])]
+        assert all(cleared) if aware else not any(cleared)
+        assert det.seen == [(id(img), ["curtain", "chair"])]
+
+
+def test_detections_apply_only_to_the_scan_of_their_image():
+    det, lc, pipe = _pipe()
+    img_a, img_b = np.zeros((100, 100, 3), np.uint8), np.zeros((100, 100, 3), np.uint8)
+    det.script[id(img_a)] = [Detection("curtain", 50, 50, 100, 100)]
+    a = pipe.process(img_a, _scan(), np.eye(4))
+    b = pipe.process(img_b, _scan(), np.eye(4))  # same points, an image with no detections
+    assert a.traversable.all()
+    assert not b.traversable.any() and b.untraversable.all()
+    # and frame b's untraversable evidence marked the curtain again
+    c = lc.costmap.world_to_map(2.01, 0.0)
+    assert not lc.cleared[c[1], c[0]]
+
+
+def test_avoid_margin_keeps_the_edge_of_an_untraversable_object():
+    pts = np.array([[2.01, 0.0, 0.0]])  # u = 50
+    for margin, expect in ((0.0, True), (2.0, False)):
+        det, _lc, pipe = _pipe(margin=margin)
+        img = np.zeros((100, 100, 3), np.uint8)
+        # the chair's box ends one pixel left of the point; the curtain's box holds it
+        det.script[id(img)] = [Detection("curtain", 50, 50, 100, 100),
+                               Detection("chair", 44.5, 50, 10, 20)]
+        fr = pipe.process(img, pts, np.eye(4))
+        assert bool(fr.traversable[0]) is expect
+
+
+def test_no_return_and_too_close_beams_neither_clear_nor_mark():
+    det, lc, pipe = _pipe()
+    img = np.zeros((100, 100, 3), np.uint8)
+    det.script[id(img)] = [Detection("curtain", 50, 50, 100, 100)]
+    pts = np.array([[2.01, 0.0, 0.0], [np.nan, np.nan, np.nan], [2.01, 0.3, 0.0]])
+    hit = np.array([True, False, False])
+    fr = pipe.process(img, pts, np.eye(4), hit=hit)
+    assert fr.traversable.tolist() == [True, False, False]
+    assert fr.stats.n_nonfinite == 1
+    c = lc.costmap.world_to_map(2.01, 0.3)
+    assert not lc.cleared[c[1], c[0]]  # a no-return beam is never traversable evidence
+
+
+def test_bad_input_is_reported():
+    det, lc, pipe = _pipe()
+    img = np.zeros((100, 100, 3), np.uint8)
+    with pytest.raises(InputError, match=r"\(N, 3\)"):
+        pipe.process(img, np.zeros((4, 2)), np.eye(4))
+    with pytest.raises(InputError, match="hit"):
+        pipe.process(img, np.zeros((4, 3)), np.eye(4), hit=np.ones(3, bool))
+    with pytest.raises(InputError, match="4x4"):
+        FramePipeline(det, PARSE, CAM, np.eye(3), lc)
+    with pytest.raises(InputError, match="avoid_margin"):
+        FramePipeline(det, PARSE, CAM, np.eye(4), lc, avoid_margin_px=-1)

@@ -1,0 +1,123 @@
+"""End to end: every shipped scenario, baseline vs action-aware (the issue's acceptance test).
+
+Baseline (action-aware layer off) must find no path, because the soft object separates start
+and goal in the SLAM map; action-aware must reach the goal without a collision and without
+freeing a single cell of a solid object."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from travnav.cli import app
+from travnav.costmap.cost_values import LETHAL_OBSTACLE
+from travnav.segmentation import SegmentationOptions
+from travnav.sim.loop import parse_instruction_text, run_both, run_scenario
+from travnav.sim.scenario import list_scenarios, load_scenario, scenario_path
+from travnav.sim.shapes import object_footprint
+from travnav.sim.static_map import footprint_mask
+
+pytestmark = pytest.mark.slow
+STEPS = 40  # the scenarios need 18-27 steps
+
+
+@pytest.mark.parametrize("name", list_scenarios())
+def test_baseline_finds_no_path_and_action_aware_reaches_the_goal(name):
+    sc = load_scenario(scenario_path(name))
+    out = run_both(sc, max_steps=STEPS)
+    base, aware = out.runs["baseline"], out.runs["action_aware"]
+    assert base.path_found is sc.expected.baseline_path_found is False
+    assert not base.reached_goal and base.collisions == 0
+    assert base.gave_up == "disconnected"  # it looked around (bounded) before giving up
+    assert base.steps == sc.sim.max_look_turns + 1
+    assert aware.reached_goal is sc.expected.action_aware_reaches_goal is True
+    assert aware.collisions == 0
+    assert aware.cleared_solid_cells == 0 and base.cleared_solid_cells == 0
+    assert aware.min_clearance_m is not None and aware.min_clearance_m > 0
+    assert aware.path_length_m >= np.hypot(sc.goal.x - sc.robot.start.x,
+                                           sc.goal.y - sc.robot.start.y) - sc.goal.tolerance
+    # the robot ends within the goal tolerance
+    x, y, _ = aware.trajectory[-1]
+    assert np.hypot(x - sc.goal.x, y - sc.goal.y) <= sc.goal.tolerance
+
+
+def _object_cells(sc, costmap, index):
+    return footprint_mask(costmap, [object_footprint(sc.objects[index], index)], dilate=0.0)
+
+
+@pytest.mark.parametrize("instruction,masks", [
+    ("Go through the curtain and watch out the chair.", True),  # the chair told to avoid
+    ("Go through the curtain and watch out the chair.", False),  # ... with the paper's boxes
+    ("Go through the curtain.", True),  # the chair not mentioned: it is environment
+])
+def test_a_solid_object_stays_a_wall(instruction, masks):
+    sc = load_scenario(scenario_path("lab_curtain_1"))
+    run = run_scenario(sc, "action_aware", parse_instruction_text(instruction), max_steps=STEPS,
+                       segmentation_options=SegmentationOptions(use_masks=masks))
+    assert run.reached_goal and run.collisions == 0
+    for i, obj in enumerate(sc.objects):
+        cells = _object_cells(sc, run.final_costmap, i)
+        if obj.solid:
+            assert (run.final_costmap.data[cells] == LETHAL_OBSTACLE).all(), obj.name
+            assert not run.final_cleared[cells].any(), obj.name
+    # and the curtain really was opened: some of its cells are cleared
+    soft = [i for i, o in enumerate(sc.objects) if not o.solid]
+    assert run.final_cleared[_object_cells(sc, run.final_costmap, soft[0])].any()
+
+
+def test_papers_box_rule_clears_an_unmentioned_object_before_the_curtain():
+    # the known limitation the mask default avoids: the chair's LiDAR points fall inside the
+    # curtain's box, so the box rule frees chair cells (the safety metric catches it)
+    sc = load_scenario(scenario_path("lab_curtain_1"))
+    run = run_scenario(sc, "action_aware", parse_instruction_text("Go through the curtain."),
+                       max_steps=STEPS, segmentation_options=SegmentationOptions())
+    assert run.cleared_solid_cells > 0
+
+
+def test_told_to_avoid_the_soft_object_the_robot_does_not_pass():
+    # the instruction, not the simulator, decides: avoiding the curtain leaves no way through
+    sc = load_scenario(scenario_path("lab_curtain_1"))
+    run = run_scenario(sc, "action_aware", parse_instruction_text("Watch out for the curtain."),
+                       max_steps=STEPS)
+    assert not run.path_found and not run.reached_goal and run.cleared_solid_cells == 0
+
+
+def test_demo_cli_writes_the_report_and_figures(tmp_path):
+    res = CliRunner().invoke(app, ["demo", "hospital_ward", "--out", str(tmp_path),
+                                   "--max-steps", str(STEPS)])
+    assert res.exit_code == 0, res.output
+    rep = json.loads((tmp_path / "report.json").read_text())
+    assert set(rep) == {"scenario", "instruction", "landmarks", "runs"}
+    assert rep["scenario"] == "hospital_ward"
+    assert rep["landmarks"][0]["name"] == "orange wooden wall"
+    assert rep["landmarks"][0]["traversable"] is True
+    keys = {"path_found", "reached_goal", "collisions", "path_length_m", "steps",
+            "min_clearance_m", "cleared_solid_cells", "wall_time_s"}
+    assert set(rep["runs"]) == {"baseline", "action_aware"}
+    for r in rep["runs"].values():
+        assert set(r) == keys
+    assert rep["runs"]["baseline"]["path_found"] is False
+    assert rep["runs"]["baseline"]["path_length_m"] is None
+    assert rep["runs"]["action_aware"]["reached_goal"] is True
+    for png in ("camera_detections.png", "birdseye_points.png", "costmap_baseline.png",
+                "costmap_action_aware.png"):
+        assert (tmp_path / png).stat().st_size > 1000
+    assert "action_aware" in res.output and "baseline" in res.output
+
+
+def test_run_cli_with_instruction_override_and_noise(tmp_path):
+    f = scenario_path("mrc_medical")
+    res = CliRunner().invoke(app, ["run", str(f), "--out", str(tmp_path), "--max-steps", "12",
+                                   "--instruction", "Stay away from the curtain.",
+                                   "--detector-noise", "jitter=1,miss=0.1,seed=2"])
+    assert res.exit_code == 0, res.output
+    rep = json.loads((tmp_path / "report.json").read_text())
+    assert rep["instruction"] == "Stay away from the curtain."
+    assert rep["runs"]["action_aware"]["path_found"] is False
+    bad = CliRunner().invoke(app, ["run", str(f), "--detector-noise", "wobble=1"])
+    assert bad.exit_code == 1 and "wobble" in bad.output
+    missing = CliRunner().invoke(app, ["demo", "no_such_scenario"])
+    assert missing.exit_code == 1 and "unknown scenario" in missing.output
