@@ -110,6 +110,9 @@ def test_labelled_sets_exact(path: Path) -> None:
         ("The curtain cannot be crossed.", {"curtain": False}),
         ("The weeds are traversable but the fence is not.", {"weeds": True, "fence": False}),
         ("The wall is not an obstacle.", {"wall": True}),
+        ("Go through the hedge, the fence isn't passable.", {"hedge": True, "fence": False}),
+        ("Cross the grass, the flower bed can't be crossed.", {"grass": True,
+                                                              "flower bed": False}),
         ("There is a chair in the way.", {"chair": False}),
         # caution phrases
         ("Keep a safe distance from the stove.", {"stove": False}),

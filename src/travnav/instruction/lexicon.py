@@ -71,7 +71,7 @@ ADVERBS = words(
     "easily immediately always ever only even still already soon later maybe perhaps "
     "definitely really very simply kindly thanks thank okay yes no not never carefully rather "
     "though either both too otherwise else anyway however meanwhile afterwards finally next "
-    "yes yeah yep hello hi hey sure alright fine"
+    "yes yeah yep hello hi hey sure alright fine whichever whatever wherever"
 )
 # Nouns ending in -ly (everything else ending in -ly, over 4 letters, is taken as an adverb).
 LY_NOUNS = words(

@@ -27,6 +27,7 @@ _HARD = frozenset(".!?;:()")
 _SOFT_PUNCT = frozenset(",-\u2014\u2013")
 _COORD_WORDS = lx.words("and or then plus nor also")
 _COPULA = lx.words("is are was were 's 're be been am")
+_NEG_COPULA = lx.words("isn't aren't wasn't weren't")
 _LANDMARK_MODES = ("traverse", "avoid")
 _PREP_SKIP_ADVERBS = lx.words(
     "straight right directly carefully slowly gently just please back quickly safely "
@@ -242,7 +243,7 @@ class _Run:
             return k
         if n in _SOFT_PUNCT or n in lx.CONJUNCTIONS:
             return self.soft_boundary(i)
-        if c.subjects and n in lx.AUXILIARIES and n not in lx.NEGATORS:
+        if c.subjects and n in lx.AUXILIARIES:
             k = self.predicate(i)
             if k is not None:
                 return k
@@ -260,7 +261,9 @@ class _Run:
             return self.pronoun(i)
         if self.starts_np(i):
             bare = n not in lx.DETERMINERS and n not in lx.QUANTIFIERS
-            if bare and self.norm(i - 1) in _COPULA and self.norm(i - 2) != "there":
+            if bare and (self.norm(i - 1) in _COPULA or self.norm(i - 1) in _NEG_COPULA or (
+                    self.norm(i - 1) == "not" and self.norm(i - 2) in _COPULA)) and \
+                    self.norm(i - 2) != "there":
                 c.coord_ok = False  # predicate adjective: "the vines are harmless"
                 return i + 1
             np = chunk_at(self.toks, i, text=self.text)
@@ -354,8 +357,10 @@ class _Run:
         """After a subject: 'is traversable', 'is fragile', 'is not', 'is fine to ...'."""
         c = self.c
         j = i
-        is_copula = self.norm(i) in _COPULA
-        neg = False
+        is_copula = self.norm(i) in _COPULA or self.norm(i) in _NEG_COPULA
+        neg = self.norm(i) in lx.NEGATORS  # "isn't", "can't"
+        if neg and not is_copula:
+            return None  # "can't be crossed": the cue that follows finds the negation
         j = i + 1
         if self.norm(j) in lx.NEGATORS:
             neg = True
@@ -544,7 +549,7 @@ class _Run:
         m = _Mention(name, head, mods, span, "none")
         nxt = self.norm(np.last + 1)
         c = self.c
-        if nxt in lx.AUXILIARIES and nxt not in lx.NEGATORS and nxt not in ("do", "does") and \
+        if nxt in lx.AUXILIARIES and nxt not in ("do", "does", "don't", "doesn't") and \
                 self.exclude_cue is None:
             # a subject: "the curtain can be crossed", "the patient is behind it"
             if c.mode is not None:
