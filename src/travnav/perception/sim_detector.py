@@ -181,9 +181,22 @@ class SimDetector:
         cx, cy = (x0 + x1) / 2.0, (y0 + y1) / 2.0
         w, h = float(x1 - x0 + 1), float(y1 - y0 + 1)
         j = self.noise.jitter
+        mask = mask.copy()
         if j:
-            cx, cy = cx + self._rng.normal(0, j), cy + self._rng.normal(0, j)
+            dx, dy = self._rng.normal(0, j), self._rng.normal(0, j)
+            cx, cy = cx + dx, cy + dy
             w = max(1.0, w + self._rng.normal(0, j))
             h = max(1.0, h + self._rng.normal(0, j))
+            mask = _shift(mask, int(round(dx)), int(round(dy)))  # the mask moves with the box
         return Detection(label=label, cx=float(cx), cy=float(cy), w=float(w), h=float(h),
-                         score=score, mask=mask.copy())
+                         score=score, mask=mask)
+
+
+def _shift(mask: np.ndarray, dx: int, dy: int) -> np.ndarray:
+    """``mask`` moved by (dx, dy) pixels, filling with False."""
+    out = np.zeros_like(mask)
+    H, W = mask.shape
+    ys, yd = (slice(0, H - dy), slice(dy, H)) if dy >= 0 else (slice(-dy, H), slice(0, H + dy))
+    xs, xd = (slice(0, W - dx), slice(dx, W)) if dx >= 0 else (slice(-dx, W), slice(0, W + dx))
+    out[yd, xd] = mask[ys, xs]
+    return out
