@@ -115,6 +115,16 @@ def test_equidistant_matches_cv2_fisheye(k, d, alpha, seed) -> None:
     _check_against(ref.reshape(-1, 2), project(pts_src, cam, T_cam_src), pts_cam, cam)
 
 
+def test_vectorisable_atan_is_within_one_ulp_of_numpy() -> None:
+    from travnav.geometry.projection import atan_nonneg
+
+    x = np.r_[0.0, np.geomspace(1e-12, 1e12, 20000), np.linspace(0, 5, 20001), 0.66,
+              2.414213562373095, np.inf]
+    got = np.array([atan_nonneg(v) for v in x])
+    np.testing.assert_allclose(got, np.arctan(x), rtol=2.3e-16, atol=0)
+    assert np.isnan(atan_nonneg(np.nan))
+
+
 def test_skew_matches_its_formula_on_top_of_cv2() -> None:
     # cv2.projectPoints ignores K[0, 1]; skew adds skew * y_d to u, where y_d = (v - cy) / fy.
     rng = np.random.default_rng(3)

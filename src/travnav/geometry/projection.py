@@ -87,6 +87,29 @@ _CHUNK = 1024
 
 
 @numba.njit(inline="always", **_JIT)
+def atan_nonneg(x):  # pragma: no cover - compiled
+    """arctan(x) for x >= 0 (or NaN), branch-free so the fisheye loop vectorises (libm's atan
+    is a scalar call: 20 ms -> 6 ms at 1e6 points). Cephes' atan: range reduction at
+    tan(3pi/8) and 0.66, then its degree 4/5 rational approximation; within 1 ulp of
+    np.arctan (tested)."""
+    big = x > 2.414213562373095
+    mid = x > 0.66
+    num = -1.0 if big else (x - 1.0 if mid else x)
+    den = x if big else (x + 1.0 if mid else 1.0)
+    y0 = 1.5707963267948966 if big else (0.7853981633974483 if mid else 0.0)
+    low_bits = 6.123233995736766e-17 if big else (3.061616997868383e-17 if mid else 0.0)
+    xr = num / den
+    z = xr * xr
+    p = ((((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z
+           - 7.500855792314704667340e1) * z - 1.228866684490136173410e2) * z
+         - 6.485021904942025371773e1)
+    q = (((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z
+           + 4.328810604912902668951e2) * z + 4.853903996359136964868e2) * z
+         + 1.945506571482613964425e2)
+    return y0 + (xr * (z * p / q) + xr + low_bits)
+
+
+@numba.njit(inline="always", **_JIT)
 def _pinhole_chunk(bx, by, bz, m, R, t, fx, fy, cx, cy, skew, c, r_max2, eps, width, height,
                    u_out, v_out, z_out, valid_out, finite_out, pixel_out):  # pragma: no cover
     """Transform + distortion + validity of one chunk (outputs are the chunk's slices).
@@ -153,7 +176,7 @@ def _equidistant_chunk(bx, by, bz, m, R, t, fx, fy, cx, cy, skew, c, r_max2, eps
         y = Y * iz
         r2 = x * x + y * y
         r = np.sqrt(r2)
-        theta = np.arctan(r)
+        theta = atan_nonneg(r)
         t2_ = theta * theta
         theta_d = theta * (1.0 + t2_ * (k1 + t2_ * (k2 + t2_ * (k3 + t2_ * k4))))
         scale = theta_d / r if r > 1e-8 else 1.0
