@@ -121,3 +121,27 @@ def test_run_cli_with_instruction_override_and_noise(tmp_path):
     assert bad.exit_code == 1 and "wobble" in bad.output
     missing = CliRunner().invoke(app, ["demo", "no_such_scenario"])
     assert missing.exit_code == 1 and "unknown scenario" in missing.output
+
+
+def test_static_map_round_trips_through_map_server_files(tmp_path):
+    # the generated SLAM map saved as map_server PGM/YAML and given back as map.file
+    import yaml
+
+    from travnav.costmap import load_map, save_map
+    from travnav.sim.static_map import generate_static_map
+
+    src = scenario_path("lab_curtain_1")
+    sc = load_scenario(src)
+    cm = generate_static_map(sc)
+    save_map(cm, tmp_path / "lab.yaml")
+    back = load_map(tmp_path / "lab.yaml")
+    np.testing.assert_array_equal(back.data, cm.data)
+    assert (back.origin_x, back.origin_y, back.resolution) == (cm.origin_x, cm.origin_y,
+                                                               cm.resolution)
+    data = yaml.safe_load(src.read_text())
+    data["map"] = {"file": "lab.yaml"}
+    f = tmp_path / "from_file.yaml"
+    f.write_text(yaml.safe_dump(data))
+    run = run_scenario(load_scenario(f), "action_aware", parse_instruction_text(sc.instruction),
+                       max_steps=STEPS)
+    assert run.reached_goal and run.collisions == 0 and run.cleared_solid_cells == 0

@@ -47,6 +47,10 @@ def _run_one(path: Path, out: Path | None, instruction: str | None, noise_text: 
         out.mkdir(parents=True, exist_ok=True)
         (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
         write_figures(out, outcome.runs, outcome.parse.attributes, (sc.goal.x, sc.goal.y))
+        from travnav.costmap import save_map
+        from travnav.sim.static_map import static_map_for
+
+        save_map(static_map_for(sc), out / "static_map.yaml")  # map_server PGM + YAML
     return report
 
 
