@@ -177,6 +177,15 @@ def test_direct_construction_validates() -> None:
         PinholeCamera(1.0, 1.0, 0.0, 0.0, 0.0, 10, 10)  # type: ignore[misc]
 
 
+def test_message_bad_d_is_named() -> None:
+    msg = {"width": 4, "height": 4, "K": [1, 0, 2, 0, 1, 2, 0, 0, 1]}
+    with pytest.raises(ConfigError, match=r"field 'd': must be a list of finite numbers"):
+        PinholeCamera.from_camera_info({**msg, "d": [0.1, float("inf"), 0, 0, 0]})
+    with pytest.raises(ConfigError, match=r"field 'D': plumb_bob takes"):
+        PinholeCamera.from_camera_info({**msg, "D": 0.1})
+    assert PinholeCamera.from_camera_info({**msg, "D": []}).distortion_model == "none"
+
+
 def test_message_missing_k_is_named() -> None:
     with pytest.raises(ConfigError, match=r"camera_info: field 'K': missing"):
         PinholeCamera.from_camera_info({"width": 1, "height": 1})

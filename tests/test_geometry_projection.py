@@ -231,6 +231,7 @@ def test_empty_input() -> None:
         (np.zeros(3), np.eye(4), r"shape \(N, 3\), got \(3,\)"),
         (np.zeros((2, 3), dtype=complex), np.eye(4), "dtype complex"),
         (np.array([["a", "b", "c"]]), np.eye(4), "dtype <U1"),
+        (np.ones((2, 3), dtype=bool), np.eye(4), "dtype bool"),
         (np.zeros((2, 3)), np.eye(3), "T_cam_src must be a 4x4"),
         (np.zeros((2, 3)), np.diag([1.0, 1, 2, 1]), "T_cam_src: upper-left"),
     ],
@@ -258,3 +259,5 @@ def test_from_uv_uses_the_same_rule() -> None:
     np.testing.assert_array_equal(r.valid, [True, False, False, False, True])
     np.testing.assert_array_equal(r.pixel, [2 * W + 1, -1, -1, -1, 479 * W + 639])
     assert r.n_nonfinite == 2
+    with pytest.raises(InputError, match="width must be a positive integer"):
+        Projection.from_uv([1.0], [1.0], [1.0], 0, H)

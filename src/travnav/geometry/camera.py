@@ -265,8 +265,9 @@ def _from_yaml_mapping(data: Mapping[str, Any], src: str, rectified: bool) -> Pi
                           field="distortion_coefficients", value=dist)
     R = _yaml_matrix(data, "rectification_matrix", (3, 3), src, required=False)
     P = _yaml_matrix(data, "projection_matrix", (3, 4), src, required=rectified)
-    return _build(width, height, K, data.get("distortion_model", "plumb_bob" if coeffs else
-                                              "none"), coeffs, R, P, src, rectified,
+    values = _float_list(coeffs, src, "distortion_coefficients.data")
+    model = data.get("distortion_model", "plumb_bob" if any(values) else "none")
+    return _build(width, height, K, model, values, R, P, src, rectified,
                   ("camera_matrix", "distortion_coefficients.data", "rectification_matrix",
                    "projection_matrix"))
 
@@ -275,12 +276,12 @@ def _from_msg_mapping(data: Mapping[str, Any], src: str, rectified: bool) -> Pin
     width = _int_field(data, "width", src)
     height = _int_field(data, "height", src)
     K = _msg_matrix(data, ("K", "k"), (3, 3), src, required=True)
-    coeffs = data.get("D", data.get("d"))
+    d_key = "D" if data.get("D") is not None else "d"
+    values = _float_list(data.get(d_key), src, d_key)
     R = _msg_matrix(data, ("R", "r"), (3, 3), src, required=False)
     P = _msg_matrix(data, ("P", "p"), (3, 4), src, required=rectified)
-    model = data.get("distortion_model", "plumb_bob" if coeffs is not None and len(coeffs) else
-                     "none")
-    return _build(width, height, K, model, coeffs, R, P, src, rectified, ("K", "D", "R", "P"))
+    model = data.get("distortion_model", "plumb_bob" if any(values) else "none")
+    return _build(width, height, K, model, values, R, P, src, rectified, ("K", d_key, "R", "P"))
 
 
 def _build(width: int, height: int, K: np.ndarray, model: object, coeffs: object,
@@ -308,11 +309,9 @@ def _build(width: int, height: int, K: np.ndarray, model: object, coeffs: object
     if K[0, 0] <= 0 or K[1, 1] <= 0:
         raise ConfigError("focal lengths fx, fy must be > 0", source=src, field=k_name,
                           value=K.ravel().tolist())
-    try:
-        return PinholeCamera(K[0, 0], K[1, 1], K[0, 2], K[1, 2], width=width, height=height,
-                             skew=K[0, 1], distortion_model=model_name, D=D)
-    except ConfigError as exc:
-        raise ConfigError(str(exc), source=src) from exc
+    # Every field was checked above, so this cannot raise with a less precise message.
+    return PinholeCamera(K[0, 0], K[1, 1], K[0, 2], K[1, 2], width=width, height=height,
+                         skew=K[0, 1], distortion_model=model_name, D=D)
 
 
 def _monotonic_radius(model: str, D: tuple[float, ...]) -> float:

@@ -60,6 +60,12 @@ class Projection:
                 height: int) -> Projection:
         """A projection from already-projected pixel coordinates (tests, other sensors),
         with validity by the same rule as :func:`project` (finite, depth > eps, in image)."""
+        for name, size in (("width", width), ("height", height)):
+            if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size <= 0:
+                raise InputError(f"Projection.from_uv: {name} must be a positive integer, "
+                                 f"got {size!r}")
+        if int(width) * int(height) >= 2**31:
+            raise InputError(f"image {width}x{height} too large for int32 pixels")
         u, v, depth = (np.asarray(a, dtype=np.float64).ravel() for a in (u, v, depth))
         if not (u.shape == v.shape == depth.shape):
             raise InputError(f"u, v, depth must have the same length, got {u.shape[0]}, "
@@ -222,7 +228,7 @@ def _project_kernel(P, R, t, model, fx, fy, cx, cy, skew, c, r_max2, eps, width,
 
 def as_points(points: object, name: str = "points") -> np.ndarray:
     """``points`` as a C-contiguous float64 (N, 3) array (no copy when it already is one)."""
-    if isinstance(points, np.ndarray) and points.dtype.kind not in "biuf":
+    if isinstance(points, np.ndarray) and points.dtype.kind not in "iuf":
         raise InputError(f"{name} must be a real numeric array, got dtype {points.dtype}")
     try:
         P = np.ascontiguousarray(points, dtype=np.float64)
