@@ -54,9 +54,9 @@ def test_boxes_and_masks_from_the_object_id_image():
     out = det.detect(img, ["curtain", "chair", "table", "wall"])
     assert [d.label for d in out] == ["curtain", "chair"]
     c = out[0]
-    assert c.xyxy == (4.5, 9.5, 84.5, 49.5)
+    assert c.xyxy == (5.0, 10.0, 85.0, 50.0)  # pixel i spans [i, i+1)
     assert c.mask is not None and np.array_equal(c.mask, ids == 0)
-    assert out[1].cx == pytest.approx(91.5) and out[1].w == 8
+    assert out[1].cx == pytest.approx(92.0) and out[1].w == 8
 
 
 def test_detect_refuses_images_it_did_not_observe():

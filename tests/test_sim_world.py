@@ -63,10 +63,11 @@ def test_rendered_pixels_agree_with_pinhole_projection(pose, cam_pose):
             continue
         u, v = proj.u[i], proj.v[i]
         mask = frame.object_ids == i
-        assert mask[int(round(v)), int(round(u))], f"post {i}: projected pixel not on the post"
-        # the post's pixel columns in the projected row are centred on u (within a pixel)
-        cols = np.flatnonzero(mask[int(round(v))])
-        assert abs(cols.mean() - u) < 1.0
+        # geometry's convention: the point lies in pixel (floor(u), floor(v))
+        assert mask[int(np.floor(v)), int(np.floor(u))], f"post {i}: pixel not on the post"
+        # the post's pixels in that row are centred on u (pixel j's centre is j + 0.5)
+        cols = np.flatnonzero(mask[int(np.floor(v))])
+        assert abs(cols.mean() + 0.5 - u) < 0.75
         checked += 1
     assert checked >= 3
 

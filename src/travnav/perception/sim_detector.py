@@ -178,7 +178,9 @@ class SimDetector:
     def _box(self, label: str, mask: np.ndarray, score: float) -> Detection:
         ys, xs = np.nonzero(mask)
         x0, x1, y0, y1 = xs.min(), xs.max(), ys.min(), ys.max()
-        cx, cy = (x0 + x1) / 2.0, (y0 + y1) / 2.0
+        # pixel i spans [i, i+1) (travnav.geometry's convention), so pixels x0..x1 span
+        # [x0, x1 + 1)
+        cx, cy = (x0 + x1 + 1) / 2.0, (y0 + y1 + 1) / 2.0
         w, h = float(x1 - x0 + 1), float(y1 - y0 + 1)
         j = self.noise.jitter
         mask = mask.copy()

@@ -82,13 +82,9 @@ class RunResult:
 
 def parse_instruction_text(text: str, backend: str = "rules") -> ParseResult:
     """Parse once with the instruction stage (its ``rules`` backend by default)."""
-    import travnav.instruction as ins
+    from travnav.instruction import parse_instruction
 
-    if hasattr(ins, "parse_instruction"):
-        return ins.parse_instruction(text, backend=backend)
-    from travnav.instruction.rules import RulesParser  # until the public entry point lands
-
-    return RulesParser().parse(text)
+    return parse_instruction(text, backend=backend)
 
 
 def pinhole_of(sc: Scenario) -> PinholeCamera:

@@ -3,7 +3,8 @@ objects, a pinhole camera rendered with TinyRenderer (RGB, metric depth, per-pix
 and a planar LiDAR cast with ``rayTestBatch``.
 
 The camera's OpenGL matrices are built from the scenario's intrinsics so that rendered pixels
-agree with travnav.geometry's pinhole model (OpenCV convention: pixel centres at integers).
+agree with travnav.geometry's pinhole model and its pixel convention (the one segmentation looks
+up): a projected point (u, v) lies in pixel (floor(u), floor(v)), i.e. pixel i spans [i, i+1).
 """
 
 from __future__ import annotations
@@ -26,9 +27,11 @@ NOTHING = -1
 STRUCTURE = -2
 """Object index of the floor and the room's walls: never a detectable object."""
 
-# TinyRenderer flips rows as (H - 1 - y), a one-pixel vertical offset against the OpenCV
-# convention; measured with sphere markers (see tests/test_sim_world.py).
-_TINY_V_OFFSET = 1.0
+# Offsets (pixels) that put TinyRenderer's pixel i over [i, i+1) of the pinhole model; it
+# samples pixel centres at integer positions and flips rows as (H - 1 - y). Measured with sphere
+# markers: residual under 0.05 px (tests/test_sim_world.py checks within a pixel).
+_TINY_U_OFFSET = -0.5
+_TINY_V_OFFSET = 0.5
 
 
 @dataclass(frozen=True)
@@ -73,7 +76,7 @@ def opengl_projection(cam: Camera) -> np.ndarray:
     """4x4 OpenGL projection matching the pinhole intrinsics (row-major)."""
     W, H, n, f = cam.width, cam.height, cam.near, cam.far
     return np.array([
-        [2 * cam.fx / W, 0.0, 1 - 2 * cam.cx / W, 0.0],
+        [2 * cam.fx / W, 0.0, 1 - 2 * (cam.cx + _TINY_U_OFFSET) / W, 0.0],
         [0.0, 2 * cam.fy / H, 2 * (cam.cy + _TINY_V_OFFSET) / H - 1, 0.0],
         [0.0, 0.0, -(f + n) / (f - n), -2 * f * n / (f - n)],
         [0.0, 0.0, -1.0, 0.0],
