@@ -3,6 +3,8 @@ rules, the box pixel convention, decided_by, and bad input."""
 
 from __future__ import annotations
 
+from unittest.mock import patch
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -12,7 +14,7 @@ from travnav.errors import InputError
 from travnav.geometry import PinholeCamera, Projection, project
 from travnav.instruction.types import Landmark, ParseResult
 from travnav.perception.types import Detection
-from travnav.segmentation import Segmentation, SegmentationOptions, segment
+from travnav.segmentation import Segmentation, SegmentationOptions, rule, segment
 
 W, H = 64, 48
 
@@ -57,9 +59,21 @@ detection = st.builds(Detection, label=st.sampled_from(["curtain", "chair", "doo
                       score=st.sampled_from([0.3, 0.5, 0.9]))
 
 
-@settings(max_examples=150, deadline=None)
-@given(st.lists(detection, max_size=8), st.booleans(), st.integers(0, 2**32 - 1))
-def test_matches_naive_reference(dets, door_traversable, seed) -> None:
+# segment() picks a kernel by cost: the per-pixel lookup table, or for few points x boxes a
+# direct test. Both must give the reference's answer.
+KERNELS = {"lookup_table": -1.0, "direct": float("inf")}
+
+
+@pytest.mark.parametrize("kernel", list(KERNELS))
+@settings(max_examples=100, deadline=None)
+@given(dets=st.lists(detection, max_size=8), door_traversable=st.booleans(),
+       seed=st.integers(0, 2**32 - 1))
+def test_matches_naive_reference(kernel, dets, door_traversable, seed) -> None:
+    with patch.object(rule, "_DIRECT_MAX_WORK", KERNELS[kernel]):
+        _check_reference(dets, door_traversable, seed)
+
+
+def _check_reference(dets, door_traversable, seed) -> None:
     rng = np.random.default_rng(seed)
     n = 300
     u = rng.uniform(-10, W + 10, n)
@@ -207,8 +221,10 @@ def test_bad_arguments() -> None:
         segment(broken, det, {})
     outside = Projection(proj.u, proj.v, proj.depth, proj.valid, proj.finite, 0,
                          np.array([W * H + 5], dtype=np.int32), W, H)
-    with pytest.raises(InputError, match="1 indices outside the 64x48 image"):
-        segment(outside, det, {})
+    for work in KERNELS.values():
+        with (patch.object(rule, "_DIRECT_MAX_WORK", work),
+              pytest.raises(InputError, match="1 indices outside the 64x48 image")):
+            segment(outside, det, {})
 
 
 mask_st = st.integers(0, 2**32 - 1).map(
@@ -220,7 +236,7 @@ mask_st = st.integers(0, 2**32 - 1).map(
                           st.floats(0, W), st.floats(0, H), st.floats(1, 40), mask_st),
                 max_size=5),
        st.integers(0, 2**32 - 1))
-def test_mask_mode_matches_reference(specs, seed) -> None:
+def test_mask_mode_matches_reference(specs, seed) -> None:  # masks: lookup table kernel
     dets = [Detection(lbl, cx, cy, w, w, mask=m if has else None)
             for lbl, has, cx, cy, w, m in specs]
     rng = np.random.default_rng(seed)

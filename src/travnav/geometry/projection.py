@@ -128,6 +128,7 @@ def _pinhole_chunk(bx, by, bz, m, R, t, fx, fy, cx, cy, skew, c, r_max2, eps, wi
     r20, r21, r22 = R[2, 0], R[2, 1], R[2, 2]
     t0, t1, t2 = t[0], t[1], t[2]
     k1, k2, p1, p2, k3, k4, k5, k6 = c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]
+    rational = (k4 != 0.0) | (k5 != 0.0) | (k6 != 0.0)
     fw = np.float64(width)
     fh = np.float64(height)
     for j in range(m):
@@ -142,7 +143,10 @@ def _pinhole_chunk(bx, by, bz, m, R, t, fx, fy, cx, cy, skew, c, r_max2, eps, wi
         y = Y * iz
         r2 = x * x + y * y
         num = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
-        radial = num / (1.0 + r2 * (k4 + r2 * (k5 + r2 * k6)))
+        if rational:  # noqa: SIM108 - loop-invariant branch LLVM unswitches: saves a division
+            radial = num / (1.0 + r2 * (k4 + r2 * (k5 + r2 * k6)))
+        else:
+            radial = num
         a1 = 2.0 * x * y
         xd = x * radial + p1 * a1 + p2 * (r2 + 2.0 * x * x)
         yd = y * radial + p1 * (r2 + 2.0 * y * y) + p2 * a1

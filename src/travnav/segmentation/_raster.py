@@ -82,3 +82,39 @@ def segment_kernel(pixel, finite, order, traversable, x0, x1, y0, y1, is_mask, m
     decided = np.empty(n, dtype=np.int32)
     n_bad = _classify(pixel, finite, lut, trav, untrav, decided)
     return trav, untrav, decided, n_bad
+
+
+@numba.njit(cache=True, nogil=True)
+def direct_kernel(pixel, finite, order, traversable, x0, x1, y0, y1,
+                  width, height):  # pragma: no cover - compiled
+    """Same result as :func:`segment_kernel` for boxes only, testing each valid point against
+    each box: O(N x M) but no lookup table to fill, so it wins for small scans (a 720-beam
+    2D scan touches 720 pixels, the table has width x height)."""
+    n = pixel.shape[0]
+    npix = width * height
+    trav = np.empty(n, dtype=np.bool_)
+    untrav = np.empty(n, dtype=np.bool_)
+    decided = np.empty(n, dtype=np.int32)
+    n_bad = 0
+    for i in range(n):
+        p = pixel[i]
+        best_trav = -1
+        best_untrav = -1
+        if p >= npix or p < -1:
+            n_bad += 1
+        elif p >= 0:
+            px = p % width
+            py = p // width
+            for k in range(order.shape[0]):
+                d = order[k]
+                if x0[d] <= px < x1[d] and y0[d] <= py < y1[d]:
+                    if not traversable[d]:
+                        best_untrav = d
+                        break
+                    if best_trav < 0:
+                        best_trav = d
+        is_trav = best_untrav < 0 and best_trav >= 0
+        trav[i] = is_trav
+        untrav[i] = finite[i] and not is_trav
+        decided[i] = best_untrav if best_untrav >= 0 else best_trav
+    return trav, untrav, decided, n_bad

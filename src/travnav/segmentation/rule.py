@@ -30,7 +30,7 @@ import numpy as np
 from travnav.errors import InputError
 from travnav.geometry.projection import Projection
 from travnav.perception.types import Detection
-from travnav.segmentation._raster import segment_kernel
+from travnav.segmentation._raster import direct_kernel, segment_kernel
 from travnav.segmentation.depth_gate import depth_gate
 
 
@@ -264,12 +264,24 @@ def segment(projection: Projection, detections: Sequence[Detection],
                         projection.pixel, regions)
 
 
+#: Use the direct point x box test instead of the lookup table when points x boxes is at
+#: most this fraction of the image's pixels (filling the table costs ~1 pass over pixels).
+_DIRECT_MAX_WORK = 0.25
+
+
 def _run(projection: Projection, regions: _Regions,
          order: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    trav, untrav, decided, n_bad = segment_kernel(
-        projection.pixel, projection.finite, order, regions.traversable, regions.x0,
-        regions.x1, regions.y0, regions.y1, regions.is_mask, regions.mask_pix,
-        regions.mask_off, projection.width, projection.height)
+    n, m = projection.pixel.shape[0], order.shape[0]
+    npix = projection.width * projection.height
+    if not regions.is_mask.any() and n * m <= _DIRECT_MAX_WORK * npix:
+        trav, untrav, decided, n_bad = direct_kernel(
+            projection.pixel, projection.finite, order, regions.traversable, regions.x0,
+            regions.x1, regions.y0, regions.y1, projection.width, projection.height)
+    else:
+        trav, untrav, decided, n_bad = segment_kernel(
+            projection.pixel, projection.finite, order, regions.traversable, regions.x0,
+            regions.x1, regions.y0, regions.y1, regions.is_mask, regions.mask_pix,
+            regions.mask_off, projection.width, projection.height)
     if n_bad:
         raise InputError(f"projection.pixel holds {n_bad} indices outside the "
                          f"{projection.width}x{projection.height} image")
