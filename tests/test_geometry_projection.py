@@ -218,6 +218,24 @@ def test_many_points_cross_chunk_boundaries() -> None:
     np.testing.assert_allclose(p.u[ok], u[ok], atol=1e-9)
 
 
+@pytest.mark.parametrize("model", ["plumb_bob", "equidistant"])
+def test_threaded_path_equals_the_serial_one(monkeypatch, model: str) -> None:
+    # Above PARALLEL_MIN_POINTS the chunks are split over threads; results must not change.
+    import travnav.geometry.projection as projection
+
+    rng = np.random.default_rng(1)
+    D = (0.05, -0.01, 0.001, -0.001, 0.0) if model == "plumb_bob" else (0.02, 0.01, 0.0, 0.0)
+    cam = PinholeCamera(300, 310, 320, 240, width=W, height=H, distortion_model=model, D=D)
+    pts = rng.normal(size=(70_001, 3)) * [3, 3, 5]
+    pts[::997] = np.nan
+    threaded = project(pts, cam, np.eye(4))
+    monkeypatch.setattr(projection, "PARALLEL_MIN_POINTS", 10**12)
+    serial = project(pts, cam, np.eye(4))
+    for name in ("u", "v", "depth", "valid", "finite", "pixel"):
+        np.testing.assert_array_equal(getattr(threaded, name), getattr(serial, name))
+    assert threaded.n_nonfinite == serial.n_nonfinite == len(pts[::997])
+
+
 def test_empty_input() -> None:
     cam = PinholeCamera(100, 100, 50, 50, width=100, height=100)
     p = project(np.zeros((0, 3)), cam, np.eye(4))

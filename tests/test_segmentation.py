@@ -248,3 +248,24 @@ def test_mask_mode_matches_reference(specs, seed) -> None:  # masks: lookup tabl
     np.testing.assert_array_equal(seg.traversable, trav)
     np.testing.assert_array_equal(seg.untraversable, untrav)
     np.testing.assert_array_equal(seg.decided_by, decided)
+
+
+def test_threaded_classification_equals_the_serial_one(monkeypatch) -> None:
+    # Above PARALLEL_MIN_POINTS the lookup runs on numba's threads; results must not change.
+    from travnav.segmentation import _raster
+
+    rng = np.random.default_rng(3)
+    n = 100_003
+    u, v = rng.uniform(-20, 660, n), rng.uniform(-20, 500, n)
+    depth = rng.uniform(-1, 10, n)
+    u[::101] = np.nan
+    proj = Projection.from_uv(u, v, depth, 640, 480)
+    dets = [Detection("curtain", 300, 240, 200, 300), Detection("chair", 350, 300, 80, 80),
+            Detection("grass", 100, 400, 150, 100)]
+    attrs = {"curtain": True, "chair": False, "grass": True}
+    threaded = segment(proj, dets, attrs)
+    monkeypatch.setattr(_raster, "PARALLEL_MIN_POINTS", 10**12)
+    serial = segment(proj, dets, attrs)
+    for name in ("traversable", "untraversable", "decided_by"):
+        np.testing.assert_array_equal(getattr(threaded, name), getattr(serial, name))
+    assert threaded.n_traversable == serial.n_traversable > 0

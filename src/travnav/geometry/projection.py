@@ -90,6 +90,9 @@ class Projection:
 #   written through slices indexed from 0 so numba's negative-index wraparound can't block it.
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy", "fastmath": {"contract"}}
 _CHUNK = 1024
+#: From this many points on, :func:`project` splits the work over numba's threads
+#: (``NUMBA_NUM_THREADS``); below it thread start-up costs more than it saves.
+PARALLEL_MIN_POINTS = 65536
 
 
 @numba.njit(inline="always", **_JIT)
@@ -205,14 +208,14 @@ def _equidistant_chunk(bx, by, bz, m, R, t, fx, fy, cx, cy, skew, c, r_max2, eps
 
 
 @numba.njit(**_JIT)
-def _project_kernel(P, R, t, model, fx, fy, cx, cy, skew, c, r_max2, eps, width, height,
-                    u, v, z, valid, finite, pixel):  # pragma: no cover - compiled
-    """Chunked driver: transpose a chunk of P into contiguous buffers, then project it."""
+def _project_chunks(P, c0, c1, R, t, model, fx, fy, cx, cy, skew, c, r_max2, eps, width,
+                    height, u, v, z, valid, finite, pixel):  # pragma: no cover - compiled
+    """Project chunks [c0, c1): transpose each chunk of P into contiguous buffers first."""
     n = P.shape[0]
     bx = np.empty(_CHUNK)
     by = np.empty(_CHUNK)
     bz = np.empty(_CHUNK)
-    for ci in range((n + _CHUNK - 1) // _CHUNK):
+    for ci in range(c0, c1):
         s = ci * _CHUNK
         m = min(_CHUNK, n - s)
         Pc = P[s:s + m]
@@ -228,6 +231,28 @@ def _project_kernel(P, R, t, model, fx, fy, cx, cy, skew, c, r_max2, eps, width,
         else:
             _pinhole_chunk(bx, by, bz, m, R, t, fx, fy, cx, cy, skew, c, r_max2, eps, width,
                            height, u[s:e], v[s:e], z[s:e], valid[s:e], finite[s:e], pixel[s:e])
+
+
+@numba.njit(**_JIT)
+def _project_kernel(P, R, t, model, fx, fy, cx, cy, skew, c, r_max2, eps, width, height,
+                    u, v, z, valid, finite, pixel):  # pragma: no cover - compiled
+    """Serial driver over all chunks."""
+    n_chunks = (P.shape[0] + _CHUNK - 1) // _CHUNK
+    _project_chunks(P, 0, n_chunks, R, t, model, fx, fy, cx, cy, skew, c, r_max2, eps, width,
+                    height, u, v, z, valid, finite, pixel)
+
+
+@numba.njit(parallel=True, **_JIT)
+def _project_kernel_parallel(P, R, t, model, fx, fy, cx, cy, skew, c, r_max2, eps, width,
+                             height, u, v, z, valid, finite, pixel,
+                             n_blocks):  # pragma: no cover - compiled
+    """Threaded driver: ``n_blocks`` blocks of chunks, one per thread."""
+    n_chunks = (P.shape[0] + _CHUNK - 1) // _CHUNK
+    per = (n_chunks + n_blocks - 1) // n_blocks
+    for b in numba.prange(n_blocks):
+        _project_chunks(P, min(b * per, n_chunks), min((b + 1) * per, n_chunks), R, t, model,
+                        fx, fy, cx, cy, skew, c, r_max2, eps, width, height, u, v, z, valid,
+                        finite, pixel)
 
 
 def as_points(points: object, name: str = "points") -> np.ndarray:
@@ -265,9 +290,13 @@ def project(points: np.ndarray, camera: PinholeCamera, T_cam_src: np.ndarray) ->
     finite = np.empty(n, dtype=np.bool_)
     pixel = np.empty(n, dtype=np.int32)
     r_max2 = camera.max_radius ** 2
-    _project_kernel(P, np.ascontiguousarray(T[:3, :3]), np.ascontiguousarray(T[:3, 3]),
-                    camera.model_code, camera.fx, camera.fy, camera.cx, camera.cy, camera.skew,
-                    camera.coefficients8, r_max2, DEPTH_EPS, camera.width, camera.height,
-                    u, v, z, valid, finite, pixel)
+    args = (P, np.ascontiguousarray(T[:3, :3]), np.ascontiguousarray(T[:3, 3]),
+            camera.model_code, camera.fx, camera.fy, camera.cx, camera.cy, camera.skew,
+            camera.coefficients8, r_max2, DEPTH_EPS, camera.width, camera.height,
+            u, v, z, valid, finite, pixel)
+    if n >= PARALLEL_MIN_POINTS and numba.get_num_threads() > 1:
+        _project_kernel_parallel(*args, numba.get_num_threads())
+    else:
+        _project_kernel(*args)
     n_bad = n - int(np.count_nonzero(finite))
     return Projection(u, v, z, valid, finite, n_bad, pixel, camera.width, camera.height)

@@ -29,7 +29,8 @@ class Detection:
     @property
     def xyxy(self) -> tuple[float, float, float, float]:
         """Box corners (x_min, y_min, x_max, y_max) in pixels."""
-        return (self.cx - self.w / 2, self.cy - self.h / 2, self.cx + self.w / 2, self.cy + self.h / 2)
+        half_w, half_h = self.w / 2, self.h / 2
+        return (self.cx - half_w, self.cy - half_h, self.cx + half_w, self.cy + half_h)
 
 
 @runtime_checkable

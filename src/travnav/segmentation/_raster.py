@@ -70,9 +70,28 @@ def _classify(pixel, finite, lut, trav_out, untrav_out, decided_out):  # pragma:
     return n_bad
 
 
-@numba.njit(cache=True, nogil=True)
+#: From this many points on, classification is split over numba's threads.
+PARALLEL_MIN_POINTS = 65536
+_BLOCK = 16384
+
+
+@numba.njit(cache=True, nogil=True, parallel=True)
+def _classify_parallel(pixel, finite, lut, trav_out, untrav_out,
+                       decided_out):  # pragma: no cover - compiled
+    """:func:`_classify` over blocks of points on numba's threads (same results)."""
+    n = pixel.shape[0]
+    n_blocks = (n + _BLOCK - 1) // _BLOCK
+    n_bad = 0
+    for b in numba.prange(n_blocks):
+        s = b * _BLOCK
+        e = min(n, s + _BLOCK)
+        n_bad += _classify(pixel[s:e], finite[s:e], lut, trav_out[s:e], untrav_out[s:e],
+                           decided_out[s:e])
+    return n_bad
+
+
 def segment_kernel(pixel, finite, order, traversable, x0, x1, y0, y1, is_mask, mask_pix,
-                   mask_off, width, height):  # pragma: no cover - compiled
+                   mask_off, width, height):
     """Rasterise, then classify: (traversable, untraversable, decided_by, n_bad_pixels)."""
     lut = _rasterise(order, traversable, x0, x1, y0, y1, is_mask, mask_pix, mask_off, width,
                      height)
@@ -80,8 +99,11 @@ def segment_kernel(pixel, finite, order, traversable, x0, x1, y0, y1, is_mask, m
     trav = np.empty(n, dtype=np.bool_)
     untrav = np.empty(n, dtype=np.bool_)
     decided = np.empty(n, dtype=np.int32)
-    n_bad = _classify(pixel, finite, lut, trav, untrav, decided)
-    return trav, untrav, decided, n_bad
+    if n >= PARALLEL_MIN_POINTS and numba.get_num_threads() > 1:
+        n_bad = _classify_parallel(pixel, finite, lut, trav, untrav, decided)
+    else:
+        n_bad = _classify(pixel, finite, lut, trav, untrav, decided)
+    return trav, untrav, decided, int(n_bad)
 
 
 @numba.njit(cache=True, nogil=True)

@@ -87,11 +87,16 @@ def raytrace_line(grid: np.ndarray, value: np.uint8, x0: int, y0: int, x1: int, 
 
 
 @njit(cache=True)
-def _clear_and_mark(grid: np.ndarray, origin: np.ndarray, points: np.ndarray,
-                    mark: np.ndarray, map_ox: float, map_oy: float, res: float,
-                    raytrace_min: float, raytrace_max: float,
+def _clear_and_mark(grid: np.ndarray, seen: np.ndarray, generation: int, origin: np.ndarray,
+                    points: np.ndarray, mark: np.ndarray, map_ox: float, map_oy: float,
+                    res: float, raytrace_min: float, raytrace_max: float,
                     obstacle_min: float, obstacle_max: float, bb: np.ndarray) -> int:
-    """Clear along every beam, then mark the ``mark`` points. Returns the cells marked."""
+    """Clear along every beam, then mark the ``mark`` points. Returns the points marked.
+
+    nav2's raytrace depends only on the origin cell and the (clipped) end cell, so beams
+    ending in a cell already traced this update are skipped (``seen[cell] == generation``):
+    exactly the same cells, far less work on dense 3D clouds whose rings share cells.
+    """
     size_y, size_x = grid.shape
     ox = origin[0]
     oy = origin[1]
@@ -130,6 +135,9 @@ def _clear_and_mark(grid: np.ndarray, origin: np.ndarray, points: np.ndarray,
             y1 = int(math.floor((wy - map_oy) / res))
             if not (0 <= x1 < size_x and 0 <= y1 < size_y):
                 continue
+            if seen[y1, x1] == generation:
+                continue
+            seen[y1, x1] = generation
             raytrace_line(grid, _FREE, x0, y0, x1, y1, cell_rt_max, cell_rt_min, bb)
     marked = 0
     max_sq = obstacle_max * obstacle_max
@@ -171,6 +179,8 @@ class ObstacleLayer(Layer):
                  obstacle_max_range: float = 2.5, raytrace_min_range: float = 0.0,
                  raytrace_max_range: float = 3.0) -> None:
         self.grid = np.full((size_y, size_x), NO_INFORMATION, dtype=COST_DTYPE)
+        self._seen = np.zeros((size_y, size_x), dtype=np.uint8)
+        self._generation = 0
         self.resolution = resolution
         self.origin_x = origin_x
         self.origin_y = origin_y
@@ -185,8 +195,13 @@ class ObstacleLayer(Layer):
             return bounds
         bb = np.array([2**62, 2**62, -(2**62), -(2**62)], dtype=np.int64)
         mark = observation.hit & ~observation.traversable
+        self._generation += 1
+        if self._generation > 255:  # uint8 generations: start over
+            self._seen[:] = 0
+            self._generation = 1
         self.last_marked = _clear_and_mark(
-            self.grid, observation.origin, observation.points, mark, self.origin_x,
+            self.grid, self._seen, self._generation, observation.origin, observation.points,
+            mark, self.origin_x,
             self.origin_y, self.resolution, self.raytrace_min_range, self.raytrace_max_range,
             self.obstacle_min_range, self.obstacle_max_range, bb)
         return bounds.union(Bounds(int(bb[0]), int(bb[1]), int(bb[2]), int(bb[3])))
