@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from travnav.errors import InputError
 from travnav.geometry import (
     DEPTH_EPS,
+    PIXEL_CENTRE_OFFSET,
     PinholeCamera,
     Projection,
     apply_transform,
@@ -44,7 +45,9 @@ def _rvec_tvec(T: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def _check_against(reference_uv: np.ndarray, proj: Projection, pts_cam: np.ndarray,
                    cam: PinholeCamera) -> None:
     """Every point valid by the independent rule projects to OpenCV's pixel, and valid is
-    exactly that rule."""
+    exactly that rule. OpenCV puts pixel centres at integers, travnav's box coordinates at
+    i + 0.5: the reference is shifted by PIXEL_CENTRE_OFFSET."""
+    reference_uv = reference_uv + PIXEL_CENTRE_OFFSET
     r = np.hypot(pts_cam[:, 0] / pts_cam[:, 2], pts_cam[:, 1] / pts_cam[:, 2])
     u_ref, v_ref = reference_uv[:, 0], reference_uv[:, 1]
     expected = ((pts_cam[:, 2] > DEPTH_EPS) & (r <= cam.max_radius) & (u_ref >= 0)
@@ -138,14 +141,16 @@ def test_skew_matches_its_formula_on_top_of_cv2() -> None:
                                np.array(d))
     ref = ref.reshape(-1, 2)
     got = project(pts, cam, np.eye(4))
-    np.testing.assert_allclose(got.u, ref[:, 0] + 3.0 * (ref[:, 1] - 240) / 480, atol=TOL_PX)
-    np.testing.assert_allclose(got.v, ref[:, 1], atol=TOL_PX)
+    u_cv, v_cv = got.u - PIXEL_CENTRE_OFFSET, got.v - PIXEL_CENTRE_OFFSET
+    np.testing.assert_allclose(u_cv, ref[:, 0] + 3.0 * (ref[:, 1] - 240) / 480, atol=TOL_PX)
+    np.testing.assert_allclose(v_cv, ref[:, 1], atol=TOL_PX)
 
 
 def test_no_distortion_is_plain_pinhole() -> None:
     cam = PinholeCamera(100, 200, 50, 40, width=100, height=80)
     p = project(np.array([[1.0, -0.5, 4.0]]), cam, np.eye(4))
-    assert (p.u[0], p.v[0], p.depth[0]) == (75.0, 15.0, 4.0)
+    # fx * x / z + cx = 75 in OpenCV's convention (pixel centres at integers): 75.5 here.
+    assert (p.u[0], p.v[0], p.depth[0]) == (75.5, 15.5, 4.0)
     assert p.valid[0] and p.pixel[0] == 15 * 100 + 75
 
 
@@ -160,7 +165,8 @@ def test_behind_camera_and_at_the_camera_plane_are_not_valid() -> None:
 
 
 def test_image_bounds_are_half_open() -> None:
-    cam = PinholeCamera(100, 100, 0, 0, width=10, height=5)
+    # cx = cy = -0.5 cancels the pixel-centre offset, so box coordinates u = 100 * x / z.
+    cam = PinholeCamera(100, 100, -0.5, -0.5, width=10, height=5)
     u = np.array([0.0, 9.999, 10.0, -1e-9, 5.0, 5.0])
     v = np.array([0.0, 4.999, 1.0, 1.0, 5.0, -0.0])
     p = project(np.c_[u / 100, v / 100, np.ones(6)], cam, np.eye(4))
@@ -211,8 +217,8 @@ def test_many_points_cross_chunk_boundaries() -> None:
     pts = rng.normal(size=(5001, 3)) * [3, 3, 5]
     p = project(pts, cam, np.eye(4))
     with np.errstate(divide="ignore", invalid="ignore"):
-        u = 300 * pts[:, 0] / pts[:, 2] + 320
-        v = 310 * pts[:, 1] / pts[:, 2] + 240
+        u = 300 * pts[:, 0] / pts[:, 2] + 320 + PIXEL_CENTRE_OFFSET
+        v = 310 * pts[:, 1] / pts[:, 2] + 240 + PIXEL_CENTRE_OFFSET
     ok = (pts[:, 2] > DEPTH_EPS) & (u >= 0) & (u < W) & (v >= 0) & (v < H)
     np.testing.assert_array_equal(p.valid, ok)
     np.testing.assert_allclose(p.u[ok], u[ok], atol=1e-9)

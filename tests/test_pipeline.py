@@ -15,7 +15,8 @@ from travnav.instruction.types import Landmark, ParseResult
 from travnav.perception.types import Detection
 from travnav.pipeline import FramePipeline
 
-CAM = PinholeCamera(fx=100.0, fy=100.0, cx=50.0, cy=50.0, width=100, height=100)
+# Centred camera_info intrinsics (OpenCV: pixel centres at integers): box u = 50 at the axis.
+CAM = PinholeCamera(fx=100.0, fy=100.0, cx=49.5, cy=49.5, width=100, height=100)
 PARSE = ParseResult("go through the curtain and watch out for the chair",
                     (Landmark("curtain", True), Landmark("chair", False)))
 

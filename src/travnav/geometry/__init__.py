@@ -1,7 +1,13 @@
 """travnav.geometry: the camera model, rigid transforms and LiDAR -> image projection."""
 
 from travnav.geometry.camera import DISTORTION_SIZES, PinholeCamera
-from travnav.geometry.projection import DEPTH_EPS, Projection, as_points, project
+from travnav.geometry.projection import (
+    DEPTH_EPS,
+    PIXEL_CENTRE_OFFSET,
+    Projection,
+    as_points,
+    project,
+)
 from travnav.geometry.transforms import (
     T_BODY_FROM_OPTICAL,
     T_OPTICAL_FROM_BODY,
@@ -17,6 +23,7 @@ from travnav.geometry.transforms import (
 __all__ = [
     "DEPTH_EPS",
     "DISTORTION_SIZES",
+    "PIXEL_CENTRE_OFFSET",
     "T_BODY_FROM_OPTICAL",
     "T_OPTICAL_FROM_BODY",
     "PinholeCamera",

@@ -7,9 +7,13 @@ transform, divide, distort, and validity/pixel index in a single read of the poi
 Validity: a point is ``valid`` iff all three coordinates are finite, its optical depth
 ``z > DEPTH_EPS`` (1e-6 m; points at or behind the camera plane have no image), its normalised
 radius is within :attr:`PinholeCamera.max_radius` (the distortion is monotonic there), and it
-lands inside the image, ``0 <= u < width`` and ``0 <= v < height``. Pixel ``(i, j)`` covers
-``[i, i+1) x [j, j+1)``, so a valid point's pixel is ``(floor(u), floor(v))``.
-(OpenCV puts pixel centres at integers; the half-pixel difference is far below box accuracy.)
+lands inside the image, ``0 <= u < width`` and ``0 <= v < height``.
+
+Image coordinates: ``u, v`` are in the continuous frame detectors report boxes in (Grounding
+DINO's boxes scaled by the image size, torchvision, PIL): pixel ``(i, j)`` covers
+``[i, i+1) x [j, j+1)``, so a valid point's pixel is ``(floor(u), floor(v))``. ROS
+camera_info and OpenCV put pixel *centres* at integers, so ``u = u_opencv + 0.5`` (and
+likewise v): :data:`PIXEL_CENTRE_OFFSET`, added to cx and cy here, once.
 """
 
 from __future__ import annotations
@@ -25,6 +29,8 @@ from travnav.geometry.transforms import check_transform
 
 #: Smallest optical depth (m) a point must exceed to be projected.
 DEPTH_EPS = 1e-6
+#: OpenCV/ROS pixel centres are at integers, box coordinates' at i + 0.5.
+PIXEL_CENTRE_OFFSET = 0.5
 
 
 @dataclass(frozen=True)
@@ -275,6 +281,7 @@ def project(points: np.ndarray, camera: PinholeCamera, T_cam_src: np.ndarray) ->
     ``T_cam_src`` maps source coordinates to the camera's optical frame (z forward, x right,
     y down); build it with :func:`travnav.geometry.camera_extrinsic` from a REP-103 mount
     pose. Non-finite points are kept in place (not valid, ``finite`` False) and counted.
+    ``u, v`` are box coordinates: OpenCV's ``projectPoints`` + :data:`PIXEL_CENTRE_OFFSET`.
     """
     if not isinstance(camera, PinholeCamera):
         raise InputError(f"camera must be a PinholeCamera, got {type(camera).__name__}")
@@ -291,7 +298,8 @@ def project(points: np.ndarray, camera: PinholeCamera, T_cam_src: np.ndarray) ->
     pixel = np.empty(n, dtype=np.int32)
     r_max2 = camera.max_radius ** 2
     args = (P, np.ascontiguousarray(T[:3, :3]), np.ascontiguousarray(T[:3, 3]),
-            camera.model_code, camera.fx, camera.fy, camera.cx, camera.cy, camera.skew,
+            camera.model_code, camera.fx, camera.fy, camera.cx + PIXEL_CENTRE_OFFSET,
+            camera.cy + PIXEL_CENTRE_OFFSET, camera.skew,
             camera.coefficients8, r_max2, DEPTH_EPS, camera.width, camera.height,
             u, v, z, valid, finite, pixel)
     if n >= PARALLEL_MIN_POINTS and numba.get_num_threads() > 1:

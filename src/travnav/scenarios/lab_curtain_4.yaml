@@ -22,7 +22,7 @@ robot:
 sensors:
   lidar: {height: 0.3, fov: 1.5, beams: 360, min_range: 0.1, max_range: 10.0, noise_std: 0.002,
           seed: 1}
-  camera: {fx: 160.0, fy: 160.0, cx: 160.0, cy: 120.0, width: 320, height: 240,
+  camera: {fx: 160.0, fy: 160.0, cx: 159.5, cy: 119.5, width: 320, height: 240,
            pose: {xyz: [0.0, 0.0, 0.32], rpy: [0.0, 0.0, 0.0]}}
 goal: {x: 3.6, y: 4.3, tolerance: 0.3}
 instruction: Go through the curtain and watch out the chair.

@@ -20,6 +20,7 @@ import pybullet as p
 from PIL import Image
 
 from travnav.errors import BackendError
+from travnav.geometry import PIXEL_CENTRE_OFFSET
 from travnav.sim.scenario import T_OPTICAL_FROM_BODY, Camera, Scenario, WorldObject
 
 NOTHING = -1
@@ -27,9 +28,10 @@ NOTHING = -1
 STRUCTURE = -2
 """Object index of the floor and the room's walls: never a detectable object."""
 
-# Offsets (pixels) that put TinyRenderer's pixel i over [i, i+1) of the pinhole model; it
-# samples pixel centres at integer positions and flips rows as (H - 1 - y). Measured with sphere
-# markers: residual under 0.05 px (tests/test_sim_world.py checks within a pixel).
+# Offsets (pixels) that put TinyRenderer's pixel i over [i, i+1) of travnav's box coordinates
+# (camera_info cx + PIXEL_CENTRE_OFFSET); it samples pixel centres at integer positions and
+# flips rows as (H - 1 - y). Measured with sphere markers: residual under 0.05 px
+# (tests/test_sim_world.py checks within a pixel).
 _TINY_U_OFFSET = -0.5
 _TINY_V_OFFSET = 0.5
 
@@ -75,9 +77,10 @@ def base_transform(x: float, y: float, yaw: float) -> np.ndarray:
 def opengl_projection(cam: Camera) -> np.ndarray:
     """4x4 OpenGL projection matching the pinhole intrinsics (row-major)."""
     W, H, n, f = cam.width, cam.height, cam.near, cam.far
+    cx, cy = cam.cx + PIXEL_CENTRE_OFFSET, cam.cy + PIXEL_CENTRE_OFFSET
     return np.array([
-        [2 * cam.fx / W, 0.0, 1 - 2 * (cam.cx + _TINY_U_OFFSET) / W, 0.0],
-        [0.0, 2 * cam.fy / H, 2 * (cam.cy + _TINY_V_OFFSET) / H - 1, 0.0],
+        [2 * cam.fx / W, 0.0, 1 - 2 * (cx + _TINY_U_OFFSET) / W, 0.0],
+        [0.0, 2 * cam.fy / H, 2 * (cy + _TINY_V_OFFSET) / H - 1, 0.0],
         [0.0, 0.0, -(f + n) / (f - n), -2 * f * n / (f - n)],
         [0.0, 0.0, -1.0, 0.0],
     ])
