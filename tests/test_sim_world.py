@@ -10,8 +10,7 @@ import numpy as np
 import pytest
 
 from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE, NO_INFORMATION
-from travnav.geometry import T_OPTICAL_FROM_BODY, PinholeCamera, apply_transform, project
-from travnav.sim.scenario import T_OPTICAL_FROM_BODY as SIM_T_OPT
+from travnav.geometry import PinholeCamera, apply_transform, project
 from travnav.sim.scenario import parse_scenario
 from travnav.sim.static_map import generate_static_map, solid_mask
 from travnav.sim.world import NOTHING, STRUCTURE, SimWorld
@@ -32,10 +31,6 @@ def _cube(x, y, z_top=0.5, s=0.06, name="marker"):
     # a small box standing on the floor: its top face centre is at height z_top
     return {"name": name, "shape": "box", "pose": {"x": x, "y": y},
             "size": {"l": s, "w": s, "h": z_top}, "colour": [1, 0, 0, 1]}
-
-
-def test_optical_convention_matches_geometry():
-    np.testing.assert_allclose(SIM_T_OPT, T_OPTICAL_FROM_BODY)
 
 
 @pytest.mark.parametrize("pose,cam_pose", [

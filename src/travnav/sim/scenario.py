@@ -18,6 +18,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from travnav.errors import ConfigError
+from travnav.geometry import camera_extrinsic, compose, invert_transform, transform_from_xyz_rpy
 
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNeg = Annotated[float, Field(ge=0, allow_inf_nan=False)]
@@ -129,7 +130,7 @@ class SensorPose(_Model):
 
     def matrix(self) -> np.ndarray:
         """4x4 base_link <- sensor transform."""
-        return _xyz_rpy_matrix(self.xyz, self.rpy)
+        return transform_from_xyz_rpy(self.xyz, self.rpy)
 
 
 class Lidar(_Model):
@@ -265,30 +266,9 @@ class Scenario(_Model):
         """4x4 optical-frame <- LiDAR transform: given, or derived from the two poses."""
         if self.sensors.T_cam_lidar is not None:
             return np.asarray(self.sensors.T_cam_lidar, dtype=np.float64)
-        T_base_optical = self.T_base_camera_body() @ np.linalg.inv(T_OPTICAL_FROM_BODY)
-        return np.linalg.inv(T_base_optical) @ self.T_base_lidar()
-
-
-# Rotation taking REP-103 body coordinates (x fwd, y left, z up) to optical ones (x right,
-# y down, z fwd). Kept here as well as in travnav.geometry so scenario loading needs no later
-# module; tests check the two agree.
-T_OPTICAL_FROM_BODY = np.array([[0.0, -1.0, 0.0, 0.0],
-                                [0.0, 0.0, -1.0, 0.0],
-                                [1.0, 0.0, 0.0, 0.0],
-                                [0.0, 0.0, 0.0, 1.0]])
-
-
-def _xyz_rpy_matrix(xyz, rpy) -> np.ndarray:
-    """4x4 from translation and fixed-axis roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll))."""
-    r, p, y = rpy
-    cr, sr, cp, sp = math.cos(r), math.sin(r), math.cos(p), math.sin(p)
-    cy, sy = math.cos(y), math.sin(y)
-    T = np.eye(4)
-    T[:3, :3] = [[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                 [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                 [-sp, cp * sr, cp * cr]]
-    T[:3, 3] = xyz
-    return T
+        T_lidar_camera_body = compose(invert_transform(self.T_base_lidar()),
+                                      self.T_base_camera_body())
+        return camera_extrinsic(T_lidar_camera_body)
 
 
 def parse_scenario(data: object, source: str = "<scenario>") -> Scenario:

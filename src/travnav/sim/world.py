@@ -20,8 +20,8 @@ import pybullet as p
 from PIL import Image
 
 from travnav.errors import BackendError
-from travnav.geometry import PIXEL_CENTRE_OFFSET
-from travnav.sim.scenario import T_OPTICAL_FROM_BODY, Camera, Scenario, WorldObject
+from travnav.geometry import PIXEL_CENTRE_OFFSET, T_BODY_FROM_OPTICAL
+from travnav.sim.scenario import Camera, Scenario, WorldObject
 
 NOTHING = -1
 """Object index of pixels/beams that hit nothing."""
@@ -203,7 +203,7 @@ class SimWorld:
     # -- sensors --------------------------------------------------------------------------
     def T_world_optical(self, pose: tuple[float, float, float]) -> np.ndarray:  # noqa: N802
         T_base_cam = self.scenario.T_base_camera_body()
-        return base_transform(*pose) @ T_base_cam @ np.linalg.inv(T_OPTICAL_FROM_BODY)
+        return base_transform(*pose) @ T_base_cam @ T_BODY_FROM_OPTICAL
 
     def T_world_lidar(self, pose: tuple[float, float, float]) -> np.ndarray:  # noqa: N802
         return base_transform(*pose) @ self.scenario.T_base_lidar()
