@@ -9,10 +9,11 @@ applied to the scan taken with that frame's image, never to another scan.
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from scipy.ndimage import binary_dilation
 
 from travnav.costmap import LayeredCostmap, UpdateStats
 from travnav.errors import InputError
@@ -20,6 +21,7 @@ from travnav.geometry import PinholeCamera, Projection, apply_transform, project
 from travnav.instruction.types import ParseResult
 from travnav.perception.types import Detection, Detector
 from travnav.planning import NoPath, Path, PlannerConfig, plan
+from travnav.segmentation import SegmentationOptions, segment
 
 
 @dataclass(frozen=True)
@@ -50,7 +52,7 @@ class FramePipeline:
 
     def __init__(self, detector: Detector, parse: ParseResult, camera: PinholeCamera,
                  T_cam_lidar: np.ndarray, costmap: LayeredCostmap,
-                 segmentation_options: object | None = None,
+                 segmentation_options: SegmentationOptions | None = None,
                  planner_config: PlannerConfig | None = None,
                  avoid_margin_px: float = 2.0) -> None:
         self.detector = detector
@@ -73,8 +75,6 @@ class FramePipeline:
                 hit: np.ndarray | None = None) -> FrameResult:
         """Fold one frame into the costmap. ``points_lidar`` (N, 3) were measured together with
         ``image``; ``hit`` (N,) False marks no-return beams (clearing only, never traversable)."""
-        from travnav.segmentation import segment  # geometry engineer's stage
-
         t0 = time.perf_counter()
         pts = np.asarray(points_lidar, dtype=np.float64)
         if pts.ndim != 2 or pts.shape[1] != 3:
@@ -109,8 +109,6 @@ class FramePipeline:
                 continue
             mask = d.mask
             if mask is not None:
-                from scipy.ndimage import binary_dilation
-
                 r = int(np.ceil(m))
                 mask = binary_dilation(mask, structure=np.ones((2 * r + 1, 2 * r + 1), bool))
             out.append(replace(d, w=d.w + 2 * m, h=d.h + 2 * m, mask=mask))
@@ -119,14 +117,3 @@ class FramePipeline:
     def plan(self, start_xy: tuple[float, float], goal_xy: tuple[float, float]) -> Path | NoPath:
         """A* on the current (inflated) master costmap."""
         return plan(self.costmap.costmap, start_xy, goal_xy, self.planner_config)
-
-
-def landmark_prompts(parse: ParseResult) -> list[str]:
-    """The detector prompts of a parse: its landmarks' names, in order."""
-    return [lm.name for lm in parse.landmarks]
-
-
-def traversable_labels(detections: Sequence[Detection],
-                       attributes: Mapping[str, bool]) -> list[bool]:
-    """Per detection, whether its label is a traversable landmark (unknown labels: no)."""
-    return [bool(attributes.get(d.label, False)) for d in detections]
