@@ -14,6 +14,7 @@ from travnav.geometry import T_OPTICAL_FROM_BODY, PinholeCamera
 from travnav.instruction.types import Landmark, ParseResult
 from travnav.perception.types import Detection
 from travnav.pipeline import FramePipeline
+from travnav.segmentation import SegmentationOptions
 
 # Centred camera_info intrinsics (OpenCV: pixel centres at integers): box u = 50 at the axis.
 CAM = PinholeCamera(fx=100.0, fy=100.0, cx=49.5, cy=49.5, width=100, height=100)
@@ -46,12 +47,12 @@ def _scan(n=41):
     return np.stack([np.full(n, 2.01), y, np.zeros(n)], axis=1)
 
 
-def _pipe(action_aware=True, margin=2.0):
+def _pipe(action_aware=True, margin=2.0, trust=0.0):
     det = ScriptedDetector()
     lc = LayeredCostmap(_static(), CostmapConfig(robot_radius=0.1, action_aware=action_aware,
                                                  min_obstacle_height=-1.0))
     return det, lc, FramePipeline(det, PARSE, CAM, T_OPTICAL_FROM_BODY, lc,
-                                  avoid_margin_px=margin)
+                                  avoid_margin_px=margin, trust_margin_px=trust)
 
 
 def _cells(lc, pts):
@@ -99,6 +100,27 @@ def test_avoid_margin_keeps_the_edge_of_an_untraversable_object():
         assert bool(fr.traversable[0]) is expect
 
 
+def test_trust_margin_keeps_the_rim_of_a_traversable_region_untraversable():
+    # Points at u = 50 -/+ 100 * y / 2.01; the curtain box spans u in [20, 80).
+    y = np.array([0.0, 0.5, 0.58, 0.62])  # u = 50, 25.1, 21.1, 19.2
+    pts = np.stack([np.full(4, 2.01), y, np.zeros(4)], axis=1)
+    for trust, expect in ((0.0, [True, True, True, False]), (4.0, [True, True, False, False])):
+        det, _lc, pipe = _pipe(trust=trust)
+        img = np.zeros((100, 100, 3), np.uint8)
+        mask = np.zeros((100, 100), bool)
+        mask[20:80, 20:80] = True
+        det.script[id(img)] = [Detection("curtain", 50, 50, 60, 60, mask=mask)]
+        assert pipe.process(img, pts, np.eye(4)).traversable.tolist() == expect
+        # the mask is eroded like the box (SegmentationOptions(use_masks=True))
+        pipe.segmentation_options = SegmentationOptions(use_masks=True)
+        assert pipe.process(img, pts, np.eye(4)).traversable.tolist() == expect
+    # A traversable detection narrower than twice the margin clears nothing.
+    det, _lc, pipe = _pipe(trust=4.0)
+    img = np.zeros((100, 100, 3), np.uint8)
+    det.script[id(img)] = [Detection("curtain", 50, 50, 7, 60)]
+    assert not pipe.process(img, pts[:1], np.eye(4)).traversable.any()
+
+
 def test_no_return_and_too_close_beams_neither_clear_nor_mark():
     det, lc, pipe = _pipe()
     img = np.zeros((100, 100, 3), np.uint8)
@@ -123,3 +145,5 @@ def test_bad_input_is_reported():
         FramePipeline(det, PARSE, CAM, np.eye(3), lc)
     with pytest.raises(InputError, match="avoid_margin"):
         FramePipeline(det, PARSE, CAM, np.eye(4), lc, avoid_margin_px=-1)
+    with pytest.raises(InputError, match="trust_margin"):
+        FramePipeline(det, PARSE, CAM, np.eye(4), lc, trust_margin_px=float("nan"))

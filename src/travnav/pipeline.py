@@ -13,7 +13,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.ndimage import binary_dilation
+from scipy.ndimage import binary_dilation, binary_erosion
 
 from travnav.costmap import LayeredCostmap, UpdateStats
 from travnav.errors import InputError
@@ -48,13 +48,17 @@ class FramePipeline:
     traversable landmark by that many pixels on each side before segmentation: a detector's
     box ends within a pixel of the object's true silhouette, and the LiDAR points on the
     object's very edge must not fall into a neighbouring traversable box (safety first).
+    ``trust_margin_px`` shrinks the box (and erodes the mask) of every *traversable* detection
+    by that many pixels on each side: the rim of a region is where a detector's box or mask
+    is least sure, and a point there stays untraversable (a detection shrunk to nothing
+    clears nothing).
     """
 
     def __init__(self, detector: Detector, parse: ParseResult, camera: PinholeCamera,
                  T_cam_lidar: np.ndarray, costmap: LayeredCostmap,
                  segmentation_options: SegmentationOptions | None = None,
                  planner_config: PlannerConfig | None = None,
-                 avoid_margin_px: float = 2.0) -> None:
+                 avoid_margin_px: float = 2.0, trust_margin_px: float = 4.0) -> None:
         self.detector = detector
         self.parse = parse
         self.prompts: list[str] = [lm.name for lm in parse.landmarks]
@@ -67,9 +71,12 @@ class FramePipeline:
         self.costmap = costmap
         self.segmentation_options = segmentation_options
         self.planner_config = planner_config or PlannerConfig()
-        if not (np.isfinite(avoid_margin_px) and avoid_margin_px >= 0):
-            raise InputError(f"FramePipeline: avoid_margin_px must be >= 0, got {avoid_margin_px}")
+        for name, value in (("avoid_margin_px", avoid_margin_px),
+                            ("trust_margin_px", trust_margin_px)):
+            if not (np.isfinite(value) and value >= 0):
+                raise InputError(f"FramePipeline: {name} must be >= 0, got {value}")
         self.avoid_margin_px = float(avoid_margin_px)
+        self.trust_margin_px = float(trust_margin_px)
 
     def process(self, image: np.ndarray, points_lidar: np.ndarray, T_world_lidar: np.ndarray,
                 hit: np.ndarray | None = None) -> FrameResult:
@@ -99,19 +106,25 @@ class FramePipeline:
                                        "costmap": (t3 - t2) * 1e3})
 
     def _with_margins(self, dets: list[Detection]) -> list[Detection]:
-        m = self.avoid_margin_px
-        if m <= 0:
-            return dets
+        """Grow the regions to avoid by avoid_margin_px, shrink the traversable ones by
+        trust_margin_px (both on every side)."""
         out = []
         for d in dets:
-            if self.attributes.get(d.label, False):
+            traversable = self.attributes.get(d.label, False)
+            m = self.trust_margin_px if traversable else self.avoid_margin_px
+            if m <= 0:
                 out.append(d)
                 continue
-            mask = d.mask
-            if mask is not None:
-                r = int(np.ceil(m))
-                mask = binary_dilation(mask, structure=np.ones((2 * r + 1, 2 * r + 1), bool))
-            out.append(replace(d, w=d.w + 2 * m, h=d.h + 2 * m, mask=mask))
+            r = int(np.ceil(m))
+            structure = np.ones((2 * r + 1, 2 * r + 1), bool)
+            if traversable:
+                if d.w <= 2 * m or d.h <= 2 * m:
+                    continue  # nothing of it is trusted
+                mask = None if d.mask is None else binary_erosion(d.mask, structure=structure)
+                out.append(replace(d, w=d.w - 2 * m, h=d.h - 2 * m, mask=mask))
+            else:
+                mask = None if d.mask is None else binary_dilation(d.mask, structure=structure)
+                out.append(replace(d, w=d.w + 2 * m, h=d.h + 2 * m, mask=mask))
         return out
 
     def plan(self, start_xy: tuple[float, float], goal_xy: tuple[float, float]) -> Path | NoPath:
