@@ -22,12 +22,15 @@ import numpy as np
 
 from travnav.costmap import CostmapConfig, LayeredCostmap
 from travnav.costmap.cost_values import INSCRIBED_INFLATED_OBSTACLE
+from travnav.errors import InputError
 from travnav.geometry import PinholeCamera
+from travnav.instruction import parse_instruction
 from travnav.instruction.types import ParseResult
 from travnav.perception.sim_detector import CatalogueEntry, DetectorNoise, SimDetector
 from travnav.perception.types import Detection
 from travnav.pipeline import FramePipeline
 from travnav.planning import Path, PlannerConfig
+from travnav.segmentation import SegmentationOptions
 from travnav.sim.scenario import Scenario
 from travnav.sim.shapes import Footprint, all_footprints, min_distance
 from travnav.sim.static_map import solid_mask, static_map_for
@@ -82,8 +85,6 @@ class RunResult:
 
 def parse_instruction_text(text: str, backend: str = "rules") -> ParseResult:
     """Parse once with the instruction stage (its ``rules`` backend by default)."""
-    from travnav.instruction import parse_instruction
-
     return parse_instruction(text, backend=backend)
 
 
@@ -181,7 +182,7 @@ def _follow(pose: tuple[float, float, float], path: Path, sc: Scenario, costmap,
 
 def run_scenario(sc: Scenario, mode: str, parse: ParseResult,
                  noise: DetectorNoise | None = None, max_steps: int | None = None,
-                 segmentation_options: object | None = None,
+                 segmentation_options: SegmentationOptions | None = None,
                  on_step: Callable[[int, int], None] | None = None) -> RunResult:
     """Run the loop once in ``mode`` ("baseline": action-aware layer off; "action_aware").
 
@@ -191,11 +192,9 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult,
     the traversable box; masks do not (tests/test_scenarios_run.py shows both).
     """
     if segmentation_options is None:
-        from travnav.segmentation import SegmentationOptions
-
         segmentation_options = SegmentationOptions(use_masks=True)
     if mode not in MODES:
-        raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
+        raise InputError(f"run_scenario: mode must be one of {MODES}, got {mode!r}")
     t_start = time.perf_counter()
     res = RunResult(mode=mode)
     budget = max_steps or sc.sim.max_steps
@@ -283,7 +282,8 @@ class ScenarioOutcome:
 
 
 def run_both(sc: Scenario, instruction: str | None = None, noise: DetectorNoise | None = None,
-             max_steps: int | None = None, segmentation_options: object | None = None,
+             max_steps: int | None = None,
+             segmentation_options: SegmentationOptions | None = None,
              on_step: Callable[[str, int, int], None] | None = None) -> ScenarioOutcome:
     """Parse the instruction (the scenario's unless given) once, then run baseline and
     action-aware with identical sensors and seeds."""

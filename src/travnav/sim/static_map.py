@@ -13,6 +13,7 @@ import numpy as np
 
 from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE, NO_INFORMATION
 from travnav.costmap.grid import Costmap2D
+from travnav.costmap.map_io import load_map
 from travnav.sim.scenario import Scenario
 from travnav.sim.shapes import Footprint, all_footprints
 
@@ -68,7 +69,5 @@ def static_map_for(sc: Scenario) -> Costmap2D:
     scenario file), else generated from the world."""
     if sc.map.file is None:
         return generate_static_map(sc)
-    from travnav.costmap import load_map  # the lead's map_server reader
-
     base = Path(sc.source).parent if sc.source else Path.cwd()
     return load_map(base / sc.map.file)

@@ -22,6 +22,7 @@ from PIL import Image
 from travnav.errors import BackendError
 from travnav.geometry import PIXEL_CENTRE_OFFSET, T_BODY_FROM_OPTICAL
 from travnav.sim.scenario import Camera, Scenario, WorldObject
+from travnav.sim.shapes import object_footprint, wall_footprints
 
 NOTHING = -1
 """Object index of pixels/beams that hit nothing."""
@@ -175,7 +176,6 @@ class SimWorld:
         return body
 
     def _build(self) -> None:
-        from travnav.sim.shapes import wall_footprints
 
         w = self.scenario.world
         sx, sy = w.size
@@ -258,7 +258,6 @@ class SimWorld:
     def _origin_covered(self, origin: np.ndarray) -> bool:
         """True when the LiDAR's origin lies inside an object (e.g. mid-way through a curtain):
         Bullet reports no hit for rays that start inside a shape, a real sensor sees nothing."""
-        from travnav.sim.shapes import object_footprint
 
         for i, obj in enumerate(self.scenario.objects):
             if origin[2] <= obj.size.h and object_footprint(obj, i).signed_distance(
