@@ -96,18 +96,24 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
         console.print(f"report and figures in {out}")
 
 
+# Options shared by ``demo`` and ``run``.
+OutOption = Annotated[Path | None, typer.Option("--out", help="write report.json + PNGs here")]
+NoiseOption = Annotated[str, typer.Option(
+    "--detector-noise", help="e.g. jitter=2,miss=0.1,split=0.5,fp=0.05,seed=3")]
+MaxStepsOption = Annotated[int | None, typer.Option("--max-steps", min=1)]
+BoxesOption = Annotated[bool, typer.Option(
+    "--boxes", help="the paper's rule: segment by boxes only, ignoring the detector's masks "
+                    "(less safe: an unmentioned object before a traversable one is cleared)")]
+
+
 @app.command()
 def demo(
     scenario: Annotated[str, typer.Argument(help="shipped scenario name")] = "hospital_ward",
-    out: Annotated[Path | None, typer.Option("--out", help="write report.json + PNGs here")] = None,
+    out: OutOption = None,
     all_: Annotated[bool, typer.Option("--all", help="run every shipped scenario")] = False,
-    detector_noise: Annotated[str, typer.Option(
-        "--detector-noise", help="e.g. jitter=2,miss=0.1,split=0.5,fp=0.05,seed=3")] = "",
-    max_steps: Annotated[int | None, typer.Option("--max-steps", min=1)] = None,
-    boxes: Annotated[bool, typer.Option(
-        "--boxes", help="the paper's rule: segment by boxes only, ignoring the detector's "
-                        "masks (less safe: an unmentioned object before a traversable one is "
-                        "cleared)")] = False,
+    detector_noise: NoiseOption = "",
+    max_steps: MaxStepsOption = None,
+    boxes: BoxesOption = False,
 ) -> None:
     """Run a shipped scenario (default hospital_ward) twice: baseline and action-aware."""
     from travnav.errors import TravnavError
@@ -127,14 +133,10 @@ def run(
     file: Annotated[Path, typer.Argument(help="scenario YAML file (schema: docs/scenarios.md)")],
     instruction: Annotated[str | None, typer.Option(
         "--instruction", help="override the scenario's instruction")] = None,
-    out: Annotated[Path | None, typer.Option("--out", help="write report.json + PNGs here")] = None,
-    detector_noise: Annotated[str, typer.Option(
-        "--detector-noise", help="e.g. jitter=2,miss=0.1,split=0.5,fp=0.05,seed=3")] = "",
-    max_steps: Annotated[int | None, typer.Option("--max-steps", min=1)] = None,
-    boxes: Annotated[bool, typer.Option(
-        "--boxes", help="the paper's rule: segment by boxes only, ignoring the detector's "
-                        "masks (less safe: an unmentioned object before a traversable one is "
-                        "cleared)")] = False,
+    out: OutOption = None,
+    detector_noise: NoiseOption = "",
+    max_steps: MaxStepsOption = None,
+    boxes: BoxesOption = False,
 ) -> None:
     """Run a scenario file twice: baseline and action-aware."""
     _go([file], out, instruction, detector_noise, max_steps, not boxes, nested=False)

@@ -5,13 +5,13 @@ from travnav.geometry.projection import (
     DEPTH_EPS,
     PIXEL_CENTRE_OFFSET,
     Projection,
-    as_points,
     project,
 )
 from travnav.geometry.transforms import (
     T_BODY_FROM_OPTICAL,
     T_OPTICAL_FROM_BODY,
     apply_transform,
+    as_points,
     camera_extrinsic,
     check_transform,
     compose,

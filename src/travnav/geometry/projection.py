@@ -25,7 +25,7 @@ import numpy as np
 
 from travnav.errors import InputError
 from travnav.geometry.camera import PinholeCamera
-from travnav.geometry.transforms import check_transform
+from travnav.geometry.transforms import as_points, check_transform
 
 #: Smallest optical depth (m) a point must exceed to be projected.
 DEPTH_EPS = 1e-6
@@ -259,20 +259,6 @@ def _project_kernel_parallel(P, R, t, model, fx, fy, cx, cy, skew, c, r_max2, ep
         _project_chunks(P, min(b * per, n_chunks), min((b + 1) * per, n_chunks), R, t, model,
                         fx, fy, cx, cy, skew, c, r_max2, eps, width, height, u, v, z, valid,
                         finite, pixel)
-
-
-def as_points(points: object, name: str = "points") -> np.ndarray:
-    """``points`` as a C-contiguous float64 (N, 3) array (no copy when it already is one)."""
-    if isinstance(points, np.ndarray) and points.dtype.kind not in "iuf":
-        raise InputError(f"{name} must be a real numeric array, got dtype {points.dtype}")
-    try:
-        P = np.ascontiguousarray(points, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"{name} must be a numeric (N, 3) array, got {type(points).__name__}") \
-            from exc
-    if P.ndim != 2 or P.shape[1] != 3:
-        raise InputError(f"{name} must have shape (N, 3), got {P.shape}")
-    return P
 
 
 def project(points: np.ndarray, camera: PinholeCamera, T_cam_src: np.ndarray) -> Projection:

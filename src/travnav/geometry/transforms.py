@@ -96,17 +96,24 @@ def invert_transform(T: np.ndarray) -> np.ndarray:
     return _from_rotation(-R.T @ t, R.T)
 
 
+def as_points(points: object, name: str = "points") -> np.ndarray:
+    """``points`` as a C-contiguous float64 (N, 3) array (no copy when it already is one)."""
+    if isinstance(points, np.ndarray) and points.dtype.kind not in "iuf":
+        raise InputError(f"{name} must be a real numeric array, got dtype {points.dtype}")
+    try:
+        P = np.ascontiguousarray(points, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"{name} must be a numeric (N, 3) array, got {type(points).__name__}") \
+            from exc
+    if P.ndim != 2 or P.shape[1] != 3:
+        raise InputError(f"{name} must have shape (N, 3), got {P.shape}")
+    return P
+
+
 def apply_transform(T: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Points (N, 3) mapped by ``T``: ``points @ R.T + t`` (float64, a new array)."""
     M = check_transform(T)
-    try:
-        P = np.asarray(points, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"points must be a numeric (N, 3) array, got {type(points).__name__}") \
-            from exc
-    if P.ndim != 2 or P.shape[1] != 3:
-        raise InputError(f"points must have shape (N, 3), got {P.shape}")
-    return P @ M[:3, :3].T + M[:3, 3]
+    return as_points(points) @ M[:3, :3].T + M[:3, 3]
 
 
 def camera_extrinsic(T_src_camera_body: np.ndarray) -> np.ndarray:

@@ -185,27 +185,30 @@ def reconstruct(state: np.ndarray, W: int, start: int, goal: int) -> np.ndarray:
     return out
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _move_cost(grid2d: np.ndarray, x0: int, y0: int, x1: int, y1: int, cost_s: np.ndarray,
+               cost_d: np.ndarray, a: float, b: float) -> float:
+    """Cost of one 8-connected move (x0,y0) -> (x1,y1): a * w(from) + b * w(to) with the
+    straight or diagonal weight table; inf when the entered cell is blocked."""
+    diagonal = x0 != x1 and y0 != y1
+    table = cost_d if diagonal else cost_s
+    w = table[grid2d[y1, x1]]
+    if w < 0.0:
+        return np.inf
+    return a * table[grid2d[y0, x0]] + b * w
+
+
 @njit(cache=True, nogil=True)
 def path_cost(grid2d: np.ndarray, cells: np.ndarray, cost_s: np.ndarray, cost_d: np.ndarray,
               a: float, b: float) -> float:
     """Cost of an 8-connected cell path under the model (inf if it enters a blocked cell)."""
     total = 0.0
     for i in range(1, cells.shape[0]):
-        x0 = cells[i - 1, 0]
-        y0 = cells[i - 1, 1]
-        x1 = cells[i, 0]
-        y1 = cells[i, 1]
-        c0 = grid2d[y0, x0]
-        c1 = grid2d[y1, x1]
-        if x0 != x1 and y0 != y1:
-            w = cost_d[c1]
-            w0 = cost_d[c0]
-        else:
-            w = cost_s[c1]
-            w0 = cost_s[c0]
-        if w < 0.0:
+        step = _move_cost(grid2d, cells[i - 1, 0], cells[i - 1, 1], cells[i, 0], cells[i, 1],
+                          cost_s, cost_d, a, b)
+        if step == np.inf:
             return np.inf
-        total += a * w0 + b * w
+        total += step
     return total
 
 
@@ -271,17 +274,10 @@ def _bresenham_cost(grid2d: np.ndarray, x0: int, y0: int, x1: int, y1: int,
         if e2 <= dx:
             err += dx
             y += sy
-        c0 = grid2d[py, px]
-        c1 = grid2d[y, x]
-        if px != x and py != y:
-            w = cost_d[c1]
-            w0 = cost_d[c0]
-        else:
-            w = cost_s[c1]
-            w0 = cost_s[c0]
-        if w < 0.0:
+        step = _move_cost(grid2d, px, py, x, y, cost_s, cost_d, a, b)
+        if step == np.inf:
             return np.inf
-        total += a * w0 + b * w
+        total += step
     return total
 
 

@@ -24,7 +24,7 @@ from numba import njit
 
 from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE
 from travnav.costmap.layers.base import Bounds, Layer, Observation
-from travnav.costmap.layers.obstacle_layer import _touch
+from travnav.costmap.layers.obstacle_layer import _touch, point_cell
 
 
 @njit(cache=True)
@@ -33,9 +33,6 @@ def _apply_evidence(cleared: np.ndarray, static: np.ndarray, origin: np.ndarray,
                     map_oy: float, res: float, min_range: float, max_range: float,
                     depth: float, bb: np.ndarray) -> tuple[int, int]:
     size_y, size_x = cleared.shape
-    ox = origin[0]
-    oy = origin[1]
-    oz = origin[2]
     max_sq = max_range * max_range
     min_sq = min_range * min_range
     n_cleared = 0
@@ -43,21 +40,18 @@ def _apply_evidence(cleared: np.ndarray, static: np.ndarray, origin: np.ndarray,
     for i in range(points.shape[0]):
         if not clear[i]:
             continue
-        px = points[i, 0]
-        py = points[i, 1]
-        d2 = (px - ox) ** 2 + (py - oy) ** 2 + (points[i, 2] - oz) ** 2
-        if d2 > max_sq or d2 < min_sq:
-            continue
-        mx = int(math.floor((px - map_ox) / res))
-        my = int(math.floor((py - map_oy) / res))
-        if not (0 <= mx < size_x and 0 <= my < size_y):
+        mx, my, ok = point_cell(points, i, origin, min_sq, max_sq, map_ox, map_oy, res, size_x,
+                                size_y)
+        if not ok:
             continue
         cleared[my, mx] = True
         _touch(bb, mx, my)
         n_cleared += 1
         if depth > 0.0:
-            dx = px - ox
-            dy = py - oy
+            px = points[i, 0]
+            py = points[i, 1]
+            dx = px - origin[0]
+            dy = py - origin[1]
             norm = math.sqrt(dx * dx + dy * dy)
             if norm == 0.0:
                 continue
@@ -77,14 +71,9 @@ def _apply_evidence(cleared: np.ndarray, static: np.ndarray, origin: np.ndarray,
     for i in range(points.shape[0]):
         if not mark[i]:
             continue
-        px = points[i, 0]
-        py = points[i, 1]
-        d2 = (px - ox) ** 2 + (py - oy) ** 2 + (points[i, 2] - oz) ** 2
-        if d2 > max_sq or d2 < min_sq:
-            continue
-        mx = int(math.floor((px - map_ox) / res))
-        my = int(math.floor((py - map_oy) / res))
-        if 0 <= mx < size_x and 0 <= my < size_y and cleared[my, mx]:
+        mx, my, ok = point_cell(points, i, origin, min_sq, max_sq, map_ox, map_oy, res, size_x,
+                                size_y)
+        if ok and cleared[my, mx]:
             cleared[my, mx] = False
             _touch(bb, mx, my)
             n_uncleared += 1

@@ -36,6 +36,21 @@ def _touch(bb: np.ndarray, x: int, y: int) -> None:
         bb[3] = y + 1
 
 
+@njit(cache=True, inline="always")
+def point_cell(points: np.ndarray, i: int, origin: np.ndarray, min_sq: float, max_sq: float,
+               map_ox: float, map_oy: float, res: float, size_x: int,
+               size_y: int) -> tuple[int, int, bool]:
+    """Cell (mx, my) of point i, and whether it is on the map with its squared 3D distance
+    from the sensor origin in [min_sq, max_sq] (nav2's obstacle range test)."""
+    px = points[i, 0]
+    py = points[i, 1]
+    d2 = (px - origin[0]) ** 2 + (py - origin[1]) ** 2 + (points[i, 2] - origin[2]) ** 2
+    mx = int(math.floor((px - map_ox) / res))
+    my = int(math.floor((py - map_oy) / res))
+    ok = min_sq <= d2 <= max_sq and 0 <= mx < size_x and 0 <= my < size_y
+    return mx, my, ok
+
+
 @njit(cache=True)
 def raytrace_line(grid: np.ndarray, value: np.uint8, x0: int, y0: int, x1: int, y1: int,
                   max_length: int, min_length: int, bb: np.ndarray) -> None:
@@ -100,7 +115,6 @@ def _clear_and_mark(grid: np.ndarray, seen: np.ndarray, generation: int, origin:
     size_y, size_x = grid.shape
     ox = origin[0]
     oy = origin[1]
-    oz = origin[2]
     end_x = map_ox + size_x * res
     end_y = map_oy + size_y * res
     x0 = int(math.floor((ox - map_ox) / res))
@@ -145,15 +159,9 @@ def _clear_and_mark(grid: np.ndarray, seen: np.ndarray, generation: int, origin:
     for i in range(n):
         if not mark[i]:
             continue
-        px = points[i, 0]
-        py = points[i, 1]
-        pz = points[i, 2]
-        d2 = (px - ox) ** 2 + (py - oy) ** 2 + (pz - oz) ** 2
-        if d2 > max_sq or d2 < min_sq:
-            continue
-        mx = int(math.floor((px - map_ox) / res))
-        my = int(math.floor((py - map_oy) / res))
-        if 0 <= mx < size_x and 0 <= my < size_y:
+        mx, my, ok = point_cell(points, i, origin, min_sq, max_sq, map_ox, map_oy, res, size_x,
+                                size_y)
+        if ok:
             grid[my, mx] = _LETHAL
             _touch(bb, mx, my)
             marked += 1
