@@ -24,9 +24,20 @@ def _proj(u, v, depth=None, width: int = W, height: int = H) -> Projection:
     return Projection.from_uv(u, v, np.ones_like(u) if depth is None else depth, width, height)
 
 
+def box_counts(det: Detection, attributes: dict, px: float, py: float) -> bool:
+    """Does box ``det`` count for pixel (px, py)? A traversable box where it contains the whole
+    pixel [px, px+1) x [py, py+1), an untraversable one wherever it touches it."""
+    x0, y0, x1, y1 = det.xyxy
+    if attributes.get(det.label) is True:
+        return x0 <= px and px + 1 <= x1 and y0 <= py and py + 1 <= y1
+    return x0 < px + 1 and px < x1 and y0 < py + 1 and py < y1
+
+
 def reference(proj: Projection, dets: list[Detection], attributes: dict, use_masks: bool = False
               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Eq. 3 written out point by point, box by box (the slow, obvious way)."""
+    """Eq. 3 written out point by point, box by box (the slow, obvious way), per pixel:
+    traversable boxes count where they contain the point's whole pixel, untraversable ones
+    wherever they touch it."""
     n = len(proj)
     trav = np.zeros(n, bool)
     decided = np.full(n, -1)
@@ -39,8 +50,7 @@ def reference(proj: Projection, dets: list[Detection], attributes: dict, use_mas
             if use_masks and det.mask is not None:
                 hit = bool(det.mask[int(py), int(px)])
             else:
-                x0, y0, x1, y1 = det.xyxy
-                hit = x0 <= px + 0.5 < x1 and y0 <= py + 0.5 < y1
+                hit = box_counts(det, attributes, px, py)
             if hit:
                 inside.append(d)
         if not inside:
@@ -93,8 +103,8 @@ def _check_reference(dets, door_traversable, seed) -> None:
     assert not (seg.traversable & seg.untraversable).any()
     for i in rng.choice(n, 10):
         expected = tuple(d for d, det in enumerate(dets)
-                         if proj.valid[i] and det.xyxy[0] <= np.floor(u[i]) + 0.5 < det.xyxy[2]
-                         and det.xyxy[1] <= np.floor(v[i]) + 0.5 < det.xyxy[3])
+                         if proj.valid[i] and box_counts(det, attributes, np.floor(u[i]),
+                                                         np.floor(v[i])))
         assert seg.detections_at(int(i)) == expected
 
 
@@ -269,3 +279,38 @@ def test_threaded_classification_equals_the_serial_one(monkeypatch) -> None:
     for name in ("traversable", "untraversable", "decided_by"):
         np.testing.assert_array_equal(getattr(threaded, name), getattr(serial, name))
     assert threaded.n_traversable == serial.n_traversable > 0
+
+
+@settings(max_examples=100, deadline=None)
+@given(dets=st.lists(detection, min_size=1, max_size=6), door_traversable=st.booleans(),
+       seed=st.integers(0, 2**32 - 1))
+def test_traversable_points_satisfy_eq3_at_their_exact_position(dets, door_traversable,
+                                                                seed) -> None:
+    # The lookup is per pixel; a point reported traversable must still be inside a
+    # traversable box and outside every other box at its continuous (u, v).
+    rng = np.random.default_rng(seed)
+    n = 400
+    u, v = rng.uniform(-5, W + 5, n), rng.uniform(-5, H + 5, n)
+    attributes = {"curtain": True, "chair": False, "door": door_traversable}
+    seg = segment(_proj(u, v), dets, attributes)
+    for i in np.flatnonzero(seg.traversable):
+        inside = [d for d in dets
+                  if d.xyxy[0] <= u[i] < d.xyxy[2] and d.xyxy[1] <= v[i] < d.xyxy[3]]
+        assert inside, (u[i], v[i])
+        assert all(attributes.get(d.label) is True for d in inside), (u[i], v[i], inside)
+
+
+def test_a_point_just_inside_an_untraversable_box_is_never_traversable() -> None:
+    # The reviewer's case: a chair box starting at x = 30.6 inside a curtain box; u = 30.7
+    # lies in the chair box although pixel 30's centre (30.5) does not.
+    curtain = Detection("curtain", 31.8, 24, 63.6, 48)  # x in [0, 63.6)
+    chair = Detection("chair", 35.6, 24, 10, 10)  # x in [30.6, 40.6), y in [19, 29)
+    attrs = {"curtain": True, "chair": False}
+    seg = segment(_proj([30.7, 30.4, 45.2, 63.3], [24.0] * 4), [curtain, chair], attrs)
+    # 30.4: outside the chair box, but its pixel touches it; 45.2: the positive control;
+    # 63.3: inside the curtain box, but pixel 63 is not wholly inside it.
+    assert seg.traversable.tolist() == [False, False, True, False]
+    # An untraversable box narrower than a pixel still counts.
+    thin = Detection("chair", 20.3, 24.1, 0.2, 0.2)
+    seg = segment(_proj([20.35, 10.5], [24.1, 10.5]), [curtain, thin], attrs)
+    assert seg.traversable.tolist() == [False, True]

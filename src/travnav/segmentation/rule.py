@@ -8,10 +8,13 @@ region (the environment), outside the image or behind the camera. A label missin
 ``attributes`` counts as untraversable (safety).
 
 Region membership (pixel convention of :mod:`travnav.geometry.projection`): a valid point
-belongs to the pixel ``(floor(u), floor(v))``, and a box ``(x_min, y_min, x_max, y_max)``
-covers the pixels whose *centre* ``(i + 0.5, j + 0.5)`` lies in the half-open
-``[x_min, x_max) x [y_min, y_max)``; boxes are clipped to the image. With ``use_masks`` a
-detection's mask (``mask[j, i]`` True) replaces its box.
+belongs to the pixel ``(floor(u), floor(v))``, pixel ``(i, j)`` covering
+``[i, i+1) x [j, j+1)``. The lookup works per pixel, so boxes are rasterised conservatively:
+a *traversable* box ``[x_min, x_max) x [y_min, y_max)`` covers only the pixels it contains
+whole, an *untraversable* one every pixel it touches; boxes are clipped to the image. Hence a
+point reported traversable satisfies eq. 3 at its exact (u, v); a point within a pixel of a
+traversable box's edge may be reported untraversable (safe). With ``use_masks`` a detection's
+mask (``mask[j, i]`` True) replaces its box.
 
 ``decided_by[i]`` is the detection that decided point ``i``: for a traversable point the
 highest-scoring traversable region containing it; for a point in an untraversable region
@@ -112,8 +115,10 @@ class Segmentation:
         return int(self.traversable.shape[0])
 
     def detections_at(self, i: int) -> tuple[int, ...]:
-        """Indices of every detection region containing point ``i`` (empty if none or if
-        the point is not valid), in input order. O(M) for one point: for explanations."""
+        """Indices of every detection region that counts for point ``i`` (empty if none or
+        if the point is not valid), in input order: traversable boxes containing its whole
+        pixel, untraversable ones touching it, masks holding it. O(M) for one point: for
+        explanations."""
         if self._pixel is None or self._regions is None:
             return ()
         p = int(self._pixel[i])
@@ -195,9 +200,16 @@ def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool], wi
             offsets[i + 1] = offsets[i] + pix.shape[0]
             continue
         offsets[i + 1] = offsets[i]
-        # Pixel i is covered iff x_min <= i + 0.5 < x_max, i.e. ceil(x_min - 0.5) <= i <
-        # ceil(x_max - 0.5); clip in float first so huge boxes cannot overflow the int cast.
-        edges = np.ceil(np.array([cx - w / 2, cx + w / 2, cy - h / 2, cy + h / 2]) - 0.5)
+        # Pixel i covers [i, i+1). A point's pixel stands for every position inside it, so
+        # boxes are rasterised conservatively: a traversable box covers only the pixels it
+        # contains whole (ceil(x_min) <= i < floor(x_max)), an untraversable one every pixel it
+        # touches (floor(x_min) <= i < ceil(x_max)). Then a point reported traversable is
+        # inside a traversable box and outside every untraversable one at its exact (u, v).
+        # Clip in float first so huge boxes cannot overflow the int cast.
+        lo = np.array([cx - w / 2, cy - h / 2])
+        hi = np.array([cx + w / 2, cy + h / 2])
+        lo, hi = (np.ceil(lo), np.floor(hi)) if trav[i] else (np.floor(lo), np.ceil(hi))
+        edges = np.array([lo[0], hi[0], lo[1], hi[1]])
         np.clip(edges, 0, [width, width, height, height], out=edges)
         bounds[:, i] = edges.astype(np.int64)
     mask_pix = np.concatenate(masks) if masks else np.zeros(0, dtype=np.int32)
