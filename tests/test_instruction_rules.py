@@ -30,12 +30,15 @@ def _rows(path: Path) -> list[dict]:
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
 
-# heldout3 is kept untuned (its figure is the honest one, 20/22): only its safety is asserted.
-UNTUNED = {"instructions_heldout3.jsonl"}
+# heldout3 and heldout4 are kept untuned (their figures are the honest ones): only their
+# safety is asserted. The reviewer's set (instructions_review.jsonl) was used to fix the false
+# traversables it found; its safe misses remain, so it too is asserted for safety only.
+UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
+           "instructions_review.jsonl"}
 
 
 def _labelled_files(untuned: bool = False) -> list[Path]:
-    files = [p for p in sorted(DATA.glob("instructions_heldout*.jsonl"))
+    files = [p for p in sorted(DATA.glob("instructions_*.jsonl"))
              if untuned or p.name not in UNTUNED]
     return [*files, DEV] if DEV.exists() else files
 

@@ -44,7 +44,10 @@ NON_DISTINGUISHING = words(
     "particular certain usual"
 )
 # Relational nouns that name no object a detector could find ("the other way round").
-NON_LANDMARK_HEADS = words("way side direction time moment meantime")
+NON_LANDMARK_HEADS = words(
+    "way side direction time moment meantime circumstance circumstances condition conditions "
+    "account case cases means option options idea ideas mistake reason chance risk"
+)
 PRONOUNS_REF = words("it them those these that this one ones")
 PRONOUNS_OTHER = words(
     "i me you we us he him she her they myself yourself ourselves itself themselves "
@@ -80,10 +83,36 @@ LY_NOUNS = words(
 )
 NEGATORS = words(
     "not don't doesn't didn't never can't cannot shouldn't mustn't won't isn't aren't "
-    "wasn't weren't nor"
+    "wasn't weren't nor neither nobody noone no-one"
+)
+# Negators that scope over their whole clause wherever they stand ("go through neither the
+# curtain nor the hedge", "nobody should cross"): every landmark of the clause is untraversable.
+CLAUSE_NEGATORS = words("neither nor nobody noone no-one")
+# Words that prohibit what follows in their clause without a negator: "it is dangerous to walk
+# through", "you are forbidden from crossing", "it's a bad idea to go through". Erring towards
+# prohibition is the safe side ("it's not dangerous to cross" also reads as prohibited).
+PROHIBITIVE = words(
+    "forbidden forbid forbids prohibited prohibit prohibits banned ban illegal dangerous unsafe "
+    "unwise risky hazardous inadvisable off-limits disallowed verboten taboo bad terrible awful "
+    "horrible dumb mistake"
+)
+# "without going through", "instead of crossing", "rather than driving over": a traversal cue
+# right after these is excluded.
+EXCLUDING_BEFORE_CUE: tuple[tuple[str, ...], ...] = (
+    ("without",), ("instead", "of"), ("rather", "than"), ("other", "than"), ("except",),
+    ("except", "for"), ("apart", "from"), ("not",), ("never",), ("no",),
+)
+# "under no circumstances", "on no account", "by no means", "in no case": a negator phrase.
+NEGATIVE_ADVERBIAL_NOUNS = words(
+    "circumstance circumstances condition conditions account case means way time point"
+)
+# Words of a clause that only negates ("Absolutely not.", "or don't,", "definitely not!").
+BARE_NEGATION_FILLERS = words(
+    "absolutely definitely certainly surely really just please actually so or and but no "
+    "nope nah way course of i do you you'd better rather on second thought thoughts"
 )
 # After a negator these cancel it: "don't forget to go through", "don't hesitate to cross".
-NEGATION_CANCELLERS = words("forget hesitate afraid worry fear")
+NEGATION_CANCELLERS = words("forget hesitate afraid worry fear bother panic")
 # Tokens that may sit between a negator and the cue it negates: "do not ever go",
 # "you are not allowed to cross", "it is not safe to go".
 NEGATION_GAP = words(
@@ -93,7 +122,9 @@ NEGATION_GAP = words(
 )
 
 # "avoid going through", "refrain from crossing": these negate a traversal cue right after.
-AVOIDING_VERBS = words("avoid stop quit refrain prevent forbid resist skip cease")
+AVOIDING_VERBS = words(
+    "avoid stop quit refrain prevent forbid prohibit ban bar resist skip cease"
+)
 # Verbs of moving oneself: with through/across/over/under/via they make a traversal cue,
 # with to/towards/into a goal, with around/past/by a caution cue.
 MOTION_VERBS = words(
@@ -166,8 +197,14 @@ OBSTACLE_NOUNS = words("obstacle obstacles hazard hazards problem")
 CORRECTION_STARTS = words("actually sorry correction wait oops")
 CORRECTION_PHRASES: tuple[tuple[str, ...], ...] = (
     ("i", "mean"), ("scratch", "that"), ("make", "that"), ("on", "second", "thought"),
-    ("no", "wait"),
+    ("no", "wait"), ("just", "kidding"), ("just", "joking"), ("i'm", "kidding"),
+    ("i'm", "joking"), ("kidding",), ("joking",), ("jk",), ("never", "mind"), ("nevermind",),
+    ("forget", "that"), ("forget", "it"), ("cancel", "that"), ("disregard", "that"),
+    ("ignore", "that"), ("strike", "that"), ("or", "not"), ("or", "rather"),
 )
+# Verbs that, at the start of a clause, take back what was said about their object:
+# "Scratch the hedge.", "Forget the curtain.", "Cancel the hedge."
+RETRACTING_VERBS = words("scratch forget cancel disregard strike")
 # "X, not the Y", "X instead of Y", "all but the Y": the next noun phrase is excluded.
 EXCLUSION_PHRASES: tuple[tuple[str, ...], ...] = (
     ("not",), ("but", "not"), ("and", "not"), ("rather", "than"), ("instead", "of"),
@@ -182,7 +219,8 @@ COMMON_VERBS = words(
     "open close pick drop put hit touch bump use try feel let park slow speed hurry check see "
     "give hand tell ask need want can could may might must should will would is are was "
     "were beware circumvent bypass skirt approach visit avoid ignore refrain quit prevent "
-    "forbid resist cease think"
+    "forbid resist cease think prohibit ban worry hesitate bother panic fear forget "
+    "scratch cancel disregard strike"
 )
 
 # Verbs that, after a noun, start a new clause rather than continue a compound noun.
@@ -201,7 +239,8 @@ IRREGULAR_LEMMAS: dict[str, str] = {
     "are": "be", "was": "be", "were": "be", "been": "be", "am": "be", "'s": "be", "'re": "be",
     "gave": "give", "given": "give", "broke": "break", "broken": "break", "wove": "weave",
     "trod": "tread", "trodden": "tread", "dropped": "drop", "dropping": "drop", "hopping": "hop",
-    "slipped": "slip", "slipping": "slip", "plodded": "plod",
+    "slipped": "slip", "slipping": "slip", "plodded": "plod", "forbidden": "forbid",
+    "forbade": "forbid", "prohibited": "prohibit", "banned": "ban", "barred": "bar",
 }
 
 KNOWN_LEMMAS = (MOTION_VERBS | COMMON_VERBS | frozenset(TRANSITIVE_CUES)

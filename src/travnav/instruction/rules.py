@@ -10,6 +10,14 @@ Safety rules, in order of precedence:
 - a name stated twice keeps traversable only if every statement says so, unless a correction
   ("actually", "no, ...", "I mean") came between, in which case the later statement wins;
 - a corrected statement's landmarks drop to untraversable;
+- a conservative safety net over negation scope: a negator left without its verb carries
+  over commas ("Never, ever go ...", "Don't, please, drive ..."); clause negators ("neither",
+  "nor", "nobody", "under no circumstances") make every landmark of their clause
+  untraversable; prohibitive words ("forbidden", "dangerous", "a bad idea") and excluding
+  words ("without", "instead of", "rather than") negate the cue after them; a clause that
+  only negates ("Absolutely not.", "or don't,") retracts the latest statement; a gerund
+  subject ("Crossing the lawn is ...") is traversable only with a positive permission
+  predicate ("... is fine");
 - noun phrases no cue governs (locations, carried objects, "the patient is behind it") are
   not reported; the destination is reported as ``goal``, not as a landmark.
 """
@@ -61,11 +69,19 @@ class _Clause:
     motion: str | None = None  # lemma of the clause's motion verb
     motion_text: str | None = None
     motion_neg: bool = False
+    motion_at: int = -1
     cue_has_object: bool = False
     coord_ok: bool = False
     subjects: list[_Mention] = field(default_factory=list)
     mentions: list[_Mention] = field(default_factory=list)
     has_verb: bool = False
+    start: int = 0  # token index where the clause starts
+    cue_at: int = -1  # token index of the cue's first word
+    neg_signal: bool = False  # a negator (not cancelled) occurs in the clause
+    carry_neg: bool = False  # a verb-less negation before a comma carries into this clause
+    forced_neg: bool = False  # a clause negator: nothing in this clause is traversable
+    neg_verb: str | None = None  # a negated verb that is no cue: "do not ram (the door)"
+    neg_verb_at: int = -1
 
 
 class RulesParser:
@@ -93,6 +109,8 @@ class _Run:
         self.inherit: tuple[str, bool, str | None] | None = None
         self.exclude_cue: str | None = None
         self.pending_caution: str | None = None
+        self.sentence_content = False  # an earlier clause of this sentence said something
+        self.pos = 0  # token being processed
         self.c = _Clause()
 
     # ----------------------------------------------------------------- helpers
@@ -118,10 +136,19 @@ class _Run:
         allowed to ..."), anywhere earlier in its clause ("under no circumstances go ..."),
         or an avoiding verb right before it ("avoid going through", "refrain from crossing").
         Erring towards negation is the safe side."""
-        prev = self.norm(i - 1)
-        if lx.lemma(prev) in lx.AVOIDING_VERBS or (
-                prev == "from" and lx.lemma(self.norm(i - 2)) in lx.AVOIDING_VERBS):
+        if self.c.carry_neg or self.c.forced_neg:
             return True
+        j = i - 1
+        while self.norm(j) in ("even", "ever", "just", "accidentally", "actually", "always"):
+            j -= 1
+        prev = self.norm(j)
+        if lx.lemma(prev) in lx.AVOIDING_VERBS or (
+                prev == "from" and lx.lemma(self.norm(j - 1)) in lx.AVOIDING_VERBS):
+            return True
+        for phrase in lx.EXCLUDING_BEFORE_CUE:  # "without going", "instead of crossing"
+            m = len(phrase)
+            if tuple(self.norm(j - m + 1 + k) for k in range(m)) == phrase:
+                return True
         return self._negator_near(i) or self._negator_in_clause(i)
 
     def _negator_in_clause(self, i: int) -> bool:
@@ -131,8 +158,11 @@ class _Run:
             if n in _HARD or n in _SOFT_PUNCT or n in lx.CONJUNCTIONS or \
                     n in lx.CORRECTION_STARTS:
                 return False
-            if n in lx.NEGATORS or (n == "no" and not self.toks[j + 1].is_punct):
-                return self.norm(j + 1) not in lx.NEGATION_CANCELLERS
+            if (n in lx.NEGATORS or (n == "no" and not self.toks[j + 1].is_punct)) and \
+                    self.norm(j + 1) not in lx.NEGATION_CANCELLERS:
+                return True
+            if n in lx.PROHIBITIVE or lx.lemma(n) in lx.AVOIDING_VERBS:
+                return True
             j -= 1
         return False
 
@@ -152,9 +182,34 @@ class _Run:
             return False
         return False
 
-    def new_clause(self) -> None:
+    def new_clause(self, soft: bool = False, start: int = 0) -> None:
+        """End the clause. A clause that only negates retracts the latest statement
+        ("Go through the hedge? Absolutely not.", "..., or don't, ..."), except a leading one
+        before a comma ("Never, ever go ..."), whose negation carries into the next clause."""
         self.end_clause()
-        self.c = _Clause()
+        old = self.c
+        bare = old.neg_signal and not old.has_verb and old.mode in (None, "loc") and \
+            not old.mentions and not old.subjects
+        # a carried negation survives a parenthetical without a cue ("Do not, whatever
+        # happens, cross ..."); erring towards negation is the safe side
+        pending = bare or (old.carry_neg and old.mode in (None, "loc"))
+        if bare and (not soft or self.sentence_content):
+            self.retract_last()
+        if old.mentions or old.subjects or old.mode in _LANDMARK_MODES:
+            self.sentence_content = True
+        if not soft:
+            self.sentence_content = False
+        self.c = _Clause(start=start)
+        self.c.carry_neg = soft and pending
+
+    def retract_last(self) -> None:
+        """The latest statement is taken back: its landmarks become untraversable."""
+        for key in self.last_group:
+            e = self.entries[key]
+            if e.traversable:
+                e.traversable = False
+                e.cue = f"{e.cue} (retracted)" if e.cue else "retracted"
+        self.inherit = None
 
     def end_clause(self) -> None:
         """A cue left without an object applies to the clause's subject ("X can be crossed")."""
@@ -170,11 +225,12 @@ class _Run:
         self.last_group = []
         self.last_group_mode = mode
 
-    def set_cue(self, mode: str, neg: bool, cue: str) -> None:
+    def set_cue(self, mode: str, neg: bool, cue: str, at: int | None = None) -> None:
         c = self.c
         if c.mode in _LANDMARK_MODES and not c.cue_has_object:
             self.end_clause()  # an earlier dangling cue in the same clause
-        c.mode, c.neg, c.cue = mode, neg, cue
+        c.mode, c.neg, c.cue = mode, neg or c.forced_neg or c.carry_neg, cue
+        c.cue_at = self.pos if at is None else at
         c.cue_has_object = False
         c.coord_ok = False
         c.has_verb = True
@@ -182,6 +238,8 @@ class _Run:
         self.begin_group((mode, neg, cue))
 
     def assign(self, m: _Mention, traversable: bool, cue: str | None) -> None:
+        if traversable and (self.c.forced_neg or self.c.carry_neg):
+            traversable = False  # the safety net: a clause negator scopes over everything
         key = m.name.lower()
         e = self.entries.get(key)
         if e is None:
@@ -199,6 +257,8 @@ class _Run:
     def antecedent(self, plural: bool) -> list[_Mention]:
         """Mentions a pronoun refers to: the latest (plural: its coordinated group)."""
         cands = [m for m in self.mentions if m.role not in ("loc", "cargo")]
+        if not cands:  # "Don't worry about the curtain, just go through it."
+            cands = [m for m in self.mentions if m.role == "loc"]
         if not cands:
             return []
         if not plural:
@@ -216,8 +276,9 @@ class _Run:
         i = 0
         n = len(self.toks)
         while i < n:
+            self.pos = i
             i = self.step(i)
-        self.end_clause()
+        self.new_clause()
         landmarks = tuple(
             Landmark(e.name, e.traversable, e.cue, e.span)
             for e in sorted(self.entries.values(), key=lambda e: e.span[0])
@@ -229,8 +290,16 @@ class _Run:
         n = t.norm
         c = self.c
         if n in _HARD:
-            self.new_clause()
+            self.new_clause(start=i + 1)
             return i + 1
+        if n in lx.CLAUSE_NEGATORS:
+            c.forced_neg = True
+        if (n in lx.NEGATORS or n == "no") and self.norm(i + 1) not in lx.NEGATION_CANCELLERS \
+                and not (i + 1 < len(self.toks) and self.toks[i + 1].is_punct and n == "no"):
+            c.neg_signal = True
+        k = self.negative_adverbial(i)
+        if k is not None:
+            return k
         k = self.match_correction(i)
         if k is not None:
             return self.correct(k)
@@ -250,6 +319,10 @@ class _Run:
         if n == "in" and self.norm(i + 1) == "the" and self.norm(i + 2) == "way":
             self.in_the_way(i)
             return i + 3
+        if lx.lemma(n) in lx.RETRACTING_VERBS and not c.has_verb and not c.mentions and \
+                not c.neg_signal and self.starts_np(i + 1):
+            self.set_cue("avoid", False, self.span_text(i, i))  # "Scratch the hedge."
+            return i + 1
         k = self.match_cue(i)
         if k is not None:
             return k
@@ -272,12 +345,34 @@ class _Run:
                 if bare and (nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or (
                         np.last == i and lx.lemma(nxt) in lx.KNOWN_LEMMAS)):
                     c.has_verb = True  # an unknown verb before its object: "ignore the X"
+                    self.note_negated_verb(i)
                     return i + 1
                 return self.noun_phrase(np)
         if lx.lemma(n) in lx.KNOWN_LEMMAS:
             c.has_verb = True
+            self.note_negated_verb(i)
         c.coord_ok = False
         return i + 1
+
+    def note_negated_verb(self, i: int) -> None:
+        """A negated verb that is no cue ("do not ram", "don't even think about"): its object
+        is something to keep away from."""
+        n = self.norm(i)
+        if n not in lx.AUXILIARIES and lx.lemma(n) not in lx.NEGATION_CANCELLERS | {"be"} and \
+                self.negated_before(i):
+            self.c.neg_verb, self.c.neg_verb_at = self._cue_text(i, i), i
+
+    def negative_adverbial(self, i: int) -> int | None:
+        """'under no circumstances', 'on no account', 'no way' negate the clause;
+        'under any circumstances' is skipped (no landmark)."""
+        n = self.norm(i)
+        j = i + 1 if n in lx.PREPOSITIONS else i
+        if self.norm(j) in ("no", "any") and self.norm(j + 1) in lx.NEGATIVE_ADVERBIAL_NOUNS \
+                and (j > i or self.norm(j) == "no"):
+            if self.norm(j) == "no":
+                self.c.forced_neg = self.c.neg_signal = True
+            return j + 2
+        return None
 
     # ----------------------------------------------------------------- pieces
     def match_correction(self, i: int) -> int | None:
@@ -334,6 +429,8 @@ class _Run:
         while j < len(self.toks) and (self.norm(j) in _SOFT_PUNCT or self.norm(j) in
                                       lx.CONJUNCTIONS or (self.norm(j) == "well"
                                                           and self.norm(j - 1) == "as")):
+            if j > i and self.match_correction(j) is not None:
+                break  # ", or rather, the grass": the correction handles it
             words.append(self.norm(j))
             j += 1
         coordinating = all(w in _SOFT_PUNCT or w in _COORD_WORDS or w in ("as", "well")
@@ -341,14 +438,18 @@ class _Run:
         if coordinating and self.c.coord_ok and self.starts_np(j) and \
                 self.match_correction(j) is None:
             self.c.coord_ok = False
+            if "nor" in words:
+                self.c.forced_neg = True
             return j  # keep the cue: "the curtain and the grass"
         old = self.c
         dangling_caution = old.mode == "avoid" and not old.cue_has_object and not old.subjects
-        self.new_clause()
+        self.new_clause(soft=True, start=j)
+        if "nor" in words:
+            self.c.forced_neg = True
         if coordinating and old.motion is not None and self.norm(j) in lx.PREPOSITIONS:
             # "walk through the mist then past the statue": the verb carries over
             self.c.motion, self.c.motion_text = old.motion, old.motion_text
-            self.c.motion_neg = old.motion_neg
+            self.c.motion_neg, self.c.motion_at = old.motion_neg, old.motion_at
         if dangling_caution:
             self.pending_caution = old.cue  # "Careful, there are toys on the floor."
         return j
@@ -452,6 +553,7 @@ class _Run:
             if mode is not None and (best is None or k + 1 - i >= best[0]):
                 neg = self.negated_before(i)
                 c.motion, c.motion_text, c.motion_neg = lem, self.span_text(i, i), neg
+                c.motion_at = i
                 self.set_cue(mode, neg, self._cue_text(i, k))
                 return k + 1
         if best is not None:
@@ -463,10 +565,11 @@ class _Run:
             neg = self.negated_before(i)
             if mode == "cargo" or lem in lx.MOTION_VERBS:
                 c.motion, c.motion_text, c.motion_neg = lem, self.span_text(i, i), neg
+                c.motion_at = i
             self.set_cue(mode, neg, self._cue_text(i, i))
             return i + 1
         if lem in lx.MOTION_VERBS:
-            c.motion, c.motion_text = lem, self.span_text(i, i)
+            c.motion, c.motion_text, c.motion_at = lem, self.span_text(i, i), i
             c.motion_neg = self.negated_before(i)
             c.has_verb = True
             return i + 1
@@ -495,7 +598,9 @@ class _Run:
         c = self.c
         p = self.norm(i)
         mode = "loc"
-        if c.motion is not None:
+        if p == "to" and self.norm(i - 1) in ("next", "close", "adjacent") and c.cue_has_object:
+            pass  # "the curtain next to it": a location, not a new goal
+        elif c.motion is not None:
             if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and c.motion in lx.SURFACE_VERBS):
                 mode = "traverse"
             elif p in lx.GOAL_PREPS or p in lx.NEAR_PREPS:
@@ -513,7 +618,8 @@ class _Run:
             return i + 1
         neg = c.motion_neg if c.motion is not None else self.negated_before(i)
         verb = f"{c.motion_text} " if c.motion_text else ""
-        self.set_cue(mode, neg, f"{verb}{self.toks[i].text}")
+        self.set_cue(mode, neg, f"{verb}{self.toks[i].text}",
+                     at=c.motion_at if c.motion is not None else None)
         return i + 1
 
     def pronoun(self, i: int) -> int:
@@ -550,6 +656,9 @@ class _Run:
         nxt = self.norm(np.last + 1)
         c = self.c
         if nxt in lx.AUXILIARIES and nxt not in ("do", "does", "don't", "doesn't") and \
+                self.exclude_cue is None and self.gerund_subject(m, np.last + 1):
+            return np.last + 1
+        if nxt in lx.AUXILIARIES and nxt not in ("do", "does", "don't", "doesn't") and \
                 self.exclude_cue is None:
             # a subject: "the curtain can be crossed", "the patient is behind it"
             if c.mode is not None:
@@ -562,6 +671,36 @@ class _Run:
             return np.last + 1
         self.governed(m)
         return np.last + 1
+
+    def gerund_subject(self, m: _Mention, k: int) -> bool:
+        """'Crossing the lawn is forbidden', 'To go through the hedge is not an option': the
+        cue and its object are the subject. Traversable only when the predicate is a positive
+        permission ("is fine", "is allowed"); any other predicate makes it untraversable."""
+        c = self.c
+        at = c.cue_at
+        if c.mode not in _LANDMARK_MODES or c.cue_has_object or at < 0:
+            return False
+        lead = self.norm(at - 1) == "to" and at - 1 == c.start
+        if not (lead or (at == c.start and self.norm(at).endswith("ing"))):
+            return False
+        neg, j = False, k
+        while self.norm(j) in lx.AUXILIARIES or self.norm(j) in lx.NEGATORS or self.norm(j) in (
+                "a", "an", "no", "totally", "perfectly", "completely", "absolutely", "really",
+                "quite", "strictly", "very", "generally", "usually", "always"):
+            if self.norm(j) in lx.NEGATORS or self.norm(j) == "no":
+                neg = not neg
+            j += 1
+        word = self.norm(j)
+        permitted = not neg and (word in lx.PERMISSION_ADJECTIVES or
+                                 word in lx.TRAVERSE_ADJECTIVES)
+        m.role = c.mode
+        self.begin_group((c.mode, c.neg, c.cue))
+        cue = f"{c.cue} ... {self.span_text(k, min(j, len(self.toks) - 1))}"
+        self.assign(m, c.mode == "traverse" and not c.neg and permitted, cue)
+        c.mentions.append(m)
+        self.mentions.append(m)
+        c.mode, c.cue_has_object, c.coord_ok = None, True, False
+        return True
 
     def is_fragment(self, m: _Mention) -> bool:
         """The mention is a bare phrase clause ("..., actually no, the blue one."): it is
@@ -577,7 +716,12 @@ class _Run:
             m.role = "loc"
             c.coord_ok = False
             return
-        if self.exclude_cue is not None:
+        if c.neg_verb is not None and c.mode in (None, "loc") and \
+                0 < self.pos - c.neg_verb_at <= 3:
+            m.role = "avoid"  # "do not ram the glass door", "don't think about the hedge"
+            self.begin_group(("avoid", True, c.neg_verb))
+            self.assign(m, False, c.neg_verb)
+        elif self.exclude_cue is not None:
             cue = self.exclude_cue
             self.exclude_cue = None
             self.begin_group(("avoid", True, cue))
