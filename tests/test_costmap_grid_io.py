@@ -109,7 +109,11 @@ def test_scale_mode_keeps_grey_levels_and_alpha_unknown(tmp_path) -> None:
     rgba = np.zeros((1, 4, 4), np.uint8)
     rgba[..., :3] = grey[..., None]
     rgba[..., 3] = [255, 255, 255, 0]
-    cm = load_map(_write(tmp_path, rgba, YAML.format(neg=0, mode="scale")))
+    path = _write(tmp_path, rgba, YAML.format(neg=0, mode="scale"))
+    # nav2's static layer default (trinary_costmap: true) keeps only free/lethal/unknown.
+    assert load_map(path).data.tolist() == [[LETHAL_OBSTACLE, FREE_SPACE, FREE_SPACE,
+                                             NO_INFORMATION]]
+    cm = load_map(path, trinary_costmap=False)
     occ = 1 - 128 / 255
     expected = int(np.rint((occ - 0.196) / (0.65 - 0.196) * 100) / 100 * 254)
     assert cm.data.tolist() == [[LETHAL_OBSTACLE, FREE_SPACE, expected, NO_INFORMATION]]
@@ -117,8 +121,25 @@ def test_scale_mode_keeps_grey_levels_and_alpha_unknown(tmp_path) -> None:
 
 def test_raw_mode(tmp_path) -> None:
     px = np.array([[0, 50, 100, 101, 255]], np.uint8)
-    cm = load_map(_write(tmp_path, px, YAML.format(neg=0, mode="raw")))
+    cm = load_map(_write(tmp_path, px, YAML.format(neg=0, mode="raw")), trinary_costmap=False)
     assert cm.data.tolist() == [[0, 127, 254, 255, 255]]
+
+
+def test_trinary_with_alpha_averages_opacity_like_nav2(tmp_path) -> None:
+    # nav2 map_io: shade = mean(R, G, B, opacity) in trinary mode. A transparent white pixel
+    # is (255*3 + 0) / 4 = 191 -> occ 0.25: unknown; an opaque 205 grey (205*3 + 255) / 4 =
+    # 217.5 -> occ 0.147: free.
+    rgba = np.array([[[255, 255, 255, 0], [205, 205, 205, 255], [0, 0, 0, 255]]], np.uint8)
+    cm = load_map(_write(tmp_path, rgba, YAML.format(neg=0, mode="trinary")))
+    assert cm.data.tolist() == [[NO_INFORMATION, FREE_SPACE, LETHAL_OBSTACLE]]
+
+
+def test_save_keeps_full_float_precision(tmp_path) -> None:
+    cm = Costmap2D(np.zeros((2, 2), np.uint8), 0.0123456789, 512345.678, -4321.0987654321)
+    save_map(cm, tmp_path / "m.yaml")
+    back = load_map(tmp_path / "m.yaml")
+    assert (back.resolution, back.origin_x, back.origin_y) == (cm.resolution, cm.origin_x,
+                                                               cm.origin_y)
 
 
 def test_reads_map_saver_pgm(tmp_path) -> None:
@@ -138,17 +159,28 @@ def test_saved_yaml_keeps_unknown_unknown(tmp_path) -> None:
     assert load_map(tmp_path / "m.yaml").data.tolist() == [[255, 0]]
 
 
+REQ = "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+
+
 @pytest.mark.parametrize(("text", "field"), [
-    ("resolution: 0.05\norigin: [0, 0, 0]\n", "image"),
-    ("image: m.png\norigin: [0, 0, 0]\n", "resolution"),
-    ("image: m.png\nresolution: -1\norigin: [0, 0, 0]\n", "resolution"),
-    ("image: m.png\nresolution: abc\norigin: [0, 0, 0]\n", "resolution"),
-    ("image: m.png\nresolution: 0.05\norigin: [0, 0]\n", "origin"),
-    ("image: m.png\nresolution: 0.05\norigin: [0, 0, 0.5]\n", "origin"),
-    ("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\nmode: fancy\n", "mode"),
-    ("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 2\n", "negate"),
-    ("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\nfree_thresh: 0.9\n", "free_thresh"),
-    ("image: nothere.png\nresolution: 0.05\norigin: [0, 0, 0]\n", "image"),
+    ("resolution: 0.05\norigin: [0, 0, 0]\n" + REQ, "image"),
+    ("image: m.png\norigin: [0, 0, 0]\n" + REQ, "resolution"),
+    ("image: m.png\nresolution: -1\norigin: [0, 0, 0]\n" + REQ, "resolution"),
+    ("image: m.png\nresolution: abc\norigin: [0, 0, 0]\n" + REQ, "resolution"),
+    ("image: m.png\nresolution: 0.05\norigin: [0, 0]\n" + REQ, "origin"),
+    ("image: m.png\nresolution: 0.05\norigin: [0, 0, 0.5]\n" + REQ, "origin"),
+    ("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\nmode: fancy\n" + REQ, "mode"),
+    ("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\n"
+     "negate: 2\noccupied_thresh: 0.65\nfree_thresh: 0.196\n", "negate"),
+    ("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\n"
+     "occupied_thresh: 0.65\nfree_thresh: 0.196\n", "negate"),
+    ("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\nfree_thresh: 0.1\n",
+     "occupied_thresh"),
+    ("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.6\n",
+     "free_thresh"),
+    ("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\n"
+     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.9\n", "free_thresh"),
+    ("image: nothere.png\nresolution: 0.05\norigin: [0, 0, 0]\n" + REQ, "image"),
 ])
 def test_malformed_yaml_names_file_and_field(tmp_path, text: str, field: str) -> None:
     Image.fromarray(np.zeros((2, 2), np.uint8)).save(tmp_path / "m.png")
@@ -165,6 +197,6 @@ def test_not_yaml_and_not_an_image(tmp_path) -> None:
     with pytest.raises(ConfigError, match="not valid YAML"):
         load_map(tmp_path / "m.yaml")
     (tmp_path / "m.png").write_bytes(b"not a png")
-    (tmp_path / "m.yaml").write_text("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\n")
+    (tmp_path / "m.yaml").write_text("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\n" + REQ)
     with pytest.raises(ConfigError, match="cannot read map image"):
         load_map(tmp_path / "m.yaml")

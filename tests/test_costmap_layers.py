@@ -67,6 +67,15 @@ def test_inflation_values_match_nav2_formula() -> None:
     assert k[r, r + 11] == 7 and k[r + 11, r + 1] == 0  # beyond 0.55 m: no cost
 
 
+def test_inflation_always_reaches_the_inscribed_radius() -> None:
+    # inflation_radius < robot radius must not let a 0.22 m robot's centre near a wall.
+    cm = Costmap2D(np.zeros((41, 41), np.uint8), RES)
+    cm.data[20, 20] = LETHAL_OBSTACLE
+    out = inflate(cm, robot_radius=0.22, inflation_radius=0.1).data
+    assert out[20, 24] == INSCRIBED_INFLATED_OBSTACLE  # 0.20 m away
+    assert out[20, 25] == FREE_SPACE  # 0.25 m: beyond both radii
+
+
 def _reference_inflation(data: np.ndarray, res: float, inscribed: float, radius: float,
                          factor: float, inflate_unknown: bool) -> np.ndarray:
     """Independent reference: exact Euclidean distance transform + nav2's combination rule."""
@@ -78,7 +87,7 @@ def _reference_inflation(data: np.ndarray, res: float, inscribed: float, radius:
     cost = np.zeros(data.shape, np.int64)
     for idx in np.ndindex(data.shape):
         d = dist[idx]
-        if d * res <= radius + 1e-9:
+        if d * res <= max(radius, inscribed) + 1e-9:
             cost[idx] = compute_cost(d, res, inscribed, factor)
     unknown = data == NO_INFORMATION
     strong = cost >= INSCRIBED_INFLATED_OBSTACLE

@@ -142,6 +142,7 @@ def test_bad_map_file_exit_code_one(tmp_path):
     r = invoke(["--map", str(tmp_path / "missing.yaml"), "--start", "0,0", "--goal", "1,1"])
     assert r.exit_code == 1 and "missing.yaml" in r.output
     (tmp_path / "bad.yaml").write_text("image: nothere.pgm\nresolution: 0.05\n"
-                                       "origin: [0, 0, 0]\n")
+                                       "origin: [0, 0, 0]\nnegate: 0\n"
+                                       "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
     r = invoke(["--map", str(tmp_path / "bad.yaml"), "--start", "0,0", "--goal", "1,1"])
     assert r.exit_code == 1 and "nothere.pgm" in r.output

@@ -2,14 +2,17 @@
 and map_saver use, and turn it into costs as nav2's static layer does.
 
 Reading follows nav2_map_server's ``loadMapFromFile``: the pixel shade s in [0, 1] (mean of
-the colour channels) gives occupancy ``occ = s if negate else 1 - s``; in ``trinary`` mode
+the colour channels, with the opacity averaged in for trinary images that have an alpha
+channel, as nav2 does) gives occupancy ``occ = s if negate else 1 - s``; in ``trinary`` mode
 occ > occupied_thresh is occupied, occ < free_thresh is free, anything else unknown; ``scale``
 keeps the grey levels in between (and a pixel that is not opaque is unknown); ``raw`` takes the
 pixel value as the occupancy percentage (0..100, other values unknown). Image row 0 is the top
 of the map (maximum y). The occupancy grid is then turned into costs like nav2's static layer
 (``StaticLayer::interpretValue``, ``track_unknown_space: true``, ``lethal_cost_threshold: 100``):
-unknown -> 255, occupancy >= 100 -> 254, trinary maps -> 0 otherwise, scale maps ->
-``occ/100 * 254``.
+unknown -> 255, occupancy >= 100 -> 254, everything else 0 with ``trinary_costmap: true``
+(nav2's default), or ``occ/100 * 254`` with it false. The YAML fields are required as nav2
+requires them: image, resolution, origin, negate, occupied_thresh, free_thresh (mode is
+optional, default trinary).
 
 Writing follows map_saver's trinary output (occupied 0, free 254, unknown 205, a ``P5`` PGM),
 so ``save_map`` then ``load_map`` gives the same costs back for a static map (values 0, 254,
@@ -97,11 +100,13 @@ def read_map_yaml(yaml_path: str | Path) -> MapMetadata:
     if abs(float(origin[2])) > 1e-9:
         raise ConfigError("costmaps need an origin yaw of 0 (nav2 ignores map yaw)",
                           source=source, field="origin", value=origin)
-    negate = doc.get("negate", 0)
+    if "negate" not in doc:
+        raise ConfigError("missing required field", source=source, field="negate")
+    negate = doc["negate"]
     if negate not in (0, 1, True, False):
         raise ConfigError("must be 0 or 1", source=source, field="negate", value=negate)
-    occ = _number(doc, "occupied_thresh", source) if "occupied_thresh" in doc else 0.65
-    free = _number(doc, "free_thresh", source) if "free_thresh" in doc else 0.196
+    occ = _number(doc, "occupied_thresh", source)
+    free = _number(doc, "free_thresh", source)
     if not (0.0 <= free <= occ <= 1.0):
         raise ConfigError("need 0 <= free_thresh <= occupied_thresh <= 1", source=source,
                           field="free_thresh", value=(free, occ))
@@ -158,8 +163,12 @@ def occupancy_to_cost(occ_grid: np.ndarray, trinary: bool) -> np.ndarray:
     return cost
 
 
-def load_map(yaml_path: str | Path) -> Costmap2D:
-    """Load a map_server map (YAML + PGM/PNG) as a Costmap2D of nav2 static-layer costs."""
+def load_map(yaml_path: str | Path, *, trinary_costmap: bool = True) -> Costmap2D:
+    """Load a map_server map (YAML + PGM/PNG) as a Costmap2D of nav2 static-layer costs.
+
+    ``trinary_costmap`` is nav2's static-layer parameter of that name (default true): every
+    known cell below lethal becomes FREE; false keeps a scale map's grey levels as costs.
+    """
     meta = read_map_yaml(yaml_path)
     image_path = Path(meta.image)
     if not image_path.is_absolute():
@@ -179,9 +188,13 @@ def load_map(yaml_path: str | Path) -> Costmap2D:
                           value=str(image_path)) from exc
     except (UnidentifiedImageError, OSError) as exc:
         raise ConfigError(f"cannot read map image: {exc}", source=str(image_path)) from exc
-    pixels = rgb.mean(axis=2)
+    if meta.mode == "trinary" and alpha is not None:
+        # nav2's map_io averages the opacity in with the colour channels in trinary mode.
+        pixels = (rgb.sum(axis=2) + alpha) / 4.0
+    else:
+        pixels = rgb.mean(axis=2)
     occ_grid = image_to_occupancy(pixels, alpha, meta)
-    cost = occupancy_to_cost(occ_grid, trinary=meta.mode == "trinary")
+    cost = occupancy_to_cost(occ_grid, trinary=trinary_costmap or meta.mode == "trinary")
     return Costmap2D(cost, meta.resolution, meta.origin[0], meta.origin[1])
 
 
@@ -213,11 +226,11 @@ def save_map(costmap: Costmap2D, yaml_path: str | Path, *, image_name: str | Non
     doc = (
         f"image: {image_name}\n"
         f"mode: trinary\n"
-        f"resolution: {costmap.resolution:g}\n"
-        f"origin: [{costmap.origin_x:g}, {costmap.origin_y:g}, 0]\n"
+        f"resolution: {costmap.resolution!r}\n"
+        f"origin: [{costmap.origin_x!r}, {costmap.origin_y!r}, 0]\n"
         f"negate: 0\n"
-        f"occupied_thresh: {occupied_thresh:g}\n"
-        f"free_thresh: {free_thresh:g}\n"
+        f"occupied_thresh: {occupied_thresh!r}\n"
+        f"free_thresh: {free_thresh!r}\n"
     )
     yaml_path.write_text(doc)
     return image_path

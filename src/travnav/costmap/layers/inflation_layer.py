@@ -17,6 +17,7 @@ library stamps a cost kernel with nav2's unknown-cell rule.
 
 from __future__ import annotations
 
+import logging
 import math
 
 import numpy as np
@@ -33,6 +34,7 @@ from travnav.costmap.layers.base import Bounds, Layer, Observation
 from travnav.errors import InputError
 
 _EPS = 1e-9
+logger = logging.getLogger(__name__)
 
 
 def compute_cost(distance_cells: float, resolution: float, inscribed_radius: float,
@@ -49,14 +51,19 @@ def compute_cost(distance_cells: float, resolution: float, inscribed_radius: flo
 
 def inflation_kernel(resolution: float, inscribed_radius: float, inflation_radius: float,
                      cost_scaling_factor: float) -> np.ndarray:
-    """(2R+1, 2R+1) uint8 costs around a source at the centre; 0 beyond inflation_radius."""
-    radius_cells = int(math.floor(inflation_radius / resolution + _EPS))
+    """(2R+1, 2R+1) uint8 costs around a source at the centre; 0 beyond inflation_radius.
+
+    An inflation radius below the inscribed radius would leave cells the robot cannot occupy
+    uninflated (nav2 only logs an error then); the kernel always reaches the inscribed radius.
+    """
+    reach = max(inflation_radius, inscribed_radius)
+    radius_cells = int(math.floor(reach / resolution + _EPS))
     size = 2 * radius_cells + 1
     kernel = np.zeros((size, size), dtype=COST_DTYPE)
     for j in range(size):
         for i in range(size):
             d = math.hypot(i - radius_cells, j - radius_cells)
-            if d * resolution <= inflation_radius + _EPS:
+            if d * resolution <= reach + _EPS:
                 kernel[j, i] = compute_cost(d, resolution, inscribed_radius, cost_scaling_factor)
     return kernel
 
@@ -109,6 +116,10 @@ class InflationLayer(Layer):
                              ("cost_scaling_factor", cost_scaling_factor)):
             if not (math.isfinite(value) and value >= 0):
                 raise InputError(f"inflation layer: {field} must be finite and >= 0, got {value!r}")
+        if inflation_radius < inscribed_radius:
+            logger.warning("inflation_radius %.3f m is smaller than the inscribed radius %.3f m;"
+                           " inflating to the inscribed radius so the robot keeps clear",
+                           inflation_radius, inscribed_radius)
         self.resolution = resolution
         self.inscribed_radius = inscribed_radius
         self.inflation_radius = inflation_radius
