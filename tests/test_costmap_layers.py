@@ -251,6 +251,9 @@ def test_no_hit_beams_only_clear() -> None:
     (([0, 0, np.nan], np.zeros((1, 3)), [False]), "sensor_origin"),
     (([0, 0, 0], np.zeros((1, 2)), [False]), r"shape \(N, 3\)"),
     (([0, 0, 0], np.zeros((2, 3)), [False]), "traversable"),
+    (([0, 0, 0], np.zeros((2, 3)), np.array([0.02, 0.9])), "traversable must be booleans"),
+    (([0, 0, 0], np.zeros((1, 3)), np.array([np.nan])), "traversable must be booleans"),
+    (([0, 0, 0], np.zeros((1, 3)), np.array([2])), "traversable must be booleans"),
 ])
 def test_bad_update_input_is_rejected_clearly(args, match) -> None:
     lc = LayeredCostmap(open_map(10, 10))

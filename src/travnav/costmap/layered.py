@@ -80,6 +80,17 @@ class UpdateStats:
     time_ms: float
 
 
+def _as_flags(values: np.ndarray, name: str) -> np.ndarray:
+    """Boolean flags, or integer 0/1; anything else (a score, NaN) is refused: a cell is
+    cleared only on explicit evidence."""
+    if values.dtype == np.bool_:
+        return values
+    if values.dtype.kind in "iu" and np.isin(values, (0, 1)).all():
+        return values.astype(np.bool_)
+    raise InputError(f"costmap update: {name} must be booleans (or 0/1 integers), got dtype "
+                     f"{values.dtype}")
+
+
 class LayeredCostmap:
     """The action-aware layered costmap over a static map (map frame, metres)."""
 
@@ -143,11 +154,11 @@ class LayeredCostmap:
         if trav.shape != (n,):
             raise InputError(f"costmap update: traversable must have shape ({n},) to match "
                              f"the points, got {trav.shape}")
-        trav = trav.astype(np.bool_)
+        trav = _as_flags(trav, "traversable")
         hits = np.ones(n, dtype=np.bool_) if hit is None else np.asarray(hit)
         if hits.shape != (n,):
             raise InputError(f"costmap update: hit must have shape ({n},), got {hits.shape}")
-        hits = hits.astype(np.bool_)
+        hits = _as_flags(hits, "hit")
         finite = np.isfinite(pts).all(axis=1)
         c = self.config
         in_height = (pts[:, 2] >= c.min_obstacle_height) & (pts[:, 2] <= c.max_obstacle_height)
