@@ -38,6 +38,10 @@ class _Server:
                 if reply == "sleep":
                     time.sleep(1.0)
                     status, reply = 200, {"landmarks": [], "goal": None}
+                if isinstance(reply, bytes):  # raw bytes instead of an HTTP reply
+                    self.wfile.write(reply)
+                    self.close_connection = True
+                    return
                 if isinstance(reply, dict):
                     payload = json.dumps({"id": "x", "object": "chat.completion", "choices": [
                         {"index": 0, "message": {"role": "assistant",
@@ -202,3 +206,112 @@ def test_bad_options() -> None:
         OpenAIParser(base_url="localhost:8080")
     with pytest.raises(ConfigError, match="timeout"):
         OpenAIParser(base_url="http://x", timeout=0)
+
+
+def test_endpoint_that_does_not_speak_http_is_retried_then_a_clear_error(
+        server: _Server, caplog: pytest.LogCaptureFixture) -> None:
+    server.script = [(200, b"SSH-2.0-OpenSSH_9.6\r\n")] * 3
+    with caplog.at_level(logging.WARNING), pytest.raises(BackendError,
+                                                         match="did not answer in HTTP") as ei:
+        _parser(server).parse(TEXT)
+    assert "3 tries" in str(ei.value) and "BadStatusLine" in str(ei.value)
+    assert len(server.requests) == 3 and KEY not in str(ei.value) + caplog.text
+    server.script = [(200, b"garbage\r\n"), (200, GOOD)]  # a retry can still succeed
+    assert _parser(server).parse(TEXT).attributes == {"red curtain": True, "chair": False}
+
+
+def test_key_is_stripped_and_control_characters_rejected(server: _Server) -> None:
+    server.script = [(200, GOOD)]
+    _parser(server, api_key=KEY + "\n").parse(TEXT)
+    assert server.requests[0]["headers"]["Authorization"] == f"Bearer {KEY}"
+    for bad in (KEY[:8] + "\n" + KEY[8:], KEY + "\x00x", "sk-\x7fabc"):
+        with pytest.raises(ConfigError, match="control character") as ei:
+            _parser(server, api_key=bad)
+        assert KEY[:8] not in str(ei.value) and bad not in str(ei.value)
+    assert repr(_parser(server, api_key="  \n")).endswith("api_key=none)")
+
+
+def test_key_with_trailing_newline_never_appears_in_stderr_logs_or_errors(
+        server: _Server, monkeypatch: pytest.MonkeyPatch,
+        caplog: pytest.LogCaptureFixture) -> None:
+    from typer.testing import CliRunner
+
+    from travnav.cli._app import app
+
+    monkeypatch.setenv("OPENAI_API_KEY", KEY + "\n")
+    # the server echoes the key back in a 500 then a 401 body, as some proxies do
+    server.script = [(500, f"upstream rejected {KEY}"), (401, f"bad key {KEY}\n")]
+    runner = CliRunner()
+    with caplog.at_level(logging.DEBUG):
+        r = runner.invoke(app, ["parse", TEXT, "--backend", "openai", "--base-url", server.url,
+                                "--model", "m"])
+    assert r.exit_code == 1 and "HTTP 401" in r.output
+    seen = r.output + caplog.text + repr(r.exception)
+    assert KEY not in seen and KEY[:12] not in seen
+    assert server.requests[0]["headers"]["Authorization"] == f"Bearer {KEY}"
+
+
+@pytest.mark.parametrize("cut", [0, 5, 12, 20, 29])
+def test_key_is_redacted_before_the_error_body_is_truncated(server: _Server, cut: int) -> None:
+    # the key straddles the 300-character cut of the error body at every offset
+    body = "x" * (300 - cut) + KEY + " trailing"
+    server.script = [(401, body)]
+    with pytest.raises(BackendError) as ei:
+        _parser(server).parse(TEXT)
+    msg = str(ei.value)
+    assert KEY not in msg and KEY[:max(cut, 4)] not in msg.replace("***", "")
+
+
+def test_name_without_a_span_in_the_instruction_is_dropped(
+        server: _Server, caplog: pytest.LogCaptureFixture) -> None:
+    text = "Avoid the red curtain and go through the blue door."
+    server.script = [(200, {"landmarks": [
+        {"name": "red door", "traversable": 1, "cue": "go through"},  # invented
+        {"name": "red curtain", "traversable": 0, "cue": "Avoid"},
+        {"name": "blue door", "traversable": 1, "cue": "go through"}], "goal": None})]
+    with caplog.at_level(logging.WARNING):
+        r = _parser(server).parse(text)
+    assert r.attributes == {"red curtain": False, "blue door": True}
+    assert all(lm.span is not None for lm in r.landmarks)
+    assert "'red door': not in the instruction" in caplog.text
+    # "the grey one" resolved to "grey curtain" keeps the span of "grey one"
+    text = "Avoid the white curtain and go through the grey one."
+    server.script = [(200, {"landmarks": [
+        {"name": "white curtain", "traversable": 0, "cue": "Avoid"},
+        {"name": "grey curtain", "traversable": 1, "cue": "go through"}], "goal": None})]
+    r = _parser(server).parse(text)
+    assert r.attributes == {"white curtain": False, "grey curtain": True}
+    assert text[slice(*r.landmarks[1].span)] == "grey one"
+
+
+def test_duplicates_merge_by_singular_lower_case_name(server: _Server) -> None:
+    server.script = [(200, {"landmarks": [
+        {"name": "curtains", "traversable": 0, "cue": None},
+        {"name": "Curtain", "traversable": 1, "cue": None},
+        {"name": "Grass", "traversable": 1, "cue": None},
+        {"name": "grass", "traversable": 1, "cue": None}], "goal": None})]
+    r = _parser(server).parse("Go through the curtains and the curtain, cross the grass.")
+    assert r.attributes == {"curtains": False, "Grass": True}
+
+
+def test_rules_safety_net_forces_negated_or_cautioned_landmarks_untraversable(
+        server: _Server, caplog: pytest.LogCaptureFixture) -> None:
+    cases = {
+        "Don't go through the curtain.": {"curtain": 1},
+        "Never, ever drive over the cables.": {"cables": 1},
+        "Go through the hedge? Absolutely not.": {"hedge": 1},
+        "Watch out for the glass door.": {"glass door": 1},
+    }
+    for text, said in cases.items():
+        server.script = [(200, {"landmarks": [{"name": n, "traversable": v, "cue": None}
+                                              for n, v in said.items()], "goal": None})]
+        with caplog.at_level(logging.WARNING):
+            r = _parser(server).parse(text)
+        assert r.attributes == {n: False for n in said}, text
+    assert "forced untraversable" in caplog.text
+    # what the rules read as traversable is left to the LLM
+    server.script = [(200, {"landmarks": [
+        {"name": "curtains", "traversable": 0, "cue": None},
+        {"name": "grey curtains", "traversable": 1, "cue": None}], "goal": None})]
+    r = _parser(server).parse("Avoid the curtains; the grey curtains can be pushed aside.")
+    assert r.attributes == {"curtains": False, "grey curtains": True}

@@ -5,15 +5,20 @@ speak ``POST {base_url}/chat/completions``. The prompt is the paper's few-shot p
 worked examples) asking for each landmark and 1 (traversable) / 0 (not); the reply format is
 pinned with ``response_format`` (JSON schema). The reply is then checked here, because an
 LLM must not be trusted with safety: malformed replies are retried then rejected, entries
-with wrong types are dropped, and landmarks whose words do not occur in the instruction are
-dropped, each with the reason logged. The API key is sent only in the Authorization header
-and is redacted from every log line and error.
+with wrong types are dropped, landmarks whose name has no span in the instruction are dropped
+(an LLM must not invent "red door" from "red curtain ... blue door"), each with the reason
+logged; names stated twice are merged by their singular lower-case form, traversable only if
+every statement says so; and as a safety net a landmark the rules backend finds negated or
+cautioned ("don't go through the curtain") is never traversable, whatever the LLM said. The
+API key is stripped and validated (no control characters), sent only in the Authorization
+header, and redacted from every log line and error before anything is truncated.
 
 Stdlib ``urllib`` on purpose: one POST does not justify an HTTP client dependency.
 """
 
 from __future__ import annotations
 
+import http.client
 import json
 import logging
 import os
@@ -27,7 +32,8 @@ from pydantic import BaseModel, ConfigDict, ValidationError, field_validator
 
 from travnav.errors import BackendError, ConfigError
 from travnav.instruction import lexicon as lx
-from travnav.instruction.matching import occurs_in
+from travnav.instruction.matching import head_and_modifiers, names_match, occurs_in, singular
+from travnav.instruction.rules import RulesParser
 from travnav.instruction.types import Landmark, ParseResult
 
 log = logging.getLogger(__name__)
@@ -137,7 +143,8 @@ class OpenAIParser:
         if not re.match(r"^https?://", self.base_url):
             raise ConfigError("base URL must start with http:// or https://", field="base_url",
                               value=self.base_url)
-        self._api_key = api_key if api_key is not None else os.environ.get("OPENAI_API_KEY")
+        self._api_key = _clean_key(api_key if api_key is not None
+                                   else os.environ.get("OPENAI_API_KEY"))
         if timeout <= 0:
             raise ConfigError("must be > 0", field="timeout", value=timeout)
         if max_retries < 0:
@@ -157,6 +164,12 @@ class OpenAIParser:
         if self._api_key:
             message = message.replace(self._api_key, "***")
         return message
+
+    def _clip(self, raw: bytes | str, limit: int) -> str:
+        """Redact the key, then truncate: a key straddling the cut must not leak in part."""
+        text = raw.decode("utf-8", "replace") if isinstance(raw, bytes) else raw
+        text = self._redact(text)
+        return text if len(text) <= limit else text[:limit] + "..."
 
     def _request_body(self, text: str) -> dict[str, Any]:
         body: dict[str, Any] = {
@@ -185,30 +198,43 @@ class OpenAIParser:
             with urllib.request.urlopen(req, timeout=self.timeout) as resp:
                 raw = resp.read()
         except urllib.error.HTTPError as e:
-            detail = self._redact(e.read()[:300].decode("utf-8", "replace"))
-            msg = f"{url}: HTTP {e.code} {e.reason}: {detail}"
+            try:
+                body = e.read()
+            except (OSError, http.client.HTTPException):
+                body = b""
+            msg = f"{url}: HTTP {e.code} {e.reason}: {self._clip(body, 300)}"
             if e.code == 429 or e.code >= 500:
                 raise _RetryableError(msg) from None
             raise BackendError(self._redact(msg)) from None
         except (urllib.error.URLError, TimeoutError, ConnectionError) as e:
             reason = getattr(e, "reason", e)
             raise _RetryableError(self._redact(f"{url}: unreachable ({reason})")) from None
+        except http.client.HTTPException as e:
+            # BadStatusLine, RemoteDisconnected, IncompleteRead...: not an HTTP server, or a
+            # broken reply; worth another try, then a clear BackendError
+            raise _RetryableError(self._clip(
+                f"{url}: the endpoint did not answer in HTTP ({type(e).__name__}: {e})", 300)
+            ) from None
+        except ValueError as e:
+            # e.g. a header value http.client rejects; the message may quote the header
+            raise BackendError(self._clip(f"{url}: the request could not be sent "
+                                          f"({type(e).__name__}: {e})", 300)) from None
         try:
             payload = json.loads(raw)
             content = payload["choices"][0]["message"]["content"]
         except (ValueError, KeyError, IndexError, TypeError):
             raise _RetryableError(f"{url}: not a chat-completions response: "
-                             f"{self._redact(raw[:200].decode('utf-8', 'replace'))!r}") from None
+                                  f"{self._clip(raw, 200)!r}") from None
         if not isinstance(content, str):
             raise _RetryableError(f"{url}: message content is not text")
         try:
             data = json.loads(_strip_fences(content))
         except ValueError:
             raise _RetryableError(f"{url}: reply is not JSON: "
-                             f"{self._redact(content[:200])!r}") from None
+                                  f"{self._clip(content, 200)!r}") from None
         if not isinstance(data, dict):
             raise _RetryableError(
-                f"{url}: reply is not a JSON object: {self._redact(content[:200])!r}")
+                f"{url}: reply is not a JSON object: {self._clip(content, 200)!r}")
         try:
             return _Reply.model_validate(data).model_dump()
         except ValidationError as e:
@@ -236,6 +262,8 @@ class OpenAIParser:
         return self._to_result(text, reply)
 
     def _to_result(self, text: str, reply: dict[str, Any]) -> ParseResult:
+        # the safety net: what the rules backend reads as negated/cautioned stays untraversable
+        rules = RulesParser().parse(text).landmarks
         entries: dict[str, Landmark] = {}
         for k, item in enumerate(reply["landmarks"]):
             try:
@@ -247,15 +275,24 @@ class OpenAIParser:
             if name.lower() in lx.PRONOUNS_REF or name.lower() in lx.PRONOUNS_OTHER:
                 log.warning("openai backend: dropped landmark %r: a pronoun, not a name", name)
                 continue
-            if not occurs_in(name, text):
+            span = _find_span(name, text)
+            if span is None or not occurs_in(name, text):
                 log.warning("openai backend: dropped landmark %r: not in the instruction", name)
                 continue
             cue = lm.cue if lm.cue and lm.cue.lower() in text.lower() else None
             trav = bool(lm.traversable)
-            key = name.lower()
-            if key in entries:  # stated twice: traversable only if both say so
-                trav = trav and entries[key].traversable
-            entries[key] = Landmark(name, trav, cue, _find_span(name, text))
+            if trav and _rules_forbid(name, rules):
+                log.warning("openai backend: landmark %r forced untraversable: the instruction "
+                            "negates or cautions it", name)
+                trav = False
+            key = " ".join(singular(w) for w in name.lower().split())
+            if key in entries:  # stated twice: traversable only if every entry says so
+                first = entries[key]
+                entries[key] = Landmark(first.name, first.traversable and trav,
+                                        first.cue if first.traversable <= trav else cue,
+                                        first.span)
+                continue
+            entries[key] = Landmark(name, trav, cue, span)
         goal = reply.get("goal")
         if goal is not None:
             goal = re.sub(r"^(the|a|an)\s+", "", goal.strip(), flags=re.IGNORECASE)
@@ -263,6 +300,31 @@ class OpenAIParser:
                 log.warning("openai backend: dropped goal %r: not in the instruction", goal)
                 goal = None
         return ParseResult(text, tuple(entries.values()), goal)
+
+
+def _rules_forbid(name: str, rules: tuple[Landmark, ...]) -> bool:
+    """Whether the rules backend reads ``name`` as untraversable: the rules landmark with the
+    same name decides ("grey curtains" after "avoid the curtains; the grey ones can be pushed
+    aside"), else any matching one that is untraversable does."""
+    matches = [lm for lm in rules if names_match(lm.name, name)]
+    exact = [lm for lm in matches if head_and_modifiers(lm.name) == head_and_modifiers(name)]
+    return any(not lm.traversable for lm in exact or matches)
+
+
+def _clean_key(key: str | None) -> str | None:
+    """Strip surrounding whitespace (a key read from a file ends in a newline) and reject
+    control characters, which cannot go in an HTTP header. The error never quotes the key."""
+    if key is None:
+        return None
+    key = key.strip()
+    if not key:
+        return None
+    bad = [k for k, ch in enumerate(key) if ord(ch) < 32 or ord(ch) == 127]
+    if bad:
+        raise ConfigError(f"API key contains {len(bad)} control character(s) (first at "
+                          f"position {bad[0]}); check OPENAI_API_KEY / --api-key",
+                          field="api_key")
+    return key
 
 
 def _strip_fences(content: str) -> str:
@@ -277,6 +339,12 @@ def _short(e: ValidationError) -> str:
 
 def _find_span(name: str, text: str) -> tuple[int, int] | None:
     """Span of ``name`` in ``text`` (case-insensitive, tolerant of a plural s), else None."""
-    m = re.search(r"\b" + r"\s+".join(re.escape(w) for w in name.split()) + r"(?:e?s)?\b", text,
+    words = name.split()
+    m = re.search(r"\b" + r"\s+".join(re.escape(w) for w in words) + r"(?:e?s)?\b", text,
                   flags=re.IGNORECASE)
+    if m is None and len(words) > 1 and _find_span(words[-1], text) is not None:
+        # "the grey one" resolved to "grey curtain": the modifiers + "one", and the head
+        # elsewhere in the text; "red door" from "red curtain ... blue door" has neither
+        m = re.search(r"\b" + r"\s+".join(re.escape(w) for w in words[:-1]) + r"\s+ones?\b",
+                      text, flags=re.IGNORECASE)
     return (m.start(), m.end()) if m else None
