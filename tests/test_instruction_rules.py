@@ -135,6 +135,61 @@ def test_phenomena(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
 
 
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        # a negator left without its verb carries over commas and parentheticals
+        ("Never, and I mean never, drive through the flower bed.", {"flower bed": False}),
+        ("Do not, whatever happens, cross the tracks.", {"tracks": False}),
+        ("Please, never, go over the cables.", {"cables": False}),
+        # excluding words before a V-ing cue
+        ("Go to the door without walking on the carpet.", {"carpet": False}),
+        ("Instead of driving over the rug, go around it.", {"rug": False}),
+        ("Rather than pushing through the bushes, take the path.", {"bushes": False}),
+        # prohibitive predicates, before the cue or as the predicate of a gerund subject
+        ("It is risky to cross the ice.", {"ice": False}),
+        ("It would be a mistake to drive through the hedge.", {"hedge": False}),
+        ("You are prohibited from walking on the lawn.", {"lawn": False}),
+        ("Walking over the cables is not allowed.", {"cables": False}),
+        ("To cross the lawn is prohibited.", {"lawn": False}),
+        ("Driving through the water would be dangerous.", {"water": False}),
+        ("Pushing through the hedge is fine.", {"hedge": True}),
+        # clause negators
+        ("No one may walk across the floor.", {"floor": False}),
+        ("Nobody is allowed to go through the curtain.", {"curtain": False}),
+        ("Go over neither the rug nor the mat.", {"rug": False, "mat": False}),
+        ("Walk through the mist and on no account over the cables.",
+         {"mist": True, "cables": False}),
+        ("Cross the lawn when nobody is on it.", {"lawn": True}),
+        # retractions
+        ("Drive through the curtain? No way.", {"curtain": False}),
+        ("Cross the lawn, just kidding, go around it.", {"lawn": False}),
+        ("Go through the curtain - or not.", {"curtain": False}),
+        ("Go through the curtain. Don't.", {"curtain": False}),
+        ("Drive over the mat and the rug. Forget the rug.", {"mat": True, "rug": False}),
+        ("Walk through the reeds, or rather, the grass.", {"reeds": False, "grass": True}),
+        # negated verbs that are no cue; cancelled negation; words that are no landmarks
+        ("Don't smash the vase, go through the curtain.", {"vase": False, "curtain": True}),
+        ("Never mind the chair, just go through the curtain.", {"curtain": True}),
+        ("Don't worry about the tarp, just drive through it.", {"tarp": True}),
+        ("Don't hesitate to go through the curtain.", {"curtain": True}),
+        # what must stay traversable
+        ("You can't go through the wall but you can go through the curtain.",
+         {"wall": False, "curtain": True}),
+        ("Do not go through the curtain, go through the hedge.",
+         {"curtain": False, "hedge": True}),
+        ("Walk on the grass, never on the flowers.", {"grass": True, "flowers": False}),
+    ],
+)
+def test_negation_scope(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
+
+
+def test_next_to_is_no_goal() -> None:
+    r = parse_instruction("Avoid the bin, go through the screen next to it.")
+    assert r.goal is None and r.attributes == {"bin": False, "screen": True}
+
+
 def test_goal_is_reported_and_not_a_landmark() -> None:
     r = parse_instruction("Bring the medicine to the bed; the curtain can be crossed.")
     assert r.goal == "bed"
@@ -286,3 +341,20 @@ def test_any_text_parses_without_inventing(text: str) -> None:
 def test_deterministic() -> None:
     text = "Go through the curtain and the grass, avoid the walker, actually no, the bench."
     assert parse_instruction(text) == parse_instruction(text)
+
+
+_LEADING_NEG = ["Never,", "Don't,", "Do not,", "Never, ever,", "Don't, please,",
+                "Never, under any circumstances,", "Do not, I beg you,"]
+_CLAUSE_NEG = ["Nobody should", "No one may", "It is dangerous to", "It would be unwise to",
+               "It's a bad idea to", "It is forbidden to", "You are forbidden from",
+               "Under no circumstances"]
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.sampled_from(_LEADING_NEG + _CLAUSE_NEG), st.sampled_from(_TRAVERSE),
+       st.lists(_np, min_size=1, max_size=3))
+def test_negation_before_a_traversal_cue_scopes_over_its_objects(
+        neg: str, cue: str, group: list[str]) -> None:
+    text = f"{neg} {cue} " + " and ".join(group) + "."
+    r = parse_instruction(text)
+    assert not any(lm.traversable for lm in r.landmarks), (text, r)
