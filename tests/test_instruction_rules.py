@@ -173,6 +173,11 @@ def test_phenomena(text: str, expected: dict[str, bool]) -> None:
         ("Never mind the chair, just go through the curtain.", {"curtain": True}),
         ("Don't worry about the tarp, just drive through it.", {"tarp": True}),
         ("Don't hesitate to go through the curtain.", {"curtain": True}),
+        # "X is ADJ to go through": only an easy/permitted adjective lets the robot through
+        ("The wall is impossible to drive through.", {"wall": False}),
+        ("The hedge is way too dense to drive through.", {"hedge": False}),
+        ("The curtain is not light enough to push through.", {"curtain": False}),
+        ("The curtain is easy to push through.", {"curtain": True}),
         # what must stay traversable
         ("You can't go through the wall but you can go through the curtain.",
          {"wall": False, "curtain": True}),

@@ -74,7 +74,12 @@ ADVERBS = words(
     "easily immediately always ever only even still already soon later maybe perhaps "
     "definitely really very simply kindly thanks thank okay yes no not never carefully rather "
     "though either both too otherwise else anyway however meanwhile afterwards finally next "
-    "yes yeah yep hello hi hey sure alright fine whichever whatever wherever"
+    "yes yeah yep hello hi hey sure alright fine whichever whatever wherever enough"
+)
+# Degree words between a copula and its adjective: "is way too dense", "is really soft".
+DEGREE_ADVERBS = words(
+    "too so very really quite way rather pretty fairly extremely totally completely "
+    "perfectly enough much far"
 )
 # Nouns ending in -ly (everything else ending in -ly, over 4 letters, is taken as an adverb).
 LY_NOUNS = words(
@@ -191,6 +196,9 @@ AVOID_ADJECTIVES = words(
     "expensive breakable unstable slippery off-limits"
 )
 PERMISSION_ADJECTIVES = words("fine okay safe alright allowed free good permitted")
+# Predicate adjectives under which "X is ADJ to go through" lets the robot through.
+EASE_ADJECTIVES = PERMISSION_ADJECTIVES | words(
+    "easy soft light thin flimsy harmless loose low possible passable traversable")
 OBSTACLE_NOUNS = words("obstacle obstacles hazard hazards problem")
 
 # Words that start a correction of what was just said.

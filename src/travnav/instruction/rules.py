@@ -82,6 +82,8 @@ class _Clause:
     forced_neg: bool = False  # a clause negator: nothing in this clause is traversable
     neg_verb: str | None = None  # a negated verb that is no cue: "do not ram (the door)"
     neg_verb_at: int = -1
+    pred_adj: str | None = None  # "the hedge is [too] thick (to go through)"
+    pred_too: bool = False  # the predicate adjective is negated or has "too"
 
 
 class RulesParser:
@@ -216,9 +218,11 @@ class _Run:
         c = self.c
         if c.mode in _LANDMARK_MODES and not c.cue_has_object and c.subjects and \
                 c.mentions and c.mentions[-1] is c.subjects[-1]:
+            # "X is soft enough to drive through" yes; "X is too thick / impossible to ..." no
+            ok = c.pred_adj is None or (c.pred_adj in lx.EASE_ADJECTIVES and not c.pred_too)
             self.begin_group((c.mode, c.neg, c.cue))
             for m in c.subjects:
-                self.assign(m, c.mode == "traverse" and not c.neg, c.cue)
+                self.assign(m, c.mode == "traverse" and not c.neg and ok, c.cue)
 
     def begin_group(self, mode: tuple[str, bool, str | None]) -> None:
         self.stamp += 1
@@ -334,10 +338,16 @@ class _Run:
             return self.pronoun(i)
         if self.starts_np(i):
             bare = n not in lx.DETERMINERS and n not in lx.QUANTIFIERS
-            if bare and (self.norm(i - 1) in _COPULA or self.norm(i - 1) in _NEG_COPULA or (
-                    self.norm(i - 1) == "not" and self.norm(i - 2) in _COPULA)) and \
-                    self.norm(i - 2) != "there":
+            b = i  # skip degree adverbs back to the copula: "is way too dense"
+            while self.norm(b - 1) in lx.DEGREE_ADVERBS:
+                b -= 1
+            if bare and (self.norm(b - 1) in _COPULA or self.norm(b - 1) in _NEG_COPULA or (
+                    self.norm(b - 1) == "not" and self.norm(b - 2) in _COPULA)) and \
+                    self.norm(b - 2) != "there":
                 c.coord_ok = False  # predicate adjective: "the vines are harmless"
+                c.pred_adj = n
+                c.pred_too = c.pred_too or "too" in (self.norm(k) for k in range(b, i)) or \
+                    self.norm(b - 1) == "not"
                 return i + 1
             np = chunk_at(self.toks, i, text=self.text)
             if np is not None:
