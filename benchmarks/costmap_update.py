@@ -17,6 +17,7 @@ import statistics
 import time
 from collections.abc import Callable
 
+import numba
 import numpy as np
 from rich.console import Console
 from rich.table import Table
@@ -134,7 +135,7 @@ def main() -> None:
 
     table = Table(title="costmap_update: per-frame medians (ms)")
     for col in ("frame", "points", "project", "segment", "to map", "update+inflate", "total",
-                "Mpts/s", "read once", "total / read", "bounds cells"):
+                "Mpts/s", "read once", "total / read", "kept pts", "beam cells", "bounds cells"):
         table.add_column(col, justify="right")
 
     cases = [("(a) 2D scan 720", scan_2d(rng), 5),
@@ -173,22 +174,38 @@ def main() -> None:
         t_read = median_ms(lambda pts=pts: pts.sum(), max(frames, 20))
         n = len(pts)
         summary[name] = t_total
+        # How much raytracing the frame asks for: points that pass the height filter, and the
+        # distinct end cells their beams are traced to (beams sharing a cell are traced once).
+        w = state["world"]
+        kept = w[(w[:, 2] >= lo) & (w[:, 2] <= hi)]
+        mx, my, inside = static.world_to_map_array(kept[:, :2])
+        end_cells = np.unique(my[inside] * static.size_x + mx[inside]).size
         table.add_row(name, f"{n:,}", f"{t_proj:.3f}", f"{t_seg:.3f}", f"{t_map:.3f}",
                       f"{t_upd:.3f}", f"{t_total:.3f}", f"{n / t_total / 1e3:.1f}",
-                      f"{t_read:.3f}", f"{t_total / t_read:.1f}x",
-                      f"{state['stats'].bounds.area:,}")
+                      f"{t_read:.3f}", f"{t_total / t_read:.1f}x", f"{len(kept):,}",
+                      f"{end_cells:,}", f"{state['stats'].bounds.area:,}")
 
     # Projection + segmentation alone at 1e6 points vs the memory bound.
     million = rng.uniform(-20, 20, (1_000_000, 3))
     million[:, 0] = np.abs(million[:, 0]) + 0.5
     dets, attrs = detections(5, rng)
-    t_ps = median_ms(lambda: segment(project(million, camera, T_cam_lidar), dets, attrs), frames)
-    t_read = median_ms(lambda: million.sum(), max(frames, 20))
-    table.add_row("project+segment 1e6", "1,000,000", "", "", "", "", f"{t_ps:.3f}",
-                  f"{1e6 / t_ps / 1e3:.1f}", f"{t_read:.3f}", f"{t_ps / t_read:.1f}x", "")
+    t_read = median_ms(lambda: million.sum(), max(frames, 20))  # numpy: one thread
+    threads = numba.get_num_threads()
+    rows = {}
+    for n_threads in sorted({1, threads}):
+        numba.set_num_threads(n_threads)
+        rows[n_threads] = median_ms(
+            lambda: segment(project(million, camera, T_cam_lidar), dets, attrs), frames)
+        table.add_row(f"project+segment 1e6, {n_threads} thread(s)", "1,000,000", "", "", "",
+                      "", f"{rows[n_threads]:.3f}", f"{1e6 / rows[n_threads] / 1e3:.1f}",
+                      f"{t_read:.3f}", f"{rows[n_threads] / t_read:.1f}x", "", "", "")
+    numba.set_num_threads(threads)
+    t_ps = rows[threads]
     console.print(table)
     console.print("targets: (a) < 2 ms, (b) < 50 ms, project+segment at 1e6 within 5x of read "
-                  "once; (c) is a worst case without a target")
+                  "once; (c) is a worst case without a target. (b) is cast into the map, so its "
+                  "vertical beams share end cells; (c) has random ranges, so almost none do. "
+                  "'read once' is numpy on one thread; project+segment uses numba's threads.")
     print(f"costmap_update: 2D {summary['(a) 2D scan 720']:.3f} ms, "
           f"3D {summary['(b) 3D 128x2048']:.3f} ms (random ranges "
           f"{summary['(c) 3D random ranges']:.3f} ms), project+segment 1e6 {t_ps / t_read:.1f}x "

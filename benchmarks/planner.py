@@ -168,8 +168,9 @@ def run_pyastar(weights: np.ndarray, res: float, start, goal) -> float:
     return float(weights[path[1:, 0], path[1:, 1]].astype(np.float64).sum() * res)
 
 
-def run_mcp(costs: np.ndarray, res: float, start, goal) -> float:
-    mcp = MCP_Geometric(costs, fully_connected=True)
+def run_mcp(mcp: MCP_Geometric, res: float, start, goal) -> float:
+    """One query on an MCP built once per map (its graph set-up is not search time, as
+    pyastar2d's weights and our cost tables are not rebuilt per query either)."""
     cum, _ = mcp.find_costs([(start[1], start[0])], [(goal[1], goal[0])])
     mcp.traceback((goal[1], goal[0]))
     return float(cum[goal[1], goal[0]] * res)
@@ -199,6 +200,9 @@ def bench_map(name: str, cm: Costmap2D, pairs, reps: int, python_pairs: int) -> 
     cfg_eps = PlannerConfig(epsilon=1.25)
     wts = pyastar_weights(cm, cfg)
     costs = mcp_costs(cm, cfg)
+    t0 = time.perf_counter()
+    mcp = MCP_Geometric(costs, fully_connected=True)
+    mcp_build_ms = (time.perf_counter() - t0) * 1e3
     series: dict[str, Series] = {k: Series() for k in
                                  ["ours", "ours_pyastar_model", "pyastar2d",
                                   "ours_skimage_model", "skimage_mcp", "ours_eps1.25",
@@ -219,7 +223,7 @@ def bench_map(name: str, cm: Costmap2D, pairs, reps: int, python_pairs: int) -> 
             ("ours_pyastar_model", ours(cfg_py, s, g, "ours_pyastar_model")),
             ("pyastar2d", lambda s=s, g=g: run_pyastar(wts, RES, s, g)),
             ("ours_skimage_model", ours(cfg_sk, s, g, "ours_skimage_model")),
-            ("skimage_mcp", lambda s=s, g=g: run_mcp(costs, RES, s, g)),
+            ("skimage_mcp", lambda s=s, g=g: run_mcp(mcp, RES, s, g)),
             ("ours_eps1.25", ours(cfg_eps, s, g, "ours_eps1.25")),
         ]
         per: dict[str, list[float]] = {k: [] for k, _ in jobs}
@@ -250,7 +254,8 @@ def bench_map(name: str, cm: Costmap2D, pairs, reps: int, python_pairs: int) -> 
             series["ours_for_python"].times.append(ms2)
             if not math.isclose(ref, out, rel_tol=1e-9):
                 mismatches.append(f"{name} q{qi}: python {ref:.9f} != ours {out:.9f}")
-    return {"series": series, "mismatches": mismatches, "eps_cost_ratio": eps_cost_ratio}
+    return {"series": series, "mismatches": mismatches, "eps_cost_ratio": eps_cost_ratio,
+            "mcp_build_ms": mcp_build_ms}
 
 
 def report(name: str, res: dict) -> tuple[float, float, float]:
@@ -275,7 +280,8 @@ def report(name: str, res: dict) -> tuple[float, float, float]:
     r_py = ratio("ours_pyastar_model", "pyastar2d")
     r_sk = ratio("ours_skimage_model", "skimage_mcp")
     print(f"ratio ours/pyastar2d (pyastar2d model)     {r_py:.3f}")
-    print(f"ratio ours/skimage MCP (MCP_Geometric model) {r_sk:.3f}")
+    print(f"ratio ours/skimage MCP (MCP_Geometric model) {r_sk:.3f} "
+          f"(MCP graph built once per map, {res['mcp_build_ms']:.0f} ms, not timed per query)")
     print(f"ratio ours nav2 model / pyastar2d          {ratio('ours', 'pyastar2d'):.3f}")
     if s["python_heapq"].times:
         print(f"ratio plain-Python heapq / ours (same queries) "

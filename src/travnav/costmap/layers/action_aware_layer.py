@@ -13,6 +13,9 @@ happens first and marking after, so lethal evidence in the same cell wins.
 just behind a traversable hit, along the beam, while the static map marks them LETHAL: a
 mapped curtain is often a few cells thick and the LiDAR only sees its front face. It stops at
 the first cell the static map does not mark lethal, and marks in the same update still win.
+Use it with care: a 2D scan cannot tell a thick curtain from a curtain hung against a wall,
+so anything the SLAM map marks lethal within that depth behind a traversable hit is cleared
+too (keep it below the gap between soft objects and the solid ones behind them).
 """
 
 from __future__ import annotations
