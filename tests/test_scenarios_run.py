@@ -10,13 +10,14 @@ import json
 
 import numpy as np
 import pytest
+import yaml
 from typer.testing import CliRunner
 
 from travnav.cli import app
 from travnav.costmap.cost_values import LETHAL_OBSTACLE
 from travnav.segmentation import SegmentationOptions
-from travnav.sim.loop import parse_instruction_text, run_both, run_scenario
-from travnav.sim.scenario import list_scenarios, load_scenario, scenario_path
+from travnav.sim.loop import look_turns, parse_instruction_text, run_both, run_scenario
+from travnav.sim.scenario import list_scenarios, load_scenario, parse_scenario, scenario_path
 from travnav.sim.shapes import object_footprint
 from travnav.sim.static_map import footprint_mask
 
@@ -32,7 +33,11 @@ def test_baseline_finds_no_path_and_action_aware_reaches_the_goal(name):
     assert base.path_found is sc.expected.baseline_path_found is False
     assert not base.reached_goal and base.collisions == 0
     assert base.gave_up == "disconnected"  # it looked around (bounded) before giving up
-    assert base.steps == sc.sim.max_look_turns + 1
+    assert base.steps == look_turns(sc)[0] + 1
+    # the look-around turned through one full circle, each step within the yaw-rate limit
+    yaws = np.unwrap([p[2] for p in base.trajectory])
+    assert np.all(np.abs(np.diff(yaws)) <= sc.robot.max_yaw_rate * sc.sim.dt + 1e-9)
+    assert abs(yaws[-1] - yaws[0]) == pytest.approx(2 * np.pi)
     assert aware.reached_goal is sc.expected.action_aware_reaches_goal is True
     assert aware.collisions == 0
     assert aware.cleared_solid_cells == 0 and base.cleared_solid_cells == 0
@@ -45,7 +50,14 @@ def test_baseline_finds_no_path_and_action_aware_reaches_the_goal(name):
 
 
 def _object_cells(sc, costmap, index):
-    return footprint_mask(costmap, [object_footprint(sc.objects[index], index)], dilate=0.0)
+    """Cells the object touches in the static map's sense (centre within half a cell), less
+    those a soft object touches too (as travnav.sim.static_map.solid_mask)."""
+    cells = footprint_mask(costmap, [object_footprint(sc.objects[index], index)],
+                           dilate=costmap.resolution / 2)
+    if sc.objects[index].solid:
+        soft = [object_footprint(o, i) for i, o in enumerate(sc.objects) if not o.solid]
+        cells &= ~footprint_mask(costmap, soft, dilate=costmap.resolution / 2 + 1e-9)
+    return cells
 
 
 @pytest.mark.parametrize("instruction,masks", [
@@ -75,6 +87,38 @@ def test_papers_box_rule_clears_an_unmentioned_object_before_the_curtain():
     run = run_scenario(sc, "action_aware", parse_instruction_text("Go through the curtain."),
                        max_steps=STEPS, segmentation_options=SegmentationOptions())
     assert run.cleared_solid_cells > 0
+
+
+def _solid_panel(x):
+    """lab_curtain_1 with its curtain made a solid 2 cm panel at ``x`` that the instruction
+    (wrongly) calls passable."""
+    d = yaml.safe_load(scenario_path("lab_curtain_1").read_text())
+    d["objects"][0]["solid"] = True
+    d["objects"][0]["pose"]["x"] = x
+    return parse_scenario(d, "solid_panel")
+
+
+def test_driving_through_a_solid_object_is_a_collision_and_a_cleared_solid_cell():
+    # the instruction calls a solid panel passable: the action-aware layer clears it and the
+    # robot drives into it. The ground-truth metrics must say so (no monitor that always
+    # reports 0 passes this).
+    sc = _solid_panel(3.525)  # on a cell centre
+    run = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                       max_steps=STEPS)
+    assert run.collisions >= 1
+    assert run.min_clearance_m is not None and run.min_clearance_m < 0
+    assert run.cleared_solid_cells > 0
+
+
+def test_cleared_solid_cells_counts_a_thin_off_centre_solid_object():
+    # a 2 cm panel between two cell centres: no cell centre lies inside it, yet the static map
+    # marks a column of cells (within half a cell) and the layer clears them
+    sc = _solid_panel(3.5)
+    run = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                       max_steps=STEPS)
+    panel = _object_cells(sc, run.final_costmap, 0)
+    assert panel.any()
+    assert run.cleared_solid_cells >= int(np.count_nonzero(run.final_cleared & panel)) > 0
 
 
 def test_told_to_avoid_the_soft_object_the_robot_does_not_pass():

@@ -45,6 +45,17 @@ def _write(tmp_path: Path, mutate) -> Path:
     (lambda d: d["goal"].update(x=float("nan")), "goal.x", None),
     (lambda d: d["objects"][1]["size"].pop("h"), "objects.1.size.h", None),
     (lambda d: d.update(colour_of_sky="blue"), "colour_of_sky", "blue"),
+    (lambda d: d["sensors"]["lidar"].update(seed=-1), "sensors.lidar.seed", -1),
+    (lambda d: d["sensors"]["camera"].update(cx=5000.0), "sensors.camera.cx", 5000.0),
+    (lambda d: d["sensors"]["camera"].update(cy=-3.0), "sensors.camera.cy", -3.0),
+    (lambda d: d.update(map={"resolution": 1e-4}), "map.resolution", 1e-4),
+    (lambda d: d.update(costmap={"inflation_radius": 0.1}), "costmap.inflation_radius", 0.1),
+    # hospital_ward's cabinet: a box at (7.5, 1.0), 0.5 along x, 1.0 along y
+    (lambda d: d["robot"].update(start={"x": 7.5, "y": 1.0}), "robot.start",
+     {"x": 7.5, "y": 1.0}),
+    (lambda d: d["robot"].update(start={"x": 7.175, "y": 1.0}), "robot.start",  # 0.075 m off
+     {"x": 7.175, "y": 1.0}),
+    (lambda d: d["goal"].update(x=0.1, y=3.0), "goal", {"x": 0.1, "y": 3.0}),  # the room wall
 ])
 def test_schema_errors_name_file_field_and_value(tmp_path, mutate, field, value):
     p = _write(tmp_path, mutate)
@@ -89,6 +100,37 @@ def test_derived_extrinsic_maps_lidar_points_into_the_optical_frame():
     np.testing.assert_allclose(q[0], [0.0, dz, 2.0 - sc.sensors.camera.pose.xyz[0]], atol=1e-9)
     # and the rotation part is the body -> optical convention for a level camera
     np.testing.assert_allclose(T[:3, :3], T_OPTICAL_FROM_BODY[:3, :3], atol=1e-12)
+
+
+def test_a_given_extrinsic_must_agree_with_the_sensor_poses(tmp_path):
+    # the renderer uses the poses, so a T_cam_lidar that disagrees would silently misplace
+    # every projected point; the derived one itself is accepted
+    sc = load_scenario(scenario_path("lab_curtain_1"))
+    derived = sc.T_cam_lidar().tolist()
+    data = yaml.safe_load(scenario_path("lab_curtain_1").read_text())
+    data["sensors"]["T_cam_lidar"] = derived
+    ok = tmp_path / "ok.yaml"
+    ok.write_text(yaml.safe_dump(data))
+    np.testing.assert_allclose(load_scenario(ok).T_cam_lidar(), derived)
+    bad = [row[:] for row in derived]
+    bad[1][3] += 0.48  # the camera half a metre off
+    data["sensors"]["T_cam_lidar"] = bad
+    p = tmp_path / "bad.yaml"
+    p.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError, match="disagrees") as ei:
+        load_scenario(p)
+    assert ei.value.field == "sensors.T_cam_lidar" and ei.value.source == str(p)
+
+
+def test_missing_map_file_names_the_scenario_and_field(tmp_path):
+    from travnav.sim.static_map import static_map_for
+
+    p = _write(tmp_path, lambda d: d.update(map={"file": "nope.yaml"}))
+    with pytest.raises(ConfigError) as ei:
+        static_map_for(load_scenario(p))
+    err = ei.value
+    assert (err.source, err.field, err.value) == (str(p), "map.file", "nope.yaml")
+    assert str(tmp_path / "nope.yaml") in str(err)
 
 
 def test_given_extrinsic_must_be_rigid(tmp_path):

@@ -104,3 +104,25 @@ def test_noise_parsing():
         DetectorNoise.parse("miss=lots")
     with pytest.raises(InputError, match="probability"):
         DetectorNoise.parse("miss=1.5")
+
+
+@pytest.mark.parametrize("spec,match", [
+    ("jitter=nan", "finite"), ("jitter=inf", "finite"), ("jitter=-1", "finite"),
+    ("seed=-1", "seed"), ("seed=1.5", "seed"), ("miss=nan", "probability"),
+    ("split_min_frac=nan", "split_min_frac"),
+])
+def test_bad_noise_values_are_input_errors(spec, match):
+    with pytest.raises(InputError, match=match):
+        DetectorNoise.parse(spec)
+    with pytest.raises(InputError):
+        DetectorNoise(seed=-1)
+
+
+def test_huge_jitter_moves_masks_off_the_image_without_crashing():
+    img = np.zeros((60, 100, 3), np.uint8)
+    det = SimDetector(CAT, DetectorNoise(jitter=500.0, seed=4))
+    det.observe(img, _ids())
+    for _ in range(20):
+        for d in det.detect(img, ["curtain", "chair"]):
+            assert d.mask.shape == (60, 100) and d.w >= 1 and d.h >= 1
+            assert np.isfinite([d.cx, d.cy, d.w, d.h]).all()

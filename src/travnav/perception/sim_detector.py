@@ -11,6 +11,7 @@ RGB image and its object-id image, then :meth:`detect` with that same RGB array.
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
@@ -72,9 +73,13 @@ class DetectorNoise:
             if not 0.0 <= v <= 1.0:
                 raise InputError(f"detector noise {name!r} must be a probability in [0, 1], "
                                  f"got {v}")
-        if self.jitter < 0 or not 0 < self.split_min_frac <= 1:
-            raise InputError(f"detector noise: jitter must be >= 0 and split_min_frac in (0, 1], "
-                             f"got jitter={self.jitter}, split_min_frac={self.split_min_frac}")
+        jitter_ok = math.isfinite(self.jitter) and self.jitter >= 0
+        if not jitter_ok or not 0 < self.split_min_frac <= 1:
+            raise InputError(f"detector noise: jitter must be a finite number >= 0 and "
+                             f"split_min_frac in (0, 1], got jitter={self.jitter}, "
+                             f"split_min_frac={self.split_min_frac}")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise InputError(f"detector noise 'seed' must be an integer >= 0, got {self.seed!r}")
 
     @classmethod
     def parse(cls, text: str) -> DetectorNoise:
@@ -195,9 +200,11 @@ class SimDetector:
 
 
 def _shift(mask: np.ndarray, dx: int, dy: int) -> np.ndarray:
-    """``mask`` moved by (dx, dy) pixels, filling with False."""
+    """``mask`` moved by (dx, dy) pixels, filling with False (empty when moved off the image)."""
     out = np.zeros_like(mask)
     H, W = mask.shape
+    if abs(dx) >= W or abs(dy) >= H:
+        return out
     ys, yd = (slice(0, H - dy), slice(dy, H)) if dy >= 0 else (slice(-dy, H), slice(0, H + dy))
     xs, xd = (slice(0, W - dx), slice(dx, W)) if dx >= 0 else (slice(-dx, W), slice(0, W + dx))
     out[yd, xd] = mask[ys, xs]

@@ -3,8 +3,9 @@
 Parse the instruction once; then each step: sense (scan + image from the same pose), detect the
 landmarks, segment the points, update the costmap, replan, and move along the plan with a
 speed-limited follower, until the robot is within the goal tolerance or the step budget ends.
-When no path exists the robot turns in place (a bounded number of times) to look for the
-landmarks it was told about before it gives up; it never moves into unknown or lethal cells.
+When no path exists the robot turns in place through one full circle (in turns within its yaw
+rate limit, see :func:`look_turns`) to look for the landmarks it was told about before it gives
+up; it never moves into unknown or lethal cells.
 
 Collisions are checked against solid footprints (walls and solid objects) with the robot's
 radius; passing a soft object is allowed. Metrics are ground truth from the scenario, never fed
@@ -137,9 +138,12 @@ class _Monitor:
 
 def _follow(pose: tuple[float, float, float], path: Path, sc: Scenario, costmap,
             dt: float) -> tuple[tuple[float, float, float], np.ndarray]:
-    """One follower step along ``path``: turn towards it (bounded yaw rate) and, when roughly
-    facing it, advance up to max_speed*dt along the polyline. Returns the new pose and the
-    sampled positions passed. Stops short of any cell that is unknown or lethal now."""
+    """One follower step along ``path``: turn towards it and, when roughly facing it, advance
+    up to max_speed*dt along the polyline, then align with the direction of travel. The two
+    turns share one allowance of max_yaw_rate*dt per step. Returns the new pose and the
+    sampled positions passed. Stops short of any cell that is unknown, lethal or inscribed
+    now (the costmap always inflates to the robot's radius, so the centre's cost bounds the
+    disc)."""
     x, y, yaw = pose
     pts = np.vstack([[x, y], path.waypoints[1:]]) if len(path.waypoints) > 1 else np.array([[x, y]])
     seg = np.diff(pts, axis=0)
@@ -159,7 +163,9 @@ def _follow(pose: tuple[float, float, float], path: Path, sc: Scenario, costmap,
     look = at(min(0.3, total))
     err = _wrap(math.atan2(look[1] - y, look[0] - x) - yaw)
     max_turn = sc.robot.max_yaw_rate * dt
-    yaw = _wrap(yaw + max(-max_turn, min(max_turn, err)))
+    first = max(-max_turn, min(max_turn, err))
+    yaw = _wrap(yaw + first)
+    left = max(0.0, max_turn - abs(first))  # one yaw allowance per step, shared by both turns
     if abs(err) > math.radians(35):
         return (x, y, yaw), np.array([[x, y]])  # turn in place first
     dist = min(sc.robot.max_speed * dt, total)
@@ -176,8 +182,21 @@ def _follow(pose: tuple[float, float, float], path: Path, sc: Scenario, costmap,
         d = samples[-1] - samples[-2]
         if np.hypot(*d) > 1e-9:
             heading = math.atan2(d[1], d[0])
-            yaw = _wrap(yaw + max(-max_turn, min(max_turn, _wrap(heading - yaw))))
+            yaw = _wrap(yaw + max(-left, min(left, _wrap(heading - yaw))))
     return (float(end[0]), float(end[1]), yaw), np.array(samples)
+
+
+def look_turns(sc: Scenario, dt: float | None = None) -> tuple[int, float]:
+    """The look-around when no path exists: (number of in-place turns, angle of each).
+
+    The turns cover one full circle in equal steps of at most max_yaw_rate*dt: at least
+    ``sim.max_look_turns`` of them, more when the yaw-rate limit needs it (0 = never look)."""
+    n = sc.sim.max_look_turns
+    if n == 0:
+        return 0, 0.0
+    allowance = sc.robot.max_yaw_rate * (sc.sim.dt if dt is None else dt)
+    n = max(n, math.ceil(2 * math.pi / allowance - 1e-9))
+    return n, 2 * math.pi / n
 
 
 def run_scenario(sc: Scenario, mode: str, parse: ParseResult,
@@ -216,7 +235,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult,
     mon.visit(np.array(pose[:2]))
     driven = 0.0
     looks = 0
-    look_step = 2 * math.pi / max(1, sc.sim.max_look_turns)
+    n_looks, look_step = look_turns(sc)
     with SimWorld(sc) as world:
         for step in range(budget):
             if math.dist(pose[:2], goal) <= sc.goal.tolerance:
@@ -245,7 +264,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult,
                 driven += float(np.sum(np.hypot(*np.diff(passed, axis=0).T))) if len(passed) > 1 \
                     else 0.0
                 pose = new_pose
-            elif looks < sc.sim.max_look_turns:
+            elif looks < n_looks:
                 looks += 1  # no path: turn in place to look for the told-about landmarks
                 pose = (pose[0], pose[1], _wrap(pose[2] + look_step))
             else:

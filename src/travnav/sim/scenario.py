@@ -2,8 +2,13 @@
 
 A scenario is a YAML file validated by the pydantic models below (schema: docs/scenarios.md).
 Every validation error becomes a :class:`travnav.errors.ConfigError` that names the file, the
-dotted field and the offending value. Units are REP-103: metres and radians, x forward, y left,
-z up; world coordinates have their origin at the room's lower-left inner corner.
+dotted field and the offending value. Besides each field's type and range, the whole file is
+checked for mistakes that would otherwise run silently but wrong: a start or goal inside (or
+within the robot's radius of) a solid object, a principal point outside the image, a given
+``T_cam_lidar`` that disagrees with the sensor poses the renderer uses, an inflation radius
+below the robot's radius, and a generated map too large to allocate. Units are REP-103: metres
+and radians, x forward, y left, z up; world coordinates have their origin at the room's
+lower-left inner corner.
 """
 
 from __future__ import annotations
@@ -24,6 +29,22 @@ Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNeg = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 Unit = Annotated[float, Field(ge=0, le=1)]
+
+MAX_MAP_CELLS = 50_000_000
+"""Cap on a generated static map's cell count (50 M uint8 cells; the costmap layers keep
+several arrays of that size): a tiny ``map.resolution`` fails with a ConfigError, not a
+MemoryError."""
+
+
+class FieldError(ValueError):
+    """A whole-file check failed on one field: carries the dotted ``field`` and its ``value``
+    so :func:`parse_scenario` reports them (pydantic alone would name the enclosing model)."""
+
+    def __init__(self, message: str, field: str, value: object = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.field = field
+        self.value = value
 
 
 class _Model(BaseModel):
@@ -145,7 +166,7 @@ class Lidar(_Model):
     min_range: NonNeg = 0.05
     max_range: Positive = 8.0
     noise_std: NonNeg = 0.0
-    seed: int = 0
+    seed: Annotated[int, Field(ge=0)] = 0
 
     @model_validator(mode="after")
     def _ranges(self) -> Lidar:
@@ -176,6 +197,12 @@ class Camera(_Model):
     def _clip(self) -> Camera:
         if self.near >= self.far:
             raise ValueError("near must be < far")
+        # ROS camera_info convention: pixel centres at integers, the image spans
+        # [-0.5, width - 0.5] x [-0.5, height - 0.5]
+        for name, c, size in (("cx", self.cx, self.width), ("cy", self.cy, self.height)):
+            if not -0.5 <= c <= size - 0.5:
+                raise FieldError(f"the principal point must lie inside the image "
+                                 f"[-0.5, {size - 0.5}]", field=name, value=c)
         return self
 
 
@@ -256,6 +283,51 @@ class Scenario(_Model):
                 raise ValueError(f"{label} ({px}, {py}) lies outside the room [0,{sx}]x[0,{sy}]")
         return self
 
+    @model_validator(mode="after")
+    def _consistent(self) -> Scenario:
+        """Whole-file checks for settings that would run silently but wrong."""
+        from travnav.sim.shapes import all_footprints  # shapes imports this module
+
+        solid = [f for f in all_footprints(self) if f.solid]
+        r = self.robot.radius
+        for label, px, py in (("robot.start", self.robot.start.x, self.robot.start.y),
+                              ("goal", self.goal.x, self.goal.y)):
+            for f in solid:
+                d = float(f.signed_distance(np.array([[px, py]]))[0])
+                if d < r:
+                    raise FieldError(f"({px}, {py}) is {d:.3f} m from solid {f.name!r}, less "
+                                     f"than robot.radius {r} (the robot would start in "
+                                     f"collision or could never reach it)", field=label,
+                                     value={"x": px, "y": py})
+        if self.costmap.inflation_radius < r:
+            raise FieldError(f"must be >= robot.radius ({r}): the follower checks the robot's "
+                             f"centre against inflated costs", field="costmap.inflation_radius",
+                             value=self.costmap.inflation_radius)
+        if self.map.file is None:
+            pad = self.map.margin + self.world.wall_thickness
+            res = self.map.resolution
+            cells = (math.ceil((self.world.size[0] + 2 * pad) / res)
+                     * math.ceil((self.world.size[1] + 2 * pad) / res))
+            if cells > MAX_MAP_CELLS:
+                raise FieldError(f"the generated map would have {cells:.3g} cells, more than "
+                                 f"{MAX_MAP_CELLS:.3g}", field="map.resolution", value=res)
+        if self.sensors.T_cam_lidar is not None:
+            given = np.asarray(self.sensors.T_cam_lidar, dtype=np.float64)
+            derived = self._derived_T_cam_lidar()
+            if not (np.allclose(given[:3, :3], derived[:3, :3], atol=1e-6)
+                    and np.allclose(given[:3, 3], derived[:3, 3], atol=1e-4)):
+                raise FieldError("disagrees with the transform derived from sensors.lidar and "
+                                 "sensors.camera.pose, which the renderer uses; fix the poses "
+                                 "or omit T_cam_lidar. Derived: "
+                                 f"{np.round(derived, 6).tolist()}", field="sensors.T_cam_lidar",
+                                 value=self.sensors.T_cam_lidar)
+        return self
+
+    def _derived_T_cam_lidar(self) -> np.ndarray:  # noqa: N802
+        T_lidar_camera_body = compose(invert_transform(self.T_base_lidar()),
+                                      self.T_base_camera_body())
+        return camera_extrinsic(T_lidar_camera_body)
+
     def T_base_lidar(self) -> np.ndarray:  # noqa: N802
         return self.sensors.lidar.pose.matrix()
 
@@ -263,12 +335,11 @@ class Scenario(_Model):
         return self.sensors.camera.pose.matrix()
 
     def T_cam_lidar(self) -> np.ndarray:  # noqa: N802
-        """4x4 optical-frame <- LiDAR transform: given, or derived from the two poses."""
+        """4x4 optical-frame <- LiDAR transform: given (validated to agree with the poses), or
+        derived from the two poses."""
         if self.sensors.T_cam_lidar is not None:
             return np.asarray(self.sensors.T_cam_lidar, dtype=np.float64)
-        T_lidar_camera_body = compose(invert_transform(self.T_base_lidar()),
-                                      self.T_base_camera_body())
-        return camera_extrinsic(T_lidar_camera_body)
+        return self._derived_T_cam_lidar()
 
 
 def parse_scenario(data: object, source: str = "<scenario>") -> Scenario:
@@ -282,6 +353,11 @@ def parse_scenario(data: object, source: str = "<scenario>") -> Scenario:
         err = exc.errors()[0]
         loc = ".".join(str(p) for p in err.get("loc", ())) or None
         more = f" (and {exc.error_count() - 1} more errors)" if exc.error_count() > 1 else ""
+        cause = (err.get("ctx") or {}).get("error")
+        if isinstance(cause, FieldError):  # a whole-model check that names its own field
+            field = f"{loc}.{cause.field}" if loc else cause.field
+            raise ConfigError(cause.message + more, source=source, field=field,
+                              value=cause.value) from None
         raise ConfigError(err.get("msg", "invalid value") + more, source=source, field=loc,
                           value=err.get("input")) from None
     return sc

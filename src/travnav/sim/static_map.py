@@ -14,6 +14,7 @@ import numpy as np
 from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE, NO_INFORMATION
 from travnav.costmap.grid import Costmap2D
 from travnav.costmap.map_io import load_map
+from travnav.errors import ConfigError
 from travnav.sim.scenario import Scenario
 from travnav.sim.shapes import Footprint, all_footprints
 
@@ -52,12 +53,15 @@ def generate_static_map(sc: Scenario) -> Costmap2D:
 
 
 def solid_mask(sc: Scenario, costmap: Costmap2D) -> np.ndarray:
-    """Cells that are solid through and through: the centre lies inside a solid footprint
-    (walls and solid objects) and no soft object touches the cell. The action-aware layer must
-    never clear these (the cleared_solid_cells safety metric). A cell where a curtain meets a
-    wall holds curtain too, so a traversable curtain point may rightly clear it."""
+    """Cells a solid footprint (walls and solid objects) touches and no soft object does.
+
+    "Touches" is the static map's own rule (centre within half a cell), so a thin or
+    off-centre solid object whose footprint misses every cell centre still counts. The
+    action-aware layer must never clear these (the cleared_solid_cells safety metric). A cell
+    where a curtain meets a wall holds curtain too, so a traversable curtain point may rightly
+    clear it."""
     fps = all_footprints(sc)
-    solid = footprint_mask(costmap, [f for f in fps if f.solid], dilate=0.0)
+    solid = footprint_mask(costmap, [f for f in fps if f.solid], dilate=costmap.resolution / 2)
     soft = [f for f in fps if not f.solid]
     if soft:
         solid &= ~footprint_mask(costmap, soft, dilate=costmap.resolution / 2 + 1e-9)
@@ -70,4 +74,8 @@ def static_map_for(sc: Scenario) -> Costmap2D:
     if sc.map.file is None:
         return generate_static_map(sc)
     base = Path(sc.source).parent if sc.source else Path.cwd()
-    return load_map(base / sc.map.file)
+    try:
+        return load_map(base / sc.map.file)
+    except ConfigError as exc:  # name the scenario and its field, not only the map file
+        raise ConfigError(f"cannot load the static map {str(base / sc.map.file)!r}: {exc}",
+                          source=sc.source, field="map.file", value=sc.map.file) from exc

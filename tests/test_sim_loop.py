@@ -1,0 +1,213 @@
+"""The loop's safety machinery on its own: the ground-truth collision/clearance monitor, the
+path follower (never into a lethal/unknown cell, one yaw allowance per step), the look-around,
+the solid-cell metric's mask, and seeded detector noise in a whole run."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from travnav.costmap import Costmap2D
+from travnav.costmap.cost_values import (
+    FREE_SPACE,
+    INSCRIBED_INFLATED_OBSTACLE,
+    LETHAL_OBSTACLE,
+    NO_INFORMATION,
+)
+from travnav.perception.sim_detector import DetectorNoise
+from travnav.planning.types import Path
+from travnav.sim.loop import _follow, _Monitor, look_turns, parse_instruction_text, run_scenario
+from travnav.sim.scenario import list_scenarios, load_scenario, parse_scenario, scenario_path
+from travnav.sim.shapes import all_footprints
+from travnav.sim.static_map import footprint_mask, generate_static_map, solid_mask
+
+
+def _scenario(mutate=None):
+    d = yaml.safe_load(scenario_path("lab_curtain_1").read_text())
+    if mutate is not None:
+        mutate(d)
+    return parse_scenario(d, "test")
+
+
+def _with_crate(d):
+    # a 0.4 m x 0.4 m solid crate centred at (1.0, 1.0), axis-aligned
+    d["objects"].append({"name": "crate", "pose": {"x": 1.0, "y": 1.0}, "solid": True,
+                         "size": {"l": 0.4, "w": 0.4, "h": 0.5}})
+
+
+def _path(points) -> Path:
+    wp = np.asarray(points, dtype=float)
+    return Path(waypoints=wp, cells=np.zeros((len(wp), 2), int), cost=0.0,
+                length_m=float(np.sum(np.hypot(*np.diff(wp, axis=0).T))), expansions=0,
+                time_ms=0.0)
+
+
+def _free_map(value=int(FREE_SPACE)) -> Costmap2D:
+    return Costmap2D.filled(100, 100, 0.05, origin_x=-2.5, origin_y=-2.5, value=value)
+
+
+# --- the ground-truth monitor ---------------------------------------------------------------
+
+def test_monitor_counts_driving_into_a_box_and_its_clearance():
+    sc = _scenario(_with_crate)
+    crate = len(sc.objects) - 1
+    mon = _Monitor(sc, avoid=[])
+    r = sc.robot.radius  # 0.2: contact once the centre passes x = 0.8 - 0.2 = 0.6
+    mon.visit(np.array([[0.3, 1.0], [0.5, 1.0]]))
+    assert mon.collisions == 0
+    # clearance so far: the crate's face at x = 0.8 minus the centre at 0.5, minus the radius;
+    # the chair and the other solids of lab_curtain_1 are further away
+    assert mon.min_clearance == pytest.approx(0.8 - 0.5 - r)
+    mon.visit(np.array([[0.65, 1.0], [0.9, 1.0], [1.0, 1.0]]))  # into the crate
+    assert mon.collisions == 1
+    # at the crate's centre the nearest face is 0.2 m away: signed distance -0.2, minus r
+    assert mon.min_clearance == pytest.approx(-0.2 - r)
+    mon.visit(np.array([[0.5, 1.0], [0.3, 1.0]]))  # out again: still one contact
+    assert mon.collisions == 1
+    mon.visit(np.array([[0.7, 1.0]]))  # and in once more: a second one
+    assert mon.collisions == 2
+    assert sc.objects[crate].name == "crate"
+
+
+def test_monitor_soft_objects_count_for_clearance_only_when_told_to_avoid():
+    sc = _scenario()
+    curtain = next(i for i, o in enumerate(sc.objects) if not o.solid)
+    c = sc.objects[curtain].pose
+    inside = np.array([[c.x, c.y]])
+    passable = _Monitor(sc, avoid=[])
+    passable.visit(inside)
+    assert passable.collisions == 0 and passable.min_clearance > 0  # passing a curtain is fine
+    avoided = _Monitor(sc, avoid=[curtain])
+    avoided.visit(inside)
+    assert avoided.collisions == 0  # soft: no physical contact ...
+    assert avoided.min_clearance < 0  # ... but the robot is where it was told not to be
+
+
+# --- the follower ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize("blocker", [int(LETHAL_OBSTACLE), int(NO_INFORMATION),
+                                     int(INSCRIBED_INFLATED_OBSTACLE)])
+def test_follow_stops_before_a_lethal_or_unknown_cell_on_the_path(blocker):
+    sc = _scenario()
+    cm = _free_map()
+    cell = cm.world_to_map(0.12, 0.0)
+    cm.data[cell[1], cell[0]] = blocker  # cell spanning x in [0.1, 0.15) on the path
+    pose, passed = _follow((0.0, 0.0, 0.0), _path([[0.0, 0.0], [1.0, 0.0]]), sc, cm, sc.sim.dt)
+    assert sc.robot.max_speed * sc.sim.dt > 0.15  # it would have passed the cell unblocked
+    assert pose[0] < 0.1
+    assert all(cm.cost_at(float(x), float(y)) < INSCRIBED_INFLATED_OBSTACLE for x, y in passed)
+
+
+@settings(max_examples=80, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), n_bad=st.integers(1, 40))
+def test_follow_never_enters_a_lethal_or_unknown_cell(seed, n_bad):
+    rng = np.random.default_rng(seed)
+    sc = _scenario()
+    cm = _free_map()
+    bad = rng.integers(35, 65, size=(n_bad, 2))  # cells around the start
+    cm.data[bad[:, 1], bad[:, 0]] = rng.choice([int(LETHAL_OBSTACLE), int(NO_INFORMATION)],
+                                               size=n_bad)
+    start = (0.0, 0.0, float(rng.uniform(-math.pi, math.pi)))
+    if cm.cost_at(0.0, 0.0) >= INSCRIBED_INFLATED_OBSTACLE:
+        cm.data[cm.world_to_map(0.0, 0.0)[::-1]] = FREE_SPACE
+    pts = np.vstack([[0.0, 0.0], rng.uniform(-0.8, 0.8, size=(3, 2))])
+    pose = start
+    for _ in range(6):
+        pose, passed = _follow(pose, _path(np.vstack([pose[:2], pts[1:]])), sc, cm, sc.sim.dt)
+        for x, y in passed[1:]:
+            assert cm.cost_at(float(x), float(y)) < INSCRIBED_INFLATED_OBSTACLE
+
+
+@settings(max_examples=120, deadline=None)
+@given(yaw=st.floats(-math.pi, math.pi), a1=st.floats(-math.pi, math.pi),
+       a2=st.floats(-math.pi, math.pi), l1=st.floats(0.01, 0.5), l2=st.floats(0.01, 1.0))
+def test_follow_turns_at_most_one_yaw_allowance_per_step(yaw, a1, a2, l1, l2):
+    sc = _scenario()
+    p1 = np.array([l1 * math.cos(a1), l1 * math.sin(a1)])
+    p2 = p1 + np.array([l2 * math.cos(a2), l2 * math.sin(a2)])
+    new, _ = _follow((0.0, 0.0, yaw), _path([[0.0, 0.0], p1, p2]), sc, _free_map(), sc.sim.dt)
+    turned = (new[2] - yaw + math.pi) % (2 * math.pi) - math.pi
+    assert abs(turned) <= sc.robot.max_yaw_rate * sc.sim.dt + 1e-9
+
+
+def test_follow_bend_case_within_the_limit():
+    # the reviewer's case: a short first leg then a bend of 80 degrees turned 1.175 rad at 0.75
+    sc = _scenario()
+    wp = [[0, 0], [0.2, 0], [0.2 + 0.5 * math.cos(math.radians(80)), 0.5 * math.sin(1.396)]]
+    new, passed = _follow((0.0, 0.0, 0.0), _path(wp), sc, _free_map(), sc.sim.dt)
+    assert abs(new[2]) <= sc.robot.max_yaw_rate * sc.sim.dt + 1e-9
+    assert len(passed) > 1  # and it still moved
+
+
+# --- the look-around ------------------------------------------------------------------------
+
+@pytest.mark.parametrize("max_look_turns,max_yaw_rate,dt", [
+    (8, 1.5, 0.5), (2, 1.5, 0.5), (1, 1.5, 0.5), (12, 1.5, 0.5), (8, 0.3, 1.0), (3, 10.0, 0.5)])
+def test_look_turns_cover_a_full_circle_within_the_yaw_limit(max_look_turns, max_yaw_rate, dt):
+    sc = _scenario(lambda d: (d["sim"].update(max_look_turns=max_look_turns, dt=dt),
+                              d["robot"].update(max_yaw_rate=max_yaw_rate)))
+    n, step = look_turns(sc)
+    allowance = max_yaw_rate * dt
+    assert step <= allowance + 1e-12
+    assert n * step == pytest.approx(2 * math.pi)
+    assert max_look_turns <= n <= max(max_look_turns, math.ceil(2 * math.pi / allowance))
+
+
+def test_no_look_turns_when_disabled():
+    assert look_turns(_scenario(lambda d: d["sim"].update(max_look_turns=0))) == (0, 0.0)
+
+
+def test_baseline_look_around_respects_the_yaw_limit():
+    sc = _scenario(lambda d: d["sim"].update(max_look_turns=2))  # was pi per step
+    run = run_scenario(sc, "baseline", parse_instruction_text(sc.instruction), max_steps=20)
+    yaws = np.unwrap([p[2] for p in run.trajectory])
+    assert np.all(np.abs(np.diff(yaws)) <= sc.robot.max_yaw_rate * sc.sim.dt + 1e-9)
+    assert abs(yaws[-1] - yaws[0]) == pytest.approx(2 * math.pi)
+    assert run.steps == look_turns(sc)[0] + 1 and not run.path_found
+
+
+# --- the solid-cell metric's mask -----------------------------------------------------------
+
+def _panel(x):
+    def mutate(d):
+        d["objects"][0]["solid"] = True  # the curtain made a solid 2 cm panel
+        d["objects"][0]["pose"]["x"] = x
+    return mutate
+
+
+@pytest.mark.parametrize("sc", [load_scenario(scenario_path(n)) for n in list_scenarios()]
+                         + [_scenario(_panel(3.5)), _scenario(_panel(3.525))],
+                         ids=[*list_scenarios(), "panel_off_centre", "panel_on_centre"])
+def test_solid_mask_is_the_static_maps_solid_cells(sc):
+    # independent of solid_mask's code: every cell the generated SLAM map marks lethal is
+    # either touched by a soft object or belongs to the solid mask, and vice versa
+    static = generate_static_map(sc)
+    fps = all_footprints(sc)
+    soft = footprint_mask(static, [f for f in fps if not f.solid],
+                          dilate=static.resolution / 2 + 1e-9)
+    lethal = static.data == LETHAL_OBSTACLE
+    np.testing.assert_array_equal(solid_mask(sc, static), lethal & ~soft)
+
+
+# --- seeded noise in a whole run ------------------------------------------------------------
+
+def _detections(seed):
+    sc = load_scenario(scenario_path("lab_curtain_1"))
+    run = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                       noise=DetectorNoise(jitter=2.0, miss=0.2, split=0.5, seed=seed),
+                       max_steps=3)
+    dets = [(d.label, round(d.cx, 6), round(d.cy, 6), round(d.w, 6), round(d.h, 6))
+            for d in run.snapshot.detections]
+    return dets, [tuple(round(v, 9) for v in p) for p in run.trajectory]
+
+
+def test_different_noise_seeds_give_different_runs_and_equal_seeds_equal_ones():
+    a, b, a2 = _detections(0), _detections(1), _detections(0)
+    assert a == a2
+    assert a[0] and b[0]
+    assert a[0] != b[0]
