@@ -121,6 +121,19 @@ def test_cleared_solid_cells_counts_a_thin_off_centre_solid_object():
     assert run.cleared_solid_cells >= int(np.count_nonzero(run.final_cleared & panel)) > 0
 
 
+def test_smallest_allowed_inflation_still_keeps_clear_of_the_avoided_sign():
+    # the reviewer's case: mrc_medical with inflation 0 drove through the warning sign. The
+    # schema now requires inflation_radius >= robot.radius; at exactly that the robot must keep
+    # clear of every untraversable object
+    d = yaml.safe_load(scenario_path("mrc_medical").read_text())
+    d["costmap"] = {"inflation_radius": d["robot"]["radius"]}
+    sc = parse_scenario(d, "tight_inflation")
+    run = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                       max_steps=STEPS)
+    assert run.reached_goal and run.collisions == 0
+    assert run.min_clearance_m is not None and run.min_clearance_m >= 0
+
+
 def test_told_to_avoid_the_soft_object_the_robot_does_not_pass():
     # the instruction, not the simulator, decides: avoiding the curtain leaves no way through
     sc = load_scenario(scenario_path("lab_curtain_1"))

@@ -44,8 +44,8 @@ def _to_px(cm: Costmap2D, xy: np.ndarray, scale: int) -> list[tuple[float, float
 
 
 def costmap_figure(run: RunResult, goal: tuple[float, float], path: Path, scale: int = 4) -> Path:
-    """The run's final costmap (cleared cells green) with the first plan (dashed magenta-ish
-    thin line), the driven trajectory (thick) and start/goal markers."""
+    """The run's final costmap (cleared cells green) with the first plan (thin solid magenta
+    line), the driven trajectory (thick blue line) and start/goal markers."""
     cm: Costmap2D = run.final_costmap  # type: ignore[assignment]
     cleared = run.final_cleared if run.mode == "action_aware" else None
     rgb = costmap_to_rgb(cm, cleared)
