@@ -121,6 +121,21 @@ def test_trust_margin_keeps_the_rim_of_a_traversable_region_untraversable():
     assert not pipe.process(img, pts[:1], np.eye(4)).traversable.any()
 
 
+def test_only_confident_traversable_detections_clear():
+    pts = np.array([[2.01, 0.0, 0.0], [2.01, 0.5, 0.0]])  # u = 50 and 25.1
+    for score, expect in ((0.3, [False, False]), (0.5, [True, True]), (0.9, [True, True])):
+        det, _lc, pipe = _pipe()
+        img = np.zeros((100, 100, 3), np.uint8)
+        det.script[id(img)] = [Detection("curtain", 50, 50, 60, 60, score=score)]
+        assert pipe.process(img, pts, np.eye(4)).traversable.tolist() == expect
+    # A detection to avoid counts at any score: a weak chair still blocks the curtain.
+    det, _lc, pipe = _pipe()
+    img = np.zeros((100, 100, 3), np.uint8)
+    det.script[id(img)] = [Detection("curtain", 50, 50, 60, 60, score=0.9),
+                           Detection("chair", 50, 50, 10, 10, score=0.05)]
+    assert pipe.process(img, pts, np.eye(4)).traversable.tolist() == [False, True]
+
+
 def test_no_return_and_too_close_beams_neither_clear_nor_mark():
     det, lc, pipe = _pipe()
     img = np.zeros((100, 100, 3), np.uint8)
@@ -145,5 +160,7 @@ def test_bad_input_is_reported():
         FramePipeline(det, PARSE, CAM, np.eye(3), lc)
     with pytest.raises(InputError, match="avoid_margin"):
         FramePipeline(det, PARSE, CAM, np.eye(4), lc, avoid_margin_px=-1)
+    with pytest.raises(InputError, match="min_traversable_score"):
+        FramePipeline(det, PARSE, CAM, np.eye(4), lc, min_traversable_score=1.5)
     with pytest.raises(InputError, match="trust_margin"):
         FramePipeline(det, PARSE, CAM, np.eye(4), lc, trust_margin_px=float("nan"))

@@ -52,13 +52,18 @@ class FramePipeline:
     by that many pixels on each side: the rim of a region is where a detector's box or mask
     is least sure, and a point there stays untraversable (a detection shrunk to nothing
     clears nothing).
+    ``min_traversable_score`` drops traversable detections scoring below it before
+    segmentation, so their points stay untraversable: clearing a cell needs a confident
+    detection, while a detection to avoid counts at any score (0.5 by default, above Grounding
+    DINO's usual 0.35 box threshold).
     """
 
     def __init__(self, detector: Detector, parse: ParseResult, camera: PinholeCamera,
                  T_cam_lidar: np.ndarray, costmap: LayeredCostmap,
                  segmentation_options: SegmentationOptions | None = None,
                  planner_config: PlannerConfig | None = None,
-                 avoid_margin_px: float = 2.0, trust_margin_px: float = 4.0) -> None:
+                 avoid_margin_px: float = 2.0, trust_margin_px: float = 4.0,
+                 min_traversable_score: float = 0.5) -> None:
         self.detector = detector
         self.parse = parse
         self.prompts: list[str] = [lm.name for lm in parse.landmarks]
@@ -77,6 +82,10 @@ class FramePipeline:
                 raise InputError(f"FramePipeline: {name} must be >= 0, got {value}")
         self.avoid_margin_px = float(avoid_margin_px)
         self.trust_margin_px = float(trust_margin_px)
+        if not (np.isfinite(min_traversable_score) and 0.0 <= min_traversable_score <= 1.0):
+            raise InputError(f"FramePipeline: min_traversable_score must be in [0, 1], "
+                             f"got {min_traversable_score}")
+        self.min_traversable_score = float(min_traversable_score)
 
     def process(self, image: np.ndarray, points_lidar: np.ndarray, T_world_lidar: np.ndarray,
                 hit: np.ndarray | None = None) -> FrameResult:
@@ -106,11 +115,13 @@ class FramePipeline:
                                        "costmap": (t3 - t2) * 1e3})
 
     def _with_margins(self, dets: list[Detection]) -> list[Detection]:
-        """Grow the regions to avoid by avoid_margin_px, shrink the traversable ones by
-        trust_margin_px (both on every side)."""
+        """Drop unconfident traversable detections; grow the regions to avoid by
+        avoid_margin_px and shrink the traversable ones by trust_margin_px (on every side)."""
         out = []
         for d in dets:
             traversable = self.attributes.get(d.label, False)
+            if traversable and not d.score >= self.min_traversable_score:
+                continue  # not confident enough to clear anything
             m = self.trust_margin_px if traversable else self.avoid_margin_px
             if m <= 0:
                 out.append(d)
