@@ -55,14 +55,19 @@ def boxes(m: int, rng: np.random.Generator) -> list[Detection]:
 
 
 def numpy_broadcast_eq3(proj, dets: list[Detection], attributes: dict) -> np.ndarray:
-    """Eq. 3 by testing every point against every box at once (the O(N x M) way)."""
+    """Eq. 3 by testing every point's pixel against every box at once (the O(N x M) way), with
+    travnav's conservative pixel rule: a traversable box counts where it contains the whole
+    pixel, an untraversable one wherever it touches it."""
     xyxy = np.array([d.xyxy for d in dets])
     trav = np.array([attributes.get(d.label) is True for d in dets])
-    cu = np.floor(proj.u)[:, None] + 0.5
-    cv = np.floor(proj.v)[:, None] + 0.5
-    inside = ((cu >= xyxy[:, 0]) & (cu < xyxy[:, 2]) & (cv >= xyxy[:, 1]) & (cv < xyxy[:, 3])
-              & proj.valid[:, None])
-    return inside.any(axis=1) & ~(inside & ~trav).any(axis=1)
+    px = np.floor(proj.u)[:, None]
+    py = np.floor(proj.v)[:, None]
+    whole = ((px >= xyxy[:, 0]) & (px + 1 <= xyxy[:, 2]) & (py >= xyxy[:, 1])
+             & (py + 1 <= xyxy[:, 3]))
+    touch = ((px + 1 > xyxy[:, 0]) & (px < xyxy[:, 2]) & (py + 1 > xyxy[:, 1])
+             & (py < xyxy[:, 3]))
+    valid = proj.valid[:, None]
+    return (whole & trav & valid).any(axis=1) & ~(touch & ~trav & valid).any(axis=1)
 
 
 def main() -> None:
