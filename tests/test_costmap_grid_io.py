@@ -192,6 +192,15 @@ def test_malformed_yaml_names_file_and_field(tmp_path, text: str, field: str) ->
     assert str(path) in str(info.value) and field in str(info.value)
 
 
+def test_oversized_map_is_refused_before_reading_its_pixels(tmp_path, monkeypatch) -> None:
+    from travnav.costmap import map_io
+
+    monkeypatch.setattr(map_io, "MAX_MAP_CELLS", 10)
+    path = _write(tmp_path, np.zeros((3, 4), np.uint8), YAML.format(neg=0, mode="trinary"))
+    with pytest.raises(ConfigError, match="map image is 4x3 pixels, more than 10 cells"):
+        load_map(path)
+
+
 def test_not_yaml_and_not_an_image(tmp_path) -> None:
     (tmp_path / "m.yaml").write_text("image: [unclosed\n")
     with pytest.raises(ConfigError, match="not valid YAML"):

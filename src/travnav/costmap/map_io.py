@@ -47,6 +47,9 @@ PGM_OCCUPIED = 0
 PGM_FREE = 254
 PGM_UNKNOWN = 205
 OCC_UNKNOWN = -1
+#: Largest map loaded (cells). A layered costmap keeps ~5 bytes a cell and the planner ~12
+#: more, so this is ~3.4 GB; beyond it a clear error beats running out of memory.
+MAX_MAP_CELLS = 200_000_000
 
 
 @dataclass(frozen=True)
@@ -175,6 +178,9 @@ def load_map(yaml_path: str | Path, *, trinary_costmap: bool = True) -> Costmap2
         image_path = Path(yaml_path).parent / image_path
     try:
         with Image.open(image_path) as img:
+            if img.width * img.height > MAX_MAP_CELLS:
+                raise ConfigError(f"map image is {img.width}x{img.height} pixels, more than "
+                                  f"{MAX_MAP_CELLS:,} cells", source=str(image_path))
             img.load()
             alpha = None
             if img.mode in ("LA", "RGBA", "PA"):
