@@ -229,6 +229,13 @@ class _Run:
         self.last_group = []
         self.last_group_mode = mode
 
+    def avoid_with(self, m: _Mention, c: _Clause, cue: str, neg: bool) -> None:
+        """``m`` is the object of an avoid cue (an exclusion or a caution stated before it)."""
+        self.begin_group(("avoid", neg, cue))
+        c.mode, c.neg, c.cue, c.cue_has_object = "avoid", neg, cue, True
+        m.role = "avoid"
+        self.assign(m, False, cue)
+
     def set_cue(self, mode: str, neg: bool, cue: str, at: int | None = None) -> None:
         c = self.c
         if c.mode in _LANDMARK_MODES and not c.cue_has_object:
@@ -732,12 +739,8 @@ class _Run:
             self.begin_group(("avoid", True, c.neg_verb))
             self.assign(m, False, c.neg_verb)
         elif self.exclude_cue is not None:
-            cue = self.exclude_cue
-            self.exclude_cue = None
-            self.begin_group(("avoid", True, cue))
-            c.mode, c.neg, c.cue, c.cue_has_object = "avoid", True, cue, True
-            m.role = "avoid"
-            self.assign(m, False, cue)
+            cue, self.exclude_cue = self.exclude_cue, None
+            self.avoid_with(m, c, cue, neg=True)
         elif c.mode in _LANDMARK_MODES:
             m.role = c.mode
             c.cue_has_object = True
@@ -766,12 +769,8 @@ class _Run:
                 m.role = "goal"
                 self.goal = m.name
         elif self.pending_caution is not None:
-            cue = self.pending_caution
-            self.pending_caution = None
-            self.begin_group(("avoid", False, cue))
-            c.mode, c.neg, c.cue, c.cue_has_object = "avoid", False, cue, True
-            m.role = "avoid"
-            self.assign(m, False, cue)
+            cue, self.pending_caution = self.pending_caution, None
+            self.avoid_with(m, c, cue, neg=False)
         else:
             m.role = "subject"
             c.subjects.append(m)
