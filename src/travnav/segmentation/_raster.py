@@ -24,25 +24,25 @@ def _rasterise(order, traversable, x0, x1, y0, y1, is_mask, mask_pix, mask_off, 
         d = order[k]
         if is_mask[d]:
             for q in range(mask_off[d], mask_off[d + 1]):
-                p = mask_pix[q]
-                c = lut[p]
-                if traversable[d]:
-                    if c == NO_REGION:
-                        lut[p] = d
-                elif c >= NO_REGION:
-                    lut[p] = -2 - d
+                _mark(lut, mask_pix[q], d, traversable[d])
         else:
             for row in range(y0[d], y1[d]):
                 base = row * width
                 for col in range(x0[d], x1[d]):
-                    p = base + col
-                    c = lut[p]
-                    if traversable[d]:
-                        if c == NO_REGION:
-                            lut[p] = d
-                    elif c >= NO_REGION:
-                        lut[p] = -2 - d
+                    _mark(lut, base + col, d, traversable[d])
     return lut
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _mark(lut, p, d, traversable):  # pragma: no cover - compiled
+    """Record region d at pixel p: a traversable region only claims a pixel no region holds;
+    an untraversable one takes any pixel no untraversable region holds yet."""
+    c = lut[p]
+    if traversable:
+        if c == NO_REGION:
+            lut[p] = d
+    elif c >= NO_REGION:
+        lut[p] = -2 - d
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
