@@ -23,7 +23,7 @@ from travnav.costmap import (
 from travnav.costmap.layers import Bounds
 from travnav.costmap.layers.inflation_layer import compute_cost, inflation_kernel
 from travnav.costmap.layers.obstacle_layer import raytrace_line
-from travnav.costmap.render import COLOURS, costmap_to_rgb
+from travnav.costmap.render import COLOURS, costmap_to_rgb, save_costmap_png
 from travnav.errors import InputError
 
 RES = 0.05
@@ -378,3 +378,13 @@ def test_render_colours() -> None:
     assert tuple(rgb[0, 0]) == COLOURS["lethal"] and tuple(rgb[0, 1]) == COLOURS["unknown"]
     assert tuple(rgb[0, 2]) == COLOURS["cleared"] and tuple(rgb[1, 0]) == COLOURS["free"]
     assert tuple(rgb[1, 2]) == COLOURS["inscribed"]
+
+
+def test_save_costmap_png_writes_the_picture_scaled(tmp_path) -> None:
+    from PIL import Image
+
+    cm = Costmap2D(np.array([[0, 100, 253], [254, 255, 0]], np.uint8), RES)
+    path = save_costmap_png(cm, tmp_path / "cm.png", scale=3)
+    img = np.asarray(Image.open(path))
+    assert img.shape == (6, 9, 3)
+    np.testing.assert_array_equal(img[::3, ::3], costmap_to_rgb(cm))

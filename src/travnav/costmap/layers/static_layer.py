@@ -19,12 +19,6 @@ class StaticLayer(Layer):
         self.map = static_map
         self._new_map = True
 
-    def set_map(self, static_map: Costmap2D) -> None:
-        if static_map.data.shape != self.map.data.shape:
-            raise ValueError("a new static map must have the costmap's size")
-        self.map = static_map
-        self._new_map = True
-
     def update_bounds(self, observation: Observation | None, bounds: Bounds) -> Bounds:
         if self._new_map:
             self._new_map = False
