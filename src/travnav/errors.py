@@ -45,3 +45,18 @@ class ModelNotFoundError(TravnavError, FileNotFoundError):
 
 class BackendError(TravnavError, RuntimeError):
     """A backend (LLM endpoint, speech recogniser, detector) failed or is unreachable."""
+
+
+class MessageError(TravnavError, ValueError):
+    """A ROS message or recording is malformed or unusable (an unknown encoding, a field of the
+    wrong size, a truncated bag); the message names the topic, stamp and field where known."""
+
+
+class TransformError(TravnavError, LookupError):
+    """A transform cannot be looked up at the asked time; ``reason`` is a short machine-readable
+    word (``unknown_frame``, ``not_connected``, ``too_old``, ``in_future``, ``invalid``) that
+    callers count skips by."""
+
+    def __init__(self, message: str, *, reason: str) -> None:
+        self.reason = reason
+        super().__init__(message)
