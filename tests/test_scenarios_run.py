@@ -16,7 +16,13 @@ from typer.testing import CliRunner
 from travnav.cli import app
 from travnav.costmap.cost_values import LETHAL_OBSTACLE
 from travnav.segmentation import SegmentationOptions
-from travnav.sim.loop import look_turns, parse_instruction_text, run_both, run_scenario
+from travnav.sim.loop import (
+    look_turns,
+    parse_instruction_text,
+    run_both,
+    run_scenario,
+    sim_detector,
+)
 from travnav.sim.scenario import list_scenarios, load_scenario, parse_scenario, scenario_path
 from travnav.sim.shapes import object_footprint
 from travnav.sim.static_map import footprint_mask
@@ -28,7 +34,8 @@ STEPS = 40  # the scenarios need 18-27 steps
 @pytest.mark.parametrize("name", list_scenarios())
 def test_baseline_finds_no_path_and_action_aware_reaches_the_goal(name):
     sc = load_scenario(scenario_path(name))
-    out = run_both(sc, max_steps=STEPS)
+    out = run_both(sc, parse_instruction_text(sc.instruction),
+                   lambda: sim_detector(sc), max_steps=STEPS)
     base, aware = out.runs["baseline"], out.runs["action_aware"]
     assert base.path_found is sc.expected.baseline_path_found is False
     assert not base.reached_goal and base.collisions == 0
@@ -67,7 +74,8 @@ def _object_cells(sc, costmap, index):
 ])
 def test_a_solid_object_stays_a_wall(instruction, masks):
     sc = load_scenario(scenario_path("lab_curtain_1"))
-    run = run_scenario(sc, "action_aware", parse_instruction_text(instruction), max_steps=STEPS,
+    run = run_scenario(sc, "action_aware", parse_instruction_text(instruction),
+                       detector=sim_detector(sc), max_steps=STEPS,
                        segmentation_options=SegmentationOptions(use_masks=masks))
     assert run.reached_goal and run.collisions == 0
     for i, obj in enumerate(sc.objects):
@@ -85,6 +93,7 @@ def test_papers_box_rule_clears_an_unmentioned_object_before_the_curtain():
     # curtain's box, so the box rule frees chair cells (the safety metric catches it)
     sc = load_scenario(scenario_path("lab_curtain_1"))
     run = run_scenario(sc, "action_aware", parse_instruction_text("Go through the curtain."),
+                       detector=sim_detector(sc),
                        max_steps=STEPS, segmentation_options=SegmentationOptions())
     assert run.cleared_solid_cells > 0
 
@@ -104,6 +113,7 @@ def test_driving_through_a_solid_object_is_a_collision_and_a_cleared_solid_cell(
     # reports 0 passes this).
     sc = _solid_panel(3.525)  # on a cell centre
     run = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                       detector=sim_detector(sc),
                        max_steps=STEPS)
     assert run.collisions >= 1
     assert run.min_clearance_m is not None and run.min_clearance_m < 0
@@ -115,6 +125,7 @@ def test_cleared_solid_cells_counts_a_thin_off_centre_solid_object():
     # marks a column of cells (within half a cell) and the layer clears them
     sc = _solid_panel(3.5)
     run = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                       detector=sim_detector(sc),
                        max_steps=STEPS)
     panel = _object_cells(sc, run.final_costmap, 0)
     assert panel.any()
@@ -129,6 +140,7 @@ def test_smallest_allowed_inflation_still_keeps_clear_of_the_avoided_sign():
     d["costmap"] = {"inflation_radius": d["robot"]["radius"]}
     sc = parse_scenario(d, "tight_inflation")
     run = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                       detector=sim_detector(sc),
                        max_steps=STEPS)
     assert run.reached_goal and run.collisions == 0
     assert run.min_clearance_m is not None and run.min_clearance_m >= 0
@@ -138,6 +150,7 @@ def test_told_to_avoid_the_soft_object_the_robot_does_not_pass():
     # the instruction, not the simulator, decides: avoiding the curtain leaves no way through
     sc = load_scenario(scenario_path("lab_curtain_1"))
     run = run_scenario(sc, "action_aware", parse_instruction_text("Watch out for the curtain."),
+                       detector=sim_detector(sc),
                        max_steps=STEPS)
     assert not run.path_found and not run.reached_goal and run.cleared_solid_cells == 0
 
@@ -147,8 +160,12 @@ def test_demo_cli_writes_the_report_and_figures(tmp_path):
                                    "--max-steps", str(STEPS)])
     assert res.exit_code == 0, res.output
     rep = json.loads((tmp_path / "report.json").read_text())
-    assert set(rep) == {"scenario", "instruction", "landmarks", "runs"}
+    assert set(rep) == {"scenario", "instruction", "landmarks", "runs", "instruction_source"}
     assert rep["scenario"] == "hospital_ward"
+    src = rep["instruction_source"]  # the text and the parse that were used
+    assert src["source"] == "scenario" and src["parser"] == "rules"
+    assert src["text"] == rep["instruction"]
+    assert src["parse"]["landmarks"] == rep["landmarks"]
     assert rep["landmarks"][0]["name"] == "orange wooden wall"
     assert rep["landmarks"][0]["traversable"] is True
     keys = {"path_found", "reached_goal", "collisions", "path_length_m", "steps",
@@ -200,5 +217,6 @@ def test_static_map_round_trips_through_map_server_files(tmp_path):
     f = tmp_path / "from_file.yaml"
     f.write_text(yaml.safe_dump(data))
     run = run_scenario(load_scenario(f), "action_aware", parse_instruction_text(sc.instruction),
+                       detector=sim_detector(load_scenario(f)),
                        max_steps=STEPS)
     assert run.reached_goal and run.collisions == 0 and run.cleared_solid_cells == 0

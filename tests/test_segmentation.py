@@ -16,6 +16,8 @@ from travnav.instruction.types import Landmark, ParseResult
 from travnav.perception.types import Detection
 from travnav.segmentation import Segmentation, SegmentationOptions, rule, segment
 
+PAPER = SegmentationOptions.paper()  # eq. 3 as the paper states it
+
 W, H = 64, 48
 
 
@@ -93,7 +95,7 @@ def _check_reference(dets, door_traversable, seed) -> None:
     u[rng.random(n) < 0.05] = np.nan
     proj = _proj(u, v, depth)
     attributes = {"curtain": True, "chair": False, "door": door_traversable}
-    seg = segment(proj, dets, attributes)
+    seg = segment(proj, dets, attributes, PAPER)
     trav, untrav, decided = reference(proj, dets, attributes)
     np.testing.assert_array_equal(seg.traversable, trav)
     np.testing.assert_array_equal(seg.untraversable, untrav)
@@ -112,7 +114,7 @@ def test_overlap_rule_untraversable_box_wins() -> None:
     curtain = Detection("curtain", 20, 20, 20, 20, score=0.9)  # x 10..30
     chair = Detection("chair", 30, 20, 10, 10, score=0.4)  # x 25..35
     proj = _proj([15.2, 27.5, 33.0, 50.0], [20.0, 20.0, 20.0, 20.0])
-    seg = segment(proj, [curtain, chair], {"curtain": True, "chair": False})
+    seg = segment(proj, [curtain, chair], {"curtain": True, "chair": False}, PAPER)
     np.testing.assert_array_equal(seg.traversable, [True, False, False, False])
     np.testing.assert_array_equal(seg.untraversable, [False, True, True, True])
     # Overlap point: the lower-scoring chair decides, it is the untraversable one.
@@ -123,10 +125,10 @@ def test_overlap_rule_untraversable_box_wins() -> None:
 def test_unknown_label_and_non_traversable_attribute_are_untraversable() -> None:
     proj = _proj([5.5, 5.5], [5.5, 5.5])
     for attributes in ({}, {"curtain": False}, {"other": True}):
-        seg = segment(proj, [Detection("curtain", 5, 5, 10, 10)], attributes)
+        seg = segment(proj, [Detection("curtain", 5, 5, 10, 10)], attributes, PAPER)
         assert not seg.traversable.any() and seg.untraversable.all()
         np.testing.assert_array_equal(seg.decided_by, [0, 0])
-    seg = segment(proj, [Detection("curtain", 5, 5, 10, 10)], {"curtain": np.bool_(True)})
+    seg = segment(proj, [Detection("curtain", 5, 5, 10, 10)], {"curtain": np.bool_(True)}, PAPER)
     assert seg.traversable.all()
 
 
@@ -135,7 +137,7 @@ def test_landmark_attributes_from_parse_result() -> None:
                          (Landmark("curtain", True), Landmark("chair", False)))
     proj = _proj([5.5, 25.5], [5.5, 5.5])
     dets = [Detection("curtain", 5, 5, 10, 10), Detection("chair", 25, 5, 10, 10)]
-    seg = segment(proj, dets, parsed.attributes)
+    seg = segment(proj, dets, parsed.attributes, PAPER)
     np.testing.assert_array_equal(seg.traversable, [True, False])
 
 
@@ -143,27 +145,28 @@ def test_box_pixel_convention_is_centre_in_half_open_box() -> None:
     # Box x in [10, 20): pixels 10..19 (centres 10.5..19.5); 9 and 20 are out.
     det = Detection("curtain", 15, 15, 10, 10)
     u = np.array([9.99, 10.0, 19.99, 20.0, 15.0])
-    seg = segment(_proj(u, np.full(5, 15.0)), [det], {"curtain": True})
+    seg = segment(_proj(u, np.full(5, 15.0)), [det], {"curtain": True}, PAPER)
     np.testing.assert_array_equal(seg.traversable, [False, True, True, False, True])
     # Box x in [10.6, 20.4): pixel 10's centre 10.5 is outside, pixel 19's 19.5 inside, 20's
     # centre 20.5 outside.
     det = Detection("curtain", 15.5, 15, 9.8, 10)
-    seg = segment(_proj([10.9, 11.0, 19.2, 20.1], np.full(4, 15.0)), [det], {"curtain": True})
+    seg = segment(_proj([10.9, 11.0, 19.2, 20.1], np.full(4, 15.0)), [det], {"curtain": True},
+                  PAPER)
     np.testing.assert_array_equal(seg.traversable, [False, True, True, False])
     # A box narrower than a pixel that contains no pixel centre covers nothing.
     det = Detection("curtain", 15.2, 15.2, 0.2, 0.2)
-    assert not segment(_proj([15.1], [15.1]), [det], {"curtain": True}).traversable.any()
+    assert not segment(_proj([15.1], [15.1]), [det], {"curtain": True}, PAPER).traversable.any()
 
 
 def test_boxes_outside_or_across_the_image_border_are_clipped() -> None:
     dets = [Detection("curtain", -100, 10, 20, 20), Detection("curtain", 10, 1000, 20, 20),
             Detection("curtain", 0, 0, 10, 10), Detection("curtain", 5e300, 5, 1e301, 10)]
     proj = _proj([1.5, 4.9, 5.0, 63.5], [1.5, 4.9, 1.0, 1.0])
-    seg = segment(proj, dets, {"curtain": True})
+    seg = segment(proj, dets, {"curtain": True}, PAPER)
     np.testing.assert_array_equal(seg.traversable, [True, True, True, True])
     np.testing.assert_array_equal(seg.decided_by, [2, 2, 3, 3])
     # Points outside the image are never inside a box, even where the box extends.
-    seg = segment(_proj([-0.5, 64.0], [1.0, 1.0]), dets, {"curtain": True})
+    seg = segment(_proj([-0.5, 64.0], [1.0, 1.0]), dets, {"curtain": True}, PAPER)
     assert not seg.traversable.any() and seg.untraversable.all()
 
 
@@ -171,7 +174,7 @@ def test_points_behind_camera_cannot_be_in_a_box() -> None:
     cam = PinholeCamera(50, 50, 32, 24, width=W, height=H)
     pts = np.array([[0.0, 0.0, 2.0], [0.0, 0.0, -2.0], [np.nan, 0, 1], [0, 0, 1e-9]])
     seg = segment(project(pts, cam, np.eye(4)), [Detection("curtain", 32, 24, 64, 48)],
-                  {"curtain": True})
+                  {"curtain": True}, PAPER)
     np.testing.assert_array_equal(seg.traversable, [True, False, False, False])
     np.testing.assert_array_equal(seg.untraversable, [False, True, False, True])
     assert seg.n_nonfinite == 1 and seg.n_untraversable == 2
@@ -179,7 +182,7 @@ def test_points_behind_camera_cannot_be_in_a_box() -> None:
 
 def test_no_detections_everything_finite_is_the_environment() -> None:
     proj = _proj([1.0, np.nan, 100.0], [1.0, 1.0, 1.0])
-    seg = segment(proj, [], {"curtain": True})
+    seg = segment(proj, [], {"curtain": True}, PAPER)
     np.testing.assert_array_equal(seg.untraversable, [True, False, True])
     np.testing.assert_array_equal(seg.decided_by, [-1, -1, -1])
     assert seg.n_nonfinite == 1 and seg.detections_at(0) == ()
@@ -187,7 +190,7 @@ def test_no_detections_everything_finite_is_the_environment() -> None:
 
 @pytest.mark.parametrize("dets", [[], [Detection("curtain", 5, 5, 10, 10)]])
 def test_empty_point_array(dets) -> None:
-    seg = segment(_proj([], []), dets, {"curtain": True})
+    seg = segment(_proj([], []), dets, {"curtain": True}, PAPER)
     assert isinstance(seg, Segmentation) and len(seg) == 0
     assert seg.n_traversable == seg.n_untraversable == seg.n_nonfinite == 0
 
@@ -209,32 +212,32 @@ def test_empty_point_array(dets) -> None:
 def test_bad_detections_name_index_and_value(det, match: str) -> None:
     ok = Detection("chair", 5, 5, 3, 3)
     with pytest.raises(InputError, match=match):
-        segment(_proj([1.0], [1.0]), [ok, det], {"curtain": True})
+        segment(_proj([1.0], [1.0]), [ok, det], {"curtain": True}, PAPER)
 
 
 def test_bad_arguments() -> None:
     proj = _proj([1.0], [1.0])
     det = [Detection("curtain", 5, 5, 3, 3)]
     with pytest.raises(InputError, match=r"attributes\['curtain'\] must be a bool"):
-        segment(proj, det, {"curtain": "yes"})
+        segment(proj, det, {"curtain": "yes"}, PAPER)
     with pytest.raises(InputError, match="attributes must be a mapping"):
-        segment(proj, det, [("curtain", True)])  # type: ignore[arg-type]
+        segment(proj, det, [("curtain", True)], PAPER)  # type: ignore[arg-type]
     with pytest.raises(InputError, match="projection must be"):
-        segment({"u": [1.0]}, det, {})  # type: ignore[arg-type]
+        segment({"u": [1.0]}, det, {}, PAPER)  # type: ignore[arg-type]
     with pytest.raises(InputError, match="detections must be a sequence"):
-        segment(proj, det[0], {})  # type: ignore[arg-type]
+        segment(proj, det[0], {}, PAPER)  # type: ignore[arg-type]
     with pytest.raises(InputError, match="options must be"):
         segment(proj, det, {}, {"use_masks": True})  # type: ignore[arg-type]
     broken = Projection(proj.u, proj.v, proj.depth[:0], proj.valid, proj.finite, 0,
                         proj.pixel, W, H)
     with pytest.raises(InputError, match=r"projection\.depth has shape \(0,\)"):
-        segment(broken, det, {})
+        segment(broken, det, {}, PAPER)
     outside = Projection(proj.u, proj.v, proj.depth, proj.valid, proj.finite, 0,
                          np.array([W * H + 5], dtype=np.int32), W, H)
     for work in KERNELS.values():
         with (patch.object(rule, "_DIRECT_MAX_WORK", work),
               pytest.raises(InputError, match="1 indices outside the 64x48 image")):
-            segment(outside, det, {})
+            segment(outside, det, {}, PAPER)
 
 
 mask_st = st.integers(0, 2**32 - 1).map(
@@ -253,7 +256,7 @@ def test_mask_mode_matches_reference(specs, seed) -> None:  # masks: lookup tabl
     proj = _proj(rng.uniform(-5, W + 5, 300), rng.uniform(-5, H + 5, 300),
                  rng.uniform(-1, 5, 300))
     attributes = {"curtain": True, "chair": False, "door": True}
-    seg = segment(proj, dets, attributes, SegmentationOptions(use_masks=True))
+    seg = segment(proj, dets, attributes, SegmentationOptions.paper(use_masks=True))
     trav, untrav, decided = reference(proj, dets, attributes, use_masks=True)
     np.testing.assert_array_equal(seg.traversable, trav)
     np.testing.assert_array_equal(seg.untraversable, untrav)
@@ -273,9 +276,9 @@ def test_threaded_classification_equals_the_serial_one(monkeypatch) -> None:
     dets = [Detection("curtain", 300, 240, 200, 300), Detection("chair", 350, 300, 80, 80),
             Detection("grass", 100, 400, 150, 100)]
     attrs = {"curtain": True, "chair": False, "grass": True}
-    threaded = segment(proj, dets, attrs)
+    threaded = segment(proj, dets, attrs, PAPER)
     monkeypatch.setattr(_raster, "PARALLEL_MIN_POINTS", 10**12)
-    serial = segment(proj, dets, attrs)
+    serial = segment(proj, dets, attrs, PAPER)
     for name in ("traversable", "untraversable", "decided_by"):
         np.testing.assert_array_equal(getattr(threaded, name), getattr(serial, name))
     assert threaded.n_traversable == serial.n_traversable > 0
@@ -292,7 +295,7 @@ def test_traversable_points_satisfy_eq3_at_their_exact_position(dets, door_trave
     n = 400
     u, v = rng.uniform(-5, W + 5, n), rng.uniform(-5, H + 5, n)
     attributes = {"curtain": True, "chair": False, "door": door_traversable}
-    seg = segment(_proj(u, v), dets, attributes)
+    seg = segment(_proj(u, v), dets, attributes, PAPER)
     for i in np.flatnonzero(seg.traversable):
         inside = [d for d in dets
                   if d.xyxy[0] <= u[i] < d.xyxy[2] and d.xyxy[1] <= v[i] < d.xyxy[3]]
@@ -306,11 +309,11 @@ def test_a_point_just_inside_an_untraversable_box_is_never_traversable() -> None
     curtain = Detection("curtain", 31.8, 24, 63.6, 48)  # x in [0, 63.6)
     chair = Detection("chair", 35.6, 24, 10, 10)  # x in [30.6, 40.6), y in [19, 29)
     attrs = {"curtain": True, "chair": False}
-    seg = segment(_proj([30.7, 30.4, 45.2, 63.3], [24.0] * 4), [curtain, chair], attrs)
+    seg = segment(_proj([30.7, 30.4, 45.2, 63.3], [24.0] * 4), [curtain, chair], attrs, PAPER)
     # 30.4: outside the chair box, but its pixel touches it; 45.2: the positive control;
     # 63.3: inside the curtain box, but pixel 63 is not wholly inside it.
     assert seg.traversable.tolist() == [False, False, True, False]
     # An untraversable box narrower than a pixel still counts.
     thin = Detection("chair", 20.3, 24.1, 0.2, 0.2)
-    seg = segment(_proj([20.35, 10.5], [24.1, 10.5]), [curtain, thin], attrs)
+    seg = segment(_proj([20.35, 10.5], [24.1, 10.5]), [curtain, thin], attrs, PAPER)
     assert seg.traversable.tolist() == [False, True]

@@ -10,7 +10,9 @@ from travnav.geometry import PinholeCamera, Projection, camera_extrinsic, projec
 from travnav.perception.types import Detection
 from travnav.segmentation import SegmentationOptions, foreground_depth, segment
 
-MASKS = SegmentationOptions(use_masks=True)
+PAPER = SegmentationOptions.paper()  # eq. 3 as the paper states it
+
+MASKS = SegmentationOptions.paper(use_masks=True)
 W, H = 64, 48
 
 
@@ -29,7 +31,7 @@ def _disc_mask(cx: float, cy: float, r: float) -> np.ndarray:
 def test_mask_replaces_box_only_when_enabled() -> None:
     det = Detection("curtain", 32, 24, 40, 40, mask=_disc_mask(32, 24, 10))
     proj = _proj([32.0, 14.0, 48.0], [24.0, 24.0, 40.0])  # centre, edge of disc, box corner
-    boxed = segment(proj, [det], {"curtain": True})
+    boxed = segment(proj, [det], {"curtain": True}, PAPER)
     masked = segment(proj, [det], {"curtain": True}, MASKS)
     np.testing.assert_array_equal(boxed.traversable, [True, True, True])
     np.testing.assert_array_equal(masked.traversable, [True, False, False])
@@ -58,7 +60,7 @@ def test_mask_validation() -> None:
     ints = Detection("curtain", 5, 5, 3, 3, mask=np.ones((H, W), np.uint8))
     assert segment(proj, [ints], {"curtain": True}, MASKS).traversable.all()
     # Without use_masks a malformed mask is not looked at.
-    assert segment(proj, [bad_shape], {"curtain": True}).n_traversable == 0
+    assert segment(proj, [bad_shape], {"curtain": True}, PAPER).n_traversable == 0
 
 
 # --- depth gating -----------------------------------------------------------------------------
@@ -87,11 +89,11 @@ def _curtain_scene() -> tuple[np.ndarray, np.ndarray, Detection]:
 def test_depth_gate_keeps_the_wall_behind_a_curtain_box() -> None:
     points, is_curtain, box = _curtain_scene()
     proj = project(points, CAM, T_CAM_LIDAR)
-    plain = segment(proj, [box], {"curtain": True})
+    plain = segment(proj, [box], {"curtain": True}, PAPER)
     wall_in_box = ~is_curtain & (plain.decided_by == 0)
     assert wall_in_box.sum() > 100
     assert plain.traversable[wall_in_box].all()  # the paper's rule clears the wall
-    gated = segment(proj, [box], {"curtain": True}, SegmentationOptions(depth_gate_m=0.3))
+    gated = segment(proj, [box], {"curtain": True}, SegmentationOptions.paper(depth_gate_m=0.3))
     assert gated.traversable[is_curtain].all()
     assert not gated.traversable[~is_curtain].any()
     assert gated.untraversable[wall_in_box].all()
@@ -105,7 +107,7 @@ def test_depth_gate_ignores_sparse_points_in_front_and_gates_them() -> None:
     points, is_curtain, box = _curtain_scene()
     stray = np.array([[1.0, 0.0, 0.0], [1.2, 0.05, 0.0]])  # two sparse returns in front
     proj = project(np.r_[stray, points], CAM, T_CAM_LIDAR)
-    seg = segment(proj, [box], {"curtain": True}, SegmentationOptions(depth_gate_m=0.3))
+    seg = segment(proj, [box], {"curtain": True}, SegmentationOptions.paper(depth_gate_m=0.3))
     assert seg.gate_depths[0] == pytest.approx(2.0, abs=1e-9)
     assert not seg.traversable[:2].any() and seg.gated[:2].all()
     assert seg.traversable[2:][is_curtain].all()
@@ -119,7 +121,7 @@ def test_depth_gate_regions_are_independent_and_untraversable_regions_untouched(
     dets = [Detection("curtain", 320, 240, 80, 80), Detection("door", 425, 240, 50, 60),
             Detection("chair", 200, 240, 40, 40)]
     seg = segment(proj, dets, {"curtain": True, "door": True, "chair": False},
-                  SegmentationOptions(depth_gate_m=0.25))
+                  SegmentationOptions.paper(depth_gate_m=0.25))
     assert seg.gate_depths == pytest.approx({0: 2.0, 1: 4.0})
     n_near, n_far = len(near), len(far)
     assert seg.traversable[:n_near + n_far].all()
@@ -132,10 +134,10 @@ def test_depth_gate_clears_nothing_without_enough_support() -> None:
     proj = _proj([10.5, 11.5], [10.5, 10.5], [2.0, 2.05])
     box = Detection("curtain", 12, 12, 10, 10)
     seg = segment(proj, [box], {"curtain": True},
-                  SegmentationOptions(depth_gate_m=0.3, depth_gate_min_points=3))
+                  SegmentationOptions.paper(depth_gate_m=0.3, depth_gate_min_points=3))
     assert not seg.traversable.any() and seg.gated.all() and seg.gate_depths == {}
     seg = segment(proj, [box], {"curtain": True},
-                  SegmentationOptions(depth_gate_m=0.3, depth_gate_min_points=2))
+                  SegmentationOptions.paper(depth_gate_m=0.3, depth_gate_min_points=2))
     assert seg.traversable.all() and seg.gate_depths == {0: pytest.approx(2.025)}
 
 
@@ -158,6 +160,10 @@ def test_foreground_depth() -> None:
         ({"depth_gate_min_points": 0}, "depth_gate_min_points"),
         ({"depth_gate_min_fraction": 1.5}, "depth_gate_min_fraction"),
         ({"use_masks": "yes"}, "use_masks"),
+        ({"avoid_margin_px": -1}, "avoid_margin_px"),
+        ({"trust_margin_px": float("nan")}, "trust_margin_px"),
+        ({"min_traversable_score": 1.5}, "min_traversable_score"),
+        ({"min_traversable_score": True}, "min_traversable_score"),
     ],
 )
 def test_option_validation(kwargs, match: str) -> None:
@@ -165,6 +171,12 @@ def test_option_validation(kwargs, match: str) -> None:
         SegmentationOptions(**kwargs)
 
 
-def test_defaults_are_the_papers_rule() -> None:
+def test_defaults_are_safe_and_paper_turns_the_safety_rules_off() -> None:
     opts = SegmentationOptions()
     assert opts.use_masks is False and opts.depth_gate_m is None
+    assert (opts.avoid_margin_px, opts.trust_margin_px, opts.min_traversable_score) == (
+        2.0, 4.0, 0.5)
+    paper = SegmentationOptions.paper(use_masks=True)
+    assert (paper.avoid_margin_px, paper.trust_margin_px, paper.min_traversable_score) == (
+        0.0, 0.0, 0.0)
+    assert paper.use_masks is True

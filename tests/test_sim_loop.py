@@ -21,7 +21,14 @@ from travnav.costmap.cost_values import (
 )
 from travnav.perception.sim_detector import DetectorNoise
 from travnav.planning.types import Path
-from travnav.sim.loop import _follow, _Monitor, look_turns, parse_instruction_text, run_scenario
+from travnav.sim.loop import (
+    _follow,
+    _Monitor,
+    look_turns,
+    parse_instruction_text,
+    run_scenario,
+    sim_detector,
+)
 from travnav.sim.scenario import list_scenarios, load_scenario, parse_scenario, scenario_path
 from travnav.sim.shapes import all_footprints
 from travnav.sim.static_map import footprint_mask, generate_static_map, solid_mask
@@ -164,7 +171,8 @@ def test_no_look_turns_when_disabled():
 
 def test_baseline_look_around_respects_the_yaw_limit():
     sc = _scenario(lambda d: d["sim"].update(max_look_turns=2))  # was pi per step
-    run = run_scenario(sc, "baseline", parse_instruction_text(sc.instruction), max_steps=20)
+    run = run_scenario(sc, "baseline", parse_instruction_text(sc.instruction),
+                       detector=sim_detector(sc), max_steps=20)
     yaws = np.unwrap([p[2] for p in run.trajectory])
     assert np.all(np.abs(np.diff(yaws)) <= sc.robot.max_yaw_rate * sc.sim.dt + 1e-9)
     assert abs(yaws[-1] - yaws[0]) == pytest.approx(2 * math.pi)
@@ -199,7 +207,8 @@ def test_solid_mask_is_the_static_maps_solid_cells(sc):
 def _detections(seed):
     sc = load_scenario(scenario_path("lab_curtain_1"))
     run = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
-                       noise=DetectorNoise(jitter=2.0, miss=0.2, split=0.5, seed=seed),
+                       detector=sim_detector(sc,
+                           DetectorNoise(jitter=2.0, miss=0.2, split=0.5, seed=seed)),
                        max_steps=3)
     dets = [(d.label, round(d.cx, 6), round(d.cy, 6), round(d.w, 6), round(d.h, 6))
             for d in run.snapshot.detections]

@@ -51,14 +51,14 @@ def test_circle_signed_distance(cx, cy, r, px, py):
 
 def test_a_seeded_run_is_reproducible():
     from travnav.perception.sim_detector import DetectorNoise
-    from travnav.sim.loop import parse_instruction_text, run_scenario
+    from travnav.sim.loop import parse_instruction_text, run_scenario, sim_detector
     from travnav.sim.scenario import load_scenario, scenario_path
 
     sc = load_scenario(scenario_path("lab_curtain_2"))
     parse = parse_instruction_text(sc.instruction)
     noise = DetectorNoise(jitter=1.0, miss=0.1, split=0.3, seed=5)
-    a = run_scenario(sc, "action_aware", parse, noise=noise, max_steps=15)
-    b = run_scenario(sc, "action_aware", parse, noise=noise, max_steps=15)
+    a = run_scenario(sc, "action_aware", parse, detector=sim_detector(sc, noise), max_steps=15)
+    b = run_scenario(sc, "action_aware", parse, detector=sim_detector(sc, noise), max_steps=15)
     ra, rb = a.report(), b.report()
     ra.pop("wall_time_s"), rb.pop("wall_time_s")
     assert ra == rb

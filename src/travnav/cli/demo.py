@@ -9,6 +9,15 @@ from typing import Annotated
 import typer
 
 from travnav.cli._app import app
+from travnav.cli._instruction import (
+    AudioOption,
+    BaseUrlOption,
+    InstructionSource,
+    ModelOption,
+    ParserOption,
+    TimeoutOption,
+    WhisperDirOption,
+)
 
 
 def _fmt(v: object, unit: str = "") -> str:
@@ -22,27 +31,47 @@ def _fmt(v: object, unit: str = "") -> str:
 
 
 def _run_one(path: Path, out: Path | None, instruction: str | None, noise_text: str,
-             max_steps: int | None, use_masks: bool, progress) -> dict:
+             max_steps: int | None, use_masks: bool, progress, source: InstructionSource,
+             detector: str, record: Path | None) -> dict:
+    from travnav.perception import get_detector
     from travnav.perception.sim_detector import DetectorNoise
     from travnav.segmentation import SegmentationOptions
     from travnav.sim.figures import write_figures
-    from travnav.sim.loop import MODES, run_both
+    from travnav.sim.loop import MODES, run_both, sim_detector
     from travnav.sim.scenario import load_scenario
 
     sc = load_scenario(path)
     noise = DetectorNoise.parse(noise_text)
+    if detector != "sim":
+        get_detector(detector)  # a clear error for a backend this release lacks
+    parse, record_info = source.parse(instruction if instruction is not None
+                                      else sc.instruction,
+                                      origin="option" if instruction is not None else "scenario")
     budget = max_steps or sc.sim.max_steps
     tasks = {m: progress.add_task(f"{sc.name} ({m})", total=budget) for m in MODES}
 
     def on_step(mode: str, i: int, n: int) -> None:
         progress.update(tasks[mode], completed=i)
 
-    outcome = run_both(sc, instruction=instruction, noise=noise, max_steps=max_steps,
-                       segmentation_options=SegmentationOptions(use_masks=use_masks),
-                       on_step=on_step)
+    recorder = None
+    if record is not None:
+        from travnav.sim.record import SimRecorder
+
+        recorder = SimRecorder(record)
+    try:
+        outcome = run_both(sc, parse, lambda: sim_detector(sc, noise), max_steps=max_steps,
+                           segmentation_options=SegmentationOptions(use_masks=use_masks),
+                           on_step=on_step, recorder=recorder)
+    except BaseException:
+        if recorder is not None:
+            recorder.abort()
+        raise
+    if recorder is not None:
+        recorder.close()
     for m in MODES:
         progress.update(tasks[m], completed=budget)
     report = outcome.report()
+    report["instruction_source"] = record_info
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
@@ -71,7 +100,8 @@ def _table(reports: list[dict]):
 
 
 def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str,
-        max_steps: int | None, use_masks: bool, nested: bool) -> None:
+        max_steps: int | None, use_masks: bool, nested: bool, source: InstructionSource,
+        detector: str = "sim", record: Path | None = None) -> None:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -87,13 +117,15 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
             for p in paths:
                 sub = None if out is None else (out / p.stem if nested else out)
                 reports.append(_run_one(p, sub, instruction, noise, max_steps, use_masks,
-                                        progress))
+                                        progress, source, detector, record))
     except TravnavError as exc:
         console.print(f"[red]error:[/red] {exc}")
         raise typer.Exit(1) from None
     console.print(_table(reports))
     if out is not None:
         console.print(f"report and figures in {out}")
+    if record is not None:
+        console.print(f"recorded the action-aware run's sensor streams to {record}")
 
 
 # Options shared by ``demo`` and ``run``.
@@ -104,6 +136,11 @@ MaxStepsOption = Annotated[int | None, typer.Option("--max-steps", min=1)]
 BoxesOption = Annotated[bool, typer.Option(
     "--boxes", help="the paper's rule: segment by boxes only, ignoring the detector's masks "
                     "(less safe: an unmentioned object before a traversable one is cleared)")]
+DetectorOption = Annotated[str, typer.Option(
+    "--detector", help="detector backend (the simulator's own: sim)")]
+RecordOption = Annotated[Path | None, typer.Option(
+    "--record", help="write the action-aware run's sensor streams (scan, image, camera_info, "
+                     "tf, detections, instruction, goal) to this ROS 2 .mcap")]
 
 
 @app.command()
@@ -114,6 +151,16 @@ def demo(
     detector_noise: NoiseOption = "",
     max_steps: MaxStepsOption = None,
     boxes: BoxesOption = False,
+    instruction: Annotated[str | None, typer.Option(
+        "--instruction", help="override the scenario's instruction")] = None,
+    audio: AudioOption = None,
+    parser: ParserOption = "rules",
+    model: ModelOption = None,
+    base_url: BaseUrlOption = None,
+    timeout: TimeoutOption = 30.0,
+    model_dir: WhisperDirOption = None,
+    detector: DetectorOption = "sim",
+    record: RecordOption = None,
 ) -> None:
     """Run a shipped scenario (default hospital_ward) twice: baseline and action-aware."""
     from travnav.errors import TravnavError
@@ -125,7 +172,12 @@ def demo(
     except TravnavError as exc:
         typer.echo(f"error: {exc}", err=True)
         raise typer.Exit(1) from None
-    _go(paths, out, None, detector_noise, max_steps, not boxes, nested=all_)
+    if record is not None and all_:
+        typer.echo("error: --record writes one scenario's run; drop --all", err=True)
+        raise typer.Exit(1)
+    source = InstructionSource(parser, model, base_url, timeout, audio, model_dir)
+    _go(paths, out, instruction, detector_noise, max_steps, not boxes, nested=all_,
+        source=source, detector=detector, record=record)
 
 
 @app.command()
@@ -137,6 +189,16 @@ def run(
     detector_noise: NoiseOption = "",
     max_steps: MaxStepsOption = None,
     boxes: BoxesOption = False,
+    audio: AudioOption = None,
+    parser: ParserOption = "rules",
+    model: ModelOption = None,
+    base_url: BaseUrlOption = None,
+    timeout: TimeoutOption = 30.0,
+    model_dir: WhisperDirOption = None,
+    detector: DetectorOption = "sim",
+    record: RecordOption = None,
 ) -> None:
     """Run a scenario file twice: baseline and action-aware."""
-    _go([file], out, instruction, detector_noise, max_steps, not boxes, nested=False)
+    source = InstructionSource(parser, model, base_url, timeout, audio, model_dir)
+    _go([file], out, instruction, detector_noise, max_steps, not boxes, nested=False,
+        source=source, detector=detector, record=record)

@@ -1,6 +1,7 @@
-"""LayeredCostmap: static -> obstacle -> action-aware (overwrite) -> inflation.
+"""LayeredCostmap: a plugin list of layers, by default static -> obstacle -> action-aware
+(overwrite) -> inflation, as nav2's ``plugins`` parameter lists them.
 
-The order is the design (nav2 would combine every layer by maximum, where a FREE 0 can never
+The default order is the design (nav2 would combine every layer by maximum, where a FREE 0 can never
 lower a LETHAL 254):
 
 1. static layer: the SLAM map, *overwrites* the update window of the master grid;
@@ -18,7 +19,9 @@ millions.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -34,7 +37,11 @@ from travnav.costmap.layers import (
     ObstacleLayer,
     StaticLayer,
 )
-from travnav.errors import InputError
+from travnav.errors import ConfigError, InputError
+
+#: nav2's default plugin names, in update order.
+DEFAULT_PLUGINS: tuple[str, ...] = ("static_layer", "obstacle_layer", "action_aware_layer",
+                                    "inflation_layer")
 
 
 class CostmapConfig(BaseModel):
@@ -54,6 +61,7 @@ class CostmapConfig(BaseModel):
     max_obstacle_height: float = 2.0
     action_aware: bool = True
     traversable_depth_m: float = Field(0.0, ge=0.0)
+    plugins: tuple[str, ...] = DEFAULT_PLUGINS
 
     @model_validator(mode="after")
     def _ranges(self) -> CostmapConfig:
@@ -64,6 +72,9 @@ class CostmapConfig(BaseModel):
         if self.min_obstacle_height > self.max_obstacle_height:
             raise ValueError("min_obstacle_height must be <= max_obstacle_height")
         return self
+
+
+LayerT = TypeVar("LayerT", bound=Layer)
 
 
 @dataclass(frozen=True)
@@ -91,36 +102,104 @@ def _as_flags(values: np.ndarray, name: str) -> np.ndarray:
                      f"{values.dtype}")
 
 
-class LayeredCostmap:
-    """The action-aware layered costmap over a static map (map frame, metres)."""
+def _static_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
+    return StaticLayer(m)
 
-    def __init__(self, static_map: Costmap2D, config: CostmapConfig | None = None) -> None:
+
+def _obstacle_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
+    return ObstacleLayer(
+        m.size_x, m.size_y, m.resolution, m.origin_x, m.origin_y,
+        obstacle_min_range=c.obstacle_min_range, obstacle_max_range=c.obstacle_max_range,
+        raytrace_min_range=c.raytrace_min_range, raytrace_max_range=c.raytrace_max_range)
+
+
+def _action_aware_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
+    layer = ActionAwareLayer(
+        m.data, m.resolution, m.origin_x, m.origin_y,
+        obstacle_min_range=c.obstacle_min_range, obstacle_max_range=c.obstacle_max_range,
+        traversable_depth_m=c.traversable_depth_m)
+    layer.enabled = c.action_aware
+    return layer
+
+
+def _inflation_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
+    return InflationLayer(m.resolution, c.robot_radius, c.inflation_radius,
+                          c.cost_scaling_factor, c.inflate_unknown)
+
+
+#: Plugin name -> factory(static_map, config), as nav2 resolves ``plugin`` types by name.
+LAYER_PLUGINS: dict[str, Callable[[Costmap2D, CostmapConfig], Layer]] = {
+    "static_layer": _static_layer,
+    "obstacle_layer": _obstacle_layer,
+    "action_aware_layer": _action_aware_layer,
+    "inflation_layer": _inflation_layer,
+}
+
+
+def build_layers(static_map: Costmap2D, config: CostmapConfig) -> list[Layer]:
+    """The layers named by ``config.plugins``, in that order (unknown or repeated names are
+    a ConfigError)."""
+    if len(set(config.plugins)) != len(config.plugins):
+        raise ConfigError("a plugin is listed twice", field="costmap.plugins",
+                          value=list(config.plugins))
+    unknown = [n for n in config.plugins if n not in LAYER_PLUGINS]
+    if unknown:
+        raise ConfigError(f"unknown layer plugin, expected some of {sorted(LAYER_PLUGINS)}",
+                          field="costmap.plugins", value=unknown)
+    return [LAYER_PLUGINS[name](static_map, config) for name in config.plugins]
+
+
+class LayeredCostmap:
+    """The action-aware layered costmap over a static map (map frame, metres).
+
+    ``layers`` (default: built from ``config.plugins``) are updated in list order, each with
+    nav2's two phases (``update_bounds`` for every layer, then ``update_costs``); any
+    :class:`~travnav.costmap.layers.Layer` may be added. Without an action-aware layer, or
+    with it disabled, the map is the paper's baseline.
+    """
+
+    def __init__(self, static_map: Costmap2D, config: CostmapConfig | None = None,
+                 layers: list[Layer] | None = None) -> None:
         self.config = config or CostmapConfig()
-        c = self.config
         m = static_map
-        self.static_layer = StaticLayer(m)
-        self.obstacle_layer = ObstacleLayer(
-            m.size_x, m.size_y, m.resolution, m.origin_x, m.origin_y,
-            obstacle_min_range=c.obstacle_min_range, obstacle_max_range=c.obstacle_max_range,
-            raytrace_min_range=c.raytrace_min_range, raytrace_max_range=c.raytrace_max_range)
-        self.action_aware_layer = ActionAwareLayer(
-            m.data, m.resolution, m.origin_x, m.origin_y,
-            obstacle_min_range=c.obstacle_min_range, obstacle_max_range=c.obstacle_max_range,
-            traversable_depth_m=c.traversable_depth_m)
-        self.action_aware_layer.enabled = c.action_aware
-        self.inflation_layer = InflationLayer(m.resolution, c.robot_radius, c.inflation_radius,
-                                              c.cost_scaling_factor, c.inflate_unknown)
-        self.layers: list[Layer] = [self.static_layer, self.obstacle_layer,
-                                    self.action_aware_layer, self.inflation_layer]
+        self.layers: list[Layer] = (build_layers(m, self.config) if layers is None
+                                    else list(layers))
+        names = [layer.name for layer in self.layers]
+        if len(set(names)) != len(names):
+            raise ConfigError("two layers share a name", field="layers", value=names)
         self._master = Costmap2D.filled(m.size_x, m.size_y, m.resolution, m.origin_x, m.origin_y,
                                         int(NO_INFORMATION))
         self.last_stats: UpdateStats | None = None
         self._update(None)
 
+    def layer(self, name: str) -> Layer | None:
+        """The layer called ``name`` (nav2's plugin name), or None."""
+        return next((layer for layer in self.layers if layer.name == name), None)
+
+    def _of_type(self, kind: type[LayerT]) -> LayerT | None:
+        return next((la for la in self.layers if isinstance(la, kind)), None)
+
+    @property
+    def static_layer(self) -> StaticLayer | None:
+        return self._of_type(StaticLayer)
+
+    @property
+    def obstacle_layer(self) -> ObstacleLayer | None:
+        return self._of_type(ObstacleLayer)
+
+    @property
+    def action_aware_layer(self) -> ActionAwareLayer | None:
+        return self._of_type(ActionAwareLayer)
+
+    @property
+    def inflation_layer(self) -> InflationLayer | None:
+        return self._of_type(InflationLayer)
+
     @property
     def action_aware(self) -> bool:
         """False is the paper's baseline: every point is treated as untraversable."""
-        return self.action_aware_layer.enabled
+        layer = self.action_aware_layer
+        return layer is not None and layer.enabled
 
     @property
     def costmap(self) -> Costmap2D:
@@ -130,7 +209,10 @@ class LayeredCostmap:
     @property
     def cleared(self) -> np.ndarray:
         """(size_y, size_x) bool grid of the cells the action-aware layer holds FREE."""
-        return self.action_aware_layer.cleared
+        layer = self.action_aware_layer
+        if layer is None:
+            return np.zeros(self._master.data.shape, dtype=np.bool_)
+        return layer.cleared
 
     def update(self, sensor_origin: np.ndarray, points: np.ndarray, traversable: np.ndarray,
                hit: np.ndarray | None = None) -> UpdateStats:
@@ -173,8 +255,9 @@ class LayeredCostmap:
         stats = UpdateStats(
             n_points=n, n_nonfinite=int(n - finite.sum()),
             n_height_filtered=int(finite.sum() - keep.sum()), n_traversable=int(trav.sum()),
-            n_marked=self.obstacle_layer.last_marked,
-            n_cleared=self.action_aware_layer.last_cleared if self.action_aware else 0,
+            n_marked=0 if (ol := self.obstacle_layer) is None else ol.last_marked,
+            n_cleared=0 if (al := self.action_aware_layer) is None or not al.enabled
+            else al.last_cleared,
             bounds=bounds, time_ms=(time.perf_counter() - t0) * 1e3)
         self.last_stats = stats
         return stats
@@ -192,8 +275,16 @@ class LayeredCostmap:
             layer.update_costs(m.data, bounds)
         return bounds
 
-    def reset(self) -> None:
-        """Forget all sensor evidence; back to the static map."""
+    def reset(self, layers: tuple[str, ...] | None = None) -> None:
+        """Forget the sensor evidence of the named layers (default: all) and rewrite the whole
+        map (nav2's ``resetLayers``)."""
         for layer in self.layers:
-            layer.reset()
-        self._update(None)
+            if layers is None or layer.name in layers:
+                layer.reset()
+        m = self._master
+        full = Bounds(0, 0, m.size_x, m.size_y)
+        m.data[...] = NO_INFORMATION
+        for layer in self.layers:
+            layer.update_bounds(None, Bounds.empty())
+        for layer in self.layers:
+            layer.update_costs(m.data, full)

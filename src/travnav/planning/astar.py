@@ -15,7 +15,11 @@ import time
 
 import numpy as np
 
-from travnav.costmap.cost_values import INSCRIBED_INFLATED_OBSTACLE, NO_INFORMATION
+from travnav.costmap.cost_values import (
+    INSCRIBED_INFLATED_OBSTACLE,
+    MAX_NON_OBSTACLE,
+    NO_INFORMATION,
+)
 from travnav.costmap.grid import Costmap2D
 from travnav.errors import InputError
 from travnav.planning import _kernels, workspace
@@ -27,10 +31,11 @@ SQRT2 = math.sqrt(2.0)
 def cell_weights(config: PlannerConfig) -> np.ndarray:
     """w(c) = 1 + m * c / 252 for each cost value 0..255, -1 where the cell is blocked."""
     c = np.arange(256, dtype=np.float64)
-    w = 1.0 + config.cost_multiplier * c / 252.0
+    w = 1.0 + config.cost_multiplier * c / float(MAX_NON_OBSTACLE)
     w[int(INSCRIBED_INFLATED_OBSTACLE):] = -1.0
     if config.allow_unknown:
-        w[int(NO_INFORMATION)] = 1.0 + config.cost_multiplier * config.unknown_cost / 252.0
+        w[int(NO_INFORMATION)] = (1.0 + config.cost_multiplier * config.unknown_cost
+                                  / float(MAX_NON_OBSTACLE))
     return w
 
 

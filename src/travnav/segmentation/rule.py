@@ -1,4 +1,5 @@
-"""The paper's point segmentation rule (its eq. 3) and two opt-in refinements.
+"""The paper's point segmentation rule (its eq. 3), travnav's safety rules and two opt-in
+refinements.
 
 A point is **traversable** iff it is valid (projected into the image), lies inside at least
 one detection region, and *every* region containing it belongs to a traversable landmark
@@ -14,7 +15,10 @@ a *traversable* box ``[x_min, x_max) x [y_min, y_max)`` covers only the pixels i
 whole, an *untraversable* one every pixel it touches; boxes are clipped to the image. Hence a
 point reported traversable satisfies eq. 3 at its exact (u, v); a point within a pixel of a
 traversable box's edge may be reported untraversable (safe). With ``use_masks`` a detection's
-mask (``mask[j, i]`` True) replaces its box.
+mask (``mask[j, i]`` True) replaces its box. Before rasterising, the safety rules of
+:class:`SegmentationOptions` (on by default) grow the regions to avoid, shrink the traversable
+ones and drop unconfident traversable detections; ``SegmentationOptions.paper()`` is eq. 3 on
+the detections as given.
 
 ``decided_by[i]`` is the detection that decided point ``i``: for a traversable point the
 highest-scoring traversable region containing it; for a point in an untraversable region
@@ -29,6 +33,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.ndimage import binary_dilation, binary_erosion
 
 from travnav.errors import InputError
 from travnav.geometry.projection import Projection
@@ -39,8 +44,22 @@ from travnav.segmentation.depth_gate import depth_gate
 
 @dataclass(frozen=True)
 class SegmentationOptions:
-    """Refinements beyond the paper, all off by default (the paper's rule).
+    """The safety rules and refinements beyond the paper.
 
+    The three safety rules are on by default, so every caller (navigator, benchmarks, a
+    user's script) gets the same safe rule; :meth:`paper` turns them off (the paper's eq. 3):
+
+    ``avoid_margin_px`` grows the box (and mask) of every detection that is *not* a
+    traversable landmark by that many pixels on each side: a detector's box ends within a
+    pixel of the object's silhouette, and points on its very edge must not fall into a
+    neighbouring traversable box. ``trust_margin_px`` shrinks the box (and erodes the mask) of
+    every *traversable* detection by that many pixels on each side: a region's rim is where a
+    detector is least sure, so a point there stays untraversable (a region shrunk to nothing
+    clears nothing). ``min_traversable_score``: a traversable detection scoring below it
+    clears nothing (its points stay untraversable), while a detection to avoid counts at any
+    score (0.5 by default, above Grounding DINO's usual 0.35 box threshold).
+
+    Refinements, off by default:
     ``use_masks``: use a detection's pixel mask instead of its box where it has one.
     ``depth_gate_m``: inside a traversable region only points within this many metres of the
     region's nearest dense depth cluster stay traversable (see
@@ -53,8 +72,30 @@ class SegmentationOptions:
     depth_gate_m: float | None = None
     depth_gate_min_points: int = 3
     depth_gate_min_fraction: float = 0.1
+    avoid_margin_px: float = 2.0
+    trust_margin_px: float = 4.0
+    min_traversable_score: float = 0.5
+
+    @classmethod
+    def paper(cls, **changes: object) -> SegmentationOptions:
+        """The paper's rule: eq. 3 on the detections as given, no margins, no score gate."""
+        base: dict[str, object] = {"avoid_margin_px": 0.0, "trust_margin_px": 0.0,
+                                   "min_traversable_score": 0.0}
+        base.update(changes)
+        return cls(**base)  # type: ignore[arg-type]
 
     def __post_init__(self) -> None:
+        for name in ("avoid_margin_px", "trust_margin_px"):
+            value = getattr(self, name)
+            if (isinstance(value, bool) or not isinstance(value, (int, float))
+                    or not math.isfinite(value) or value < 0):
+                raise InputError(f"SegmentationOptions.{name} must be a finite number >= 0 "
+                                 f"(pixels), got {value!r}")
+        score = self.min_traversable_score
+        if (isinstance(score, bool) or not isinstance(score, (int, float))
+                or not 0.0 <= score <= 1.0):
+            raise InputError(f"SegmentationOptions.min_traversable_score must be in [0, 1], "
+                             f"got {score!r}")
         if not isinstance(self.use_masks, (bool, np.bool_)):
             raise InputError(f"SegmentationOptions.use_masks must be a bool, got "
                              f"{self.use_masks!r}")
@@ -160,10 +201,22 @@ def _number(i: int, name: str, value: object) -> float:
     return x
 
 
+def _margin_mask(mask: np.ndarray, margin: float, grow: bool) -> np.ndarray:
+    """Dilate (grow) or erode a mask by ``margin`` pixels with a square structuring element."""
+    if margin <= 0:
+        return mask
+    r = int(np.ceil(margin))
+    structure = np.ones((2 * r + 1, 2 * r + 1), bool)
+    return binary_dilation(mask, structure=structure) if grow else binary_erosion(
+        mask, structure=structure)
+
+
 def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool], width: int,
-             height: int, use_masks: bool) -> tuple[_Regions, np.ndarray]:
-    """Validate the detections and turn them into clipped pixel regions; also returns the
-    processing order (highest score first, stable)."""
+             height: int, opts: SegmentationOptions) -> tuple[_Regions, np.ndarray]:
+    """Validate the detections and turn them into clipped pixel regions after the safety
+    rules (score gate, margins); also returns the processing order (highest score first,
+    stable). A traversable detection the rules reject becomes an empty region, so indices
+    into ``detections`` stay valid."""
     m = len(detections)
     trav = np.zeros(m, dtype=np.bool_)
     bounds = np.zeros((4, m), dtype=np.int64)
@@ -184,7 +237,12 @@ def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool], wi
                 raise InputError(f"detections[{i}] ({det.label!r}): box {name} must be > 0 "
                                  f"pixels, got {size!r}")
         trav[i] = _is_traversable(det.label, attributes)
-        if use_masks and det.mask is not None:
+        margin = opts.trust_margin_px if trav[i] else opts.avoid_margin_px
+        if trav[i] and (not scores[i] >= opts.min_traversable_score
+                        or w <= 2 * margin or h <= 2 * margin):
+            offsets[i + 1] = offsets[i]  # clears nothing: an empty box region
+            continue
+        if opts.use_masks and det.mask is not None:
             mask = np.asarray(det.mask)
             if mask.shape != (height, width):
                 raise InputError(f"detections[{i}] ({det.label!r}): mask shape {mask.shape} "
@@ -194,6 +252,7 @@ def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool], wi
                     raise InputError(f"detections[{i}] ({det.label!r}): mask must be boolean "
                                      f"(or 0/1), got dtype {mask.dtype}")
                 mask = mask.astype(np.bool_)
+            mask = _margin_mask(mask, margin, grow=not trav[i])
             pix = np.flatnonzero(mask).astype(np.int32)
             is_mask[i] = True
             masks.append(pix)
@@ -206,8 +265,9 @@ def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool], wi
         # touches (floor(x_min) <= i < ceil(x_max)). Then a point reported traversable is
         # inside a traversable box and outside every untraversable one at its exact (u, v).
         # Clip in float first so huge boxes cannot overflow the int cast.
-        lo = np.array([cx - w / 2, cy - h / 2])
-        hi = np.array([cx + w / 2, cy + h / 2])
+        grow = -margin if trav[i] else margin
+        lo = np.array([cx - w / 2 - grow, cy - h / 2 - grow])
+        hi = np.array([cx + w / 2 + grow, cy + h / 2 + grow])
         lo, hi = (np.ceil(lo), np.floor(hi)) if trav[i] else (np.floor(lo), np.ceil(hi))
         edges = np.array([lo[0], hi[0], lo[1], hi[1]])
         np.clip(edges, 0, [width, width, height, height], out=edges)
@@ -255,7 +315,7 @@ def segment(projection: Projection, detections: Sequence[Detection],
     finite = projection.finite
     n_nonfinite = int(n - np.count_nonzero(finite))
     regions, order = _regions(detections, attributes, projection.width, projection.height,
-                              opts.use_masks)
+                              opts)
     if len(detections) == 0:  # fast path: everything finite is the environment
         trav = np.zeros(n, dtype=np.bool_)
         untrav = finite.copy()

@@ -1,8 +1,12 @@
-"""The closed navigation loop in simulation (the paper's Algorithm 1).
+"""The closed navigation loop in simulation (the paper's Algorithm 1): sense, process, plan,
+move.
 
-Parse the instruction once; then each step: sense (scan + image from the same pose), detect the
-landmarks, segment the points, update the costmap, replan, and move along the plan with a
-speed-limited follower, until the robot is within the goal tolerance or the step budget ends.
+The parse and the detector are given (built by ``get_parser`` / ``get_detector``, see
+:func:`sim_detector`); each step the simulator publishes its sensors as ROS messages
+(:mod:`travnav.sim.sensors`), the same :class:`~travnav.io.assemble.FrameAssembler` a bag replay
+uses turns them into a :class:`~travnav.frames.Frame`, the :class:`~travnav.navigator.Navigator`
+folds it into the costmap and replans, and a speed-limited follower moves along the plan,
+until the robot is within the goal tolerance or the step budget ends.
 When no path exists the robot turns in place through one full circle (in turns within its yaw
 rate limit, see :func:`look_turns`) to look for the landmarks it was told about before it gives
 up; it never moves into unknown or lethal cells.
@@ -18,21 +22,24 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
 from travnav.costmap import CostmapConfig, LayeredCostmap
 from travnav.costmap.cost_values import INSCRIBED_INFLATED_OBSTACLE
 from travnav.errors import InputError
-from travnav.geometry import PinholeCamera
 from travnav.instruction import parse_instruction
 from travnav.instruction.types import ParseResult
-from travnav.perception.sim_detector import CatalogueEntry, DetectorNoise, SimDetector
-from travnav.perception.types import Detection
-from travnav.pipeline import FramePipeline
-from travnav.planning import Path, PlannerConfig
+from travnav.io.assemble import FrameAssembler
+from travnav.navigator import Navigator
+from travnav.perception import get_detector
+from travnav.perception.sim_detector import CatalogueEntry, DetectorNoise
+from travnav.perception.types import Detection, Detector
+from travnav.planning import NoPath, Path, PlannerConfig
 from travnav.segmentation import SegmentationOptions
 from travnav.sim.scenario import Scenario
+from travnav.sim.sensors import SimSensors
 from travnav.sim.shapes import Footprint, all_footprints, min_distance
 from travnav.sim.static_map import solid_mask, static_map_for
 from travnav.sim.world import SimWorld
@@ -71,6 +78,9 @@ class RunResult:
     snapshot: Snapshot | None = None
     final_costmap: object | None = None
     final_cleared: np.ndarray | None = None
+    final_plan: Path | NoPath | None = None
+    final_pose: tuple[float, float, float] | None = None
+    stage_ms: dict[str, float] = field(default_factory=dict)
 
     def report(self) -> dict:
         length = None if self.path_length_m is None else round(self.path_length_m, 3)
@@ -89,9 +99,19 @@ def parse_instruction_text(text: str, backend: str = "rules") -> ParseResult:
     return parse_instruction(text, backend=backend)
 
 
-def pinhole_of(sc: Scenario) -> PinholeCamera:
-    c = sc.sensors.camera
-    return PinholeCamera(fx=c.fx, fy=c.fy, cx=c.cx, cy=c.cy, width=c.width, height=c.height)
+def sim_detector(sc: Scenario, noise: DetectorNoise | None = None) -> Detector:
+    """The simulated detector for ``sc``'s objects, through the detector factory."""
+    catalogue = [CatalogueEntry(o.name, o.aliases) for o in sc.objects]
+    return get_detector("sim", catalogue=catalogue, noise=noise)
+
+
+class Recorder(Protocol):
+    """Receives what the loop publishes (e.g. :class:`travnav.sim.record.SimRecorder`)."""
+
+    def start(self, sensors: SimSensors, parse: ParseResult, goal: tuple[float, float]) -> None:
+        ...
+
+    def step(self, messages: object, detections: list[Detection]) -> None: ...
 
 
 def costmap_config(sc: Scenario, action_aware: bool) -> CostmapConfig:
@@ -199,16 +219,19 @@ def look_turns(sc: Scenario, dt: float | None = None) -> tuple[int, float]:
     return n, 2 * math.pi / n
 
 
-def run_scenario(sc: Scenario, mode: str, parse: ParseResult,
-                 noise: DetectorNoise | None = None, max_steps: int | None = None,
+def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detector,
+                 max_steps: int | None = None,
                  segmentation_options: SegmentationOptions | None = None,
-                 on_step: Callable[[int, int], None] | None = None) -> RunResult:
+                 on_step: Callable[[int, int], None] | None = None,
+                 recorder: Recorder | None = None) -> RunResult:
     """Run the loop once in ``mode`` ("baseline": action-aware layer off; "action_aware").
 
-    ``segmentation_options`` default: segment by the detector's pixel masks where it gives them
-    (the simulated detector does). The paper's box rule (``SegmentationOptions()``) clears an
-    unmentioned object standing in front of a traversable one, because its points fall inside
-    the traversable box; masks do not (tests/test_scenarios_run.py shows both).
+    ``detector``: a fresh detector per run (the simulated one keeps a seeded noise stream).
+    ``segmentation_options`` default: the safe rule on the detector's pixel masks where it
+    gives them (the simulated detector does). The box rule (``SegmentationOptions()``) clears
+    an unmentioned object standing in front of a traversable one, because its points fall
+    inside the traversable box; masks do not (tests/test_scenarios_run.py shows both).
+    ``recorder`` receives every step's sensor messages and the detections used.
     """
     if segmentation_options is None:
         segmentation_options = SegmentationOptions(use_masks=True)
@@ -221,14 +244,12 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult,
     layered = LayeredCostmap(static, costmap_config(sc, action_aware=(mode == "action_aware")))
     solid = solid_mask(sc, static)
     ever_cleared = np.zeros(static.data.shape, dtype=bool)
-    catalogue = [CatalogueEntry(o.name, o.aliases) for o in sc.objects]
-    detector = SimDetector(catalogue, noise)
-    avoid = [i for i, e in enumerate(catalogue)
-             if any(e.matches(lm.name) for lm in parse.landmarks if not lm.traversable)]
+    avoid = [i for i, o in enumerate(sc.objects)
+             if any(CatalogueEntry(o.name, o.aliases).matches(lm.name)
+                    for lm in parse.landmarks if not lm.traversable)]
     mon = _Monitor(sc, avoid)
-    pipe = FramePipeline(detector, parse, pinhole_of(sc), sc.T_cam_lidar(), layered,
-                         segmentation_options=segmentation_options,
-                         planner_config=PlannerConfig(goal_tolerance=sc.goal.tolerance))
+    nav = Navigator(layered, detector, parse=parse, segmentation=segmentation_options,
+                    planner=PlannerConfig(goal_tolerance=sc.goal.tolerance))
     pose = (sc.robot.start.x, sc.robot.start.y, sc.robot.start.yaw)
     goal = (sc.goal.x, sc.goal.y)
     res.trajectory.append(pose)
@@ -236,24 +257,42 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult,
     driven = 0.0
     looks = 0
     n_looks, look_step = look_turns(sc)
+    stage_ms: dict[str, float] = {}
+    dt_ns = round(sc.sim.dt * 1e9)
     with SimWorld(sc) as world:
+        sensors = SimSensors(world)
+        assembler = FrameAssembler()
+        assembler.tf.add_tf_message(sensors.static_tf(), static=True)
+        assembler.set_camera_info(sensors.camera_info(0))
+        if recorder is not None:
+            recorder.start(sensors, parse, goal)
         for step in range(budget):
             if math.dist(pose[:2], goal) <= sc.goal.tolerance:
                 res.reached_goal = True
                 break
             res.steps = step + 1
-            frame = world.render(pose)
-            scan = world.scan(pose)  # same pose, same instant as the image
-            detector.observe(frame.rgb, frame.object_ids)
-            fr = pipe.process(frame.rgb, scan.points_lidar, world.T_world_lidar(pose),
-                              hit=scan.hit)
+            # sense: scan and image from the same pose, at the same instant
+            m = sensors.sense(pose, (step + 1) * dt_ns)
+            assembler.tf.add_tf_message(m.tf, static=False)
+            frame = assembler.frame(m.scan, m.image)
+            observe = getattr(detector, "observe", None)
+            if observe is not None:  # the simulated detector reads the renderer's object ids
+                observe(frame.image, m.render.object_ids)
+            fr = nav.process(frame)  # process
+            for k, v in fr.timings_ms.items():
+                stage_ms[k] = stage_ms.get(k, 0.0) + v
+            if recorder is not None:
+                recorder.step(m, fr.detections)
             ever_cleared |= layered.cleared
             if res.snapshot is None or (fr.traversable.sum() > res.snapshot.traversable.sum()
                                         and step < 3):
-                res.snapshot = Snapshot(frame.rgb, fr.detections, fr.points_world[fr.hit],
+                res.snapshot = Snapshot(frame.image, fr.detections, fr.points_world[fr.hit],
                                         fr.traversable[fr.hit], pose)
-            result = pipe.plan(pose[:2], goal)
-            if result.found:
+            t_plan = time.perf_counter()
+            result = nav.plan(pose[:2], goal)  # plan
+            stage_ms["plan"] = stage_ms.get("plan", 0.0) + (time.perf_counter() - t_plan) * 1e3
+            res.final_plan, res.final_pose = result, pose
+            if result.found:  # move
                 res.path_found = True
                 if res.first_plan is None:
                     res.first_plan = result.waypoints.copy()
@@ -282,6 +321,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult,
     res.cleared_solid_cells = int(np.count_nonzero(ever_cleared & solid))
     res.final_costmap = layered.costmap.copy()
     res.final_cleared = layered.cleared.copy()
+    res.stage_ms = {k: round(v, 3) for k, v in stage_ms.items()}
     res.wall_time_s = time.perf_counter() - t_start
     return res
 
@@ -300,16 +340,18 @@ class ScenarioOutcome:
                 "runs": {mode: run.report() for mode, run in self.runs.items()}}
 
 
-def run_both(sc: Scenario, instruction: str | None = None, noise: DetectorNoise | None = None,
+def run_both(sc: Scenario, parse: ParseResult, make_detector: Callable[[], Detector], *,
              max_steps: int | None = None,
              segmentation_options: SegmentationOptions | None = None,
-             on_step: Callable[[str, int, int], None] | None = None) -> ScenarioOutcome:
-    """Parse the instruction (the scenario's unless given) once, then run baseline and
-    action-aware with identical sensors and seeds."""
-    parse = parse_instruction_text(instruction if instruction is not None else sc.instruction)
+             on_step: Callable[[str, int, int], None] | None = None,
+             recorder: Recorder | None = None) -> ScenarioOutcome:
+    """Run baseline and action-aware with the same parse, identical sensors and a fresh
+    detector each from ``make_detector`` (so both see the same seeded noise). ``recorder``
+    records the action-aware run."""
     runs: dict[str, RunResult] = {}
     for mode in MODES:
         cb = None if on_step is None else (lambda i, n, m=mode: on_step(m, i, n))
-        runs[mode] = run_scenario(sc, mode, parse, noise=noise, max_steps=max_steps,
-                                  segmentation_options=segmentation_options, on_step=cb)
+        runs[mode] = run_scenario(sc, mode, parse, detector=make_detector(), max_steps=max_steps,
+                                  segmentation_options=segmentation_options, on_step=cb,
+                                  recorder=recorder if mode == "action_aware" else None)
     return ScenarioOutcome(sc, parse, runs)

@@ -66,6 +66,17 @@ class Scan:
     object_ids: np.ndarray
 
 
+def beam_layout(beams: int, fov: float) -> tuple[np.float32, np.float32]:
+    """(angle_min, angle_increment) as a LaserScan's float32 fields: a full circle is split
+    into ``beams`` equal sectors sampled at their centres, a smaller ``fov`` spans
+    [-fov/2, fov/2] end to end."""
+    if fov >= 2 * math.pi - 1e-9:
+        inc = 2 * math.pi / beams
+        return np.float32(-math.pi + 0.5 * inc), np.float32(inc)
+    inc = fov / (beams - 1) if beams > 1 else 0.0
+    return np.float32(-fov / 2), np.float32(inc)
+
+
 def base_transform(x: float, y: float, yaw: float) -> np.ndarray:
     """4x4 world <- base_link for a planar pose."""
     c, s = math.cos(yaw), math.sin(yaw)
@@ -131,11 +142,12 @@ class SimWorld:
         self._lut = self._make_lut()
         lid = scenario.sensors.lidar
         self._rng = np.random.default_rng(lid.seed)
-        n = lid.beams
-        if lid.fov >= 2 * math.pi - 1e-9:
-            self.beam_angles = -math.pi + (np.arange(n) + 0.5) * (2 * math.pi / n)
-        else:
-            self.beam_angles = np.linspace(-lid.fov / 2, lid.fov / 2, n)
+        self.angle_min, self.angle_increment = beam_layout(lid.beams, lid.fov)
+        # The angles a sensor_msgs/LaserScan of these float32 fields stands for (what
+        # travnav.io.msgs.laserscan_to_points computes), so the rays cast are the beams a
+        # recording of this scan describes.
+        self.beam_angles = (float(self.angle_min)
+                            + np.arange(lid.beams) * float(self.angle_increment))
 
     # -- building -------------------------------------------------------------------------
     def _box(self, half, pos, yaw, rgba, kind: int, texture: str = "none", seed: int = 0) -> int:

@@ -28,6 +28,7 @@ from travnav.costmap.cost_values import (
     INSCRIBED_INFLATED_OBSTACLE,
     LETHAL_OBSTACLE,
     MAX_NON_OBSTACLE,
+    NO_INFORMATION,
 )
 from travnav.costmap.grid import Costmap2D
 from travnav.costmap.layers.base import Bounds, Layer, Observation
@@ -73,9 +74,9 @@ def _stamp(master: np.ndarray, kernel: np.ndarray, bx0: int, by0: int, bx1: int,
            wx0: int, wy0: int, wx1: int, wy1: int, inflate_unknown: bool) -> int:
     size_y, size_x = master.shape
     r = (kernel.shape[0] - 1) // 2
-    lethal = np.uint8(254)
-    unknown = np.uint8(255)
-    inscribed = np.uint8(253)
+    lethal = LETHAL_OBSTACLE
+    unknown = NO_INFORMATION
+    inscribed = INSCRIBED_INFLATED_OBSTACLE
     sources = 0
     for y in range(wy0, wy1):
         for x in range(wx0, wx1):

@@ -1,6 +1,7 @@
-"""The per-frame glue: detections of a frame are applied to that frame's scan, traversable
-points clear the static map only with the action-aware layer on, and the safety margin keeps
-the edge of an object to avoid out of a neighbouring traversable box."""
+"""The navigator: detections of a frame are applied to that frame's scan, traversable points
+clear the static map only with the action-aware layer on, the safety rules (now segmentation
+options every caller gets) keep the edge of an object to avoid out of a neighbouring
+traversable box, and a new instruction forgets what the old one cleared."""
 
 from __future__ import annotations
 
@@ -10,10 +11,11 @@ import pytest
 from travnav.costmap import Costmap2D, CostmapConfig, LayeredCostmap
 from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE
 from travnav.errors import InputError
+from travnav.frames import Frame
 from travnav.geometry import T_OPTICAL_FROM_BODY, PinholeCamera
 from travnav.instruction.types import Landmark, ParseResult
+from travnav.navigator import Navigator
 from travnav.perception.types import Detection
-from travnav.pipeline import FramePipeline
 from travnav.segmentation import SegmentationOptions
 
 # Centred camera_info intrinsics (OpenCV: pixel centres at integers): box u = 50 at the axis.
@@ -47,12 +49,34 @@ def _scan(n=41):
     return np.stack([np.full(n, 2.01), y, np.zeros(n)], axis=1)
 
 
-def _pipe(action_aware=True, margin=2.0, trust=0.0):
+class _Pipe:
+    """Feeds (image, points) pairs to a Navigator as frames with fixed transforms."""
+
+    def __init__(self, nav: Navigator) -> None:
+        self.nav = nav
+
+    @property
+    def segmentation_options(self) -> SegmentationOptions:
+        return self.nav.segmentation
+
+    @segmentation_options.setter
+    def segmentation_options(self, value: SegmentationOptions) -> None:
+        self.nav.segmentation = value
+
+    def process(self, img, pts, T_world_lidar, hit=None):
+        pts = np.asarray(pts, dtype=np.float64)
+        hit = np.ones(len(pts), bool) if hit is None else hit
+        return self.nav.process(Frame(0, img, CAM, pts, hit, T_world_lidar,
+                                      T_OPTICAL_FROM_BODY))
+
+
+def _pipe(action_aware=True, margin=2.0, trust=0.0, use_masks=False):
     det = ScriptedDetector()
     lc = LayeredCostmap(_static(), CostmapConfig(robot_radius=0.1, action_aware=action_aware,
                                                  min_obstacle_height=-1.0))
-    return det, lc, FramePipeline(det, PARSE, CAM, T_OPTICAL_FROM_BODY, lc,
-                                  avoid_margin_px=margin, trust_margin_px=trust)
+    opts = SegmentationOptions(avoid_margin_px=margin, trust_margin_px=trust,
+                               use_masks=use_masks)
+    return det, lc, _Pipe(Navigator(lc, det, parse=PARSE, segmentation=opts))
 
 
 def _cells(lc, pts):
@@ -112,7 +136,7 @@ def test_trust_margin_keeps_the_rim_of_a_traversable_region_untraversable():
         det.script[id(img)] = [Detection("curtain", 50, 50, 60, 60, mask=mask)]
         assert pipe.process(img, pts, np.eye(4)).traversable.tolist() == expect
         # the mask is eroded like the box (SegmentationOptions(use_masks=True))
-        pipe.segmentation_options = SegmentationOptions(use_masks=True)
+        pipe.segmentation_options = SegmentationOptions(use_masks=True, trust_margin_px=trust)
         assert pipe.process(img, pts, np.eye(4)).traversable.tolist() == expect
     # A traversable detection narrower than twice the margin clears nothing.
     det, _lc, pipe = _pipe(trust=4.0)
@@ -150,17 +174,74 @@ def test_no_return_and_too_close_beams_neither_clear_nor_mark():
 
 
 def test_bad_input_is_reported():
-    det, lc, pipe = _pipe()
+    _det, _lc, pipe = _pipe()
     img = np.zeros((100, 100, 3), np.uint8)
     with pytest.raises(InputError, match=r"\(N, 3\)"):
         pipe.process(img, np.zeros((4, 2)), np.eye(4))
     with pytest.raises(InputError, match="hit"):
         pipe.process(img, np.zeros((4, 3)), np.eye(4), hit=np.ones(3, bool))
-    with pytest.raises(InputError, match="4x4"):
-        FramePipeline(det, PARSE, CAM, np.eye(3), lc)
+    with pytest.raises(InputError, match="T_cam_lidar"):
+        Frame(0, img, CAM, np.zeros((1, 3)), np.ones(1, bool), np.eye(4), np.eye(3))
+    with pytest.raises(InputError, match="image must be"):
+        Frame(0, img.astype(np.float32), CAM, np.zeros((1, 3)), np.ones(1, bool), np.eye(4),
+              np.eye(4))
+    with pytest.raises(InputError, match="camera is 100x100"):
+        Frame(0, np.zeros((50, 100, 3), np.uint8), CAM, np.zeros((1, 3)), np.ones(1, bool),
+              np.eye(4), np.eye(4))
     with pytest.raises(InputError, match="avoid_margin"):
-        FramePipeline(det, PARSE, CAM, np.eye(4), lc, avoid_margin_px=-1)
+        SegmentationOptions(avoid_margin_px=-1)
     with pytest.raises(InputError, match="min_traversable_score"):
-        FramePipeline(det, PARSE, CAM, np.eye(4), lc, min_traversable_score=1.5)
+        SegmentationOptions(min_traversable_score=1.5)
     with pytest.raises(InputError, match="trust_margin"):
-        FramePipeline(det, PARSE, CAM, np.eye(4), lc, trust_margin_px=float("nan"))
+        SegmentationOptions(trust_margin_px=float("nan"))
+    with pytest.raises(InputError, match="Frame"):
+        pipe.nav.process((img, np.zeros((1, 3))))  # type: ignore[arg-type]
+
+
+def test_a_detector_returning_garbage_is_a_clear_error():
+    class Broken:
+        def detect(self, image, prompts):
+            return None
+
+    lc = LayeredCostmap(_static(), CostmapConfig(robot_radius=0.1, min_obstacle_height=-1.0))
+    pipe = _Pipe(Navigator(lc, Broken(), parse=PARSE))
+    with pytest.raises(InputError, match="returned NoneType"):
+        pipe.process(np.zeros((100, 100, 3), np.uint8), _scan(), np.eye(4))
+
+
+def test_recorded_detections_are_used_instead_of_the_detector():
+    lc = LayeredCostmap(_static(), CostmapConfig(robot_radius=0.1, min_obstacle_height=-1.0))
+    nav = Navigator(lc, None, parse=PARSE)
+    img = np.zeros((100, 100, 3), np.uint8)
+    pts = _scan()
+    frame = Frame(7, img, CAM, pts, np.ones(len(pts), bool), np.eye(4), T_OPTICAL_FROM_BODY,
+                  detections=(Detection("curtain", 50, 50, 100, 100),))
+    fr = nav.process(frame)
+    assert fr.stamp_ns == 7 and fr.traversable.sum() > 0
+    with pytest.raises(InputError, match="no detector"):
+        nav.process(Frame(8, img, CAM, pts, np.ones(len(pts), bool), np.eye(4),
+                          T_OPTICAL_FROM_BODY))
+
+
+def test_a_new_instruction_forgets_what_the_old_one_cleared():
+    det, lc, pipe = _pipe()
+    img = np.zeros((100, 100, 3), np.uint8)
+    det.script[id(img)] = [Detection("curtain", 50, 50, 100, 100)]
+    pipe.process(img, _scan(), np.eye(4))
+    c = lc.costmap.world_to_map(2.01, 0.0)
+    assert lc.cleared[c[1], c[0]] and lc.costmap.data[c[1], c[0]] != LETHAL_OBSTACLE
+    pipe.nav.set_parse(ParseResult("watch out for the curtain", (Landmark("curtain", False),)))
+    assert not lc.cleared.any()
+    assert lc.costmap.data[c[1], c[0]] == LETHAL_OBSTACLE  # the SLAM map's curtain is back
+    assert pipe.nav.prompts == ["curtain"]
+
+
+def test_instruct_uses_the_injected_parser():
+    from travnav.instruction import get_parser
+
+    lc = LayeredCostmap(_static(), CostmapConfig(robot_radius=0.1, min_obstacle_height=-1.0))
+    nav = Navigator(lc, ScriptedDetector(), parser=get_parser("rules"))
+    parse = nav.instruct("go through the curtain and watch out for the chair")
+    assert nav.attributes == parse.attributes == {"curtain": True, "chair": False}
+    with pytest.raises(InputError, match="no parser"):
+        Navigator(lc).instruct("go through the curtain")
