@@ -129,3 +129,33 @@ def test_bad_model_dir(tmp_path: Path) -> None:
 
     with pytest.raises(ModelNotFoundError, match=r"no model\.bin"):
         _load_model(str(tmp_path))
+
+
+@needs_all
+def test_demo_and_bag_start_from_a_spoken_instruction(tmp_path: Path, model_dir: Path) -> None:
+    """Algorithm 1 from voice: --audio on demo (recorded with --record) and on bag."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from travnav.cli import app
+
+    wav = _speak("Go through the curtain and watch out for the chair.", tmp_path / "say.wav")
+    bag = tmp_path / "rec.mcap"
+    res = CliRunner().invoke(app, ["demo", "lab_curtain_1", "--out", str(tmp_path / "demo"),
+                                   "--max-steps", "40", "--boxes", "--record", str(bag),
+                                   "--audio", str(wav), "--model-dir", str(model_dir)])
+    assert res.exit_code == 0, res.output
+    rep = json.loads((tmp_path / "demo" / "report.json").read_text())
+    src = rep["instruction_source"]
+    assert src["source"] == "audio" and src["audio"] == str(wav)
+    assert {lm["name"]: lm["traversable"] for lm in src["parse"]["landmarks"]} == {
+        "curtain": True, "chair": False}
+    assert rep["runs"]["action_aware"]["reached_goal"] is True
+    res = CliRunner().invoke(app, ["bag", str(bag), "--audio", str(wav), "--model-dir",
+                                   str(model_dir), "--json"])
+    assert res.exit_code == 0, res.output
+    summary = json.loads(res.output[res.output.index("{"):])
+    assert summary["instruction"]["given"]["source"] == "audio"
+    assert summary["instruction"]["applied"][0]["parse"]["landmarks"][0]["name"] == "curtain"
+    assert summary["path"]["found"] is True

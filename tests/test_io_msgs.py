@@ -7,6 +7,7 @@ import array
 import io
 import math
 import struct
+import zlib
 from types import SimpleNamespace
 from typing import Any
 
@@ -540,8 +541,9 @@ def test_compressed_grey_alpha_and_16bit() -> None:
 
 def test_compressed_refuses_huge_declared_size_before_decoding() -> None:
     big = encode(np.zeros((1, 9000), np.uint8), "PNG")
-    # patch the IHDR height (bytes 20..24) to 9000 rows: 81 Mpx declared, 1 row present
-    big = big[:20] + struct.pack(">I", 9000) + big[24:]
+    # patch the IHDR height to 9000 rows (81 Mpx declared, 1 row present) and its CRC
+    ihdr = big[12:20] + struct.pack(">I", 9000) + big[24:29]
+    big = big[:12] + ihdr + struct.pack(">I", zlib.crc32(ihdr)) + big[33:]
     with pytest.raises(MessageError, match="refused before decoding"):
         m.compressed_image_to_rgb(NS(format="png", data=big))
 

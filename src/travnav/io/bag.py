@@ -249,7 +249,8 @@ class BagSource:
                 continue
             (scans if role_of[id(conn)] == "scan" else images).append(stamp)
         self.index = BagIndex(
-            topics={r: cs[0].topic for r, cs in chosen.items() if cs},
+            topics={r: ", ".join(sorted({c.topic for c in cs})) for r, cs in chosen.items()
+                    if cs},
             all_topics={c.topic: c.msgtype for c in reader.connections},
             scan_stamps=scans, image_stamps=images,
             camera_infos=sorted(infos, key=lambda x: x.stamp_ns), detections=dets,
@@ -285,15 +286,16 @@ class BagSource:
         """Every usable frame, in scan order. Unusable pairs are counted in ``skips``."""
         index = self.index if self.index is not None else self.scan_index()
         slop = round(self.options.slop_s * 1e9)
-        scans = index.scan_stamps
-        dupes = len(scans) - len(set(scans))
-        if dupes:
-            self.skips["duplicate_scan_stamp"] += dupes
+        scans, images = index.scan_stamps, index.image_stamps
         order = sorted(set(scans))
-        sync = match_nearest(order, sorted(index.image_stamps), slop)
-        self.skips["unmatched_scan"] += len(sync.unmatched_a)
-        self.skips["unmatched_image"] += len(sync.unmatched_b)
-        images_sorted = sorted(index.image_stamps)
+        images_sorted = sorted(set(images))
+        sync = match_nearest(order, images_sorted, slop)
+        for reason, n in (("duplicate_scan_stamp", len(scans) - len(order)),
+                          ("duplicate_image_stamp", len(images) - len(images_sorted)),
+                          ("unmatched_scan", len(sync.unmatched_a)),
+                          ("unmatched_image", len(sync.unmatched_b))):
+            if n:
+                self.skips[reason] += n
         want_image = {images_sorted[j]: order[i] for i, j in sync.pairs}
         want_scan = {order[i]: images_sorted[j] for i, j in sync.pairs}
         if not want_scan:
@@ -303,6 +305,7 @@ class BagSource:
         heavy = [c for r in ("scan", "image") for c in self._chosen[r]]
         start, end = self._window
         seen_scans: set[int] = set()
+        seen_images: set[int] = set()
         for conn, _t, msg in self._messages(heavy, start, end):
             try:
                 stamp = stamp_to_ns(msg.header.stamp)
@@ -319,8 +322,9 @@ class BagSource:
                     pending_scans[stamp] = msg
             else:
                 scan_stamp = want_image.get(stamp)
-                if scan_stamp is None or stamp in pending_images:
+                if scan_stamp is None or stamp in seen_images:
                     continue
+                seen_images.add(stamp)
                 if scan_stamp in pending_scans:
                     yield from self._frame(pending_scans.pop(scan_stamp), msg)
                 else:

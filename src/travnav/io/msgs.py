@@ -419,7 +419,8 @@ def pointcloud2_fields(msg: Any) -> dict[str, np.ndarray]:
         if n == 0:
             out[name] = np.empty(shape, native)
         else:
-            out[name] = _field_view(cloud, field).astype(native).reshape(shape)
+            with np.errstate(invalid="ignore"):  # signalling NaNs in random data
+                out[name] = _field_view(cloud, field).astype(native).reshape(shape)
     return out
 
 
@@ -437,8 +438,9 @@ def pointcloud2_to_points(msg: Any, fields: Sequence[str] = ("x", "y", "z")) -> 
                                       "expected 1")
     out = np.empty((cloud.height, cloud.width, 3))
     if out.size:
-        for k, name in enumerate(fields):
-            out[..., k] = _field_view(cloud, cloud.fields[name])
+        with np.errstate(invalid="ignore"):  # signalling NaNs in random data
+            for k, name in enumerate(fields):
+                out[..., k] = _field_view(cloud, cloud.fields[name])
     return out.reshape(-1, 3)
 
 
@@ -556,7 +558,8 @@ def _image_array(msg: Any, encoding: str, typ: str) -> np.ndarray:
         return np.empty((height, width, channels), native)
     view = np.ndarray((height, width, channels), dtype=dtype, buffer=data,
                       strides=(step, pixel, dtype.itemsize))
-    return view.astype(native)
+    with np.errstate(invalid="ignore"):  # signalling NaNs in float data
+        return view.astype(native)
 
 
 def image_to_rgb(msg: Any) -> np.ndarray:
@@ -586,7 +589,8 @@ def image_to_depth(msg: Any) -> np.ndarray:
                                     f"({', '.join(DEPTH_ENCODINGS)}); use image_to_rgb")
     pixels = _image_array(msg, encoding, typ)[:, :, 0]
     if encoding == "32FC1":
-        return np.ascontiguousarray(pixels, dtype=np.float32)
+        with np.errstate(invalid="ignore"):
+            return np.ascontiguousarray(pixels, dtype=np.float32)
     depth = pixels.astype(np.float32) / np.float32(1000.0)
     depth[pixels == 0] = np.nan
     return depth
