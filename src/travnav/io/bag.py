@@ -13,11 +13,13 @@ all is a :class:`BagError` naming the file (and topic and stamp where known).
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 from collections import Counter
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 from travnav.errors import MessageError, TransformError, TravnavError
@@ -234,7 +236,7 @@ class BagSource:
             elif role == "odom":
                 tfs.append((Timed(t, msg), False))
             elif role == "camera_info":
-                infos.append(Timed(_stamp(msg, t), msg))
+                infos.append(Timed(_stamp(msg, t), _ros2_camera_info(msg)))
             elif role == "detections":
                 dets[_stamp(msg, t)] = msg
             elif role == "instruction":
@@ -392,6 +394,15 @@ def _stamp(msg: Any, fallback: int) -> int:
         return stamp_to_ns(header.stamp)
     except MessageError:
         return fallback
+
+
+def _ros2_camera_info(msg: Any) -> Any:
+    """A ROS 1 CameraInfo (``D K R P``) with the ROS 2 names (``d k r p``) that
+    FrameAssembler.set_camera_info reads; a ROS 2 one as it is."""
+    if hasattr(msg, "d") or not hasattr(msg, "D"):
+        return msg
+    fields = {f.name: getattr(msg, f.name) for f in dataclasses.fields(msg)}
+    return SimpleNamespace(**fields, d=msg.D, k=msg.K, r=msg.R, p=msg.P)
 
 
 def _topic_list(by_topic: dict[str, list[Any]]) -> str:

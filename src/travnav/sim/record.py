@@ -22,9 +22,9 @@ class SimRecorder:
     """Writes what the simulation loop publishes into one MCAP file (atomically: the file
     appears only when :meth:`close` succeeds)."""
 
-    def __init__(self, path: str | os.PathLike[str]) -> None:
+    def __init__(self, path: str | os.PathLike[str], *, compression: str = "zstd") -> None:
         self.path = Path(path)
-        self.sink = McapSink(self.path)
+        self.sink = McapSink(self.path, compression=compression)
         self.frames = 0
 
     def start(self, sensors: SimSensors, parse: ParseResult, goal: tuple[float, float]) -> None:
