@@ -31,7 +31,7 @@ def reason_of(excinfo) -> str:
 
 # ----------------------------------------------------------------------------- reference
 
-class RefGap(Exception):
+class RefGapError(Exception):
     def __init__(self, reason: str) -> None:
         self.reason = reason
 
@@ -46,9 +46,9 @@ def ref_link(link: dict, t: int) -> np.ndarray:
     if t in stamps:
         return mats[stamps.index(t)]
     if t < stamps[0]:
-        raise RefGap("too_old")
+        raise RefGapError("too_old")
     if t > stamps[-1] or len(stamps) == 1:
-        raise RefGap("in_future")
+        raise RefGapError("in_future")
     rot = Slerp(np.array(stamps, float), Rotation.from_matrix([m[:3, :3] for m in mats]))
     out = np.eye(4)
     out[:3, :3] = rot([float(t)]).as_matrix()[0]
@@ -77,7 +77,7 @@ def ref_lookup(parent, links, target: int, source: int, t: int):
     for f in path + up_t[up_t.index(lca):-1]:
         try:
             ref_link(links[f], t)
-        except RefGap as gap:
+        except RefGapError as gap:
             if f in path or reasons:
                 reasons.add(gap.reason)
     if reasons:
@@ -259,7 +259,7 @@ def test_links_above_the_common_ancestor_are_not_needed(robot):
 
 
 def test_latest_common_time(robot):
-    buf, L = robot
+    buf, _ = robot
     assert buf.latest_common_time("map", "laser") == 5 * S  # min(5 s, 6 s)
     assert buf.latest_common_time("odom", "camera_optical") == 6 * S
     assert np.array_equal(buf.lookup("map", "laser", 0), buf.lookup("map", "laser", 5 * S))

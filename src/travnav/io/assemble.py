@@ -20,7 +20,7 @@ from travnav.io.msgs import (
     compressed_image_to_rgb,
     image_to_rgb,
     laserscan_to_points,
-    pointcloud2_fields,
+    pointcloud2_to_points,
     stamp_to_ns,
 )
 from travnav.io.tf import TransformBuffer
@@ -39,9 +39,7 @@ def scan_points(msg: object) -> tuple[np.ndarray, np.ndarray]:
         sp = laserscan_to_points(msg)
         return sp.points, sp.hit
     if hasattr(msg, "fields") and hasattr(msg, "point_step"):
-        fields = pointcloud2_fields(msg)
-        pts = np.stack([np.asarray(fields[k], dtype=np.float64) for k in ("x", "y", "z")],
-                       axis=1)
+        pts = pointcloud2_to_points(msg)
         return pts, np.isfinite(pts).all(axis=1)
     raise MessageError(f"expected sensor_msgs/LaserScan or PointCloud2, got {_typename(msg)}")
 
@@ -66,15 +64,13 @@ class FrameAssembler:
         self.world_frame = world_frame
         self.tf = tf if tf is not None else TransformBuffer()
         self._camera: PinholeCamera | None = None
-        self._camera_key: tuple | None = None
+        self._camera_msg: object | None = None
 
     def set_camera_info(self, msg: object) -> PinholeCamera:
-        """Take in a sensor_msgs/CameraInfo (converted again only when it changes)."""
-        key = (msg.width, msg.height, msg.distortion_model, tuple(np.asarray(msg.d).tolist()),
-               tuple(np.asarray(msg.k).tolist()), tuple(np.asarray(msg.p).tolist()))
-        if key != self._camera_key:
+        """Take in a sensor_msgs/CameraInfo (the same message object is converted once)."""
+        if msg is not self._camera_msg:
             self._camera = camera_info_to_camera(msg)
-            self._camera_key = key
+            self._camera_msg = msg
         assert self._camera is not None
         return self._camera
 

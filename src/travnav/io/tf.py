@@ -353,7 +353,7 @@ class TransformBuffer:
             seen.add(cur)
             tgt_stamps.append(up[1])
         stamps = [s for s in src_stamps[:position[cur]] + tgt_stamps if s != 0]
-        return max(stamps) if stamps else 0
+        return min(stamps) if stamps else 0
 
     def _not_connected(self, target: str, source: str) -> TransformError:
         return TransformError(f"Could not find a connection between '{target}' and '{source}' "
