@@ -5,6 +5,8 @@ For N points (default 1e6) and 5 / 50 detection boxes it prints the median time 
 time numpy needs to read the points once (``points.sum()``; a copy, which reads and writes
 them, is shown too), and the ratio. References in the same run: ``cv2.projectPoints`` on the
 same points (projection only) and eq. 3 by numpy broadcasting of N points x M boxes.
+``segment`` runs with its default options, i.e. with the safety rules (margins, score gate)
+every caller gets; the check against the numpy reference turns them off (``paper()``).
 
     python benchmarks/projection_segmentation.py [--points 1000000] [--repeats 15]
 """
@@ -126,8 +128,10 @@ def main() -> None:
     dets50 = boxes(50, rng)
     row("  numpy broadcast eq. 3, 50 boxes (segment only)",
         median_ms(lambda: numpy_broadcast_eq3(proj, dets50, attributes), 3))
+    # the reference implements eq. 3 as the paper states it: compare with the safety rules off
     assert np.array_equal(numpy_broadcast_eq3(proj, dets50, attributes),
-                          segment(proj, dets50, attributes).traversable)
+                          segment(proj, dets50, attributes, SegmentationOptions.paper())
+                          .traversable)
 
 
 if __name__ == "__main__":

@@ -525,7 +525,7 @@ def test_add_tf_message_bad_entries_skipped_rest_stored():
     assert reason_of(excinfo) == "invalid"
     text = str(excinfo.value)
     assert "3 of 4" in text and "1 stored" in text and "norm 1.01" in text
-    assert "transforms[2]" in text and "non-finite" in text
+    assert "transforms[2]" in text and "not finite" in text
     assert buf.frames() == {"base_link", "laser"}
     for msg in (object(), SimpleNamespace(transforms=[SimpleNamespace(header=None)]),
                 SimpleNamespace(transforms=[ns_transform("a", "b", 1.5, 0, (0, 0, 0),

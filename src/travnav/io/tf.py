@@ -43,8 +43,9 @@ from typing import Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from travnav.errors import InputError, TransformError
-from travnav.geometry import check_transform, invert_transform, transform_from_xyz_quat
+from travnav.errors import InputError, MessageError, TransformError
+from travnav.geometry import check_transform, invert_transform
+from travnav.io import msgs
 
 __all__ = ["DEFAULT_CACHE_TIME_NS", "TransformBuffer"]
 
@@ -86,33 +87,21 @@ def _stamp(value: object, what: str = "stamp_ns") -> int:
 
 
 def _msg_stamp_ns(stamp: Any) -> int:
-    """``builtin_interfaces/Time`` (``.sec``, ``.nanosec``) as integer nanoseconds."""
-    sec, nanosec = stamp.sec, stamp.nanosec
-    if isinstance(sec, bool) or isinstance(nanosec, bool) \
-            or not isinstance(sec, int | np.integer) or not isinstance(nanosec, int | np.integer):
-        raise TransformError(f"header.stamp must hold integers, got sec={sec!r} "
-                             f"nanosec={nanosec!r}", reason="invalid")
-    return _stamp(int(sec) * _NS_PER_S + int(nanosec), "header.stamp")
+    """``builtin_interfaces/Time`` as integer nanoseconds (travnav.io.msgs' conversion)."""
+    try:
+        return _stamp(msgs.stamp_to_ns(stamp), "header.stamp")
+    except MessageError as exc:
+        raise TransformError(str(exc), reason="invalid") from None
 
 
 def _msg_transform_to_matrix(transform: Any) -> np.ndarray:
-    """A ``geometry_msgs/Transform``-like object as a 4x4 matrix.
-
-    The quaternion is normalised when its norm is within :data:`QUATERNION_TOLERANCE` of 1 and
-    refused otherwise (tf2's ``TF_DENORMALIZED_QUATERNION``, there 1e-2 on the squared norm).
-    The one place messages become matrices here, so it can later defer to ``travnav.io.msgs``.
-    """
-    t, r = transform.translation, transform.rotation
-    xyz = np.array([t.x, t.y, t.z], dtype=np.float64)
-    quat = np.array([r.x, r.y, r.z, r.w], dtype=np.float64)
-    if not (np.all(np.isfinite(xyz)) and np.all(np.isfinite(quat))):
-        raise TransformError(f"transform has a non-finite value: translation {xyz.tolist()}, "
-                             f"rotation {quat.tolist()}", reason="invalid")
-    norm = float(np.linalg.norm(quat))
-    if abs(norm - 1.0) > QUATERNION_TOLERANCE:
-        raise TransformError(f"rotation quaternion {quat.tolist()} has norm {norm:.6g}, not 1 "
-                             f"within {QUATERNION_TOLERANCE}", reason="invalid")
-    return transform_from_xyz_quat(xyz, quat)
+    """A ``geometry_msgs/Transform`` as a 4x4 matrix through travnav.io.msgs (the one
+    conversion per message type): a quaternion is normalised when its norm is within 1e-3 of
+    1 and refused otherwise (tf2's ``TF_DENORMALIZED_QUATERNION``)."""
+    try:
+        return msgs.transform_to_matrix(transform)
+    except MessageError as exc:
+        raise TransformError(str(exc), reason="invalid") from None
 
 
 def _slerp(q0: np.ndarray, q1: np.ndarray, ratio: float) -> np.ndarray:
