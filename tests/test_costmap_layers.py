@@ -388,3 +388,79 @@ def test_save_costmap_png_writes_the_picture_scaled(tmp_path) -> None:
     img = np.asarray(Image.open(path))
     assert img.shape == (6, 9, 3)
     np.testing.assert_array_equal(img[::3, ::3], costmap_to_rgb(cm))
+
+
+# -- the plugin list (nav2's ``plugins`` parameter) ---------------------------------------
+
+
+def test_layers_come_from_the_plugin_list_in_order():
+    from travnav.costmap.layered import DEFAULT_PLUGINS
+
+    static = Costmap2D.filled(20, 20, 0.1, value=int(FREE_SPACE))
+    lc = LayeredCostmap(static)
+    assert [la.name for la in lc.layers] == list(DEFAULT_PLUGINS)
+    # without an inflation layer a lethal mark is not inflated; without the action-aware
+    # layer the map is the baseline and nothing is ever cleared
+    cfg = CostmapConfig(plugins=("static_layer", "obstacle_layer"), min_obstacle_height=-1.0)
+    lc = LayeredCostmap(static, cfg)
+    assert lc.inflation_layer is None and lc.action_aware_layer is None
+    assert not lc.action_aware
+    lc.update(np.zeros(3), np.array([[1.05, 1.05, 0.0]]), np.array([True]))
+    assert lc.costmap.data[10, 10] == LETHAL_OBSTACLE  # traversable ignored without the layer
+    assert lc.costmap.data[10, 11] == FREE_SPACE  # and no inflation around it
+    assert not lc.cleared.any()
+
+
+def test_unknown_or_repeated_plugins_are_config_errors():
+    from travnav.errors import ConfigError
+
+    static = Costmap2D.filled(10, 10, 0.1, value=int(FREE_SPACE))
+    with pytest.raises(ConfigError, match=r"unknown layer plugin.*voxel_layer"):
+        LayeredCostmap(static, CostmapConfig(plugins=("static_layer", "voxel_layer")))
+    with pytest.raises(ConfigError, match="listed twice"):
+        LayeredCostmap(static, CostmapConfig(plugins=("static_layer", "static_layer")))
+
+
+def test_a_custom_layer_joins_the_two_phase_update():
+    from travnav.costmap.layered import build_layers
+    from travnav.costmap.layers import Bounds, Layer
+
+    class KeepOut(Layer):
+        """Marks one cell lethal, like a nav2 keepout filter."""
+
+        name = "keepout_layer"
+
+        def update_bounds(self, observation, bounds):
+            return bounds.union(Bounds(3, 3, 4, 4))
+
+        def update_costs(self, master, bounds):
+            if bounds.x0 <= 3 < bounds.x1 and bounds.y0 <= 3 < bounds.y1:
+                master[3, 3] = LETHAL_OBSTACLE
+
+    static = Costmap2D.filled(10, 10, 0.1, value=int(FREE_SPACE))
+    cfg = CostmapConfig(robot_radius=0.0, inflation_radius=0.0)
+    layers = build_layers(static, cfg)
+    layers.insert(3, KeepOut())  # before inflation, as a nav2 filter would sit
+    lc = LayeredCostmap(static, cfg, layers=layers)
+    assert lc.layer("keepout_layer") is layers[3]
+    assert lc.costmap.data[3, 3] == LETHAL_OBSTACLE
+    lc.reset()
+    assert lc.costmap.data[3, 3] == LETHAL_OBSTACLE and lc.costmap.data[2, 2] == FREE_SPACE
+
+
+def test_reset_of_one_layer_keeps_the_others():
+    static = Costmap2D.filled(40, 40, 0.05, -1.0, -1.0, value=int(FREE_SPACE))
+    static.data[:, 30] = LETHAL_OBSTACLE  # a wall at x = 0.525 the SLAM map saw
+    lc = LayeredCostmap(static, CostmapConfig(robot_radius=0.05, inflation_radius=0.1,
+                                              min_obstacle_height=-1.0))
+    pts = np.array([[0.52, y, 0.0] for y in np.linspace(-0.5, 0.5, 21)]
+                   + [[-0.6, 0.0, 0.0]])
+    trav = np.array([True] * 21 + [False])
+    lc.update(np.zeros(3), pts, trav)
+    assert lc.cleared.sum() > 0
+    mark = lc.costmap.world_to_map(-0.6, 0.0)
+    assert lc.costmap.data[mark[1], mark[0]] == LETHAL_OBSTACLE
+    lc.reset(("action_aware_layer",))
+    assert not lc.cleared.any()
+    assert (lc.costmap.data[:, 30] == LETHAL_OBSTACLE).all()  # the wall is back
+    assert lc.costmap.data[mark[1], mark[0]] == LETHAL_OBSTACLE  # the obstacle mark stays
