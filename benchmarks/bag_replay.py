@@ -9,7 +9,9 @@ very same frames. Reported per frame (median over frames, and the total):
 - live loop: sense (pybullet render + ray cast + messages), process (navigator), plan, move;
 - replay, no outputs: read + decode + synchronise + assemble + process;
 - replay, with outputs: the same plus writing travnav.mcap (points, detections, costmap at
-  1 Hz of bag time, plans) and the final costmap.
+  1 Hz of bag time, plans) and the final costmap;
+- the fixed cost of opening the bag and its index pass (rosbags reads the MCAP summary and
+  QoS metadata), which a short recording does not amortise.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ import yaml
 
 from travnav.costmap import save_map
 from travnav.instruction import get_parser
-from travnav.io.bag import BagOptions
+from travnav.io.bag import BagOptions, BagSource
 from travnav.io.replay import ReplayConfig, replay_bag
 from travnav.planning import PlannerConfig
 from travnav.segmentation import SegmentationOptions
@@ -88,15 +90,25 @@ def main() -> None:
                 times[label].append(time.perf_counter() - t0)
                 used = res.summary["frames"]["used"]
         size_mb = bag.stat().st_size / 1e6
+        open_s = []
+        for _ in range(args.repeats):
+            t0 = time.perf_counter()
+            with BagSource(bag, BagOptions()) as src:
+                src.scan_index()
+            open_s.append(time.perf_counter() - t0)
     print(f"{args.scenario}: {frames} frames of a 720-beam scan + 640x480 rgb8 image + "
           f"recorded detections (recording {size_mb:.1f} MB), best of {args.repeats}")
     print(f"{'':28s}{'total s':>10s}{'ms/frame':>10s}{'frames/s':>10s}")
     rows = [("live loop (sense..move)", min(live_s), frames),
             ("  of which navigator", process_ms / 1e3, frames),
             ("replay, no outputs", min(times["replay"]), used),
-            ("replay + MCAP/costmap out", min(times["replay + outputs"]), used)]
+            ("replay + MCAP/costmap out", min(times["replay + outputs"]), used),
+            ("  of which open + index pass", min(open_s), used)]
     for label, total, n in rows:
         print(f"{label:28s}{total:10.3f}{1e3 * total / n:10.2f}{n / total:10.1f}")
+    per_frame = (min(times["replay"]) - min(open_s)) / used
+    print(f"replay per frame after the fixed open + index cost: {1e3 * per_frame:.2f} ms "
+          f"({1 / per_frame:.0f} frames/s)")
     print(f"replay speed-up over the live loop: {min(live_s) / min(times['replay']):.1f}x "
           f"(no outputs), {min(live_s) / min(times['replay + outputs']):.1f}x (with outputs)")
 
