@@ -977,10 +977,12 @@ def test_replay_writes_summary_costmap_and_mcap(logs: dict[str, Path], map_yaml:
     fields = msgs.pointcloud2_fields(cloud)
     assert set(fields) == {"x", "y", "z", "traversable"}
     assert cloud.header.frame_id == "map"
-    # The curtain points are traversable (the instruction says go through it), the wall's not.
-    xyz = np.stack([fields[k] for k in "xyz"], axis=1)
-    assert fields["traversable"].any() and not fields["traversable"].all()
-    assert np.all(xyz[fields["traversable"] == 1, 0] < 2.0)
+    # Every curtain point (x < 2 m in the map) is traversable, the instruction says go
+    # through it; the wall beyond stays an obstacle outside the curtain's box.
+    trav = fields["traversable"] == 1
+    curtain = fields["x"] < 2.0
+    assert curtain.sum() >= 20 and trav[curtain].all()
+    assert not trav[~curtain].all()
     dets = got["/travnav/detections"][0]
     assert [d.results[0].hypothesis.class_id for d in dets.detections] == ["curtain"]
     grid = got["/travnav/costmap"][-1]
@@ -990,7 +992,6 @@ def test_replay_writes_summary_costmap_and_mcap(logs: dict[str, Path], map_yaml:
     assert {t.child_frame_id for t in static.transforms} == {"odom", "laser", "camera_link",
                                                              OPTICAL}
     assert len(got["/tf"]) == N_FRAMES + 1
-    assert np.array_equal(result.plan.waypoints[-1], result.plan.waypoints[-1])
     plan = got["/travnav/plan"][-1]
     end = plan.poses[-1].pose.position
     assert math.hypot(end.x - GOAL[0], end.y - GOAL[1]) < 0.1

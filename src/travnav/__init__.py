@@ -3,8 +3,9 @@
 Pipeline (data flows one way):
 instruction -> perception (detector) -> geometry (project LiDAR into the image)
 -> segmentation (traversable / untraversable points) -> costmap (action-aware layered
-costmap) -> planning (A*). ``travnav.sim`` closes the loop in a pybullet world and
-``travnav.pipeline`` joins the stages.
+costmap) -> planning (A*). ``travnav.navigator.Navigator`` joins the stages and is fed
+``travnav.frames.Frame`` objects by a source: ``travnav.sim`` (a pybullet world in a closed
+loop) or ``travnav.io`` (recorded ROS bags).
 """
 
 from travnav.errors import TravnavError

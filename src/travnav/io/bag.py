@@ -159,7 +159,8 @@ class BagSource:
                 conns = by_topic[topic]
                 if conns[0].msgtype not in types:
                     raise BagError(f"{self.path}: topic {topic!r} has type "
-                                   f"{conns[0].msgtype}, but {role} needs one of {types}")
+                                   f"{conns[0].msgtype}, but {role} needs one of {types}; "
+                                   f"the bag has {_topic_list(by_topic)}")
                 chosen[role] = conns
                 continue
             matches = [c for c in reader.connections if c.msgtype in types]

@@ -13,7 +13,7 @@ up; it never moves into unknown or lethal cells.
 
 Collisions are checked against solid footprints (walls and solid objects) with the robot's
 radius; passing a soft object is allowed. Metrics are ground truth from the scenario, never fed
-back to the pipeline.
+back to the navigator.
 """
 
 from __future__ import annotations

@@ -54,7 +54,7 @@ class Scan:
     ``too_close`` marks beams whose return was nearer than min_range (or whose window an
     object covers): like a real LiDAR they carry no measurement, so their points are NaN
     (dropped downstream) - they must neither clear nor see past what blocks them.
-    ``object_ids`` is ground truth for metrics, never for the pipeline."""
+    ``object_ids`` is ground truth for metrics, never for the navigator."""
 
     angles: np.ndarray
     ranges: np.ndarray
