@@ -19,6 +19,7 @@ import json
 import math
 import shutil
 import signal
+import sqlite3
 import tempfile
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -45,7 +46,7 @@ from travnav.io.typestore import msg_class, typestore
 from travnav.navigator import Navigator
 from travnav.perception.types import Detection
 
-# -- the synthetic robot log ------------------------------------------------------------------
+# -- the synthetic robot log --------------------------------------------------------------------
 
 T0 = 1_700_000_000 * 10**9
 MS = 10**6
@@ -73,7 +74,7 @@ def scan_stamp(k: int) -> int:
     return T0 + PERIOD * (k + 1)
 
 
-def T_xyz_yaw(x: float = 0.0, y: float = 0.0, z: float = 0.0, yaw: float = 0.0) -> np.ndarray:
+def pose_matrix(x: float = 0.0, y: float = 0.0, z: float = 0.0, yaw: float = 0.0) -> np.ndarray:
     M = np.eye(4)
     c, s = math.cos(yaw), math.sin(yaw)
     M[:2, :2] = [[c, -s], [s, c]]
@@ -81,14 +82,14 @@ def T_xyz_yaw(x: float = 0.0, y: float = 0.0, z: float = 0.0, yaw: float = 0.0) 
     return M
 
 
-def T_odom_base(stamp_ns: int) -> np.ndarray:
+def odom_base_matrix(stamp_ns: int) -> np.ndarray:
     """Where the robot is at ``stamp_ns``: driving along x, turning slowly."""
     t = (stamp_ns - T0) * 1e-9
-    return T_xyz_yaw(SPEED * t, 0.0, 0.0, YAW_RATE * t)
+    return pose_matrix(SPEED * t, 0.0, 0.0, YAW_RATE * t)
 
 
-def expected_T_world_lidar(stamp_ns: int) -> np.ndarray:
-    return T_odom_base(stamp_ns) @ T_xyz_yaw(*T_BASE_LASER)
+def expected_world_lidar(stamp_ns: int) -> np.ndarray:
+    return odom_base_matrix(stamp_ns) @ pose_matrix(*T_BASE_LASER)
 
 
 def scan_ranges(n_beams: int = N_BEAMS) -> tuple[np.ndarray, float, float]:
@@ -232,8 +233,8 @@ def robot_log(n: int = N_FRAMES, *, scan: str = "laserscan", image: str = "rgb8"
 
     add("/tf_static", "tf2_msgs/msg/TFMessage", T0, msgs.tf_message([
         msgs.transform_stamped(np.eye(4), T0, "map", "odom"),
-        msgs.transform_stamped(T_xyz_yaw(*T_BASE_LASER), T0, "base_link", "laser"),
-        msgs.transform_stamped(T_xyz_yaw(*T_BASE_CAMERA), T0, "base_link", "camera_link"),
+        msgs.transform_stamped(pose_matrix(*T_BASE_LASER), T0, "base_link", "laser"),
+        msgs.transform_stamped(pose_matrix(*T_BASE_CAMERA), T0, "base_link", "camera_link"),
         msgs.transform_stamped(T_BODY_FROM_OPTICAL, T0, "camera_link", OPTICAL)]))
     add("/instruction", "std_msgs/msg/String", T0 + 1 * MS,
         bagkit.string("go through the curtain"))
@@ -250,9 +251,9 @@ def robot_log(n: int = N_FRAMES, *, scan: str = "laserscan", image: str = "rgb8"
             tf_done.add(ts)
             if odom == "tf":
                 add("/tf", "tf2_msgs/msg/TFMessage", ts, msgs.tf_message(
-                    [msgs.transform_stamped(T_odom_base(ts), ts, "odom", "base_link")]))
+                    [msgs.transform_stamped(odom_base_matrix(ts), ts, "odom", "base_link")]))
             else:
-                add("/odom", "nav_msgs/msg/Odometry", ts, odometry(ts, T_odom_base(ts)))
+                add("/odom", "nav_msgs/msg/Odometry", ts, odometry(ts, odom_base_matrix(ts)))
         if scan == "laserscan":
             add(SCAN, "sensor_msgs/msg/LaserScan", s, laser_scan(s, n_beams=n_beams))
         else:
@@ -327,17 +328,17 @@ def replay(path: Path, out: Path | None = None, map_yaml: Path | None = None,
     return replay_bag(path, cfg, detector=detector, parser=get_parser("rules"), out=out)
 
 
-# -- fixtures ------------------------------------------------------------------------------------
+# -- fixtures -----------------------------------------------------------------------------------
 
-class Hang(Exception):
+class HangError(Exception):
     """Raised by the alarm: a read took too long."""
 
 
 @contextlib.contextmanager
 def deadline(seconds: int) -> Iterator[None]:
-    """Fail with :class:`Hang` after ``seconds``; restores an outer alarm on exit."""
+    """Fail with :class:`HangError` after ``seconds``; restores an outer alarm on exit."""
     def on_alarm(signum: int, frame: object) -> None:
-        raise Hang(f"no result after {seconds} s")
+        raise HangError(f"no result after {seconds} s")
 
     old = signal.signal(signal.SIGALRM, on_alarm)
     outer = signal.alarm(seconds)
@@ -383,7 +384,7 @@ def copy_log(src: Path, dst_dir: Path) -> Path:
     return dst
 
 
-# -- 1. every format ------------------------------------------------------------------------------
+# -- 1. every format ----------------------------------------------------------------------------
 
 def assert_frames_equal(a: Frame, b: Frame, where: str) -> None:
     assert a.stamp_ns == b.stamp_ns, where
@@ -415,21 +416,26 @@ def test_each_format_gives_the_recorded_frames(logs: dict[str, Path], fmt: str) 
         assert np.array_equal(f.points, sp.points, equal_nan=True)
         assert np.array_equal(f.hit, sp.hit)
         assert f.hit.sum() == np.isfinite(scan_ranges()[0]).sum()
-        np.testing.assert_allclose(f.T_world_lidar, expected_T_world_lidar(scan_stamp(k)),
+        np.testing.assert_allclose(f.T_world_lidar, expected_world_lidar(scan_stamp(k)),
                                    atol=1e-9)
         assert f.detections == (Detection("curtain", *CURTAIN_BOX, 0.9),)
         assert np.array_equal(f.image, rgb_image(k))
         assert f.camera == camera()
         assert (f.lidar_frame, f.camera_frame) == ("laser", OPTICAL)
-        # The curtain (x = 1 m in the laser frame) is in front of the camera: positive depth,
-        # near the image centre.
-        curtain = f.points[f.hit & (np.abs(f.points[:, 0] - 1.0) < 1e-6)]
+        # The curtain (the beams 1 m from the laser) is in front of the camera and projects
+        # inside the recorded curtain box.
+        curtain = f.points[f.hit & (np.abs(np.hypot(f.points[:, 0], f.points[:, 1]) - 1.0)
+                                    < 1e-6)]
         in_cam = curtain @ f.T_cam_lidar[:3, :3].T + f.T_cam_lidar[:3, 3]
-        assert len(curtain) > 0 and np.all(in_cam[:, 2] > 0.5)
+        assert len(curtain) >= 20 and np.all(in_cam[:, 2] > 0.5)
+        u = f.camera.fx * in_cam[:, 0] / in_cam[:, 2] + f.camera.cx
+        v = f.camera.fy * in_cam[:, 1] / in_cam[:, 2] + f.camera.cy
+        cx, cy, w, h = CURTAIN_BOX
+        assert np.all(np.abs(u - cx) < w / 2) and np.all(np.abs(v - cy) < h / 2)
 
 
-def test_formats_give_identical_frames_and_costmaps(logs: dict[str, Path], map_yaml: Path,
-                                                    tmp_path: Path) -> None:
+def test_formats_give_identical_frames_and_costmaps(logs: dict[str, Path],
+                                                    map_yaml: Path) -> None:
     """ROS 1, ROS 2 sqlite3, ROS 2 mcap and bare mcap: same frames bit for bit, same
     final costmap and plan from replay_bag, with and without a static map."""
     frames = {fmt: read(path)[0] for fmt, path in logs.items()}
@@ -444,6 +450,7 @@ def test_formats_give_identical_frames_and_costmaps(logs: dict[str, Path], map_y
         base = results["ros1"]
         assert base.summary["frames"]["used"] == N_FRAMES
         assert (base.costmap.data == LETHAL_OBSTACLE).any()
+        assert base.plan is not None and (base.plan.found or m is None)
         for fmt, r in results.items():
             assert np.array_equal(r.costmap.data, base.costmap.data), (fmt, m)
             assert (r.costmap.origin_x, r.costmap.origin_y) == (base.costmap.origin_x,
@@ -454,7 +461,7 @@ def test_formats_give_identical_frames_and_costmaps(logs: dict[str, Path], map_y
     assert results["mcap"].goal == GOAL
 
 
-# -- 2. topics -----------------------------------------------------------------------------------
+# -- 2. topics ----------------------------------------------------------------------------------
 
 def test_second_scan_topic_prefers_the_default_name(tmp_path: Path) -> None:
     """/scan plus /scan_rear: the default /scan is taken without asking."""
@@ -535,7 +542,7 @@ def test_missing_camera_info_topic_is_a_bag_error(tmp_path: Path) -> None:
     assert "/scan (sensor_msgs/msg/LaserScan)" in str(err.value)
 
 
-# -- 3. message variants -------------------------------------------------------------------------
+# -- 3. message variants ------------------------------------------------------------------------
 
 @pytest.mark.parametrize("fmt", ["ros1", "mcap"])
 def test_unusual_pointcloud2_gives_the_scans_points(tmp_path: Path, fmt: str) -> None:
@@ -552,7 +559,7 @@ def test_unusual_pointcloud2_gives_the_scans_points(tmp_path: Path, fmt: str) ->
         assert f.points.shape == (n + pad, 3)
         assert np.array_equal(f.points[:n], want)
         assert f.hit[:n].all() and not f.hit[n:].any()
-        np.testing.assert_allclose(f.T_world_lidar, expected_T_world_lidar(scan_stamp(k)),
+        np.testing.assert_allclose(f.T_world_lidar, expected_world_lidar(scan_stamp(k)),
                                    atol=1e-9)
     laser, _ = read(write(tmp_path, fmt, robot_log(), "laser"))
     for a, b in zip(frames, laser, strict=True):
@@ -578,6 +585,23 @@ def test_bgr8_and_compressed_images(tmp_path: Path, fmt: str, kind: str) -> None
             assert diff.max() == 0
 
 
+def test_raw_and_compressed_image_topics_prefer_the_raw_one(tmp_path: Path) -> None:
+    """image_transport records both /image_raw and /image_raw/compressed: the raw default
+    is taken, nothing is counted twice."""
+    raw = robot_log()
+    compressed = [m for m in robot_log(image="png") if m[0].endswith("/compressed")]
+    frames, source = read(write(tmp_path, "mcap", sorted(raw + compressed,
+                                                         key=lambda m: m[2])))
+    assert source.index.topics["image"] == IMAGE
+    assert "/camera/color/image_raw/compressed" in source.index.all_topics
+    assert not source.skips and len(frames) == N_FRAMES
+    frames, source = read(write(tmp_path, "mcap", sorted(raw + compressed, key=lambda m: m[2]),
+                                "override"),
+                          topics={"image": "/camera/color/image_raw/compressed"})
+    assert not source.skips and len(frames) == N_FRAMES
+    assert np.array_equal(frames[3].image, rgb_image(3))
+
+
 def test_unknown_image_encoding_is_a_counted_bad_message(tmp_path: Path) -> None:
     messages = edit(robot_log(), IMAGE, 2, lambda m: dataclasses.replace(m, encoding="yuv422"))
     frames, source = read(write(tmp_path, "mcap", messages))
@@ -600,7 +624,22 @@ def test_zero_beam_scan_gives_an_empty_frame_and_replays(tmp_path: Path) -> None
     assert result.summary["frames"]["used"] == N_FRAMES
 
 
-# -- 4. synchronisation ---------------------------------------------------------------------------
+def test_undecodable_message_is_counted_once(tmp_path: Path) -> None:
+    """A scan whose CDR bytes are cut short is one counted skip (not one per pass); its image
+    is then unmatched and the other frames come through."""
+    path = write(tmp_path, "sqlite3", robot_log())
+    with contextlib.closing(sqlite3.connect(bagkit.storage_file(path))) as db:
+        (topic_id,) = db.execute("SELECT id FROM topics WHERE name = ?", (SCAN,)).fetchone()
+        db.execute("UPDATE messages SET data = substr(data, 1, 40) WHERE id = (SELECT id FROM "
+                   "messages WHERE topic_id = ? ORDER BY timestamp LIMIT 1 OFFSET 2)",
+                   (topic_id,))
+        db.commit()
+    frames, source = read(path)
+    assert source.skips == {f"undecodable:{SCAN}": 1, "unmatched_image": 1}
+    assert [f.stamp_ns for f in frames] == [scan_stamp(k) for k in (0, 1, 3, 4, 5)]
+
+
+# -- 4. synchronisation -------------------------------------------------------------------------
 
 def test_image_offsets_within_and_beyond_the_slop(tmp_path: Path) -> None:
     """Images 40 ms after their scans pair under a 50 ms slop; under 30 ms every scan and
@@ -655,7 +694,7 @@ def test_time_window_and_bad_slop(logs: dict[str, Path]) -> None:
             BagSource(logs["mcap"], BagOptions(slop_s=slop))
 
 
-# -- 5. transforms --------------------------------------------------------------------------------
+# -- 5. transforms ------------------------------------------------------------------------------
 
 def test_scan_before_first_odom_sample_is_tf_too_old(tmp_path: Path) -> None:
     frames, source = read(write(tmp_path, "mcap", drop(robot_log(), "/tf", 0)))
@@ -703,7 +742,7 @@ def test_nan_pose_is_a_counted_bad_transform(tmp_path: Path, odom: str) -> None:
                                                          key=lambda m: m[2])))
     assert source.skips == {"bad_transform": 1}
     assert len(frames) == N_FRAMES
-    np.testing.assert_allclose(frames[2].T_world_lidar, expected_T_world_lidar(scan_stamp(2)),
+    np.testing.assert_allclose(frames[2].T_world_lidar, expected_world_lidar(scan_stamp(2)),
                                atol=1e-9)
 
 
@@ -729,14 +768,14 @@ def test_clock_jump_backwards_does_not_crash(tmp_path: Path, map_yaml: Path) -> 
     assert not source.skips
     assert [f.stamp_ns for f in frames] == stamps
     for f, s in zip(frames, stamps, strict=True):
-        np.testing.assert_allclose(f.T_world_lidar, expected_T_world_lidar(s), atol=1e-9)
+        np.testing.assert_allclose(f.T_world_lidar, expected_world_lidar(s), atol=1e-9)
     result = replay(path, tmp_path / "out", map_yaml)
     assert result.summary["frames"]["used"] == N_FRAMES
     assert json.loads((tmp_path / "out" / "summary.json").read_text())["frames"]["used"] == \
         N_FRAMES
 
 
-# -- 6. recorded detections ------------------------------------------------------------------------
+# -- 6. recorded detections ---------------------------------------------------------------------
 
 def test_image_without_detections_is_skipped(tmp_path: Path) -> None:
     frames, source = read(write(tmp_path, "mcap", drop(robot_log(), DETS, 2)))
@@ -796,7 +835,7 @@ def test_bag_without_detections(tmp_path: Path) -> None:
         replay(path)
 
 
-# -- 7. damaged and non-bags -----------------------------------------------------------------------
+# -- 7. damaged and non-bags --------------------------------------------------------------------
 
 def read_damaged(path: Path) -> int | BagError:
     """Frames read from a damaged log, or the BagError. Any other exception fails the test
@@ -832,16 +871,14 @@ def test_damaged_bag_is_a_bag_error_or_fewer_frames(logs: dict[str, Path], tmp_p
     try:
         result = replay(path, out)
     except TravnavError:
-        assert not [p for p in out.iterdir() if not p.name.startswith(".travnav-probe")]
+        assert list(out.iterdir()) == []
     else:
         assert result.summary["frames"]["used"] <= N_FRAMES
         assert (out / "summary.json").is_file()
 
 
 def test_missing_and_non_bag_paths_are_bag_errors(tmp_path: Path) -> None:
-    cases = {"missing.bag": None, "missing_dir": None}
     (tmp_path / "empty_dir").mkdir()
-    cases["empty_dir"] = "dir"
     (tmp_path / "notes.bag").write_text("this is not a rosbag\n")
     (tmp_path / "notes.mcap").write_text("this is not an mcap file either\n")
     (tmp_path / "zeros.bag").write_bytes(bytes(4096))
@@ -867,7 +904,7 @@ def test_non_bag_file_through_replay_is_a_bag_error(tmp_path: Path) -> None:
     assert list((tmp_path / "out").iterdir()) == []
 
 
-# -- 8. fuzz --------------------------------------------------------------------------------------
+# -- 8. fuzz ------------------------------------------------------------------------------------
 
 @pytest.fixture(scope="module")
 def small_logs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
@@ -925,7 +962,7 @@ def test_fuzz_random_truncation(small_logs: dict[str, Path], fmt: str, keep: flo
         fuzz_read(path)
 
 
-# -- 9. replay outputs ------------------------------------------------------------------------------
+# -- 9. replay outputs --------------------------------------------------------------------------
 
 def test_replay_writes_summary_costmap_and_mcap(logs: dict[str, Path], map_yaml: Path,
                                                 tmp_path: Path) -> None:
@@ -946,8 +983,8 @@ def test_replay_writes_summary_costmap_and_mcap(logs: dict[str, Path], map_yaml:
     assert [a["text"] for a in summary["instruction"]["applied"]] == ["go through the curtain"]
     assert summary["instruction"]["applied"][0]["stamp_ns"] == scan_stamp(0)
     assert (summary["goal"], summary["goal_source"]) == (list(GOAL), "topic")
-    start = expected_T_world_lidar(scan_stamp(N_FRAMES - 1)) @ np.linalg.inv(
-        T_xyz_yaw(*T_BASE_LASER))
+    start = expected_world_lidar(scan_stamp(N_FRAMES - 1)) @ np.linalg.inv(
+        pose_matrix(*T_BASE_LASER))
     np.testing.assert_allclose(summary["start"][:2], start[:2, 3], atol=1e-4)
     assert summary["path"]["found"] and summary["path"]["waypoints"] > 2
     assert summary["timings_ms"]["segment"]["n"] == N_FRAMES
@@ -1004,6 +1041,22 @@ def test_replay_without_out_writes_nothing(logs: dict[str, Path], map_yaml: Path
     result = replay(logs["sqlite3"], None, map_yaml)
     assert result.summary["frames"]["used"] == N_FRAMES and "outputs" not in result.summary
     assert list(tmp_path.iterdir()) == []
+
+
+def test_replay_with_no_usable_frame_still_reports(logs: dict[str, Path], map_yaml: Path,
+                                                   tmp_path: Path) -> None:
+    """Nothing pairs (slop 5 ms, images 10 ms late): the static map is the costmap, the
+    summary says why there is no path, and every output is written."""
+    out = tmp_path / "out"
+    result = replay(logs["mcap-file"], out, map_yaml, slop_s=0.005)
+    assert result.summary["frames"] == {
+        "scans": N_FRAMES, "images": N_FRAMES, "used": 0,
+        "skipped": {"unmatched_image": N_FRAMES, "unmatched_scan": N_FRAMES}}
+    assert result.plan is None and result.start is None
+    assert result.summary["path"] == {"found": False, "reason": "no start pose or no goal"}
+    assert np.array_equal(result.costmap.data, load_map(map_yaml).data)
+    assert sorted(p.name for p in out.iterdir()) == ["costmap.pgm", "costmap.yaml",
+                                                     "summary.json", "travnav.mcap"]
 
 
 @pytest.mark.parametrize("previous", [False, True])

@@ -97,7 +97,7 @@ def _read_jsonl(path: Path) -> list[dict]:
             continue
         try:
             obj = json.loads(line)
-        except ValueError as e:
+        except json.JSONDecodeError as e:
             raise ConfigError(f"line {k}: not JSON ({e.msg})", source=str(path)) from None
         if not isinstance(obj, dict) or not isinstance(obj.get("text"), str):
             raise ConfigError(f"line {k}: needs a string 'text'", source=str(path),

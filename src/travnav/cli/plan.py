@@ -28,7 +28,7 @@ class _BadInputIsOne(TyperCommand):
             return super().parse_args(ctx, args)
         except typer.TyperException as exc:  # typer vendors click: its UsageError is one of these
             if getattr(exc, "exit_code", None) == EXIT_NO_PATH:
-                exc.exit_code = EXIT_BAD_INPUT  # type: ignore[attr-defined]
+                exc.exit_code = EXIT_BAD_INPUT
             raise
 
 

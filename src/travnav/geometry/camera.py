@@ -253,6 +253,7 @@ def _from_yaml_mapping(data: Mapping[str, Any], src: str, rectified: bool) -> Pi
     width = _int_field(data, "image_width", src)
     height = _int_field(data, "image_height", src)
     K = _yaml_matrix(data, "camera_matrix", (3, 3), src, required=True)
+    assert K is not None  # required=True raises instead of returning None
     dist = data.get("distortion_coefficients")
     if isinstance(dist, Mapping):
         if "data" not in dist:
@@ -276,6 +277,7 @@ def _from_msg_mapping(data: Mapping[str, Any], src: str, rectified: bool) -> Pin
     width = _int_field(data, "width", src)
     height = _int_field(data, "height", src)
     K = _msg_matrix(data, ("K", "k"), (3, 3), src, required=True)
+    assert K is not None  # required=True raises instead of returning None
     d_key = "D" if data.get("D") is not None else "d"
     values = _float_list(data.get(d_key), src, d_key)
     R = _msg_matrix(data, ("R", "r"), (3, 3), src, required=False)

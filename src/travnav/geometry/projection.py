@@ -19,6 +19,7 @@ likewise v): :data:`PIXEL_CENTRE_OFFSET`, added to cx and cy here, once.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal, TypedDict
 
 import numba
 import numpy as np
@@ -87,6 +88,15 @@ class Projection:
                    pixel, int(width), int(height))
 
 
+class _JitOptions(TypedDict):
+    """The keyword arguments shared by the kernels' ``numba.njit`` (typed for ``**``)."""
+
+    cache: bool
+    nogil: bool
+    error_model: Literal["python", "numpy"]
+    fastmath: set[str]
+
+
 # Performance notes (measured on this project's 2-core Xeon, 1e6 points):
 # - error_model="numpy": IEEE division (1/0 = inf) instead of Python's ZeroDivisionError
 #   check, so the loop bodies are branch-free and LLVM vectorises them; "contract" allows fused
@@ -94,7 +104,9 @@ class Projection:
 # - The (N, 3) input is transposed chunk by chunk into three small contiguous buffers: the
 #   vectoriser handles the stride-3 loads badly (15 ms -> 3 ms), and the chunk's outputs are
 #   written through slices indexed from 0 so numba's negative-index wraparound can't block it.
-_JIT = {"cache": True, "nogil": True, "error_model": "numpy", "fastmath": {"contract"}}
+_JIT: _JitOptions = {
+    "cache": True, "nogil": True, "error_model": "numpy", "fastmath": {"contract"},
+}
 _CHUNK = 1024
 #: From this many points on, :func:`project` splits the work over numba's threads
 #: (``NUMBA_NUM_THREADS``); below it thread start-up costs more than it saves.

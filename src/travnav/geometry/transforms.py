@@ -46,14 +46,16 @@ def _from_rotation(xyz: np.ndarray, R: np.ndarray) -> np.ndarray:
     return T
 
 
-def transform_from_xyz_rpy(xyz: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
+def transform_from_xyz_rpy(xyz: Sequence[float] | np.ndarray,
+                           rpy: Sequence[float] | np.ndarray) -> np.ndarray:
     """Transform from a translation (m) and roll, pitch, yaw (rad) as in URDF / tf."""
     t = _vector(xyz, 3, "xyz")
     angles = _vector(rpy, 3, "rpy")
     return _from_rotation(t, Rotation.from_euler("xyz", angles).as_matrix())
 
 
-def transform_from_xyz_quat(xyz: Sequence[float], quat_xyzw: Sequence[float]) -> np.ndarray:
+def transform_from_xyz_quat(xyz: Sequence[float] | np.ndarray,
+                            quat_xyzw: Sequence[float] | np.ndarray) -> np.ndarray:
     """Transform from a translation (m) and a quaternion (x, y, z, w), normalised here."""
     t = _vector(xyz, 3, "xyz")
     q = _vector(quat_xyzw, 4, "quat_xyzw")

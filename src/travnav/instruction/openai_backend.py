@@ -199,10 +199,10 @@ class OpenAIParser:
                 raw = resp.read()
         except urllib.error.HTTPError as e:
             try:
-                body = e.read()
+                err_body: bytes = e.read()
             except (OSError, http.client.HTTPException):
-                body = b""
-            msg = f"{url}: HTTP {e.code} {e.reason}: {self._clip(body, 300)}"
+                err_body = b""
+            msg = f"{url}: HTTP {e.code} {e.reason}: {self._clip(err_body, 300)}"
             if e.code == 429 or e.code >= 500:
                 raise _RetryableError(msg) from None
             raise BackendError(self._redact(msg)) from None

@@ -550,6 +550,7 @@ class _Run:
             self.set_cue("avoid", False, self.span_text(start, k - 1))
             return k
         best: tuple[int, str] | None = None
+        mode: str | None
         for phrase, mode in lx.PHRASE_CUES.items():
             m = len(phrase)
             if lem == phrase[0] and all(self.norm(i + k) == phrase[k] for k in range(1, m)) \
@@ -729,6 +730,7 @@ class _Run:
     def governed(self, m: _Mention, record: bool = True) -> None:
         """Give a noun phrase the role the current cue gives it."""
         c = self.c
+        cue: str | None
         if m.head in lx.NON_LANDMARK_HEADS:
             m.role = "loc"
             c.coord_ok = False

@@ -9,6 +9,7 @@ simulated recording gives the live run's costmap cell for cell).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -78,7 +79,7 @@ class FrameAssembler:
     def camera(self) -> PinholeCamera | None:
         return self._camera
 
-    def frame(self, scan: object, image: object,
+    def frame(self, scan: Any, image: Any,
               detections: Sequence[Detection] | None = None) -> Frame:
         """A frame of ``scan`` (LaserScan or PointCloud2) and ``image`` (Image or
         CompressedImage); transforms are looked up at their stamps (TransformError when the
@@ -89,10 +90,12 @@ class FrameAssembler:
         image_ns = stamp_to_ns(image.header.stamp)
         lidar_frame = scan.header.frame_id.lstrip("/")
         camera_frame = image.header.frame_id.lstrip("/")
-        for name, frame_id in (("scan", lidar_frame), ("image", camera_frame)):
+        for name, frame_id, ns in (("scan", lidar_frame, scan_ns),
+                                   ("image", camera_frame, image_ns)):
             if not frame_id:
-                raise MessageError(f"{name} at stamp {scan_ns if name == 'scan' else image_ns}: "
-                                   f"header.frame_id is empty")
+                raise MessageError(f"{name} at stamp {ns}: header.frame_id is empty")
+            if ns == 0:  # an unset stamp; tf would read 0 as "latest" and guess a pose
+                raise MessageError(f"{name} ({frame_id}): header.stamp is 0 (unset)")
         T_world_lidar = self.tf.lookup(self.world_frame, lidar_frame, scan_ns)
         T_world_cam = self.tf.lookup(self.world_frame, camera_frame, image_ns)
         T_cam_lidar = compose(invert_transform(T_world_cam), T_world_lidar)

@@ -13,13 +13,11 @@ all is a :class:`BagError` naming the file (and topic and stamp where known).
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import math
 from collections import Counter
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from types import SimpleNamespace
 from typing import Any
 
 from travnav.errors import MessageError, TransformError, TravnavError
@@ -183,9 +181,10 @@ class BagSource:
         return chosen
 
     def _messages(self, conns: Sequence[Any], start: int | None = None,
-                  end: int | None = None) -> Iterator[tuple[Any, int, Any]]:
+                  end: int | None = None, *,
+                  count: bool = True) -> Iterator[tuple[Any, int, Any]]:
         """(connection, log time, message) with rosbags' and deserialisation errors turned
-        into BagError / counted skips."""
+        into BagError / counted skips (``count=False``: already counted in an earlier pass)."""
         reader = self._reader
         it = reader.messages(connections=list(conns), start=start, stop=end)
         topic = "?"
@@ -203,7 +202,8 @@ class BagSource:
             try:
                 msg = reader.deserialize(raw, conn.msgtype)
             except Exception:  # one undecodable message is a counted skip
-                self.skips[f"undecodable:{conn.topic}"] += 1
+                if count:
+                    self.skips[f"undecodable:{conn.topic}"] += 1
                 continue
             yield conn, t, msg
 
@@ -237,7 +237,7 @@ class BagSource:
             elif role == "odom":
                 tfs.append((Timed(t, msg), False))
             elif role == "camera_info":
-                infos.append(Timed(_stamp(msg, t), _ros2_camera_info(msg)))
+                infos.append(Timed(_stamp(msg, t), msg))
             elif role == "detections":
                 dets[_stamp(msg, t)] = msg
             elif role == "instruction":
@@ -309,7 +309,7 @@ class BagSource:
         start, end = self._window
         seen_scans: set[int] = set()
         seen_images: set[int] = set()
-        for conn, _t, msg in self._messages(heavy, start, end):
+        for conn, _t, msg in self._messages(heavy, start, end, count=False):
             try:
                 stamp = stamp_to_ns(msg.header.stamp)
             except (MessageError, AttributeError):
@@ -395,15 +395,6 @@ def _stamp(msg: Any, fallback: int) -> int:
         return stamp_to_ns(header.stamp)
     except MessageError:
         return fallback
-
-
-def _ros2_camera_info(msg: Any) -> Any:
-    """A ROS 1 CameraInfo (``D K R P``) with the ROS 2 names (``d k r p``) that
-    FrameAssembler.set_camera_info reads; a ROS 2 one as it is."""
-    if hasattr(msg, "d") or not hasattr(msg, "D"):
-        return msg
-    fields = {f.name: getattr(msg, f.name) for f in dataclasses.fields(msg)}
-    return SimpleNamespace(**fields, d=msg.D, k=msg.K, r=msg.R, p=msg.P)
 
 
 def _topic_list(by_topic: dict[str, list[Any]]) -> str:

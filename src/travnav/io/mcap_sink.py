@@ -46,7 +46,10 @@ if TYPE_CHECKING:
     from types import TracebackType
     from typing import Self
 
-__all__ = ["COMPRESSIONS", "McapSink", "qos_profiles_yaml"]
+__all__ = ["COMPRESSIONS", "Compression", "McapSink", "qos_profiles_yaml"]
+
+#: The ``compression`` argument of :class:`McapSink`.
+Compression = Literal["zstd", "lz4", "none"]
 
 #: Accepted ``compression`` arguments and the mcap chunk compression each selects.
 COMPRESSIONS: dict[str, CompressionType] = {
@@ -128,7 +131,7 @@ class McapSink:
     """
 
     def __init__(self, path: str | os.PathLike[str], *,
-                 compression: Literal["zstd", "lz4", "none"] = "zstd",
+                 compression: Compression = "zstd",
                  chunk_size: int = 1 << 20) -> None:
         self.path = Path(path)
         if compression not in COMPRESSIONS:

@@ -19,7 +19,7 @@ import math
 import operator
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, SupportsIndex, cast
 
 import numpy as np
 
@@ -104,7 +104,8 @@ def _int_value(value: object, typ: str, where: str, lo: int = 0, hi: int = _U32)
     if isinstance(value, (bool, np.bool_)):
         value = int(value)
     try:
-        number = operator.index(value)  # type: ignore[arg-type]
+        # anything without __index__ raises the TypeError handled below
+        number = operator.index(cast(SupportsIndex, value))
     except TypeError:
         raise _err(typ, where, f"{_show(value)} is not an integer") from None
     if not lo <= number <= hi:
@@ -146,7 +147,7 @@ def _seq(value: object, typ: str, where: str) -> Sequence[Any]:
     if isinstance(value, (str, bytes, bytearray, Mapping)) or not isinstance(
             value, (Sequence, np.ndarray)):
         raise _err(typ, where, f"{_show(value)} is not a sequence")
-    return value  # type: ignore[return-value]
+    return cast(Sequence[Any], value)  # an ndarray is sized and indexed like one
 
 
 def _bytes(value: object, typ: str, where: str = "data") -> np.ndarray:
@@ -728,7 +729,7 @@ def pose_to_matrix(pose: Any) -> np.ndarray:
     return _rigid(pose, "geometry_msgs/Pose", "position", "orientation")
 
 
-def _quat_msg(q: Sequence[float]) -> Any:
+def _quat_msg(q: Sequence[float] | np.ndarray) -> Any:
     x, y, z, w = (float(v) for v in q)
     return msg_class("geometry_msgs/msg/Quaternion")(x=x, y=y, z=z, w=w)
 

@@ -210,7 +210,7 @@ def replay_bag(path: Path, cfg: ReplayConfig, *, detector: Detector | None,
                             final_plan.waypoints, last.stamp_ns, cfg.bag.world_frame),
                             last.stamp_ns)
             del last_plan
-            summary = {
+            summary: dict[str, Any] = {
                 "bag": str(path),
                 "topics": index.topics,
                 "frames": {"scans": len(index.scan_stamps), "images": len(index.image_stamps),

@@ -261,7 +261,12 @@ class ApproximateSync:
                     back = self._best(1, j)
                     assert back is not None
                     d, ta, tb = k[0], k[1], k[3]
-                    certain = final or (self._latest[1] >= ta + d and self._latest[0] >= tb + d)
+                    certain = final
+                    if not certain:
+                        l0, l1 = self._latest
+                        # both streams hold a message, so both have a latest stamp
+                        assert l0 is not None and l1 is not None
+                        certain = l1 >= ta + d and l0 >= tb + d
                     if back[0] == i and certain:
                         out.append((self._remove(0, i), self._remove(1, j)))
                         progress = True

@@ -15,6 +15,7 @@ import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 
@@ -88,7 +89,7 @@ class DetectorNoise:
         if text in ("", "none", "0"):
             return cls()
         known = {f.name: f.type for f in fields(cls)}
-        kw: dict[str, float | int] = {}
+        kw: dict[str, Any] = {}  # keys checked against the fields above
         for item in text.split(","):
             key, sep, val = item.partition("=")
             key = key.strip()

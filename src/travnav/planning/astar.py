@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Iterable
+from typing import Any, cast
 
 import numpy as np
 
@@ -23,7 +25,7 @@ from travnav.costmap.cost_values import (
 from travnav.costmap.grid import Costmap2D
 from travnav.errors import InputError
 from travnav.planning import _kernels, workspace
-from travnav.planning.types import NoPath, Path, PlannerConfig
+from travnav.planning.types import NoPath, NoPathReason, Path, PlannerConfig
 
 SQRT2 = math.sqrt(2.0)
 
@@ -61,7 +63,8 @@ def edge_model(config: PlannerConfig, resolution: float
 
 def _xy(value: object, name: str) -> tuple[float, float]:
     try:
-        x, y = (float(v) for v in value)  # type: ignore[union-attr]
+        # not iterable, or not two numbers: TypeError/ValueError, reported below
+        x, y = (float(v) for v in cast("Iterable[Any]", value))
     except (TypeError, ValueError):
         raise InputError(f"plan: {name} must be a pair of numbers (x, y) in metres, "
                          f"got {value!r}") from None
@@ -112,8 +115,8 @@ def plan(costmap: Costmap2D, start_xy: tuple[float, float], goal_xy: tuple[float
     sx, sy = _xy(start_xy, "start_xy")
     gx, gy = _xy(goal_xy, "goal_xy")
 
-    def nopath(reason: str, expansions: int = 0) -> NoPath:
-        return NoPath(reason, expansions, (time.perf_counter() - t0) * 1e3)  # type: ignore[arg-type]
+    def nopath(reason: NoPathReason, expansions: int = 0) -> NoPath:
+        return NoPath(reason, expansions, (time.perf_counter() - t0) * 1e3)
 
     start = costmap.world_to_map(sx, sy)
     if start is None:

@@ -85,7 +85,7 @@ class Path:
     goal_cell: tuple[int, int] = field(default=(0, 0))
 
     @property
-    def found(self) -> bool:
+    def found(self) -> Literal[True]:  # a Literal, so `if result.found:` narrows Path | NoPath
         return True
 
 
@@ -98,5 +98,5 @@ class NoPath:
     time_ms: float = 0.0
 
     @property
-    def found(self) -> bool:
+    def found(self) -> Literal[False]:
         return False

@@ -56,7 +56,7 @@ def _classify(pixel, finite, lut, trav_out, untrav_out, decided_out):  # pragma:
     image (a malformed Projection); they are treated as in no region.
     """
     npix = lut.shape[0] - 1
-    n_bad = 0
+    n_bad = np.int64(0)
     for i in range(pixel.shape[0]):
         p = pixel[i]
         n_bad += np.int64(p >= npix) + np.int64(p < -1)

@@ -31,6 +31,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from scipy.ndimage import binary_dilation, binary_erosion
@@ -79,10 +80,10 @@ class SegmentationOptions:
     @classmethod
     def paper(cls, **changes: object) -> SegmentationOptions:
         """The paper's rule: eq. 3 on the detections as given, no margins, no score gate."""
-        base: dict[str, object] = {"avoid_margin_px": 0.0, "trust_margin_px": 0.0,
-                                   "min_traversable_score": 0.0}
-        base.update(changes)
-        return cls(**base)  # type: ignore[arg-type]
+        base: dict[str, Any] = {"avoid_margin_px": 0.0, "trust_margin_px": 0.0,
+                                "min_traversable_score": 0.0}
+        base.update(changes)  # values are validated by __post_init__
+        return cls(**base)
 
     def __post_init__(self) -> None:
         for name in ("avoid_margin_px", "trust_margin_px"):

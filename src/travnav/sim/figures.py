@@ -23,7 +23,7 @@ BLUE = (30, 80, 230)
 def camera_figure(snap: Snapshot, attributes: Mapping[str, bool], path: Path) -> Path:
     """The camera image with one box per detection, labelled."""
     img = Image.fromarray(snap.rgb).resize((snap.rgb.shape[1] * 2, snap.rgb.shape[0] * 2),
-                                           Image.NEAREST)
+                                           Image.Resampling.NEAREST)
     d = ImageDraw.Draw(img)
     for det in snap.detections:
         col = ORANGE if attributes.get(det.label, False) else RED
@@ -46,7 +46,8 @@ def _to_px(cm: Costmap2D, xy: np.ndarray, scale: int) -> list[tuple[float, float
 def costmap_figure(run: RunResult, goal: tuple[float, float], path: Path, scale: int = 4) -> Path:
     """The run's final costmap (cleared cells green) with the first plan (thin solid magenta
     line), the driven trajectory (thick blue line) and start/goal markers."""
-    cm: Costmap2D = run.final_costmap  # type: ignore[assignment]
+    cm = run.final_costmap
+    assert cm is not None  # write_figures draws only the runs that have one
     cleared = run.final_cleared if run.mode == "action_aware" else None
     rgb = costmap_to_rgb(cm, cleared)
     img = Image.fromarray(np.repeat(np.repeat(rgb, scale, 0), scale, 1))
@@ -93,6 +94,7 @@ def write_figures(out: Path, runs: Mapping[str, RunResult], attributes: Mapping[
     aa = runs.get("action_aware")
     if aa is not None and aa.snapshot is not None:
         files.append(camera_figure(aa.snapshot, attributes, out / "camera_detections.png"))
+        assert aa.final_costmap is not None  # run_scenario sets it on every run
         files.append(birdseye_figure(aa.snapshot, aa.final_costmap, out / "birdseye_points.png"))
     for mode, run in runs.items():
         if run.final_costmap is not None:

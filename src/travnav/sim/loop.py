@@ -26,7 +26,7 @@ from typing import Protocol
 
 import numpy as np
 
-from travnav.costmap import CostmapConfig, LayeredCostmap
+from travnav.costmap import Costmap2D, CostmapConfig, LayeredCostmap
 from travnav.costmap.cost_values import INSCRIBED_INFLATED_OBSTACLE
 from travnav.errors import InputError
 from travnav.instruction import parse_instruction
@@ -39,7 +39,7 @@ from travnav.perception.types import Detection, Detector
 from travnav.planning import NoPath, Path, PlannerConfig
 from travnav.segmentation import SegmentationOptions
 from travnav.sim.scenario import Scenario
-from travnav.sim.sensors import SimSensors
+from travnav.sim.sensors import SensorMessages, SimSensors
 from travnav.sim.shapes import Footprint, all_footprints, min_distance
 from travnav.sim.static_map import solid_mask, static_map_for
 from travnav.sim.world import SimWorld
@@ -76,7 +76,7 @@ class RunResult:
     first_plan: np.ndarray | None = None
     last_plan: np.ndarray | None = None
     snapshot: Snapshot | None = None
-    final_costmap: object | None = None
+    final_costmap: Costmap2D | None = None
     final_cleared: np.ndarray | None = None
     final_plan: Path | NoPath | None = None
     final_pose: tuple[float, float, float] | None = None
@@ -111,7 +111,7 @@ class Recorder(Protocol):
     def start(self, sensors: SimSensors, parse: ParseResult, goal: tuple[float, float]) -> None:
         ...
 
-    def step(self, messages: object, detections: list[Detection]) -> None: ...
+    def step(self, messages: SensorMessages, detections: list[Detection]) -> None: ...
 
 
 def costmap_config(sc: Scenario, action_aware: bool) -> CostmapConfig:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from travnav.instruction.types import ParseResult
 from travnav.io import msgs
-from travnav.io.mcap_sink import McapSink
+from travnav.io.mcap_sink import Compression, McapSink
 from travnav.io.typestore import msg_class
 from travnav.perception.types import Detection
 from travnav.sim.sensors import MAP, TOPICS, SensorMessages, SimSensors
@@ -22,7 +22,7 @@ class SimRecorder:
     """Writes what the simulation loop publishes into one MCAP file (atomically: the file
     appears only when :meth:`close` succeeds)."""
 
-    def __init__(self, path: str | os.PathLike[str], *, compression: str = "zstd") -> None:
+    def __init__(self, path: str | os.PathLike[str], *, compression: Compression = "zstd") -> None:
         self.path = Path(path)
         self.sink = McapSink(self.path, compression=compression)
         self.frames = 0

@@ -11,6 +11,7 @@ these messages, so a replay reproduces the live run.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -40,10 +41,10 @@ class SensorMessages:
     (never the navigator)."""
 
     stamp_ns: int
-    scan: object
-    image: object
-    camera_info: object
-    tf: object
+    scan: Any  # ROS message objects (rosbags dataclasses), duck-typed
+    image: Any
+    camera_info: Any
+    tf: Any
     render: CameraFrame
     scan_truth: Scan
 
@@ -80,8 +81,8 @@ class SimSensors:
         # REP-117: +inf no return, -inf too close / covered, the measured value otherwise.
         ranges = np.where(truth.hit, truth.ranges, np.inf)
         ranges = np.where(truth.too_close, -np.inf, ranges)
-        scan = msgs.laserscan(ranges.astype(np.float32), world.angle_min,
-                              world.angle_increment, lid.min_range, lid.max_range, stamp_ns,
+        scan = msgs.laserscan(ranges.astype(np.float32), float(world.angle_min),
+                              float(world.angle_increment), lid.min_range, lid.max_range, stamp_ns,
                               LASER)
         image = msgs.rgb_to_image(render.rgb, stamp_ns, OPTICAL)
         info = self.camera_info(stamp_ns)
