@@ -15,11 +15,9 @@ from travnav.instruction.chunker import chunk_at, tokenize
 from travnav.instruction.matching import names_match, occurs_in, singular
 
 DATA = Path(__file__).parent / "data"
-_ROOT = Path(__file__).resolve().parents[1]
-# shared/ sits inside the checkout or beside it (CI lays a copy beside the clone)
-DEV = next((p for p in (_ROOT / "shared", _ROOT.parent / "shared")
-            if (p / "data" / "instructions_dev.jsonl").exists()), _ROOT / "shared")
-DEV = DEV / "data" / "instructions_dev.jsonl"
+# The shared dev set (../shared/data/instructions_dev.jsonl), copied into the repository so a
+# fresh clone reproduces the README's figures.
+DEV = DATA / "instructions_dev.jsonl"
 
 
 def attrs(text: str) -> dict[str, bool]:
@@ -38,9 +36,9 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
 
 
 def _labelled_files(untuned: bool = False) -> list[Path]:
-    files = [p for p in sorted(DATA.glob("instructions_*.jsonl"))
-             if untuned or p.name not in UNTUNED]
-    return [*files, DEV] if DEV.exists() else files
+    assert DEV.exists(), DEV  # the dev set is part of DATA's labelled files
+    return [p for p in sorted(DATA.glob("instructions_*.jsonl"))
+            if untuned or p.name not in UNTUNED]
 
 
 @pytest.mark.parametrize("path", _labelled_files(untuned=True), ids=lambda p: p.name)
