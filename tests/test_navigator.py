@@ -245,3 +245,20 @@ def test_instruct_uses_the_injected_parser():
     assert nav.attributes == parse.attributes == {"curtain": True, "chair": False}
     with pytest.raises(InputError, match="no parser"):
         Navigator(lc).instruct("go through the curtain")
+
+
+def test_labels_find_their_prompt_whatever_the_case_article_or_plural():
+    """A detector's or a recording's label is mapped to the one prompt it answers; before,
+    "Curtains" fell to untraversable against {"curtain": True}."""
+    for label in ("curtain", "Curtains", "the curtain"):
+        det, _lc, pipe = _pipe(trust=0.0)
+        img = np.zeros((100, 100, 3), np.uint8)
+        det.script[id(img)] = [Detection(label, 50, 50, 100, 100)]
+        assert pipe.process(img, _scan(), np.eye(4)).traversable.all(), label
+    # a label that answers no prompt, or two at once, stays an obstacle
+    for label in ("sofa", "curtain chair"):
+        det, _lc, pipe = _pipe(trust=0.0)
+        img = np.zeros((100, 100, 3), np.uint8)
+        det.script[id(img)] = [Detection(label, 50, 50, 100, 100)]
+        fr = pipe.process(img, _scan(), np.eye(4))
+        assert not fr.traversable.any() and fr.detections[0].prompt_index is None, label

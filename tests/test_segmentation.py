@@ -220,8 +220,13 @@ def test_bad_arguments() -> None:
     det = [Detection("curtain", 5, 5, 3, 3)]
     with pytest.raises(InputError, match=r"attributes\['curtain'\] must be a bool"):
         segment(proj, det, {"curtain": "yes"}, PAPER)
+    with pytest.raises(InputError, match=r"attributes\[0\] must be a bool"):
+        segment(proj, det, [("curtain", True)], PAPER)  # type: ignore[list-item]
     with pytest.raises(InputError, match="attributes must be a mapping"):
-        segment(proj, det, [("curtain", True)], PAPER)  # type: ignore[arg-type]
+        segment(proj, det, "curtain", PAPER)
+    with pytest.raises(InputError, match="prompt_index must be an integer"):
+        segment(proj, [Detection("curtain", 5, 5, 3, 3, prompt_index="0")],  # type: ignore
+                [True], PAPER)
     with pytest.raises(InputError, match="projection must be"):
         segment({"u": [1.0]}, det, {}, PAPER)  # type: ignore[arg-type]
     with pytest.raises(InputError, match="detections must be a sequence"):
@@ -317,3 +322,32 @@ def test_a_point_just_inside_an_untraversable_box_is_never_traversable() -> None
     thin = Detection("chair", 20.3, 24.1, 0.2, 0.2)
     seg = segment(_proj([20.35, 10.5], [24.1, 10.5]), [curtain, thin], attrs, PAPER)
     assert seg.traversable.tolist() == [False, True]
+
+
+def test_attributes_by_prompt_index_or_by_normalised_name() -> None:
+    """A detection answers a prompt by index; by name, case, articles and plurals fold, so
+    "Curtains", "the curtain" and "curtain" are one landmark. Unknown stays an obstacle."""
+    proj = _proj([5.0], [5.0])
+    for label in ("curtain", "Curtains", "the curtain", "THE CURTAIN"):
+        det = [Detection(label, 5, 5, 4, 4)]
+        assert segment(proj, det, {"curtain": True}, PAPER).traversable.all(), label
+        assert segment(proj, det, {"The Curtains": True}, PAPER).traversable.all(), label
+    assert not segment(proj, [Detection("red curtain", 5, 5, 4, 4)], {"curtain": True},
+                       PAPER).traversable.any()  # a more specific name is another landmark
+    # two names that normalise alike but disagree: untraversable (safety first)
+    assert not segment(proj, [Detection("curtain", 5, 5, 4, 4)],
+                       {"curtain": True, "the curtains": False}, PAPER).traversable.any()
+    # by prompt index the label text does not matter; no index or an index out of range is
+    # an obstacle
+    by_index = [False, True]
+    assert segment(proj, [Detection("whatever", 5, 5, 4, 4, prompt_index=1)], by_index,
+                   PAPER).traversable.all()
+    for k in (None, 0, 2, -1):
+        assert not segment(proj, [Detection("curtain", 5, 5, 4, 4, prompt_index=k)], by_index,
+                           PAPER).traversable.any(), k
+
+
+def test_from_xyxy_is_the_box_of_its_corners() -> None:
+    d = Detection.from_xyxy("curtain", 10.0, 20.0, 30.0, 60.0, 0.4, prompt_index=2)
+    assert (d.cx, d.cy, d.w, d.h, d.score, d.prompt_index) == (20.0, 40.0, 20.0, 40.0, 0.4, 2)
+    assert d.xyxy == (10.0, 20.0, 30.0, 60.0)

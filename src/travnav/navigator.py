@@ -11,8 +11,8 @@ with that frame's image, never to another scan; the safety rules live in
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
-from dataclasses import dataclass, field
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -21,6 +21,7 @@ from travnav.errors import InputError
 from travnav.frames import Frame
 from travnav.geometry import Projection, apply_transform, project
 from travnav.instruction.types import InstructionParser, ParseResult
+from travnav.perception.phrases import match_phrase
 from travnav.perception.types import Detection, Detector
 from travnav.planning import NoPath, Path, PlannerConfig, plan
 from travnav.segmentation import SegmentationOptions, segment
@@ -111,9 +112,14 @@ class Navigator:
         return result
 
     # -- frames ---------------------------------------------------------------------------
+    @property
+    def traversable_by_prompt(self) -> list[bool]:
+        """The parse's attribute per prompt index (what segmentation looks detections up by)."""
+        return [lm.traversable for lm in self._parse.landmarks]
+
     def _detect(self, frame: Frame) -> list[Detection]:
         if frame.detections is not None:
-            return list(frame.detections)
+            return self._indexed(frame.detections)
         prompts = self.prompts
         if not prompts:
             return []
@@ -125,7 +131,15 @@ class Navigator:
                 isinstance(d, Detection) for d in dets):
             raise InputError(f"detector {type(self.detector).__name__} returned "
                              f"{type(dets).__name__}, expected a list of Detection")
-        return list(dets)
+        return self._indexed(dets)
+
+    def _indexed(self, dets: Sequence[Detection]) -> list[Detection]:
+        """Detections without a prompt index (recorded ones name a class, not a prompt) get
+        the index of the one prompt their label answers; with no match their region stays an
+        obstacle."""
+        prompts = self.prompts
+        return [d if d.prompt_index is not None
+                else replace(d, prompt_index=match_phrase(d.label, prompts)) for d in dets]
 
     def process(self, frame: Frame) -> FrameResult:
         """Fold one frame into the costmap."""
@@ -136,7 +150,7 @@ class Navigator:
         t1 = time.perf_counter()
         pts, hits = frame.points, frame.hit
         proj = project(pts, frame.camera, frame.T_cam_lidar)
-        seg = segment(proj, dets, self.attributes, self.segmentation)
+        seg = segment(proj, dets, self.traversable_by_prompt, self.segmentation)
         trav = np.asarray(seg.traversable, dtype=bool) & hits
         untrav = np.asarray(seg.untraversable, dtype=bool) & hits
         t2 = time.perf_counter()

@@ -12,7 +12,6 @@ RGB image and its object-id image, then :meth:`detect` with that same RGB array.
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from typing import Any
@@ -20,35 +19,14 @@ from typing import Any
 import numpy as np
 
 from travnav.errors import BackendError, InputError
+from travnav.names import covers
 from travnav.perception.types import Detection
-
-_ARTICLES = {"a", "an", "the", "this", "that", "these", "those", "some", "my", "your"}
-
-
-def _singular(word: str) -> str:
-    """Crude English singular for head-noun matching (curtains -> curtain, boxes -> box)."""
-    if len(word) > 4 and word.endswith("ies"):
-        return word[:-3] + "y"
-    if len(word) > 3 and word.endswith(("ches", "shes", "xes", "sses")):
-        return word[:-2]
-    if len(word) > 3 and word.endswith("s") and not word.endswith(("ss", "us", "is")):
-        return word[:-1]
-    return word
-
-
-def phrase_words(phrase: str) -> list[str]:
-    """Lower-case words of a noun phrase without articles, plural folded to singular."""
-    words = [w for w in re.findall(r"[a-z0-9]+", phrase.lower()) if w not in _ARTICLES]
-    return [_singular(w) for w in words]
 
 
 def phrase_matches(prompt: str, name: str) -> bool:
-    """True when ``prompt`` names ``name``: same head noun (last word) and every modifier of the
-    prompt appears in the name ("curtain" matches "blue curtain"; "red curtain" does not)."""
-    pw, nw = phrase_words(prompt), phrase_words(name)
-    if not pw or not nw or pw[-1] != nw[-1]:
-        return False
-    return set(pw[:-1]) <= set(nw)
+    """True when ``prompt`` names ``name`` (:func:`travnav.names.covers`: "curtain" matches
+    "blue curtain"; "red curtain" does not)."""
+    return covers(prompt, name)
 
 
 @dataclass(frozen=True)
@@ -143,7 +121,7 @@ class SimDetector:
         visible = {i: m for i, m in visible.items() if int(m.sum()) >= self.min_pixels}
         out: list[Detection] = []
         nz = self.noise
-        for prompt in prompts:
+        for k, prompt in enumerate(prompts):
             matched = [i for i in sorted(visible) if self.catalogue[i].matches(prompt)]
             dets: list[Detection] = []
             for i in matched:
@@ -160,12 +138,12 @@ class SimDetector:
                     parts = [m for m in (left, right) if m.sum() >= self.min_pixels]
                 else:
                     parts = [mask]
-                dets.extend(self._box(prompt, m, 0.9) for m in parts)
+                dets.extend(self._box(prompt, m, 0.9, k) for m in parts)
             if nz.fp and self._rng.random() < nz.fp:
                 others = [i for i in visible if i not in matched]
                 if others:
                     dets.append(self._box(prompt, visible[self._nearest(others, matched, visible)],
-                                          0.35))
+                                          0.35, k))
             out.extend(dets)
         return out
 
@@ -181,7 +159,7 @@ class SimDetector:
         ref = np.mean([self._centre(visible[i]) for i in matched], axis=0)
         return min(others, key=lambda i: float(np.linalg.norm(self._centre(visible[i]) - ref)))
 
-    def _box(self, label: str, mask: np.ndarray, score: float) -> Detection:
+    def _box(self, label: str, mask: np.ndarray, score: float, index: int) -> Detection:
         ys, xs = np.nonzero(mask)
         x0, x1, y0, y1 = xs.min(), xs.max(), ys.min(), ys.max()
         # pixel i spans [i, i+1) (travnav.geometry's convention), so pixels x0..x1 span
@@ -197,7 +175,7 @@ class SimDetector:
             h = max(1.0, h + self._rng.normal(0, j))
             mask = _shift(mask, int(round(dx)), int(round(dy)))  # the mask moves with the box
         return Detection(label=label, cx=float(cx), cy=float(cy), w=float(w), h=float(h),
-                         score=score, mask=mask)
+                         score=score, mask=mask, prompt_index=index)
 
 
 def _shift(mask: np.ndarray, dx: int, dy: int) -> np.ndarray:

@@ -38,6 +38,7 @@ from scipy.ndimage import binary_dilation, binary_erosion
 
 from travnav.errors import InputError
 from travnav.geometry.projection import Projection
+from travnav.names import normalise
 from travnav.perception.types import Detection
 from travnav.segmentation._raster import direct_kernel, segment_kernel
 from travnav.segmentation.depth_gate import depth_gate
@@ -181,16 +182,45 @@ class Segmentation:
         return tuple(hits)
 
 
-def _is_traversable(label: str, attributes: Mapping[str, bool]) -> bool:
-    """attributes[label] is True/1; a missing label is untraversable (safety)."""
-    if label not in attributes:
-        return False
-    value = attributes[label]
+def _flag(value: object, where: str) -> bool:
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     if isinstance(value, (int, np.integer)) and int(value) in (0, 1):
         return bool(value)
-    raise InputError(f"attributes[{label!r}] must be a bool (traversable), got {value!r}")
+    raise InputError(f"{where} must be a bool (traversable), got {value!r}")
+
+
+class _Attributes:
+    """Looks a detection's traversability up: by ``prompt_index`` in a sequence of flags (one
+    per prompt), or by normalised label in a name -> flag mapping ("Curtains" finds
+    "curtain"). Anything not found is untraversable (safety); two names that normalise alike
+    but disagree count as untraversable."""
+
+    def __init__(self, attributes: Mapping[str, bool] | Sequence[bool]) -> None:
+        self.by_index: list[bool] | None = None
+        self.by_name: dict[str, bool] = {}
+        if isinstance(attributes, Mapping):
+            for name, value in attributes.items():
+                if not isinstance(name, str):
+                    raise InputError(f"attributes: keys must be landmark names, got {name!r}")
+                flag = _flag(value, f"attributes[{name!r}]")
+                key = normalise(name)
+                self.by_name[key] = self.by_name.get(key, flag) and flag
+        elif isinstance(attributes, Sequence) and not isinstance(attributes, (str, bytes)):
+            self.by_index = [_flag(v, f"attributes[{i}]") for i, v in enumerate(attributes)]
+        else:
+            raise InputError(f"attributes must be a mapping name -> bool or a sequence of bool "
+                             f"per prompt, got {type(attributes).__name__}")
+
+    def traversable(self, det: Detection, i: int) -> bool:
+        if self.by_index is not None:
+            k = det.prompt_index
+            if k is None:
+                return False
+            if isinstance(k, bool) or not isinstance(k, (int, np.integer)):
+                raise InputError(f"detections[{i}].prompt_index must be an integer, got {k!r}")
+            return 0 <= int(k) < len(self.by_index) and self.by_index[int(k)]
+        return self.by_name.get(normalise(det.label), False)
 
 
 def _number(i: int, name: str, value: object) -> float:
@@ -212,13 +242,15 @@ def _margin_mask(mask: np.ndarray, margin: float, grow: bool) -> np.ndarray:
         mask, structure=structure)
 
 
-def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool], width: int,
-             height: int, opts: SegmentationOptions) -> tuple[_Regions, np.ndarray]:
+def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool] | Sequence[bool],
+             width: int, height: int, opts: SegmentationOptions
+             ) -> tuple[_Regions, np.ndarray]:
     """Validate the detections and turn them into clipped pixel regions after the safety
     rules (score gate, margins); also returns the processing order (highest score first,
     stable). A traversable detection the rules reject becomes an empty region, so indices
     into ``detections`` stay valid."""
     m = len(detections)
+    lookup = _Attributes(attributes)
     trav = np.zeros(m, dtype=np.bool_)
     bounds = np.zeros((4, m), dtype=np.int64)
     is_mask = np.zeros(m, dtype=np.bool_)
@@ -237,7 +269,7 @@ def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool], wi
             if size <= 0:
                 raise InputError(f"detections[{i}] ({det.label!r}): box {name} must be > 0 "
                                  f"pixels, got {size!r}")
-        trav[i] = _is_traversable(det.label, attributes)
+        trav[i] = lookup.traversable(det, i)
         margin = opts.trust_margin_px if trav[i] else opts.avoid_margin_px
         if trav[i] and (not scores[i] >= opts.min_traversable_score
                         or w <= 2 * margin or h <= 2 * margin):
@@ -295,20 +327,19 @@ def _check_projection(projection: Projection) -> None:
 
 
 def segment(projection: Projection, detections: Sequence[Detection],
-            attributes: Mapping[str, bool],
+            attributes: Mapping[str, bool] | Sequence[bool],
             options: SegmentationOptions | None = None) -> Segmentation:
     """Split projected points into traversable / untraversable by the detections (eq. 3).
 
-    ``attributes`` maps a landmark name (a detection's label) to traversable True/False,
-    e.g. ``ParseResult.attributes``. See the module docstring for the exact rule.
+    ``attributes``: traversable True/False per prompt (a sequence indexed by each detection's
+    ``prompt_index``, what the navigator passes), or a mapping landmark name -> flag such as
+    ``ParseResult.attributes`` (matched to each detection's label after
+    :func:`travnav.names.normalise`). See the module docstring for the exact rule.
     """
     opts = options if options is not None else SegmentationOptions()
     if not isinstance(opts, SegmentationOptions):
         raise InputError(f"options must be SegmentationOptions, got {type(opts).__name__}")
     _check_projection(projection)
-    if not isinstance(attributes, Mapping):
-        raise InputError(f"attributes must be a mapping name -> bool, got "
-                         f"{type(attributes).__name__}")
     if isinstance(detections, (str, bytes)) or not isinstance(detections, Sequence):
         raise InputError(f"detections must be a sequence of Detection, got "
                          f"{type(detections).__name__}")
