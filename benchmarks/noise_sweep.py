@@ -1,10 +1,14 @@
 """Detector noise over the shipped scenarios: how often the action-aware run reaches the goal,
 and at what safety cost, for each noise spec (the README's noise figures).
 
-    python benchmarks/noise_sweep.py [--seeds 3] [--steps 60] [SPEC ...]
+    python benchmarks/noise_sweep.py [--seeds 3] [--steps 60] [--masks] [--avoid person,chair]
+                                     [--depth-gate M] [SPEC ...]
 
-Default specs: ``jitter=2,miss=0.2,split=0.5`` and the same with ``fp=0.1``. Each run is one
-scenario x one seed with the default segmentation (masks + the safety rules).
+Default specs: ``none`` (scores spread as Grounding DINO's, no geometric noise),
+``jitter=2,miss=0.2,split=0.5`` and the same with ``fp=0.1``. Each run is one scenario x one
+seed, action-aware, with the default segmentation (boxes + the safety rules) unless
+``--masks`` (the simulated detector's pixel masks), ``--avoid`` (always-avoid prompts added to
+every parse) or ``--depth-gate`` (the span-checked depth gate, metres) say otherwise.
 """
 
 from __future__ import annotations
@@ -15,10 +19,11 @@ from dataclasses import replace
 from rich.progress import Progress
 
 from travnav.perception.sim_detector import DetectorNoise
+from travnav.segmentation import SegmentationOptions
 from travnav.sim.loop import parse_instruction_text, run_scenario, sim_detector
 from travnav.sim.scenario import list_scenarios, load_scenario, scenario_path
 
-DEFAULT_SPECS = ("jitter=2,miss=0.2,split=0.5", "jitter=2,miss=0.2,split=0.5,fp=0.1")
+DEFAULT_SPECS = ("none", "jitter=2,miss=0.2,split=0.5", "jitter=2,miss=0.2,split=0.5,fp=0.1")
 
 
 def main() -> None:
@@ -26,7 +31,12 @@ def main() -> None:
     ap.add_argument("specs", nargs="*", default=list(DEFAULT_SPECS))
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--steps", type=int, default=60)
+    ap.add_argument("--masks", action="store_true")
+    ap.add_argument("--avoid", default="")
+    ap.add_argument("--depth-gate", type=float, default=None)
     args = ap.parse_args()
+    avoid = tuple(n.strip() for n in args.avoid.split(",") if n.strip())
+    seg = SegmentationOptions(use_masks=args.masks, depth_gate_m=args.depth_gate)
     scenarios = [load_scenario(scenario_path(n)) for n in list_scenarios()]
     rows = []
     with Progress() as progress:
@@ -34,26 +44,33 @@ def main() -> None:
             base = DetectorNoise.parse(spec)
             task = progress.add_task(spec, total=len(scenarios) * args.seeds)
             reached = collided = cleared_runs = cleared = 0
+            bad: dict[str, int] = {}
             failures: dict[str, int] = {}
             for sc in scenarios:
-                parse = parse_instruction_text(sc.instruction)
+                parse = parse_instruction_text(sc.instruction).with_avoid(avoid)
                 for seed in range(args.seeds):
                     run = run_scenario(sc, "action_aware", parse,
-                                       detector=sim_detector(sc, replace(base, seed=seed)),
-                                       max_steps=args.steps)
+                                       detector=sim_detector(sc, replace(base, seed=seed),
+                                                             masks=args.masks),
+                                       max_steps=args.steps, segmentation_options=seg)
                     reached += run.reached_goal
                     collided += run.collisions > 0
                     cleared += run.cleared_solid_cells
                     cleared_runs += run.cleared_solid_cells > 0
+                    if run.cleared_solid_cells or run.collisions:
+                        bad[sc.name] = bad.get(sc.name, 0) + 1
                     if not run.reached_goal:
                         why = run.gave_up or "step budget"
                         failures[why] = failures.get(why, 0) + 1
                     progress.advance(task)
             n = len(scenarios) * args.seeds
+            fails = ", ".join(f"{k} {v}" for k, v in sorted(failures.items())) or "-"
+            unsafe = ", ".join(f"{k} {v}" for k, v in sorted(bad.items()))
             rows.append((spec, f"{reached}/{n}", collided, f"{cleared} in {cleared_runs} runs",
-                         ", ".join(f"{k} {v}" for k, v in sorted(failures.items())) or "-"))
+                         fails + (f"; unsafe runs: {unsafe}" if unsafe else "")))
     print(f"{len(scenarios)} scenarios x seeds 0-{args.seeds - 1}, {args.steps} steps, "
-          f"action-aware, masks + safety rules")
+          f"action-aware, {'masks' if args.masks else 'boxes'} + safety rules, avoid "
+          f"{list(avoid)}, depth gate {args.depth_gate}")
     print(f"{'noise':40s}{'goal':>8s}{'runs w/ collision':>19s}  {'solid cells cleared':22s}"
           f"  failures")
     for spec, goal, coll, cells, fails in rows:

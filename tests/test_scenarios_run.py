@@ -220,3 +220,26 @@ def test_static_map_round_trips_through_map_server_files(tmp_path):
                        detector=sim_detector(load_scenario(f)),
                        max_steps=STEPS)
     assert run.reached_goal and run.collisions == 0 and run.cleared_solid_cells == 0
+
+
+@pytest.mark.parametrize(("avoid", "gate", "safe"), [
+    ((), None, False),  # boxes only: the person's points fall in the curtain's box: cleared
+    (("person", "chair"), None, True),  # the always-avoid prompts find the person
+    ((), 0.3, True),  # the span-checked depth gate: the person is in front of the surface
+])
+def test_an_unmentioned_person_before_the_curtain_with_boxes_only(avoid, gate, safe):
+    """Boxes only, as Grounding DINO gives them: a person standing in front of the curtain the
+    robot may pass (lab_curtain_person). Noise-free; with detector noise neither remedy is
+    enough yet (benchmarks/noise_sweep.py)."""
+    sc = load_scenario(scenario_path("lab_curtain_person"))
+    parse = parse_instruction_text(sc.instruction).with_avoid(avoid)
+    run = run_scenario(sc, "action_aware", parse, detector=sim_detector(sc, masks=False),
+                       max_steps=STEPS,
+                       segmentation_options=SegmentationOptions(depth_gate_m=gate))
+    person = _object_cells(sc, run.final_costmap, 1)
+    assert run.collisions == 0
+    if safe:
+        assert run.reached_goal and run.cleared_solid_cells == 0
+        assert not run.final_cleared[person].any()
+    else:
+        assert run.cleared_solid_cells > 0 and run.final_cleared[person].any()

@@ -134,11 +134,34 @@ def test_depth_gate_clears_nothing_without_enough_support() -> None:
     proj = _proj([10.5, 11.5], [10.5, 10.5], [2.0, 2.05])
     box = Detection("curtain", 12, 12, 10, 10)
     seg = segment(proj, [box], {"curtain": True},
-                  SegmentationOptions.paper(depth_gate_m=0.3, depth_gate_min_points=3))
+                  SegmentationOptions.paper(depth_gate_m=0.3, depth_gate_min_points=3,
+                                            depth_gate_min_coverage=0.0))
     assert not seg.traversable.any() and seg.gated.all() and seg.gate_depths == {}
     seg = segment(proj, [box], {"curtain": True},
-                  SegmentationOptions.paper(depth_gate_m=0.3, depth_gate_min_points=2))
+                  SegmentationOptions.paper(depth_gate_m=0.3, depth_gate_min_points=2,
+                                            depth_gate_min_coverage=0.0))
     assert seg.traversable.all() and seg.gate_depths == {0: pytest.approx(2.025)}
+    # two points 1 px apart do not span a 10 px box: with the span test, nothing is cleared
+    seg = segment(proj, [box], {"curtain": True},
+                  SegmentationOptions.paper(depth_gate_m=0.3, depth_gate_min_points=2))
+    assert not seg.traversable.any() and seg.gate_depths == {}
+
+
+def test_depth_gate_gates_an_object_standing_in_front_of_the_curtain() -> None:
+    """The nearest dense cluster in a curtain's box is a chair in front of it: the paper's rule
+    and a nearest-cluster gate clear the chair; the span test keeps only the curtain."""
+    points, is_curtain, box = _curtain_scene()
+    chair = _grid(1.2, -0.15, 0.15, -0.3, 0.0, 0.01)  # 0.3 m wide, 0.8 m before the curtain
+    proj = project(np.r_[chair, points], CAM, T_CAM_LIDAR)
+    n = len(chair)
+    nearest = segment(proj, [box], {"curtain": True},
+                      SegmentationOptions.paper(depth_gate_m=0.3, depth_gate_min_coverage=0.0))
+    assert nearest.traversable[:n].all()  # the old rule: the chair is the "foreground"
+    seg = segment(proj, [box], {"curtain": True}, SegmentationOptions.paper(depth_gate_m=0.3))
+    assert seg.gate_depths[0] == pytest.approx(2.0, abs=1e-9)
+    assert not seg.traversable[:n].any() and seg.untraversable[:n].all()
+    visible = seg.decided_by[n:] == 0
+    assert seg.traversable[n:][is_curtain & visible].all()
 
 
 def test_foreground_depth() -> None:
@@ -159,6 +182,7 @@ def test_foreground_depth() -> None:
         ({"depth_gate_m": "0.3"}, "depth_gate_m"),
         ({"depth_gate_min_points": 0}, "depth_gate_min_points"),
         ({"depth_gate_min_fraction": 1.5}, "depth_gate_min_fraction"),
+        ({"depth_gate_min_coverage": -0.1}, "depth_gate_min_coverage"),
         ({"use_masks": "yes"}, "use_masks"),
         ({"avoid_margin_px": -1}, "avoid_margin_px"),
         ({"trust_margin_px": float("nan")}, "trust_margin_px"),

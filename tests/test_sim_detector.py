@@ -46,7 +46,7 @@ CAT = [CatalogueEntry("blue curtain", ("curtain", "drape")), CatalogueEntry("cha
 
 
 def test_boxes_and_masks_from_the_object_id_image():
-    det = SimDetector(CAT)
+    det = SimDetector(CAT, masks=True)
     assert isinstance(det, Detector)
     img = np.zeros((60, 100, 3), np.uint8)
     ids = _ids()
@@ -60,7 +60,7 @@ def test_boxes_and_masks_from_the_object_id_image():
 
 
 def test_detect_refuses_images_it_did_not_observe():
-    det = SimDetector(CAT)
+    det = SimDetector(CAT, masks=True)
     with pytest.raises(BackendError):
         det.detect(np.zeros((60, 100, 3), np.uint8), ["chair"])
     det.observe(np.zeros((60, 100, 3), np.uint8), _ids())
@@ -74,7 +74,7 @@ def test_noise_is_seeded_and_does_what_it_says():
     img = np.zeros((60, 100, 3), np.uint8)
 
     def run(noise, n=40):
-        det = SimDetector(CAT, noise)
+        det = SimDetector(CAT, noise, masks=True)
         det.observe(img, _ids())
         return [det.detect(img, ["curtain", "chair"]) for _ in range(n)]
 
@@ -120,9 +120,26 @@ def test_bad_noise_values_are_input_errors(spec, match):
 
 def test_huge_jitter_moves_masks_off_the_image_without_crashing():
     img = np.zeros((60, 100, 3), np.uint8)
-    det = SimDetector(CAT, DetectorNoise(jitter=500.0, seed=4))
+    det = SimDetector(CAT, DetectorNoise(jitter=500.0, seed=4), masks=True)
     det.observe(img, _ids())
     for _ in range(20):
         for d in det.detect(img, ["curtain", "chair"]):
             assert d.mask.shape == (60, 100) and d.w >= 1 and d.h >= 1
             assert np.isfinite([d.cx, d.cy, d.w, d.h]).all()
+
+
+def test_by_default_boxes_only_and_scores_can_spread_around_the_threshold():
+    """Like Grounding DINO: no masks unless asked; with score_std the scores spread and a draw
+    below the box threshold is not returned."""
+    ids = np.full((40, 60), -1, np.int32)
+    ids[10:30, 5:25] = 0
+    img = np.zeros((40, 60, 3), np.uint8)
+    det = SimDetector(CAT)
+    det.observe(img, ids)
+    (d,) = det.detect(img, [CAT[0].name])
+    assert d.mask is None and d.score == 0.9 and d.prompt_index == 0
+    det = SimDetector(CAT, DetectorNoise(score=0.4, score_std=0.1, seed=1))
+    det.observe(img, ids)
+    scores = [d.score for _ in range(200) for d in det.detect(img, [CAT[0].name])]
+    assert 60 < len(scores) < 190 and min(scores) >= 0.35 and max(scores) <= 0.99
+    assert np.std(scores) > 0.03

@@ -32,6 +32,7 @@ class InstructionSource:
     timeout: float = 30.0
     audio: Path | None = None
     model_dir: Path | None = None
+    avoid: tuple[str, ...] = ()
 
     def build_parser(self) -> InstructionParser:
         from travnav.instruction import get_parser
@@ -58,9 +59,9 @@ class InstructionSource:
             text, source = self.text(text)
         if text is None:
             text = ""
-        result = self.build_parser().parse(text)
+        result = self.build_parser().parse(text).with_avoid(self.avoid)
         record = {"text": text, "source": source, "parser": self.parser,
-                  "parse": result.to_dict()}
+                  "avoid": list(self.avoid), "parse": result.to_dict()}
         if self.audio is not None:
             record["audio"] = str(self.audio)
         return result, record

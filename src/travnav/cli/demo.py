@@ -18,6 +18,11 @@ from travnav.cli._instruction import (
     TimeoutOption,
     WhisperDirOption,
 )
+from travnav.instruction.types import DEFAULT_AVOID
+
+
+def _names(text: str) -> tuple[str, ...]:
+    return tuple(n.strip() for n in text.split(",") if n.strip())
 
 
 def _fmt(v: object, unit: str = "") -> str:
@@ -59,7 +64,8 @@ def _run_one(path: Path, out: Path | None, instruction: str | None, noise_text: 
 
         recorder = SimRecorder(record)
     try:
-        outcome = run_both(sc, parse, lambda: sim_detector(sc, noise), max_steps=max_steps,
+        outcome = run_both(sc, parse, lambda: sim_detector(sc, noise, masks=use_masks),
+                           max_steps=max_steps,
                            segmentation_options=SegmentationOptions(use_masks=use_masks),
                            on_step=on_step, recorder=recorder)
     except BaseException:
@@ -134,8 +140,12 @@ NoiseOption = Annotated[str, typer.Option(
     "--detector-noise", help="e.g. jitter=2,miss=0.1,split=0.5,fp=0.05,seed=3")]
 MaxStepsOption = Annotated[int | None, typer.Option("--max-steps", min=1)]
 BoxesOption = Annotated[bool, typer.Option(
-    "--boxes", help="the paper's rule: segment by boxes only, ignoring the detector's masks "
-                    "(less safe: an unmentioned object before a traversable one is cleared)")]
+    "--boxes", help="boxes only, as Grounding DINO gives them (the simulated detector's masks "
+                    "are dropped); less safe: an unmentioned object before a traversable one "
+                    "can be cleared, see the README")]
+_DEFAULT_AVOID = ",".join(DEFAULT_AVOID)
+AvoidOption = Annotated[str, typer.Option(
+    "--avoid", help="comma-separated objects to always look for and avoid ('' for none)")]
 DetectorOption = Annotated[str, typer.Option(
     "--detector", help="detector backend (the simulator's own: sim)")]
 RecordOption = Annotated[Path | None, typer.Option(
@@ -151,6 +161,7 @@ def demo(
     detector_noise: NoiseOption = "",
     max_steps: MaxStepsOption = None,
     boxes: BoxesOption = False,
+    avoid: AvoidOption = _DEFAULT_AVOID,
     instruction: Annotated[str | None, typer.Option(
         "--instruction", help="override the scenario's instruction")] = None,
     audio: AudioOption = None,
@@ -175,7 +186,8 @@ def demo(
     if record is not None and all_:
         typer.echo("error: --record writes one scenario's run; drop --all", err=True)
         raise typer.Exit(1)
-    source = InstructionSource(parser, model, base_url, timeout, audio, model_dir)
+    source = InstructionSource(parser, model, base_url, timeout, audio, model_dir,
+                               avoid=_names(avoid))
     _go(paths, out, instruction, detector_noise, max_steps, not boxes, nested=all_,
         source=source, detector=detector, record=record)
 
@@ -189,6 +201,7 @@ def run(
     detector_noise: NoiseOption = "",
     max_steps: MaxStepsOption = None,
     boxes: BoxesOption = False,
+    avoid: AvoidOption = _DEFAULT_AVOID,
     audio: AudioOption = None,
     parser: ParserOption = "rules",
     model: ModelOption = None,
@@ -199,6 +212,7 @@ def run(
     record: RecordOption = None,
 ) -> None:
     """Run a scenario file twice: baseline and action-aware."""
-    source = InstructionSource(parser, model, base_url, timeout, audio, model_dir)
+    source = InstructionSource(parser, model, base_url, timeout, audio, model_dir,
+                               avoid=_names(avoid))
     _go([file], out, instruction, detector_noise, max_steps, not boxes, nested=False,
         source=source, detector=detector, record=record)

@@ -43,6 +43,26 @@ class ParseResult:
         return {"text": self.text, "landmarks": [lm.to_dict() for lm in self.landmarks],
                 "goal": self.goal}
 
+    def with_avoid(self, names: tuple[str, ...] | list[str]) -> ParseResult:
+        """This parse plus an untraversable landmark for each of ``names`` it does not name
+        already (cue ``"always avoid"``): objects a user wants the detector to look for and
+        keep out of every traversable region, mentioned or not. A landmark the instruction
+        names keeps the instruction's attribute."""
+        from travnav.names import normalise
+
+        have = {normalise(lm.name) for lm in self.landmarks}
+        extra = []
+        for name in names:
+            key = normalise(name)
+            if key and key not in have:
+                have.add(key)
+                extra.append(Landmark(key, False, cue="always avoid"))
+        return ParseResult(self.text, (*self.landmarks, *extra), self.goal)
+
+
+#: Objects a hospital or lab robot should always look for and avoid (``--avoid``'s default).
+DEFAULT_AVOID: tuple[str, ...] = ("person", "chair")
+
 
 @runtime_checkable
 class InstructionParser(Protocol):

@@ -31,12 +31,16 @@ def phrase_matches(prompt: str, name: str) -> bool:
 
 @dataclass(frozen=True)
 class DetectorNoise:
-    """Seeded noise. Zero (a perfect detector) by default.
+    """Seeded noise. Zero (a perfect detector, every true detection scoring 0.9) by default;
+    ``score=0.6,score_std=0.1`` spreads scores as Grounding DINO's are around its 0.35 box
+    threshold.
 
     jitter: std of box centre/size noise in pixels; miss: probability a true detection is
     dropped; split: probability a wide object (wider than ``split_min_frac`` of the image) comes
     back as two boxes; fp: probability per prompt of a false positive on a nearby visible
-    object; seed: the random seed.
+    object; score / score_std: mean and spread of a true detection's score (a draw below
+    ``threshold`` is not returned, as a real detector drops it); false positives score just
+    above the threshold; seed: the random seed.
     """
 
     jitter: float = 0.0
@@ -44,14 +48,20 @@ class DetectorNoise:
     split: float = 0.0
     split_min_frac: float = 0.25
     fp: float = 0.0
+    score: float = 0.9
+    score_std: float = 0.0
+    threshold: float = 0.35
     seed: int = 0
 
     def __post_init__(self) -> None:
-        for name in ("miss", "split", "fp"):
+        for name in ("miss", "split", "fp", "score", "threshold"):
             v = getattr(self, name)
             if not 0.0 <= v <= 1.0:
                 raise InputError(f"detector noise {name!r} must be a probability in [0, 1], "
                                  f"got {v}")
+        if not (math.isfinite(self.score_std) and self.score_std >= 0):
+            raise InputError(f"detector noise 'score_std' must be a finite number >= 0, got "
+                             f"{self.score_std}")
         jitter_ok = math.isfinite(self.jitter) and self.jitter >= 0
         if not jitter_ok or not 0 < self.split_min_frac <= 1:
             raise InputError(f"detector noise: jitter must be a finite number >= 0 and "
@@ -93,11 +103,15 @@ class CatalogueEntry:
 
 
 class SimDetector:
-    """Detector over rendered object-id images. ``catalogue[i]`` describes object id ``i``."""
+    """Detector over rendered object-id images. ``catalogue[i]`` describes object id ``i``.
+
+    Like Grounding DINO it returns boxes only; ``masks=True`` adds each object's pixel mask
+    (what a promptable segmenter such as SAM would add)."""
 
     def __init__(self, catalogue: Sequence[CatalogueEntry], noise: DetectorNoise | None = None,
-                 min_pixels: int = 12) -> None:
+                 min_pixels: int = 12, masks: bool = False) -> None:
         self.catalogue = list(catalogue)
+        self.masks = bool(masks)
         self.noise = noise or DetectorNoise()
         self.min_pixels = int(min_pixels)
         self._rng = np.random.default_rng(self.noise.seed)
@@ -138,14 +152,26 @@ class SimDetector:
                     parts = [m for m in (left, right) if m.sum() >= self.min_pixels]
                 else:
                     parts = [mask]
-                dets.extend(self._box(prompt, m, 0.9, k) for m in parts)
+                for m in parts:
+                    score = self._score()
+                    if score is not None:
+                        dets.append(self._box(prompt, m, score, k))
             if nz.fp and self._rng.random() < nz.fp:
                 others = [i for i in visible if i not in matched]
                 if others:
+                    fp_score = nz.threshold if nz.score_std == 0 else max(
+                        nz.threshold, min(0.99, float(self._rng.normal(nz.threshold + 0.05,
+                                                                       0.05))))
                     dets.append(self._box(prompt, visible[self._nearest(others, matched, visible)],
-                                          0.35, k))
+                                          fp_score, k))
             out.extend(dets)
         return out
+
+    def _score(self) -> float | None:
+        """A true detection's score, or None when it falls below the box threshold."""
+        nz = self.noise
+        s = nz.score if nz.score_std == 0 else float(self._rng.normal(nz.score, nz.score_std))
+        return None if s < nz.threshold else min(s, 0.99)
 
     @staticmethod
     def _centre(mask: np.ndarray) -> np.ndarray:
@@ -175,7 +201,7 @@ class SimDetector:
             h = max(1.0, h + self._rng.normal(0, j))
             mask = _shift(mask, int(round(dx)), int(round(dy)))  # the mask moves with the box
         return Detection(label=label, cx=float(cx), cy=float(cy), w=float(w), h=float(h),
-                         score=score, mask=mask, prompt_index=index)
+                         score=score, mask=mask if self.masks else None, prompt_index=index)
 
 
 def _shift(mask: np.ndarray, dx: int, dy: int) -> np.ndarray:

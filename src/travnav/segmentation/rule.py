@@ -67,13 +67,16 @@ class SegmentationOptions:
     region's nearest dense depth cluster stay traversable (see
     :func:`travnav.segmentation.depth_gate.depth_gate`), so a wall seen through or beside a
     loose box is not cleared. ``depth_gate_min_points`` / ``depth_gate_min_fraction``: how
-    dense (absolute / as a fraction of the region's points) a cluster must be.
+    dense (absolute / as a fraction of the region's points) a cluster must be;
+    ``depth_gate_min_coverage`` what fraction of the region's width the surface must span
+    (a chair in front of a curtain spans less of the curtain's box, and is gated).
     """
 
     use_masks: bool = False
     depth_gate_m: float | None = None
     depth_gate_min_points: int = 3
     depth_gate_min_fraction: float = 0.1
+    depth_gate_min_coverage: float = 0.5
     avoid_margin_px: float = 2.0
     trust_margin_px: float = 4.0
     min_traversable_score: float = 0.5
@@ -110,10 +113,10 @@ class SegmentationOptions:
         if isinstance(n, bool) or not isinstance(n, int) or n < 1:
             raise InputError(f"SegmentationOptions.depth_gate_min_points must be an integer "
                              f">= 1, got {n!r}")
-        f = self.depth_gate_min_fraction
-        if isinstance(f, bool) or not isinstance(f, (int, float)) or not 0 <= f <= 1:
-            raise InputError(f"SegmentationOptions.depth_gate_min_fraction must be in [0, 1], "
-                             f"got {f!r}")
+        for name in ("depth_gate_min_fraction", "depth_gate_min_coverage"):
+            f = getattr(self, name)
+            if isinstance(f, bool) or not isinstance(f, (int, float)) or not 0 <= f <= 1:
+                raise InputError(f"SegmentationOptions.{name} must be in [0, 1], got {f!r}")
 
 
 @dataclass(frozen=True)
@@ -312,6 +315,16 @@ def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool] | S
     return regions, order
 
 
+def _region_widths(r: _Regions) -> np.ndarray:
+    """Width in pixels of each region: its box, or its mask's column extent."""
+    widths = (r.x1 - r.x0).astype(np.float64)
+    for d in np.flatnonzero(r.is_mask):
+        pix = r.mask_pix[r.mask_off[d]:r.mask_off[d + 1]]
+        cols = pix % r.width
+        widths[d] = float(cols.max() - cols.min() + 1) if cols.size else 0.0
+    return widths
+
+
 def _check_projection(projection: Projection) -> None:
     if not isinstance(projection, Projection):
         raise InputError(f"projection must be a travnav.geometry.Projection, got "
@@ -359,7 +372,8 @@ def segment(projection: Projection, detections: Sequence[Detection],
     if opts.depth_gate_m is not None and trav.any():
         gated, gate_depths = depth_gate(trav, decided, projection.depth, opts.depth_gate_m,
                                         opts.depth_gate_min_points,
-                                        opts.depth_gate_min_fraction)
+                                        opts.depth_gate_min_fraction, projection.u,
+                                        _region_widths(regions), opts.depth_gate_min_coverage)
         trav &= ~gated
         untrav |= gated
     n_trav = int(np.count_nonzero(trav))

@@ -99,10 +99,13 @@ def parse_instruction_text(text: str, backend: str = "rules") -> ParseResult:
     return parse_instruction(text, backend=backend)
 
 
-def sim_detector(sc: Scenario, noise: DetectorNoise | None = None) -> Detector:
-    """The simulated detector for ``sc``'s objects, through the detector factory."""
+def sim_detector(sc: Scenario, noise: DetectorNoise | None = None,
+                 masks: bool = True) -> Detector:
+    """The simulated detector for ``sc``'s objects, through the detector factory, with pixel
+    masks (what a promptable segmenter adds) unless ``masks=False`` (boxes only, as Grounding
+    DINO gives them)."""
     catalogue = [CatalogueEntry(o.name, o.aliases) for o in sc.objects]
-    return get_detector("sim", catalogue=catalogue, noise=noise)
+    return get_detector("sim", catalogue=catalogue, noise=noise, masks=masks)
 
 
 class Recorder(Protocol):
@@ -228,9 +231,10 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
 
     ``detector``: a fresh detector per run (the simulated one keeps a seeded noise stream).
     ``segmentation_options`` default: the safe rule on the detector's pixel masks where it
-    gives them (the simulated detector does). The box rule (``SegmentationOptions()``) clears
-    an unmentioned object standing in front of a traversable one, because its points fall
-    inside the traversable box; masks do not (tests/test_scenarios_run.py shows both).
+    gives them. Boxes only (``SegmentationOptions()``) clear an unmentioned object standing in
+    front of a traversable one, because its points fall inside the traversable box: with
+    detector noise they do so even with the always-avoid prompts and the depth gate
+    (``benchmarks/noise_sweep.py``); tests/test_scenarios_run.py shows the cases.
     ``recorder`` receives every step's sensor messages and the detections used.
     """
     if segmentation_options is None:
