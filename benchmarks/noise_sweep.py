@@ -1,14 +1,15 @@
 """Detector noise over the shipped scenarios: how often the action-aware run reaches the goal,
 and at what safety cost, for each noise spec (the README's noise figures).
 
-    python benchmarks/noise_sweep.py [--seeds 3] [--steps 60] [--masks] [--avoid person,chair]
+    python benchmarks/noise_sweep.py [--seeds 3] [--steps 60] [--boxes] [--avoid person,chair]
                                      [--depth-gate M] [SPEC ...]
 
 Default specs: ``none`` (scores spread as Grounding DINO's, no geometric noise),
 ``jitter=2,miss=0.2,split=0.5`` and the same with ``fp=0.1``. Each run is one scenario x one
-seed, action-aware, with the default segmentation (boxes + the safety rules) unless
-``--masks`` (the simulated detector's pixel masks), ``--avoid`` (always-avoid prompts added to
-every parse) or ``--depth-gate`` (the span-checked depth gate, metres) say otherwise.
+seed, action-aware, with the simulation's default segmentation (the detector's pixel masks +
+the safety rules) unless ``--boxes`` (boxes only, as Grounding DINO gives them), ``--avoid``
+(always-avoid prompts added to every parse) or ``--depth-gate`` (the span-checked depth gate,
+metres) say otherwise.
 """
 
 from __future__ import annotations
@@ -31,12 +32,12 @@ def main() -> None:
     ap.add_argument("specs", nargs="*", default=list(DEFAULT_SPECS))
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--steps", type=int, default=60)
-    ap.add_argument("--masks", action="store_true")
+    ap.add_argument("--boxes", action="store_true")
     ap.add_argument("--avoid", default="")
     ap.add_argument("--depth-gate", type=float, default=None)
     args = ap.parse_args()
     avoid = tuple(n.strip() for n in args.avoid.split(",") if n.strip())
-    seg = SegmentationOptions(use_masks=args.masks, depth_gate_m=args.depth_gate)
+    seg = SegmentationOptions(use_masks=not args.boxes, depth_gate_m=args.depth_gate)
     scenarios = [load_scenario(scenario_path(n)) for n in list_scenarios()]
     rows = []
     with Progress() as progress:
@@ -51,7 +52,7 @@ def main() -> None:
                 for seed in range(args.seeds):
                     run = run_scenario(sc, "action_aware", parse,
                                        detector=sim_detector(sc, replace(base, seed=seed),
-                                                             masks=args.masks),
+                                                             masks=not args.boxes),
                                        max_steps=args.steps, segmentation_options=seg)
                     reached += run.reached_goal
                     collided += run.collisions > 0
@@ -69,7 +70,7 @@ def main() -> None:
             rows.append((spec, f"{reached}/{n}", collided, f"{cleared} in {cleared_runs} runs",
                          fails + (f"; unsafe runs: {unsafe}" if unsafe else "")))
     print(f"{len(scenarios)} scenarios x seeds 0-{args.seeds - 1}, {args.steps} steps, "
-          f"action-aware, {'masks' if args.masks else 'boxes'} + safety rules, avoid "
+          f"action-aware, {'boxes' if args.boxes else 'masks'} + safety rules, avoid "
           f"{list(avoid)}, depth gate {args.depth_gate}")
     print(f"{'noise':40s}{'goal':>8s}{'runs w/ collision':>19s}  {'solid cells cleared':22s}"
           f"  failures")
