@@ -6,6 +6,14 @@ settings, and knows no frame source: the simulator, a bag and a live ROS node al
 ``get_detector`` / ``get_parser``). The detections of a frame are applied to the scan taken
 with that frame's image, never to another scan; the safety rules live in
 :class:`~travnav.segmentation.SegmentationOptions`.
+
+With a slow detector (``async_detection=True``, or an
+:class:`~travnav.perception.runner.AsyncDetector` as the detector) a frame's image goes to a
+worker thread and its scan updates the costmap at once as *pending* (unjudged) evidence: every
+layer but the action-aware one takes it, so obstacles are marked at the scan rate while cells
+a judged frame cleared stay cleared. When the frame's detections come back they are applied to
+that frame's own buffered points, in stamp order, by the action-aware layer alone
+(docs/async_detection.md has the design and the safety argument).
 """
 
 from __future__ import annotations
@@ -13,15 +21,19 @@ from __future__ import annotations
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
+from types import TracebackType
+from typing import Literal
 
 import numpy as np
 
 from travnav.costmap import LayeredCostmap, UpdateStats
+from travnav.costmap.layers import ActionAwareLayer
 from travnav.errors import InputError
 from travnav.frames import Frame
 from travnav.geometry import Projection, apply_transform, project
 from travnav.instruction.types import InstructionParser, ParseResult
 from travnav.perception.phrases import match_phrase
+from travnav.perception.runner import AsyncDetector, DetectionResult, RunnerStats
 from travnav.perception.types import Detection, Detector
 from travnav.planning import NoPath, Path, PlannerConfig, plan
 from travnav.segmentation import SegmentationOptions, segment
@@ -30,10 +42,23 @@ from travnav.segmentation import SegmentationOptions, segment
 INSTRUCTION_LAYERS: tuple[str, ...] = ("action_aware_layer",)
 
 
+#: How a frame's points reached the costmap: judged by its detections at once (``sync``),
+#: as unjudged evidence while its detection runs (``pending``), or judged when its detections
+#: came back (``late``).
+DetectionMode = Literal["sync", "pending", "late"]
+
+
 @dataclass(frozen=True)
 class FrameResult:
     """What one frame did: its detections, the per-point projection and traversability (of
-    the frame's points, LiDAR frame), the points in the world frame and the costmap update."""
+    the frame's points, LiDAR frame), the points in the world frame and the costmap update.
+
+    ``mode`` says how (:data:`DetectionMode`); ``detections_stamp_ns`` is the stamp of the
+    frame whose detections were applied to these points (always this frame's; None while
+    pending, when ``detections`` is empty, ``traversable`` all False and every hit counts as
+    untraversable). ``late`` holds the results of earlier frames whose detections came back
+    and were applied during this call, in stamp order.
+    """
 
     stamp_ns: int
     detections: list[Detection]
@@ -44,6 +69,32 @@ class FrameResult:
     hit: np.ndarray
     stats: UpdateStats
     timings_ms: dict[str, float] = field(default_factory=dict)
+    mode: DetectionMode = "sync"
+    detections_stamp_ns: int | None = None
+    late: tuple[FrameResult, ...] = ()
+
+
+@dataclass(frozen=True)
+class AsyncStats:
+    """Asynchronous detection so far: the runner's counters, the judgements ``applied`` to
+    their frames, the results ``discarded`` (their frame was evicted from the buffer, the
+    instruction changed meanwhile, or a newer frame was judged first) and the frames
+    ``buffered`` waiting for their detections."""
+
+    runner: RunnerStats
+    applied: int
+    discarded: int
+    buffered: int
+
+
+@dataclass(frozen=True)
+class _Buffered:
+    """A submitted frame, kept until its detections come back (or it is dropped)."""
+
+    frame: Frame
+    projection: Projection
+    points_world: np.ndarray
+    generation: int
 
 
 class Navigator:
@@ -52,29 +103,53 @@ class Navigator:
     ``detector`` may be None when every frame carries recorded detections (a bag).
     ``parser`` turns text into a parse for :meth:`instruct`; ``parse`` is the initial one.
     ``segmentation`` defaults to the safe rule (``SegmentationOptions()``).
+    ``async_detection=True`` runs ``detector`` on a worker thread (an
+    :class:`~travnav.perception.runner.AsyncDetector` the navigator owns and :meth:`close`
+    closes); passing an AsyncDetector as ``detector`` does the same with its settings, and the
+    caller closes it. Call :meth:`process` from one thread.
     """
 
-    def __init__(self, costmap: LayeredCostmap, detector: Detector | None = None, *,
+    def __init__(self, costmap: LayeredCostmap,
+                 detector: Detector | AsyncDetector | None = None, *,
                  parser: InstructionParser | None = None, parse: ParseResult | None = None,
                  segmentation: SegmentationOptions | None = None,
-                 planner: PlannerConfig | None = None) -> None:
+                 planner: PlannerConfig | None = None, async_detection: bool = False) -> None:
         if not isinstance(costmap, LayeredCostmap):
             raise InputError(f"Navigator: costmap must be a LayeredCostmap, got "
                              f"{type(costmap).__name__}")
-        if detector is not None and not isinstance(detector, Detector):
+        if detector is not None and not isinstance(detector, (Detector, AsyncDetector)):
             raise InputError(f"Navigator: detector must have a detect(image, prompts) method, "
                              f"got {type(detector).__name__}")
+        if async_detection and detector is None:
+            raise InputError("Navigator: async_detection=True needs a detector")
         if segmentation is not None and not isinstance(segmentation, SegmentationOptions):
             raise InputError(f"Navigator: segmentation must be SegmentationOptions, got "
                              f"{type(segmentation).__name__}")
         self.costmap = costmap
-        self.detector = detector
+        self.detector: Detector | None = (detector.detector if isinstance(detector, AsyncDetector)
+                                          else detector)
         self.parser = parser
         self.segmentation = segmentation or SegmentationOptions()
         self.planner = planner or PlannerConfig()
         self._parse = ParseResult("")
+        self._runner: AsyncDetector | None = None
+        self._owns_runner = False
+        self._buffer: dict[int, _Buffered] = {}
+        self._generation = 0
+        self._last_judged_ns: int | None = None
+        self._applied = 0
+        self._discarded = 0
+        # Unjudged scans go to every layer but the action-aware ones; judgements to those only.
+        aware = tuple(la.name for la in costmap.layers if isinstance(la, ActionAwareLayer))
+        self._judged_layers = aware
+        self._pending_layers = tuple(la.name for la in costmap.layers if la.name not in aware)
         if parse is not None:
             self.set_parse(parse)
+        if isinstance(detector, AsyncDetector):
+            self._runner = detector
+        elif async_detection and detector is not None:
+            self._runner = AsyncDetector(detector)
+            self._owns_runner = True
 
     # -- the instruction ------------------------------------------------------------------
     @property
@@ -99,6 +174,12 @@ class Navigator:
                              f"{type(parse).__name__}")
         had = bool(self._parse.landmarks) or bool(self._parse.text)
         self._parse = parse
+        # Detections still running were asked with the old prompts: never apply them.
+        self._generation += 1
+        self._buffer.clear()
+        self._last_judged_ns = None
+        if self._runner is not None:
+            self._runner.cancel_pending()
         if had:
             self.costmap.reset(INSTRUCTION_LAYERS)
 
@@ -141,10 +222,34 @@ class Navigator:
         return [d if d.prompt_index is not None
                 else replace(d, prompt_index=match_phrase(d.label, prompts)) for d in dets]
 
+    @property
+    def async_detection(self) -> bool:
+        """True when detections run on a worker thread."""
+        return self._runner is not None
+
+    @property
+    def async_stats(self) -> AsyncStats | None:
+        """Counters of asynchronous detection (None when detection is synchronous)."""
+        if self._runner is None:
+            return None
+        return AsyncStats(self._runner.stats, self._applied, self._discarded, len(self._buffer))
+
     def process(self, frame: Frame) -> FrameResult:
-        """Fold one frame into the costmap."""
+        """Fold one frame into the costmap.
+
+        Synchronous detection: detect, segment and update at once (``mode="sync"``).
+        Asynchronous: first apply the detections that came back to their own frames' points
+        (returned in ``late``), then submit this frame's image and fold its scan in as pending
+        evidence (``mode="pending"``). A frame with recorded detections, or any frame before
+        an instruction, has nothing to wait for and is processed synchronously.
+        """
         if not isinstance(frame, Frame):
             raise InputError(f"Navigator.process: expected a Frame, got {type(frame).__name__}")
+        if self._runner is None:
+            return self._process_sync(frame)
+        return self._process_async(frame, self._runner)
+
+    def _process_sync(self, frame: Frame) -> FrameResult:
         t0 = time.perf_counter()
         dets = self._detect(frame)
         t1 = time.perf_counter()
@@ -157,11 +262,113 @@ class Navigator:
         pts_w = apply_transform(frame.T_world_lidar, pts)
         stats = self.costmap.update(frame.T_world_lidar[:3, 3], pts_w, trav, hit=hits)
         t3 = time.perf_counter()
+        self._last_judged_ns = int(frame.stamp_ns)
         return FrameResult(stamp_ns=int(frame.stamp_ns), detections=dets, projection=proj,
                            traversable=trav, untraversable=untrav, points_world=pts_w,
                            hit=hits, stats=stats,
                            timings_ms={"detect": (t1 - t0) * 1e3, "segment": (t2 - t1) * 1e3,
-                                       "costmap": (t3 - t2) * 1e3})
+                                       "costmap": (t3 - t2) * 1e3},
+                           mode="sync", detections_stamp_ns=int(frame.stamp_ns))
+
+    def _process_async(self, frame: Frame, runner: AsyncDetector) -> FrameResult:
+        late = self._fold_ready(runner)
+        prompts = self.prompts
+        if frame.detections is not None or not prompts:
+            return replace(self._process_sync(frame), late=tuple(late))
+        t0 = time.perf_counter()
+        seq = runner.submit(int(frame.stamp_ns), frame.image, prompts)
+        t1 = time.perf_counter()
+        pts, hits = frame.points, frame.hit
+        proj = project(pts, frame.camera, frame.T_cam_lidar)
+        pts_w = apply_transform(frame.T_world_lidar, pts)
+        self._buffer[seq] = _Buffered(frame, proj, pts_w, self._generation)
+        # Every job ends in one result, which releases its entry; this bound is a backstop.
+        while len(self._buffer) > runner.max_pending + 2:
+            del self._buffer[next(iter(self._buffer))]
+        t2 = time.perf_counter()
+        # Unjudged: every hit may be an obstacle, but the action-aware layer does not see it,
+        # so it neither clears nor un-clears (a cell a judged frame cleared stays cleared).
+        unjudged = np.zeros(pts.shape[0], dtype=bool)
+        stats = self.costmap.update(frame.T_world_lidar[:3, 3], pts_w, unjudged, hit=hits,
+                                    observed_by=self._pending_layers)
+        t3 = time.perf_counter()
+        late += self._fold_ready(runner)
+        return FrameResult(stamp_ns=int(frame.stamp_ns), detections=[], projection=proj,
+                           traversable=unjudged, untraversable=hits.copy(), points_world=pts_w,
+                           hit=hits, stats=stats,
+                           timings_ms={"detect": (t1 - t0) * 1e3, "segment": (t2 - t1) * 1e3,
+                                       "costmap": (t3 - t2) * 1e3},
+                           mode="pending", detections_stamp_ns=None, late=tuple(late))
+
+    def _fold_ready(self, runner: AsyncDetector) -> list[FrameResult]:
+        """Apply every detection result that came back to its own frame, in stamp order."""
+        out: list[FrameResult] = []
+        for res in sorted(runner.poll(), key=lambda r: r.seq):
+            entry = self._buffer.pop(res.seq, None)
+            if not res.ok:  # dropped, failed or timed out: the frame stays unjudged
+                continue
+            if (entry is None or entry.generation != self._generation
+                    or res.stamp_ns != entry.frame.stamp_ns
+                    or res.prompts != tuple(self.prompts)
+                    or (self._last_judged_ns is not None
+                        and res.stamp_ns < self._last_judged_ns)):
+                self._discarded += 1
+                continue
+            out.append(self._apply_late(entry, res))
+        return out
+
+    def _apply_late(self, entry: _Buffered, res: DetectionResult) -> FrameResult:
+        """Segment a buffered frame's points with its own detections and hand the judgement
+        to the action-aware layer alone: the obstacle layer took this scan when it was
+        pending, and replaying an old scan's beams would erase newer marks."""
+        t0 = time.perf_counter()
+        frame = entry.frame
+        hits = frame.hit
+        dets = self._indexed(res.detections)
+        seg = segment(entry.projection, dets, self.traversable_by_prompt, self.segmentation)
+        trav = np.asarray(seg.traversable, dtype=bool) & hits
+        untrav = np.asarray(seg.untraversable, dtype=bool) & hits
+        t1 = time.perf_counter()
+        stats = self.costmap.update(frame.T_world_lidar[:3, 3], entry.points_world, trav,
+                                    hit=hits, observed_by=self._judged_layers)
+        t2 = time.perf_counter()
+        self._last_judged_ns = int(frame.stamp_ns)
+        self._applied += 1
+        return FrameResult(stamp_ns=int(frame.stamp_ns), detections=dets,
+                           projection=entry.projection, traversable=trav, untraversable=untrav,
+                           points_world=entry.points_world, hit=hits, stats=stats,
+                           timings_ms={"detect": res.run_s * 1e3,
+                                       "latency": res.latency_s * 1e3,
+                                       "segment": (t1 - t0) * 1e3, "costmap": (t2 - t1) * 1e3},
+                           mode="late", detections_stamp_ns=int(frame.stamp_ns))
+
+    def drain(self, timeout_s: float = 5.0) -> list[FrameResult]:
+        """Wait up to ``timeout_s`` for the detections in flight and apply them (end of a bag,
+        tests); returns the late results. A no-op with synchronous detection."""
+        if self._runner is None:
+            return []
+        self._runner.wait(timeout_s)
+        return self._fold_ready(self._runner)
+
+    def close(self, timeout_s: float = 5.0) -> None:
+        """Stop the detector worker the navigator owns (one passed in is the caller's to
+        close) and forget the frames still waiting for detections."""
+        if self._runner is not None and self._owns_runner:
+            self._runner.close(timeout_s)
+        self._buffer.clear()
+
+    def __enter__(self) -> Navigator:
+        return self
+
+    def __del__(self) -> None:
+        # A forgotten navigator must not leave its worker thread polling forever.
+        runner = getattr(self, "_runner", None)
+        if runner is not None and getattr(self, "_owns_runner", False):
+            runner.close(0.0)
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self.close()
 
     def plan(self, start_xy: tuple[float, float], goal_xy: tuple[float, float]) -> Path | NoPath:
         """A* on the current (inflated) master costmap."""

@@ -19,7 +19,7 @@ millions.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
 from typing import TypeVar
 
@@ -215,15 +215,26 @@ class LayeredCostmap:
         return layer.cleared
 
     def update(self, sensor_origin: np.ndarray, points: np.ndarray, traversable: np.ndarray,
-               hit: np.ndarray | None = None) -> UpdateStats:
+               hit: np.ndarray | None = None, *,
+               observed_by: Collection[str] | None = None) -> UpdateStats:
         """Fold one segmented sensor frame (map-frame points) into the costmap.
 
         ``points`` (N, 3) in metres in the map frame; ``traversable`` (N,) from segmentation;
         ``hit`` (N,) False for beams that returned nothing (used for clearing only; default all
         True). Non-finite points are dropped and counted; points outside
         [min_obstacle_height, max_obstacle_height] are dropped as in nav2's observation buffer.
+        ``observed_by`` (default: every layer) names the layers that take in this evidence, as
+        nav2 gives each layer its own observation sources; the others keep their state and only
+        rewrite their costs in the window (asynchronous detection sends an unjudged scan to all
+        but the action-aware layer, and its later judgement to the action-aware layer only).
         """
         t0 = time.perf_counter()
+        if observed_by is not None:
+            names = {layer.name for layer in self.layers}
+            unknown = sorted(set(observed_by) - names)
+            if unknown:
+                raise InputError(f"costmap update: observed_by names no layer: {unknown} "
+                                 f"(layers: {sorted(names)})")
         origin = np.asarray(sensor_origin, dtype=np.float64).reshape(-1)
         if origin.shape != (3,) or not np.isfinite(origin).all():
             raise InputError(f"costmap update: sensor_origin must be 3 finite numbers (x, y, z), "
@@ -251,21 +262,25 @@ class LayeredCostmap:
             trav = np.zeros(pts.shape[0], dtype=np.bool_)
         pts = np.ascontiguousarray(pts)
         obs = Observation(origin=origin, points=pts, traversable=trav, hit=hits)
-        bounds = self._update(obs)
+        bounds = self._update(obs, observed_by)
+        ol, al = self.obstacle_layer, self.action_aware_layer
         stats = UpdateStats(
             n_points=n, n_nonfinite=int(n - finite.sum()),
             n_height_filtered=int(finite.sum() - keep.sum()), n_traversable=int(trav.sum()),
-            n_marked=0 if (ol := self.obstacle_layer) is None else ol.last_marked,
-            n_cleared=0 if (al := self.action_aware_layer) is None or not al.enabled
-            else al.last_cleared,
+            n_marked=0 if ol is None or (observed_by is not None and ol.name not in observed_by)
+            else ol.last_marked,
+            n_cleared=0 if al is None or not al.enabled
+            or (observed_by is not None and al.name not in observed_by) else al.last_cleared,
             bounds=bounds, time_ms=(time.perf_counter() - t0) * 1e3)
         self.last_stats = stats
         return stats
 
-    def _update(self, obs: Observation | None) -> Bounds:
+    def _update(self, obs: Observation | None,
+                observed_by: Collection[str] | None = None) -> Bounds:
         bounds = Bounds.empty()
         for layer in self.layers:
-            bounds = layer.update_bounds(obs, bounds)
+            seen = obs if observed_by is None or layer.name in observed_by else None
+            bounds = layer.update_bounds(seen, bounds)
         m = self._master
         bounds = bounds.clipped(m.size_x, m.size_y)
         if bounds.is_empty:
