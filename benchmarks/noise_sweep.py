@@ -2,7 +2,8 @@
 and at what safety cost, for each noise spec (the README's noise figures).
 
     python benchmarks/noise_sweep.py [--seeds 3] [--steps 60] [--boxes] [--avoid person,chair]
-                                     [--depth-gate M] [SPEC ...]
+                                     [--depth-gate M] [--trust-margin PX] [--min-score S]
+                                     [SPEC ...]
 
 Default specs: ``none`` (scores spread as Grounding DINO's, no geometric noise),
 ``jitter=2,miss=0.2,split=0.5`` and the same with ``fp=0.1``. Each run is one scenario x one
@@ -35,9 +36,15 @@ def main() -> None:
     ap.add_argument("--boxes", action="store_true")
     ap.add_argument("--avoid", default="")
     ap.add_argument("--depth-gate", type=float, default=None)
+    ap.add_argument("--trust-margin", type=float, default=None,
+                    help="px a traversable region shrinks (default: the segmentation default)")
+    ap.add_argument("--min-score", type=float, default=None,
+                    help="score a traversable detection needs to clear (default likewise)")
     args = ap.parse_args()
     avoid = tuple(n.strip() for n in args.avoid.split(",") if n.strip())
-    seg = SegmentationOptions(use_masks=not args.boxes, depth_gate_m=args.depth_gate)
+    safety = {k: v for k, v in (("trust_margin_px", args.trust_margin),
+                                ("min_traversable_score", args.min_score)) if v is not None}
+    seg = SegmentationOptions(use_masks=not args.boxes, depth_gate_m=args.depth_gate, **safety)
     scenarios = [load_scenario(scenario_path(n)) for n in list_scenarios()]
     rows = []
     with Progress() as progress:
@@ -71,7 +78,8 @@ def main() -> None:
                          fails + (f"; unsafe runs: {unsafe}" if unsafe else "")))
     print(f"{len(scenarios)} scenarios x seeds 0-{args.seeds - 1}, {args.steps} steps, "
           f"action-aware, {'boxes' if args.boxes else 'masks'} + safety rules, avoid "
-          f"{list(avoid)}, depth gate {args.depth_gate}")
+          f"{list(avoid)}, depth gate {args.depth_gate}, trust margin {seg.trust_margin_px} px, "
+          f"min score {seg.min_traversable_score}")
     print(f"{'noise':40s}{'goal':>8s}{'runs w/ collision':>19s}  {'solid cells cleared':22s}"
           f"  failures")
     for spec, goal, coll, cells, fails in rows:

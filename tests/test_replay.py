@@ -129,5 +129,8 @@ def test_demo_takes_the_parser_and_instruction_options(tmp_path):
     assert rep["runs"]["action_aware"]["path_found"] is False
     res = CliRunner().invoke(app, ["demo", "lab_curtain_1", "--parser", "nope"])
     assert res.exit_code == 1 and "nope" in res.output
-    res = CliRunner().invoke(app, ["demo", "lab_curtain_1", "--detector", "grounding-dino"])
-    assert res.exit_code == 1 and "not part of this travnav release" in res.output
+    res = CliRunner().invoke(app, ["demo", "lab_curtain_1", "--detector", "nope"])
+    assert res.exit_code == 1 and "unknown detector backend" in res.output
+    res = CliRunner().invoke(app, ["demo", "lab_curtain_1", "--detector", "owlv2",
+                                   "--detector-noise", "jitter=2"])
+    assert res.exit_code == 1 and "simulated detector only" in res.output

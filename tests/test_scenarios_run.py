@@ -160,7 +160,9 @@ def test_demo_cli_writes_the_report_and_figures(tmp_path):
                                    "--max-steps", str(STEPS)])
     assert res.exit_code == 0, res.output
     rep = json.loads((tmp_path / "report.json").read_text())
-    assert set(rep) == {"scenario", "instruction", "landmarks", "runs", "instruction_source"}
+    assert set(rep) == {"scenario", "instruction", "landmarks", "runs", "instruction_source",
+                        "detector"}
+    assert rep["detector"] == "sim"
     assert rep["scenario"] == "hospital_ward"
     src = rep["instruction_source"]  # the text and the parse that were used
     assert src["source"] == "scenario" and src["parser"] == "rules"

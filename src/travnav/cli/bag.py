@@ -13,6 +13,12 @@ from typing import Annotated
 import typer
 
 from travnav.cli._app import app
+from travnav.cli._detector import (
+    DetectorDeviceOption,
+    DetectorModelOption,
+    DetectorThresholdOption,
+    open_vocabulary_detector,
+)
 from travnav.cli._instruction import (
     AudioOption,
     BaseUrlOption,
@@ -61,7 +67,11 @@ def bag_command(
     detections_topic: Annotated[str | None, typer.Option(
         "--detections-topic", help="vision_msgs/Detection2DArray topic")] = None,
     detector: Annotated[str | None, typer.Option(
-        "--detector", help="run this detector backend instead of the bag's detections")] = None,
+        "--detector", help="run this detector backend (grounding-dino, owlv2) instead of the "
+                           "bag's detections")] = None,
+    detector_model: DetectorModelOption = None,
+    detector_device: DetectorDeviceOption = "auto",
+    detector_threshold: DetectorThresholdOption = None,
     world_frame: Annotated[str, typer.Option("--world-frame")] = "map",
     base_frame: Annotated[str, typer.Option("--base-frame")] = "base_link",
     slop: Annotated[float, typer.Option(
@@ -115,12 +125,11 @@ def bag_command(
             map_yaml=map_yaml, goal=_xy(goal, "--goal"), instruction=text)
         det = None
         if detector is not None:
-            from travnav.perception import get_detector
-
             if detector == "sim":
                 raise TravnavError("--detector sim needs the simulator's object ids, which a "
                                    "bag does not have; replay the recorded detections instead")
-            det = get_detector(detector)
+            det = open_vocabulary_detector(detector, detector_model, detector_device,
+                                           detector_threshold)
         with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                       TimeElapsedColumn(), console=console, transient=True) as progress:
             task = progress.add_task(f"replaying {bag.name}", total=None)

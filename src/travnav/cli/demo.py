@@ -9,6 +9,13 @@ from typing import Annotated
 import typer
 
 from travnav.cli._app import app
+from travnav.cli._detector import (
+    DetectorDeviceOption,
+    DetectorModelOption,
+    DetectorOption,
+    DetectorThresholdOption,
+    open_vocabulary_detector,
+)
 from travnav.cli._instruction import (
     AudioOption,
     BaseUrlOption,
@@ -19,6 +26,7 @@ from travnav.cli._instruction import (
     WhisperDirOption,
 )
 from travnav.instruction.types import DEFAULT_AVOID
+from travnav.perception.types import Detector
 
 
 def _names(text: str) -> tuple[str, ...]:
@@ -37,8 +45,7 @@ def _fmt(v: object, unit: str = "") -> str:
 
 def _run_one(path: Path, out: Path | None, instruction: str | None, noise_text: str,
              max_steps: int | None, use_masks: bool, progress, source: InstructionSource,
-             detector: str, record: Path | None) -> dict:
-    from travnav.perception import get_detector
+             detector: str, record: Path | None, real: Detector | None) -> dict:
     from travnav.perception.sim_detector import DetectorNoise
     from travnav.segmentation import SegmentationOptions
     from travnav.sim.figures import write_figures
@@ -47,8 +54,6 @@ def _run_one(path: Path, out: Path | None, instruction: str | None, noise_text: 
 
     sc = load_scenario(path)
     noise = DetectorNoise.parse(noise_text)
-    if detector != "sim":
-        get_detector(detector)  # a clear error for a backend this release lacks
     parse, record_info = source.parse(instruction if instruction is not None
                                       else sc.instruction,
                                       origin="option" if instruction is not None else "scenario")
@@ -64,8 +69,10 @@ def _run_one(path: Path, out: Path | None, instruction: str | None, noise_text: 
 
         recorder = SimRecorder(record)
     try:
-        outcome = run_both(sc, parse, lambda: sim_detector(sc, noise, masks=use_masks),
-                           max_steps=max_steps,
+        # a real detector looks at the rendered pixels; it is built once, for both runs
+        make = ((lambda: sim_detector(sc, noise, masks=use_masks)) if real is None
+                else (lambda: real))
+        outcome = run_both(sc, parse, make, max_steps=max_steps,
                            segmentation_options=SegmentationOptions(use_masks=use_masks),
                            on_step=on_step, recorder=recorder)
     except BaseException:
@@ -78,6 +85,7 @@ def _run_one(path: Path, out: Path | None, instruction: str | None, noise_text: 
         progress.update(tasks[m], completed=budget)
     report = outcome.report()
     report["instruction_source"] = record_info
+    report["detector"] = detector
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
@@ -107,7 +115,9 @@ def _table(reports: list[dict]):
 
 def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str,
         max_steps: int | None, use_masks: bool, nested: bool, source: InstructionSource,
-        detector: str = "sim", record: Path | None = None) -> None:
+        detector: str = "sim", record: Path | None = None,
+        detector_model: Path | None = None, detector_device: str = "auto",
+        detector_threshold: float | None = None) -> None:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -118,12 +128,18 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
         console = Console(width=max(console.width, 120))
     reports = []
     try:
+        real = None
+        if detector != "sim":
+            if noise.strip():
+                raise TravnavError("--detector-noise applies to the simulated detector only")
+            real = open_vocabulary_detector(detector, detector_model, detector_device,
+                                            detector_threshold)
         with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                       TimeElapsedColumn(), console=console, transient=False) as progress:
             for p in paths:
                 sub = None if out is None else (out / p.stem if nested else out)
                 reports.append(_run_one(p, sub, instruction, noise, max_steps, use_masks,
-                                        progress, source, detector, record))
+                                        progress, source, detector, record, real))
     except TravnavError as exc:
         console.print(f"[red]error:[/red] {exc}")
         raise typer.Exit(1) from None
@@ -146,8 +162,6 @@ BoxesOption = Annotated[bool, typer.Option(
 _DEFAULT_AVOID = ",".join(DEFAULT_AVOID)
 AvoidOption = Annotated[str, typer.Option(
     "--avoid", help="comma-separated objects to always look for and avoid ('' for none)")]
-DetectorOption = Annotated[str, typer.Option(
-    "--detector", help="detector backend (the simulator's own: sim)")]
 RecordOption = Annotated[Path | None, typer.Option(
     "--record", help="write the action-aware run's sensor streams (scan, image, camera_info, "
                      "tf, detections, instruction, goal) to this ROS 2 .mcap")]
@@ -172,6 +186,9 @@ def demo(
     model_dir: WhisperDirOption = None,
     detector: DetectorOption = "sim",
     record: RecordOption = None,
+    detector_model: DetectorModelOption = None,
+    detector_device: DetectorDeviceOption = "auto",
+    detector_threshold: DetectorThresholdOption = None,
 ) -> None:
     """Run a shipped scenario (default hospital_ward) twice: baseline and action-aware."""
     from travnav.errors import TravnavError
@@ -189,7 +206,8 @@ def demo(
     source = InstructionSource(parser, model, base_url, timeout, audio, model_dir,
                                avoid=_names(avoid))
     _go(paths, out, instruction, detector_noise, max_steps, not boxes, nested=all_,
-        source=source, detector=detector, record=record)
+        source=source, detector=detector, record=record, detector_model=detector_model,
+        detector_device=detector_device, detector_threshold=detector_threshold)
 
 
 @app.command()
@@ -210,9 +228,13 @@ def run(
     model_dir: WhisperDirOption = None,
     detector: DetectorOption = "sim",
     record: RecordOption = None,
+    detector_model: DetectorModelOption = None,
+    detector_device: DetectorDeviceOption = "auto",
+    detector_threshold: DetectorThresholdOption = None,
 ) -> None:
     """Run a scenario file twice: baseline and action-aware."""
     source = InstructionSource(parser, model, base_url, timeout, audio, model_dir,
                                avoid=_names(avoid))
     _go([file], out, instruction, detector_noise, max_steps, not boxes, nested=False,
-        source=source, detector=detector, record=record)
+        source=source, detector=detector, record=record, detector_model=detector_model,
+        detector_device=detector_device, detector_threshold=detector_threshold)
