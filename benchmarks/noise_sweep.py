@@ -3,6 +3,7 @@ and at what safety cost, for each noise spec (the README's noise figures).
 
     python benchmarks/noise_sweep.py [--seeds 3] [--steps 60] [--boxes] [--avoid person,chair]
                                      [--depth-gate M] [--trust-margin PX] [--min-score S]
+                                     [--min-updates K]
                                      [SPEC ...]
 
 Default specs: ``none`` (scores spread as Grounding DINO's, no geometric noise),
@@ -22,7 +23,7 @@ from rich.progress import Progress
 
 from travnav.perception.sim_detector import DetectorNoise
 from travnav.segmentation import SegmentationOptions
-from travnav.sim.loop import parse_instruction_text, run_scenario, sim_detector
+from travnav.sim.loop import costmap_config, parse_instruction_text, run_scenario, sim_detector
 from travnav.sim.scenario import list_scenarios, load_scenario, scenario_path
 
 DEFAULT_SPECS = ("none", "jitter=2,miss=0.2,split=0.5", "jitter=2,miss=0.2,split=0.5,fp=0.1")
@@ -40,6 +41,8 @@ def main() -> None:
                     help="px a traversable region shrinks (default: the segmentation default)")
     ap.add_argument("--min-score", type=float, default=None,
                     help="score a traversable detection needs to clear (default likewise)")
+    ap.add_argument("--min-updates", type=int, default=1,
+                    help="updates with traversable evidence a cell needs before it is cleared")
     args = ap.parse_args()
     avoid = tuple(n.strip() for n in args.avoid.split(",") if n.strip())
     safety = {k: v for k, v in (("trust_margin_px", args.trust_margin),
@@ -57,7 +60,9 @@ def main() -> None:
             for sc in scenarios:
                 parse = parse_instruction_text(sc.instruction).with_avoid(avoid)
                 for seed in range(args.seeds):
-                    run = run_scenario(sc, "action_aware", parse,
+                    cm = costmap_config(sc, True).model_copy(
+                        update={"min_traversable_updates": args.min_updates})
+                    run = run_scenario(sc, "action_aware", parse, costmap=cm,
                                        detector=sim_detector(sc, replace(base, seed=seed),
                                                              masks=not args.boxes),
                                        max_steps=args.steps, segmentation_options=seg)
@@ -79,7 +84,7 @@ def main() -> None:
     print(f"{len(scenarios)} scenarios x seeds 0-{args.seeds - 1}, {args.steps} steps, "
           f"action-aware, {'boxes' if args.boxes else 'masks'} + safety rules, avoid "
           f"{list(avoid)}, depth gate {args.depth_gate}, trust margin {seg.trust_margin_px} px, "
-          f"min score {seg.min_traversable_score}")
+          f"min score {seg.min_traversable_score}, min updates {args.min_updates}")
     print(f"{'noise':40s}{'goal':>8s}{'runs w/ collision':>19s}  {'solid cells cleared':22s}"
           f"  failures")
     for spec, goal, coll, cells, fails in rows:

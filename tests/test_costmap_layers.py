@@ -464,3 +464,32 @@ def test_reset_of_one_layer_keeps_the_others():
     assert not lc.cleared.any()
     assert (lc.costmap.data[:, 30] == LETHAL_OBSTACLE).all()  # the wall is back
     assert lc.costmap.data[mark[1], mark[0]] == LETHAL_OBSTACLE  # the obstacle mark stays
+
+
+def test_evidence_over_time_clears_only_after_k_updates():
+    """min_traversable_updates = 2: one frame's traversable evidence clears nothing, two do;
+    untraversable evidence in between starts the count again; one vote per update."""
+    static = Costmap2D.filled(40, 40, 0.05, -1.0, -1.0, value=int(FREE_SPACE))
+    static.data[:, 30] = LETHAL_OBSTACLE  # the mapped curtain at x = 0.525
+    cfg = CostmapConfig(robot_radius=0.05, inflation_radius=0.1, min_obstacle_height=-1.0,
+                        min_traversable_updates=2)
+    lc = LayeredCostmap(static, cfg)
+    pt = np.array([[0.52, 0.0, 0.0]])
+    cell = lc.costmap.world_to_map(0.52, 0.0)
+    two = np.repeat(pt, 2, axis=0)  # two points in one cell and update are still one vote
+    lc.update(np.zeros(3), two, np.array([True, True]))
+    assert not lc.cleared[cell[1], cell[0]]
+    assert lc.costmap.data[cell[1], cell[0]] == LETHAL_OBSTACLE
+    lc.update(np.zeros(3), pt, np.array([False]))  # a frame says "obstacle": count restarts
+    lc.update(np.zeros(3), pt, np.array([True]))
+    assert not lc.cleared[cell[1], cell[0]]
+    lc.update(np.zeros(3), pt, np.array([True]))
+    assert lc.cleared[cell[1], cell[0]]
+    assert lc.costmap.data[cell[1], cell[0]] < LETHAL_OBSTACLE  # free, inflated by its rows
+    lc.reset(("action_aware_layer",))  # and a reset forgets the votes
+    lc.update(np.zeros(3), pt, np.array([True]))
+    assert not lc.cleared[cell[1], cell[0]]
+    from pydantic import ValidationError
+
+    with pytest.raises(ValidationError):
+        CostmapConfig(min_traversable_updates=0)

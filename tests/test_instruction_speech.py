@@ -149,8 +149,10 @@ def test_demo_and_bag_start_from_a_spoken_instruction(tmp_path: Path, model_dir:
     rep = json.loads((tmp_path / "demo" / "report.json").read_text())
     src = rep["instruction_source"]
     assert src["source"] == "audio" and src["audio"] == str(wav)
+    # the spoken landmarks, plus the always-avoid default ("chair" is named already)
     assert {lm["name"]: lm["traversable"] for lm in src["parse"]["landmarks"]} == {
-        "curtain": True, "chair": False}
+        "curtain": True, "chair": False, "person": False}
+    assert src["avoid"] == ["person", "chair"]
     assert rep["runs"]["action_aware"]["reached_goal"] is True
     res = CliRunner().invoke(app, ["bag", str(bag), "--audio", str(wav), "--model-dir",
                                    str(model_dir), "--json"])

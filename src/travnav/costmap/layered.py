@@ -61,6 +61,7 @@ class CostmapConfig(BaseModel):
     max_obstacle_height: float = 2.0
     action_aware: bool = True
     traversable_depth_m: float = Field(0.0, ge=0.0)
+    min_traversable_updates: int = Field(1, ge=1)
     plugins: tuple[str, ...] = DEFAULT_PLUGINS
 
     @model_validator(mode="after")
@@ -117,7 +118,8 @@ def _action_aware_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
     layer = ActionAwareLayer(
         m.data, m.resolution, m.origin_x, m.origin_y,
         obstacle_min_range=c.obstacle_min_range, obstacle_max_range=c.obstacle_max_range,
-        traversable_depth_m=c.traversable_depth_m)
+        traversable_depth_m=c.traversable_depth_m,
+        min_traversable_updates=c.min_traversable_updates)
     layer.enabled = c.action_aware
     return layer
 

@@ -226,7 +226,8 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                  max_steps: int | None = None,
                  segmentation_options: SegmentationOptions | None = None,
                  on_step: Callable[[int, int], None] | None = None,
-                 recorder: Recorder | None = None) -> RunResult:
+                 recorder: Recorder | None = None,
+                 costmap: CostmapConfig | None = None) -> RunResult:
     """Run the loop once in ``mode`` ("baseline": action-aware layer off; "action_aware").
 
     ``detector``: a fresh detector per run (the simulated one keeps a seeded noise stream).
@@ -236,6 +237,8 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     detector noise they do so even with the always-avoid prompts and the depth gate
     (``benchmarks/noise_sweep.py``); tests/test_scenarios_run.py shows the cases.
     ``recorder`` receives every step's sensor messages and the detections used.
+    ``costmap`` replaces the scenario's costmap settings (its ``action_aware`` flag is set by
+    ``mode``).
     """
     if segmentation_options is None:
         segmentation_options = SegmentationOptions(use_masks=True)
@@ -245,7 +248,10 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     res = RunResult(mode=mode)
     budget = max_steps or sc.sim.max_steps
     static = static_map_for(sc)
-    layered = LayeredCostmap(static, costmap_config(sc, action_aware=(mode == "action_aware")))
+    aware = mode == "action_aware"
+    config = (costmap_config(sc, action_aware=aware) if costmap is None
+              else costmap.model_copy(update={"action_aware": aware}))
+    layered = LayeredCostmap(static, config)
     solid = solid_mask(sc, static)
     ever_cleared = np.zeros(static.data.shape, dtype=bool)
     avoid = [i for i, o in enumerate(sc.objects)

@@ -9,6 +9,11 @@ Memory: a cleared cell stays cleared across updates (a curtain out of view stays
 until untraversable evidence (a marking point) lands in it again. Within one update, clearing
 happens first and marking after, so lethal evidence in the same cell wins.
 
+Evidence over time: with ``min_traversable_updates = k`` a cell is cleared only once k updates
+have put traversable evidence in it since the last untraversable evidence there (one vote per
+update). A single frame's mistake (a missed detection of the chair before the curtain, a
+jittered box reaching over a wall) then clears nothing; k = 1 is the paper's rule.
+
 ``traversable_depth_m`` (default 0, the paper's rule: only the hit cell) also clears the cells
 just behind a traversable hit, along the beam, while the static map marks them LETHAL: a
 mapped curtain is often a few cells thick and the LiDAR only sees its front face. It stops at
@@ -28,13 +33,15 @@ from numba import njit
 from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE
 from travnav.costmap.layers.base import Bounds, Layer, Observation
 from travnav.costmap.layers.obstacle_layer import _touch, point_cell
+from travnav.errors import InputError
 
 
 @njit(cache=True)
 def _apply_evidence(cleared: np.ndarray, static: np.ndarray, origin: np.ndarray,
                     points: np.ndarray, clear: np.ndarray, mark: np.ndarray, map_ox: float,
                     map_oy: float, res: float, min_range: float, max_range: float,
-                    depth: float, bb: np.ndarray) -> tuple[int, int]:
+                    depth: float, bb: np.ndarray, votes: np.ndarray, seen: np.ndarray,
+                    update: int, min_votes: int) -> tuple[int, int]:
     size_y, size_x = cleared.shape
     max_sq = max_range * max_range
     min_sq = min_range * min_range
@@ -46,6 +53,12 @@ def _apply_evidence(cleared: np.ndarray, static: np.ndarray, origin: np.ndarray,
         mx, my, ok = point_cell(points, i, origin, min_sq, max_sq, map_ox, map_oy, res, size_x,
                                 size_y)
         if not ok:
+            continue
+        if seen[my, mx] != update:  # one vote per cell and update
+            seen[my, mx] = update
+            if votes[my, mx] < 32767:
+                votes[my, mx] += 1
+        if votes[my, mx] < min_votes:
             continue
         cleared[my, mx] = True
         _touch(bb, mx, my)
@@ -76,7 +89,10 @@ def _apply_evidence(cleared: np.ndarray, static: np.ndarray, origin: np.ndarray,
             continue
         mx, my, ok = point_cell(points, i, origin, min_sq, max_sq, map_ox, map_oy, res, size_x,
                                 size_y)
-        if ok and cleared[my, mx]:
+        if not ok:
+            continue
+        votes[my, mx] = 0  # untraversable evidence starts the count again
+        if cleared[my, mx]:
             cleared[my, mx] = False
             _touch(bb, mx, my)
             n_uncleared += 1
@@ -90,9 +106,17 @@ class ActionAwareLayer(Layer):
 
     def __init__(self, static: np.ndarray, resolution: float, origin_x: float, origin_y: float,
                  *, obstacle_min_range: float = 0.0, obstacle_max_range: float = 2.5,
-                 traversable_depth_m: float = 0.0) -> None:
+                 traversable_depth_m: float = 0.0, min_traversable_updates: int = 1) -> None:
+        if isinstance(min_traversable_updates, bool) or not isinstance(
+                min_traversable_updates, int) or min_traversable_updates < 1:
+            raise InputError(f"action-aware layer: min_traversable_updates must be an integer "
+                             f">= 1, got {min_traversable_updates!r}")
         self.static = static
         self.cleared = np.zeros(static.shape, dtype=np.bool_)
+        self.min_traversable_updates = min_traversable_updates
+        self._votes = np.zeros(static.shape, dtype=np.int16)
+        self._seen = np.zeros(static.shape, dtype=np.int64)
+        self._update = 0
         self.resolution = resolution
         self.origin_x = origin_x
         self.origin_y = origin_y
@@ -108,10 +132,12 @@ class ActionAwareLayer(Layer):
         bb = np.array([2**62, 2**62, -(2**62), -(2**62)], dtype=np.int64)
         clear = observation.hit & observation.traversable
         mark = observation.hit & ~observation.traversable
+        self._update += 1
         self.last_cleared, self.last_uncleared = _apply_evidence(
             self.cleared, self.static, observation.origin, observation.points, clear, mark,
             self.origin_x, self.origin_y, self.resolution, self.obstacle_min_range,
-            self.obstacle_max_range, self.traversable_depth_m, bb)
+            self.obstacle_max_range, self.traversable_depth_m, bb, self._votes, self._seen,
+            self._update, self.min_traversable_updates)
         return bounds.union(Bounds(int(bb[0]), int(bb[1]), int(bb[2]), int(bb[3])))
 
     def update_costs(self, master: np.ndarray, bounds: Bounds) -> None:
@@ -121,3 +147,4 @@ class ActionAwareLayer(Layer):
 
     def reset(self) -> None:
         self.cleared[:] = False
+        self._votes[:] = 0
