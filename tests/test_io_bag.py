@@ -978,7 +978,7 @@ def test_replay_writes_summary_costmap_and_mcap(logs: dict[str, Path], map_yaml:
     assert summary["bag"] == str(logs["ros1"])
     assert summary["topics"] == TOPICS
     assert summary["frames"] == {"scans": N_FRAMES, "images": N_FRAMES, "used": N_FRAMES,
-                                 "skipped": {}}
+                                 "skipped": {}, "skip_examples": {}}
     assert summary["detections"] == "recorded"
     assert [a["text"] for a in summary["instruction"]["applied"]] == ["go through the curtain"]
     assert summary["instruction"]["applied"][0]["stamp_ns"] == scan_stamp(0)
@@ -1051,7 +1051,8 @@ def test_replay_with_no_usable_frame_still_reports(logs: dict[str, Path], map_ya
     result = replay(logs["mcap-file"], out, map_yaml, slop_s=0.005)
     assert result.summary["frames"] == {
         "scans": N_FRAMES, "images": N_FRAMES, "used": 0,
-        "skipped": {"unmatched_image": N_FRAMES, "unmatched_scan": N_FRAMES}}
+        "skipped": {"unmatched_image": N_FRAMES, "unmatched_scan": N_FRAMES},
+        "skip_examples": {}}
     assert result.plan is None and result.start is None
     assert result.summary["path"] == {"found": False, "reason": "no start pose or no goal"}
     assert np.array_equal(result.costmap.data, load_map(map_yaml).data)

@@ -105,7 +105,7 @@ def reference_scan(ranges: list[float], angle_min: float, inc: float, rmin: floa
         if rmin <= r <= rmax:
             points.append((r * math.cos(a), r * math.sin(a), 0.0))
             hits.append(True)
-        elif r == math.inf or (math.isfinite(r) and r > rmax):
+        elif r == math.inf:
             points.append((rmax * math.cos(a), rmax * math.sin(a), 0.0))
             hits.append(False)
         else:
@@ -146,9 +146,8 @@ def test_laserscan_rules_by_example() -> None:
     assert scan.hit.tolist() == [True, False, False, False, False, False, True, True]
     np.testing.assert_allclose(scan.points[0], [1, 0, 0])
     np.testing.assert_allclose(scan.points[1], [0, 10, 0], atol=1e-12)  # no return: at rmax
-    np.testing.assert_allclose(scan.points[2], [-10, 0, 0], atol=1e-12)  # beyond rmax: at rmax
-    assert np.isnan(scan.points[3:6]).all()
-    assert scan.no_return.tolist() == [False, True, True, False, False, False, False, False]
+    assert np.isnan(scan.points[2:6]).all()  # beyond rmax (finite), NaN, -inf, too close
+    assert scan.no_return.tolist() == [False, True, False, False, False, False, False, False]
 
 
 def test_laserscan_zero_and_one_beam() -> None:

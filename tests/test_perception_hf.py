@@ -320,17 +320,18 @@ def test_span_mapping_on_crafted_outputs(gd, monkeypatch):
     patch_forward(monkeypatch, gd, lambda ids: fake_gd_output(probs, boxes))
     dets = gd.detect(rgb(H, W), PROMPTS)
     got = sorted((d.prompt_index, d.label, round(d.score, 4)) for d in dets)
-    assert got == [(0, "glass oil lamp", 0.5), (0, "glass oil lamp", 0.8), (1, "chair", 0.9),
-                   (2, "curtain", 0.7)]
-    assert gd.last_drop_reasons == {"unmatched": 1, "outside": 1} and gd.last_dropped == 2
+    # merged="drop" by default: the "chair curtain" box answers two prompts and is dropped
+    assert got == [(0, "glass oil lamp", 0.5), (0, "glass oil lamp", 0.8), (1, "chair", 0.9)]
+    assert gd.last_drop_reasons == {"unmatched": 1, "merged": 1, "outside": 1}
+    assert gd.last_dropped == 3
     chair = next(d for d in dets if d.label == "chair")
     assert chair.xyxy == pytest.approx((16.0, 19.2, 24.0, 28.8))  # (0.25 +- 0.05) * 80, ...
     lamp = next(d for d in dets if d.score == pytest.approx(0.5))
     assert lamp.xyxy == pytest.approx((68.0, 0.0, 80.0, 7.2))  # clipped to the image
-    monkeypatch.setattr(gd, "merged", "drop")
+    monkeypatch.setattr(gd, "merged", "argmax")  # the official remove_combined behaviour
     dets = gd.detect(rgb(H, W), PROMPTS)
-    assert sorted(d.prompt_index for d in dets) == [0, 0, 1]
-    assert gd.last_drop_reasons == {"unmatched": 1, "merged": 1, "outside": 1}
+    assert sorted(d.prompt_index for d in dets) == [0, 0, 1, 2]
+    assert gd.last_drop_reasons == {"unmatched": 1, "outside": 1}
 
 
 def test_phrase_mapping_fallback_on_crafted_outputs(gd, monkeypatch):
@@ -338,10 +339,10 @@ def test_phrase_mapping_fallback_on_crafted_outputs(gd, monkeypatch):
     patch_forward(monkeypatch, gd, lambda ids: fake_gd_output(probs, boxes))
     monkeypatch.setattr(gd, "mapping", "phrase")
     dets = gd.detect(rgb(H, W), PROMPTS)
-    # "chair curtain" is ambiguous as text: dropped; the dot/[SEP] box decodes to ". [SEP]"
-    assert sorted((d.prompt_index, round(d.score, 4)) for d in dets) == [(0, 0.5), (0, 0.8),
-                                                                         (1, 0.9)]
-    assert gd.last_drop_reasons == {"unmatched": 2, "outside": 1}
+    # "chair curtain" is ambiguous as text and "glass oil" lacks its head noun: dropped; the
+    # dot/[SEP] box decodes to ". [SEP]"
+    assert sorted((d.prompt_index, round(d.score, 4)) for d in dets) == [(0, 0.5), (1, 0.9)]
+    assert gd.last_drop_reasons == {"unmatched": 3, "outside": 1}
 
 
 def test_a_tokenizer_without_offsets_falls_back_to_phrases(gd, monkeypatch):
@@ -359,7 +360,7 @@ def test_a_tokenizer_without_offsets_falls_back_to_phrases(gd, monkeypatch):
 
     monkeypatch.setattr(gd, "tokenizer", NoOffsets())
     dets = gd.detect(rgb(H, W), PROMPTS)
-    assert sorted(d.prompt_index for d in dets) == [0, 0, 1]  # the phrase rule
+    assert sorted(d.prompt_index for d in dets) == [0, 1]  # the phrase rule
 
 
 def test_word_pieces_map_by_position_not_by_text(gd, monkeypatch):
@@ -428,7 +429,8 @@ def test_many_prompts_through_the_real_model(gd):
     passes = gd.passes(prompts)
     assert len(passes) >= 2 and sum(len(p.indices) for p in passes) == 100
     assert all(len(gd.tokenizer(p.text)["input_ids"]) <= 256 for p in passes)
-    det = GroundingDinoDetector(gd.model_dir, threshold=0.0, text_threshold=0.0, device="cpu")
+    det = GroundingDinoDetector(gd.model_dir, threshold=0.0, text_threshold=0.0, device="cpu",
+                                merged="argmax")  # at text threshold 0 every box is merged
     dets = det.detect(rgb(), prompts)
     assert dets and all(0 <= d.prompt_index < 100 and d.label == prompts[d.prompt_index]
                         for d in dets)

@@ -103,6 +103,8 @@ class Navigator:
     ``detector`` may be None when every frame carries recorded detections (a bag).
     ``parser`` turns text into a parse for :meth:`instruct`; ``parse`` is the initial one.
     ``segmentation`` defaults to the safe rule (``SegmentationOptions()``).
+    ``avoid``: always-avoid landmarks added to every parse it is given
+    (:meth:`ParseResult.with_avoid`), mentioned or not.
     ``async_detection=True`` runs ``detector`` on a worker thread (an
     :class:`~travnav.perception.runner.AsyncDetector` the navigator owns and :meth:`close`
     closes); passing an AsyncDetector as ``detector`` does the same with its settings, and the
@@ -113,7 +115,8 @@ class Navigator:
                  detector: Detector | AsyncDetector | None = None, *,
                  parser: InstructionParser | None = None, parse: ParseResult | None = None,
                  segmentation: SegmentationOptions | None = None,
-                 planner: PlannerConfig | None = None, async_detection: bool = False) -> None:
+                 planner: PlannerConfig | None = None, async_detection: bool = False,
+                 avoid: tuple[str, ...] = ()) -> None:
         if not isinstance(costmap, LayeredCostmap):
             raise InputError(f"Navigator: costmap must be a LayeredCostmap, got "
                              f"{type(costmap).__name__}")
@@ -131,6 +134,7 @@ class Navigator:
         self.parser = parser
         self.segmentation = segmentation or SegmentationOptions()
         self.planner = planner or PlannerConfig()
+        self.avoid = tuple(avoid)
         self._parse = ParseResult("")
         self._runner: AsyncDetector | None = None
         self._owns_runner = False
@@ -173,7 +177,7 @@ class Navigator:
             raise InputError(f"Navigator.set_parse: expected a ParseResult, got "
                              f"{type(parse).__name__}")
         had = bool(self._parse.landmarks) or bool(self._parse.text)
-        self._parse = parse
+        self._parse = parse.with_avoid(self.avoid)
         # Detections still running were asked with the old prompts: never apply them.
         self._generation += 1
         self._buffer.clear()

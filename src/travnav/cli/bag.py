@@ -1,7 +1,8 @@
 """``travnav bag``: replay a recorded robot log (ROS 1 .bag, ROS 2 bag, .mcap) through the
 navigator and write the costmap, an MCAP for Foxglove / rviz2 and a JSON summary.
 
-Exit codes: 0 replayed (a path may or may not exist: see the summary), 1 bad input.
+Exit codes: 0 replayed (a path may or may not exist: see the summary), 1 bad input, 2 no
+frame of the bag could be used (the summary says why).
 """
 
 from __future__ import annotations
@@ -28,6 +29,10 @@ from travnav.cli._instruction import (
     TimeoutOption,
     WhisperDirOption,
 )
+from travnav.instruction.types import DEFAULT_AVOID
+
+_DEFAULT_AVOID = ",".join(DEFAULT_AVOID)
+EXIT_NO_FRAMES = 2
 
 
 def _xy(text: str | None, name: str) -> tuple[float, float] | None:
@@ -42,6 +47,27 @@ def _xy(text: str | None, name: str) -> tuple[float, float] | None:
     if not all(abs(v) < 1e7 for v in (x, y)):
         raise InputError(f"{name}: X,Y must be finite metres within 1e7, got {text!r}")
     return x, y
+
+
+def _check_options(start: float | None, end: float | None, slop: float) -> None:
+    import math
+
+    from travnav.errors import InputError
+
+    for name, value in (("--start", start), ("--end", end)):
+        if value is not None and not (math.isfinite(value) and 0 <= value <= 1e7):
+            raise InputError(f"{name}: seconds from the bag start in [0, 1e7], got {value}")
+    if start is not None and end is not None and end <= start:
+        raise InputError(f"--end ({end}) must come after --start ({start})")
+    if not (math.isfinite(slop) and 0 <= slop <= 3600):
+        raise InputError(f"--slop: seconds in [0, 3600], got {slop}")
+
+
+def _first_error(exc: object) -> str:
+    """'field: message' of a pydantic ValidationError's first error."""
+    err = exc.errors()[0]  # type: ignore[attr-defined]
+    loc = ".".join(str(x) for x in err.get("loc", ()))
+    return f"{loc.replace('_', '-')}: {err.get('msg')} (got {err.get('input')!r})"
 
 
 @app.command("bag")
@@ -82,6 +108,9 @@ def bag_command(
     inflation_radius: Annotated[float, typer.Option("--inflation-radius")] = 0.55,
     baseline: Annotated[bool, typer.Option(
         "--baseline", help="the paper's baseline: every point untraversable")] = False,
+    avoid: Annotated[str, typer.Option(
+        "--avoid", help="comma-separated objects always looked for and avoided ('' for none)")
+    ] = _DEFAULT_AVOID,
     audio: AudioOption = None,
     parser: ParserOption = "rules",
     model: ModelOption = None,
@@ -91,11 +120,12 @@ def bag_command(
     as_json: Annotated[bool, typer.Option("--json", help="print the summary as JSON")] = False,
 ) -> None:
     """Replay a recorded log through the action-aware costmap and plan to the goal."""
+    from pydantic import ValidationError
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from travnav.costmap import CostmapConfig
-    from travnav.errors import TravnavError
+    from travnav.errors import InputError, TravnavError
     from travnav.io.bag import BagOptions
     from travnav.io.replay import ReplayConfig, replay_bag
     from travnav.segmentation import SegmentationOptions
@@ -115,14 +145,25 @@ def bag_command(
             text = record["text"]
         elif instruction is not None:
             record = {"text": instruction, "source": "option", "parser": parser}
+        _check_options(start, end, slop)
+        for name, value in (("--robot-radius", robot_radius),
+                            ("--inflation-radius", inflation_radius)):
+            if not value <= 50.0:  # also refuses NaN
+                raise InputError(f"{name}: metres in [0, 50], got {value}")
+        try:
+            costmap_cfg = CostmapConfig(robot_radius=robot_radius,
+                                        inflation_radius=inflation_radius,
+                                        action_aware=not baseline)
+        except ValidationError as exc:
+            raise InputError(f"costmap options: {_first_error(exc)}") from None
         cfg = ReplayConfig(
             bag=BagOptions(topics=topics, world_frame=world_frame, base_frame=base_frame,
                            slop_s=slop, start_s=start, end_s=end,
                            recorded_detections=None if detector is None else False),
-            costmap=CostmapConfig(robot_radius=robot_radius, inflation_radius=inflation_radius,
-                                  action_aware=not baseline),
+            costmap=costmap_cfg,
             segmentation=SegmentationOptions(use_masks=not boxes),
-            map_yaml=map_yaml, goal=_xy(goal, "--goal"), instruction=text)
+            map_yaml=map_yaml, goal=_xy(goal, "--goal"), instruction=text,
+            avoid=tuple(n.strip() for n in avoid.split(",") if n.strip()))
         det = None
         if detector is not None:
             if detector == "sim":
@@ -145,6 +186,8 @@ def bag_command(
     summary = result.summary
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
+        if summary["frames"]["used"] == 0:
+            raise typer.Exit(EXIT_NO_FRAMES)
         return
     f = summary["frames"]
     skipped = ", ".join(f"{k} {v}" for k, v in f["skipped"].items()) or "none"
@@ -155,5 +198,11 @@ def bag_command(
     p = summary["path"]
     typer.echo(f"path: found, {p['length_m']:.2f} m" if p["found"]
                else f"path: none ({p['reason']})")
+    for reason, text in summary["frames"]["skip_examples"].items():
+        typer.echo(f"  first {reason}: {text}")
     if out is not None:
         typer.echo(f"wrote {', '.join(summary['outputs'])} to {out}")
+    if f["used"] == 0:
+        typer.echo("travnav bag: error: no frame could be used (see the skip reasons above)",
+                   err=True)
+        raise typer.Exit(EXIT_NO_FRAMES)

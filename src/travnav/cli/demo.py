@@ -129,6 +129,10 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
     reports = []
     try:
         real = None
+        if detector == "sim" and (detector_model is not None or detector_threshold is not None
+                                  or detector_device != "auto"):
+            raise TravnavError("--detector-model/-device/-threshold are options of the real "
+                               "detectors (--detector grounding-dino or owlv2)")
         if detector != "sim":
             if noise.strip():
                 raise TravnavError("--detector-noise applies to the simulated detector only")

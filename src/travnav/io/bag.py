@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+from bisect import bisect_right
 from collections import Counter
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
@@ -108,6 +109,9 @@ class BagSource:
             raise BagError(f"{self.path}: --slop must be a finite number of seconds >= 0, got "
                            f"{self.options.slop_s!r}")
         self.skips: Counter[str] = Counter()
+        #: The first error text of each skip reason, so a user sees why frames were skipped.
+        self.skip_examples: dict[str, str] = {}
+        self._info_stamps: list[int] = []
         self.tf = TransformBuffer(cache_time_ns=2**62)
         self.assembler = FrameAssembler(self.options.world_frame, self.tf)
         self._reader: Any = None
@@ -333,15 +337,19 @@ class BagSource:
                 else:
                     pending_images[stamp] = msg
 
+    def _skip(self, reason: str, exc: BaseException) -> None:
+        self.skips[reason] += 1
+        self.skip_examples.setdefault(reason, _reason(exc))
+
     def _camera_info_for(self, stamp: int) -> Any:
+        """The latest camera_info stamped at or before ``stamp`` (else the first one)."""
         infos = self.index.camera_infos if self.index else []
-        best = None
-        for timed in infos:
-            if timed.stamp_ns <= stamp or best is None:
-                best = timed
-            if timed.stamp_ns > stamp:
-                break
-        return None if best is None else best.msg
+        if not infos:
+            return None
+        if len(self._info_stamps) != len(infos):
+            self._info_stamps = [t.stamp_ns for t in infos]
+        k = bisect_right(self._info_stamps, stamp)
+        return infos[max(k - 1, 0)].msg
 
     def _frame(self, scan: Any, image: Any) -> Iterator[Frame]:
         image_stamp = stamp_to_ns(image.header.stamp)
@@ -361,10 +369,10 @@ class BagSource:
                 detections = detections_from_msg(rec)
             frame = self.assembler.frame(scan, image, detections)
         except TransformError as exc:
-            self.skips[f"tf_{exc.reason}"] += 1
+            self._skip(f"tf_{exc.reason}", exc)
             return
-        except (MessageError, TravnavError):
-            self.skips["bad_message"] += 1
+        except (MessageError, TravnavError) as exc:
+            self._skip("bad_message", exc)
             return
         yield frame
 

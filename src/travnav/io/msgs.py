@@ -270,8 +270,10 @@ def laserscan_to_points(msg: Any) -> ScanPoints:
     """Points of a ``sensor_msgs/LaserScan`` with laser_geometry / REP-117 semantics.
 
     angle_i = angle_min + i*angle_increment (float64); a hit is range_min <= r <= range_max;
-    +inf or r > range_max is "no return" (hit False, point at range_max along the beam);
-    NaN, -inf and r < range_min are invalid (NaN point, hit False).
+    +inf is "no return" (hit False, point at range_max along the beam, for clearing: nav2's
+    ``inf_is_valid``); NaN, -inf, r < range_min and a finite r > range_max are invalid (NaN
+    point, hit False): laser_geometry drops out-of-range values, and a finite reading beyond
+    the range (a reflection off glass) must not clear what lies before it.
     """
     typ = "sensor_msgs/LaserScan"
     ranges = _floats(_attr(msg, "ranges", typ), typ, "ranges")
@@ -294,7 +296,7 @@ def laserscan_to_points(msg: Any) -> ScanPoints:
     else:
         angles = np.full(1, angle_min)
     hit = (ranges >= range_min) & (ranges <= range_max)
-    no_return = ranges > range_max  # includes +inf; NaN compares False
+    no_return = ranges == np.inf
     rho = np.where(hit, ranges, np.where(no_return, range_max, np.nan))
     points = np.empty((n, 3))
     points[:, 0] = rho * np.cos(angles)

@@ -24,7 +24,7 @@ import numpy as np
 
 from travnav.costmap import Costmap2D, CostmapConfig, LayeredCostmap, load_map, save_map
 from travnav.costmap.cost_values import NO_INFORMATION
-from travnav.errors import InputError
+from travnav.errors import InputError, MessageError
 from travnav.instruction.types import InstructionParser, ParseResult
 from travnav.io import msgs
 from travnav.io.bag import BagOptions, BagSource
@@ -51,6 +51,7 @@ class ReplayConfig:
     resolution: float = 0.05
     goal: tuple[float, float] | None = None
     instruction: str | None = None
+    avoid: tuple[str, ...] = ()
     costmap_period_s: float = 1.0
 
 
@@ -79,7 +80,10 @@ def _empty_map(source: BagSource, cfg: ReplayConfig) -> Costmap2D:
             xs.append(pose[0])
             ys.append(pose[1])
     if not xs:
-        xs, ys = [0.0], [0.0]
+        raise InputError(f"{source.path}: no pose of the base frame "
+                         f"{source.options.base_frame!r} in {source.options.world_frame!r} at "
+                         f"any scan stamp (the bag's tf has frames "
+                         f"{sorted(source.tf.frames())}); give --base-frame or --map")
     margin = max(cfg.costmap.raytrace_max_range, cfg.costmap.obstacle_max_range) + 1.0
     res = cfg.resolution
     x0, y0 = min(xs) - margin, min(ys) - margin
@@ -105,6 +109,7 @@ def _atomic_write_text(path: Path, text: str) -> None:
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
+        os.chmod(tmp, 0o644)  # mkstemp makes it 0600; the other outputs are 0644
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -150,7 +155,7 @@ def replay_bag(path: Path, cfg: ReplayConfig, *, detector: Detector | None,
         static = load_map(cfg.map_yaml) if cfg.map_yaml is not None else _empty_map(source, cfg)
         layered = LayeredCostmap(static, cfg.costmap)
         nav = Navigator(layered, None if recorded else detector, parser=parser,
-                        segmentation=cfg.segmentation, planner=cfg.planner)
+                        segmentation=cfg.segmentation, planner=cfg.planner, avoid=cfg.avoid)
         # The instruction: given text, else the bag's instruction topic (applied at its time).
         pending = [] if cfg.instruction is not None else sorted(
             index.instructions, key=lambda x: x.stamp_ns)
@@ -161,21 +166,21 @@ def replay_bag(path: Path, cfg: ReplayConfig, *, detector: Detector | None,
         goal = cfg.goal
         goal_source = "option" if goal is not None else None
         if goal is None and index.goals:
-            g = index.goals[-1].msg.pose.position
-            goal, goal_source = (float(g.x), float(g.y)), "topic"
+            goal, goal_source = _goal_of(path, index.goals[-1], cfg.bag.world_frame), "topic"
         sink = McapSink(out / "travnav.mcap") if out is not None else None
         try:
             if sink is not None:
                 for timed, static_tf in index.tf_messages:
                     if hasattr(timed.msg, "transforms"):
-                        sink.write("/tf_static" if static_tf else "/tf", _as_ros2_tf(timed.msg),
-                                   timed.stamp_ns, latched=static_tf)
+                        tf = _as_ros2_tf(timed.msg)
+                        if tf is not None:  # a bad one is counted in bad_transform already
+                            sink.write("/tf_static" if static_tf else "/tf", tf,
+                                       timed.stamp_ns, latched=static_tf)
             n_total = len(index.scan_stamps)
             timings: dict[str, list[float]] = {"detect": [], "segment": [], "costmap": [],
                                                "plan": []}
             used = 0
             last: FrameResult | None = None
-            last_plan: PlanPath | NoPath | None = None
             last_pub = -math.inf
             start_pose = None
             for frame in source.frames():
@@ -195,8 +200,8 @@ def replay_bag(path: Path, cfg: ReplayConfig, *, detector: Detector | None,
                     _write_frame(sink, frame, fr)
                     if frame.stamp_ns * 1e-9 - last_pub >= cfg.costmap_period_s:
                         last_pub = frame.stamp_ns * 1e-9
-                        last_plan = _plan_and_publish(nav, sink, frame.stamp_ns, start_pose,
-                                                      goal, timings)
+                        _plan_and_publish(nav, sink, frame.stamp_ns, start_pose, goal,
+                                          cfg.bag.world_frame, timings)
                 if on_frame is not None:
                     on_frame(used, n_total)
             final_plan = None
@@ -204,17 +209,17 @@ def replay_bag(path: Path, cfg: ReplayConfig, *, detector: Detector | None,
                 final_plan = (nav.plan(start_pose[:2], goal)
                               if start_pose is not None and goal is not None else None)
                 if sink is not None:
-                    _publish_costmap(sink, layered.costmap, last.stamp_ns)
+                    _publish_costmap(sink, layered.costmap, last.stamp_ns, cfg.bag.world_frame)
                     if final_plan is not None and final_plan.found:
                         sink.write(OUT_TOPICS["plan"], msgs.path_to_msg(
                             final_plan.waypoints, last.stamp_ns, cfg.bag.world_frame),
                             last.stamp_ns)
-            del last_plan
             summary: dict[str, Any] = {
                 "bag": str(path),
                 "topics": index.topics,
                 "frames": {"scans": len(index.scan_stamps), "images": len(index.image_stamps),
-                           "used": used, "skipped": dict(sorted(source.skips.items()))},
+                           "used": used, "skipped": dict(sorted(source.skips.items())),
+                           "skip_examples": dict(sorted(source.skip_examples.items()))},
                 "detections": "recorded" if recorded else type(detector).__name__,
                 "instruction": {"given": instruction_record, "applied": parses},
                 "start": None if start_pose is None else [round(v, 4) for v in start_pose],
@@ -249,13 +254,31 @@ def _path_summary(result: PlanPath | NoPath | None) -> dict[str, Any]:
 
 
 def _as_ros2_tf(msg: Any) -> Any:
-    """A TFMessage of any store as a ROS 2 one (ROS 1 headers carry a seq)."""
+    """A TFMessage of any store as a ROS 2 one (ROS 1 headers carry a seq); its unusable
+    transforms left out (None when none is left)."""
     out = []
     for t in msg.transforms:
-        out.append(msgs.transform_stamped(msgs.transform_to_matrix(t.transform),
-                                          msgs.stamp_to_ns(t.header.stamp),
-                                          t.header.frame_id, t.child_frame_id))
-    return msgs.tf_message(out)
+        try:
+            out.append(msgs.transform_stamped(msgs.transform_to_matrix(t.transform),
+                                              msgs.stamp_to_ns(t.header.stamp),
+                                              t.header.frame_id, t.child_frame_id))
+        except (MessageError, AttributeError):
+            continue
+    return msgs.tf_message(out) if out else None
+
+
+def _goal_of(path: Path, timed: Any, world_frame: str) -> tuple[float, float]:
+    """The (x, y) of a PoseStamped goal, checked: finite and in the world frame."""
+    msg = timed.msg
+    frame_id = str(getattr(getattr(msg, "header", None), "frame_id", "")).lstrip("/")
+    if frame_id and frame_id != world_frame:
+        raise InputError(f"{path}: the goal at stamp {timed.stamp_ns} is in frame {frame_id!r}, "
+                         f"not the world frame {world_frame!r}; give --goal X,Y")
+    x, y = float(msg.pose.position.x), float(msg.pose.position.y)
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise InputError(f"{path}: the goal at stamp {timed.stamp_ns} is not finite "
+                         f"({x}, {y}); give --goal X,Y")
+    return x, y
 
 
 def _write_frame(sink: McapSink, frame: Any, fr: FrameResult) -> None:
@@ -269,22 +292,22 @@ def _write_frame(sink: McapSink, frame: Any, fr: FrameResult) -> None:
                frame.stamp_ns)
 
 
-def _publish_costmap(sink: McapSink, costmap: Costmap2D, stamp_ns: int) -> None:
-    sink.write(OUT_TOPICS["costmap"], msgs.costmap_to_occupancy_grid(costmap, stamp_ns, "map"),
-               stamp_ns)
+def _publish_costmap(sink: McapSink, costmap: Costmap2D, stamp_ns: int, frame_id: str) -> None:
+    sink.write(OUT_TOPICS["costmap"],
+               msgs.costmap_to_occupancy_grid(costmap, stamp_ns, frame_id), stamp_ns)
 
 
 def _plan_and_publish(nav: Navigator, sink: McapSink, stamp_ns: int,
                       start: tuple[float, float, float] | None,
-                      goal: tuple[float, float] | None,
+                      goal: tuple[float, float] | None, frame_id: str,
                       timings: dict[str, list[float]]) -> PlanPath | NoPath | None:
-    _publish_costmap(sink, nav.costmap.costmap, stamp_ns)
+    _publish_costmap(sink, nav.costmap.costmap, stamp_ns, frame_id)
     if start is None or goal is None:
         return None
     t0 = time.perf_counter()
     result = nav.plan(start[:2], goal)
     timings["plan"].append((time.perf_counter() - t0) * 1e3)
     if result.found:
-        sink.write(OUT_TOPICS["plan"], msgs.path_to_msg(result.waypoints, stamp_ns, "map"),
+        sink.write(OUT_TOPICS["plan"], msgs.path_to_msg(result.waypoints, stamp_ns, frame_id),
                    stamp_ns)
     return result

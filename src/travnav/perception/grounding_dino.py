@@ -13,8 +13,10 @@ a landmark from the tokens above ``text_threshold`` (0.25, the official text thr
 - ``mapping="span"`` (default, needs a fast tokenizer): by position. The tokenizer's character
   offsets say which prompt each token belongs to; the prompts with a token above
   ``text_threshold`` are the candidates. One candidate: that prompt. Several (the box answers
-  "curtain" and "chair"): with ``merged="argmax"`` the prompt holding the most probable token,
-  as the official ``remove_combined`` option does, with ``merged="drop"`` none. No decoded text
+  "curtain" and "chair"): with ``merged="drop"`` (the default) none, so its points stay
+  obstacles (safety: a "curtain person" box must not become a traversable curtain box); with
+  ``merged="argmax"`` the prompt holding the most probable token, as the official
+  ``remove_combined`` option does. No decoded text
   is involved, so fragments ("glass oil") and word pieces ("##van") map to their prompt.
 - ``mapping="phrase"`` (the fallback for slow tokenizers): the phrase transformers'
   ``post_process_grounded_object_detection`` would decode, mapped with
@@ -95,7 +97,7 @@ def grounded_boxes(probs: np.ndarray, boxes: np.ndarray, *, threshold: float,
                    text_threshold: float, token_prompt: np.ndarray | None = None,
                    phrase: Callable[[list[int]], str] | None = None,
                    input_ids: np.ndarray | None = None, prompts: Sequence[str] = (),
-                   merged: str = "argmax", size: tuple[int, int] = (1, 1),
+                   merged: str = "drop", size: tuple[int, int] = (1, 1),
                    drops: Counter[str] | None = None
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One image's model output -> (xyxy pixel boxes, scores, local prompt indices).
@@ -165,7 +167,7 @@ class GroundingDinoDetector(HFDetector):
 
     def __init__(self, model: str | os.PathLike[str] | None = None, *,
                  threshold: float = BOX_THRESHOLD, text_threshold: float = TEXT_THRESHOLD,
-                 mapping: str = "span", merged: str = "argmax", device: str = "auto",
+                 mapping: str = "span", merged: str = "drop", device: str = "auto",
                  fp16: bool | None = None, batch_size: int = 4,
                  cache_dir: str | os.PathLike[str] | None = None) -> None:
         self.threshold = check_threshold(threshold, "threshold")

@@ -47,7 +47,8 @@ def import_vlm() -> tuple[Any, Any]:
 def _how_to_get(model_id: str) -> str:
     return (f"on a machine with network access run `hf download {model_id} --local-dir DIR` "
             f"(or plain `hf download {model_id}` to fill the Hugging Face cache), copy DIR or "
-            f"the cache ($HF_HOME/hub) here, then pass --model DIR (model=DIR) or the repo id "
+            f"the cache ($HF_HOME/hub) here, then pass the directory (--model DIR to travnav "
+            f"detect, --detector-model DIR to run/demo/bag, model=DIR in Python) or the repo id "
             f"{model_id!r} with HF_HOME pointing at the cache; travnav never downloads models")
 
 
