@@ -290,3 +290,27 @@ def test_a_forgotten_navigator_stops_its_worker():
     while workers() > before and time.monotonic() < end:
         time.sleep(0.05)
     assert workers() == before
+
+
+def test_a_detector_that_starts_failing_makes_the_navigator_forget_what_it_cleared():
+    """Cleared under a working detector, then every detection fails: nothing judges the cells
+    any more, so what was cleared is forgotten and the pending scans' marks show again."""
+
+    class Flaky(SlowDetector):
+        def detect(self, image, prompts):
+            if int(image[0, 0, 0]) >= 2:
+                raise RuntimeError("the detector crashed")
+            return super().detect(image, prompts)
+
+    lc = _costmap(True)
+    cell = _cell(lc, CURTAIN_X, 0.0)
+    with Navigator(lc, Flaky(0.0), parse=PARSE, async_detection=True) as nav:
+        nav.process(_frame(0, _curtain()))
+        assert nav.drain(TIMEOUT) and lc.cleared[cell]  # frame 0 judged: the curtain cleared
+        nav.process(_frame(2, _curtain()))  # pending: the cleared cell is protected ...
+        assert lc.costmap.data[cell] != LETHAL_OBSTACLE
+        nav.drain(TIMEOUT)  # ... until its judgement fails
+        assert not lc.cleared.any()
+        assert lc.costmap.data[cell] == LETHAL_OBSTACLE
+        st = nav.async_stats
+        assert st is not None and st.forgotten == 1 and st.runner.failed == 1

@@ -79,12 +79,14 @@ class AsyncStats:
     """Asynchronous detection so far: the runner's counters, the judgements ``applied`` to
     their frames, the results ``discarded`` (their frame was evicted from the buffer, the
     instruction changed meanwhile, or a newer frame was judged first) and the frames
-    ``buffered`` waiting for their detections."""
+    ``buffered`` waiting for their detections, and how often a failed or timed-out detection
+    made the navigator ``forget`` what the action-aware layer had cleared."""
 
     runner: RunnerStats
     applied: int
     discarded: int
     buffered: int
+    forgotten: int = 0
 
 
 @dataclass(frozen=True)
@@ -143,6 +145,7 @@ class Navigator:
         self._last_judged_ns: int | None = None
         self._applied = 0
         self._discarded = 0
+        self._forgotten = 0
         # Unjudged scans go to every layer but the action-aware ones; judgements to those only.
         aware = tuple(la.name for la in costmap.layers if isinstance(la, ActionAwareLayer))
         self._judged_layers = aware
@@ -236,7 +239,8 @@ class Navigator:
         """Counters of asynchronous detection (None when detection is synchronous)."""
         if self._runner is None:
             return None
-        return AsyncStats(self._runner.stats, self._applied, self._discarded, len(self._buffer))
+        return AsyncStats(self._runner.stats, self._applied, self._discarded, len(self._buffer),
+                          self._forgotten)
 
     def process(self, frame: Frame) -> FrameResult:
         """Fold one frame into the costmap.
@@ -310,6 +314,12 @@ class Navigator:
         for res in sorted(runner.poll(), key=lambda r: r.seq):
             entry = self._buffer.pop(res.seq, None)
             if not res.ok:  # dropped, failed or timed out: the frame stays unjudged
+                if res.status in ("failed", "timed_out") and self.costmap.cleared.any():
+                    # No working judgement: forget what the detector cleared, so the
+                    # obstacle layer's marks inside those cells show again (safety first).
+                    self.costmap.reset(INSTRUCTION_LAYERS)
+                    self._last_judged_ns = None
+                    self._forgotten += 1
                 continue
             if (entry is None or entry.generation != self._generation
                     or res.stamp_ns != entry.frame.stamp_ns
