@@ -12,6 +12,12 @@ temporary directory and loaded by the backend exactly as a user's model director
 
     python benchmarks/detector.py                 # both backends, cpu (+ cuda), 3 repeats
     python benchmarks/detector.py --repeats 10 --backends owlv2 --devices cuda
+
+Then the navigator's scan-update rate with the first backend's detector beside it (``--rate-s``
+seconds each, 0 to skip): 720-beam scans + 640x480 images fed as fast as ``process()`` returns,
+(a) with no detector (LiDAR only: the reference), (b) with the detector run synchronously in
+``process()``, (c) with ``async_detection=True`` (a worker thread; every scan updates the
+obstacle layer at once, the detections land on their own frames when they come).
 """
 
 from __future__ import annotations
@@ -105,6 +111,60 @@ def time_detect(det, image: np.ndarray, repeats: int, cuda: bool) -> list[float]
     return out
 
 
+def _nav_frames(image: np.ndarray):
+    """A 720-beam scan on a 3 m circle in an empty 20 m map, with ``image`` (copied per frame,
+    as a driver hands a new buffer each time)."""
+    from travnav.costmap import Costmap2D, CostmapConfig, LayeredCostmap
+    from travnav.frames import Frame
+    from travnav.geometry import T_OPTICAL_FROM_BODY, PinholeCamera
+
+    h, w = image.shape[:2]
+    cam = PinholeCamera(fx=w / 2, fy=w / 2, cx=w / 2 - 0.5, cy=h / 2 - 0.5, width=w, height=h)
+    a = np.linspace(-np.pi, np.pi, 720, endpoint=False)
+    pts = np.stack([3 * np.cos(a), 3 * np.sin(a), np.zeros_like(a)], axis=1)
+    hit = np.ones(len(pts), bool)
+
+    def costmap() -> LayeredCostmap:
+        return LayeredCostmap(Costmap2D.filled(400, 400, 0.05, -10.0, -10.0, value=0),
+                              CostmapConfig(min_obstacle_height=-1.0))
+
+    def frame(k: int) -> Frame:
+        return Frame(k + 1, image.copy(), cam, pts, hit, np.eye(4), T_OPTICAL_FROM_BODY)
+
+    return costmap, frame
+
+
+def scan_rates(det, image: np.ndarray, seconds: float, name: str) -> list[tuple[str, float, str]]:
+    """Scans per second of Navigator.process with no detector, the detector in line, and the
+    detector on a worker thread."""
+    from travnav.instruction.types import Landmark, ParseResult
+    from travnav.navigator import Navigator
+
+    costmap, frame = _nav_frames(image)
+    parse = ParseResult("go through the curtain and watch out for the chair",
+                        (Landmark("curtain", True), Landmark("chair", False)))
+    out = []
+    for label, nav in (("no detector (LiDAR only, the reference)", Navigator(costmap())),
+                       (f"{name} in process() (synchronous)",
+                        Navigator(costmap(), det, parse=parse)),
+                       (f"{name} on a worker thread (async_detection)",
+                        Navigator(costmap(), det, parse=parse, async_detection=True))):
+        n, judged, t0 = 0, 0, time.perf_counter()
+        with nav:
+            while time.perf_counter() - t0 < seconds:
+                fr = nav.process(frame(n))
+                judged += (fr.mode == "sync" and bool(nav.prompts)) + len(fr.late)
+                n += 1
+            hz = n / (time.perf_counter() - t0)
+            nav.drain(120.0)  # let the running detection finish before the worker is joined
+            st = nav.async_stats
+            note = "" if not nav.prompts else f"{judged} frames judged"
+            if st is not None:
+                note += f", {st.runner.dropped} stale frames dropped"
+        out.append((label, hz, note))
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeats", type=int, default=3, help="timed calls per row (default 3)")
@@ -112,6 +172,8 @@ def main() -> None:
                     choices=["grounding-dino", "owlv2"])
     ap.add_argument("--devices", nargs="+", default=None, choices=["cpu", "cuda"],
                     help="default: cpu, and cuda when available")
+    ap.add_argument("--rate-s", type=float, default=20.0,
+                    help="seconds per scan-rate run (default 20; 0 skips them)")
     args = ap.parse_args()
     devices = args.devices or (["cpu", "cuda"] if torch.cuda.is_available() else ["cpu"])
     image = test_image()
@@ -119,6 +181,7 @@ def main() -> None:
           + (f", {torch.cuda.get_device_name()}" if torch.cuda.is_available() else ", no CUDA"))
     print(f"image 640x480, prompts {PROMPTS}, {args.repeats} timed calls after 1 warm-up\n")
     rows = []
+    rates: list[tuple[str, float, str]] = []
     with tempfile.TemporaryDirectory(prefix="travnav-bench-") as tmp:
         for backend in args.backends:
             d = Path(tmp) / backend
@@ -140,6 +203,9 @@ def main() -> None:
                     if device == "cuda":
                         torch.cuda.empty_cache()
             print(f"{backend}: built and saved in {build:.1f} s")
+            if args.rate_s > 0 and not rates:
+                rates = scan_rates(get_detector(backend, model=d, device=devices[0]), image,
+                                   args.rate_s, backend)
     head = ("backend", "params", "device", "dtype", "load s", "median ms", "min ms")
     widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(len(head))]
     print()
@@ -147,6 +213,11 @@ def main() -> None:
     print("-|-".join("-" * w for w in widths))
     for r in rows:
         print(" | ".join(str(v).ljust(w) for v, w in zip(r, widths, strict=True)))
+    if rates:
+        print(f"\nnavigator scan-update rate, 720-beam scan + 640x480 image, {args.rate_s:.0f} s "
+              f"each:")
+        for label, hz, note in rates:
+            print(f"  {label:44s} {hz:8.1f} scans/s  {note}")
 
 
 if __name__ == "__main__":
