@@ -296,9 +296,12 @@ def test_a_detector_that_starts_failing_makes_the_navigator_forget_what_it_clear
     """Cleared under a working detector, then every detection fails: nothing judges the cells
     any more, so what was cleared is forgotten and the pending scans' marks show again."""
 
+    crash = threading.Event()
+
     class Flaky(SlowDetector):
         def detect(self, image, prompts):
             if int(image[0, 0, 0]) >= 2:
+                crash.wait(TIMEOUT)  # the test decides when the failure comes back
                 raise RuntimeError("the detector crashed")
             return super().detect(image, prompts)
 
@@ -309,6 +312,7 @@ def test_a_detector_that_starts_failing_makes_the_navigator_forget_what_it_clear
         assert nav.drain(TIMEOUT) and lc.cleared[cell]  # frame 0 judged: the curtain cleared
         nav.process(_frame(2, _curtain()))  # pending: the cleared cell is protected ...
         assert lc.costmap.data[cell] != LETHAL_OBSTACLE
+        crash.set()
         nav.drain(TIMEOUT)  # ... until its judgement fails
         assert not lc.cleared.any()
         assert lc.costmap.data[cell] == LETHAL_OBSTACLE
