@@ -309,7 +309,8 @@ def test_a_detector_that_starts_failing_makes_the_navigator_forget_what_it_clear
     cell = _cell(lc, CURTAIN_X, 0.0)
     with Navigator(lc, Flaky(0.0), parse=PARSE, async_detection=True) as nav:
         nav.process(_frame(0, _curtain()))
-        assert nav.drain(TIMEOUT) and lc.cleared[cell]  # frame 0 judged: the curtain cleared
+        nav.drain(TIMEOUT)  # (its judgement may already have come back inside process())
+        assert lc.cleared[cell]  # frame 0 judged: the curtain cleared
         nav.process(_frame(2, _curtain()))  # pending: the cleared cell is protected ...
         assert lc.costmap.data[cell] != LETHAL_OBSTACLE
         crash.set()
