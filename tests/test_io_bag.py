@@ -777,11 +777,13 @@ def test_clock_jump_backwards_does_not_crash(tmp_path: Path, map_yaml: Path) -> 
 
 # -- 6. recorded detections ---------------------------------------------------------------------
 
-def test_image_without_detections_is_skipped(tmp_path: Path) -> None:
+def test_an_image_without_detections_gives_an_unjudged_frame(tmp_path: Path) -> None:
+    """Recorded detections at a lower rate than the scans: the scan is not dropped, it comes
+    as a frame without detections (the navigator folds it in as obstacles only)."""
     frames, source = read(write(tmp_path, "mcap", drop(robot_log(), DETS, 2)))
-    assert source.skips == {"no_detections": 1}
-    assert [f.stamp_ns for f in frames] == [scan_stamp(k) for k in (0, 1, 3, 4, 5)]
-    assert all(f.detections for f in frames)
+    assert source.skips == {} and source.unjudged == 1
+    assert [f.stamp_ns for f in frames] == [scan_stamp(k) for k in range(N_FRAMES)]
+    assert [f.detections is None for f in frames] == [k == 2 for k in range(N_FRAMES)]
 
 
 def test_malformed_detections_are_a_bad_message(tmp_path: Path) -> None:
@@ -978,7 +980,7 @@ def test_replay_writes_summary_costmap_and_mcap(logs: dict[str, Path], map_yaml:
     assert summary["bag"] == str(logs["ros1"])
     assert summary["topics"] == TOPICS
     assert summary["frames"] == {"scans": N_FRAMES, "images": N_FRAMES, "used": N_FRAMES,
-                                 "skipped": {}, "skip_examples": {}}
+                                 "unjudged": 0, "skipped": {}, "skip_examples": {}}
     assert summary["detections"] == "recorded"
     assert [a["text"] for a in summary["instruction"]["applied"]] == ["go through the curtain"]
     assert summary["instruction"]["applied"][0]["stamp_ns"] == scan_stamp(0)
@@ -1050,7 +1052,7 @@ def test_replay_with_no_usable_frame_still_reports(logs: dict[str, Path], map_ya
     out = tmp_path / "out"
     result = replay(logs["mcap-file"], out, map_yaml, slop_s=0.005)
     assert result.summary["frames"] == {
-        "scans": N_FRAMES, "images": N_FRAMES, "used": 0,
+        "scans": N_FRAMES, "images": N_FRAMES, "used": 0, "unjudged": 0,
         "skipped": {"unmatched_image": N_FRAMES, "unmatched_scan": N_FRAMES},
         "skip_examples": {}}
     assert result.plan is None and result.start is None

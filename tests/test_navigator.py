@@ -217,10 +217,19 @@ def test_recorded_detections_are_used_instead_of_the_detector():
     frame = Frame(7, img, CAM, pts, np.ones(len(pts), bool), np.eye(4), T_OPTICAL_FROM_BODY,
                   detections=(Detection("curtain", 50, 50, 100, 100),))
     fr = nav.process(frame)
-    assert fr.stamp_ns == 7 and fr.traversable.sum() > 0
-    with pytest.raises(InputError, match="no detector"):
-        nav.process(Frame(8, img, CAM, pts, np.ones(len(pts), bool), np.eye(4),
-                          T_OPTICAL_FROM_BODY))
+    assert fr.stamp_ns == 7 and fr.traversable.sum() > 0 and fr.mode == "sync"
+    curtain = lc.costmap.world_to_map(2.01, 0.0)
+    assert lc.cleared[curtain[1], curtain[0]]
+    # A scan between two recorded detections (none at its stamp, no detector to run): its hits
+    # mark the obstacle layer at once, but it cannot undo what a judged frame cleared.
+    chair = np.array([[1.0, -1.0, 0.0]])
+    fr = nav.process(Frame(8, img, CAM, np.r_[pts, chair], np.ones(len(pts) + 1, bool),
+                           np.eye(4), T_OPTICAL_FROM_BODY))
+    assert fr.mode == "unjudged" and not fr.traversable.any() and fr.detections == []
+    c = lc.costmap.world_to_map(1.0, -1.0)
+    assert lc.costmap.data[c[1], c[0]] == LETHAL_OBSTACLE
+    assert lc.cleared[curtain[1], curtain[0]]
+    assert lc.costmap.data[curtain[1], curtain[0]] != LETHAL_OBSTACLE
 
 
 def test_a_new_instruction_forgets_what_the_old_one_cleared():

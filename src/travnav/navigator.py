@@ -45,7 +45,7 @@ INSTRUCTION_LAYERS: tuple[str, ...] = ("action_aware_layer",)
 #: How a frame's points reached the costmap: judged by its detections at once (``sync``),
 #: as unjudged evidence while its detection runs (``pending``), or judged when its detections
 #: came back (``late``).
-DetectionMode = Literal["sync", "pending", "late"]
+DetectionMode = Literal["sync", "pending", "late", "unjudged"]
 
 
 @dataclass(frozen=True)
@@ -56,8 +56,9 @@ class FrameResult:
     ``mode`` says how (:data:`DetectionMode`); ``detections_stamp_ns`` is the stamp of the
     frame whose detections were applied to these points (always this frame's; None while
     pending, when ``detections`` is empty, ``traversable`` all False and every hit counts as
-    untraversable). ``late`` holds the results of earlier frames whose detections came back
-    and were applied during this call, in stamp order.
+    untraversable; likewise ``"unjudged"``: a frame without detections and no detector to run,
+    e.g. a bag's scan between two recorded detections). ``late`` holds the results of earlier
+    frames whose detections came back and were applied during this call, in stamp order.
     """
 
     stamp_ns: int
@@ -209,11 +210,8 @@ class Navigator:
         if frame.detections is not None:
             return self._indexed(frame.detections)
         prompts = self.prompts
-        if not prompts:
+        if not prompts or self.detector is None:  # (no detector: process() went unjudged)
             return []
-        if self.detector is None:
-            raise InputError(f"frame at stamp {frame.stamp_ns}: it carries no detections and "
-                             f"the navigator has no detector")
         dets = self.detector.detect(frame.image, prompts)
         if dets is None or isinstance(dets, (str, bytes)) or not all(
                 isinstance(d, Detection) for d in dets):
@@ -253,6 +251,8 @@ class Navigator:
         """
         if not isinstance(frame, Frame):
             raise InputError(f"Navigator.process: expected a Frame, got {type(frame).__name__}")
+        if frame.detections is None and self.detector is None and self.prompts:
+            return self._process_unjudged(frame)
         if self._runner is None:
             return self._process_sync(frame)
         return self._process_async(frame, self._runner)
@@ -277,6 +277,27 @@ class Navigator:
                            timings_ms={"detect": (t1 - t0) * 1e3, "segment": (t2 - t1) * 1e3,
                                        "costmap": (t3 - t2) * 1e3},
                            mode="sync", detections_stamp_ns=int(frame.stamp_ns))
+
+    def _process_unjudged(self, frame: Frame) -> FrameResult:
+        """A scan no detection judges (recorded detections at a lower rate than the scans):
+        every hit may be an obstacle and goes to the obstacle layer at once; the action-aware
+        layer does not see it, so what a judged frame cleared stays cleared until judged
+        evidence says otherwise (the same rule as a pending scan in asynchronous mode)."""
+        t0 = time.perf_counter()
+        pts, hits = frame.points, frame.hit
+        proj = project(pts, frame.camera, frame.T_cam_lidar)
+        pts_w = apply_transform(frame.T_world_lidar, pts)
+        unjudged = np.zeros(pts.shape[0], dtype=bool)
+        t1 = time.perf_counter()
+        stats = self.costmap.update(frame.T_world_lidar[:3, 3], pts_w, unjudged, hit=hits,
+                                    observed_by=self._pending_layers)
+        t2 = time.perf_counter()
+        return FrameResult(stamp_ns=int(frame.stamp_ns), detections=[], projection=proj,
+                           traversable=unjudged, untraversable=hits.copy(), points_world=pts_w,
+                           hit=hits, stats=stats,
+                           timings_ms={"detect": 0.0, "segment": (t1 - t0) * 1e3,
+                                       "costmap": (t2 - t1) * 1e3},
+                           mode="unjudged", detections_stamp_ns=None)
 
     def _process_async(self, frame: Frame, runner: AsyncDetector) -> FrameResult:
         late = self._fold_ready(runner)

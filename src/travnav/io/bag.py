@@ -112,6 +112,8 @@ class BagSource:
         #: The first error text of each skip reason, so a user sees why frames were skipped.
         self.skip_examples: dict[str, str] = {}
         self._info_stamps: list[int] = []
+        #: Frames whose image has no recorded detection (processed as unjudged scans).
+        self.unjudged = 0
         self.tf = TransformBuffer(cache_time_ns=2**62)
         self.assembler = FrameAssembler(self.options.world_frame, self.tf)
         self._reader: Any = None
@@ -364,9 +366,11 @@ class BagSource:
                 assert self.index is not None
                 rec = self.index.detections.get(image_stamp)
                 if rec is None:
-                    self.skips["no_detections"] += 1
-                    return
-                detections = detections_from_msg(rec)
+                    # no detection of this image: the scan still updates the obstacle layer
+                    # (the navigator's "unjudged" frames), it just clears nothing
+                    self.unjudged += 1
+                else:
+                    detections = detections_from_msg(rec)
             frame = self.assembler.frame(scan, image, detections)
         except TransformError as exc:
             self._skip(f"tf_{exc.reason}", exc)
