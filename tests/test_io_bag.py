@@ -759,6 +759,20 @@ def test_odometry_in_place_of_tf(tmp_path: Path, logs: dict[str, Path]) -> None:
         assert np.array_equal(a.points, b.points, equal_nan=True)
 
 
+def test_odometry_is_ignored_where_tf_provides_the_link(tmp_path: Path,
+                                                         logs: dict[str, Path]) -> None:
+    """An /odom beside odom -> base_link on /tf (an EKF publishing tf, the raw wheel odometry
+    on /odom): tf wins, the Odometry samples are counted as ignored, not interleaved."""
+    wrong = [("/odom", "nav_msgs/msg/Odometry", ts, odometry(ts, pose_matrix(9.0, 9.0, 1.0)))
+             for _, _, ts, _ in (m for m in robot_log() if m[0] == "/tf")]
+    frames, source = read(write(tmp_path, "mcap", sorted([*robot_log(), *wrong],
+                                                         key=lambda m: m[2])))
+    ref, _ = read(logs["mcap"])
+    assert source.skips == {"odometry_ignored": len(wrong)} and len(frames) == len(ref)
+    for a, b in zip(frames, ref, strict=True):
+        np.testing.assert_array_equal(a.T_world_lidar, b.T_world_lidar)
+
+
 def test_clock_jump_backwards_does_not_crash(tmp_path: Path, map_yaml: Path) -> None:
     """Header stamps jump back 1 s after frame 2 (a restarted sim clock) while log time runs
     on: every frame is still assembled at its own stamp, and replay completes."""

@@ -64,10 +64,12 @@ class BagOptions:
 
 @dataclass
 class Timed:
-    """A light message with its stamp (header stamp, or log time where it has no header)."""
+    """A light message with its stamp (header stamp, or log time where it has no header) and
+    the topic it came from."""
 
     stamp_ns: int
     msg: Any
+    source: str = ""
 
 
 @dataclass
@@ -241,7 +243,7 @@ class BagSource:
             if role == "tf":
                 tfs.append((Timed(t, msg), conn.topic.endswith("tf_static")))
             elif role == "odom":
-                tfs.append((Timed(t, msg), False))
+                tfs.append((Timed(t, msg, conn.topic), False))
             elif role == "camera_info":
                 infos.append(Timed(_stamp(msg, t), msg))
             elif role == "detections":
@@ -272,17 +274,31 @@ class BagSource:
         return self.index
 
     def _fill_tf(self, tfs: list[tuple[Timed, bool]]) -> None:
+        """tf messages first; then nav_msgs/Odometry (``header.frame_id <- child_frame_id``)
+        only for child frames no tf message provides and from one Odometry source each, so
+        an EKF on /tf and a raw /odom never interleave in one link."""
+        tf_children: set[str] = set()
+        for timed, _static in tfs:
+            if hasattr(timed.msg, "transforms"):
+                tf_children.update(str(getattr(t, "child_frame_id", "")).lstrip("/")
+                                   for t in getattr(timed.msg, "transforms", ()))
+        odom_parent: dict[str, str] = {}
         for timed, static in tfs:
             msg = timed.msg
             try:
                 if hasattr(msg, "transforms"):
                     self.tf.add_tf_message(msg, static=static)
-                else:  # nav_msgs/Odometry: header.frame_id <- child_frame_id
-                    self.tf.set_transform(pose_to_matrix(msg.pose.pose),
-                                          stamp_to_ns(msg.header.stamp), msg.header.frame_id,
-                                          msg.child_frame_id)
-            except (TransformError, MessageError):
-                self.skips["bad_transform"] += 1
+                    continue
+                child = str(msg.child_frame_id).lstrip("/")
+                source = f"{msg.header.frame_id}:{timed.source}"
+                if child in tf_children or odom_parent.setdefault(child, source) != source:
+                    self.skips["odometry_ignored"] += 1
+                    continue
+                self.tf.set_transform(pose_to_matrix(msg.pose.pose),
+                                      stamp_to_ns(msg.header.stamp), msg.header.frame_id,
+                                      child)
+            except (TransformError, MessageError, AttributeError) as exc:
+                self._skip("bad_transform", exc)
 
     # -- pass 2 ---------------------------------------------------------------------------
     @property
