@@ -143,3 +143,18 @@ def test_by_default_boxes_only_and_scores_can_spread_around_the_threshold():
     scores = [d.score for _ in range(200) for d in det.detect(img, [CAT[0].name])]
     assert 60 < len(scores) < 190 and min(scores) >= 0.35 and max(scores) <= 0.99
     assert np.std(scores) > 0.03
+
+
+def test_a_detector_running_behind_finds_its_recent_frames():
+    """On a worker thread the detector runs behind the renderer: it still finds the object ids
+    of an image observed a few frames ago, and refuses one older than it keeps."""
+    det = SimDetector(CAT)
+    images = [np.zeros((60, 100, 3), np.uint8) for _ in range(SimDetector.KEEP + 2)]
+    for img in images[:3]:
+        det.observe(img, _ids())
+    assert det.detect(images[0], ["chair"])  # two frames behind
+    for img in images[3:]:
+        det.observe(img, _ids())
+    with pytest.raises(BackendError):
+        det.detect(images[0], ["chair"])  # evicted
+    assert det.detect(images[-SimDetector.KEEP], ["chair"])

@@ -12,6 +12,8 @@ RGB image and its object-id image, then :meth:`detect` with that same RGB array.
 from __future__ import annotations
 
 import math
+import threading
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from typing import Any
@@ -115,21 +117,32 @@ class SimDetector:
         self.noise = noise or DetectorNoise()
         self.min_pixels = int(min_pixels)
         self._rng = np.random.default_rng(self.noise.seed)
-        self._image: np.ndarray | None = None
-        self._ids: np.ndarray | None = None
+        # The last few observed (image, object ids), by the image's identity, so a detector
+        # running behind on a worker thread (travnav.perception.runner) finds its frame.
+        self._observed: OrderedDict[int, tuple[np.ndarray, np.ndarray]] = OrderedDict()
+        self._lock = threading.Lock()
+
+    #: How many observed images are kept for a detector running behind.
+    KEEP = 8
 
     def observe(self, image: np.ndarray, object_ids: np.ndarray) -> None:
         """Register the object-id image rendered together with ``image``."""
         if object_ids.shape != image.shape[:2]:
             raise InputError(f"SimDetector.observe: object_ids shape {object_ids.shape} does not "
                              f"match the image's {image.shape[:2]}")
-        self._image, self._ids = image, object_ids
+        with self._lock:
+            self._observed[id(image)] = (image, object_ids)
+            self._observed.move_to_end(id(image))
+            while len(self._observed) > self.KEEP:
+                self._observed.popitem(last=False)
 
     def detect(self, image: np.ndarray, prompts: list[str]) -> list[Detection]:
-        if self._ids is None or image is not self._image:
-            raise BackendError("SimDetector can only detect on the image last passed to observe() "
-                               "(it reads the renderer's object-id image, not pixels)")
-        ids = self._ids
+        with self._lock:
+            seen = self._observed.get(id(image))
+        if seen is None or seen[0] is not image:
+            raise BackendError("SimDetector can only detect on an image recently passed to "
+                               "observe() (it reads the renderer's object-id image, not pixels)")
+        ids = seen[1]
         W = ids.shape[1]
         visible = {int(i): ids == i for i in np.unique(ids) if 0 <= i < len(self.catalogue)}
         visible = {i: m for i, m in visible.items() if int(m.sum()) >= self.min_pixels}
