@@ -63,11 +63,11 @@ def test_replay_of_a_recorded_run_gives_the_live_costmap_and_path(name, tmp_path
 
 
 def test_demo_record_then_bag_cli(tmp_path):
-    bag = tmp_path / "rec.mcap"
+    bag = tmp_path / "rec" / "rec.mcap"  # its folder is made, as --out's is
     res = CliRunner().invoke(app, ["demo", "lab_curtain_1", "--boxes", "--record", str(bag),
                                    "--max-steps", str(STEPS)])
     assert res.exit_code == 0, res.output
-    assert bag.is_file() and not list(tmp_path.glob(".*partial*"))
+    assert bag.is_file() and not list(bag.parent.glob(".*partial*"))
     out = tmp_path / "out"
     res = CliRunner().invoke(app, ["bag", str(bag), "--out", str(out)])
     assert res.exit_code == 0, res.output

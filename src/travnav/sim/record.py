@@ -7,6 +7,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from travnav.errors import InputError
 from travnav.instruction.types import ParseResult
 from travnav.io import msgs
 from travnav.io.mcap_sink import Compression, McapSink
@@ -24,6 +25,11 @@ class SimRecorder:
 
     def __init__(self, path: str | os.PathLike[str], *, compression: Compression = "zstd") -> None:
         self.path = Path(path)
+        try:  # like --out, the folder is made when it is missing
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise InputError(f"--record {self.path}: cannot create its folder "
+                             f"({exc.strerror or exc})") from None
         self.sink = McapSink(self.path, compression=compression)
         self.frames = 0
 
