@@ -89,10 +89,6 @@ class BagIndex:
     end_ns: int
 
 
-def _describe(path: Path) -> str:
-    return str(path)
-
-
 class BagSource:
     """Frames of one log. Use as a context manager; iterate :meth:`frames`.
 
@@ -136,7 +132,7 @@ class BagSource:
             reader = AnyReader([self.path], default_typestore=typestore())
             reader.open()
         except Exception as exc:  # rosbags raises many types for damaged files
-            raise BagError(f"{_describe(self.path)}: cannot open the bag: "
+            raise BagError(f"{self.path}: cannot open the bag: "
                            f"{_reason(exc)}") from None
         self._reader = reader
 

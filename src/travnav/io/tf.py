@@ -51,8 +51,6 @@ __all__ = ["DEFAULT_CACHE_TIME_NS", "TransformBuffer"]
 
 #: tf2's default cache length, 10 s.
 DEFAULT_CACHE_TIME_NS = 10_000_000_000
-#: How far from unit length a message quaternion may be before it is refused.
-QUATERNION_TOLERANCE = 1e-3
 _NS_PER_S = 1_000_000_000
 
 

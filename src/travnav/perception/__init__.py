@@ -14,10 +14,8 @@ from typing import Any
 from travnav.errors import ConfigError
 from travnav.perception.types import Detection, Detector
 
-#: Every detector name the factory knows, available or not.
+#: Every detector backend the factory builds.
 DETECTORS = ("sim", "grounding-dino", "owlv2")
-#: Backends that exist but are not built in this release.
-PLANNED: tuple[str, ...] = ()
 
 
 def get_detector(name: str = "sim", **options: Any) -> Detector:
@@ -35,9 +33,6 @@ def get_detector(name: str = "sim", **options: Any) -> Detector:
         from travnav.perception.owlv2 import Owlv2Detector
 
         return Owlv2Detector(**options)
-    if name in PLANNED:
-        raise ConfigError(f"detector backend {name!r} is not part of this travnav release yet",
-                          field="detector", value=name)
     raise ConfigError(f"unknown detector backend, expected one of {DETECTORS}",
                       field="detector", value=name)
 
