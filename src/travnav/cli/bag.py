@@ -14,6 +14,7 @@ from typing import Annotated
 import typer
 
 from travnav.cli._app import app
+from travnav.cli._args import DEFAULT_AVOID_TEXT, AvoidOption, parse_names, parse_xy
 from travnav.cli._detector import (
     DetectorDeviceOption,
     DetectorModelOption,
@@ -29,21 +30,17 @@ from travnav.cli._instruction import (
     TimeoutOption,
     WhisperDirOption,
 )
-from travnav.instruction.types import DEFAULT_AVOID
 
-_DEFAULT_AVOID = ",".join(DEFAULT_AVOID)
 EXIT_NO_FRAMES = 2
 
 
 def _xy(text: str | None, name: str) -> tuple[float, float] | None:
+    """An optional "X,Y" in metres, bounded to 1e7 (a map, not astronomy)."""
     from travnav.errors import InputError
 
     if text is None:
         return None
-    try:
-        x, y = (float(v) for v in text.split(","))
-    except ValueError:
-        raise InputError(f"{name}: expected X,Y in metres, got {text!r}") from None
+    x, y = parse_xy(text, name)
     if not all(abs(v) < 1e7 for v in (x, y)):
         raise InputError(f"{name}: X,Y must be finite metres within 1e7, got {text!r}")
     return x, y
@@ -108,9 +105,7 @@ def bag_command(
     inflation_radius: Annotated[float, typer.Option("--inflation-radius")] = 0.55,
     baseline: Annotated[bool, typer.Option(
         "--baseline", help="the paper's baseline: every point untraversable")] = False,
-    avoid: Annotated[str, typer.Option(
-        "--avoid", help="comma-separated objects always looked for and avoided ('' for none)")
-    ] = _DEFAULT_AVOID,
+    avoid: AvoidOption = DEFAULT_AVOID_TEXT,
     audio: AudioOption = None,
     parser: ParserOption = "rules",
     model: ModelOption = None,
@@ -163,7 +158,7 @@ def bag_command(
             costmap=costmap_cfg,
             segmentation=SegmentationOptions(use_masks=not boxes),
             map_yaml=map_yaml, goal=_xy(goal, "--goal"), instruction=text,
-            avoid=tuple(n.strip() for n in avoid.split(",") if n.strip()))
+            avoid=parse_names(avoid))
         det = None
         if detector is not None:
             if detector == "sim":

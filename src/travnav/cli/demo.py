@@ -9,6 +9,7 @@ from typing import Annotated
 import typer
 
 from travnav.cli._app import app
+from travnav.cli._args import DEFAULT_AVOID_TEXT, AvoidOption, parse_names
 from travnav.cli._detector import (
     DetectorDeviceOption,
     DetectorModelOption,
@@ -25,12 +26,7 @@ from travnav.cli._instruction import (
     TimeoutOption,
     WhisperDirOption,
 )
-from travnav.instruction.types import DEFAULT_AVOID
 from travnav.perception.types import Detector
-
-
-def _names(text: str) -> tuple[str, ...]:
-    return tuple(n.strip() for n in text.split(",") if n.strip())
 
 
 def _fmt(v: object, unit: str = "") -> str:
@@ -163,9 +159,6 @@ BoxesOption = Annotated[bool, typer.Option(
     "--boxes", help="boxes only, as Grounding DINO gives them (the simulated detector's masks "
                     "are dropped); less safe: an unmentioned object before a traversable one "
                     "can be cleared, see the README")]
-_DEFAULT_AVOID = ",".join(DEFAULT_AVOID)
-AvoidOption = Annotated[str, typer.Option(
-    "--avoid", help="comma-separated objects to always look for and avoid ('' for none)")]
 RecordOption = Annotated[Path | None, typer.Option(
     "--record", help="write the action-aware run's sensor streams (scan, image, camera_info, "
                      "tf, detections, instruction, goal) to this ROS 2 .mcap")]
@@ -179,7 +172,7 @@ def demo(
     detector_noise: NoiseOption = "",
     max_steps: MaxStepsOption = None,
     boxes: BoxesOption = False,
-    avoid: AvoidOption = _DEFAULT_AVOID,
+    avoid: AvoidOption = DEFAULT_AVOID_TEXT,
     instruction: Annotated[str | None, typer.Option(
         "--instruction", help="override the scenario's instruction")] = None,
     audio: AudioOption = None,
@@ -208,7 +201,7 @@ def demo(
         typer.echo("error: --record writes one scenario's run; drop --all", err=True)
         raise typer.Exit(1)
     source = InstructionSource(parser, model, base_url, timeout, audio, model_dir,
-                               avoid=_names(avoid))
+                               avoid=parse_names(avoid))
     _go(paths, out, instruction, detector_noise, max_steps, not boxes, nested=all_,
         source=source, detector=detector, record=record, detector_model=detector_model,
         detector_device=detector_device, detector_threshold=detector_threshold)
@@ -223,7 +216,7 @@ def run(
     detector_noise: NoiseOption = "",
     max_steps: MaxStepsOption = None,
     boxes: BoxesOption = False,
-    avoid: AvoidOption = _DEFAULT_AVOID,
+    avoid: AvoidOption = DEFAULT_AVOID_TEXT,
     audio: AudioOption = None,
     parser: ParserOption = "rules",
     model: ModelOption = None,
@@ -238,7 +231,7 @@ def run(
 ) -> None:
     """Run a scenario file twice: baseline and action-aware."""
     source = InstructionSource(parser, model, base_url, timeout, audio, model_dir,
-                               avoid=_names(avoid))
+                               avoid=parse_names(avoid))
     _go([file], out, instruction, detector_noise, max_steps, not boxes, nested=False,
         source=source, detector=detector, record=record, detector_model=detector_model,
         detector_device=detector_device, detector_threshold=detector_threshold)

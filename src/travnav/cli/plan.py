@@ -16,6 +16,8 @@ import typer
 from typer.core import TyperCommand
 
 from travnav.cli._app import app
+from travnav.cli._args import parse_xy
+from travnav.errors import InputError
 
 EXIT_FOUND, EXIT_BAD_INPUT, EXIT_NO_PATH = 0, 1, 2
 
@@ -38,16 +40,10 @@ def _fail(message: str) -> typer.Exit:
 
 
 def _parse_xy(text: str, option: str) -> tuple[float, float]:
-    parts = text.split(",")
     try:
-        if len(parts) != 2:
-            raise ValueError
-        x, y = float(parts[0]), float(parts[1])
-    except ValueError:
-        raise _fail(f"{option} must be X,Y in metres (two numbers), got {text!r}") from None
-    if not (math.isfinite(x) and math.isfinite(y)):
-        raise _fail(f"{option} must be finite, got {text!r}")
-    return x, y
+        return parse_xy(text, option)
+    except InputError as exc:
+        raise _fail(str(exc)) from None
 
 
 def _save_png(costmap: Any, result: Any, out: FsPath) -> None:
