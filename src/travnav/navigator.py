@@ -307,27 +307,16 @@ class Navigator:
         t0 = time.perf_counter()
         seq = runner.submit(int(frame.stamp_ns), frame.image, prompts)
         t1 = time.perf_counter()
-        pts, hits = frame.points, frame.hit
-        proj = project(pts, frame.camera, frame.T_cam_lidar)
-        pts_w = apply_transform(frame.T_world_lidar, pts)
-        self._buffer[seq] = _Buffered(frame, proj, pts_w, self._generation)
+        # Until its detections come back the scan is unjudged: every hit may be an obstacle,
+        # but the action-aware layer does not see it (a cell a judged frame cleared stays so).
+        fr = self._process_unjudged(frame)
+        self._buffer[seq] = _Buffered(frame, fr.projection, fr.points_world, self._generation)
         # Every job ends in one result, which releases its entry; this bound is a backstop.
         while len(self._buffer) > runner.max_pending + 2:
             del self._buffer[next(iter(self._buffer))]
-        t2 = time.perf_counter()
-        # Unjudged: every hit may be an obstacle, but the action-aware layer does not see it,
-        # so it neither clears nor un-clears (a cell a judged frame cleared stays cleared).
-        unjudged = np.zeros(pts.shape[0], dtype=bool)
-        stats = self.costmap.update(frame.T_world_lidar[:3, 3], pts_w, unjudged, hit=hits,
-                                    observed_by=self._pending_layers)
-        t3 = time.perf_counter()
         late += self._fold_ready(runner)
-        return FrameResult(stamp_ns=int(frame.stamp_ns), detections=[], projection=proj,
-                           traversable=unjudged, untraversable=hits.copy(), points_world=pts_w,
-                           hit=hits, stats=stats,
-                           timings_ms={"detect": (t1 - t0) * 1e3, "segment": (t2 - t1) * 1e3,
-                                       "costmap": (t3 - t2) * 1e3},
-                           mode="pending", detections_stamp_ns=None, late=tuple(late))
+        return replace(fr, mode="pending", late=tuple(late),
+                       timings_ms={**fr.timings_ms, "detect": (t1 - t0) * 1e3})
 
     def _fold_ready(self, runner: AsyncDetector) -> list[FrameResult]:
         """Apply every detection result that came back to its own frame, in stamp order."""
