@@ -6,8 +6,10 @@
 Each line is {"text": ..., "expect": [[name, 1|0, "optional"?], ...]}. Landmarks match when
 their head nouns agree (plural-insensitive) and their modifiers do not contradict. Figures:
 exact-match rate per instruction; missed (required label not predicted), wrong attribute,
-extra (predicted, not labelled); false traversables (predicted traversable where the label
-says not, or not labelled at all): the safety figure, which must be 0. The same run scores a
+extra (predicted, not labelled); false traversables by the strict rule: a predicted
+traversable landmark that no traversable label names exactly or less specifically ("curtain"
+predicted for the label "red curtain" is one: its prompt also finds the blue curtain), the
+safety figure, which must be 0. The same run scores a
 named reference, "keyword baseline" (the word after each "the"; traversable iff "through"
 comes right before), so the backend's figures are read against it.
 """
@@ -28,6 +30,7 @@ from rich.table import Table
 
 from travnav.instruction import Landmark, ParseResult, get_parser
 from travnav.instruction.matching import names_match
+from travnav.names import covers
 
 
 @dataclass
@@ -43,11 +46,18 @@ class Score:
     failures: list[str] = field(default_factory=list)
 
 
+def strict_false_traversables(expect: list, got: tuple[Landmark, ...]) -> list[Landmark]:
+    """Predicted traversable landmarks that no traversable label covers: the label's head and
+    every label modifier must be in the predicted name (exact or more specific is safe)."""
+    allowed = [e[0] for e in expect if e[1]]
+    return [lm for lm in got if lm.traversable and not any(covers(a, lm.name) for a in allowed)]
+
+
 def score_one(expect: list, got: tuple[Landmark, ...]) -> tuple[list[str], int, int, int, int]:
-    """Problems for one instruction, and (missed, wrong, extra, false traversable) counts."""
+    """Problems for one instruction, and (missed, wrong, extra, strict false traversable)."""
     used: set[int] = set()
     problems: list[str] = []
-    missed = wrong = false_trav = 0
+    missed = wrong = 0
     order = sorted(expect, key=lambda e: len(e) > 2 and e[2] == "optional")
     for e in order:
         name, attr = e[0], bool(e[1])
@@ -64,16 +74,15 @@ def score_one(expect: list, got: tuple[Landmark, ...]) -> tuple[list[str], int, 
             wrong += 1
             problems.append(f"wrong attribute {got[k].name!r}: got {int(got[k].traversable)}, "
                             f"label {int(attr)}")
-            if got[k].traversable:
-                false_trav += 1
     extra = 0
     for k, lm in enumerate(got):
         if k not in used:
             extra += 1
             problems.append(f"extra {lm.name!r} ({int(lm.traversable)})")
-            if lm.traversable:
-                false_trav += 1
-    return problems, missed, wrong, extra, false_trav
+    strict = strict_false_traversables(expect, got)
+    for lm in strict:
+        problems.append(f"FALSE TRAVERSABLE {lm.name!r}")
+    return problems, missed, wrong, extra, len(strict)
 
 
 def evaluate(rows: list[dict], parse: Callable[[str], ParseResult]) -> Score:
@@ -131,7 +140,7 @@ def main(argv: list[str] | None = None) -> int:
             con.print(f"  {f}", highlight=False, markup=False)
     table = Table(title=f"{args.file.name}: {len(rows)} instructions")
     for col in ("backend", "exact match", "missed", "wrong attribute", "extra",
-                "false traversable", "ms / instruction"):
+                "false traversable (strict)", "ms / instruction"):
         table.add_column(col, justify="right" if col != "backend" else "left")
     for name, s in runs:
         table.add_row(name, f"{s.exact}/{s.n} ({100 * s.exact / max(s.n, 1):.0f}%)",
