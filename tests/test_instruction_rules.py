@@ -13,6 +13,7 @@ from travnav.errors import ConfigError
 from travnav.instruction import ParseResult, get_parser, parse_instruction
 from travnav.instruction.chunker import chunk_at, tokenize
 from travnav.instruction.matching import names_match, occurs_in, singular
+from travnav.names import covers
 
 DATA = Path(__file__).parent / "data"
 # The shared dev set (../shared/data/instructions_dev.jsonl), copied into the repository so a
@@ -31,8 +32,11 @@ def _rows(path: Path) -> list[dict]:
 # heldout3 and heldout4 are kept untuned (their figures are the honest ones): only their
 # safety is asserted. The reviewer's set (instructions_review.jsonl) was used to fix the false
 # traversables it found; its safe misses remain, so it too is asserted for safety only.
+# instructions_heldout_new.jsonl (issue 13) was written and run once before any rule change
+# (benchmarks/results/instructions_first_run.txt), then used to fix classes of error: its exact
+# figure is reported, its safety asserted.
 UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
-           "instructions_review.jsonl"}
+           "instructions_review.jsonl", "instructions_heldout_new.jsonl"}
 
 
 def _labelled_files(untuned: bool = False) -> list[Path]:
@@ -43,12 +47,14 @@ def _labelled_files(untuned: bool = False) -> list[Path]:
 
 @pytest.mark.parametrize("path", _labelled_files(untuned=True), ids=lambda p: p.name)
 def test_labelled_sets_have_no_false_traversable(path: Path) -> None:
-    """The safety figure: nothing traversable that the label does not make traversable."""
+    """The safety figure, strict: a traversable landmark must be named exactly or more
+    specifically than a traversable label ("curtain" for the label "red curtain" is a false
+    traversable: its detector prompt also finds the blue curtain)."""
     for row in _rows(path):
         allowed = [name for name, attr, *_ in row["expect"] if attr]
         for lm in parse_instruction(row["text"]).landmarks:
             if lm.traversable:
-                assert any(names_match(lm.name, a) for a in allowed), (row["text"], lm)
+                assert any(covers(a, lm.name) for a in allowed), (row["text"], lm)
 
 
 @pytest.mark.parametrize("path", _labelled_files(), ids=lambda p: p.name)

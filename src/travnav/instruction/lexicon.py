@@ -9,6 +9,8 @@ matched through :func:`lemma`, so "crossed", "avoiding", "went" match "cross", "
 
 from __future__ import annotations
 
+from travnav.instruction.roles import Mode
+
 
 def words(text: str) -> frozenset[str]:
     """The set of whitespace-separated words in ``text``."""
@@ -146,40 +148,40 @@ AROUND_PREPS = words("around round past by")
 NEAR_PREPS = words("near beside")
 
 # Transitive cue verbs (lemma) and the mode they give their object.
-TRANSITIVE_CUES: dict[str, str] = {
+TRANSITIVE_CUES: dict[str, Mode] = {
     # traversal
-    "cross": "traverse", "traverse": "traverse", "penetrate": "traverse",
+    "cross": Mode.TRAVERSE, "traverse": Mode.TRAVERSE, "penetrate": Mode.TRAVERSE,
     # caution
-    "avoid": "avoid", "mind": "avoid", "dodge": "avoid", "evade": "avoid", "bypass": "avoid",
-    "circumvent": "avoid", "skirt": "avoid", "hit": "avoid", "touch": "avoid",
-    "bump": "avoid", "collide": "avoid", "crash": "avoid", "knock": "avoid", "damage": "avoid",
-    "disturb": "avoid", "beware": "avoid", "watch": "avoid", "pass": "avoid",
-    "approach": "goal", "reach": "goal", "enter": "goal", "find": "goal", "visit": "goal",
+    "avoid": Mode.AVOID, "mind": Mode.AVOID, "dodge": Mode.AVOID, "evade": Mode.AVOID, "bypass": Mode.AVOID,
+    "circumvent": Mode.AVOID, "skirt": Mode.AVOID, "hit": Mode.AVOID, "touch": Mode.AVOID,
+    "bump": Mode.AVOID, "collide": Mode.AVOID, "crash": Mode.AVOID, "knock": Mode.AVOID, "damage": Mode.AVOID,
+    "disturb": Mode.AVOID, "beware": Mode.AVOID, "watch": Mode.AVOID, "pass": Mode.AVOID,
+    "approach": Mode.GOAL, "reach": Mode.GOAL, "enter": Mode.GOAL, "find": Mode.GOAL, "visit": Mode.GOAL,
     # carried objects, not landmarks: "bring the medicine to the bed"
-    "bring": "cargo", "deliver": "cargo", "carry": "cargo", "fetch": "cargo",
-    "transport": "cargo", "hand": "cargo", "give": "cargo", "drop": "cargo",
+    "bring": Mode.CARGO, "deliver": Mode.CARGO, "carry": Mode.CARGO, "fetch": Mode.CARGO,
+    "transport": Mode.CARGO, "hand": Mode.CARGO, "give": Mode.CARGO, "drop": Mode.CARGO,
 }
 # Multi-word cue phrases (lemma of the first word, rest literal) -> mode. Longest match wins.
-PHRASE_CUES: dict[tuple[str, ...], str] = {
-    ("watch", "out", "for"): "avoid", ("watch", "out", "of"): "avoid", ("watch", "out"): "avoid",
-    ("look", "out", "for"): "avoid", ("look", "out"): "avoid", ("watch", "for"): "avoid",
-    ("beware", "of"): "avoid", ("be", "aware", "of"): "avoid", ("pay", "attention", "to"): "avoid",
-    ("keep", "an", "eye", "on"): "avoid", ("take", "care", "of"): "avoid",
-    ("take", "care", "with"): "avoid", ("take", "care", "around"): "avoid",
-    ("stay", "away", "from"): "avoid", ("keep", "away", "from"): "avoid",
-    ("get", "away", "from"): "avoid", ("move", "away", "from"): "avoid",
-    ("stay", "clear", "of"): "avoid", ("keep", "clear", "of"): "avoid",
-    ("steer", "clear", "of"): "avoid", ("stay", "off"): "avoid", ("keep", "off"): "avoid",
-    ("stay", "out", "of"): "avoid", ("keep", "out", "of"): "avoid",
-    ("keep", "your", "distance", "from"): "avoid", ("keep", "distance", "from"): "avoid",
-    ("keep", "a", "distance", "from"): "avoid", ("keep", "a", "safe", "distance", "from"): "avoid",
-    ("bump", "into"): "avoid", ("run", "into"): "avoid", ("crash", "into"): "avoid",
-    ("collide", "with"): "avoid", ("knock", "over"): "avoid", ("knock", "into"): "avoid",
-    ("drive", "into"): "avoid", ("walk", "into"): "avoid", ("hit",): "avoid",
-    ("step", "on"): "traverse", ("push", "aside"): "traverse", ("part",): "traverse",
-    ("make", "your", "way", "through"): "traverse", ("make", "way", "through"): "traverse",
-    ("head", "for"): "goal", ("make", "your", "way", "to"): "goal",
-    ("return", "to"): "goal", ("come", "back", "to"): "goal", ("go", "back", "to"): "goal",
+PHRASE_CUES: dict[tuple[str, ...], Mode] = {
+    ("watch", "out", "for"): Mode.AVOID, ("watch", "out", "of"): Mode.AVOID, ("watch", "out"): Mode.AVOID,
+    ("look", "out", "for"): Mode.AVOID, ("look", "out"): Mode.AVOID, ("watch", "for"): Mode.AVOID,
+    ("beware", "of"): Mode.AVOID, ("be", "aware", "of"): Mode.AVOID, ("pay", "attention", "to"): Mode.AVOID,
+    ("keep", "an", "eye", "on"): Mode.AVOID, ("take", "care", "of"): Mode.AVOID,
+    ("take", "care", "with"): Mode.AVOID, ("take", "care", "around"): Mode.AVOID,
+    ("stay", "away", "from"): Mode.AVOID, ("keep", "away", "from"): Mode.AVOID,
+    ("get", "away", "from"): Mode.AVOID, ("move", "away", "from"): Mode.AVOID,
+    ("stay", "clear", "of"): Mode.AVOID, ("keep", "clear", "of"): Mode.AVOID,
+    ("steer", "clear", "of"): Mode.AVOID, ("stay", "off"): Mode.AVOID, ("keep", "off"): Mode.AVOID,
+    ("stay", "out", "of"): Mode.AVOID, ("keep", "out", "of"): Mode.AVOID,
+    ("keep", "your", "distance", "from"): Mode.AVOID, ("keep", "distance", "from"): Mode.AVOID,
+    ("keep", "a", "distance", "from"): Mode.AVOID, ("keep", "a", "safe", "distance", "from"): Mode.AVOID,
+    ("bump", "into"): Mode.AVOID, ("run", "into"): Mode.AVOID, ("crash", "into"): Mode.AVOID,
+    ("collide", "with"): Mode.AVOID, ("knock", "over"): Mode.AVOID, ("knock", "into"): Mode.AVOID,
+    ("drive", "into"): Mode.AVOID, ("walk", "into"): Mode.AVOID, ("hit",): Mode.AVOID,
+    ("step", "on"): Mode.TRAVERSE, ("push", "aside"): Mode.TRAVERSE, ("part",): Mode.TRAVERSE,
+    ("make", "your", "way", "through"): Mode.TRAVERSE, ("make", "way", "through"): Mode.TRAVERSE,
+    ("head", "for"): Mode.GOAL, ("make", "your", "way", "to"): Mode.GOAL,
+    ("return", "to"): Mode.GOAL, ("come", "back", "to"): Mode.GOAL, ("go", "back", "to"): Mode.GOAL,
 }
 # Adjectives/phrases that start a caution cue: "be careful of", "careful with", "cautious around".
 CAREFUL_WORDS = words("careful cautious wary mindful attentive")

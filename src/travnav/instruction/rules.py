@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 from travnav.instruction import lexicon as lx
 from travnav.instruction.chunker import NounPhrase, Token, chunk_at, is_content, tokenize
 from travnav.instruction.matching import singular
+from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
 from travnav.instruction.types import Landmark, ParseResult
 
 _HARD = frozenset(".!?;:()")
@@ -36,7 +37,6 @@ _SOFT_PUNCT = frozenset(",-\u2014\u2013")
 _COORD_WORDS = lx.words("and or then plus nor also")
 _COPULA = lx.words("is are was were 's 're be been am")
 _NEG_COPULA = lx.words("isn't aren't wasn't weren't")
-_LANDMARK_MODES = ("traverse", "avoid")
 _PREP_SKIP_ADVERBS = lx.words(
     "straight right directly carefully slowly gently just please back quickly safely "
     "through"
@@ -49,7 +49,7 @@ class _Mention:
     head: str
     modifiers: tuple[str, ...]
     span: tuple[int, int]
-    role: str  # traverse | avoid | goal | cargo | loc | subject | none
+    role: Role
 
 
 @dataclass
@@ -63,7 +63,7 @@ class _Entry:
 
 @dataclass
 class _Clause:
-    mode: str | None = None
+    mode: Mode | None = None
     neg: bool = False
     cue: str | None = None
     motion: str | None = None  # lemma of the clause's motion verb
@@ -107,8 +107,8 @@ class _Run:
         self.stamp = 0
         self.last_correction = -1
         self.last_group: list[str] = []  # entry keys set by the latest cue
-        self.last_group_mode: tuple[str, bool, str | None] | None = None
-        self.inherit: tuple[str, bool, str | None] | None = None
+        self.last_group_mode: tuple[Mode, bool, str | None] | None = None
+        self.inherit: tuple[Mode, bool, str | None] | None = None
         self.exclude_cue: str | None = None
         self.pending_caution: str | None = None
         self.sentence_content = False  # an earlier clause of this sentence said something
@@ -190,14 +190,14 @@ class _Run:
         before a comma ("Never, ever go ..."), whose negation carries into the next clause."""
         self.end_clause()
         old = self.c
-        bare = old.neg_signal and not old.has_verb and old.mode in (None, "loc") and \
+        bare = old.neg_signal and not old.has_verb and old.mode in (None, Mode.LOC) and \
             not old.mentions and not old.subjects
         # a carried negation survives a parenthetical without a cue ("Do not, whatever
         # happens, cross ..."); erring towards negation is the safe side
-        pending = bare or (old.carry_neg and old.mode in (None, "loc"))
+        pending = bare or (old.carry_neg and old.mode in (None, Mode.LOC))
         if bare and (not soft or self.sentence_content):
             self.retract_last()
-        if old.mentions or old.subjects or old.mode in _LANDMARK_MODES:
+        if old.mentions or old.subjects or old.mode in LANDMARK_MODES:
             self.sentence_content = True
         if not soft:
             self.sentence_content = False
@@ -216,29 +216,29 @@ class _Run:
     def end_clause(self) -> None:
         """A cue left without an object applies to the clause's subject ("X can be crossed")."""
         c = self.c
-        if c.mode in _LANDMARK_MODES and not c.cue_has_object and c.subjects and \
+        if c.mode in LANDMARK_MODES and not c.cue_has_object and c.subjects and \
                 c.mentions and c.mentions[-1] is c.subjects[-1]:
             # "X is soft enough to drive through" yes; "X is too thick / impossible to ..." no
             ok = c.pred_adj is None or (c.pred_adj in lx.EASE_ADJECTIVES and not c.pred_too)
             self.begin_group((c.mode, c.neg, c.cue))
             for m in c.subjects:
-                self.assign(m, c.mode == "traverse" and not c.neg and ok, c.cue)
+                self.assign(m, c.mode == Mode.TRAVERSE and not c.neg and ok, c.cue)
 
-    def begin_group(self, mode: tuple[str, bool, str | None]) -> None:
+    def begin_group(self, mode: tuple[Mode, bool, str | None]) -> None:
         self.stamp += 1
         self.last_group = []
         self.last_group_mode = mode
 
     def avoid_with(self, m: _Mention, c: _Clause, cue: str, neg: bool) -> None:
         """``m`` is the object of an avoid cue (an exclusion or a caution stated before it)."""
-        self.begin_group(("avoid", neg, cue))
-        c.mode, c.neg, c.cue, c.cue_has_object = "avoid", neg, cue, True
-        m.role = "avoid"
+        self.begin_group((Mode.AVOID, neg, cue))
+        c.mode, c.neg, c.cue, c.cue_has_object = Mode.AVOID, neg, cue, True
+        m.role = Role.AVOID
         self.assign(m, False, cue)
 
-    def set_cue(self, mode: str, neg: bool, cue: str, at: int | None = None) -> None:
+    def set_cue(self, mode: Mode, neg: bool, cue: str, at: int | None = None) -> None:
         c = self.c
-        if c.mode in _LANDMARK_MODES and not c.cue_has_object:
+        if c.mode in LANDMARK_MODES and not c.cue_has_object:
             self.end_clause()  # an earlier dangling cue in the same clause
         c.mode, c.neg, c.cue = mode, neg or c.forced_neg or c.carry_neg, cue
         c.cue_at = self.pos if at is None else at
@@ -267,9 +267,9 @@ class _Run:
 
     def antecedent(self, plural: bool) -> list[_Mention]:
         """Mentions a pronoun refers to: the latest (plural: its coordinated group)."""
-        cands = [m for m in self.mentions if m.role not in ("loc", "cargo")]
+        cands = [m for m in self.mentions if m.role not in (Role.LOC, Role.CARGO)]
         if not cands:  # "Don't worry about the curtain, just go through it."
-            cands = [m for m in self.mentions if m.role == "loc"]
+            cands = [m for m in self.mentions if m.role == Role.LOC]
         if not cands:
             return []
         if not plural:
@@ -332,7 +332,7 @@ class _Run:
             return i + 3
         if lx.lemma(n) in lx.RETRACTING_VERBS and not c.has_verb and not c.mentions and \
                 not c.neg_signal and self.starts_np(i + 1):
-            self.set_cue("avoid", False, self.span_text(i, i))  # "Scratch the hedge."
+            self.set_cue(Mode.AVOID, False, self.span_text(i, i))  # "Scratch the hedge."
             return i + 1
         k = self.match_cue(i)
         if k is not None:
@@ -459,7 +459,7 @@ class _Run:
                 self.c.forced_neg = True
             return j  # keep the cue: "the curtain and the grass"
         old = self.c
-        dangling_caution = old.mode == "avoid" and not old.cue_has_object and not old.subjects
+        dangling_caution = old.mode == Mode.AVOID and not old.cue_has_object and not old.subjects
         self.new_clause(soft=True, start=j)
         if "nor" in words:
             self.c.forced_neg = True
@@ -486,7 +486,7 @@ class _Run:
         nj = self.norm(j)
         if is_copula and (nj in _HARD or nj in _SOFT_PUNCT or nj in lx.CONJUNCTIONS or not nj) \
                 and neg:
-            self.begin_group(("avoid", True, self.span_text(i, j - 1)))
+            self.begin_group((Mode.AVOID, True, self.span_text(i, j - 1)))
             for m in c.subjects:
                 self.assign(m, False, self.span_text(i, j - 1))
             c.subjects = []
@@ -501,11 +501,11 @@ class _Run:
             word = self.norm(k)
             mode = None
             if word in lx.TRAVERSE_ADJECTIVES:
-                mode = "traverse"
+                mode = Mode.TRAVERSE
             elif word in lx.AVOID_ADJECTIVES:
-                mode = "avoid"
+                mode = Mode.AVOID
             elif word in lx.OBSTACLE_NOUNS:
-                mode = "traverse" if neg else "avoid"
+                mode = Mode.TRAVERSE if neg else Mode.AVOID
                 neg = False
             elif word in lx.PERMISSION_ADJECTIVES:
                 # "is fine to go through": let the cue that follows decide (negation is found
@@ -514,14 +514,14 @@ class _Run:
                 if self.norm(k) == "to":
                     k += 1
                 return k
-            if mode == "avoid" and neg:
+            if mode == Mode.AVOID and neg:
                 c.subjects = []  # "is not solid" states nothing either way
                 return k + 1
             if mode is not None:
                 cue = self.span_text(i, k)
                 self.begin_group((mode, neg, cue))
                 for m in c.subjects:
-                    self.assign(m, mode == "traverse" and not neg, cue)
+                    self.assign(m, mode == Mode.TRAVERSE and not neg, cue)
                 c.subjects = []
                 c.mode = None
                 return k + 1
@@ -529,9 +529,9 @@ class _Run:
 
     def in_the_way(self, i: int) -> None:
         """'the chair (that is) in the way': an obstacle."""
-        ms = [m for m in self.c.mentions if m.role in ("subject", "none")]
+        ms = [m for m in self.c.mentions if m.role in (Role.SUBJECT, Role.NONE)]
         if ms:
-            self.begin_group(("avoid", False, "in the way"))
+            self.begin_group((Mode.AVOID, False, "in the way"))
             self.assign(ms[-1], False, self.span_text(i, i + 2))
 
     def match_cue(self, i: int) -> int | None:
@@ -547,10 +547,10 @@ class _Run:
                 return None
             if self.norm(k) in lx.CAREFUL_PREPS:
                 k += 1
-            self.set_cue("avoid", False, self.span_text(start, k - 1))
+            self.set_cue(Mode.AVOID, False, self.span_text(start, k - 1))
             return k
-        best: tuple[int, str] | None = None
-        mode: str | None
+        best: tuple[int, Mode] | None = None
+        mode: Mode | None
         for phrase, mode in lx.PHRASE_CUES.items():
             m = len(phrase)
             if lem == phrase[0] and all(self.norm(i + k) == phrase[k] for k in range(1, m)) \
@@ -563,11 +563,11 @@ class _Run:
             p = self.norm(k)
             mode = None
             if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and lem in lx.SURFACE_VERBS):
-                mode = "traverse"
+                mode = Mode.TRAVERSE
             elif p in lx.GOAL_PREPS or p in lx.NEAR_PREPS or (p == "for" and lem == "head"):
-                mode = "goal"
+                mode = Mode.GOAL
             elif p in lx.AROUND_PREPS:
-                mode = "avoid"
+                mode = Mode.AVOID
             if mode is not None and (best is None or k + 1 - i >= best[0]):
                 neg = self.negated_before(i)
                 c.motion, c.motion_text, c.motion_neg = lem, self.span_text(i, i), neg
@@ -575,13 +575,13 @@ class _Run:
                 self.set_cue(mode, neg, self._cue_text(i, k))
                 return k + 1
         if best is not None:
-            m, mode = best
-            self.set_cue(mode, self.negated_before(i), self._cue_text(i, i + m - 1))
+            m, phrase_mode = best
+            self.set_cue(phrase_mode, self.negated_before(i), self._cue_text(i, i + m - 1))
             return i + m
         if lem in lx.TRANSITIVE_CUES:
             mode = lx.TRANSITIVE_CUES[lem]
             neg = self.negated_before(i)
-            if mode == "cargo" or lem in lx.MOTION_VERBS:
+            if mode == Mode.CARGO or lem in lx.MOTION_VERBS:
                 c.motion, c.motion_text, c.motion_neg = lem, self.span_text(i, i), neg
                 c.motion_at = i
             self.set_cue(mode, neg, self._cue_text(i, i))
@@ -615,23 +615,23 @@ class _Run:
         """A preposition outside a cue phrase: its meaning depends on the clause's verb."""
         c = self.c
         p = self.norm(i)
-        mode = "loc"
+        mode = Mode.LOC
         if p == "to" and self.norm(i - 1) in ("next", "close", "adjacent") and c.cue_has_object:
             pass  # "the curtain next to it": a location, not a new goal
         elif c.motion is not None:
             if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and c.motion in lx.SURFACE_VERBS):
-                mode = "traverse"
+                mode = Mode.TRAVERSE
             elif p in lx.GOAL_PREPS or p in lx.NEAR_PREPS:
-                mode = "goal"
+                mode = Mode.GOAL
             elif p in lx.AROUND_PREPS:
-                mode = "avoid"
+                mode = Mode.AVOID
         elif not c.has_verb and not c.mentions:
             if p in ("through", "via", "across"):
-                mode = "traverse"
+                mode = Mode.TRAVERSE
             elif p in ("to", "towards", "toward"):
-                mode = "goal"
-        if mode == "loc":
-            c.mode = "loc"
+                mode = Mode.GOAL
+        if mode == Mode.LOC:
+            c.mode = Mode.LOC
             c.coord_ok = False
             return i + 1
         neg = c.motion_neg if c.motion is not None else self.negated_before(i)
@@ -670,7 +670,7 @@ class _Run:
                 head = ref_head
             elif not mods:
                 return np.last + 1
-        m = _Mention(name, head, mods, span, "none")
+        m = _Mention(name, head, mods, span, Role.NONE)
         nxt = self.norm(np.last + 1)
         c = self.c
         if nxt in lx.AUXILIARIES and nxt not in ("do", "does", "don't", "doesn't") and \
@@ -682,7 +682,7 @@ class _Run:
             if c.mode is not None:
                 self.new_clause()
                 c = self.c
-            m.role = "subject"
+            m.role = Role.SUBJECT
             c.subjects.append(m)
             c.mentions.append(m)
             self.mentions.append(m)
@@ -696,7 +696,7 @@ class _Run:
         permission ("is fine", "is allowed"); any other predicate makes it untraversable."""
         c = self.c
         at = c.cue_at
-        if c.mode not in _LANDMARK_MODES or c.cue_has_object or at < 0:
+        if c.mode not in LANDMARK_MODES or c.cue_has_object or at < 0:
             return False
         lead = self.norm(at - 1) == "to" and at - 1 == c.start
         if not (lead or (at == c.start and self.norm(at).endswith("ing"))):
@@ -711,10 +711,10 @@ class _Run:
         word = self.norm(j)
         permitted = not neg and (word in lx.PERMISSION_ADJECTIVES or
                                  word in lx.TRAVERSE_ADJECTIVES)
-        m.role = c.mode
+        m.role = Role.of(c.mode)
         self.begin_group((c.mode, c.neg, c.cue))
         cue = f"{c.cue} ... {self.span_text(k, min(j, len(self.toks) - 1))}"
-        self.assign(m, c.mode == "traverse" and not c.neg and permitted, cue)
+        self.assign(m, c.mode == Mode.TRAVERSE and not c.neg and permitted, cue)
         c.mentions.append(m)
         self.mentions.append(m)
         c.mode, c.cue_has_object, c.coord_ok = None, True, False
@@ -732,49 +732,49 @@ class _Run:
         c = self.c
         cue: str | None
         if m.head in lx.NON_LANDMARK_HEADS:
-            m.role = "loc"
+            m.role = Role.LOC
             c.coord_ok = False
             return
-        if c.neg_verb is not None and c.mode in (None, "loc") and \
+        if c.neg_verb is not None and c.mode in (None, Mode.LOC) and \
                 0 < self.pos - c.neg_verb_at <= 3:
-            m.role = "avoid"  # "do not ram the glass door", "don't think about the hedge"
-            self.begin_group(("avoid", True, c.neg_verb))
+            m.role = Role.AVOID  # "do not ram the glass door", "don't think about the hedge"
+            self.begin_group((Mode.AVOID, True, c.neg_verb))
             self.assign(m, False, c.neg_verb)
         elif self.exclude_cue is not None:
             cue, self.exclude_cue = self.exclude_cue, None
             self.avoid_with(m, c, cue, neg=True)
-        elif c.mode in _LANDMARK_MODES:
-            m.role = c.mode
+        elif c.mode in LANDMARK_MODES:
+            m.role = Role.of(c.mode)
             c.cue_has_object = True
-            self.assign(m, c.mode == "traverse" and not c.neg, c.cue)
-        elif c.mode == "goal":
+            self.assign(m, c.mode == Mode.TRAVERSE and not c.neg, c.cue)
+        elif c.mode == Mode.GOAL:
             c.cue_has_object = True
             if c.neg:
-                m.role = "avoid"
+                m.role = Role.AVOID
                 self.assign(m, False, c.cue)
             else:
-                m.role = "goal"
+                m.role = Role.GOAL
                 self.goal = m.name
-        elif c.mode == "cargo":
-            m.role = "cargo"
-        elif c.mode == "loc":
-            m.role = "loc"
+        elif c.mode == Mode.CARGO:
+            m.role = Role.CARGO
+        elif c.mode == Mode.LOC:
+            m.role = Role.LOC
         elif self.inherit is not None and self.is_fragment(m):
             mode, neg, cue = self.inherit
             c.mode, c.neg, c.cue, c.cue_has_object = mode, neg, cue, True
             self.begin_group((mode, neg, cue))
             self.inherit = None
-            if mode in _LANDMARK_MODES:
-                m.role = mode
-                self.assign(m, mode == "traverse" and not neg, cue)
-            elif mode == "goal" and not neg:
-                m.role = "goal"
+            if mode in LANDMARK_MODES:
+                m.role = Role.of(mode)
+                self.assign(m, mode == Mode.TRAVERSE and not neg, cue)
+            elif mode == Mode.GOAL and not neg:
+                m.role = Role.GOAL
                 self.goal = m.name
         elif self.pending_caution is not None:
             cue, self.pending_caution = self.pending_caution, None
             self.avoid_with(m, c, cue, neg=False)
         else:
-            m.role = "subject"
+            m.role = Role.SUBJECT
             c.subjects.append(m)
         c.coord_ok = True
         c.mentions.append(m)
