@@ -3,7 +3,7 @@ and at what safety cost, for each noise spec (the README's noise figures).
 
     python benchmarks/noise_sweep.py [--seeds 3] [--steps 60] [--boxes] [--avoid person,chair]
                                      [--depth-gate M] [--trust-margin PX] [--min-score S]
-                                     [--min-updates K]
+                                     [--paper-evidence] [--thickness M]
                                      [SPEC ...]
 
 Default specs: ``none`` (scores spread as Grounding DINO's, no geometric noise),
@@ -41,8 +41,11 @@ def main() -> None:
                     help="px a traversable region shrinks (default: the segmentation default)")
     ap.add_argument("--min-score", type=float, default=None,
                     help="score a traversable detection needs to clear (default likewise)")
-    ap.add_argument("--min-updates", type=int, default=1,
-                    help="updates with traversable evidence a cell needs before it is cleared")
+    ap.add_argument("--paper-evidence", action="store_true",
+                    help="the paper's one-frame rule instead of the evidence model")
+    ap.add_argument("--thickness", type=float, default=None,
+                    help="traversable_depth_m: how deep behind a traversable hit the mapped "
+                         "object is cleared (default: the scenario's)")
     args = ap.parse_args()
     avoid = tuple(n.strip() for n in args.avoid.split(",") if n.strip())
     safety = {k: v for k, v in (("trust_margin_px", args.trust_margin),
@@ -60,8 +63,11 @@ def main() -> None:
             for sc in scenarios:
                 parse = parse_instruction_text(sc.instruction).with_avoid(avoid)
                 for seed in range(args.seeds):
-                    cm = costmap_config(sc, True).model_copy(
-                        update={"min_traversable_updates": args.min_updates})
+                    cm = costmap_config(sc, True)
+                    if args.paper_evidence:
+                        cm = cm.model_copy(update=cm.PAPER_EVIDENCE)
+                    if args.thickness is not None:
+                        cm = cm.model_copy(update={"traversable_depth_m": args.thickness})
                     run = run_scenario(sc, "action_aware", parse, costmap=cm,
                                        detector=sim_detector(sc, replace(base, seed=seed),
                                                              masks=not args.boxes),
@@ -84,7 +90,8 @@ def main() -> None:
     print(f"{len(scenarios)} scenarios x seeds 0-{args.seeds - 1}, {args.steps} steps, "
           f"action-aware, {'boxes' if args.boxes else 'masks'} + safety rules, avoid "
           f"{list(avoid)}, depth gate {args.depth_gate}, trust margin {seg.trust_margin_px} px, "
-          f"min score {seg.min_traversable_score}, min updates {args.min_updates}")
+          f"min score {seg.min_traversable_score}, "
+          f"evidence {'paper' if args.paper_evidence else 'default'}")
     print(f"{'noise':40s}{'goal':>8s}{'runs w/ collision':>19s}  {'solid cells cleared':22s}"
           f"  failures")
     for spec, goal, coll, cells, fails in rows:

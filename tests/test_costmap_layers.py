@@ -113,7 +113,7 @@ def test_inflate_matches_distance_transform_reference(seed, w, h, inscribed, rad
 
 
 def test_cleared_cells_are_not_inflation_sources() -> None:
-    lc = LayeredCostmap(room(), CostmapConfig(robot_radius=0.2))
+    lc = LayeredCostmap(room(), CostmapConfig(robot_radius=0.2).paper())
     origin = np.array([1.5, 2.0, 0.3])
     lc.update(origin, fan((1.5, 2.0), 60 * RES + RES / 2), np.ones(181, bool))
     cm = lc.costmap
@@ -262,7 +262,7 @@ def test_bad_update_input_is_rejected_clearly(args, match) -> None:
 
 
 def test_empty_scan_changes_nothing() -> None:
-    lc = LayeredCostmap(room())
+    lc = LayeredCostmap(room(), CostmapConfig().paper())
     before = lc.costmap.data.copy()
     stats = lc.update(np.array([1.0, 1.0, 0.3]), np.zeros((0, 3)), np.zeros(0, bool))
     assert stats.bounds.is_empty
@@ -277,7 +277,7 @@ CURTAIN_HIT_X = 60 * RES + RES / 2
 
 def test_baseline_cannot_pass_the_curtain_action_aware_can() -> None:
     for action_aware, expect in ((False, False), (True, True)):
-        lc = LayeredCostmap(room(), CostmapConfig(action_aware=action_aware))
+        lc = LayeredCostmap(room(), CostmapConfig(action_aware=action_aware).paper())
         trav = np.ones(181, bool)  # segmentation says every point is on the curtain
         lc.update(np.array([*START, 0.3]), fan(START, CURTAIN_HIT_X), trav)
         assert connected(lc.costmap, START, GOAL) is expect
@@ -285,7 +285,7 @@ def test_baseline_cannot_pass_the_curtain_action_aware_can() -> None:
 
 
 def test_static_map_wall_is_cleared_and_remembered_out_of_view() -> None:
-    lc = LayeredCostmap(room())
+    lc = LayeredCostmap(room(), CostmapConfig().paper())
     lc.update(np.array([*START, 0.3]), fan(START, CURTAIN_HIT_X), np.ones(181, bool))
     assert lc.costmap.data[40, 60] == FREE_SPACE
     # Later frames see nothing of the curtain (robot turned away): it stays passable.
@@ -296,7 +296,7 @@ def test_static_map_wall_is_cleared_and_remembered_out_of_view() -> None:
 
 
 def test_untraversable_evidence_marks_a_cleared_cell_again() -> None:
-    lc = LayeredCostmap(room())
+    lc = LayeredCostmap(room(), CostmapConfig().paper())
     pts = fan(START, CURTAIN_HIT_X)
     lc.update(np.array([*START, 0.3]), pts, np.ones(len(pts), bool))
     # Now the same cell is seen as untraversable (someone parked a chair in the doorway).
@@ -307,7 +307,7 @@ def test_untraversable_evidence_marks_a_cleared_cell_again() -> None:
 
 
 def test_lethal_wins_over_traversable_in_the_same_update_and_cell() -> None:
-    lc = LayeredCostmap(room())
+    lc = LayeredCostmap(room(), CostmapConfig().paper())
     p = np.array([[CURTAIN_HIT_X, 2.0, 0.3], [CURTAIN_HIT_X, 2.01, 0.3]])
     lc.update(np.array([*START, 0.3]), p, np.array([True, False]))
     cell = lc.costmap.world_to_map(CURTAIN_HIT_X, 2.0)
@@ -319,7 +319,8 @@ def test_traversable_depth_clears_a_thick_mapped_curtain_only_through_static_let
     static.data[:, 61:63] = LETHAL_OBSTACLE  # the SLAM map saw the curtain 3 cells thick
     static.data[60:70, 64] = LETHAL_OBSTACLE  # a wall one free cell behind it
     for depth, passable in ((0.0, False), (0.15, True)):
-        lc = LayeredCostmap(static, CostmapConfig(traversable_depth_m=depth))
+        lc = LayeredCostmap(static, CostmapConfig(**CostmapConfig.PAPER_EVIDENCE,
+                                                  traversable_depth_m=depth))
         lc.update(np.array([*START, 0.3]), fan(START, CURTAIN_HIT_X), np.ones(181, bool))
         assert connected(lc.costmap, START, GOAL) is passable
         assert not lc.cleared[:, 63:].any()  # never beyond the mapped curtain
@@ -452,7 +453,7 @@ def test_reset_of_one_layer_keeps_the_others():
     static = Costmap2D.filled(40, 40, 0.05, -1.0, -1.0, value=int(FREE_SPACE))
     static.data[:, 30] = LETHAL_OBSTACLE  # a wall at x = 0.525 the SLAM map saw
     lc = LayeredCostmap(static, CostmapConfig(robot_radius=0.05, inflation_radius=0.1,
-                                              min_obstacle_height=-1.0))
+                                              min_obstacle_height=-1.0).paper())
     pts = np.array([[0.52, y, 0.0] for y in np.linspace(-0.5, 0.5, 21)]
                    + [[-0.6, 0.0, 0.0]])
     trav = np.array([True] * 21 + [False])
@@ -466,30 +467,84 @@ def test_reset_of_one_layer_keeps_the_others():
     assert lc.costmap.data[mark[1], mark[0]] == LETHAL_OBSTACLE  # the obstacle mark stays
 
 
-def test_evidence_over_time_clears_only_after_k_updates():
-    """min_traversable_updates = 2: one frame's traversable evidence clears nothing, two do;
-    untraversable evidence in between starts the count again; one vote per update."""
+def test_evidence_over_time_needs_two_votes_and_survives_one_miss():
+    """The default evidence model: one frame's traversable evidence clears nothing, two do;
+    one vote per cell and update; an untraversable vote weighs two traversable ones; a cell
+    seen traversable often survives one contrary frame, not two; a reset forgets."""
     static = Costmap2D.filled(40, 40, 0.05, -1.0, -1.0, value=int(FREE_SPACE))
     static.data[:, 30] = LETHAL_OBSTACLE  # the mapped curtain at x = 0.525
-    cfg = CostmapConfig(robot_radius=0.05, inflation_radius=0.1, min_obstacle_height=-1.0,
-                        min_traversable_updates=2)
+    cfg = CostmapConfig(robot_radius=0.05, inflation_radius=0.1, min_obstacle_height=-1.0)
     lc = LayeredCostmap(static, cfg)
     pt = np.array([[0.52, 0.0, 0.0]])
     cell = lc.costmap.world_to_map(0.52, 0.0)
+
+    def cleared() -> bool:
+        return bool(lc.cleared[cell[1], cell[0]])
+
     two = np.repeat(pt, 2, axis=0)  # two points in one cell and update are still one vote
     lc.update(np.zeros(3), two, np.array([True, True]))
-    assert not lc.cleared[cell[1], cell[0]]
+    assert not cleared()
     assert lc.costmap.data[cell[1], cell[0]] == LETHAL_OBSTACLE
-    lc.update(np.zeros(3), pt, np.array([False]))  # a frame says "obstacle": count restarts
+    lc.update(np.zeros(3), pt, np.array([False]))  # a frame says "obstacle": score 1 - 2 = -1
     lc.update(np.zeros(3), pt, np.array([True]))
-    assert not lc.cleared[cell[1], cell[0]]
     lc.update(np.zeros(3), pt, np.array([True]))
-    assert lc.cleared[cell[1], cell[0]]
+    assert not cleared()  # back at 1
+    lc.update(np.zeros(3), pt, np.array([True]))
+    assert cleared()
     assert lc.costmap.data[cell[1], cell[0]] < LETHAL_OBSTACLE  # free, inflated by its rows
+    lc.update(np.zeros(3), pt, np.array([True]))
+    lc.update(np.zeros(3), pt, np.array([True]))  # score at the clamp, 4
+    lc.update(np.zeros(3), pt, np.array([False]))  # one miss: 2, still cleared
+    assert cleared()
+    lc.update(np.zeros(3), pt, np.array([False]))  # two: 0, re-marked
+    assert not cleared()
+    assert lc.costmap.data[cell[1], cell[0]] == LETHAL_OBSTACLE
     lc.reset(("action_aware_layer",))  # and a reset forgets the votes
     lc.update(np.zeros(3), pt, np.array([True]))
-    assert not lc.cleared[cell[1], cell[0]]
+    assert not cleared()
     from pydantic import ValidationError
 
     with pytest.raises(ValidationError):
-        CostmapConfig(min_traversable_updates=0)
+        CostmapConfig(evidence_clear=0.0, evidence_keep=0.0)
+    with pytest.raises(ValidationError):
+        CostmapConfig(evidence_untraversable_hit=float("nan"))
+
+
+def test_paper_evidence_is_one_frame_per_verdict():
+    static = Costmap2D.filled(40, 40, 0.05, -1.0, -1.0, value=int(FREE_SPACE))
+    static.data[:, 30] = LETHAL_OBSTACLE
+    cfg = CostmapConfig(robot_radius=0.05, inflation_radius=0.1,
+                        min_obstacle_height=-1.0).paper()
+    lc = LayeredCostmap(static, cfg)
+    pt = np.array([[0.52, 0.0, 0.0]])
+    cell = lc.costmap.world_to_map(0.52, 0.0)
+    for verdict in (True, False, True, True, False, True):
+        lc.update(np.zeros(3), pt, np.array([verdict]))
+        assert bool(lc.cleared[cell[1], cell[0]]) is verdict
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.sampled_from(["t", "u", "tu", ""]), max_size=25),
+       st.floats(0.5, 3.0), st.floats(0.5, 3.0), st.floats(0.5, 3.0))
+def test_evidence_matches_a_plain_python_reference(votes, gain, loss, clear) -> None:
+    """One cell's cleared state after a sequence of updates equals a direct transcription of
+    the documented rule (clamp, untraversable wins in an update, hysteresis)."""
+    lo, hi, keep = -4.0, max(4.0, clear), 0.0
+    static = Costmap2D.filled(20, 20, 0.05, -0.5, -0.5, value=int(FREE_SPACE))
+    cfg = CostmapConfig(robot_radius=0.05, inflation_radius=0.1, min_obstacle_height=-1.0,
+                        evidence_traversable_hit=gain, evidence_untraversable_hit=loss,
+                        evidence_clear=clear, evidence_keep=keep, evidence_min=lo,
+                        evidence_max=hi)
+    lc = LayeredCostmap(static, cfg)
+    cell = lc.costmap.world_to_map(0.1, 0.0)
+    score, state = 0.0, False
+    for v in votes:
+        if not v:
+            lc.update(np.zeros(3), np.zeros((0, 3)), np.zeros(0, bool))
+            assert bool(lc.cleared[cell[1], cell[0]]) is state
+            continue
+        flags = np.array([c == "t" for c in v])
+        lc.update(np.zeros(3), np.tile([0.1, 0.0, 0.0], (len(v), 1)), flags)
+        score = max(score - loss, lo) if "u" in v else min(score + gain, hi)
+        state = score >= clear or (state and score > keep)
+        assert bool(lc.cleared[cell[1], cell[0]]) is state

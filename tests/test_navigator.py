@@ -70,10 +70,13 @@ class _Pipe:
                                       T_OPTICAL_FROM_BODY))
 
 
+PAPER_CM = CostmapConfig(robot_radius=0.1, min_obstacle_height=-1.0).paper()
+
+
 def _pipe(action_aware=True, margin=2.0, trust=0.0, use_masks=False):
     det = ScriptedDetector()
     lc = LayeredCostmap(_static(), CostmapConfig(robot_radius=0.1, action_aware=action_aware,
-                                                 min_obstacle_height=-1.0))
+                                                 min_obstacle_height=-1.0).paper())
     opts = SegmentationOptions(avoid_margin_px=margin, trust_margin_px=trust,
                                use_masks=use_masks)
     return det, lc, _Pipe(Navigator(lc, det, parse=PARSE, segmentation=opts))
@@ -107,8 +110,14 @@ def test_detections_apply_only_to_the_scan_of_their_image():
     b = pipe.process(img_b, _scan(), np.eye(4))  # same points, an image with no detections
     assert a.traversable.all()
     assert not b.traversable.any() and b.untraversable.all()
-    # and frame b's untraversable evidence marked the curtain again
     c = lc.costmap.world_to_map(2.01, 0.0)
+    # Frame b detected nothing traversable: a missed detection judges nothing, so the
+    # curtain stays cleared (its points are marked by the obstacle layer, and overwritten).
+    assert lc.cleared[c[1], c[0]]
+    # Frame c sees the curtain elsewhere in the image: its points here are condemned.
+    img_c = np.zeros((100, 100, 3), np.uint8)
+    det.script[id(img_c)] = [Detection("curtain", 90, 50, 10, 100)]
+    pipe.process(img_c, _scan(), np.eye(4))
     assert not lc.cleared[c[1], c[0]]
 
 
@@ -203,14 +212,14 @@ def test_a_detector_returning_garbage_is_a_clear_error():
         def detect(self, image, prompts):
             return None
 
-    lc = LayeredCostmap(_static(), CostmapConfig(robot_radius=0.1, min_obstacle_height=-1.0))
+    lc = LayeredCostmap(_static(), PAPER_CM)
     pipe = _Pipe(Navigator(lc, Broken(), parse=PARSE))
     with pytest.raises(InputError, match="returned NoneType"):
         pipe.process(np.zeros((100, 100, 3), np.uint8), _scan(), np.eye(4))
 
 
 def test_recorded_detections_are_used_instead_of_the_detector():
-    lc = LayeredCostmap(_static(), CostmapConfig(robot_radius=0.1, min_obstacle_height=-1.0))
+    lc = LayeredCostmap(_static(), PAPER_CM)
     nav = Navigator(lc, None, parse=PARSE)
     img = np.zeros((100, 100, 3), np.uint8)
     pts = _scan()
@@ -248,7 +257,7 @@ def test_a_new_instruction_forgets_what_the_old_one_cleared():
 def test_instruct_uses_the_injected_parser():
     from travnav.instruction import get_parser
 
-    lc = LayeredCostmap(_static(), CostmapConfig(robot_radius=0.1, min_obstacle_height=-1.0))
+    lc = LayeredCostmap(_static(), PAPER_CM)
     nav = Navigator(lc, ScriptedDetector(), parser=get_parser("rules"))
     parse = nav.instruct("go through the curtain and watch out for the chair")
     assert nav.attributes == parse.attributes == {"curtain": True, "chair": False}

@@ -38,8 +38,9 @@ CHAIR = np.array([[1.0, 1.2, 0.0]])  # outside the camera's view: an obstacle in
 
 
 class SlowDetector:
-    """Sleeps, then sees the whole curtain in images whose marker (pixel 0, 0) is even and
-    nothing in the others; records the markers it ran on."""
+    """Sleeps, then sees the whole curtain in images whose marker (pixel 0, 0) is even,
+    a curtain only at the image's right edge for markers >= 100, and nothing in the others;
+    records the markers it ran on."""
 
     def __init__(self, delay: float = SLOW) -> None:
         self.delay = delay
@@ -49,6 +50,8 @@ class SlowDetector:
         marker = int(image[0, 0, 0])
         self.seen.append(marker)
         time.sleep(self.delay)
+        if marker >= 100:
+            return [Detection("curtain", 92, 50, 16, 100, prompt_index=0)]
         if marker % 2:
             return []
         return [Detection("curtain", 50, 50, 100, 100, prompt_index=0)]
@@ -76,7 +79,7 @@ def _costmap(curtain_in_map: bool) -> LayeredCostmap:
     if curtain_in_map:  # the SLAM map saw the curtain as a wall
         mx, _ = cm.world_to_map(CURTAIN_X, 0.0)
         cm.data[:, mx] = LETHAL_OBSTACLE
-    return LayeredCostmap(cm, CostmapConfig(robot_radius=0.1, min_obstacle_height=-1.0))
+    return LayeredCostmap(cm, CostmapConfig(robot_radius=0.1, min_obstacle_height=-1.0).paper())
 
 
 def _cell(lc: LayeredCostmap, x: float, y: float) -> tuple[int, int]:
@@ -186,8 +189,13 @@ def test_a_cleared_curtain_is_not_remarked_by_pending_scans_but_a_new_obstacle_i
                 assert lc.costmap.data[chair] != LETHAL_OBSTACLE
             time.sleep(DT)
         nav.drain(TIMEOUT)
-        # A judgement that sees no curtain (an odd marker) takes the clearing back.
+        # A judgement that sees no curtain (an odd marker: a missed detection) judges
+        # nothing: the clearing stays.
         nav.process(_frame(16, _curtain(), marker=1))
+        nav.drain(TIMEOUT)
+        assert all(lc.cleared[c] for c in inner)
+        # One that sees the curtain elsewhere condemns these points and takes it back.
+        nav.process(_frame(17, _curtain(), marker=101))
         assert all(lc.cleared[c] for c in inner)  # pending: still cleared
         nav.drain(TIMEOUT)
         assert not any(lc.cleared[c] for c in inner)

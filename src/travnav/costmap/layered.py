@@ -21,7 +21,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Collection
 from dataclasses import dataclass
-from typing import TypeVar
+from typing import ClassVar, TypeVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -60,8 +60,15 @@ class CostmapConfig(BaseModel):
     min_obstacle_height: float = 0.0
     max_obstacle_height: float = 2.0
     action_aware: bool = True
-    traversable_depth_m: float = Field(0.0, ge=0.0)
-    min_traversable_updates: int = Field(1, ge=1)
+    traversable_depth_m: float = Field(0.0, ge=0.0, allow_inf_nan=False)
+    # Evidence over time (see travnav.costmap.layers.action_aware_layer): votes per update,
+    # clamp, and the hysteresis thresholds. ``paper()`` gives the paper's one-frame rule.
+    evidence_traversable_hit: float = Field(1.0, gt=0.0, allow_inf_nan=False)
+    evidence_untraversable_hit: float = Field(2.0, gt=0.0, allow_inf_nan=False)
+    evidence_clear: float = Field(2.0, allow_inf_nan=False)
+    evidence_keep: float = Field(0.0, allow_inf_nan=False)
+    evidence_min: float = Field(-4.0, le=0.0, allow_inf_nan=False)
+    evidence_max: float = Field(4.0, allow_inf_nan=False)
     plugins: tuple[str, ...] = DEFAULT_PLUGINS
 
     @model_validator(mode="after")
@@ -72,7 +79,21 @@ class CostmapConfig(BaseModel):
             raise ValueError("raytrace_min_range must be <= raytrace_max_range")
         if self.min_obstacle_height > self.max_obstacle_height:
             raise ValueError("min_obstacle_height must be <= max_obstacle_height")
+        if not (self.evidence_min <= self.evidence_keep < self.evidence_clear
+                <= self.evidence_max):
+            raise ValueError("need evidence_min <= evidence_keep < evidence_clear <= "
+                             "evidence_max")
         return self
+
+    #: The paper's one-frame rule: a traversable hit clears, an untraversable one re-marks.
+    PAPER_EVIDENCE: ClassVar[dict[str, float]] = {
+        "evidence_traversable_hit": 1.0, "evidence_untraversable_hit": 1.0,
+        "evidence_clear": 1.0, "evidence_keep": 0.0, "evidence_min": 0.0, "evidence_max": 1.0}
+
+    def paper(self) -> CostmapConfig:
+        """These settings with the paper's evidence rule (one frame decides a cell) and
+        only the hit cells cleared (``traversable_depth_m = 0``)."""
+        return self.model_copy(update={**self.PAPER_EVIDENCE, "traversable_depth_m": 0.0})
 
 
 LayerT = TypeVar("LayerT", bound=Layer)
@@ -119,7 +140,10 @@ def _action_aware_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
         m.data, m.resolution, m.origin_x, m.origin_y,
         obstacle_min_range=c.obstacle_min_range, obstacle_max_range=c.obstacle_max_range,
         traversable_depth_m=c.traversable_depth_m,
-        min_traversable_updates=c.min_traversable_updates)
+        evidence_traversable_hit=c.evidence_traversable_hit,
+        evidence_untraversable_hit=c.evidence_untraversable_hit,
+        evidence_clear=c.evidence_clear, evidence_keep=c.evidence_keep,
+        evidence_min=c.evidence_min, evidence_max=c.evidence_max)
     layer.enabled = c.action_aware
     return layer
 
@@ -218,7 +242,8 @@ class LayeredCostmap:
 
     def update(self, sensor_origin: np.ndarray, points: np.ndarray, traversable: np.ndarray,
                hit: np.ndarray | None = None, *,
-               observed_by: Collection[str] | None = None) -> UpdateStats:
+               observed_by: Collection[str] | None = None,
+               uncertain: np.ndarray | None = None) -> UpdateStats:
         """Fold one segmented sensor frame (map-frame points) into the costmap.
 
         ``points`` (N, 3) in metres in the map frame; ``traversable`` (N,) from segmentation;
@@ -229,6 +254,9 @@ class LayeredCostmap:
         nav2 gives each layer its own observation sources; the others keep their state and only
         rewrite their costs in the window (asynchronous detection sends an unjudged scan to all
         but the action-aware layer, and its later judgement to the action-aware layer only).
+        ``uncertain`` (N,) flags, default none: untraversable points that are no evidence
+        against traversability (:attr:`travnav.segmentation.Segmentation.uncertain`); they
+        are marked as obstacles but the action-aware layer abstains on them.
         """
         t0 = time.perf_counter()
         if observed_by is not None:
@@ -254,16 +282,25 @@ class LayeredCostmap:
         if hits.shape != (n,):
             raise InputError(f"costmap update: hit must have shape ({n},), got {hits.shape}")
         hits = _as_flags(hits, "hit")
+        unsure = None
+        if uncertain is not None:
+            unsure = np.asarray(uncertain)
+            if unsure.shape != (n,):
+                raise InputError(f"costmap update: uncertain must have shape ({n},), got "
+                                 f"{unsure.shape}")
+            unsure = _as_flags(unsure, "uncertain") & ~trav
         finite = np.isfinite(pts).all(axis=1)
         c = self.config
         in_height = (pts[:, 2] >= c.min_obstacle_height) & (pts[:, 2] <= c.max_obstacle_height)
         keep = finite & np.where(finite, in_height, False)
         if not keep.all():
             pts, trav, hits = pts[keep], trav[keep], hits[keep]
+            unsure = None if unsure is None else unsure[keep]
         if not self.action_aware:
             trav = np.zeros(pts.shape[0], dtype=np.bool_)
         pts = np.ascontiguousarray(pts)
-        obs = Observation(origin=origin, points=pts, traversable=trav, hit=hits)
+        obs = Observation(origin=origin, points=pts, traversable=trav, hit=hits,
+                          uncertain=unsure)
         bounds = self._update(obs, observed_by)
         ol, al = self.obstacle_layer, self.action_aware_layer
         stats = UpdateStats(

@@ -139,6 +139,14 @@ class Segmentation:
     """Per-point result of :func:`segment` (arrays aligned with the projected points).
 
     ``traversable`` and ``untraversable`` are disjoint; their union is the finite points.
+    ``uncertain`` (a subset of ``untraversable``) marks the points the detections neither
+    clear nor condemn: inside a traversable detection that the safety rules set aside (its
+    trust-margin band, a score under the gate), or anywhere in a frame in which no
+    traversable detection survived the rules (a missed detection). They stay untraversable
+    (the obstacle layer marks them) but carry no evidence against traversability over time
+    (the action-aware layer abstains on them), so a missed frame does not undo what earlier
+    frames saw. Points in an untraversable detection and depth-gated points are never
+    uncertain.
     ``decided_by`` (int32) is the deciding detection's index into the ``detections`` given
     to :func:`segment`, -1 for none. ``gated`` marks points of a traversable region that the
     depth gate turned untraversable (their ``decided_by`` is that region);
@@ -154,6 +162,7 @@ class Segmentation:
     n_nonfinite: int
     n_gated: int
     gate_depths: dict[int, float] = field(default_factory=dict)
+    uncertain: np.ndarray | None = None
     _pixel: np.ndarray | None = field(default=None, repr=False, compare=False)
     _regions: _Regions | None = field(default=None, repr=False, compare=False)
 
@@ -377,9 +386,36 @@ def segment(projection: Projection, detections: Sequence[Detection],
         trav &= ~gated
         untrav |= gated
     n_trav = int(np.count_nonzero(trav))
+    uncertain = _uncertain(projection, detections, attributes, opts, regions, untrav, decided,
+                           gated)
     return Segmentation(trav, untrav, decided, gated, n_trav, int(n - n_nonfinite - n_trav),
-                        n_nonfinite, int(np.count_nonzero(gated)), gate_depths,
+                        n_nonfinite, int(np.count_nonzero(gated)), gate_depths, uncertain,
                         projection.pixel, regions)
+
+
+def _uncertain(projection: Projection, detections: Sequence[Detection],
+               attributes: Mapping[str, bool] | Sequence[bool], opts: SegmentationOptions,
+               regions: _Regions, untrav: np.ndarray, decided: np.ndarray,
+               gated: np.ndarray) -> np.ndarray:
+    """The untraversable points no detection condemned (see :class:`Segmentation`)."""
+    condemned = gated.copy()
+    hit = decided >= 0
+    condemned[hit] |= ~regions.traversable[decided[hit]]
+    candidates = untrav & ~condemned
+    accepted = regions.traversable & (
+        (regions.x1 > regions.x0) & (regions.y1 > regions.y0)
+        | (regions.is_mask & (np.diff(regions.mask_off) > 0)))
+    if not accepted.any():
+        return candidates  # no traversable detection survived: this frame judges nothing
+    trav_dets = [d for d, t in zip(detections, regions.traversable, strict=True) if t]
+    if not candidates.any():
+        return candidates
+    # Where the traversable detections lie before the safety rules shrank or dropped them.
+    raw_opts = SegmentationOptions.paper(use_masks=opts.use_masks)
+    raw, raw_order = _regions(trav_dets, attributes, projection.width, projection.height,
+                              raw_opts)
+    in_raw, _, _ = _run(projection, raw, raw_order)
+    return candidates & in_raw
 
 
 #: Use the direct point x box test instead of the lookup table when points x boxes is at

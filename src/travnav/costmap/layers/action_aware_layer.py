@@ -5,22 +5,27 @@ it runs after the static and obstacle layers and before inflation, and sets ever
 holds cleared to FREE_SPACE in the master grid, even a cell the static (SLAM) map marks
 occupied, like the curtain Cartographer saw as a wall.
 
-Memory: a cleared cell stays cleared across updates (a curtain out of view stays passable)
-until untraversable evidence (a marking point) lands in it again. Within one update, clearing
-happens first and marking after, so lethal evidence in the same cell wins.
+**Evidence over time.** Each cell keeps a traversability score ``L`` (log-odds style, as
+occupancy mapping accumulates hits and misses): an update with a traversable hit in the cell
+adds ``evidence_traversable_hit``, an update with an untraversable hit subtracts
+``evidence_untraversable_hit`` (a cell gets one vote per update; untraversable evidence wins
+within an update), and ``L`` is clamped to ``[evidence_min, evidence_max]``. A cell becomes
+cleared when ``L >= evidence_clear`` and stays cleared while ``L > evidence_keep``
+(hysteresis). With the defaults one jittered box reaching over a solid edge clears nothing
+(it needs two net votes), an edge covered in only some frames drifts down (an untraversable
+vote weighs twice a traversable one), and one missed detection of a curtain the robot is
+passing does not re-block it (a well-seen curtain sits at ``evidence_max`` and one miss only
+takes it to the keep level's safe side). :meth:`ActionAwareLayer.paper` is the paper's rule:
+a cell is cleared by one traversable hit and un-cleared by one untraversable hit.
 
-Evidence over time: with ``min_traversable_updates = k`` a cell is cleared only once k updates
-have put traversable evidence in it since the last untraversable evidence there (one vote per
-update). A single frame's mistake (a missed detection of the chair before the curtain, a
-jittered box reaching over a wall) then clears nothing; k = 1 is the paper's rule.
-
-``traversable_depth_m`` (default 0, the paper's rule: only the hit cell) also clears the cells
-just behind a traversable hit, along the beam, while the static map marks them LETHAL: a
-mapped curtain is often a few cells thick and the LiDAR only sees its front face. It stops at
-the first cell the static map does not mark lethal, and marks in the same update still win.
-Use it with care: a 2D scan cannot tell a thick curtain from a curtain hung against a wall,
-so anything the SLAM map marks lethal within that depth behind a traversable hit is cleared
-too (keep it below the gap between soft objects and the solid ones behind them).
+**Thick objects.** The LiDAR sees only a soft object's front face, but the SLAM map marks
+its whole depth occupied. ``traversable_depth_m`` carries a traversable hit's vote along its
+beam through the cells behind it that the static map marks lethal, up to that depth; it stops
+at the first cell behind the hit that the static map does not mark lethal (never past a free
+cell), and cells with untraversable evidence resist through their own score. A 2D scan cannot
+tell a thick curtain from a curtain hung against a solid panel: anything the SLAM map joins
+to the curtain within that depth is cleared too (``docs/scenarios.md`` shows what the robot
+does when its bumper then finds the panel; the contact layer keeps it lethal).
 """
 
 from __future__ import annotations
@@ -36,86 +41,131 @@ from travnav.costmap.layers.obstacle_layer import _touch, point_cell
 from travnav.errors import InputError
 
 
+@njit(cache=True, inline="always")
+def _vote(flags: np.ndarray, stamp: np.ndarray, touched: np.ndarray, n: int, x: int, y: int,
+          update: int, bit: int) -> int:
+    """Record that cell (x, y) got evidence ``bit`` (1 traversable, 2 untraversable) in this
+    update; returns the new length of the ``touched`` list."""
+    if stamp[y, x] != update:
+        stamp[y, x] = update
+        flags[y, x] = 0
+        touched[n, 0] = x
+        touched[n, 1] = y
+        n += 1
+    flags[y, x] |= bit
+    return n
+
+
 @njit(cache=True)
-def _apply_evidence(cleared: np.ndarray, static: np.ndarray, origin: np.ndarray,
-                    points: np.ndarray, clear: np.ndarray, mark: np.ndarray, map_ox: float,
-                    map_oy: float, res: float, min_range: float, max_range: float,
-                    depth: float, bb: np.ndarray, votes: np.ndarray, seen: np.ndarray,
-                    update: int, min_votes: int) -> tuple[int, int]:
+def _apply_evidence(cleared: np.ndarray, score: np.ndarray, static: np.ndarray,
+                    origin: np.ndarray, points: np.ndarray, clear: np.ndarray, mark: np.ndarray,
+                    map_ox: float, map_oy: float, res: float, min_range: float,
+                    max_range: float, depth: float, bb: np.ndarray, flags: np.ndarray,
+                    stamp: np.ndarray, update: int, gain: float, loss: float, lo: float,
+                    hi: float, on: float, keep: float) -> tuple[int, int]:
     size_y, size_x = cleared.shape
     max_sq = max_range * max_range
     min_sq = min_range * min_range
+    steps = int(math.ceil(depth / (0.5 * res))) if depth > 0.0 else 0
+    touched = np.empty((points.shape[0] * (steps + 1) + 1, 2), dtype=np.int64)
+    n = 0
+    for i in range(points.shape[0]):
+        if not (clear[i] or mark[i]):
+            continue
+        mx, my, ok = point_cell(points, i, origin, min_sq, max_sq, map_ox, map_oy, res, size_x,
+                                size_y)
+        if not ok:
+            continue
+        if mark[i]:
+            n = _vote(flags, stamp, touched, n, mx, my, update, 2)
+            continue
+        n = _vote(flags, stamp, touched, n, mx, my, update, 1)
+        if steps == 0:
+            continue
+        px = points[i, 0]
+        py = points[i, 1]
+        dx = px - origin[0]
+        dy = py - origin[1]
+        norm = math.sqrt(dx * dx + dy * dy)
+        if norm == 0.0:
+            continue
+        dx /= norm
+        dy /= norm
+        lx = mx
+        ly = my
+        for s in range(1, steps + 1):
+            t = min(s * 0.5 * res, depth)
+            cx = int(math.floor((px + dx * t - map_ox) / res))
+            cy = int(math.floor((py + dy * t - map_oy) / res))
+            if cx == lx and cy == ly:
+                continue  # half-cell steps: still in the cell just voted for
+            if not (0 <= cx < size_x and 0 <= cy < size_y):
+                break
+            if static[cy, cx] != LETHAL_OBSTACLE:
+                break  # never past a cell the SLAM map does not mark occupied
+            n = _vote(flags, stamp, touched, n, cx, cy, update, 1)
+            lx = cx
+            ly = cy
     n_cleared = 0
     n_uncleared = 0
-    for i in range(points.shape[0]):
-        if not clear[i]:
-            continue
-        mx, my, ok = point_cell(points, i, origin, min_sq, max_sq, map_ox, map_oy, res, size_x,
-                                size_y)
-        if not ok:
-            continue
-        if seen[my, mx] != update:  # one vote per cell and update
-            seen[my, mx] = update
-            if votes[my, mx] < 32767:
-                votes[my, mx] += 1
-        if votes[my, mx] < min_votes:
-            continue
-        cleared[my, mx] = True
-        _touch(bb, mx, my)
-        n_cleared += 1
-        if depth > 0.0:
-            px = points[i, 0]
-            py = points[i, 1]
-            dx = px - origin[0]
-            dy = py - origin[1]
-            norm = math.sqrt(dx * dx + dy * dy)
-            if norm == 0.0:
-                continue
-            dx /= norm
-            dy /= norm
-            steps = int(math.ceil(depth / (0.5 * res)))
-            for s in range(1, steps + 1):
-                t = min(s * 0.5 * res, depth)
-                cx = int(math.floor((px + dx * t - map_ox) / res))
-                cy = int(math.floor((py + dy * t - map_oy) / res))
-                if not (0 <= cx < size_x and 0 <= cy < size_y):
-                    break
-                if static[cy, cx] != LETHAL_OBSTACLE:
-                    break
-                cleared[cy, cx] = True
-                _touch(bb, cx, cy)
-    for i in range(points.shape[0]):
-        if not mark[i]:
-            continue
-        mx, my, ok = point_cell(points, i, origin, min_sq, max_sq, map_ox, map_oy, res, size_x,
-                                size_y)
-        if not ok:
-            continue
-        votes[my, mx] = 0  # untraversable evidence starts the count again
-        if cleared[my, mx]:
-            cleared[my, mx] = False
-            _touch(bb, mx, my)
-            n_uncleared += 1
+    for k in range(n):
+        x = touched[k, 0]
+        y = touched[k, 1]
+        f = flags[y, x]
+        if f & 2:
+            score[y, x] = max(score[y, x] - loss, lo)
+        else:
+            score[y, x] = min(score[y, x] + gain, hi)
+        was = cleared[y, x]
+        now = score[y, x] >= on or (was and score[y, x] > keep)
+        if now:
+            n_cleared += 1
+        if now != was:
+            cleared[y, x] = now
+            _touch(bb, x, y)
+            if not now:
+                n_uncleared += 1
     return n_cleared, n_uncleared
 
 
 class ActionAwareLayer(Layer):
-    """Holds the cells traversable evidence cleared, and overwrites them FREE in the master."""
+    """Holds the cells traversable evidence cleared, and overwrites them FREE in the master.
+
+    Defaults are the safe evidence model above; :meth:`paper` builds the paper's rule.
+    """
 
     name = "action_aware_layer"
 
     def __init__(self, static: np.ndarray, resolution: float, origin_x: float, origin_y: float,
                  *, obstacle_min_range: float = 0.0, obstacle_max_range: float = 2.5,
-                 traversable_depth_m: float = 0.0, min_traversable_updates: int = 1) -> None:
-        if isinstance(min_traversable_updates, bool) or not isinstance(
-                min_traversable_updates, int) or min_traversable_updates < 1:
-            raise InputError(f"action-aware layer: min_traversable_updates must be an integer "
-                             f">= 1, got {min_traversable_updates!r}")
+                 traversable_depth_m: float = 0.0, evidence_traversable_hit: float = 1.0,
+                 evidence_untraversable_hit: float = 2.0, evidence_clear: float = 2.0,
+                 evidence_keep: float = 0.0, evidence_min: float = -4.0,
+                 evidence_max: float = 4.0) -> None:
+        values = {"evidence_traversable_hit": evidence_traversable_hit,
+                  "evidence_untraversable_hit": evidence_untraversable_hit,
+                  "evidence_clear": evidence_clear, "evidence_keep": evidence_keep,
+                  "evidence_min": evidence_min, "evidence_max": evidence_max}
+        for key, v in values.items():
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise InputError(f"action-aware layer: {key} must be a finite number, got {v!r}")
+        if evidence_traversable_hit <= 0 or evidence_untraversable_hit <= 0:
+            raise InputError("action-aware layer: evidence_traversable_hit and "
+                             "evidence_untraversable_hit must be > 0, got "
+                             f"{evidence_traversable_hit!r} and {evidence_untraversable_hit!r}")
+        if not evidence_min <= evidence_keep < evidence_clear <= evidence_max:
+            raise InputError(
+                "action-aware layer: need evidence_min <= evidence_keep < evidence_clear <= "
+                f"evidence_max, got {evidence_min!r} <= {evidence_keep!r} < "
+                f"{evidence_clear!r} <= {evidence_max!r}")
+        if evidence_min > 0:
+            raise InputError(f"action-aware layer: evidence_min must be <= 0 (a cell starts "
+                             f"at 0), got {evidence_min!r}")
         self.static = static
         self.cleared = np.zeros(static.shape, dtype=np.bool_)
-        self.min_traversable_updates = min_traversable_updates
-        self._votes = np.zeros(static.shape, dtype=np.int16)
-        self._seen = np.zeros(static.shape, dtype=np.int64)
+        self.score = np.zeros(static.shape, dtype=np.float64)
+        self._flags = np.zeros(static.shape, dtype=np.uint8)
+        self._stamp = np.zeros(static.shape, dtype=np.int64)
         self._update = 0
         self.resolution = resolution
         self.origin_x = origin_x
@@ -123,8 +173,20 @@ class ActionAwareLayer(Layer):
         self.obstacle_min_range = obstacle_min_range
         self.obstacle_max_range = obstacle_max_range
         self.traversable_depth_m = traversable_depth_m
+        self.evidence = (float(evidence_traversable_hit), float(evidence_untraversable_hit),
+                         float(evidence_min), float(evidence_max), float(evidence_clear),
+                         float(evidence_keep))
         self.last_cleared = 0
         self.last_uncleared = 0
+
+    @classmethod
+    def paper(cls, static: np.ndarray, resolution: float, origin_x: float, origin_y: float,
+              **kwargs: float) -> ActionAwareLayer:
+        """The paper's rule: one traversable hit clears a cell, one untraversable hit
+        re-marks it (no memory beyond the last verdict)."""
+        return cls(static, resolution, origin_x, origin_y, evidence_traversable_hit=1.0,
+                   evidence_untraversable_hit=1.0, evidence_clear=1.0, evidence_keep=0.0,
+                   evidence_min=0.0, evidence_max=1.0, **kwargs)
 
     def update_bounds(self, observation: Observation | None, bounds: Bounds) -> Bounds:
         if observation is None or not self.enabled:
@@ -132,12 +194,15 @@ class ActionAwareLayer(Layer):
         bb = np.array([2**62, 2**62, -(2**62), -(2**62)], dtype=np.int64)
         clear = observation.hit & observation.traversable
         mark = observation.hit & ~observation.traversable
+        if observation.uncertain is not None:
+            mark &= ~observation.uncertain  # abstentions are no evidence either way
         self._update += 1
+        gain, loss, lo, hi, on, keep = self.evidence
         self.last_cleared, self.last_uncleared = _apply_evidence(
-            self.cleared, self.static, observation.origin, observation.points, clear, mark,
-            self.origin_x, self.origin_y, self.resolution, self.obstacle_min_range,
-            self.obstacle_max_range, self.traversable_depth_m, bb, self._votes, self._seen,
-            self._update, self.min_traversable_updates)
+            self.cleared, self.score, self.static, observation.origin, observation.points,
+            clear, mark, self.origin_x, self.origin_y, self.resolution, self.obstacle_min_range,
+            self.obstacle_max_range, self.traversable_depth_m, bb, self._flags, self._stamp,
+            self._update, gain, loss, lo, hi, on, keep)
         return bounds.union(Bounds(int(bb[0]), int(bb[1]), int(bb[2]), int(bb[3])))
 
     def update_costs(self, master: np.ndarray, bounds: Bounds) -> None:
@@ -145,6 +210,17 @@ class ActionAwareLayer(Layer):
             window = master[bounds.slices]
             window[self.cleared[bounds.slices]] = FREE_SPACE
 
+    def forget(self, mask: np.ndarray) -> Bounds:
+        """Drop the evidence of the cells in ``mask`` (a recovery's clear-around-robot);
+        returns the window to rewrite."""
+        changed = mask & (self.cleared | (self.score != 0))
+        ys, xs = np.nonzero(changed)
+        self.cleared[mask] = False
+        self.score[mask] = 0.0
+        if len(xs) == 0:
+            return Bounds.empty()
+        return Bounds(int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)
+
     def reset(self) -> None:
         self.cleared[:] = False
-        self._votes[:] = 0
+        self.score[:] = 0.0

@@ -68,13 +68,16 @@ class Observation:
 
     ``points`` (N, 3) are finite world points; ``traversable`` (N,) says which ones the
     segmentation cleared; ``hit`` (N,) is False for beams that returned nothing (a point at
-    max range, used for clearing only).
+    max range, used for clearing only). ``uncertain`` (N,) or None: untraversable points no
+    detection condemned (segmentation's abstentions): layers that mark obstacles mark them,
+    the action-aware layer takes no evidence from them.
     """
 
     origin: np.ndarray
     points: np.ndarray
     traversable: np.ndarray
     hit: np.ndarray
+    uncertain: np.ndarray | None = None
 
 
 class Layer(ABC):
