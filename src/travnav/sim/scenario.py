@@ -95,6 +95,9 @@ class WorldObject(_Model):
     colour: tuple[Unit, Unit, Unit, Unit] = (0.6, 0.6, 0.6, 1.0)
     texture: Literal["none", "stripes", "checker", "noise"] = "none"
     solid: bool = True
+    in_map: bool = True
+    """False: the object is in the world but not in the generated static (SLAM) map, as one
+    moved or added after mapping; the LiDAR still sees it."""
 
     @property
     def length(self) -> float:

@@ -2,7 +2,8 @@
 
 Walls and *all* objects are occupied, soft ones included (Cartographer saw the curtain as a
 wall: that is the problem the action-aware layer solves); the room's inside is free and
-everything outside the walls is unknown. A cell is occupied when its centre lies within half a
+everything outside the walls is unknown. Objects with ``in_map: false`` (moved or added after
+mapping) are left out. A cell is occupied when its centre lies within half a
 cell of a footprint (the object touches the cell)."""
 
 from __future__ import annotations
@@ -48,7 +49,8 @@ def generate_static_map(sc: Scenario) -> Costmap2D:
     c = cell_centres(cm)
     inside = ((c[:, 0] > 0) & (c[:, 0] < sx) & (c[:, 1] > 0) & (c[:, 1] < sy)).reshape(ny, nx)
     cm.data[inside] = FREE_SPACE
-    cm.data[footprint_mask(cm, all_footprints(sc), dilate=res / 2)] = LETHAL_OBSTACLE
+    mapped = [f for f in all_footprints(sc) if f.index < 0 or sc.objects[f.index].in_map]
+    cm.data[footprint_mask(cm, mapped, dilate=res / 2)] = LETHAL_OBSTACLE
     return cm
 
 

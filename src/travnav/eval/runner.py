@@ -1,0 +1,379 @@
+"""Run a benchmark suite: episodes generated, run in both modes at each noise level, and
+scored against the ground truth, on Ray tasks, a local process pool or in this process.
+
+Every episode is a pure function of (suite seed, episode index, options): its world, its
+instruction, the LiDAR's and the detector's noise seeds all derive from them, so a suite's
+results are the same whatever the number of workers or the order they finish in (timings
+aside). Workers pin numba to one thread (several workers share the cores; its ``prange`` loops
+have no reductions, so the thread count does not change a result either) and the JIT cache
+is warmed once in the driver before the fan-out, so workers load compiled code from disk.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+import time
+import traceback
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import asdict, dataclass, field, fields, replace
+from pathlib import Path
+from typing import Any, Literal
+
+from travnav.errors import ConfigError, InputError
+from travnav.eval.generator import Size, derived_seed
+
+Executor = Literal["auto", "ray", "pool", "serial"]
+MODES = ("baseline", "action_aware")
+
+#: Environment every worker gets: one numba / BLAS thread each.
+WORKER_ENV = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+              "MKL_NUM_THREADS": "1"}
+
+
+@dataclass(frozen=True)
+class Ablation:
+    """Pipeline options an ablation turns, each an existing knob: ``masks`` (the simulated
+    detector's pixel masks; False = boxes only, as Grounding DINO), ``gates`` (the
+    segmentation's safety margins and score gate; False = the paper's rule as given),
+    ``avoid`` (the always-avoid prompts, person and chair), ``depth_gate_m`` (the segmentation's
+    depth gate), ``min_updates`` (the action-aware layer's evidence over time)."""
+
+    masks: bool = True
+    gates: bool = True
+    avoid: bool = True
+    depth_gate_m: float | None = None
+    min_updates: int = 1
+
+    TOKENS = ("boxes", "no-gates", "no-avoid", "depth-gate=M", "min-updates=K")
+
+    @classmethod
+    def parse(cls, tokens: Sequence[str]) -> Ablation:
+        """From ``--ablation`` tokens (see :attr:`TOKENS`); unknown ones are an InputError."""
+        kw: dict[str, Any] = {}
+        for raw in tokens:
+            for tok in (t.strip() for t in raw.split(",")):
+                key, _, val = tok.partition("=")
+                known = tok in ("boxes", "no-gates", "no-avoid", "") or (
+                    key in ("depth-gate", "min-updates") and bool(val))
+                if not known:
+                    raise InputError(f"--ablation: unknown option {tok!r}; expected some "
+                                     f"of {', '.join(cls.TOKENS)}")
+                try:
+                    if tok == "boxes":
+                        kw["masks"] = False
+                    elif tok == "no-gates":
+                        kw["gates"] = False
+                    elif tok == "no-avoid":
+                        kw["avoid"] = False
+                    elif key == "depth-gate" and val:
+                        kw["depth_gate_m"] = float(val)
+                        if not (math.isfinite(kw["depth_gate_m"]) and kw["depth_gate_m"] > 0):
+                            raise ValueError
+                    elif key == "min-updates" and val:
+                        kw["min_updates"] = int(val)
+                        if kw["min_updates"] < 1:
+                            raise ValueError
+                except ValueError:
+                    raise InputError(f"--ablation: {key} needs a positive number, got "
+                                     f"{val!r}") from None
+        return cls(**kw)
+
+    def label(self) -> str:
+        parts = [] if self.masks else ["boxes"]
+        parts += [] if self.gates else ["no-gates"]
+        parts += [] if self.avoid else ["no-avoid"]
+        if self.depth_gate_m is not None:
+            parts.append(f"depth-gate={self.depth_gate_m:g}")
+        if self.min_updates != 1:
+            parts.append(f"min-updates={self.min_updates}")
+        return ",".join(parts) or "default"
+
+    def segmentation(self):  # -> SegmentationOptions (imported lazily: workers import late)
+        from travnav.segmentation import SegmentationOptions
+
+        if self.gates:
+            return SegmentationOptions(use_masks=self.masks, depth_gate_m=self.depth_gate_m)
+        return SegmentationOptions.paper(use_masks=self.masks, depth_gate_m=self.depth_gate_m)
+
+    def run_flags(self) -> list[str] | None:
+        """``travnav run`` flags that reproduce this ablation, or None if it has none."""
+        if not self.gates or self.depth_gate_m is not None or self.min_updates != 1:
+            return None
+        return ([] if self.masks else ["--boxes"]) + ([] if self.avoid else ["--avoid", "''"])
+
+
+@dataclass(frozen=True)
+class EvalOptions:
+    """A suite: ``episodes`` from ``seed``, each at every ``noise`` spec (DetectorNoise
+    syntax; the per-episode seed is derived), with ``ablation``, ``parser`` backend, world
+    ``size`` and an optional ``max_steps`` cap on every episode's own budget."""
+
+    episodes: int
+    seed: int = 0
+    noise: tuple[str, ...] = ("none",)
+    ablation: Ablation = field(default_factory=Ablation)
+    parser: str = "rules"
+    size: Size = "default"
+    max_steps: int | None = None
+
+    def __post_init__(self) -> None:
+        from travnav.perception.sim_detector import DetectorNoise
+
+        if self.episodes < 1:
+            raise InputError(f"--episodes must be >= 1, got {self.episodes}")
+        if self.seed < 0:
+            raise InputError(f"--seed must be >= 0, got {self.seed}")
+        if not self.noise:
+            raise InputError("at least one --noise spec is needed")
+        for spec in self.noise:
+            DetectorNoise.parse(spec)  # an InputError naming the key and value
+        if len(set(self.noise)) != len(self.noise):
+            raise InputError(f"--noise specs repeat: {list(self.noise)}")
+        if self.size not in ("small", "default"):
+            raise InputError(f"--size must be small or default, got {self.size!r}")
+        if self.max_steps is not None and self.max_steps < 1:
+            raise InputError(f"--max-steps must be >= 1, got {self.max_steps}")
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["noise"] = list(self.noise)
+        d["ablation"] = {**asdict(self.ablation), "label": self.ablation.label()}
+        return d
+
+
+def noise_text(noise) -> str:
+    """A DetectorNoise as the spec ``--detector-noise`` reads (its non-default fields)."""
+    from travnav.perception.sim_detector import DetectorNoise
+
+    default = DetectorNoise()
+    parts = [f"{f.name}={getattr(noise, f.name)}" for f in fields(DetectorNoise)
+             if getattr(noise, f.name) != getattr(default, f.name)]
+    return ",".join(parts) or "none"
+
+
+_PINNED = False
+
+
+def pin_threads() -> None:
+    """One numba thread in this process (a worker; numba reads the variable at import, the
+    call covers an already imported numba)."""
+    global _PINNED
+    for k, v in WORKER_ENV.items():
+        os.environ.setdefault(k, v)
+    if not _PINNED:
+        import numba
+
+        numba.set_num_threads(1)
+        _PINNED = True
+
+
+def warm_up() -> float:
+    """Compile (or load) every numba kernel an episode uses, once, in this process, so the
+    on-disk JIT cache is filled before workers start. Returns seconds taken."""
+    t = time.perf_counter()
+    from travnav.eval.generator import generate_episode
+    from travnav.sim.loop import parse_instruction_text, run_scenario, sim_detector
+
+    ep = generate_episode(0, 0, "small")
+    sc = ep.scenario
+    run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                 detector=sim_detector(sc), max_steps=3)
+    return time.perf_counter() - t
+
+
+def run_episode(options: EvalOptions, index: int) -> dict[str, Any]:
+    """Generate, run and score episode ``index``: {"index", "records" (one per noise spec),
+    "files" (the scenario YAML and its map files, name -> bytes)}. Errors inside an episode
+    become a record with an "error" field, so one bad episode does not lose a suite."""
+    pin_threads()
+    with tempfile.TemporaryDirectory(prefix="travnav-eval-") as tmp:
+        folder = Path(tmp)
+        try:
+            records = _episode_records(options, index, folder)
+        except Exception as exc:  # record it with the episode; the suite goes on
+            records = [{"index": index, "seed": options.seed, "noise": spec,
+                        "error": f"{type(exc).__name__}: {exc}",
+                        "traceback": traceback.format_exc(limit=6)} for spec in options.noise]
+        files = {p.name: p.read_bytes() for p in sorted(folder.iterdir()) if p.is_file()}
+    return {"index": index, "records": records, "files": files}
+
+
+def _episode_records(options: EvalOptions, index: int, folder: Path) -> list[dict[str, Any]]:
+    from travnav.costmap import CostmapConfig
+    from travnav.eval.generator import generate_episode, write_episode
+    from travnav.eval.ground_truth import ground_truth
+    from travnav.eval.instructions import allowed_indices
+    from travnav.eval.metrics import run_metrics
+    from travnav.instruction import get_parser
+    from travnav.instruction.types import DEFAULT_AVOID
+    from travnav.perception.sim_detector import DetectorNoise
+    from travnav.sim.loop import costmap_config, run_scenario, sim_detector
+    from travnav.sim.scenario import load_scenario
+
+    ep = generate_episode(options.seed, index, options.size, map_dir=folder)
+    path = write_episode(ep, folder)
+    sc = load_scenario(path)  # exactly what `travnav run FILE` reads
+    gt = ground_truth(sc, allowed_indices(ep.plan, ep.data["objects"])).to_dict()
+    ab = options.ablation
+    parse = get_parser(options.parser).parse(sc.instruction)
+    if ab.avoid:
+        parse = parse.with_avoid(DEFAULT_AVOID)
+    seg = ab.segmentation()
+    budget = sc.sim.max_steps if options.max_steps is None else min(options.max_steps,
+                                                                      sc.sim.max_steps)
+    det_seed = derived_seed(options.seed, index, 1)
+    records = []
+    for spec in options.noise:
+        noise = replace(DetectorNoise.parse(spec), seed=det_seed)
+        runs = {}
+        for mode in MODES:
+            cm: CostmapConfig | None = None
+            if ab.min_updates != 1:
+                cm = costmap_config(sc, mode == "action_aware").model_copy(
+                    update={"min_traversable_updates": ab.min_updates})
+            run = run_scenario(sc, mode, parse, detector=sim_detector(sc, noise, masks=ab.masks),
+                               max_steps=budget, segmentation_options=seg, costmap=cm)
+            runs[mode] = run_metrics(sc, run, gt)
+        flags = ab.run_flags()
+        rel = f"scenarios/{path.name}"
+        rerun = None
+        if flags is not None and options.parser == "rules":
+            rerun = " ".join(["travnav", "run", rel, "--detector-noise", f"'{noise_text(noise)}'",
+                              *(["--max-steps", str(budget)] if budget != sc.sim.max_steps
+                                else []), *flags])
+        records.append({
+            "index": index, "seed": options.seed, "noise": spec,
+            "detector_noise": noise_text(noise), "scenario_file": rel, "rerun": rerun,
+            "instruction": sc.instruction,
+            "parse": [lm.to_dict() for lm in parse.landmarks],
+            "gt": gt, "meta": ep.meta(), "runs": runs})
+    return records
+
+
+def _check_ray() -> Any:
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError("Ray is not installed: pip install 'travnav[eval]', or use "
+                          "--executor pool", field="--executor", value="ray") from None
+    return ray
+
+
+def _iter_ray(options: EvalOptions, workers: int, address: str | None) -> Iterator[dict]:
+    ray = _check_ray()
+    runtime_env = {"env_vars": dict(WORKER_ENV)}
+    started = not ray.is_initialized()
+    if started:
+        if address:
+            ray.init(address=address, runtime_env=runtime_env, log_to_driver=False)
+        else:  # local: bound to the loopback interface only, no dashboard
+            ray.init(num_cpus=workers, _node_ip_address="127.0.0.1", include_dashboard=False,
+                     runtime_env=runtime_env, log_to_driver=False)
+    try:
+        task = ray.remote(num_cpus=1, max_retries=0)(run_episode)
+        pending = [task.remote(options, i) for i in range(options.episodes)]
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            yield ray.get(done[0])
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def _iter_pool(options: EvalOptions, workers: int) -> Iterator[dict]:
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    # spawn: a fresh interpreter per worker (no forked pybullet or numba state)
+    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                             initializer=pin_threads) as pool:
+        futs = [pool.submit(run_episode, options, i) for i in range(options.episodes)]
+        for f in as_completed(futs):
+            yield f.result()
+
+
+def _iter_serial(options: EvalOptions) -> Iterator[dict]:
+    import numba
+
+    before = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        for i in range(options.episodes):
+            yield run_episode(options, i)
+    finally:
+        numba.set_num_threads(before)
+
+
+def choose_executor(executor: Executor, workers: int, address: str | None) -> str:
+    """"auto": Ray when an address is given or Ray is installed and workers > 1, a process
+    pool when workers > 1 without Ray, else this process."""
+    if workers < 1:
+        raise InputError(f"--workers must be >= 1, got {workers}")
+    if address and executor not in ("auto", "ray"):
+        raise InputError(f"--ray-address needs the ray executor, not {executor!r}")
+    if executor != "auto":
+        return executor
+    if address:
+        return "ray"
+    if workers == 1:
+        return "serial"
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        return "pool"
+    return "ray"
+
+
+@dataclass
+class SuiteResult:
+    """What a suite produced: the records (sorted by episode, then noise), timing."""
+
+    records: list[dict[str, Any]]
+    executor: str
+    workers: int
+    wall_s: float
+    warm_up_s: float
+
+    @property
+    def episodes_per_s(self) -> float:
+        n = len({r["index"] for r in self.records})
+        return n / self.wall_s if self.wall_s > 0 else math.inf
+
+
+def run_suite(options: EvalOptions, out: Path, *, workers: int = 1,
+              executor: Executor = "auto", ray_address: str | None = None,
+              on_done: Callable[[int, int], None] | None = None) -> SuiteResult:
+    """Run every episode, writing each one's scenario files to ``out/scenarios`` as it
+    finishes; ``on_done(done, total)`` after each. The episodes.jsonl, summary and plots are
+    :func:`travnav.eval.report.write_outputs`'s."""
+    kind = choose_executor(executor, workers, ray_address)
+    scen = out / "scenarios"
+    scen.mkdir(parents=True, exist_ok=True)
+    warm = warm_up()
+    t0 = time.perf_counter()
+    if kind == "ray":
+        it = _iter_ray(options, workers, ray_address)
+    elif kind == "pool":
+        it = _iter_pool(options, workers)
+    else:
+        it = _iter_serial(options)
+    records: list[dict[str, Any]] = []
+    for done, res in enumerate(it, start=1):
+        for name, data in res["files"].items():
+            (scen / name).write_bytes(data)
+        records.extend(res["records"])
+        if on_done is not None:
+            on_done(done, options.episodes)
+    wall = time.perf_counter() - t0
+    order = {s: k for k, s in enumerate(options.noise)}
+    records.sort(key=lambda r: (r["index"], order[r["noise"]]))
+    return SuiteResult(records, kind, workers, wall, warm)
+
+
+def write_jsonl(path: Path, records: Sequence[dict[str, Any]]) -> None:
+    with path.open("w", encoding="utf-8") as f:
+        for r in records:
+            f.write(json.dumps(r, sort_keys=True) + "\n")
