@@ -8,7 +8,7 @@ import importlib
 from travnav.cli._app import app
 
 # Each name is a module of this package that registers its commands on ``app``.
-_COMMAND_MODULES: tuple[str, ...] = ("plan", "demo", "parse", "bag", "detect", "eval")
+_COMMAND_MODULES: tuple[str, ...] = ("plan", "demo", "parse", "bag", "detect", "eval", "ros")
 
 for _name in _COMMAND_MODULES:
     importlib.import_module(f"travnav.cli.{_name}")
