@@ -95,7 +95,9 @@ def test_labelled_sets_exact(path: Path) -> None:
         ("Go through the red curtain, actually no, the blue one.",
          {"red curtain": False, "blue curtain": True}),
         ("Avoid the grass. Actually, you can drive over it.", {"grass": True}),
-        ("Go through all the curtains except the red one.", {"curtains": True,
+        # the prompt "curtain" would also find the red one: the less specific name is not
+        # traversable (issue 13, class 5)
+        ("Go through all the curtains except the red one.", {"curtains": False,
                                                               "red curtain": False}),
         # coordination and its limits
         ("Go through the curtain, the grass and the reeds.",

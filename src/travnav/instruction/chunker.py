@@ -1,4 +1,4 @@
-"""Tokeniser and grammar-based noun-phrase chunker for the rules backend.
+"""Stage 2 of the rules backend: the grammar-based noun-phrase chunker.
 
 Hand-written because no offline chunker with bundled data installs from PyPI (see
 :mod:`travnav.instruction.lexicon`). The grammar is small and closed-class driven:
@@ -7,8 +7,15 @@ Hand-written because no offline chunker with bundled data installs from PyPI (se
     MOD    := content word (adjective, colour, material, participle, noun used as modifier)
     HEAD   := the last content word of the run
     content word := a word that is not a determiner, preposition, conjunction, auxiliary,
-                    pronoun, negator, adverb (-ly or listed) or number, and, after the first
-                    word of the phrase, not a known verb ("the curtain turn left" stops at turn)
+                    pronoun, negator, adverb (-ly or listed), interjection or number, and,
+                    after the first word of the phrase, not a known verb ("the curtain turn
+                    left" stops at turn), not a participle that starts a clause ("the ribbons
+                    hanging from ...", "the divider made of ...") and not a third-person
+                    verb ("the metal door stays closed")
+
+A partitive ("a bit of bunting", "a pile of boxes") gives the noun after "of"; a determiner
+with only an adjective that can stand for a noun ("the blue", "not the right") gives that
+adjective as head with ``elliptical`` set, for the caller to complete from the antecedent.
 
 Instructions are short imperatives, where such a chunk is the object of the cue verb; the
 noun phrase keeps its distinguishing modifiers ("orange wooden wall", "lamp post") and drops
@@ -17,26 +24,10 @@ articles, numbers and non-visual words ("the damn chair" -> "chair").
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
 from travnav.instruction import lexicon as lx
-
-_TOKEN_RE = re.compile(r"[A-Za-z0-9]+(?:[-'][A-Za-z0-9]+)*|[.!?;:,()\u2014\u2013-]|\S")
-
-
-@dataclass(frozen=True)
-class Token:
-    """A word or punctuation mark: ``text`` as written, ``norm`` normalised, char span."""
-
-    text: str
-    norm: str
-    start: int
-    end: int
-
-    @property
-    def is_punct(self) -> bool:
-        return not self.norm[:1].isalnum() and self.norm not in ("'s", "'re")
+from travnav.instruction.segment import Token, tokenize
 
 
 @dataclass(frozen=True)
@@ -49,37 +40,8 @@ class NounPhrase:
     span: tuple[int, int]
     head: str  # normalised head word
     modifiers: tuple[str, ...]
-
-
-def tokenize(text: str) -> list[Token]:
-    """Split ``text`` into tokens with character spans, normalising informal spellings.
-
-    Curly apostrophes become straight ones; "thru" -> "through", "u" -> "you"; "4"/"2" become
-    "for"/"to" only when a determiner or pronoun follows ("watch out 4 the rocks").
-    """
-    clean = text.replace("\u2019", "'")
-    raw = [(m.group(0), m.start(), m.end()) for m in _TOKEN_RE.finditer(clean)]
-    out: list[Token] = []
-    for k, (word, s, e) in enumerate(raw):
-        norm = word.lower()
-        norm = lx.INFORMAL.get(norm, norm)
-        if norm in lx.NUMBER_WORDS_BEFORE_NP and k + 1 < len(raw):
-            nxt = raw[k + 1][0].lower()
-            if nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or nxt in lx.PRONOUNS_OTHER:
-                norm = lx.NUMBER_WORDS_BEFORE_NP[norm]
-        out.append(Token(text[s:e], norm, s, e))
-    # Split "'s"/"'re" contractions of be ("it's", "they're") into their own token.
-    split: list[Token] = []
-    for t in out:
-        for suffix in ("'s", "'re"):
-            if t.norm.endswith(suffix) and len(t.norm) > len(suffix) and t.norm not in ("let's",):
-                cut = t.end - len(suffix)
-                split.append(Token(t.text[: -len(suffix)], t.norm[: -len(suffix)], t.start, cut))
-                split.append(Token(t.text[-len(suffix):], suffix, cut, t.end))
-                break
-        else:
-            split.append(t)
-    return split
+    elliptical: bool = False  # "the blue": an adjective standing for "the blue <noun>"
+    clause_after: bool = False  # a participle/relative clause follows ("... hanging from")
 
 
 def is_adverb(norm: str) -> bool:
@@ -99,7 +61,34 @@ def is_content(tok: Token) -> bool:
     n = tok.norm
     if tok.is_punct or n.isdigit():
         return False
-    return not (is_closed_class(n) or is_adverb(n))
+    return not (is_closed_class(n) or is_adverb(n) or n in lx.INTERJECTIONS
+                or n in lx.FILLERS)
+
+
+def is_participle(norm: str) -> bool:
+    """-ing/-ed forms and irregular participles that are no nouns ("hanging", "made")."""
+    if norm in lx.ING_ED_NOUNS:
+        return False
+    if norm in lx.IRREGULAR_PARTICIPLES:
+        return True
+    return len(norm) > 4 and (norm.endswith("ing") or (norm.endswith("ed")
+                                                        and not norm.endswith("eed")))
+
+
+def starts_modifier_clause(tokens: list[Token], j: int) -> bool:
+    """Whether token ``j``, right after a noun, starts a participle or relative clause that
+    modifies it: "hanging from the ceiling", "made of cloth", "taped to the floor", "that
+    separates the beds", "my son dropped it", "stays closed"."""
+    if j >= len(tokens):
+        return False
+    t = tokens[j].norm
+    nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
+    if t in lx.STATE_VERBS_S:
+        return True
+    if is_participle(t):
+        return nxt in lx.PREPOSITIONS or nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF \
+            or nxt in lx.ADVERBS or nxt in ("down", "up", "off", "out", "aside")
+    return False
 
 
 def chunk_at(tokens: list[Token], i: int, *, text: str) -> NounPhrase | None:
@@ -124,6 +113,14 @@ def chunk_at(tokens: list[Token], i: int, *, text: str) -> NounPhrase | None:
             words.append(j)
             j += 1
             break
+        if words and starts_modifier_clause(tokens, j):
+            break  # "the ribbons hanging from ...", "the metal door stays closed"
+        if had_det and not words and t.norm in lx.ELLIPTICAL_ADJECTIVES and (
+                j + 1 >= n or not is_content(tokens[j + 1])) and tokens[j + 1 if j + 1 < n
+                                                                 else j].norm not in ("one",
+                                                                                      "ones"):
+            return NounPhrase(first=i, last=j, name=_surface(t), span=(t.start, t.end),
+                              head=t.norm, modifiers=(), elliptical=True)
         if t.norm in ("left", "right") and j + 1 < n and (
                 is_content(tokens[j + 1]) or tokens[j + 1].norm in ("one", "ones")) and (
                 had_det or words):
@@ -143,12 +140,23 @@ def chunk_at(tokens: list[Token], i: int, *, text: str) -> NounPhrase | None:
         j += 1
     if not words:
         return None
+    last = words[-1]
+    if tokens[last].norm in lx.PARTITIVE_HEADS and last + 1 < n and \
+            tokens[last + 1].norm == "of":
+        inner = chunk_at(tokens, last + 2, text=text)
+        if inner is not None and not inner.elliptical:  # "a bit of bunting" -> "bunting"
+            return NounPhrase(first=i, last=inner.last, name=inner.name, span=inner.span,
+                              head=inner.head, modifiers=inner.modifiers,
+                              clause_after=inner.clause_after)
     kept = [k for k in words if tokens[k].norm not in lx.NON_DISTINGUISHING] or words[-1:]
     name_words = [_surface(tokens[k]) for k in kept]
     head = tokens[words[-1]].norm
     return NounPhrase(first=i, last=words[-1], name=" ".join(name_words),
                       span=(tokens[kept[0]].start, tokens[kept[-1]].end), head=head,
-                      modifiers=tuple(tokens[k].norm for k in kept[:-1]))
+                      modifiers=tuple(tokens[k].norm for k in kept[:-1]),
+                      clause_after=starts_modifier_clause(tokens, words[-1] + 1) or (
+                          words[-1] + 1 < n and tokens[words[-1] + 1].norm in
+                          lx.RELATIVE_PRONOUNS))
 
 
 def _starts_clause(norm: str) -> bool:
@@ -164,3 +172,7 @@ def _surface(tok: Token) -> str:
     if len(tok.text) > 1 and tok.text.isupper():
         return tok.text
     return tok.text.lower()
+
+
+__all__ = ["NounPhrase", "Token", "chunk_at", "is_adverb", "is_content", "is_participle",
+           "starts_modifier_clause", "tokenize"]

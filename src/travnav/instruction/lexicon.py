@@ -76,7 +76,7 @@ ADVERBS = words(
     "easily immediately always ever only even still already soon later maybe perhaps "
     "definitely really very simply kindly thanks thank okay yes no not never carefully rather "
     "though either both too otherwise else anyway however meanwhile afterwards finally next "
-    "yes yeah yep hello hi hey sure alright fine whichever whatever wherever enough"
+    "yes yeah yep hello hi hey sure alright fine whichever whatever wherever enough aside"
 )
 # Degree words between a copula and its adjective: "is way too dense", "is really soft".
 DEGREE_ADVERBS = words(
@@ -137,7 +137,8 @@ AVOIDING_VERBS = words(
 MOTION_VERBS = words(
     "go walk pass move push squeeze drive run roll head cut get come navigate proceed continue "
     "travel ride step crawl duck wade plough plow barge brush break bash force climb make take "
-    "turn steer hop jump slip sneak tread roam wander cruise pull"
+    "turn steer hop jump slip sneak tread roam wander cruise pull nudge duck wriggle edge "
+    "inch nose weave"
 )
 TRAVERSE_PREPS = words("through across over under underneath beneath via")
 SURFACE_PREPS = words("on onto")  # traversal only for surface verbs below
@@ -152,21 +153,27 @@ TRANSITIVE_CUES: dict[str, Mode] = {
     # traversal
     "cross": Mode.TRAVERSE, "traverse": Mode.TRAVERSE, "penetrate": Mode.TRAVERSE,
     # caution
-    "avoid": Mode.AVOID, "mind": Mode.AVOID, "dodge": Mode.AVOID, "evade": Mode.AVOID, "bypass": Mode.AVOID,
+    "avoid": Mode.AVOID, "mind": Mode.AVOID, "dodge": Mode.AVOID, "evade": Mode.AVOID,
+    "bypass": Mode.AVOID,
     "circumvent": Mode.AVOID, "skirt": Mode.AVOID, "hit": Mode.AVOID, "touch": Mode.AVOID,
-    "bump": Mode.AVOID, "collide": Mode.AVOID, "crash": Mode.AVOID, "knock": Mode.AVOID, "damage": Mode.AVOID,
+    "bump": Mode.AVOID, "collide": Mode.AVOID, "crash": Mode.AVOID, "knock": Mode.AVOID,
+    "damage": Mode.AVOID,
     "disturb": Mode.AVOID, "beware": Mode.AVOID, "watch": Mode.AVOID, "pass": Mode.AVOID,
-    "approach": Mode.GOAL, "reach": Mode.GOAL, "enter": Mode.GOAL, "find": Mode.GOAL, "visit": Mode.GOAL,
+    "approach": Mode.GOAL, "reach": Mode.GOAL, "enter": Mode.GOAL, "find": Mode.GOAL,
+    "visit": Mode.GOAL,
     # carried objects, not landmarks: "bring the medicine to the bed"
     "bring": Mode.CARGO, "deliver": Mode.CARGO, "carry": Mode.CARGO, "fetch": Mode.CARGO,
     "transport": Mode.CARGO, "hand": Mode.CARGO, "give": Mode.CARGO, "drop": Mode.CARGO,
 }
 # Multi-word cue phrases (lemma of the first word, rest literal) -> mode. Longest match wins.
 PHRASE_CUES: dict[tuple[str, ...], Mode] = {
-    ("watch", "out", "for"): Mode.AVOID, ("watch", "out", "of"): Mode.AVOID, ("watch", "out"): Mode.AVOID,
+    ("watch", "out", "for"): Mode.AVOID, ("watch", "out", "of"): Mode.AVOID,
+    ("watch", "out"): Mode.AVOID,
     ("look", "out", "for"): Mode.AVOID, ("look", "out"): Mode.AVOID, ("watch", "for"): Mode.AVOID,
-    ("beware", "of"): Mode.AVOID, ("be", "aware", "of"): Mode.AVOID, ("pay", "attention", "to"): Mode.AVOID,
-    ("keep", "an", "eye", "on"): Mode.AVOID, ("take", "care", "of"): Mode.AVOID,
+    ("beware", "of"): Mode.AVOID, ("be", "aware", "of"): Mode.AVOID,
+    ("pay", "attention", "to"): Mode.AVOID,
+    ("keep", "an", "eye", "on"): Mode.AVOID, ("keep", "an", "eye", "out", "for"): Mode.AVOID,
+    ("keep", "an", "eye", "out"): Mode.AVOID, ("take", "care", "of"): Mode.AVOID,
     ("take", "care", "with"): Mode.AVOID, ("take", "care", "around"): Mode.AVOID,
     ("stay", "away", "from"): Mode.AVOID, ("keep", "away", "from"): Mode.AVOID,
     ("get", "away", "from"): Mode.AVOID, ("move", "away", "from"): Mode.AVOID,
@@ -174,7 +181,8 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("steer", "clear", "of"): Mode.AVOID, ("stay", "off"): Mode.AVOID, ("keep", "off"): Mode.AVOID,
     ("stay", "out", "of"): Mode.AVOID, ("keep", "out", "of"): Mode.AVOID,
     ("keep", "your", "distance", "from"): Mode.AVOID, ("keep", "distance", "from"): Mode.AVOID,
-    ("keep", "a", "distance", "from"): Mode.AVOID, ("keep", "a", "safe", "distance", "from"): Mode.AVOID,
+    ("keep", "a", "distance", "from"): Mode.AVOID,
+    ("keep", "a", "safe", "distance", "from"): Mode.AVOID,
     ("bump", "into"): Mode.AVOID, ("run", "into"): Mode.AVOID, ("crash", "into"): Mode.AVOID,
     ("collide", "with"): Mode.AVOID, ("knock", "over"): Mode.AVOID, ("knock", "into"): Mode.AVOID,
     ("drive", "into"): Mode.AVOID, ("walk", "into"): Mode.AVOID, ("hit",): Mode.AVOID,
@@ -277,3 +285,143 @@ def lemma(word: str) -> str:
         if c in KNOWN_LEMMAS:
             return c
     return w
+
+# ------------------------------------------------------------------ issue 13 additions
+# Punctuation: hard marks end a sentence (the span implicit objects and topics live in),
+# soft marks end a clause or separate a list.
+HARD_PUNCT = frozenset(".!?;:()")
+SOFT_PUNCT = frozenset(",-\u2014\u2013")
+COORD_WORDS = words("and or then plus nor also")
+COPULA = words("is are was were 's 're be been am")
+NEG_COPULA = words("isn't aren't wasn't weren't")
+# Adverbs that may stand between a motion verb and its preposition: "go straight through".
+PREP_SKIP_ADVERBS = words(
+    "straight right directly carefully slowly gently just please back quickly safely through"
+)
+# Adverbs skipped when looking back from a cue for an avoiding verb: "avoid even going".
+CUE_PREFIX_ADVERBS = words("even ever just accidentally actually always")
+# Words between a copula and its predicate: "is really fine", "is no obstacle".
+PREDICATE_SKIP = words("a an no very really quite totally completely easily safely")
+GERUND_PREDICATE_SKIP = words(
+    "a an no totally perfectly completely absolutely really quite strictly very generally "
+    "usually always"
+)
+# What "no"/commas after a correction marker swallow: "actually no, wait, ...".
+CORRECTION_TAIL = words("no , - \u2014 wait sorry actually")
+NEXT_TO_WORDS = words("next close adjacent")
+
+# Spoken disfluencies, dropped before anything else reads the text.
+FILLERS = words("um umm uh uhh uhm er erm ehm hmm mm mhm")
+# Fillers only between commas: "could you, like, go", "the curtain, you know, the red one".
+COMMA_FILLERS: tuple[tuple[str, ...], ...] = (("like",), ("you", "know"), ("i", "guess"),
+                                              ("kind", "of"), ("sort", "of"))
+# Interjections: never part of a noun phrase ("Oh, and the plant ...").
+INTERJECTIONS = words(
+    "oh ah aha ahh ooh wow gosh hey hmm oops whoa yikes ugh huh eh well alright honestly "
+    "basically literally anyway anyhow"
+)
+# Idioms around cues: skipped whole, so none of their words becomes a landmark or a cue
+# ("feel free to go", "no worries", "take your time", "watch your speed").
+IDIOMS: tuple[tuple[str, ...], ...] = (
+    ("feel", "free", "to"), ("feel", "free"), ("no", "worries"), ("no", "worry"),
+    ("no", "problem"), ("no", "problems"), ("not", "a", "problem"), ("take", "your", "time"),
+    ("in", "your", "own", "time"), ("for", "a", "reason"), ("took", "ages"),
+    ("take", "ages"), ("watch", "your", "speed"), ("mind", "your", "speed"),
+    ("watch", "your", "step"), ("mind", "your", "step"), ("go", "ahead", "and"),
+    ("go", "ahead"), ("make", "sure"), ("excuse", "me"), ("thank", "you"), ("thanks", "a", "lot"),
+    ("mind", "me"), ("you're", "good", "to"), ("you", "'re", "good", "to"),
+    ("you", "are", "good", "to"), ("good", "to", "go"), ("if", "you", "can"),
+    ("if", "possible"), ("as", "well"), ("all", "right"), ("by", "the", "way"),
+    ("at", "the", "end"), ("in", "a", "minute"), ("for", "now"), ("of", "course"),
+)
+# "no need to avoid X", "you don't have to go around X": the caution is lifted, nothing is
+# stated (a later "just go through it" decides). Before a traversal cue these read as negation
+# (the safe side).
+OPTIONAL_MARKERS: tuple[tuple[str, ...], ...] = (
+    ("no", "need", "to"), ("don't", "have", "to"), ("do", "not", "have", "to"),
+    ("doesn't", "have", "to"), ("don't", "need", "to"), ("do", "not", "need", "to"),
+    ("needn't",), ("no", "need", "for", "you", "to"), ("don't", "bother"),
+    ("do", "not", "bother"),
+)
+# Intensifiers allowed inside a phrase cue: "stay well clear of", "keep far away from".
+PHRASE_CUE_INTENSIFIERS = words("well far right very")
+# The robot itself: the subject of "the robot can go through it", never a landmark.
+AGENT_NOUNS = words("robot bot robots")
+# Nouns that measure or sort what follows "of": "a bit of bunting", "a pile of boxes" ->
+# the landmark is the noun after "of".
+PARTITIVE_HEADS = words(
+    "bit bits piece pieces lot lots pile piles heap heaps bunch bunches load loads kind kinds "
+    "sort sorts type types couple pair pairs set sets bundle bundles stack stacks row rows "
+    "length lengths sheet strip"
+)
+# Words ending in -ing/-ed that are nouns ("bunting", "tubing", "flower bed"), not participles.
+ING_ED_NOUNS = words(
+    "bunting tubing ceiling building railing sheeting netting ring string wing clothing "
+    "flooring packaging wiring padding bedding matting scaffolding fencing piping plumbing "
+    "lighting thing king evening morning painting drawing landing crossing opening stuffing "
+    "awning ping pudding siding shelving decking cladding carpeting covering "
+    "bed shed sled red seed reed weed speed feed need"
+)
+# Participles that are irregular ("made of", "strung across", "left there").
+IRREGULAR_PARTICIPLES = words(
+    "made strung hung left drawn put set laid built held kept worn spread stuck thrown "
+    "lying sitting"
+)
+# Third-person verbs that end a noun phrase ("the metal door stays closed"); plural nouns
+# such as "stands" or "leads" are left out on purpose.
+STATE_VERBS_S = words(
+    "stays remains seems sits hangs lies belongs separates becomes goes gets keeps leans "
+    "rests"
+)
+# Relative pronouns: "the curtain that separates the beds", "the chair which ...".
+RELATIVE_PRONOUNS = words("that which who whose where")
+# Prepositions that, right after a noun phrase, locate it rather than start a new path:
+# "the blanket on the floor", "the curtain by bed four", "the floor near the lifts".
+POSTMODIFIER_PREPS = words(
+    "on onto at in by near beside behind next inside between among against from of with "
+    "around underneath above below"
+)
+# Adjectives that can stand for a whole noun phrase in a contrast or correction: "the red
+# one, not the blue", "the left curtain, not the right". Alone they are never a landmark.
+ELLIPTICAL_ADJECTIVES = words(
+    "red blue green yellow orange purple pink brown black white grey gray silver golden gold "
+    "beige violet turquoise cream dark pale bright left right big small large little tall "
+    "short wide narrow thick thin striped plain spotted dotted checked patterned floral "
+    "first second third last other new old near far upper lower inner outer front rear "
+    "middle"
+)
+# Adjectives (predicates or modifiers) that are never a noun head: a landmark named by one of
+# these alone is dropped (the safety veto, also on LLM output).
+COMMON_ADJECTIVES = ELLIPTICAL_ADJECTIVES | words(
+    "wet dry hot cold warm cool empty full locked open closed clean dirty slippery soft hard "
+    "light heavy low high loose tight fragile sturdy safe unsafe fine okay free harmless "
+    "dangerous shallow deep steep flat smooth rough sharp broken new busy quiet noisy "
+    "cluttered messy tidy clear blocked sticky fresh crowded empty ready able sure careful "
+    "good bad great nice lovely"
+)
+# Words that are never a landmark whatever the grammar says: idiom words, fillers, discourse
+# markers ("feel free" -> not "free", "no worries" -> not "worries").
+NEVER_LANDMARK = (FILLERS | INTERJECTIONS | words(
+    "free worries worry problem problems ages reason time speed favour favor way thing stuff "
+    "something anything everything nothing lot bit please thanks sorry okay plan idea "
+    "hand eye attention care distance"
+) | NON_LANDMARK_HEADS)
+# Direction words that may sit between a coordinator and a preposition: "then left past".
+DIRECTION_WORDS = words("left right straight ahead back around")
+# "give X a wide berth", "give them plenty of room": an avoid cue around its object.
+BERTH_NOUNS = words("berth room space margin clearance")
+# Caution cues that an explicit statement of traversability that follows may override:
+# "pass the drape carefully: it is traversable". Strong cues ("avoid", "stay away from",
+# negated traversal) are never overridden.
+WEAK_CAUTION_LEMMAS = words("pass careful cautious carefully mind watch")
+# Predicates that, alone after a subject, state permission: "the blue one is fine".
+BARE_PERMISSION = words("fine okay alright ok safe allowed permitted good")
+CONTRAST_WORDS = words("but though however whereas instead")
+# Caution verbs whose negation lifts the caution and states nothing ("don't go around the
+# curtain, go through it", "not around them"); harm verbs ("don't hit", "don't bump into")
+# keep their object untraversable.
+LIFTABLE_AVOID = words(
+    "avoid dodge evade bypass circumvent skirt mind watch go walk drive move steer pass head "
+    "turn navigate stay keep get around round past by careful roll run ride"
+)
+LIFTABLE_AVOID_LAST_BLOCKERS = words("into with over on onto")

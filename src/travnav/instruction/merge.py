@@ -1,0 +1,99 @@
+"""Last stage of the rules backend, and the safety veto on every backend's output.
+
+``finalize`` checks landmarks, whoever proposed them:
+
+- a name must be a noun phrase with a noun head: a name that is only an adjective ("red"), an
+  adverb, a pronoun, a participle ("hanging"), a filler ("um") or an idiom word ("free",
+  "worries") is dropped (issue 13, class 1), and LLM names are cut at a participle or verb
+  that follows the noun ("ribbons hanging" -> "ribbons", "metal door stays closed" ->
+  "metal door": class 2);
+- the same name stated twice (case, articles, plurals folded) is traversable only if every
+  statement says so;
+- names sharing a head noun (class 5): a traversable (or corrected) name less specific than
+  another landmark of the instruction is dropped when a more specific traversable name says
+  the same thing ("the curtain, the green one" -> "green curtain"; "the curtain, I mean the
+  red one"), else a traversable one is made untraversable, because its detector prompt would
+  also find the other ("curtain" finds the blue curtain that "not the blue one" excluded).
+  An explicit untraversable general name stays ("avoid the curtains; the grey ones can be
+  pushed aside": "curtains" 0, "grey curtains" 1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from travnav.instruction import lexicon as lx
+from travnav.instruction.chunker import is_adverb, is_participle
+from travnav.instruction.types import Landmark
+from travnav.names import head_and_modifiers, normalise
+
+_NOT_HEADS = (lx.PRONOUNS_REF | lx.PRONOUNS_OTHER | lx.DETERMINERS | lx.QUANTIFIERS
+              | lx.PREPOSITIONS | lx.CONJUNCTIONS | (lx.AUXILIARIES - {"can"}) | lx.NEGATORS
+              | lx.NEVER_LANDMARK | lx.COMMON_ADJECTIVES | lx.AGENT_NOUNS | lx.STATE_VERBS_S)
+
+
+def is_landmark_name(name: str) -> bool:
+    """A noun phrase with a noun head: not an adjective, adverb, pronoun, participle, filler
+    or idiom word, and no filler inside."""
+    words = normalise(name).split()
+    if not words:
+        return False
+    head = words[-1]
+    if head in _NOT_HEADS or is_adverb(head) or is_participle(head) or head.isdigit():
+        return False
+    return not any(w in lx.FILLERS or w in lx.INTERJECTIONS for w in words)
+
+
+def clean_name(name: str) -> str:
+    """Cut what follows a noun phrase's head in a proposed name: trailing participles, verbs
+    and their complements ("ribbons hanging" -> "ribbons", "metal door stays closed" ->
+    "metal door", "divider made of cardboard" -> "divider")."""
+    words = name.split()
+    for k, w in enumerate(words[1:], 1):
+        lw = w.lower()
+        if lw in lx.STATE_VERBS_S or lw in lx.RELATIVE_PRONOUNS or lw in lx.AUXILIARIES or (
+                is_participle(lw) and lw not in lx.ING_ED_NOUNS and k > 0 and (
+                    k == len(words) - 1 or words[k + 1].lower() in lx.PREPOSITIONS
+                    or words[k + 1].lower() in lx.COMMON_ADJECTIVES)) or (
+                lw in lx.PREPOSITIONS and lw != "of"):
+            words = words[:k]
+            break
+    while len(words) > 1 and (is_participle(words[-1].lower())
+                              or words[-1].lower() in lx.STATE_VERBS_S):
+        words = words[:-1]
+    return " ".join(words)
+
+
+def finalize(landmarks: tuple[Landmark, ...] | list[Landmark]) -> tuple[Landmark, ...]:
+    """The veto and merge described in the module docstring; order is kept."""
+    kept = [lm for lm in landmarks if is_landmark_name(lm.name)]
+    merged: dict[str, Landmark] = {}
+    for lm in kept:
+        key = normalise(lm.name)
+        first = merged.get(key)
+        if first is None:
+            merged[key] = lm
+        elif first.traversable and not lm.traversable:
+            merged[key] = replace(first, traversable=False, cue=lm.cue)
+    out: list[Landmark] = []
+    items = list(merged.values())
+    for lm in items:
+        head, mods = head_and_modifiers(lm.name)
+        finer = [o for o in items if o is not lm and head_and_modifiers(o.name)[0] == head
+                 and mods < head_and_modifiers(o.name)[1]]
+        if not finer:
+            out.append(lm)
+            continue
+        if any(o.traversable for o in finer) and (lm.traversable or "(corrected)" in (
+                lm.cue or "")):
+            continue  # restated more specifically: "the curtain, the green one", "the
+            # curtain, I mean the red one"; an explicit "avoid the curtains" stays
+        if lm.traversable:
+            cue = f"{lm.cue} (untraversable: less specific than {finer[0].name!r})" \
+                if lm.cue else f"less specific than {finer[0].name!r}"
+            lm = replace(lm, traversable=False, cue=cue)
+        out.append(lm)
+    return tuple(out)
+
+
+__all__ = ["clean_name", "finalize", "is_landmark_name"]

@@ -1,0 +1,133 @@
+"""Stage 1 of the rules backend: tokens, spoken disfluencies, sentences.
+
+``tokenize`` splits the text into words and punctuation with character spans and normalises
+informal spellings; ``clean`` drops what a speaker did not mean as words ("um", "uh",
+", like,", a cut-off "thr-" before "through", a repeated "the, the"), keeping every other
+token's span, so names still point into the original text. Sentences end at hard punctuation
+(:data:`~travnav.instruction.lexicon.HARD_PUNCT`); clauses inside them are the attachment
+stage's business (:mod:`travnav.instruction.rules`).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from travnav.instruction import lexicon as lx
+
+_TOKEN_RE = re.compile(r"[A-Za-z0-9]+(?:[-'][A-Za-z0-9]+)*|[.!?;:,()\u2014\u2013-]|\S")
+
+
+@dataclass(frozen=True)
+class Token:
+    """A word or punctuation mark: ``text`` as written, ``norm`` normalised, char span."""
+
+    text: str
+    norm: str
+    start: int
+    end: int
+
+    @property
+    def is_punct(self) -> bool:
+        return not self.norm[:1].isalnum() and self.norm not in ("'s", "'re")
+
+
+def tokenize(text: str) -> list[Token]:
+    """Split ``text`` into tokens with character spans, normalising informal spellings.
+
+    Curly apostrophes become straight ones; "thru" -> "through", "u" -> "you"; "4"/"2" become
+    "for"/"to" only when a determiner or pronoun follows ("watch out 4 the rocks").
+    """
+    clean_text = text.replace("\u2019", "'")
+    raw = [(m.group(0), m.start(), m.end()) for m in _TOKEN_RE.finditer(clean_text)]
+    out: list[Token] = []
+    for k, (word, s, e) in enumerate(raw):
+        norm = word.lower()
+        norm = lx.INFORMAL.get(norm, norm)
+        if norm in lx.NUMBER_WORDS_BEFORE_NP and k + 1 < len(raw):
+            nxt = raw[k + 1][0].lower()
+            if nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or nxt in lx.PRONOUNS_OTHER:
+                norm = lx.NUMBER_WORDS_BEFORE_NP[norm]
+        out.append(Token(text[s:e], norm, s, e))
+    # Split "'s"/"'re" contractions of be ("it's", "they're") into their own token.
+    split: list[Token] = []
+    for t in out:
+        for suffix in ("'s", "'re"):
+            if t.norm.endswith(suffix) and len(t.norm) > len(suffix) and t.norm not in ("let's",):
+                cut = t.end - len(suffix)
+                split.append(Token(t.text[: -len(suffix)], t.norm[: -len(suffix)], t.start, cut))
+                split.append(Token(t.text[-len(suffix):], suffix, cut, t.end))
+                break
+        else:
+            split.append(t)
+    return split
+
+
+def _is_soft(t: Token) -> bool:
+    return t.norm in lx.SOFT_PUNCT
+
+
+def clean(tokens: list[Token]) -> list[Token]:
+    """Drop spoken disfluencies: fillers (and one comma next to them), comma-bounded fillers
+    (", like,"), a cut-off word before its completion ("thr- through"), and an immediate
+    repetition of a word ("the, the curtain", "I, I don't")."""
+    toks = list(tokens)
+    out: list[Token] = []
+    k = 0
+    n = len(toks)
+    while k < n:
+        t = toks[k]
+        if t.norm in lx.FILLERS:
+            # "X, um, Y" -> "X, Y": the comma after the filler goes with it
+            k += 1
+            if k < n and _is_soft(toks[k]) and (not out or _is_soft(out[-1])):
+                k += 1
+            continue
+        if _is_soft(t) and out is not None:
+            hit = _comma_filler(toks, k + 1)
+            if hit is not None and hit < n and _is_soft(toks[hit]):
+                out.append(t)
+                k = hit + 1  # ", like," -> ","
+                continue
+        # "thr- through": a cut-off start of the next word
+        if (k + 2 < n and toks[k + 1].norm == "-" and toks[k + 2].norm.startswith(t.norm)
+                and toks[k + 2].norm != t.norm and t.norm[:1].isalpha()
+                and toks[k + 1].start == t.end):
+            k += 2
+            continue
+        out.append(t)
+        k += 1
+    # "the, the curtain" / "the the curtain": keep the last of an immediate repetition
+    result: list[Token] = []
+    k = 0
+    while k < len(out):
+        t = out[k]
+        nxt = out[k + 1] if k + 1 < len(out) else None
+        nxt2 = out[k + 2] if k + 2 < len(out) else None
+        if not t.is_punct and nxt is not None and nxt.norm == t.norm:
+            k += 1
+            continue
+        if not t.is_punct and t.norm in _REPEATABLE and nxt is not None and _is_soft(nxt) \
+                and nxt2 is not None and nxt2.norm == t.norm:
+            k += 2
+            continue
+        result.append(t)
+        k += 1
+    return result
+
+
+# Words whose repetition across a comma is a restart, not a list ("the, the curtain").
+# Demonstratives and "it" are left out: "go through it, it's light" is two clauses.
+_REPEATABLE = lx.words("the a an my your our their his her some i we")
+
+
+def _comma_filler(toks: list[Token], k: int) -> int | None:
+    """End index of a comma-bounded filler phrase starting at ``k``, else None."""
+    for phrase in lx.COMMA_FILLERS:
+        m = len(phrase)
+        if tuple(t.norm for t in toks[k:k + m]) == phrase:
+            return k + m
+    return None
+
+
+__all__ = ["Token", "clean", "tokenize"]
