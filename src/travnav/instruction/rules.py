@@ -1,23 +1,41 @@
-"""The offline, deterministic rules backend.
+"""The offline, deterministic rules backend: a pipeline of small stages.
 
-One left-to-right pass over the tokens keeps a small clause state: the cue that governs the
-next noun phrase (traverse / avoid / goal / cargo / location), whether it is negated, and
-the subjects of the clause (for "the curtain can be crossed"). Noun phrases come from the
-grammar chunker in :mod:`travnav.instruction.chunker`.
+1. **Segmentation** (:mod:`.segment`): tokens with spans, informal spellings, spoken
+   disfluencies dropped ("um", ", like,", "thr- through", "the, the"); sentences end at hard
+   punctuation, clauses at commas and conjunctions (read below).
+2. **Noun-phrase chunking** (:mod:`.chunker`): a closed-class grammar; a phrase ends before a
+   participle or relative clause ("the ribbons | hanging from ...", "the curtain | that ..."),
+   a partitive gives its inner noun ("a bit of bunting"), "the blue" is an elliptical phrase.
+3. **Negation scope** (:mod:`.negation`): the one place that decides whether a cue is negated.
+4. **Cue attachment** (this module, ``_Run``): one left-to-right pass keeps a clause state
+   (``_Clause``: the cue's :class:`~.roles.Mode`, its negation, the clause's subjects). Each
+   noun phrase gets a :class:`~.roles.Role`: the object of a traversal/avoid cue, a goal, a
+   carried object, a location (phrases inside a participle, relative or location phrase are
+   *inner* locations: never landmarks, topics or antecedents), a subject, or the robot
+   itself. A cue left without an object (an implicit object: "X can be pushed aside, so just
+   go through", "the coat rack, stay away from") applies to the clause's subject, else to the
+   sentence's topic. Pronouns take their antecedent's place; "the red one", "not the blue"
+   take the antecedent's head noun. Idioms ("feel free to", "no worries") are skipped whole;
+   "no need to avoid X" and a negated caution verb ("don't go around X") lift a caution
+   without stating anything.
+5. **Merging and veto** (:mod:`.merge`, shared with the LLM backends): names that are no noun
+   phrase are dropped, repeated names merged (traversable only if every statement says so),
+   and a traversable name less specific than another landmark of the same head is dropped or
+   made untraversable (its prompt would also find the other).
 
 Safety rules, in order of precedence:
 - a landmark is traversable only when a traversal cue governs it and no negation does;
 - a name stated twice keeps traversable only if every statement says so, unless a correction
-  ("actually", "no, ...", "I mean") came between, in which case the later statement wins;
+  ("actually", "no, ...", "I mean") came between, in which case the later statement wins, or
+  the earlier was a weak caution ("pass X carefully") and the later an explicit statement of
+  traversability ("it is traversable");
 - a corrected statement's landmarks drop to untraversable;
-- a conservative safety net over negation scope: a negator left without its verb carries
-  over commas ("Never, ever go ...", "Don't, please, drive ..."); clause negators ("neither",
-  "nor", "nobody", "under no circumstances") make every landmark of their clause
-  untraversable; prohibitive words ("forbidden", "dangerous", "a bad idea") and excluding
-  words ("without", "instead of", "rather than") negate the cue after them; a clause that
-  only negates ("Absolutely not.", "or don't,") retracts the latest statement; a gerund
-  subject ("Crossing the lawn is ...") is traversable only with a positive permission
-  predicate ("... is fine");
+- a conservative safety net over negation scope (see :mod:`.negation`): clause negators,
+  prohibitive words, excluding words, carried negation; a clause that only negates
+  ("Absolutely not.", "or don't,") retracts the latest statement; a gerund subject
+  ("Crossing the lawn is ...") is traversable only with a positive permission predicate;
+- "X is fine." without a verb lets the robot through only as the contrast of a negated
+  traversal (the same head noun, or a "but" clause);
 - noun phrases no cue governs (locations, carried objects, "the patient is behind it") are
   not reported; the destination is reported as ``goal``, not as a landmark.
 """
@@ -27,6 +45,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from travnav.instruction import lexicon as lx
+from travnav.instruction import negation as neg
 from travnav.instruction.chunker import (
     NounPhrase,
     chunk_at,
@@ -151,55 +170,12 @@ class _Run:
             n not in lx.CAREFUL_WORDS and n not in lx.CORRECTION_STARTS
 
     def negated_before(self, i: int) -> bool:
-        """Whether the cue at token i is negated: a negator shortly before it ("you are not
-        allowed to ..."), anywhere earlier in its clause ("under no circumstances go ..."),
-        or an avoiding verb right before it ("avoid going through", "refrain from crossing").
-        Erring towards negation is the safe side."""
-        if self.c.carry_neg or self.c.forced_neg:
-            return True
-        j = i - 1
-        while self.norm(j) in ("even", "ever", "just", "accidentally", "actually", "always"):
-            j -= 1
-        prev = self.norm(j)
-        if lx.lemma(prev) in lx.AVOIDING_VERBS or (
-                prev == "from" and lx.lemma(self.norm(j - 1)) in lx.AVOIDING_VERBS):
-            return True
-        for phrase in lx.EXCLUDING_BEFORE_CUE:  # "without going", "instead of crossing"
-            m = len(phrase)
-            if tuple(self.norm(j - m + 1 + k) for k in range(m)) == phrase:
-                return True
-        return self._negator_near(i) or self._negator_in_clause(i)
+        """Whether the cue at token i is negated: :func:`negation.cue_negated`."""
+        return neg.cue_negated(self.norm, i, clause_negated=self.c.carry_neg or
+                               self.c.forced_neg, next_is_punct=self.is_punct)
 
-    def _negator_in_clause(self, i: int) -> bool:
-        j = i - 1
-        while j >= 0:
-            n = self.norm(j)
-            if n in _HARD or n in _SOFT_PUNCT or n in lx.CONJUNCTIONS or \
-                    n in lx.CORRECTION_STARTS:
-                return False
-            if (n in lx.NEGATORS or (n == "no" and not self.toks[j + 1].is_punct)) and \
-                    self.norm(j + 1) not in lx.NEGATION_CANCELLERS:
-                return True
-            if n in lx.PROHIBITIVE or lx.lemma(n) in lx.AVOIDING_VERBS:
-                return True
-            j -= 1
-        return False
-
-    def _negator_near(self, i: int) -> bool:
-        j = i - 1
-        steps = 0
-        while j >= 0 and steps < 6:
-            n = self.norm(j)
-            if n in lx.NEGATORS or (n == "no" and steps == 0):
-                nxt = self.norm(j + 1)
-                return nxt not in lx.NEGATION_CANCELLERS
-            if n in lx.NEGATION_GAP or (n in lx.AUXILIARIES and n not in lx.NEGATORS) \
-                    or n in ("do", "please"):
-                j -= 1
-                steps += 1
-                continue
-            return False
-        return False
+    def is_punct(self, i: int) -> bool:
+        return 0 <= i < len(self.toks) and self.toks[i].is_punct
 
     def new_clause(self, soft: bool = False, start: int = 0) -> None:
         """End the clause. A clause that only negates retracts the latest statement
@@ -466,12 +442,13 @@ class _Run:
             return self.pronoun(i + 2, plural=True)  # "go around all of that"
         if n in lx.CLAUSE_NEGATORS:
             c.forced_neg = True
-        if (n in lx.NEGATORS or n == "no") and self.norm(i + 1) not in lx.NEGATION_CANCELLERS \
-                and not (i + 1 < len(self.toks) and self.toks[i + 1].is_punct and n == "no"):
+        if neg.is_negation_signal(self.norm, i, self.is_punct):
             c.neg_signal = True
-        k = self.negative_adverbial(i)
-        if k is not None:
-            return k
+        adverbial = neg.negative_adverbial(self.norm, i)
+        if adverbial is not None:
+            if adverbial[1]:  # "under no circumstances": nothing in the clause traversable
+                c.forced_neg = c.neg_signal = True
+            return adverbial[0]
         k = self.match_correction(i)
         if k is not None:
             if self.fragment_cued and (k >= len(self.toks) or self.norm(k) in _HARD):
@@ -541,18 +518,6 @@ class _Run:
         if n not in lx.AUXILIARIES and lx.lemma(n) not in lx.NEGATION_CANCELLERS | {"be"} and \
                 self.negated_before(i):
             self.c.neg_verb, self.c.neg_verb_at = self._cue_text(i, i), i
-
-    def negative_adverbial(self, i: int) -> int | None:
-        """'under no circumstances', 'on no account', 'no way' negate the clause;
-        'under any circumstances' is skipped (no landmark)."""
-        n = self.norm(i)
-        j = i + 1 if n in lx.PREPOSITIONS else i
-        if self.norm(j) in ("no", "any") and self.norm(j + 1) in lx.NEGATIVE_ADVERBIAL_NOUNS \
-                and (j > i or self.norm(j) == "no"):
-            if self.norm(j) == "no":
-                self.c.forced_neg = self.c.neg_signal = True
-            return j + 2
-        return None
 
     # ----------------------------------------------------------------- pieces
     def match_correction(self, i: int) -> int | None:
