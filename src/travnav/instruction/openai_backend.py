@@ -9,7 +9,12 @@ with wrong types are dropped, landmarks whose name has no span in the instructio
 (an LLM must not invent "red door" from "red curtain ... blue door"), each with the reason
 logged; names stated twice are merged by their singular lower-case form, traversable only if
 every statement says so; and as a safety net a landmark the rules backend finds negated or
-cautioned ("don't go through the curtain") is never traversable, whatever the LLM said. The
+cautioned ("don't go through the curtain") is never traversable, whatever the LLM said, and
+the rules' veto of :mod:`travnav.instruction.merge` applies (issue 13): names cut at a trailing
+participle or verb ("ribbons hanging" -> "ribbons"), names that are no noun phrase ("free",
+"red", "um") dropped, a name the rules read as a location inside a modifier phrase ("the exit
+sign" in "the ribbons near the exit sign ...") never traversable, and a traversable name less
+specific than another landmark of the same head dropped or made untraversable. The
 API key is stripped and validated (no control characters), sent only in the Authorization
 header, and redacted from every log line and error before anything is truncated.
 
@@ -33,6 +38,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError, field_validator
 from travnav.errors import BackendError, ConfigError
 from travnav.instruction import lexicon as lx
 from travnav.instruction.matching import head_and_modifiers, names_match, occurs_in, singular
+from travnav.instruction.merge import clean_name, finalize, is_landmark_name
 from travnav.instruction.rules import RulesParser
 from travnav.instruction.types import Landmark, ParseResult
 
@@ -263,7 +269,8 @@ class OpenAIParser:
 
     def _to_result(self, text: str, reply: dict[str, Any]) -> ParseResult:
         # the safety net: what the rules backend reads as negated/cautioned stays untraversable
-        rules = RulesParser().parse(text).landmarks
+        analysis = RulesParser().analyse(text)
+        rules = analysis.result.landmarks
         entries: dict[str, Landmark] = {}
         for k, item in enumerate(reply["landmarks"]):
             try:
@@ -271,9 +278,13 @@ class OpenAIParser:
             except ValidationError as e:
                 log.warning("openai backend: dropped landmark %d: %s", k, self._redact(_short(e)))
                 continue
-            name = re.sub(r"^(the|a|an)\s+", "", lm.name, flags=re.IGNORECASE)
+            name = clean_name(re.sub(r"^(the|a|an)\s+", "", lm.name, flags=re.IGNORECASE))
             if name.lower() in lx.PRONOUNS_REF or name.lower() in lx.PRONOUNS_OTHER:
                 log.warning("openai backend: dropped landmark %r: a pronoun, not a name", name)
+                continue
+            if not is_landmark_name(name):
+                log.warning("openai backend: dropped landmark %r: no noun phrase (an adjective, "
+                            "adverb, participle, filler or idiom word)", name)
                 continue
             span = _find_span(name, text)
             if span is None or not occurs_in(name, text):
@@ -284,6 +295,10 @@ class OpenAIParser:
             if trav and _rules_forbid(name, rules):
                 log.warning("openai backend: landmark %r forced untraversable: the instruction "
                             "negates or cautions it", name)
+                trav = False
+            if trav and _inner_location(name, analysis.locations, rules):
+                log.warning("openai backend: landmark %r forced untraversable: the instruction "
+                            "names it only as a location", name)
                 trav = False
             key = " ".join(singular(w) for w in name.lower().split())
             if key in entries:  # stated twice: traversable only if every entry says so
@@ -299,7 +314,15 @@ class OpenAIParser:
             if not goal or not occurs_in(goal, text):
                 log.warning("openai backend: dropped goal %r: not in the instruction", goal)
                 goal = None
-        return ParseResult(text, tuple(entries.values()), goal)
+        return ParseResult(text, finalize(tuple(entries.values())), goal)
+
+
+def _inner_location(name: str, locations: tuple[str, ...], rules: tuple[Landmark, ...]) -> bool:
+    """The rules read ``name`` only as a location ("the exit sign" in "the ribbons hanging
+    near the exit sign are harmless"), never as a traversable landmark."""
+    if any(lm.traversable and names_match(lm.name, name) for lm in rules):
+        return False
+    return any(names_match(loc, name) for loc in locations)
 
 
 def _rules_forbid(name: str, rules: tuple[Landmark, ...]) -> bool:

@@ -117,6 +117,21 @@ class _Clause:
     contrast: bool = False  # the clause starts with "but", "though"
 
 
+@dataclass(frozen=True)
+class Analysis:
+    """A parse with its reasons: for each landmark name the clause that decided it, and the
+    noun phrases read as locations (inside a participle, relative or location phrase, or
+    governed by no cue): what ``--explain`` prints and what the LLM veto checks against."""
+
+    result: ParseResult
+    clauses: dict[str, str]
+    locations: tuple[str, ...]
+
+    def explain(self) -> list[tuple[Landmark, str]]:
+        """(landmark, clause) for each landmark, in order."""
+        return [(lm, self.clauses.get(lm.name, "")) for lm in self.result.landmarks]
+
+
 class RulesParser:
     """Lexicon + grammar parser; see the module docstring. Stateless and thread-safe."""
 
@@ -124,6 +139,14 @@ class RulesParser:
 
     def parse(self, text: str) -> ParseResult:
         return _Run(text).run()
+
+    def analyse(self, text: str) -> Analysis:
+        """The parse, the clause that decided each landmark, and the location phrases."""
+        run = _Run(text)
+        result = run.run()
+        locations = tuple(dict.fromkeys(
+            m.name for m in run.mentions if m.inner or m.role == Role.LOC))
+        return Analysis(result, run.clauses, locations)
 
 
 class _Run:
@@ -150,6 +173,7 @@ class _Run:
         self.last_np_end = -2  # token index where the latest noun phrase/pronoun ended
         self.fragment_cued = False  # the latest statement was a bare fragment's
         self.trav_cue: tuple[str | None, bool, set[str]] | None = None  # latest traversal
+        self.clauses: dict[str, str] = {}
 
     # ----------------------------------------------------------------- helpers
     def norm(self, i: int) -> str:
@@ -1064,4 +1088,4 @@ class _Run:
             self.mentions.append(m)
 
 
-__all__ = ["RulesParser"]
+__all__ = ["Analysis", "RulesParser"]
