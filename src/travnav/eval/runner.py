@@ -22,7 +22,7 @@ from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any, Literal
 
-from travnav.errors import ConfigError, InputError
+from travnav.errors import BackendError, ConfigError, InputError
 from travnav.eval.generator import Size, derived_seed
 
 Executor = Literal["auto", "ray", "pool", "serial"]
@@ -262,16 +262,43 @@ def _check_ray() -> Any:
     return ray
 
 
+#: Ray's single-machine mode (the one it uses on macOS and Windows): its node address is the
+#: loopback one, so the GCS, raylet, object manager and workers listen on 127.0.0.1 only.
+#: ``_node_ip_address="127.0.0.1"`` alone is not enough: ray.init turns a loopback address
+#: into the machine's routable one (services.resolve_ip_for_localhost).
+_RAY_SINGLE_MACHINE = "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"
+
+
+def init_local_ray(workers: int) -> Any:
+    """Start a local Ray instance with ``workers`` CPUs bound to 127.0.0.1, no dashboard;
+    refuses (shuts it down, BackendError) if Ray reports another node address."""
+    os.environ[_RAY_SINGLE_MACHINE] = "0"  # read when ray is imported, by every ray process
+    ray = _check_ray()
+    try:  # ray imported before the variable was set: its constant is read at call time
+        from ray._private import ray_constants
+
+        ray_constants.ENABLE_RAY_CLUSTER = False
+    except (ImportError, AttributeError):  # a future layout: the address check below decides
+        pass
+    ray.init(num_cpus=workers, _node_ip_address="127.0.0.1", include_dashboard=False,
+             runtime_env={"env_vars": dict(WORKER_ENV)}, log_to_driver=False)
+    ip = ray.util.get_node_ip_address()
+    if ip not in ("127.0.0.1", "::1", "localhost"):
+        ray.shutdown()
+        raise BackendError(f"the local Ray instance came up on {ip}, not 127.0.0.1; refusing "
+                           f"to run with services on another interface (use --executor pool)")
+    return ray
+
+
 def _iter_ray(options: EvalOptions, workers: int, address: str | None) -> Iterator[dict]:
     ray = _check_ray()
-    runtime_env = {"env_vars": dict(WORKER_ENV)}
     started = not ray.is_initialized()
     if started:
         if address:
-            ray.init(address=address, runtime_env=runtime_env, log_to_driver=False)
-        else:  # local: bound to the loopback interface only, no dashboard
-            ray.init(num_cpus=workers, _node_ip_address="127.0.0.1", include_dashboard=False,
-                     runtime_env=runtime_env, log_to_driver=False)
+            ray.init(address=address, runtime_env={"env_vars": dict(WORKER_ENV)},
+                     log_to_driver=False)
+        else:
+            ray = init_local_ray(workers)
     try:
         task = ray.remote(num_cpus=1, max_retries=0)(run_episode)
         pending = [task.remote(options, i) for i in range(options.episodes)]
