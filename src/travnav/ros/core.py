@@ -293,7 +293,9 @@ class NodeCore:
         if camera.width <= 0 or camera.height <= 0:
             self.bad_input(topic, "empty_camera_info")
             return
-        self._camera_info = msg
+        with self._arrived:
+            self._camera_info = msg
+            self._arrived.notify_all()
 
     def on_tf(self, msg: Any, *, static: bool) -> None:
         topic = self.params.tf_static_topic if static else self.params.tf_topic
@@ -461,6 +463,8 @@ class NodeCore:
         if self.nav is None:
             self.bad_input(p.scan_topic, "no_map_yet")
             return
+        if self._camera_info is None:  # topics race: give the calibration a moment
+            self._wait(lambda: self._camera_info is not None, job.t_arrival + p.tf_timeout_s)
         if self._camera_info is None:
             self.bad_input(p.camera_info_topic, "no_camera_info_yet")
             return

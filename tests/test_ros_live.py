@@ -1,0 +1,196 @@
+"""travnav ros and travnav sim-ros over real ROS 2 topics, each in its own process.
+
+Every ROS process here (the nodes and this test's probe) runs with
+FASTDDS_BUILTIN_TRANSPORTS=SHM (shared memory only: no UDP socket) in a random private
+ROS_DOMAIN_ID (the ``ros_domain`` fixture); every wait is bounded and every child process is
+killed in teardown. About a minute in all on two cores.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from travnav.costmap import save_map
+from travnav.instruction import get_parser
+from travnav.io import msgs
+from travnav.io.bag import BagOptions
+from travnav.io.replay import ReplayConfig, replay_bag
+from travnav.planning import PlannerConfig
+from travnav.ros.params import params_yaml
+from travnav.ros.testing import NodeProcess, Probe, random_domain, safe_env
+from travnav.segmentation import SegmentationOptions
+from travnav.sim.loop import costmap_config, parse_instruction_text, run_scenario, sim_detector
+from travnav.sim.record import SimRecorder
+from travnav.sim.scenario import load_scenario, scenario_path
+from travnav.sim.static_map import static_map_for
+
+pytest.importorskip("rclpy")
+
+STEPS = 25
+
+
+@pytest.fixture(scope="module")
+def interfaces() -> None:
+    """tf2_msgs and vision_msgs built (a no-op when the cached build is current)."""
+    from travnav.ros.interfaces import build_interfaces
+
+    if shutil.which("cmake") is None:
+        pytest.skip("cmake is needed to build tf2_msgs / vision_msgs")
+    build_interfaces()
+    importlib.invalidate_caches()
+    importlib.import_module("tf2_msgs.msg")
+    importlib.import_module("vision_msgs.msg")
+
+
+@pytest.fixture
+def ros_domain(monkeypatch: pytest.MonkeyPatch, interfaces: None) -> int:
+    """A private domain, shared memory only, for this test's processes and its probe."""
+    domain = random_domain()
+    for key, value in safe_env(domain, {}).items():
+        monkeypatch.setenv(key, value)
+    return domain
+
+
+@pytest.fixture
+def procs():
+    """Child processes started by a test; all stopped (SIGTERM, then SIGKILL) at teardown."""
+    started: list[NodeProcess] = []
+    yield started
+    for p in started:
+        p.stop()
+
+
+def _start(procs: list, args: list[str], log: Path) -> NodeProcess:
+    from travnav.ros.testing import travnav_command
+
+    p = NodeProcess(travnav_command(*args), dict(os.environ), log)
+    procs.append(p)
+    return p
+
+
+def _record(name: str, tmp: Path):
+    from travnav.perception.sim_detector import DetectorNoise
+
+    sc = load_scenario(scenario_path(name))
+    rec = SimRecorder(tmp / f"{name}.mcap")
+    run = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                       detector=sim_detector(sc, DetectorNoise(jitter=1.0, miss=0.1, seed=3)),
+                       max_steps=STEPS, segmentation_options=SegmentationOptions(),
+                       recorder=rec)
+    rec.close()
+    save_map(static_map_for(sc), tmp / f"{name}_map.yaml")
+    return sc, run, tmp / f"{name}.mcap", tmp / f"{name}_map.yaml"
+
+
+def _node_params(sc, tmp: Path, **extra) -> Path:
+    from travnav.ros.sim_bridge import scenario_params
+
+    values = {**scenario_params(sc), "costmap_rate_hz": 20.0, "stats_rate_hz": 10.0,
+              "tf_timeout_s": 3.0, "detections_timeout_s": 3.0, **extra}
+    path = tmp / "params.yaml"
+    path.write_text(params_yaml(values))
+    return path
+
+
+def _status(probe_box: list) -> list[dict]:
+    return [json.loads(m.data) for m in probe_box]
+
+
+def _wait_stamp(probe: Probe, box: list, stamp: int, timeout_s: float, what: str) -> None:
+    probe.wait_for(lambda: any(msgs.stamp_to_ns(m.header.stamp) >= stamp for m in box),
+                   timeout_s, what)
+
+
+def test_bag_played_on_topics_gives_the_replays_costmap_cell_for_cell(ros_domain, procs,
+                                                                      tmp_path):
+    """A recorded hospital_ward run, played onto topics frame by frame: travnav ros's
+    published costmap equals `travnav bag`'s of the same recording, and its plan crosses the
+    orange wooden wall (the soft object)."""
+    from travnav.ros.player import BagPlayer
+
+    sc, _run, bag, map_yaml = _record("hospital_ward", tmp_path)
+    cfg = ReplayConfig(bag=BagOptions(), costmap=costmap_config(sc, action_aware=True),
+                       segmentation=SegmentationOptions(),
+                       planner=PlannerConfig(goal_tolerance=sc.goal.tolerance),
+                       map_yaml=map_yaml)
+    expected = replay_bag(bag, cfg, detector=None, parser=get_parser("rules"))
+    assert expected.plan is not None and expected.plan.found
+
+    params = _node_params(sc, tmp_path, map_yaml=str(map_yaml))
+    node = _start(procs, ["ros", "--params", str(params)], tmp_path / "node.log")
+    with Probe(ros_domain) as probe:
+        grids = probe.subscribe("/travnav/costmap", "nav_msgs/msg/OccupancyGrid", "latched")
+        status = probe.subscribe("/travnav/plan_status", "std_msgs/msg/String")
+        plans = probe.subscribe("/travnav/plan", "nav_msgs/msg/Path")
+        stats = probe.subscribe("/travnav/stats", "std_msgs/msg/String")
+        player = BagPlayer(probe, bag, remap={"/instruction": "/travnav/instruction"})
+        try:
+            player.prepare(30.0)
+        except TimeoutError:
+            pytest.fail(f"node did not subscribe; its output:\n{node.output()}")
+
+        def ack(stamp: int) -> None:
+            probe.wait_for(lambda: any(s["stamp_ns"] >= stamp for s in _status(status)), 15.0,
+                           f"the node's plan status at stamp {stamp}; stats "
+                           f"{stats[-1].data if stats else None}\n{node.output()[-2000:]}")
+
+        stamps = player.play(ack)
+        last = stamps[-1]
+        _wait_stamp(probe, grids, last, 10.0, "the costmap of the last scan")
+        probe.wait_for(lambda: len(stats) > 0 and json.loads(stats[-1].data)["counts"]
+                       .get("frames", 0) == len(stamps), 5.0, "the node's counters")
+    grid = next(g for g in reversed(grids) if msgs.stamp_to_ns(g.header.stamp) == last)
+    want = msgs.costmap_to_occupancy_grid(expected.costmap, last, "map")
+    assert (grid.info.width, grid.info.height) == (want.info.width, want.info.height)
+    np.testing.assert_array_equal(np.asarray(grid.data), np.asarray(want.data))
+    counters = json.loads(stats[-1].data)
+    assert counters["bad"] == {}, counters["bad"]
+    assert counters["counts"]["frames"] == expected.summary["frames"]["used"] == len(stamps)
+    # the node's last plan is the replay's final plan, and it goes through the soft wall
+    plan = next(p for p in reversed(plans) if msgs.stamp_to_ns(p.header.stamp) == last)
+    xy = np.array([[p.pose.position.x, p.pose.position.y] for p in plan.poses])
+    np.testing.assert_allclose(xy, expected.plan.waypoints, atol=1e-9)
+    # the first plan goes through the orange wooden wall (soft), between its ends
+    wall = next(o for o in sc.objects if not o.solid)
+    first = np.array([[p.pose.position.x, p.pose.position.y] for p in plans[0].poses])
+    side = np.sign(first[:, 0] - wall.pose.x)
+    k = int(np.flatnonzero(side[:-1] != side[1:])[0])
+    (x0, y0), (x1, y1) = first[k], first[k + 1]
+    y_cross = y0 + (y1 - y0) * (wall.pose.x - x0) / (x1 - x0)
+    assert abs(y_cross - wall.pose.y) < wall.size.w / 2
+    node.stop()
+    assert node.proc.returncode == 0, node.output()
+
+
+def _sim_ros(procs, tmp: Path, name: str, *extra_node: str) -> dict:
+    sc = load_scenario(scenario_path(name))
+    params = _node_params(sc, tmp)
+    _start(procs, ["ros", "--params", str(params), *extra_node], tmp / f"{name}_node.log")
+    sim = _start(procs, ["sim-ros", name, "--send-task", "--out", str(tmp / "result.json"),
+                         "--step-timeout", "10"], tmp / f"{name}_sim.log")
+    rc = sim.wait(150.0)
+    assert rc == 0, sim.output()
+    return json.loads((tmp / "result.json").read_text())
+
+
+@pytest.mark.parametrize("name", ["hospital_ward", "lab_curtain_1"])
+def test_sim_ros_and_travnav_ros_reach_the_goal_over_ros(ros_domain, procs, tmp_path, name):
+    result = _sim_ros(procs, tmp_path, name)
+    assert result["reached_goal"] is True, result
+    assert result["collisions"] == 0
+    assert result["timeouts"] == 0
+
+
+def test_sim_ros_without_the_action_aware_layer_reports_no_path(ros_domain, procs, tmp_path):
+    result = _sim_ros(procs, tmp_path, "hospital_ward", "--ros-args", "-p",
+                      "costmap.action_aware:=false")
+    assert result["reached_goal"] is False
+    assert result["path_found"] is False
+    assert result["gave_up"] == result["no_path_reason"] == "disconnected"
