@@ -440,3 +440,16 @@ def test_a_line_reruns_alone_with_travnav_run(suite_dir):
         assert rep["runs"][mode]["reached_goal"] == r["runs"][mode]["success"]
         assert rep["runs"][mode]["steps"] == r["runs"][mode]["steps"]
         assert rep["runs"][mode]["collisions"] == r["runs"][mode]["collisions"]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.text(alphabet="abdeghimnopstuvx-=,.0123456789 ", max_size=20), max_size=4))
+def test_ablation_parser_fuzz_input_error_or_a_valid_ablation(tokens):
+    try:
+        a = Ablation.parse(tokens)
+    except InputError as exc:
+        assert "--ablation" in str(exc)
+    else:
+        assert a.min_updates >= 1
+        assert a.depth_gate_m is None or a.depth_gate_m > 0
+        assert Ablation.parse([a.label()]) == a

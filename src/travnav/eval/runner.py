@@ -47,7 +47,7 @@ class Ablation:
     depth_gate_m: float | None = None
     min_updates: int = 1
 
-    TOKENS = ("boxes", "no-gates", "no-avoid", "depth-gate=M", "min-updates=K")
+    TOKENS = ("default", "boxes", "no-gates", "no-avoid", "depth-gate=M", "min-updates=K")
 
     @classmethod
     def parse(cls, tokens: Sequence[str]) -> Ablation:
@@ -56,7 +56,7 @@ class Ablation:
         for raw in tokens:
             for tok in (t.strip() for t in raw.split(",")):
                 key, _, val = tok.partition("=")
-                known = tok in ("boxes", "no-gates", "no-avoid", "") or (
+                known = tok in ("boxes", "no-gates", "no-avoid", "default", "") or (
                     key in ("depth-gate", "min-updates") and bool(val))
                 if not known:
                     raise InputError(f"--ablation: unknown option {tok!r}; expected some "
@@ -86,7 +86,7 @@ class Ablation:
         parts += [] if self.gates else ["no-gates"]
         parts += [] if self.avoid else ["no-avoid"]
         if self.depth_gate_m is not None:
-            parts.append(f"depth-gate={self.depth_gate_m:g}")
+            parts.append(f"depth-gate={self.depth_gate_m!r}")
         if self.min_updates != 1:
             parts.append(f"min-updates={self.min_updates}")
         return ",".join(parts) or "default"
