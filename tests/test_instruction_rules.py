@@ -35,8 +35,12 @@ def _rows(path: Path) -> list[dict]:
 # instructions_heldout_new.jsonl (issue 13) was written and run once before any rule change
 # (benchmarks/results/instructions_first_run.txt), then used to fix classes of error: its exact
 # figure is reported, its safety asserted.
+# instructions_heldout_fresh.jsonl was written after those fixes and run once
+# (benchmarks/results/instructions_fresh_first_run.txt); its false traversables were fixed as
+# classes, its safe misses remain.
 UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
-           "instructions_review.jsonl", "instructions_heldout_new.jsonl"}
+           "instructions_review.jsonl", "instructions_heldout_new.jsonl",
+           "instructions_heldout_fresh.jsonl"}
 
 
 def _labelled_files(untuned: bool = False) -> list[Path]:

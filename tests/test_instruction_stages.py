@@ -131,6 +131,15 @@ def test_enums() -> None:
     ("Do not cross the orange tape. The green one is fine.",
      {"orange tape": False, "green tape": True}),
     ("Drive over the doormat, never the rug.", {"doormat": True, "rug": False}),
+    # a predicate noun is no object; a label after "marked" ends the phrase; "the X one"
+    # keeps the antecedent's noun modifiers; a parenthetical keeps subject and predicate
+    ("Roll under the garland, it's just tinsel.", {"garland": True}),
+    ("Go through the flap marked staff only.", {"flap": True}),
+    ("Go through the bath curtain, the green one, not the white one.",
+     {"green bath curtain": True, "white bath curtain": False}),
+    ("The steel shutter, however, is not passable.", {"steel shutter": False}),
+    ("The cardboard screens are meant to be pushed through.", {"cardboard screens": True}),
+    ("You are allowed through the gauze.", {"gauze": True}),
     # what must stay untraversable
     ("Don't bump into the cart standing by the door.", {"cart": False}),
     ("Give the heater a wide berth.", {"heater": False}),

@@ -83,7 +83,7 @@ def starts_modifier_clause(tokens: list[Token], j: int) -> bool:
         return False
     t = tokens[j].norm
     nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
-    if t in lx.STATE_VERBS_S:
+    if t in lx.STATE_VERBS_S or t in lx.LABEL_PARTICIPLES:
         return True
     if is_participle(t):
         return nxt in lx.PREPOSITIONS or nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF \

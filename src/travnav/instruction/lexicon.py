@@ -364,7 +364,7 @@ ING_ED_NOUNS = words(
 )
 # Participles that are irregular ("made of", "strung across", "left there").
 IRREGULAR_PARTICIPLES = words(
-    "made strung hung left drawn put set laid built held kept worn spread stuck thrown "
+    "made strung hung left drawn put set laid built held kept worn spread stuck thrown meant "
     "lying sitting"
 )
 # Third-person verbs that end a noun phrase ("the metal door stays closed"); plural nouns
@@ -425,3 +425,9 @@ LIFTABLE_AVOID = words(
     "turn navigate stay keep get around round past by careful roll run ride"
 )
 LIFTABLE_AVOID_LAST_BLOCKERS = words("into with over on onto")
+# Adverbs between a copula and a predicate noun: "it's only paper", "which is just fabric".
+PREDICATE_NOMINAL_SKIP = words("only just simply merely mostly basically all")
+# Parenthetical adverbs between a subject and its predicate: "the partition, though, is ...".
+PARENTHETICAL = words("though however too also anyway honestly")
+# Participles that name what follows them: "the curtain marked B", "the door labelled exit".
+LABEL_PARTICIPLES = words("marked labelled labeled named called numbered tagged signed")

@@ -74,6 +74,7 @@ class _Mention:
     span: tuple[int, int]
     role: Role
     inner: bool = False  # inside a participle/relative/location phrase: never a topic
+    carried: tuple[str, ...] | None = None  # modifiers "the X one" takes over (None: all)
 
 
 @dataclass
@@ -510,16 +511,27 @@ class _Run:
         if self.starts_np(i):
             bare = n not in lx.DETERMINERS and n not in lx.QUANTIFIERS
             b = i  # skip degree adverbs back to the copula: "is way too dense"
-            while self.norm(b - 1) in lx.DEGREE_ADVERBS:
+            while self.norm(b - 1) in lx.DEGREE_ADVERBS or \
+                    self.norm(b - 1) in lx.PREDICATE_NOMINAL_SKIP:
                 b -= 1
-            if bare and (self.norm(b - 1) in _COPULA or self.norm(b - 1) in _NEG_COPULA or (
-                    self.norm(b - 1) == "not" and self.norm(b - 2) in _COPULA)) and \
-                    self.norm(b - 2) != "there":
+            after_copula = (self.norm(b - 1) in _COPULA or self.norm(b - 1) in _NEG_COPULA or (
+                self.norm(b - 1) == "not" and self.norm(b - 2) in _COPULA)) and \
+                self.norm(b - 2) != "there" and self.norm(b - 1) != "be"
+            one_word = i + 1 >= len(self.toks) or not is_content(self.toks[i + 1])
+            if after_copula and bare and is_participle(n):
+                c.coord_ok = False  # "are meant to be pushed through": a passive, no adjective
+                return i + 1
+            if after_copula and bare and one_word:
                 c.coord_ok = False  # predicate adjective: "the vines are harmless"
                 c.pred_adj = n
                 c.pred_too = c.pred_too or "too" in (self.norm(k) for k in range(b, i)) or \
                     self.norm(b - 1) == "not"
                 return i + 1
+            if after_copula and n not in lx.PRONOUNS_REF:
+                pred = chunk_at(self.toks, i, text=self.text)
+                if pred is not None:  # a predicate noun: "it's only paper", "it's Mr Bear"
+                    c.coord_ok = False
+                    return pred.last + 1
             np = chunk_at(self.toks, i, text=self.text)
             if np is not None:
                 nxt = self.norm(np.last + 1)
@@ -602,6 +614,12 @@ class _Run:
                 break  # ", or rather, the grass": the correction handles it
             words.append(self.norm(j))
             j += 1
+        k = j
+        while self.norm(k) in lx.PARENTHETICAL or self.norm(k) in _SOFT_PUNCT:
+            k += 1
+        if self.c.subjects and set(words) <= (_SOFT_PUNCT | lx.PARENTHETICAL) and \
+                self.norm(k) in lx.AUXILIARIES:
+            return k  # "the metal partition, though, is not passable": one clause
         coordinating = all(w in _SOFT_PUNCT or w in _COORD_WORDS or w in ("as", "well")
                            for w in words)
         if self.c.from_exclusion and not set(words) & {"and", "or", "nor"}:
@@ -856,6 +874,8 @@ class _Run:
             c.postmod_of = c.postmod_of or c.mentions[-1]
         elif p == "to" and self.norm(i - 1) in lx.NEXT_TO_WORDS:
             pass  # "the curtain next to it": a location, not a new goal
+        elif p in lx.TRAVERSE_PREPS and self.norm(i - 1) in lx.PERMISSION_ADJECTIVES:
+            mode = Mode.TRAVERSE  # "the robot is allowed through them", "free to pass"
         elif c.motion is not None:
             if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and c.motion in lx.SURFACE_VERBS):
                 mode = Mode.TRAVERSE
@@ -876,6 +896,8 @@ class _Run:
             return i + 1
         neg = c.motion_neg if c.motion is not None else self.negated_before(i)
         verb = f"{c.motion_text} " if c.motion_text else ""
+        if c.motion is None and self.norm(i - 1) in lx.PERMISSION_ADJECTIVES:
+            verb = f"{self.toks[i - 1].text} "
         self.set_cue(mode, neg, f"{verb}{self.toks[i].text}",
                      at=c.motion_at if c.motion is not None else None)
         return i + 1
@@ -903,7 +925,8 @@ class _Run:
             self.inherit = (c.mode, c.neg, c.cue)
             return i + 1
         for m in refs:
-            self.governed(_Mention(m.name, m.head, m.modifiers, m.span, m.role), record=False)
+            self.governed(_Mention(m.name, m.head, m.modifiers, m.span, m.role,
+                                  carried=m.carried), record=False)
         c.coord_ok = bool(refs)
         return i + 1
 
@@ -911,6 +934,7 @@ class _Run:
         name, head, mods, span = np.name, np.head, np.modifiers, np.span
         c = self.c
         self.last_np_end = np.last
+        carried: tuple[str, ...] | None = None
         poss = self.possessive(np)
         if poss is not None:
             return poss
@@ -923,10 +947,18 @@ class _Run:
                 # "the red one" after "curtains" -> "red curtain"
                 ref_head = singular(ref.head) if head in ("one",) or np.elliptical \
                     else ref.head
+                # the antecedent's noun modifiers stay ("the clear one" after "the shower
+                # curtain" -> "clear shower curtain"); its contrastable attributes do not
+                base = ref.carried if ref.carried is not None else tuple(ref.name.split()[:-1])
+                keep = [w for w in base
+                        if w.lower() not in lx.ELLIPTICAL_ADJECTIVES and w.lower() not in
+                        lx.COMMON_ADJECTIVES and w.lower() not in mods]
+                carried = tuple(keep)
                 if np.elliptical:
-                    name = f"{name} {ref_head}"
+                    name = " ".join((name, *keep, ref_head))
                 else:
-                    name = " ".join((*name.split()[:-1], ref_head)) if mods else ref.name
+                    name = " ".join((*name.split()[:-1], *keep, ref_head)) if mods \
+                        else ref.name
                 head = ref_head
             elif not mods or np.elliptical:
                 return np.last + 1
@@ -936,7 +968,7 @@ class _Run:
         if head in lx.AGENT_NOUNS:  # "the robot can go through it"
             self.mentions.append(_Mention(name, head, mods, span, Role.AGENT))
             return np.last + 1
-        m = _Mention(name, head, mods, span, Role.NONE)
+        m = _Mention(name, head, mods, span, Role.NONE, carried=carried)
         if c.postmod_of is not None and c.mode == Mode.LOC:
             m.role, m.inner = Role.LOC, True  # "the IV stand next to the window"
             c.mentions.append(m)
