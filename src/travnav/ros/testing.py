@@ -214,3 +214,61 @@ class Probe:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def bad_messages(topics: dict[str, str], good: dict[str, Any]) -> list[tuple[str, str, Any]]:
+    """Malformed messages for every topic the node subscribes: (topic, typename, message or
+    raw bytes). ``topics`` maps a role (scan, image, camera_info, tf, tf_static, map,
+    instruction, goal, detections) to its topic; ``good`` holds one valid message per role
+    (scan, image, camera_info, tf, detections) that the bad ones are made from."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    from travnav.costmap import Costmap2D
+    from travnav.io import msgs
+    from travnav.io.typestore import msg_class
+    from travnav.perception.types import Detection
+
+    C = msg_class
+    scan, image, info, tf, dets = (good[k] for k in ("scan", "image", "camera_info", "tf",
+                                                     "detections"))
+    nan_ranges = np.asarray(scan.ranges, dtype=np.float32).copy()
+    nan_ranges[::7] = np.nan
+    t0 = tf.transforms[0]
+    zero_q = replace(t0, transform=replace(t0.transform, rotation=C(
+        "geometry_msgs/msg/Quaternion")(x=0.0, y=0.0, z=0.0, w=0.0)))
+    nan_t = replace(t0, transform=replace(t0.transform, translation=C(
+        "geometry_msgs/msg/Vector3")(x=float("nan"), y=0.0, z=0.0)), child_frame_id="extra")
+    empty_info = replace(info, width=0, height=0, k=np.zeros(9), p=np.zeros(12), d=np.zeros(0),
+                         distortion_model="")
+    grid0 = msgs.costmap_to_occupancy_grid(Costmap2D.filled(2, 2, 0.05), 0, "map")
+    grid0 = replace(grid0, info=replace(grid0.info, width=0, height=0),
+                    data=np.zeros(0, np.int8))
+    goal = msgs.path_to_msg([(1.0, 1.0)], 0, "map").poses[0]
+    det0 = dets if dets.detections else msgs.detections_to_msg(
+        [Detection("thing", 10.0, 10.0, 4.0, 4.0, 0.9)], msgs.stamp_to_ns(dets.header.stamp),
+        dets.header.frame_id)
+    d0 = det0.detections[0]
+    neg = replace(det0, detections=[replace(d0, bbox=replace(d0.bbox, size_x=-1.0))])
+    junk = b"\x00\x01\x00\x00\xff\xff\xff\x7f"
+    return [
+        (topics["scan"], "sensor_msgs/msg/LaserScan",
+         replace(scan, range_min=5.0, range_max=1.0)),
+        (topics["scan"], "sensor_msgs/msg/LaserScan", replace(scan, ranges=nan_ranges)),
+        (topics["scan"], "sensor_msgs/msg/LaserScan", junk),
+        (topics["image"], "sensor_msgs/msg/Image", replace(image, encoding="bayer_rggb8")),
+        (topics["image"], "sensor_msgs/msg/Image",
+         replace(image, header=replace(image.header, stamp=msgs.ns_to_stamp(0)))),
+        (topics["camera_info"], "sensor_msgs/msg/CameraInfo", empty_info),
+        (topics["tf"], "tf2_msgs/msg/TFMessage", replace(tf, transforms=[zero_q])),
+        (topics["tf_static"], "tf2_msgs/msg/TFMessage", replace(tf, transforms=[nan_t])),
+        (topics["map"], "nav_msgs/msg/OccupancyGrid", grid0),
+        (topics["instruction"], "std_msgs/msg/String", junk),
+        (topics["goal"], "geometry_msgs/msg/PoseStamped",
+         replace(goal, header=replace(goal.header, frame_id="odom"))),
+        (topics["goal"], "geometry_msgs/msg/PoseStamped",
+         replace(goal, pose=replace(goal.pose, position=C("geometry_msgs/msg/Point")(
+             x=float("nan"), y=0.0, z=0.0)))),
+        (topics["detections"], "vision_msgs/msg/Detection2DArray", neg),
+    ]

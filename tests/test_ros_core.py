@@ -1,0 +1,338 @@
+"""The node's logic without DDS (travnav.ros.core, params, interfaces): fed recorded messages
+it builds `travnav bag`'s costmap; bad input is counted per topic and cause and logged once;
+the params YAML and the interface package sources are what ROS expects. No rclpy needed."""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from travnav.costmap import Costmap2D, save_map
+from travnav.costmap.cost_values import LETHAL_OBSTACLE, NO_INFORMATION
+from travnav.errors import ConfigError, MessageError
+from travnav.instruction import get_parser
+from travnav.io import msgs
+from travnav.io.bag import BagOptions
+from travnav.io.replay import ReplayConfig, replay_bag
+from travnav.io.typestore import typestore
+from travnav.planning import PlannerConfig
+from travnav.ros.core import NodeCore, cause_of, occupancy_grid_to_costmap
+from travnav.ros.params import (
+    NodeParams,
+    flat_defaults,
+    from_flat,
+    params_yaml,
+    read_params_yaml,
+    static_transform_matrix,
+)
+from travnav.ros.testing import bad_messages
+from travnav.segmentation import SegmentationOptions
+from travnav.sim.loop import costmap_config, parse_instruction_text, run_scenario, sim_detector
+from travnav.sim.record import SimRecorder
+from travnav.sim.scenario import load_scenario, scenario_path
+from travnav.sim.static_map import static_map_for
+
+STEPS = 12
+
+
+@pytest.fixture(scope="module")
+def recording(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("rec")
+    sc = load_scenario(scenario_path("hospital_ward"))
+    rec = SimRecorder(tmp / "hw.mcap")
+    run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                 detector=sim_detector(sc), max_steps=STEPS,
+                 segmentation_options=SegmentationOptions(), recorder=rec)
+    rec.close()
+    save_map(static_map_for(sc), tmp / "map.yaml")
+    return sc, tmp / "hw.mcap", tmp / "map.yaml"
+
+
+def _messages(path: Path) -> list[tuple[str, object]]:
+    from rosbags.highlevel import AnyReader
+
+    out = []
+    with AnyReader([path], default_typestore=typestore()) as reader:
+        for conn, _t, raw in reader.messages():
+            out.append((conn.topic, reader.deserialize(raw, conn.msgtype)))
+    return out
+
+
+class _Sink:
+    def __init__(self) -> None:
+        self.out: list[tuple[str, object]] = []
+        self.logs: list[tuple[str, str]] = []
+
+    def publish(self, name: str, msg: object) -> None:
+        self.out.append((name, msg))
+
+    def log(self, level: str, text: str) -> None:
+        self.logs.append((level, text))
+
+
+def _core(sc, map_yaml: Path | None, **extra) -> tuple[NodeCore, _Sink]:
+    from travnav.ros.sim_bridge import scenario_params
+
+    values = {**scenario_params(sc), "tf_timeout_s": 2.0, "detections_timeout_s": 2.0, **extra}
+    if map_yaml is not None:
+        values["map_yaml"] = str(map_yaml)
+    sink = _Sink()
+    core = NodeCore(from_flat(values), sink.publish, sink.log)
+    core.start()
+    return core, sink
+
+
+def _feed(core: NodeCore, topic: str, msg: object) -> None:
+    handlers = {"/tf_static": lambda m: core.on_tf(m, static=True),
+                "/tf": lambda m: core.on_tf(m, static=False), "/scan": core.on_scan,
+                "/camera/color/image_raw": core.on_image,
+                "/camera/color/camera_info": core.on_camera_info,
+                "/detections": core.on_detections, "/instruction": core.on_instruction,
+                "/goal_pose": core.on_goal}
+    handlers[topic](msg)
+
+
+def _drain(core: NodeCore, timeout_s: float = 20.0) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not core.idle():
+        assert time.monotonic() < deadline, "the worker did not finish"
+        time.sleep(0.01)
+
+
+def test_core_fed_a_recording_builds_the_replays_costmap(recording):
+    sc, bag, map_yaml = recording
+    cfg = ReplayConfig(bag=BagOptions(), costmap=costmap_config(sc, action_aware=True),
+                       segmentation=SegmentationOptions(),
+                       planner=PlannerConfig(goal_tolerance=sc.goal.tolerance),
+                       map_yaml=map_yaml)
+    expected = replay_bag(bag, cfg, detector=None, parser=get_parser("rules"))
+    core, sink = _core(sc, map_yaml)
+    try:
+        for topic, msg in _messages(bag):
+            _feed(core, topic, msg)
+        _drain(core)
+        assert core.counts["frames"] == expected.summary["frames"]["used"] == STEPS
+        assert dict(core.bad) == {}
+        np.testing.assert_array_equal(core.nav.costmap.costmap.data, expected.costmap.data)
+        grid = core.costmap_message()
+        assert grid is not None and core.costmap_message() is None  # only when changed
+        np.testing.assert_array_equal(
+            grid.data, msgs.costmap_to_occupancy_grid(expected.costmap, 0).data)
+        assert core.last_plan is not None and expected.plan is not None
+        np.testing.assert_array_equal(core.last_plan.waypoints, expected.plan.waypoints)
+        names = {n for n, _ in sink.out}
+        assert {"points", "plan", "plan_status", "landmarks", "markers",
+                "annotated_image"} <= names
+        landmarks = json.loads(next(m for n, m in sink.out if n == "landmarks").data)
+        assert landmarks["prompts"][0] == "orange wooden wall"
+        img = next(m for n, m in sink.out if n == "annotated_image")
+        assert (img.width, img.height, img.encoding) == (sc.sensors.camera.width,
+                                                         sc.sensors.camera.height, "rgb8")
+        cloud = next(m for n, m in sink.out if n == "points")
+        assert "traversable" in msgs.pointcloud2_fields(cloud)
+    finally:
+        core.close()
+
+
+def test_a_new_instruction_replaces_the_old_and_forgets_what_it_cleared(recording):
+    sc, bag, map_yaml = recording
+    core, sink = _core(sc, map_yaml)
+    try:
+        for topic, msg in _messages(bag):
+            _feed(core, topic, msg)
+        _drain(core)
+        assert core.nav.costmap.cleared.any()
+        from travnav.io.typestore import msg_class
+
+        core.on_instruction(msg_class("std_msgs/msg/String")(data="Avoid the orange wooden "
+                                                                   "wall"))
+        _drain(core)
+        assert not core.nav.costmap.cleared.any()
+        assert next((lm.name, lm.traversable) for lm in core.nav.parse.landmarks) == \
+            ("orange wooden wall", False)
+        docs = [json.loads(m.data) for n, m in sink.out if n == "landmarks"]
+        assert docs[-1]["text"] == "Avoid the orange wooden wall"
+    finally:
+        core.close()
+
+
+def test_bad_input_on_every_topic_is_counted_per_cause_and_logged_once(recording):
+    sc, bag, _map = recording
+    msgs_ = _messages(bag)
+    good = {"scan": next(m for t, m in msgs_ if t == "/scan"),
+            "image": next(m for t, m in msgs_ if t == "/camera/color/image_raw"),
+            "camera_info": next(m for t, m in msgs_ if t == "/camera/color/camera_info"),
+            "tf": next(m for t, m in msgs_ if t == "/tf"),
+            "detections": next(m for t, m in msgs_ if t == "/detections")}
+    p = NodeParams()
+    topics = {"scan": p.scan_topic, "image": p.image_topic,
+              "camera_info": p.camera_info_topic, "tf": p.tf_topic,
+              "tf_static": p.tf_static_topic, "map": p.map_topic,
+              "instruction": p.instruction_topic, "goal": p.goal_topic,
+              "detections": p.detections_topic}
+    core, sink = _core(sc, None)
+    handlers = {p.scan_topic: core.on_scan, p.image_topic: core.on_image,
+                p.camera_info_topic: core.on_camera_info,
+                p.tf_topic: lambda m: core.on_tf(m, static=False),
+                p.tf_static_topic: lambda m: core.on_tf(m, static=True),
+                p.map_topic: core.on_map, p.goal_topic: core.on_goal,
+                p.detections_topic: core.on_detections, p.instruction_topic: core.on_instruction}
+    try:
+        bad = [b for b in bad_messages(topics, good) if not isinstance(b[2], bytes)]
+        for _ in range(2):
+            for topic, _typ, msg in bad:
+                handlers[topic](msg)
+        _drain(core)
+        seen = {t for t, _c in core.bad}
+        assert seen >= {p.scan_topic, p.image_topic, p.camera_info_topic, p.tf_topic,
+                        p.tf_static_topic, p.map_topic, p.goal_topic, p.detections_topic}
+        causes = {c for _t, c in core.bad}
+        assert {"nan_ranges", "encoding:bayer_rggb8", "unset_stamp", "tf_invalid",
+                "goal_frame:odom", "goal_not_finite"} <= causes
+        assert any(c.endswith("range_max") for c in causes)
+        assert any("info.width" in c for c in causes)
+        assert all(n == 2 for n in core.bad.values()), dict(core.bad)
+        warned = [text for level, text in sink.logs if level == "warn"]
+        assert len(warned) == len(core.bad)  # once per (topic, cause), though sent twice
+        for topic, cause in core.bad:
+            assert sum(w.startswith(f"{topic}: ") and f"({cause})" in w for w in warned) == 1
+        assert core.nav is None and core.goal is None  # nothing bad was taken in
+    finally:
+        core.close()
+
+
+def test_stale_and_future_transforms_are_counted_not_fatal(recording):
+    sc, bag, map_yaml = recording
+    msgs_ = _messages(bag)
+    core, _sink = _core(sc, map_yaml, tf_timeout_s=0.2)
+    try:
+        for topic, msg in msgs_:
+            if topic in ("/tf_static", "/camera/color/camera_info"):
+                _feed(core, topic, msg)
+        scan = next(m for t, m in msgs_ if t == "/scan")
+        image = next(m for t, m in msgs_ if t == "/camera/color/image_raw")
+        tf = next(m for t, m in msgs_ if t == "/tf")
+        core.on_tf(tf, static=False)
+        old = msgs.ns_to_stamp(msgs.stamp_to_ns(scan.header.stamp) - 200_000_000)
+        core.on_scan(replace(scan, header=replace(scan.header, stamp=old)))
+        core.on_image(replace(image, header=replace(image.header, stamp=old)))
+        _drain(core)
+        assert core.bad[(NodeParams().scan_topic, "tf_too_old")] == 1
+        later = msgs.ns_to_stamp(msgs.stamp_to_ns(scan.header.stamp) + 10**9)
+        core.on_scan(replace(scan, header=replace(scan.header, stamp=later)))
+        core.on_image(replace(image, header=replace(image.header, stamp=later)))
+        _drain(core)
+        assert core.bad[(NodeParams().scan_topic, "tf_in_future")] == 1
+        assert core.counts["frames"] == 0
+    finally:
+        core.close()
+
+
+# -- messages -------------------------------------------------------------------------------
+
+def test_occupancy_grid_reads_back_what_costmap_to_occupancy_grid_wrote():
+    data = np.zeros((4, 5), np.uint8)
+    data[1, 2] = LETHAL_OBSTACLE
+    data[3, 4] = NO_INFORMATION
+    cm = Costmap2D(data, 0.1, -1.0, 2.0)
+    back = occupancy_grid_to_costmap(msgs.costmap_to_occupancy_grid(cm, 5, "map"))
+    np.testing.assert_array_equal(back.data, data)
+    assert (back.resolution, back.origin_x, back.origin_y) == pytest.approx((0.1, -1.0, 2.0))
+
+
+@settings(max_examples=60, deadline=None)
+@given(w=st.integers(-2, 6), h=st.integers(-2, 6), n=st.integers(0, 40),
+       res=st.floats(allow_nan=True, allow_infinity=True), qz=st.floats(-1, 1))
+def test_occupancy_grid_reader_refuses_malformed_maps_with_a_message_error(w, h, n, res, qz):
+    cm = Costmap2D(np.zeros((2, 2), np.uint8), 0.05)
+    msg = msgs.costmap_to_occupancy_grid(cm, 1, "map")
+    info = replace(msg.info, width=w, height=h, resolution=res,
+                   origin=replace(msg.info.origin, orientation=replace(
+                       msg.info.origin.orientation, z=qz)))
+    msg = replace(msg, info=info, data=np.zeros(n, np.int8))
+    try:
+        grid = occupancy_grid_to_costmap(msg)
+    except MessageError as exc:
+        assert "nav_msgs/OccupancyGrid" in str(exc)
+    else:
+        assert grid.data.shape == (h, w) and w * h == n > 0
+
+
+def test_cause_of_names_the_field_or_the_transform_reason():
+    from travnav.errors import TransformError
+
+    assert cause_of(TransformError("x", reason="too_old")) == "tf_too_old"
+    assert cause_of(MessageError("sensor_msgs/Image: field 'step': 1 is smaller")) == \
+        "MessageError:step"
+    assert cause_of(MessageError("vision_msgs/X: field 'detections[3].bbox.size_x': -1")) == \
+        "MessageError:detections[].bbox.size_x"
+
+
+# -- parameters ------------------------------------------------------------------------------
+
+def test_params_yaml_round_trips_and_bad_values_name_the_parameter(tmp_path):
+    values = {"scan_topic": "/front/scan", "costmap.robot_radius": 0.3,
+              "costmap.action_aware": False, "goal": [1.0, 2.0],
+              "static_transforms": ["base_link laser 0.1 0 0.2 0 0 0"]}
+    path = tmp_path / "p.yaml"
+    path.write_text(params_yaml(values))
+    flat = read_params_yaml(path)
+    assert flat == values
+    p = from_flat({**flat_defaults(), **flat})
+    assert p.scan_topic == "/front/scan" and p.costmap.robot_radius == 0.3
+    assert p.costmap.action_aware is False and p.goal == (1.0, 2.0)
+    parent, child, T = static_transform_matrix(p.static_transforms[0])
+    assert (parent, child) == ("base_link", "laser")
+    np.testing.assert_allclose(T[:3, 3], [0.1, 0.0, 0.2])
+    with pytest.raises(ConfigError, match=r"costmap\.robot_radius"):
+        from_flat({"costmap.robot_radius": -1.0})
+    with pytest.raises(ConfigError, match="scan_type"):
+        from_flat({"scan_type": "sonar"})
+    with pytest.raises(ConfigError, match="goal"):
+        from_flat({"goal": [1.0]})
+    with pytest.raises(ConfigError, match="static_transforms"):
+        from_flat({"static_transforms": ["a b 1 2"]})
+    with pytest.raises(ConfigError, match="unknown_key"):
+        from_flat({"unknown_key": 1})
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("travnav: [1, 2]\n")
+    with pytest.raises(ConfigError, match="ros__parameters"):
+        read_params_yaml(bad)
+
+
+def test_default_params_equal_travnav_bags_defaults():
+    from travnav.costmap import CostmapConfig
+    from travnav.instruction.types import DEFAULT_AVOID
+
+    p = NodeParams()
+    assert p.costmap == CostmapConfig() and p.avoid == DEFAULT_AVOID
+    assert (p.world_frame, p.base_frame, p.scan_topic, p.image_topic, p.camera_info_topic) == \
+        ("map", "base_link", "/scan", "/camera/color/image_raw", "/camera/color/camera_info")
+    assert p.slop_s == BagOptions().slop_s and p.use_masks is False
+
+
+# -- interfaces ------------------------------------------------------------------------------
+
+def test_interface_sources_are_rosidl_packages(tmp_path):
+    from travnav.ros.interfaces import PACKAGES, write_sources
+
+    pkgs = write_sources(tmp_path)
+    assert sorted(p.name for p in pkgs) == sorted(PACKAGES)
+    for pkg in pkgs:
+        xml = (pkg / "package.xml").read_text()
+        assert "<member_of_group>rosidl_interface_packages</member_of_group>" in xml
+        cmake = (pkg / "CMakeLists.txt").read_text()
+        assert "rosidl_generate_interfaces" in cmake and "/opt/python/" in cmake
+    assert (tmp_path / "tf2_msgs" / "msg" / "TFMessage.msg").read_text().strip() == \
+        "geometry_msgs/TransformStamped[] transforms"
+    # the definitions are the ones rosbags hashes as upstream Jazzy's
+    store = typestore()
+    assert store.hash_rihs01("tf2_msgs/msg/TFMessage") == \
+        "RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087"
