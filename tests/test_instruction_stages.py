@@ -114,9 +114,13 @@ def test_enums() -> None:
     ("The shutter stays down, so don't go through it.", {"shutter": False}),
     ("Go through the drape that hides the shelves.", {"drape": True}),
     # class 3: an implicit object resolves to the topic, not the nearest noun
-    ("The flap beside the cot can be pushed open, just go through.", {"flap": True}),
+    ("The flap made of felt can be pushed open, just go through.", {"flap": True}),
+    ("The flap beside the cot can be pushed open, just go through.", {}),  # which one?
     ("The beaded strands by the sofa you can push through.", {"beaded strands": True}),
     ("The trolley, keep away from.", {"trolley": False}),
+    ("There is a mesh screen ahead, just go through.", {"mesh screen": True}),
+    # ... but not when the sentence names another noun the cue could mean
+    ("There's a stool by the drape, go through.", {}),
     # class 4: an explicit statement of traversability after a weak caution
     ("Pass the paper screen slowly: it is passable.", {"paper screen": True}),
     # class 5: names at least as specific as the instruction's, adjectives never alone

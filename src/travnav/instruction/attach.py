@@ -47,6 +47,7 @@ class _Mention:
     role: Role
     inner: bool = False  # inside a participle/relative/location phrase: never a topic
     carried: tuple[str, ...] | None = None  # modifiers "the X one" takes over (None: all)
+    describes: bool = False  # inside a participle/relative clause about another noun
 
 
 @dataclass
@@ -111,6 +112,7 @@ class Attachment:
         self.pos = 0  # token being processed
         self.c = _Clause()
         self.sent_subjects: list[_Mention] = []  # topics of the sentence so far
+        self.sent_first_mention = 0  # index in self.mentions where the sentence starts
         self.skip: tuple[int, int] | None = None  # tokens already read ("a wide berth")
         self.last_np_end = -2  # token index where the latest noun phrase/pronoun ended
         self.fragment_cued = False  # the latest statement was a bare fragment's
@@ -162,6 +164,7 @@ class Attachment:
             self.sentence_content = False
             if self.norm(start - 1) != ":":  # "Curtains: go through." keeps its topic
                 self.sent_subjects = []
+                self.sent_first_mention = len(self.mentions)
         self.c = _Clause(start=start)
         self.c.carry_neg = soft and pending
 
@@ -215,8 +218,25 @@ class Attachment:
         if c.subjects and outer and outer[-1] in c.subjects:
             return list(c.subjects)
         if not c.mentions or all(m.inner for m in c.mentions):
-            return [m for m in self.sent_subjects if m.role == Role.SUBJECT][-1:]
+            topic = [m for m in self.sent_subjects if m.role == Role.SUBJECT][-1:]
+            if topic and c.mode == Mode.TRAVERSE and not self.clear_topic(topic[0]):
+                return []  # "there's a chair by the curtain, go through": which one?
+            return topic
         return []
+
+    def clear_topic(self, topic: _Mention) -> bool:
+        """Whether an implicit traversal object can safely be the sentence topic: the topic
+        was already stated traversable ("X can be pushed aside, so just go through"), or the
+        sentence names no other noun that the cue could mean. Nouns of a participle or
+        relative clause describe the topic ("the partition made of card", "the strings
+        hanging in the arch") and do not compete; a location phrase names another object
+        that might be meant ("there's a stool by the drape, go through": nothing)."""
+        e = self.entries.get(topic.name.lower())
+        if e is not None and e.traversable:
+            return True
+        others = [m for m in self.mentions[self.sent_first_mention:]
+                  if m.name != topic.name and m.role != Role.AGENT and not m.describes]
+        return not others
 
     def make_subject(self, m: _Mention) -> None:
         """``m`` (the head a participle or location phrase modified) is the subject of the
@@ -267,7 +287,8 @@ class Attachment:
         return i + 1
 
     def inner_mention(self, np: NounPhrase) -> None:
-        m = _Mention(np.name, np.head, np.modifiers, np.span, Role.LOC, inner=True)
+        m = _Mention(np.name, np.head, np.modifiers, np.span, Role.LOC, inner=True,
+                     describes=True)
         self.c.mentions.append(m)
         self.mentions.append(m)
         self.last_np_end = np.last
