@@ -1,17 +1,18 @@
 """Detector noise over the shipped scenarios: how often the action-aware run reaches the goal,
 and at what safety cost, for each noise spec (the README's noise figures).
 
-    python benchmarks/noise_sweep.py [--seeds 3] [--steps 60] [--boxes] [--avoid person,chair]
+    python benchmarks/noise_sweep.py [--seeds 3] [--steps 60] [--masks] [--avoid person,chair]
                                      [--depth-gate M] [--trust-margin PX] [--min-score S]
                                      [--paper-evidence] [--thickness M]
                                      [SPEC ...]
 
 Default specs: ``none`` (scores spread as Grounding DINO's, no geometric noise),
 ``jitter=2,miss=0.2,split=0.5`` and the same with ``fp=0.1``. Each run is one scenario x one
-seed, action-aware, with the simulation's default segmentation (the detector's pixel masks +
-the safety rules) unless ``--boxes`` (boxes only, as Grounding DINO gives them), ``--avoid``
-(always-avoid prompts added to every parse) or ``--depth-gate`` (the span-checked depth gate,
-metres) say otherwise.
+seed, action-aware, with the simulation's defaults (boxes only, as Grounding DINO gives them,
+the safety rules, the depth gate, the evidence model) unless ``--masks`` (the detector's
+pixel masks), ``--avoid`` (always-avoid prompts added to every parse; the CLI's default is
+person,chair), ``--depth-gate`` (metres, 0 = off), ``--paper-evidence`` or the other options
+say otherwise.
 """
 
 from __future__ import annotations
@@ -34,7 +35,8 @@ def main() -> None:
     ap.add_argument("specs", nargs="*", default=list(DEFAULT_SPECS))
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--steps", type=int, default=60)
-    ap.add_argument("--boxes", action="store_true")
+    ap.add_argument("--masks", action="store_true",
+                    help="use the simulated detector's pixel masks (SAM-like)")
     ap.add_argument("--avoid", default="")
     ap.add_argument("--depth-gate", type=float, default=None)
     ap.add_argument("--trust-margin", type=float, default=None,
@@ -50,7 +52,9 @@ def main() -> None:
     avoid = tuple(n.strip() for n in args.avoid.split(",") if n.strip())
     safety = {k: v for k, v in (("trust_margin_px", args.trust_margin),
                                 ("min_traversable_score", args.min_score)) if v is not None}
-    seg = SegmentationOptions(use_masks=not args.boxes, depth_gate_m=args.depth_gate, **safety)
+    if args.depth_gate is not None:
+        safety["depth_gate_m"] = args.depth_gate or None
+    seg = SegmentationOptions(use_masks=args.masks, **safety)
     scenarios = [load_scenario(scenario_path(n)) for n in list_scenarios()]
     rows = []
     with Progress() as progress:
@@ -70,7 +74,7 @@ def main() -> None:
                         cm = cm.model_copy(update={"traversable_depth_m": args.thickness})
                     run = run_scenario(sc, "action_aware", parse, costmap=cm,
                                        detector=sim_detector(sc, replace(base, seed=seed),
-                                                             masks=not args.boxes),
+                                                             masks=args.masks),
                                        max_steps=args.steps, segmentation_options=seg)
                     reached += run.reached_goal
                     collided += run.collisions > 0
@@ -88,8 +92,8 @@ def main() -> None:
             rows.append((spec, f"{reached}/{n}", collided, f"{cleared} in {cleared_runs} runs",
                          fails + (f"; unsafe runs: {unsafe}" if unsafe else "")))
     print(f"{len(scenarios)} scenarios x seeds 0-{args.seeds - 1}, {args.steps} steps, "
-          f"action-aware, {'boxes' if args.boxes else 'masks'} + safety rules, avoid "
-          f"{list(avoid)}, depth gate {args.depth_gate}, trust margin {seg.trust_margin_px} px, "
+          f"action-aware, {'masks' if args.masks else 'boxes'} + safety rules, avoid "
+          f"{list(avoid)}, depth gate {seg.depth_gate_m}, trust margin {seg.trust_margin_px} px, "
           f"min score {seg.min_traversable_score}, "
           f"evidence {'paper' if args.paper_evidence else 'default'}")
     print(f"{'noise':40s}{'goal':>8s}{'runs w/ collision':>19s}  {'solid cells cleared':22s}"

@@ -78,7 +78,7 @@ def _pipe(action_aware=True, margin=2.0, trust=0.0, use_masks=False):
     lc = LayeredCostmap(_static(), CostmapConfig(robot_radius=0.1, action_aware=action_aware,
                                                  min_obstacle_height=-1.0).paper())
     opts = SegmentationOptions(avoid_margin_px=margin, trust_margin_px=trust,
-                               use_masks=use_masks)
+                               use_masks=use_masks, depth_gate_m=None)
     return det, lc, _Pipe(Navigator(lc, det, parse=PARSE, segmentation=opts))
 
 
@@ -145,7 +145,8 @@ def test_trust_margin_keeps_the_rim_of_a_traversable_region_untraversable():
         det.script[id(img)] = [Detection("curtain", 50, 50, 60, 60, mask=mask)]
         assert pipe.process(img, pts, np.eye(4)).traversable.tolist() == expect
         # the mask is eroded like the box (SegmentationOptions(use_masks=True))
-        pipe.segmentation_options = SegmentationOptions(use_masks=True, trust_margin_px=trust)
+        pipe.segmentation_options = SegmentationOptions(use_masks=True, trust_margin_px=trust,
+                                                        depth_gate_m=None)
         assert pipe.process(img, pts, np.eye(4)).traversable.tolist() == expect
     # A traversable detection narrower than twice the margin clears nothing.
     det, _lc, pipe = _pipe(trust=4.0)

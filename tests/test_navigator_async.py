@@ -26,6 +26,7 @@ from travnav.instruction.types import Landmark, ParseResult
 from travnav.navigator import FrameResult, Navigator
 from travnav.perception.runner import AsyncDetector
 from travnav.perception.types import Detection
+from travnav.segmentation import SegmentationOptions
 
 CAM = PinholeCamera(fx=100.0, fy=100.0, cx=49.5, cy=49.5, width=100, height=100)
 PARSE = ParseResult("go through the curtain and watch out for the chair",
@@ -111,7 +112,9 @@ def test_slow_detections_land_on_their_own_frames_and_scans_update_at_full_rate(
     obstacle = lc.obstacle_layer
     assert obstacle is not None
     results: list[FrameResult] = []
-    with Navigator(lc, det, parse=PARSE, async_detection=True) as nav:
+    # one point per scan: no surface for the depth gate to find, so it is off here
+    seg = SegmentationOptions(depth_gate_m=None)
+    with Navigator(lc, det, parse=PARSE, async_detection=True, segmentation=seg) as nav:
         for k in range(n):
             pts = np.array([[CURTAIN_X, ys[k], 0.0]])
             if k >= 10:

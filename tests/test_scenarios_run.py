@@ -89,13 +89,17 @@ def test_a_solid_object_stays_a_wall(instruction, masks):
 
 
 def test_papers_box_rule_clears_an_unmentioned_object_before_the_curtain():
-    # the known limitation the mask default avoids: the chair's LiDAR points fall inside the
-    # curtain's box, so the box rule frees chair cells (the safety metric catches it)
+    # the paper's box rule without the depth gate: the chair's LiDAR points fall inside the
+    # curtain's box, so the box rule frees chair cells (the safety metric catches it); the
+    # default options (depth gate on) clear none of them
     sc = load_scenario(scenario_path("lab_curtain_1"))
-    run = run_scenario(sc, "action_aware", parse_instruction_text("Go through the curtain."),
-                       detector=sim_detector(sc),
-                       max_steps=STEPS, segmentation_options=SegmentationOptions())
+    parse = parse_instruction_text("Go through the curtain.")
+    run = run_scenario(sc, "action_aware", parse, detector=sim_detector(sc), max_steps=STEPS,
+                       segmentation_options=SegmentationOptions(depth_gate_m=None))
     assert run.cleared_solid_cells > 0
+    safe = run_scenario(sc, "action_aware", parse, detector=sim_detector(sc), max_steps=STEPS,
+                        segmentation_options=SegmentationOptions())
+    assert safe.cleared_solid_cells == 0 and safe.reached_goal
 
 
 def _solid_panel(x):

@@ -13,7 +13,7 @@ from travnav.segmentation import SegmentationOptions, segment
 
 W, H = 64, 48
 ATTR = {"curtain": True, "chair": False}
-SAFE = SegmentationOptions()  # trust margin 4 px, avoid margin 2 px, score gate 0.5
+SAFE = SegmentationOptions(depth_gate_m=None)  # trust 4 px, avoid 2 px, score gate 0.5
 
 
 def _proj(u, v) -> Projection:

@@ -136,8 +136,13 @@ def test_by_default_boxes_only_and_scores_can_spread_around_the_threshold():
     img = np.zeros((40, 60, 3), np.uint8)
     det = SimDetector(CAT)
     det.observe(img, ids)
+    scores = [d.score for _ in range(100) for d in det.detect(img, [CAT[0].name])]
     (d,) = det.detect(img, [CAT[0].name])
-    assert d.mask is None and d.score == 0.9 and d.prompt_index == 0
+    assert d.mask is None and d.prompt_index == 0
+    assert 0.5 < np.mean(scores) < 0.7 and 0.05 < np.std(scores) < 0.15  # mean 0.6, std 0.1
+    det = SimDetector(CAT, DetectorNoise(score=0.9, score_std=0.0))
+    det.observe(img, ids)
+    assert [d.score for d in det.detect(img, [CAT[0].name])] == [0.9]  # a perfect detector
     det = SimDetector(CAT, DetectorNoise(score=0.4, score_std=0.1, seed=1))
     det.observe(img, ids)
     scores = [d.score for _ in range(200) for d in det.detect(img, [CAT[0].name])]

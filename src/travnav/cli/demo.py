@@ -156,9 +156,9 @@ NoiseOption = Annotated[str, typer.Option(
     "--detector-noise", help="e.g. jitter=2,miss=0.1,split=0.5,fp=0.05,seed=3")]
 MaxStepsOption = Annotated[int | None, typer.Option("--max-steps", min=1)]
 BoxesOption = Annotated[bool, typer.Option(
-    "--boxes", help="boxes only, as Grounding DINO gives them (the simulated detector's masks "
-                    "are dropped); less safe: an unmentioned object before a traversable one "
-                    "can be cleared, see the README")]
+    "--boxes/--masks", help="boxes only, as Grounding DINO gives them (the default), or the "
+                            "simulated detector's pixel masks, as a promptable segmenter "
+                            "(SAM) would add them")]
 RecordOption = Annotated[Path | None, typer.Option(
     "--record", help="write the action-aware run's sensor streams (scan, image, camera_info, "
                      "tf, detections, instruction, goal) to this ROS 2 .mcap")]
@@ -171,7 +171,7 @@ def demo(
     all_: Annotated[bool, typer.Option("--all", help="run every shipped scenario")] = False,
     detector_noise: NoiseOption = "",
     max_steps: MaxStepsOption = None,
-    boxes: BoxesOption = False,
+    boxes: BoxesOption = True,
     avoid: AvoidOption = DEFAULT_AVOID_TEXT,
     instruction: Annotated[str | None, typer.Option(
         "--instruction", help="override the scenario's instruction")] = None,
@@ -215,7 +215,7 @@ def run(
     out: OutOption = None,
     detector_noise: NoiseOption = "",
     max_steps: MaxStepsOption = None,
-    boxes: BoxesOption = False,
+    boxes: BoxesOption = True,
     avoid: AvoidOption = DEFAULT_AVOID_TEXT,
     audio: AudioOption = None,
     parser: ParserOption = "rules",

@@ -33,9 +33,10 @@ def phrase_matches(prompt: str, name: str) -> bool:
 
 @dataclass(frozen=True)
 class DetectorNoise:
-    """Seeded noise. Zero (a perfect detector, every true detection scoring 0.9) by default;
-    ``score=0.6,score_std=0.1`` spreads scores as Grounding DINO's are around its 0.35 box
-    threshold.
+    """Seeded noise. By default no geometric noise, and scores spread as Grounding DINO's
+    are around its 0.35 box threshold (mean 0.6, std 0.1: about one true detection in six
+    falls under the segmentation's 0.5 traversable gate, one in 200 under 0.35 and is not
+    returned); ``score=0.9,score_std=0`` is a perfect detector.
 
     jitter: std of box centre/size noise in pixels; miss: probability a true detection is
     dropped; split: probability a wide object (wider than ``split_min_frac`` of the image) comes
@@ -50,8 +51,8 @@ class DetectorNoise:
     split: float = 0.0
     split_min_frac: float = 0.25
     fp: float = 0.0
-    score: float = 0.9
-    score_std: float = 0.0
+    score: float = 0.6
+    score_std: float = 0.1
     threshold: float = 0.35
     seed: int = 0
 

@@ -61,10 +61,11 @@ class SegmentationOptions:
     clears nothing (its points stay untraversable), while a detection to avoid counts at any
     score (0.5 by default, above Grounding DINO's usual 0.35 box threshold).
 
-    Refinements, off by default:
-    ``use_masks``: use a detection's pixel mask instead of its box where it has one.
-    ``depth_gate_m``: inside a traversable region only points within this many metres of the
-    region's nearest dense depth cluster stay traversable (see
+    ``use_masks`` (off by default): use a detection's pixel mask instead of its box where it
+    has one.
+    ``depth_gate_m`` (0.3 m by default, None turns it off): inside a traversable region only
+    points within this many metres of the region's surface (the nearest dense depth cluster
+    that spans the region) stay traversable (see
     :func:`travnav.segmentation.depth_gate.depth_gate`), so a wall seen through or beside a
     loose box is not cleared. ``depth_gate_min_points`` / ``depth_gate_min_fraction``: how
     dense (absolute / as a fraction of the region's points) a cluster must be;
@@ -73,7 +74,7 @@ class SegmentationOptions:
     """
 
     use_masks: bool = False
-    depth_gate_m: float | None = None
+    depth_gate_m: float | None = 0.3
     depth_gate_min_points: int = 3
     depth_gate_min_fraction: float = 0.1
     depth_gate_min_coverage: float = 0.5
@@ -83,9 +84,10 @@ class SegmentationOptions:
 
     @classmethod
     def paper(cls, **changes: object) -> SegmentationOptions:
-        """The paper's rule: eq. 3 on the detections as given, no margins, no score gate."""
+        """The paper's rule: eq. 3 on the detections as given, no margins, no score gate, no
+        depth gate."""
         base: dict[str, Any] = {"avoid_margin_px": 0.0, "trust_margin_px": 0.0,
-                                "min_traversable_score": 0.0}
+                                "min_traversable_score": 0.0, "depth_gate_m": None}
         base.update(changes)  # values are validated by __post_init__
         return cls(**base)
 

@@ -100,10 +100,10 @@ def parse_instruction_text(text: str, backend: str = "rules") -> ParseResult:
 
 
 def sim_detector(sc: Scenario, noise: DetectorNoise | None = None,
-                 masks: bool = True) -> Detector:
-    """The simulated detector for ``sc``'s objects, through the detector factory, with pixel
-    masks (what a promptable segmenter adds) unless ``masks=False`` (boxes only, as Grounding
-    DINO gives them)."""
+                 masks: bool = False) -> Detector:
+    """The simulated detector for ``sc``'s objects, through the detector factory: boxes only
+    with scores spread as Grounding DINO's (its default noise), as a real detector gives
+    them; ``masks=True`` adds each object's pixel mask (what a promptable segmenter adds)."""
     catalogue = [CatalogueEntry(o.name, o.aliases) for o in sc.objects]
     return get_detector("sim", catalogue=catalogue, noise=noise, masks=masks)
 
@@ -231,17 +231,15 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     """Run the loop once in ``mode`` ("baseline": action-aware layer off; "action_aware").
 
     ``detector``: a fresh detector per run (the simulated one keeps a seeded noise stream).
-    ``segmentation_options`` default: the safe rule on the detector's pixel masks where it
-    gives them. Boxes only (``SegmentationOptions()``) clear an unmentioned object standing in
-    front of a traversable one, because its points fall inside the traversable box: with
-    detector noise they do so even with the always-avoid prompts and the depth gate
-    (``benchmarks/noise_sweep.py``); tests/test_scenarios_run.py shows the cases.
+    ``segmentation_options`` default: ``SegmentationOptions()``, the safe rule on boxes (the
+    depth gate keeps an unmentioned object standing in front of a traversable one from being
+    cleared), using a detection's pixel mask where the detector gives one.
     ``recorder`` receives every step's sensor messages and the detections used.
     ``costmap`` replaces the scenario's costmap settings (its ``action_aware`` flag is set by
     ``mode``).
     """
     if segmentation_options is None:
-        segmentation_options = SegmentationOptions(use_masks=True)
+        segmentation_options = SegmentationOptions(use_masks=True)  # masks only where given
     if mode not in MODES:
         raise InputError(f"run_scenario: mode must be one of {MODES}, got {mode!r}")
     t_start = time.perf_counter()
