@@ -12,6 +12,7 @@ import importlib
 import json
 import os
 import shutil
+import time
 from pathlib import Path
 
 import numpy as np
@@ -194,3 +195,135 @@ def test_sim_ros_without_the_action_aware_layer_reports_no_path(ros_domain, proc
     assert result["reached_goal"] is False
     assert result["path_found"] is False
     assert result["gave_up"] == result["no_path_reason"] == "disconnected"
+
+
+def _wall_cells(sc, grid) -> np.ndarray:
+    """The OccupancyGrid values on the orange wooden wall's centre line, y in [2, 4] m."""
+    wall = next(o for o in sc.objects if not o.solid)
+    res = grid.info.resolution
+    data = np.asarray(grid.data).reshape(grid.info.height, grid.info.width)
+    mx = int((wall.pose.x - grid.info.origin.position.x) / res)
+    ys = [int((y - grid.info.origin.position.y) / res) for y in np.arange(2.0, 4.0, res)]
+    return data[ys, mx]
+
+
+def test_a_new_instruction_on_a_live_node_replaces_the_parse_and_resets_the_layer(
+        ros_domain, procs, tmp_path):
+    from travnav.io.typestore import msg_class
+    from travnav.ros.player import BagPlayer
+
+    sc, _run, bag, map_yaml = _record("hospital_ward", tmp_path)
+    node = _start(procs, ["ros", "--params", str(_node_params(sc, tmp_path,
+                                                              map_yaml=str(map_yaml)))],
+                  tmp_path / "node.log")
+    with Probe(ros_domain) as probe:
+        grids = probe.subscribe("/travnav/costmap", "nav_msgs/msg/OccupancyGrid", "latched")
+        status = probe.subscribe("/travnav/plan_status", "std_msgs/msg/String")
+        landmarks = probe.subscribe("/travnav/landmarks", "std_msgs/msg/String", "latched")
+        player = BagPlayer(probe, bag, remap={"/instruction": "/travnav/instruction"})
+        player.prepare(30.0)
+
+        def ack(stamp: int) -> None:
+            probe.wait_for(lambda: any(s["stamp_ns"] >= stamp for s in _status(status)), 15.0,
+                           f"plan status at {stamp}\n{node.output()[-2000:]}")
+
+        half = 10 * round(sc.sim.dt * 1e9) + 1
+        stamps = player.play(ack, stop_ns=half)
+        _wait_stamp(probe, grids, stamps[-1], 10.0, "the costmap")
+        probe.wait_for(lambda: len(landmarks) > 0, 5.0, "the landmarks")
+        assert json.loads(landmarks[-1].data)["landmarks"][0]["traversable"] is True
+        before = _wall_cells(sc, grids[-1])
+        assert (before < 99).mean() > 0.5, before  # the wall is cleared where seen
+        assert _status(status)[-1]["found"] is True
+        n = len(grids)
+        probe.publish("/travnav/instruction",
+                      msg_class("std_msgs/msg/String")(data="Avoid the orange wooden wall"))
+        probe.wait_for(lambda: len(landmarks) > 1, 10.0, "the new landmarks")
+        doc = json.loads(landmarks[-1].data)
+        assert doc["text"] == "Avoid the orange wooden wall"
+        assert next((lm["name"], lm["traversable"]) for lm in doc["landmarks"]) == \
+            ("orange wooden wall", False)
+        probe.wait_for(lambda: len(grids) > n, 10.0, "the costmap after the instruction")
+        after = _wall_cells(sc, grids[-1])
+        assert (after >= 99).mean() > 0.5, after  # what it cleared is forgotten at once
+        # the next frame, still before the wall: its detection now says "obstacle", no path
+        player.play(ack, start_ns=half, stop_ns=half + round(sc.sim.dt * 1e9))
+        last = _status(status)[-1]
+        assert last["start"][0] < next(o for o in sc.objects if not o.solid).pose.x
+        assert last["found"] is False and last["reason"] == "disconnected"
+    node.stop()
+    assert node.proc.returncode == 0
+
+
+def test_bad_messages_on_every_topic_are_counted_and_the_node_keeps_working(
+        ros_domain, procs, tmp_path):
+    from travnav.ros.player import BagPlayer, read_recording
+    from travnav.ros.testing import bad_messages
+
+    sc, _run, bag, _map = _record("hospital_ward", tmp_path)
+    # no map_yaml: the node takes /map, so a bad map can be sent too
+    node = _start(procs, ["ros", "--params", str(_node_params(sc, tmp_path))],
+                  tmp_path / "node.log")
+    from travnav.io.typestore import typestore
+
+    store = typestore()
+    first = {}
+    for r in read_recording(bag):
+        first.setdefault(r.topic, store.deserialize_cdr(r.raw, r.typename))
+    good = {"scan": first["/scan"], "image": first["/camera/color/image_raw"],
+            "camera_info": first["/camera/color/camera_info"], "tf": first["/tf"],
+            "detections": first["/detections"]}
+    topics = {"scan": "/scan", "image": "/camera/color/image_raw",
+              "camera_info": "/camera/color/camera_info", "tf": "/tf",
+              "tf_static": "/tf_static", "map": "/map", "instruction": "/travnav/instruction",
+              "goal": "/goal_pose", "detections": "/detections"}
+    bad = bad_messages(topics, good)
+    qos = {"/tf_static": "tf_static", "/map": "latched", "/tf": "tf"}
+    with Probe(ros_domain) as probe:
+        stats = probe.subscribe("/travnav/stats", "std_msgs/msg/String")
+        status = probe.subscribe("/travnav/plan_status", "std_msgs/msg/String")
+        for topic, typename, _m in bad:
+            probe.publisher(topic, typename, qos.get(topic, "reliable"))
+        probe.wait_subscribers([(t, ty) for t, ty, _m in bad], 30.0)
+        time.sleep(1.0)  # the node's side of discovery (see BagPlayer.prepare)
+        for _ in range(2):
+            for topic, typename, msg in bad:
+                q = qos.get(topic, "reliable")
+                if isinstance(msg, bytes):
+                    probe.publish_raw(topic, typename, msg, q)
+                else:
+                    probe.publish(topic, msg, q)
+                time.sleep(0.02)
+        probe.wait_for(lambda: len(stats) > 0 and sum(
+            n for c in json.loads(stats[-1].data)["bad"].values() for n in c.values()) >= 20,
+            10.0, "the bad-input counters")
+        # then the good map and the recording: the node is alive and navigates
+        probe.publish("/map", msgs.costmap_to_occupancy_grid(static_map_for(sc), 0, "map"),
+                      "latched")
+        player = BagPlayer(probe, bag, remap={"/instruction": "/travnav/instruction"})
+        player.prepare(30.0)
+
+        def ack(stamp: int) -> None:
+            probe.wait_for(lambda: any(s["stamp_ns"] >= stamp for s in _status(status)), 15.0,
+                           f"plan status at {stamp}\n{node.output()[-2000:]}")
+
+        stamps = player.play(ack)
+        probe.wait_for(lambda: json.loads(stats[-1].data)["counts"].get("frames", 0)
+                       == len(stamps), 5.0, "all frames processed")
+        counters = json.loads(stats[-1].data)
+    node.stop()
+    assert node.proc.returncode == 0, node.output()
+    bad_counts = counters["bad"]
+    for topic in topics.values():
+        assert topic in bad_counts, (topic, bad_counts)
+    assert bad_counts["/scan"]["undecodable"] == 2
+    assert bad_counts["/scan"]["nan_ranges"] == 2
+    assert bad_counts["/camera/color/image_raw"]["encoding:bayer_rggb8"] == 2
+    assert bad_counts["/goal_pose"]["goal_frame:odom"] == 2
+    assert bad_counts["/tf"]["tf_invalid"] == 2
+    log = node.output()
+    for topic, causes in bad_counts.items():
+        for cause in causes:
+            assert log.count(f"{topic}: ignoring bad input ({cause})") == 1, (topic, cause)
+    assert "Traceback" not in log
+    assert counters["plan"]["found"] is True

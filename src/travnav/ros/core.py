@@ -585,7 +585,8 @@ class NodeCore:
             if self.nav is None or (not force and self.costmap_version == self._published_version):
                 return None
             self._published_version = self.costmap_version
-            stamp = self.last_stamp_ns if self.last_stamp_ns is not None else self.clock_ns()
+            # the stamp of the newest frame it includes; 0 ("no sensor data yet") before any
+            stamp = self.last_stamp_ns if self.last_stamp_ns is not None else 0
             return msgs.costmap_to_occupancy_grid(self.nav.costmap.costmap, stamp,
                                                   self.params.world_frame)
 

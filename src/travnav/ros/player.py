@@ -96,11 +96,15 @@ class BagPlayer:
             yield sorted(items, key=lambda r: _ORDER.get(r.typename, 3))
 
     def play(self, ack: Callable[[int], Any] | None = None,
-             skip: Callable[[Recorded], bool] | None = None) -> list[int]:
-        """Publish every group; after one with a scan, ``ack(scan stamp)``. Returns the scan
-        stamps played."""
+             skip: Callable[[Recorded], bool] | None = None, start_ns: int | None = None,
+             stop_ns: int | None = None) -> list[int]:
+        """Publish every group with log time in [start_ns, stop_ns); after one with a scan,
+        ``ack(scan stamp)``. Returns the scan stamps played."""
         stamps = []
         for group in self.groups():
+            t = group[0].log_ns
+            if (start_ns is not None and t < start_ns) or (stop_ns is not None and t >= stop_ns):
+                continue
             scan_ns = None
             for m in group:
                 if skip is not None and skip(m):
