@@ -327,3 +327,13 @@ def test_bad_messages_on_every_topic_are_counted_and_the_node_keeps_working(
             assert log.count(f"{topic}: ignoring bad input ({cause})") == 1, (topic, cause)
     assert "Traceback" not in log
     assert counters["plan"]["found"] is True
+
+
+def test_without_tf_the_node_navigates_on_odometry_and_static_transforms(ros_domain, procs,
+                                                                         tmp_path):
+    """The fallback for a ROS 2 without tf2_msgs: /odom plus the static_transforms
+    parameter (which `sim-ros --params-out` writes) instead of /tf."""
+    result = _sim_ros(procs, tmp_path, "hospital_ward", "--ros-args", "-p", "use_tf:=false")
+    assert result["reached_goal"] is True, result
+    log = (tmp_path / "hospital_ward_node.log").read_text()
+    assert "use_tf is false: using nav_msgs/Odometry on /odom" in log

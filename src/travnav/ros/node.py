@@ -106,7 +106,8 @@ class TravnavRosNode:
         detector = _build_detector(p)
         self.core = NodeCore(p, self._publish, self._log, detector=detector,
                              has_subscribers=self._has_subscribers)
-        self.tf_available = have_interface("tf2_msgs/msg/TFMessage")
+        # no tf2_msgs (or use_tf false): odometry plus the static_transforms parameter
+        self.tf_available = p.use_tf and have_interface("tf2_msgs/msg/TFMessage")
         self._subs: list[Any] = []
         image_type = p.image_type
         if image_type == "auto":
@@ -128,8 +129,9 @@ class TravnavRosNode:
             self._sub(p.tf_static_topic, "tf2_msgs/msg/TFMessage",
                       lambda m: core.on_tf(m, static=True), "tf_static")
         else:
-            self.log.warning("tf2_msgs is not importable (run `travnav ros --build-interfaces`):"
-                             f" using nav_msgs/Odometry on {p.odom_topic} and the "
+            why = ("use_tf is false" if not p.use_tf else
+                   "tf2_msgs is not importable (run `travnav ros --build-interfaces`)")
+            self.log.warning(f"{why}: using nav_msgs/Odometry on {p.odom_topic} and the "
                              "static_transforms parameter instead of /tf")
         if use_odom:
             self._sub(p.odom_topic, "nav_msgs/msg/Odometry", core.on_odom, "sensor")

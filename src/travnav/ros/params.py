@@ -48,6 +48,7 @@ class NodeParams(BaseModel):
     tf_topic: str = "/tf"
     tf_static_topic: str = "/tf_static"
     odom_topic: str = "/odom"
+    use_tf: bool = True
     use_odom: Literal["auto", "true", "false"] = "auto"
     static_transforms: tuple[str, ...] = ()
     map_topic: str = "/map"

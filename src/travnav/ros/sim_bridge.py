@@ -50,6 +50,25 @@ def scenario_params(sc: Scenario, *, action_aware: bool = True) -> dict[str, Any
     out: dict[str, Any] = {f"costmap.{k}": (list(v) if isinstance(v, tuple) else v)
                            for k, v in cfg.model_dump().items()}
     out["goal_tolerance"] = float(sc.goal.tolerance)
+    out["static_transforms"] = static_transforms(sc)
+    return out
+
+
+def static_transforms(sc: Scenario) -> list[str]:
+    """The simulator's /tf_static as ``static_transforms`` entries ("parent child x y z qx
+    qy qz qw"), for a node without tf2_msgs (it then reads the robot's pose from /odom)."""
+    from scipy.spatial.transform import Rotation
+
+    from travnav.geometry import T_BODY_FROM_OPTICAL
+    from travnav.sim.sensors import CAMERA_LINK, LASER, OPTICAL
+
+    out = []
+    for parent, child, T in ((MAP, ODOM, np.eye(4)), (BASE, LASER, sc.T_base_lidar()),
+                             (BASE, CAMERA_LINK, sc.T_base_camera_body()),
+                             (CAMERA_LINK, OPTICAL, T_BODY_FROM_OPTICAL)):
+        q = Rotation.from_matrix(np.asarray(T)[:3, :3]).as_quat()
+        nums = [*np.asarray(T)[:3, 3].tolist(), *q.tolist()]
+        out.append(" ".join([parent, child, *(repr(float(v)) for v in nums)]))
     return out
 
 
