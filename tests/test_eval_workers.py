@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from travnav.eval.runner import EvalOptions, run_suite
+from travnav.eval.runner import EvalOptions, process_pool, run_suite, worker_threads
 
 OPTIONS = EvalOptions(episodes=3, seed=9, noise=("none", "jitter=2,miss=0.2"), size="small",
                       max_steps=12)
@@ -36,6 +36,21 @@ def serial(tmp_path_factory) -> list[dict]:
 
 def _files(folder: Path) -> dict[str, bytes]:
     return {p.name: p.read_bytes() for p in sorted((folder / "scenarios").iterdir())}
+
+
+def test_pool_workers_start_with_one_numba_thread_and_leave_ours_alone():
+    """Workers get NUMBA_NUM_THREADS=1 at start (set after numba's import, it would make
+    numba refuse to compile: "Cannot set NUMBA_NUM_THREADS to a different value once the
+    threads have been launched"); this process's environment is restored."""
+    import numba
+
+    before = os.environ.get("NUMBA_NUM_THREADS")
+    ours = numba.config.NUMBA_NUM_THREADS
+    with process_pool(2) as pool:
+        probes = [pool.submit(worker_threads).result() for _ in range(4)]
+    assert probes == [(1, 1)] * 4
+    assert os.environ.get("NUMBA_NUM_THREADS") == before
+    assert numba.config.NUMBA_NUM_THREADS == ours
 
 
 def test_a_process_pool_gives_the_same_results(serial, tmp_path):

@@ -14,10 +14,12 @@ from __future__ import annotations
 import json
 import math
 import os
+import sys
 import tempfile
 import time
 import traceback
 from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any, Literal
@@ -154,33 +156,72 @@ def noise_text(noise) -> str:
     return ",".join(parts) or "none"
 
 
-_PINNED = False
-
-
 def pin_threads() -> None:
-    """One numba thread in this process (a worker; numba reads the variable at import, the
-    call covers an already imported numba)."""
-    global _PINNED
-    for k, v in WORKER_ENV.items():
-        os.environ.setdefault(k, v)
-    if not _PINNED:
-        import numba
+    """One numba thread in this worker. The variables are set only where numba is not yet
+    imported: numba re-reads NUMBA_NUM_THREADS when it compiles and refuses a value that
+    differs from the thread pool it launched, so a process must get it at start (a pool's
+    workers inherit it, Ray's get it from the runtime environment); ``set_num_threads``
+    covers the rest."""
+    if "numba" not in sys.modules:
+        os.environ.update(WORKER_ENV)
+    import numba
 
-        numba.set_num_threads(1)
-        _PINNED = True
+    numba.set_num_threads(1)
+
+
+@contextmanager
+def worker_environment() -> Iterator[None]:
+    """WORKER_ENV in this process's environment while workers are spawned (they inherit
+    it), restored after, so this process's own numba never sees a changed value."""
+    old = {k: os.environ.get(k) for k in WORKER_ENV}
+    os.environ.update(WORKER_ENV)
+    try:
+        yield
+    finally:
+        for k, v in old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+def worker_threads() -> tuple[int, int]:
+    """(numba's configured thread count, its current one) in this process: a probe."""
+    pin_threads()
+    import numba
+
+    return int(numba.config.NUMBA_NUM_THREADS), int(numba.get_num_threads())
+
+
+def process_pool(workers: int):  # -> concurrent.futures.ProcessPoolExecutor, started
+    """A spawn-context pool whose ``workers`` processes are all started now, inside
+    :func:`worker_environment`, each with one numba thread."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    with worker_environment():
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                                   initializer=pin_threads)
+        # start every process while the variables are set (3.11 spawns on submit)
+        for f in [pool.submit(os.getpid) for _ in range(workers)]:
+            f.result()
+    return pool
 
 
 def warm_up() -> float:
     """Compile (or load) every numba kernel an episode uses, once, in this process, so the
-    on-disk JIT cache is filled before workers start. Returns seconds taken."""
+    on-disk JIT cache is filled before workers start: a shipped scenario the action-aware run
+    finds a path in within a few steps (the planner's path reconstruction included), and a
+    generated episode. Returns seconds taken."""
     t = time.perf_counter()
     from travnav.eval.generator import generate_episode
     from travnav.sim.loop import parse_instruction_text, run_scenario, sim_detector
+    from travnav.sim.scenario import load_scenario, scenario_path
 
-    ep = generate_episode(0, 0, "small")
-    sc = ep.scenario
-    run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
-                 detector=sim_detector(sc), max_steps=3)
+    for sc in (load_scenario(scenario_path("lab_curtain_1")),
+               generate_episode(0, 0, "small").scenario):
+        run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                     detector=sim_detector(sc), max_steps=6)
     return time.perf_counter() - t
 
 
@@ -311,12 +352,9 @@ def _iter_ray(options: EvalOptions, workers: int, address: str | None) -> Iterat
 
 
 def _iter_pool(options: EvalOptions, workers: int) -> Iterator[dict]:
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures import as_completed
 
-    # spawn: a fresh interpreter per worker (no forked pybullet or numba state)
-    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                             initializer=pin_threads) as pool:
+    with process_pool(workers) as pool:
         futs = [pool.submit(run_episode, options, i) for i in range(options.episodes)]
         for f in as_completed(futs):
             yield f.result()
