@@ -50,7 +50,7 @@ def test_pool_workers_start_with_one_numba_thread_and_leave_ours_alone():
         probes = [pool.submit(worker_threads).result() for _ in range(4)]
     assert probes == [(1, 1)] * 4
     assert os.environ.get("NUMBA_NUM_THREADS") == before
-    assert numba.config.NUMBA_NUM_THREADS == ours
+    assert ours == numba.config.NUMBA_NUM_THREADS
 
 
 def test_a_process_pool_gives_the_same_results(serial, tmp_path):
