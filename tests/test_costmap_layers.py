@@ -322,8 +322,47 @@ def test_traversable_depth_clears_a_thick_mapped_curtain_only_through_static_let
         lc = LayeredCostmap(static, CostmapConfig(**CostmapConfig.PAPER_EVIDENCE,
                                                   traversable_depth_m=depth))
         lc.update(np.array([*START, 0.3]), fan(START, CURTAIN_HIT_X), np.ones(181, bool))
+        assert not lc.cleared[:, 61:63].any()  # the depth follows a surface already cleared
+        lc.update(np.array([*START, 0.3]), fan(START, CURTAIN_HIT_X), np.ones(181, bool))
         assert connected(lc.costmap, START, GOAL) is passable
         assert not lc.cleared[:, 63:].any()  # never beyond the mapped curtain
+
+
+def _thick_static(depth_cells: int, wall: bool) -> Costmap2D:
+    """A room with a curtain ``depth_cells`` thick at columns 60.., optionally hung in a
+    doorway of a wall as thick as the curtain (rows outside 30..50 are wall)."""
+    static = room(curtain_x=None)
+    static.data[:, 60:60 + depth_cells] = LETHAL_OBSTACLE
+    if wall:
+        static.data[:30, 60:60 + depth_cells] = LETHAL_OBSTACLE
+    return static
+
+
+def test_depth_walk_needs_free_space_behind_and_stays_in_its_row() -> None:
+    cfg = CostmapConfig(**CostmapConfig.PAPER_EVIDENCE, traversable_depth_m=0.3)
+    # 8 cm curtain: 2 cells; more than 0.3 m (7 cells): no free space within the depth
+    for cells, cleared_behind in ((2, True), (8, False)):
+        lc = LayeredCostmap(_thick_static(cells, wall=False), cfg)
+        for _ in range(2):
+            lc.update(np.array([*START, 0.3]), fan(START, 60 * RES + 0.001), np.ones(181, bool))
+        assert bool(lc.cleared[40, 61]) is cleared_behind
+    # a curtain's unknown back (the map ends behind it) clears nothing behind the surface
+    static = _thick_static(2, wall=False)
+    static.data[:, 62:] = NO_INFORMATION
+    lc = LayeredCostmap(static, cfg)
+    for _ in range(2):
+        lc.update(np.array([*START, 0.3]), fan(START, 60 * RES + 0.001), np.ones(181, bool))
+    assert not lc.cleared[:, 61].any()
+    # a doorway curtain as thick as its wall: the depth stays in the curtain's rows, even
+    # where the fan's rays run obliquely into the wall's end
+    lc = LayeredCostmap(_thick_static(2, wall=True), cfg)
+    pts = fan(START, 60 * RES + 0.001)
+    rows = np.floor(pts[:, 1] / RES).astype(int)
+    trav = (rows >= 30) & (rows < 50)
+    for _ in range(2):
+        lc.update(np.array([*START, 0.3]), pts, trav)
+    assert lc.cleared[35:45, 61].all()
+    assert not lc.cleared[:30, :].any()
 
 
 def test_point_without_evidence_is_never_traversable_in_baseline() -> None:

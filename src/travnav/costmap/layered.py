@@ -60,7 +60,7 @@ class CostmapConfig(BaseModel):
     min_obstacle_height: float = 0.0
     max_obstacle_height: float = 2.0
     action_aware: bool = True
-    traversable_depth_m: float = Field(0.0, ge=0.0, allow_inf_nan=False)
+    traversable_depth_m: float = Field(0.3, ge=0.0, allow_inf_nan=False)
     # Evidence over time (see travnav.costmap.layers.action_aware_layer): votes per update,
     # clamp, and the hysteresis thresholds. ``paper()`` gives the paper's one-frame rule.
     evidence_traversable_hit: float = Field(1.0, gt=0.0, allow_inf_nan=False)

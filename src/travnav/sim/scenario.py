@@ -251,7 +251,7 @@ class CostmapSpec(_Model):
     raytrace_max_range: Positive = 6.0
     inflation_radius: NonNeg = 0.55
     cost_scaling_factor: NonNeg = 10.0
-    traversable_depth_m: NonNeg = 0.0
+    traversable_depth_m: NonNeg = 0.3
 
 
 class SimSettings(_Model):

@@ -19,10 +19,14 @@ takes it to the keep level's safe side). :meth:`ActionAwareLayer.paper` is the p
 a cell is cleared by one traversable hit and un-cleared by one untraversable hit.
 
 **Thick objects.** The LiDAR sees only a soft object's front face, but the SLAM map marks
-its whole depth occupied. ``traversable_depth_m`` carries a traversable hit's vote along its
-beam through the cells behind it that the static map marks lethal, up to that depth; it stops
-at the first cell behind the hit that the static map does not mark lethal (never past a free
-cell), and cells with untraversable evidence resist through their own score. A 2D scan cannot
+its whole depth occupied. ``traversable_depth_m`` carries a traversable hit's vote on into
+the object, cell by cell along the dominant axis of the surface normal its neighbouring hits
+give, through the cells the static
+map marks lethal, but only when the walk comes out into mapped free space within that depth:
+it stops at the first free cell (never past it), and a walk that runs on into a wall or into
+unknown carries nothing; and only from a hit cell that earlier updates already cleared, so a solid
+edge seen traversable in a stray frame lends nothing to what lies behind it. Cells with
+untraversable evidence resist through their own score. A 2D scan cannot
 tell a thick curtain from a curtain hung against a solid panel: anything the SLAM map joins
 to the curtain within that depth is cleared too (``docs/scenarios.md`` shows what the robot
 does when its bumper then finds the panel; the contact layer keeps it lethal).
@@ -66,8 +70,10 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, static: np.ndarray,
     size_y, size_x = cleared.shape
     max_sq = max_range * max_range
     min_sq = min_range * min_range
-    steps = int(math.ceil(depth / (0.5 * res))) if depth > 0.0 else 0
-    touched = np.empty((points.shape[0] * (steps + 1) + 1, 2), dtype=np.int64)
+    # cells behind the surface within the depth, plus the free cell that must follow
+    cells = int(math.floor(depth / res + 1e-9)) + 1 if depth > 0.0 else 0
+    touched = np.empty((points.shape[0] * (cells + 1) + 1, 2), dtype=np.int64)
+    walk = np.empty((cells + 1, 2), dtype=np.int64)
     n = 0
     for i in range(points.shape[0]):
         if not (clear[i] or mark[i]):
@@ -80,32 +86,59 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, static: np.ndarray,
             n = _vote(flags, stamp, touched, n, mx, my, update, 2)
             continue
         n = _vote(flags, stamp, touched, n, mx, my, update, 1)
-        if steps == 0:
-            continue
+        if cells == 0 or not cleared[my, mx]:
+            continue  # only a surface cell already cleared lends its depth its evidence
         px = points[i, 0]
         py = points[i, 1]
-        dx = px - origin[0]
-        dy = py - origin[1]
-        norm = math.sqrt(dx * dx + dy * dy)
+        # Walk along the surface normal, from the neighbouring beams' hits (points come in
+        # scan order): a beam grazing the surface would otherwise run on into whatever the
+        # surface meets (the wall a doorway curtain hangs in). No traversable neighbours
+        # within three cells on both sides: no surface to trust, no walk.
+        if i == 0 or i + 1 >= points.shape[0] or not (clear[i - 1] and clear[i + 1]):
+            continue
+        tx = points[i + 1, 0] - points[i - 1, 0]
+        ty = points[i + 1, 1] - points[i - 1, 1]
+        near = 3.0 * res
+        if ((points[i + 1, 0] - px) ** 2 + (points[i + 1, 1] - py) ** 2 > near * near
+                or (points[i - 1, 0] - px) ** 2 + (points[i - 1, 1] - py) ** 2 > near * near):
+            continue
+        norm = math.sqrt(tx * tx + ty * ty)
         if norm == 0.0:
             continue
-        dx /= norm
-        dy /= norm
-        lx = mx
-        ly = my
-        for s in range(1, steps + 1):
-            t = min(s * 0.5 * res, depth)
-            cx = int(math.floor((px + dx * t - map_ox) / res))
-            cy = int(math.floor((py + dy * t - map_oy) / res))
-            if cx == lx and cy == ly:
-                continue  # half-cell steps: still in the cell just voted for
+        dx = ty / norm
+        dy = -tx / norm
+        if dx * (px - origin[0]) + dy * (py - origin[1]) < 0.0:
+            dx = -dx  # face away from the sensor: into the object
+            dy = -dy
+        # Step cell by cell along the normal's dominant axis: a tilted walk from the last
+        # cell of a doorway curtain would cut diagonally into the wall beside it.
+        sx = 0
+        sy = 0
+        if abs(dx) >= abs(dy):
+            sx = 1 if dx > 0 else -1
+        else:
+            sy = 1 if dy > 0 else -1
+        # Walk on through the cells behind the hit that the SLAM map marks occupied; they
+        # are the object's hidden depth only if free space follows within the depth (a walk
+        # running on into a wall, or into unknown, clears nothing behind).
+        k = 0
+        through = False
+        for c in range(1, cells + 1):
+            cx = mx + c * sx
+            cy = my + c * sy
             if not (0 <= cx < size_x and 0 <= cy < size_y):
                 break
+            if static[cy, cx] == FREE_SPACE:
+                through = True
+                break
             if static[cy, cx] != LETHAL_OBSTACLE:
-                break  # never past a cell the SLAM map does not mark occupied
-            n = _vote(flags, stamp, touched, n, cx, cy, update, 1)
-            lx = cx
-            ly = cy
+                break  # unknown or uncertain behind: not known to be the far side
+            walk[k, 0] = cx
+            walk[k, 1] = cy
+            k += 1
+        if through:
+            for j in range(k):
+                n = _vote(flags, stamp, touched, n, walk[j, 0], walk[j, 1], update, 1)
     n_cleared = 0
     n_uncleared = 0
     for k in range(n):
