@@ -25,7 +25,7 @@ from travnav.errors import InputError
 from travnav.eval.generator import generate_episode, write_episode
 from travnav.eval.ground_truth import ground_truth
 from travnav.eval.instructions import allowed_indices, phrase_covers
-from travnav.eval.metrics import entered, mean_ci, spl, wilson
+from travnav.eval.metrics import entered, mean_ci, parse_allows, spl, wilson
 from travnav.eval.runner import Ablation, EvalOptions, noise_text
 from travnav.perception.sim_detector import DetectorNoise
 from travnav.sim.scenario import load_scenario, parse_scenario, scenario_path
@@ -316,6 +316,16 @@ def test_mean_ci_brackets_the_mean_and_is_seeded():
     assert mean_ci([0.5, 0.5])["lo"] == 0.5
 
 
+def test_parse_allows_what_the_detector_would_match():
+    sc = load_scenario(scenario_path("lab_curtain_1"))  # object 0: the blue curtain
+    lm = [{"name": "curtain", "traversable": True}, {"name": "chair", "traversable": False}]
+    assert parse_allows(sc, lm) == [0]
+    assert parse_allows(sc, [{"name": "red curtain", "traversable": True}]) == []
+    both = [{"name": "curtain", "traversable": True}, {"name": "blue curtain",
+                                                        "traversable": False}]
+    assert parse_allows(sc, both) == []  # a contradiction forbids
+
+
 def test_entered_detects_driving_through_a_thin_curtain():
     sc = load_scenario(scenario_path("lab_curtain_1"))  # 2 cm curtain at x = 3.525
     across = [(3.3, 2.5, 0.0), (3.75, 2.5, 0.0)]  # one 45 cm step over it
@@ -382,6 +392,7 @@ def test_suite_writes_lines_summary_table_and_plots(suite_dir):
         assert (suite_dir / r["scenario_file"]).is_file()
         assert set(r["runs"]) == {"baseline", "action_aware"}
         assert r["gt"]["category"] in ("open", "soft", "blocked")
+        assert isinstance(r["parse_ok"], bool)
         for m in r["runs"].values():
             if r["gt"]["allowed_path"]["exists"]:
                 assert 0.0 <= m["spl"] <= 1.0
@@ -396,6 +407,8 @@ def test_suite_writes_lines_summary_table_and_plots(suite_dir):
         a = agg[mode]
         assert a["episodes"] == 10
         assert a["success"]["n"] + a["correct_give_up"]["n"] == 10
+        assert sum(a["failures"].values()) == a["success"]["n"] - a["success"]["k"]
+        assert a["parse_ok"]["n"] == 10
         for key in ("success", "violation", "collision"):
             if a[key]["n"]:
                 assert a[key]["lo"] <= a[key]["rate"] <= a[key]["hi"]

@@ -15,6 +15,9 @@ Per run (one episode, one noise level, one mode):
 - ``time_to_goal_s``: simulated seconds to the goal (steps x dt), successes only;
 - ``ms_per_step``: wall time per loop step of each stage (detect, segment, costmap, plan).
 
+Per episode, ``parse_ok``: the parser lets pass exactly the soft objects the instruction allows
+(so a failure can be told apart from a misread instruction).
+
 Proportions get Wilson score intervals (``scipy.stats.binomtest``), means percentile bootstrap
 intervals (``scipy.stats.bootstrap``, seeded, so a summary is reproducible).
 """
@@ -95,6 +98,23 @@ def run_metrics(sc: Scenario, run: RunResult, gt: dict[str, Any]) -> dict[str, A
     }
 
 
+def parse_allows(sc: Scenario, landmarks: Sequence[dict[str, Any]]) -> list[int]:
+    """Soft object indices a parse lets pass: named by a traversable landmark and by no
+    untraversable one, by the simulated detector's matching (what the run acts on)."""
+    from travnav.perception.sim_detector import CatalogueEntry
+
+    out = []
+    for i, o in enumerate(sc.objects):
+        if o.solid:
+            continue
+        entry = CatalogueEntry(o.name, o.aliases)
+        if (any(entry.matches(lm["name"]) for lm in landmarks if lm["traversable"])
+                and not any(entry.matches(lm["name"]) for lm in landmarks
+                            if not lm["traversable"])):
+            out.append(i)
+    return out
+
+
 def wilson(k: int, n: int) -> dict[str, Any]:
     """k of n with its Wilson score interval."""
     if n == 0:
@@ -134,8 +154,16 @@ def aggregate(records: Sequence[dict[str, Any]], mode: str) -> dict[str, Any]:
     for _, m in runs:
         for k, v in m["ms_per_step"].items():
             stages.setdefault(k, []).append(v)
+    failures: dict[str, int] = {}
+    for _, m in feas:
+        if not m["success"]:
+            why = m["gave_up"] or ("stuck" if m["path_found"] else "step budget")
+            failures[why] = failures.get(why, 0) + 1
+    parsed = [r["parse_ok"] for r in ok if "parse_ok" in r]
     return {
         "episodes": len(runs),
+        "failures": dict(sorted(failures.items())),
+        "parse_ok": wilson(sum(parsed), len(parsed)),
         "errors": len(records) - len(ok),
         "success": wilson(sum(m["success"] for _, m in feas), len(feas)),
         "success_by_category": by_cat,

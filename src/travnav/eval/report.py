@@ -55,7 +55,7 @@ def table(summary: dict[str, Any]):
                     f"ablation {opts['ablation']['label']}, parser {opts['parser']} "
                     f"(95% CIs)")
     for col in ("noise", "run", "success", "SPL", "collision", "violation",
-                "correct give-up", "time to goal", "ms/step"):
+                "correct give-up", "time to goal", "ms/step", "parse ok"):
         t.add_column(col, justify="left" if col in ("noise", "run") else "right")
     for spec, modes in summary["by_noise"].items():
         for mode, a in modes.items():
@@ -68,7 +68,7 @@ def table(summary: dict[str, Any]):
                       f"{_ci(a['correct_give_up'])} ({a['correct_give_up']['k']}/"
                       f"{a['correct_give_up']['n']})",
                       "-" if tg["mean"] is None else f"{tg['mean']:.1f} s",
-                      f"{ms:.1f}")
+                      f"{ms:.1f}", _ci(a["parse_ok"]).split(" ")[0])
     return t
 
 

@@ -247,7 +247,7 @@ def _episode_records(options: EvalOptions, index: int, folder: Path) -> list[dic
     from travnav.eval.generator import generate_episode, write_episode
     from travnav.eval.ground_truth import ground_truth
     from travnav.eval.instructions import allowed_indices
-    from travnav.eval.metrics import run_metrics
+    from travnav.eval.metrics import parse_allows, run_metrics
     from travnav.instruction import get_parser
     from travnav.instruction.types import DEFAULT_AVOID
     from travnav.perception.sim_detector import DetectorNoise
@@ -266,6 +266,7 @@ def _episode_records(options: EvalOptions, index: int, folder: Path) -> list[dic
     budget = sc.sim.max_steps if options.max_steps is None else min(options.max_steps,
                                                                       sc.sim.max_steps)
     det_seed = derived_seed(options.seed, index, 1)
+    landmarks = [lm.to_dict() for lm in parse.landmarks]
     records = []
     for spec in options.noise:
         noise = replace(DetectorNoise.parse(spec), seed=det_seed)
@@ -289,7 +290,8 @@ def _episode_records(options: EvalOptions, index: int, folder: Path) -> list[dic
             "index": index, "seed": options.seed, "noise": spec,
             "detector_noise": noise_text(noise), "scenario_file": rel, "rerun": rerun,
             "instruction": sc.instruction,
-            "parse": [lm.to_dict() for lm in parse.landmarks],
+            "parse": landmarks,
+            "parse_ok": parse_allows(sc, landmarks) == gt["allowed_soft"],
             "gt": gt, "meta": ep.meta(), "runs": runs})
     return records
 
