@@ -189,8 +189,10 @@ def worker_threads() -> tuple[int, int]:
     """(numba's configured thread count, its current one) in this process: a probe."""
     pin_threads()
     import numba
+    from numba.core import config
 
-    return int(numba.config.NUMBA_NUM_THREADS), int(numba.get_num_threads())
+    # the config's attributes are set at run time (mypy cannot see them)
+    return int(getattr(config, "NUMBA_NUM_THREADS")), int(numba.get_num_threads())  # noqa: B009
 
 
 def process_pool(workers: int):  # -> concurrent.futures.ProcessPoolExecutor, started
