@@ -94,6 +94,7 @@ def plots(out: Path, summary: dict[str, Any], records: Sequence[dict[str, Any]])
             ax.errorbar(x + (k - 0.5) * 0.08, y, yerr=[y - lo, hi - y], marker="o", capsize=4,
                         color=colours[mode], label=mode)
         ax.set_xticks(x, specs, rotation=15, fontsize=8)
+        ax.set_xlim(-0.5, len(specs) - 0.5)
         ax.set_xlabel("detector noise")
         ax.set_ylabel("% of episodes (95% Wilson CI)")
         ax.set_ylim(-5, 105)
