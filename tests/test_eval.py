@@ -387,6 +387,7 @@ def suite_dir(tmp_path_factory) -> Path:
 def test_suite_writes_lines_summary_table_and_plots(suite_dir):
     lines = [json.loads(s) for s in (suite_dir / "episodes.jsonl").read_text().splitlines()]
     assert [r["index"] for r in lines] == list(range(10))
+    assert not (suite_dir / "episodes.partial.jsonl").exists()  # replaced by the sorted file
     for r in lines:
         assert "error" not in r, r.get("traceback")
         assert (suite_dir / r["scenario_file"]).is_file()

@@ -130,6 +130,7 @@ def write_outputs(out: Path, suite: SuiteResult, options: EvalOptions) -> dict[s
 
     out.mkdir(parents=True, exist_ok=True)
     write_jsonl(out / "episodes.jsonl", suite.records)
+    (out / "episodes.partial.jsonl").unlink(missing_ok=True)  # superseded by the sorted file
     summary = summarise(suite.records, options, suite)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     with (out / "table.txt").open("w", encoding="utf-8") as f:

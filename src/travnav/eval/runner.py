@@ -430,12 +430,18 @@ def run_suite(options: EvalOptions, out: Path, *, workers: int = 1,
     else:
         it = _iter_serial(options)
     records: list[dict[str, Any]] = []
-    for done, res in enumerate(it, start=1):
-        for name, data in res["files"].items():
-            (scen / name).write_bytes(data)
-        records.extend(res["records"])
-        if on_done is not None:
-            on_done(done, options.episodes)
+    # records as they arrive, unsorted: a long suite stopped early keeps what it ran
+    partial = out / "episodes.partial.jsonl"
+    with partial.open("w", encoding="utf-8") as log:
+        for done, res in enumerate(it, start=1):
+            for name, data in res["files"].items():
+                (scen / name).write_bytes(data)
+            records.extend(res["records"])
+            for r in res["records"]:
+                log.write(json.dumps(r, sort_keys=True) + "\n")
+            log.flush()
+            if on_done is not None:
+                on_done(done, options.episodes)
     wall = time.perf_counter() - t0
     order = {s: k for k, s in enumerate(options.noise)}
     records.sort(key=lambda r: (r["index"], order[r["noise"]]))
