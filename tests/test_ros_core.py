@@ -336,3 +336,88 @@ def test_interface_sources_are_rosidl_packages(tmp_path):
     store = typestore()
     assert store.hash_rihs01("tf2_msgs/msg/TFMessage") == \
         "RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087"
+
+
+class _BlockedDetector:
+    """A detector that answers only when released (a slow VLM)."""
+
+    def __init__(self) -> None:
+        import threading
+
+        self.release = threading.Event()
+        self.calls = 0
+
+    def detect(self, image, prompts):
+        self.calls += 1
+        self.release.wait(30.0)
+        return []
+
+
+def test_sensor_callbacks_and_the_worker_never_wait_for_an_in_process_detector(recording):
+    """With a detector in the node (async runner): while it is stuck, callbacks return and
+    every scan still reaches the costmap as pending evidence; released, its results land."""
+    sc, bag, map_yaml = recording
+    from travnav.ros.sim_bridge import scenario_params
+
+    det = _BlockedDetector()
+    sink = _Sink()
+    core = NodeCore(from_flat({**scenario_params(sc), "map_yaml": str(map_yaml),
+                               "detector": "owlv2", "tf_timeout_s": 2.0}),
+                    sink.publish, sink.log, detector=det)
+    core.start()
+    try:
+        assert core.nav is not None and core.nav.async_detection
+        for topic, msg in _messages(bag):
+            if topic != "/detections":
+                _feed(core, topic, msg)
+        _drain(core)  # the worker finished every frame though no detection came back
+        assert core.counts["frames"] == STEPS and det.calls >= 1
+        assert core.nav.async_stats is not None and core.nav.async_stats.applied == 0
+        det.release.set()
+        core.nav.drain(5.0)
+        assert core.nav.async_stats.applied >= 1
+    finally:
+        det.release.set()
+        core.close()
+
+
+def _compressed(image) -> object:
+    import io
+
+    from PIL import Image
+
+    from travnav.io.typestore import msg_class
+
+    buf = io.BytesIO()
+    Image.fromarray(msgs.image_to_rgb(image)).save(buf, format="PNG")
+    return msg_class("sensor_msgs/msg/CompressedImage")(
+        header=image.header, format="png", data=np.frombuffer(buf.getvalue(), np.uint8))
+
+
+def test_compressed_images_and_pointcloud2_scans_are_taken(recording):
+    """image_transport's CompressedImage (lossless PNG here, so the costmap is the raw
+    image's) and a PointCloud2 LiDAR (its hits only: no missed beams to clear with)."""
+    sc, bag, map_yaml = recording
+    messages = _messages(bag)
+    raw, _ = _core(sc, map_yaml)
+    comp, _ = _core(sc, map_yaml, image_topic="/camera/color/image_raw/compressed")
+    cloud, _ = _core(sc, map_yaml, scan_type="pointcloud2")
+    try:
+        for topic, msg in messages:
+            _feed(raw, topic, msg)
+            _feed(comp, topic, _compressed(msg) if topic == "/camera/color/image_raw" else msg)
+            if topic == "/scan":
+                sp = msgs.laserscan_to_points(msg)
+                keep = sp.hit
+                msg = msgs.points_to_pointcloud2(sp.points[keep], msgs.stamp_to_ns(
+                    msg.header.stamp), msg.header.frame_id)
+            _feed(cloud, topic, msg)
+        for core in (raw, comp, cloud):
+            _drain(core)
+            assert core.counts["frames"] == STEPS and dict(core.bad) == {}
+        np.testing.assert_array_equal(comp.nav.costmap.costmap.data,
+                                      raw.nav.costmap.costmap.data)
+        assert cloud.nav.costmap.cleared.any()  # the wall was judged traversable
+    finally:
+        for core in (raw, comp, cloud):
+            core.close()
