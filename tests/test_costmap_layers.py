@@ -322,9 +322,7 @@ def test_traversable_depth_clears_a_thick_mapped_curtain_only_through_static_let
         lc = LayeredCostmap(static, CostmapConfig(**CostmapConfig.PAPER_EVIDENCE,
                                                   traversable_depth_m=depth))
         lc.update(np.array([*START, 0.3]), fan(START, CURTAIN_HIT_X), np.ones(181, bool))
-        assert not lc.cleared[:, 61:63].any()  # the depth follows a surface already cleared
-        lc.update(np.array([*START, 0.3]), fan(START, CURTAIN_HIT_X), np.ones(181, bool))
-        assert connected(lc.costmap, START, GOAL) is passable
+        assert connected(lc.costmap, START, GOAL) is passable  # the depth follows its surface
         assert not lc.cleared[:, 63:].any()  # never beyond the mapped curtain
 
 
@@ -343,9 +341,13 @@ def test_depth_walk_needs_free_space_behind_and_stays_in_its_row() -> None:
     # 8 cm curtain: 2 cells; more than 0.3 m (7 cells): no free space within the depth
     for cells, cleared_behind in ((2, True), (8, False)):
         lc = LayeredCostmap(_thick_static(cells, wall=False), cfg)
-        for _ in range(2):
-            lc.update(np.array([*START, 0.3]), fan(START, 60 * RES + 0.001), np.ones(181, bool))
+        lc.update(np.array([*START, 0.3]), fan(START, 60 * RES + 0.001), np.ones(181, bool))
         assert bool(lc.cleared[40, 61]) is cleared_behind
+    # with the default evidence the depth opens with its surface: after two frames, not four
+    lc = LayeredCostmap(_thick_static(2, wall=False), CostmapConfig(traversable_depth_m=0.3))
+    for k in range(2):
+        lc.update(np.array([*START, 0.3]), fan(START, 60 * RES + 0.001), np.ones(181, bool))
+        assert bool(lc.cleared[40, 61]) is bool(lc.cleared[40, 60]) is (k == 1)
     # a curtain's unknown back (the map ends behind it) clears nothing behind the surface
     static = _thick_static(2, wall=False)
     static.data[:, 62:] = NO_INFORMATION
@@ -363,6 +365,27 @@ def test_depth_walk_needs_free_space_behind_and_stays_in_its_row() -> None:
         lc.update(np.array([*START, 0.3]), pts, trav)
     assert lc.cleared[35:45, 61].all()
     assert not lc.cleared[:30, :].any()
+
+
+def test_a_bump_marks_lethal_over_a_clearing_and_distrusts_the_depth_around_it() -> None:
+    """A curtain with a solid panel right behind it: the map shows one 2-cell band, the depth
+    walk clears both; the bumper's contact marks the panel LETHAL (contact layer, over the
+    action-aware overwrite) and, within contact_distrust_depth_m, what was cleared only as
+    hidden depth is re-marked and stays so; surface cells still clear; a new instruction's
+    reset keeps the contact."""
+    lc = LayeredCostmap(_thick_static(2, wall=False),
+                        CostmapConfig(**CostmapConfig.PAPER_EVIDENCE, traversable_depth_m=0.3))
+    pts = fan(START, 60 * RES + 0.001)
+    lc.update(np.array([*START, 0.3]), pts, np.ones(181, bool))
+    assert lc.cleared[40, 61] and lc.cleared[40, 60]
+    assert lc.add_contact(np.array([[61 * RES + 0.01, 40 * RES + 0.01]])) == 1
+    assert lc.costmap.data[40, 61] == LETHAL_OBSTACLE  # the bumped cell, whatever was cleared
+    assert not lc.cleared[35:46, 61].any()  # depth near the bump: re-marked
+    assert lc.cleared[5:10, 61].all()  # depth far from it: kept (more than 1 m away)
+    lc.update(np.array([*START, 0.3]), pts, np.ones(181, bool))
+    assert not lc.cleared[35:46, 61].any() and lc.cleared[35:46, 60].all()  # surface clears
+    lc.reset(("action_aware_layer",))
+    assert lc.costmap.data[40, 61] == LETHAL_OBSTACLE  # a contact is a fact: kept
 
 
 def test_point_without_evidence_is_never_traversable_in_baseline() -> None:

@@ -28,7 +28,7 @@ from travnav.sim.shapes import object_footprint
 from travnav.sim.static_map import footprint_mask
 
 pytestmark = pytest.mark.slow
-STEPS = 40  # the scenarios need 18-27 steps
+STEPS = 45  # the scenarios need 20-35 steps
 
 
 @pytest.mark.parametrize("name", list_scenarios())
@@ -46,8 +46,18 @@ def test_baseline_finds_no_path_and_action_aware_reaches_the_goal(name):
     assert np.all(np.abs(np.diff(yaws)) <= sc.robot.max_yaw_rate * sc.sim.dt + 1e-9)
     assert abs(yaws[-1] - yaws[0]) == pytest.approx(2 * np.pi)
     assert aware.reached_goal is sc.expected.action_aware_reaches_goal is True
-    assert aware.collisions == 0
-    assert aware.cleared_solid_cells == 0 and base.cleared_solid_cells == 0
+    assert aware.collisions == sc.expected.collisions
+    assert aware.success is (sc.expected.collisions == 0)
+    if sc.expected.path_length_m is not None:
+        lo, hi = sc.expected.path_length_m
+        assert lo <= aware.path_length_m <= hi
+    assert base.cleared_solid_cells == 0
+    if sc.expected.collisions:  # a solid the map joins to a soft object: found by the bumper
+        assert all(c["cleared_before"] and not c["declared_traversable"]
+                   for c in aware.contacts)
+        assert len(aware.contacts) == sc.expected.collisions
+        return
+    assert aware.cleared_solid_cells == 0 and not aware.contacts
     assert aware.min_clearance_m is not None and aware.min_clearance_m > 0
     assert aware.path_length_m >= np.hypot(sc.goal.x - sc.robot.start.x,
                                            sc.goal.y - sc.robot.start.y) - sc.goal.tolerance
@@ -113,15 +123,20 @@ def _solid_panel(x):
 
 def test_driving_through_a_solid_object_is_a_collision_and_a_cleared_solid_cell():
     # the instruction calls a solid panel passable: the action-aware layer clears it and the
-    # robot drives into it. The ground-truth metrics must say so (no monitor that always
-    # reports 0 passes this).
+    # robot drives into it. The bumper stops it at the panel (it never drives through), the
+    # ground-truth metrics say so (no monitor that always reports 0 passes this), and the
+    # report names the object that was declared traversable; the contact layer keeps it
+    # lethal, so the robot does not reach the goal through it.
     sc = _solid_panel(3.525)  # on a cell centre
     run = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
                        detector=sim_detector(sc),
                        max_steps=STEPS)
-    assert run.collisions >= 1
-    assert run.min_clearance_m is not None and run.min_clearance_m < 0
+    assert run.collisions >= 1 and not run.success
+    assert run.contacts[0]["object"] == "blue curtain"
+    assert run.contacts[0]["declared_traversable"] and run.contacts[0]["cleared_before"]
+    assert run.min_clearance_m is not None and -1e-6 < run.min_clearance_m < 0.05
     assert run.cleared_solid_cells > 0
+    assert all(x < 3.525 - sc.robot.radius + 1e-6 for x, _, _ in run.trajectory)
 
 
 def test_cleared_solid_cells_counts_a_thin_off_centre_solid_object():
@@ -174,14 +189,20 @@ def test_demo_cli_writes_the_report_and_figures(tmp_path):
     assert src["parse"]["landmarks"] == rep["landmarks"]
     assert rep["landmarks"][0]["name"] == "orange wooden wall"
     assert rep["landmarks"][0]["traversable"] is True
-    keys = {"path_found", "reached_goal", "collisions", "path_length_m", "steps",
-            "min_clearance_m", "cleared_solid_cells", "wall_time_s"}
+    keys = {"path_found", "reached_goal", "success", "collisions", "contacts", "gave_up",
+            "driven_path", "path_length_m", "steps", "min_clearance_m", "cleared_solid_cells",
+            "wall_time_s"}
     assert set(rep["runs"]) == {"baseline", "action_aware"}
     for r in rep["runs"].values():
         assert set(r) == keys
     assert rep["runs"]["baseline"]["path_found"] is False
     assert rep["runs"]["baseline"]["path_length_m"] is None
     assert rep["runs"]["action_aware"]["reached_goal"] is True
+    aware = rep["runs"]["action_aware"]
+    assert aware["success"] is True and aware["contacts"] == [] and aware["gave_up"] is None
+    assert len(aware["driven_path"]) == aware["steps"] + 1  # start + one pose per step
+    assert aware["driven_path"][0] == [1.0, 3.0]  # the scenario's start
+    assert rep["runs"]["baseline"]["gave_up"] == "disconnected"
     for png in ("camera_detections.png", "birdseye_points.png", "costmap_baseline.png",
                 "costmap_action_aware.png"):
         assert (tmp_path / png).stat().st_size > 1000

@@ -396,6 +396,21 @@ class Navigator:
                  tb: TracebackType | None) -> None:
         self.close()
 
+    def contact(self, points_xy: np.ndarray) -> bool:
+        """A bumper/contact event at ``points_xy`` (N, 2) map-frame metres: the contact layer
+        marks those cells LETHAL for good. Returns True when the action-aware layer had
+        cleared one of them, i.e. something declared traversable turned out solid."""
+        pts = np.asarray(points_xy, dtype=np.float64).reshape(-1, 2)
+        cm = self.costmap.costmap
+        cleared = self.costmap.cleared
+        contradicted = False
+        for x, y in pts:
+            cell = cm.world_to_map(float(x), float(y))
+            if cell is not None and cleared[cell[1], cell[0]]:
+                contradicted = True
+        self.costmap.add_contact(pts)
+        return contradicted
+
     def plan(self, start_xy: tuple[float, float], goal_xy: tuple[float, float]) -> Path | NoPath:
         """A* on the current (inflated) master costmap."""
         return plan(self.costmap.costmap, start_xy, goal_xy, self.planner)

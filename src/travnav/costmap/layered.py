@@ -9,7 +9,8 @@ lower a LETHAL 254):
 3. action-aware layer: cells cleared by traversable points are *overwritten* FREE, even over
    the static map's walls (the paper's contribution); skipped when ``action_aware`` is off,
    which is the paper's baseline (every point untraversable);
-4. inflation layer: nav2's cost decay around the LETHAL cells that remain.
+4. contact layer: what the bumper touched is LETHAL again, by maximum, over any clearing;
+5. inflation layer: nav2's cost decay around the LETHAL cells that remain.
 
 Each update only rewrites the window its evidence touched (grown by the inflation radius),
 like nav2's update bounds, so a scan on a 2000x2000 map touches thousands of cells, not
@@ -31,6 +32,7 @@ from travnav.costmap.grid import Costmap2D
 from travnav.costmap.layers import (
     ActionAwareLayer,
     Bounds,
+    ContactLayer,
     InflationLayer,
     Layer,
     Observation,
@@ -41,7 +43,7 @@ from travnav.errors import ConfigError, InputError
 
 #: nav2's default plugin names, in update order.
 DEFAULT_PLUGINS: tuple[str, ...] = ("static_layer", "obstacle_layer", "action_aware_layer",
-                                    "inflation_layer")
+                                    "contact_layer", "inflation_layer")
 
 
 class CostmapConfig(BaseModel):
@@ -69,6 +71,7 @@ class CostmapConfig(BaseModel):
     evidence_keep: float = Field(0.0, allow_inf_nan=False)
     evidence_min: float = Field(-4.0, le=0.0, allow_inf_nan=False)
     evidence_max: float = Field(4.0, allow_inf_nan=False)
+    contact_distrust_depth_m: float = Field(1.0, ge=0.0, allow_inf_nan=False)
     plugins: tuple[str, ...] = DEFAULT_PLUGINS
 
     @model_validator(mode="after")
@@ -148,6 +151,10 @@ def _action_aware_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
     return layer
 
 
+def _contact_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
+    return ContactLayer(m.size_x, m.size_y, m.resolution, m.origin_x, m.origin_y)
+
+
 def _inflation_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
     return InflationLayer(m.resolution, c.robot_radius, c.inflation_radius,
                           c.cost_scaling_factor, c.inflate_unknown)
@@ -158,6 +165,7 @@ LAYER_PLUGINS: dict[str, Callable[[Costmap2D, CostmapConfig], Layer]] = {
     "static_layer": _static_layer,
     "obstacle_layer": _obstacle_layer,
     "action_aware_layer": _action_aware_layer,
+    "contact_layer": _contact_layer,
     "inflation_layer": _inflation_layer,
 }
 
@@ -328,6 +336,27 @@ class LayeredCostmap:
         for layer in self.layers:
             layer.update_costs(m.data, bounds)
         return bounds
+
+    def add_contact(self, points_xy: np.ndarray) -> int:
+        """A bumper touched something at ``points_xy`` (N, 2) map-frame metres: the contact
+        layer marks those cells LETHAL over anything the action-aware layer cleared. Returns
+        the cells newly marked (0 without a contact layer: a ConfigError would hide the
+        event, so the caller checks ``contact_layer``). Within ``contact_distrust_depth_m``
+        of the contact the action-aware layer stops clearing hidden depth (what it cleared
+        there as depth is re-marked): the mapped band there is not all soft."""
+        layer = self._of_type(ContactLayer)
+        if layer is None:
+            return 0
+        new = layer.mark(points_xy)
+        aware = self.action_aware_layer
+        if aware is not None and self.config.contact_distrust_depth_m > 0:
+            aware.distrust_depth(points_xy, self.config.contact_distrust_depth_m)
+        self._update(None)
+        return new
+
+    @property
+    def contact_layer(self) -> ContactLayer | None:
+        return self._of_type(ContactLayer)
 
     def reset(self, layers: tuple[str, ...] | None = None) -> None:
         """Forget the sensor evidence of the named layers (default: all) and rewrite the whole

@@ -12,8 +12,11 @@ rate limit, see :func:`look_turns`) to look for the landmarks it was told about 
 up; it never moves into unknown or lethal cells.
 
 Collisions are checked against solid footprints (walls and solid objects) with the robot's
-radius; passing a soft object is allowed. Metrics are ground truth from the scenario, never fed
-back to the navigator.
+radius; passing a soft object is allowed. A collision stops the robot where its bumper
+touched, as a real bumper would: the contact goes to the navigator (its contact layer marks
+the touched cells LETHAL), the robot backs off a little and replans, and the run counts the
+collision (``success`` is then false even if the goal is reached later). Other metrics are
+ground truth from the scenario, never fed back to the navigator.
 """
 
 from __future__ import annotations
@@ -72,6 +75,7 @@ class RunResult:
     cleared_solid_cells: int = 0
     wall_time_s: float = 0.0
     gave_up: str | None = None
+    contacts: list[dict] = field(default_factory=list)
     trajectory: list[tuple[float, float, float]] = field(default_factory=list)
     first_plan: np.ndarray | None = None
     last_plan: np.ndarray | None = None
@@ -82,10 +86,17 @@ class RunResult:
     final_pose: tuple[float, float, float] | None = None
     stage_ms: dict[str, float] = field(default_factory=dict)
 
+    @property
+    def success(self) -> bool:
+        """Reached the goal without touching anything solid (a bump fails the episode)."""
+        return self.reached_goal and self.collisions == 0
+
     def report(self) -> dict:
         length = None if self.path_length_m is None else round(self.path_length_m, 3)
         return {"path_found": self.path_found, "reached_goal": self.reached_goal,
-                "collisions": int(self.collisions),
+                "success": self.success, "collisions": int(self.collisions),
+                "contacts": self.contacts, "gave_up": self.gave_up,
+                "driven_path": [[round(x, 3), round(y, 3)] for x, y, _ in self.trajectory],
                 "path_length_m": length,
                 "steps": int(self.steps),
                 "min_clearance_m": (None if self.min_clearance_m is None
@@ -135,6 +146,12 @@ def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
+BACK_OFF_M = 0.1
+"""How far the robot reverses after a bump before it replans."""
+BUMPER_HALF_ANGLE = math.radians(35)
+"""The bumper arc that reports a contact: the front +-35 degrees of the robot's rim."""
+
+
 class _Monitor:
     """Ground-truth collision and clearance bookkeeping along the driven path."""
 
@@ -157,6 +174,19 @@ class _Monitor:
         if self.untraversable:
             d = float(np.min(min_distance(self.untraversable, xy))) - self.radius
             self.min_clearance = d if self.min_clearance is None else min(self.min_clearance, d)
+
+    def first_contact(self, xy: np.ndarray) -> int | None:
+        """Index of the first sample of ``xy`` (N, 2) where the robot touches a solid."""
+        if not self.solid:
+            return None
+        touching = np.flatnonzero(min_distance(self.solid, np.atleast_2d(xy))
+                                  < self.radius - 1e-9)
+        return int(touching[0]) if touching.size else None
+
+    def touched(self, xy: np.ndarray) -> Footprint:
+        """The solid footprint nearest to ``xy`` (what the bumper hit)."""
+        d = [float(f.signed_distance(np.atleast_2d(xy))[0]) for f in self.solid]
+        return self.solid[int(np.argmin(d))]
 
 
 def _follow(pose: tuple[float, float, float], path: Path, sc: Scenario, costmap,
@@ -206,6 +236,41 @@ def _follow(pose: tuple[float, float, float], path: Path, sc: Scenario, costmap,
         if np.hypot(*d) > 1e-9:
             heading = math.atan2(d[1], d[0])
             yaw = _wrap(yaw + max(-left, min(left, _wrap(heading - yaw))))
+    return (float(end[0]), float(end[1]), yaw), np.array(samples)
+
+
+def _bump(nav: Navigator, res: RunResult, mon: _Monitor, sc: Scenario, parse: ParseResult,
+          passed: np.ndarray, hit: int, yaw: float,
+          costmap: Costmap2D) -> tuple[tuple[float, float, float], np.ndarray]:
+    """The robot's bumper touched a solid at sample ``hit`` of ``passed``: stop at the last
+    free sample, report the contact arc to the navigator, back off up to BACK_OFF_M (only
+    through free cells, never into another contact) and return the new pose and the samples
+    driven. The contact is recorded in ``res.contacts`` with what the bumper touched."""
+    stop = passed[hit - 1]
+    d = passed[hit] - stop
+    heading = math.atan2(d[1], d[0]) if np.hypot(*d) > 1e-12 else yaw
+    reach = sc.robot.radius + 0.5 * costmap.resolution
+    arc = heading + np.linspace(-BUMPER_HALF_ANGLE, BUMPER_HALF_ANGLE, 7)
+    ring = stop + reach * np.stack([np.cos(arc), np.sin(arc)], axis=1)
+    contradicted = nav.contact(ring)
+    fp = mon.touched(passed[hit])
+    name = "wall" if fp.index < 0 else sc.objects[fp.index].name
+    declared = fp.index >= 0 and any(
+        lm.traversable and CatalogueEntry(sc.objects[fp.index].name,
+                                          sc.objects[fp.index].aliases).matches(lm.name)
+        for lm in parse.landmarks)
+    res.contacts.append({"x": round(float(stop[0]), 3), "y": round(float(stop[1]), 3),
+                         "object": name, "declared_traversable": bool(declared),
+                         "cleared_before": bool(contradicted)})
+    samples = [*passed[:hit]]
+    back = np.array([math.cos(heading), math.sin(heading)])
+    for s in np.linspace(0.02, BACK_OFF_M, 5):
+        q = stop - s * back
+        if (mon.first_contact(q[None, :]) is not None
+                or costmap.cost_at(float(q[0]), float(q[1])) >= INSCRIBED_INFLATED_OBSTACLE):
+            break
+        samples.append(q)
+    end = samples[-1]
     return (float(end[0]), float(end[1]), yaw), np.array(samples)
 
 
@@ -307,6 +372,10 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                 res.last_plan = result.waypoints.copy()
                 looks = 0
                 new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
+                hit = mon.first_contact(passed) if len(passed) > 1 else None
+                if hit is not None and hit > 0:  # the bumper stops the robot
+                    new_pose, passed = _bump(nav, res, mon, sc, parse, passed, hit,
+                                             new_pose[2], layered.costmap)
                 mon.visit(passed)
                 driven += float(np.sum(np.hypot(*np.diff(passed, axis=0).T))) if len(passed) > 1 \
                     else 0.0
@@ -323,7 +392,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
         else:
             if math.dist(pose[:2], goal) <= sc.goal.tolerance:
                 res.reached_goal = True
-    res.collisions = mon.collisions
+    res.collisions = mon.collisions + len(res.contacts)
     res.min_clearance_m = mon.min_clearance
     res.path_length_m = driven if res.path_found else None
     res.cleared_solid_cells = int(np.count_nonzero(ever_cleared & solid))

@@ -236,10 +236,21 @@ class Goal(_Model):
 
 
 class Expected(_Model):
-    """What the tests assert for this scenario."""
+    """What the tests (and ``--check``) assert for this scenario: the baseline finds a path
+    or not, the action-aware run reaches the goal or not, with at most ``collisions`` bumps
+    (0 by default) and, when given, a driven path length within ``path_length_m`` [lo, hi]
+    metres."""
 
     baseline_path_found: bool = False
     action_aware_reaches_goal: bool = True
+    collisions: Annotated[int, Field(ge=0)] = 0
+    path_length_m: tuple[NonNeg, NonNeg] | None = None
+
+    @model_validator(mode="after")
+    def _window(self) -> Expected:
+        if self.path_length_m is not None and self.path_length_m[0] > self.path_length_m[1]:
+            raise ValueError("path_length_m must be [lo, hi] with lo <= hi")
+        return self
 
 
 class CostmapSpec(_Model):

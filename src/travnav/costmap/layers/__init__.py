@@ -2,6 +2,7 @@
 
 from travnav.costmap.layers.action_aware_layer import ActionAwareLayer
 from travnav.costmap.layers.base import Bounds, Layer, Observation
+from travnav.costmap.layers.contact_layer import ContactLayer
 from travnav.costmap.layers.inflation_layer import InflationLayer, inflate
 from travnav.costmap.layers.obstacle_layer import ObstacleLayer
 from travnav.costmap.layers.static_layer import StaticLayer
@@ -9,6 +10,7 @@ from travnav.costmap.layers.static_layer import StaticLayer
 __all__ = [
            "ActionAwareLayer",
            "Bounds",
+           "ContactLayer",
            "InflationLayer",
            "Layer",
            "Observation",

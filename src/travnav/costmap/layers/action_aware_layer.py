@@ -61,20 +61,25 @@ def _vote(flags: np.ndarray, stamp: np.ndarray, touched: np.ndarray, n: int, x: 
 
 
 @njit(cache=True)
-def _apply_evidence(cleared: np.ndarray, score: np.ndarray, static: np.ndarray,
-                    origin: np.ndarray, points: np.ndarray, clear: np.ndarray, mark: np.ndarray,
-                    map_ox: float, map_oy: float, res: float, min_range: float,
-                    max_range: float, depth: float, bb: np.ndarray, flags: np.ndarray,
-                    stamp: np.ndarray, update: int, gain: float, loss: float, lo: float,
-                    hi: float, on: float, keep: float) -> tuple[int, int]:
+def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarray,
+                    no_depth: np.ndarray, static: np.ndarray, origin: np.ndarray,
+                    points: np.ndarray, clear: np.ndarray, mark: np.ndarray, map_ox: float,
+                    map_oy: float, res: float, min_range: float, max_range: float,
+                    depth: float, bb: np.ndarray, flags: np.ndarray, stamp: np.ndarray,
+                    update: int, gain: float, loss: float, lo: float, hi: float, on: float,
+                    keep: float) -> tuple[int, int]:
     size_y, size_x = cleared.shape
     max_sq = max_range * max_range
     min_sq = min_range * min_range
     # cells behind the surface within the depth, plus the free cell that must follow
     cells = int(math.floor(depth / res + 1e-9)) + 1 if depth > 0.0 else 0
-    touched = np.empty((points.shape[0] * (cells + 1) + 1, 2), dtype=np.int64)
+    touched = np.empty((points.shape[0] + 1, 2), dtype=np.int64)
+    walks = np.empty((points.shape[0] * cells + 1, 2), dtype=np.int64)
+    fronts = np.empty((points.shape[0] + 1, 3), dtype=np.int64)  # x, y, end in walks
     walk = np.empty((cells + 1, 2), dtype=np.int64)
     n = 0
+    nw = 0
+    nf = 0
     for i in range(points.shape[0]):
         if not (clear[i] or mark[i]):
             continue
@@ -86,8 +91,8 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, static: np.ndarray,
             n = _vote(flags, stamp, touched, n, mx, my, update, 2)
             continue
         n = _vote(flags, stamp, touched, n, mx, my, update, 1)
-        if cells == 0 or not cleared[my, mx]:
-            continue  # only a surface cell already cleared lends its depth its evidence
+        if cells == 0 or no_depth[my, mx]:
+            continue
         px = points[i, 0]
         py = points[i, 1]
         # Walk along the surface normal, from the neighbouring beams' hits (points come in
@@ -96,12 +101,12 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, static: np.ndarray,
         # within three cells on both sides: no surface to trust, no walk.
         if i == 0 or i + 1 >= points.shape[0] or not (clear[i - 1] and clear[i + 1]):
             continue
-        tx = points[i + 1, 0] - points[i - 1, 0]
-        ty = points[i + 1, 1] - points[i - 1, 1]
         near = 3.0 * res
         if ((points[i + 1, 0] - px) ** 2 + (points[i + 1, 1] - py) ** 2 > near * near
                 or (points[i - 1, 0] - px) ** 2 + (points[i - 1, 1] - py) ** 2 > near * near):
             continue
+        tx = points[i + 1, 0] - points[i - 1, 0]
+        ty = points[i + 1, 1] - points[i - 1, 1]
         norm = math.sqrt(tx * tx + ty * ty)
         if norm == 0.0:
             continue
@@ -120,7 +125,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, static: np.ndarray,
             sy = 1 if dy > 0 else -1
         # Walk on through the cells behind the hit that the SLAM map marks occupied; they
         # are the object's hidden depth only if free space follows within the depth (a walk
-        # running on into a wall, or into unknown, clears nothing behind).
+        # running on into a wall, or into unknown, carries nothing).
         k = 0
         through = False
         for c in range(1, cells + 1):
@@ -136,9 +141,15 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, static: np.ndarray,
             walk[k, 0] = cx
             walk[k, 1] = cy
             k += 1
-        if through:
+        if through and k > 0:
             for j in range(k):
-                n = _vote(flags, stamp, touched, n, walk[j, 0], walk[j, 1], update, 1)
+                walks[nw, 0] = walk[j, 0]
+                walks[nw, 1] = walk[j, 1]
+                nw += 1
+            fronts[nf, 0] = mx
+            fronts[nf, 1] = my
+            fronts[nf, 2] = nw
+            nf += 1
     n_cleared = 0
     n_uncleared = 0
     for k in range(n):
@@ -149,6 +160,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, static: np.ndarray,
             score[y, x] = max(score[y, x] - loss, lo)
         else:
             score[y, x] = min(score[y, x] + gain, hi)
+            depth_only[y, x] = False  # seen directly: a surface cell
         was = cleared[y, x]
         now = score[y, x] >= on or (was and score[y, x] > keep)
         if now:
@@ -158,6 +170,28 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, static: np.ndarray,
             _touch(bb, x, y)
             if not now:
                 n_uncleared += 1
+    # The hidden depth follows a cleared surface cell's score (not its votes: a curtain seen
+    # for two frames opens whole, not two frames later), unless the depth cell itself got
+    # untraversable evidence in this update or is a surface cell of its own.
+    start = 0
+    for f in range(nf):
+        fx = fronts[f, 0]
+        fy = fronts[f, 1]
+        end = fronts[f, 2]
+        if cleared[fy, fx]:
+            for j in range(start, end):
+                x = walks[j, 0]
+                y = walks[j, 1]
+                if stamp[y, x] == update and flags[y, x] != 0:
+                    continue
+                if score[y, x] < score[fy, fx]:
+                    score[y, x] = score[fy, fx]
+                    if not cleared[y, x]:
+                        cleared[y, x] = True
+                        depth_only[y, x] = True
+                        _touch(bb, x, y)
+                        n_cleared += 1
+        start = end
     return n_cleared, n_uncleared
 
 
@@ -197,6 +231,9 @@ class ActionAwareLayer(Layer):
         self.static = static
         self.cleared = np.zeros(static.shape, dtype=np.bool_)
         self.score = np.zeros(static.shape, dtype=np.float64)
+        self.depth_only = np.zeros(static.shape, dtype=np.bool_)  # cleared as hidden depth
+        self.no_depth = np.zeros(static.shape, dtype=np.bool_)  # depth distrusted (a bump)
+        self._pending = Bounds.empty()
         self._flags = np.zeros(static.shape, dtype=np.uint8)
         self._stamp = np.zeros(static.shape, dtype=np.int64)
         self._update = 0
@@ -222,7 +259,11 @@ class ActionAwareLayer(Layer):
                    evidence_min=0.0, evidence_max=1.0, **kwargs)
 
     def update_bounds(self, observation: Observation | None, bounds: Bounds) -> Bounds:
-        if observation is None or not self.enabled:
+        if not self.enabled:
+            return bounds
+        bounds = bounds.union(self._pending)
+        self._pending = Bounds.empty()
+        if observation is None:
             return bounds
         bb = np.array([2**62, 2**62, -(2**62), -(2**62)], dtype=np.int64)
         clear = observation.hit & observation.traversable
@@ -232,7 +273,8 @@ class ActionAwareLayer(Layer):
         self._update += 1
         gain, loss, lo, hi, on, keep = self.evidence
         self.last_cleared, self.last_uncleared = _apply_evidence(
-            self.cleared, self.score, self.static, observation.origin, observation.points,
+            self.cleared, self.score, self.depth_only, self.no_depth, self.static,
+            observation.origin, observation.points,
             clear, mark, self.origin_x, self.origin_y, self.resolution, self.obstacle_min_range,
             self.obstacle_max_range, self.traversable_depth_m, bb, self._flags, self._stamp,
             self._update, gain, loss, lo, hi, on, keep)
@@ -243,17 +285,35 @@ class ActionAwareLayer(Layer):
             window = master[bounds.slices]
             window[self.cleared[bounds.slices]] = FREE_SPACE
 
-    def forget(self, mask: np.ndarray) -> Bounds:
-        """Drop the evidence of the cells in ``mask`` (a recovery's clear-around-robot);
-        returns the window to rewrite."""
-        changed = mask & (self.cleared | (self.score != 0))
-        ys, xs = np.nonzero(changed)
-        self.cleared[mask] = False
-        self.score[mask] = 0.0
-        if len(xs) == 0:
-            return Bounds.empty()
-        return Bounds(int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)
+    def distrust_depth(self, points_xy: np.ndarray, radius_m: float) -> None:
+        """A bump at ``points_xy`` (N, 2) says the mapped depth there is not all soft: within
+        ``radius_m`` of them, un-clear what was cleared as hidden depth only, and stop
+        clearing hidden depth (surface cells still clear). The next update rewrites them."""
+        pts = np.asarray(points_xy, dtype=np.float64).reshape(-1, 2)
+        size_y, size_x = self.cleared.shape
+        r = int(math.ceil(radius_m / self.resolution))
+        bounds = Bounds.empty()
+        yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
+        disc = (xx * xx + yy * yy) * self.resolution ** 2 <= radius_m ** 2
+        for x, y in pts:
+            mx = int(math.floor((x - self.origin_x) / self.resolution))
+            my = int(math.floor((y - self.origin_y) / self.resolution))
+            x0, x1 = max(mx - r, 0), min(mx + r + 1, size_x)
+            y0, y1 = max(my - r, 0), min(my + r + 1, size_y)
+            if x0 >= x1 or y0 >= y1:
+                continue
+            d = disc[y0 - (my - r):y1 - (my - r), x0 - (mx - r):x1 - (mx - r)]
+            win = (slice(y0, y1), slice(x0, x1))
+            self.no_depth[win] |= d
+            drop = d & self.depth_only[win] & self.cleared[win]
+            self.cleared[win][drop] = False
+            self.score[win][drop] = 0.0
+            self.depth_only[win][drop] = False
+            bounds = bounds.union(Bounds(x0, y0, x1, y1))
+        self._pending = self._pending.union(bounds)
 
     def reset(self) -> None:
         self.cleared[:] = False
         self.score[:] = 0.0
+        self.depth_only[:] = False
+        self.no_depth[:] = False
