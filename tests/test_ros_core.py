@@ -421,3 +421,37 @@ def test_compressed_images_and_pointcloud2_scans_are_taken(recording):
     finally:
         for core in (raw, comp, cloud):
             core.close()
+
+
+def test_costmap_updates_applied_to_the_first_map_give_the_current_one(recording):
+    """always_send_full_costmap false: one whole map, then map_msgs/OccupancyGridUpdate of
+    the changed box (nav2's publisher; StaticLayer subscribe_to_updates: true)."""
+    sc, bag, map_yaml = recording
+    core, _sink = _core(sc, map_yaml, always_send_full_costmap=False)
+    try:
+        first = core.costmap_outputs()
+        assert [n for n, _ in first] == ["costmap"]
+        g = first[0][1]
+        shown = np.asarray(g.data).reshape(g.info.height, g.info.width).copy()
+        kinds = []
+        for topic, msg in _messages(bag):
+            _feed(core, topic, msg)
+            if topic == "/detections":
+                _drain(core)
+                for name, out in core.costmap_outputs():
+                    kinds.append(name)
+                    assert name == "costmap_updates"
+                    shown[out.y:out.y + out.height, out.x:out.x + out.width] = np.asarray(
+                        out.data).reshape(out.height, out.width)
+        _drain(core)
+        for _name, out in core.costmap_outputs():
+            shown[out.y:out.y + out.height, out.x:out.x + out.width] = np.asarray(
+                out.data).reshape(out.height, out.width)
+        want = msgs.costmap_to_occupancy_grid(core.nav.costmap.costmap, 0)
+        np.testing.assert_array_equal(shown.reshape(-1), np.asarray(want.data))
+        assert kinds and core.costmap_outputs() == []
+        # the update serialises with the registered map_msgs definition
+        upd = typestore().serialize_cdr(out, "map_msgs/msg/OccupancyGridUpdate")
+        assert len(upd) > 0
+    finally:
+        core.close()

@@ -337,3 +337,29 @@ def test_without_tf_the_node_navigates_on_odometry_and_static_transforms(ros_dom
     assert result["reached_goal"] is True, result
     log = (tmp_path / "hospital_ward_node.log").read_text()
     assert "use_tf is false: using nav_msgs/Odometry on /odom" in log
+
+
+def test_locally_built_interfaces_have_the_upstream_type_hashes(ros_domain):
+    """tf2_msgs, vision_msgs and map_msgs built by --build-interfaces announce the RIHS01
+    hashes of their upstream definitions (rosbags' Jazzy store; map_msgs: rviz2's), as do
+    the wheels' types the node exchanges as raw CDR."""
+    from travnav.io.typestore import typestore
+    from travnav.ros.interfaces import register_types
+    from travnav.ros.node import OUTPUTS
+
+    register_types()
+    store = typestore()
+    upstream_map = "RIHS01_c4095b0be2e4363f8978a1570e0293ee093436f1e1c61d99b48502ac317025e8"
+    names = sorted({*OUTPUTS.values(), "tf2_msgs/msg/TFMessage",
+                    "vision_msgs/msg/Detection2DArray", "sensor_msgs/msg/LaserScan",
+                    "sensor_msgs/msg/PointCloud2", "sensor_msgs/msg/Image",
+                    "sensor_msgs/msg/CompressedImage", "sensor_msgs/msg/CameraInfo",
+                    "nav_msgs/msg/Odometry", "geometry_msgs/msg/PoseStamped",
+                    "geometry_msgs/msg/Twist", "rosgraph_msgs/msg/Clock"})
+    with Probe(ros_domain) as probe:
+        for i, typename in enumerate(names):
+            topic = f"/hash_check_{i}"
+            probe.publisher(topic, typename)
+            info = probe.node.get_publishers_info_by_topic(topic)
+            assert str(info[0].topic_type_hash) == store.hash_rihs01(typename), typename
+    assert store.hash_rihs01("map_msgs/msg/OccupancyGridUpdate") == upstream_map

@@ -43,7 +43,7 @@ def ros_command(
     params: Annotated[Path | None, typer.Option(
         "--params", help="ROS 2 params YAML (node name travnav or /**)")] = None,
     build_interfaces: Annotated[bool, typer.Option(
-        "--build-interfaces", help="build tf2_msgs and vision_msgs into this environment "
+        "--build-interfaces", help="build tf2_msgs, vision_msgs and map_msgs into this env "
                                    "(cached) and exit")] = False,
     force: Annotated[bool, typer.Option("--force", help="with --build-interfaces: rebuild")
                      ] = False,

@@ -51,6 +51,7 @@ from travnav.segmentation import SegmentationOptions
 #: Output names -> message type (the ROS wrapper makes one publisher per name).
 OUTPUTS: dict[str, str] = {
     "costmap": "nav_msgs/msg/OccupancyGrid",
+    "costmap_updates": "map_msgs/msg/OccupancyGridUpdate",
     "plan": "nav_msgs/msg/Path",
     "plan_status": "std_msgs/msg/String",
     "points": "sensor_msgs/msg/PointCloud2",
@@ -144,7 +145,9 @@ class NodeCore:
                  has_subscribers: Callable[[str], bool] | None = None,
                  clock_ns: Callable[[], int] | None = None) -> None:
         from travnav.instruction import get_parser
+        from travnav.ros.interfaces import register_types
 
+        register_types()
         self.params = params
         self.publish = publish
         self.log = log
@@ -174,6 +177,7 @@ class NodeCore:
         self.last_stamp_ns: int | None = None
         self.costmap_version = 0
         self._published_version = -1
+        self._sent_grid: tuple[Any, np.ndarray] | None = None
         self.last_plan: PlanPath | NoPath | None = None
         self.last_plan_status: dict[str, Any] | None = None
         self.latency_s: list[float] = []
@@ -589,6 +593,35 @@ class NodeCore:
             stamp = self.last_stamp_ns if self.last_stamp_ns is not None else 0
             return msgs.costmap_to_occupancy_grid(self.nav.costmap.costmap, stamp,
                                                   self.params.world_frame)
+
+    def costmap_outputs(self, updates: bool = True) -> list[tuple[str, Any]]:
+        """What the costmap timer publishes: the whole map, or (``always_send_full_costmap``
+        false, ``updates`` possible, same geometry as the last whole map) a
+        map_msgs/OccupancyGridUpdate of the changed bounding box, as nav2's costmap
+        publisher does; nothing when nothing changed."""
+        full_always = self.params.always_send_full_costmap or not updates
+        with self.costmap_lock:
+            if self.nav is None or self.costmap_version == self._published_version:
+                return []
+            self._published_version = self.costmap_version
+            stamp = self.last_stamp_ns if self.last_stamp_ns is not None else 0
+            cm = self.nav.costmap.costmap
+            grid = msgs.costmap_to_occupancy_grid(cm, stamp, self.params.world_frame)
+        data = np.asarray(grid.data).reshape(cm.data.shape)
+        prev = self._sent_grid
+        geometry = (cm.data.shape, cm.resolution, cm.origin_x, cm.origin_y)
+        if full_always or prev is None or prev[0] != geometry:
+            self._sent_grid = (geometry, data)
+            return [("costmap", grid)]
+        changed = np.argwhere(data != prev[1])
+        if not len(changed):
+            return []
+        (y0, x0), (y1, x1) = changed.min(axis=0), changed.max(axis=0) + 1
+        self._sent_grid = (geometry, data)
+        update = msg_class("map_msgs/msg/OccupancyGridUpdate")(
+            header=grid.header, x=int(x0), y=int(y0), width=int(x1 - x0), height=int(y1 - y0),
+            data=np.ascontiguousarray(data[y0:y1, x0:x1]).reshape(-1))
+        return [("costmap_updates", update)]
 
     def stats(self) -> dict[str, Any]:
         """Counters: messages, frames, bad input per topic and cause, async detection."""

@@ -1,4 +1,5 @@
-"""Build the ROS 2 interface packages the PyPI ros-* wheels lack: tf2_msgs and vision_msgs.
+"""Build the ROS 2 interface packages the PyPI ros-* wheels lack: tf2_msgs, vision_msgs and
+map_msgs (its OccupancyGridUpdate only).
 
 The ``ros-*`` wheels install a complete ament prefix into the Python environment
 (``sys.prefix``: ``share/`` with the cmake configs and the ament index, ``lib/`` with the
@@ -45,17 +46,41 @@ TF2_MSGS: dict[str, str] = {
     "tf2_msgs/msg/TFMessage": "geometry_msgs/TransformStamped[] transforms\n",
 }
 
+#: map_msgs's incremental map update (upstream ros-planning/navigation_msgs, ROS 2), what
+#: nav2's StaticLayer reads with ``subscribe_to_updates: true``.
+MAP_MSGS: dict[str, str] = {
+    "map_msgs/msg/OccupancyGridUpdate": (
+        "std_msgs/Header header\nint32 x\nint32 y\nuint32 width\nuint32 height\nint8[] data\n"),
+}
+
 #: package -> (definitions, dependencies)
 PACKAGES: dict[str, tuple[dict[str, str], tuple[str, ...]]] = {
     "tf2_msgs": (TF2_MSGS, ("geometry_msgs",)),
     "vision_msgs": (VISION_MSGS, ("std_msgs", "geometry_msgs")),
+    "map_msgs": (MAP_MSGS, ("std_msgs",)),
 }
+
+
+def register_types() -> None:
+    """Add the definitions rosbags' Jazzy store lacks (map_msgs) to the shared typestore, so
+    the node serialises them as it does every other message (idempotent)."""
+    from rosbags.typesys import get_types_from_msg
+
+    from travnav.io.typestore import typestore
+
+    store = typestore()
+    missing = {k: v for k, v in MAP_MSGS.items() if k not in store.types}
+    if missing:
+        types = {}
+        for name, text in missing.items():
+            types.update(get_types_from_msg(text, name))
+        store.register(types)
 
 _STAMP = "travnav_ros_interfaces.json"
 
 
 class InterfaceBuildError(TravnavError, RuntimeError):
-    """The local build of tf2_msgs / vision_msgs failed; the text names the step and the log."""
+    """The local build of the interface packages failed; the text names the step and the log."""
 
 
 @dataclass(frozen=True)
@@ -200,7 +225,7 @@ def importable() -> dict[str, bool]:
 def build_interfaces(prefix: Path | None = None, build_dir: Path | None = None, *,
                      force: bool = False,
                      progress: Callable[[str], None] | None = None) -> BuildResult:
-    """Build and install tf2_msgs and vision_msgs into ``prefix`` (default: this
+    """Build and install tf2_msgs, vision_msgs and map_msgs into ``prefix`` (default: this
     environment). A no-op while the cache stamp matches, unless ``force``."""
     import time
 

@@ -23,6 +23,8 @@ from typing import Any
 from travnav.errors import ConfigError, TravnavError
 from travnav.io.typestore import msg_class, typestore
 from travnav.ros.core import OUTPUTS, NodeCore
+
+__all__ = ["OUTPUTS", "TravnavRosNode", "have_interface", "qos_profiles", "ros_class", "run"]
 from travnav.ros.params import NodeParams, flat_defaults, from_flat
 
 NODE_NAME = "travnav"
@@ -92,16 +94,24 @@ class TravnavRosNode:
         self.qos = qos_profiles()
         p = self.params
         self._pubs: dict[str, Any] = {}
-        topics = {"costmap": p.costmap_topic, "plan": p.plan_topic,
+        topics = {"costmap": p.costmap_topic, "costmap_updates": p.costmap_updates_topic,
+                  "plan": p.plan_topic,
                   "plan_status": p.plan_status_topic, "points": p.points_topic,
                   "markers": p.markers_topic, "annotated_image": p.annotated_image_topic,
                   "landmarks": p.landmarks_topic, "stats": p.stats_topic}
-        qos_of = {"costmap": "latched", "landmarks": "latched", "plan": "reliable",
+        qos_of = {"costmap": "latched", "costmap_updates": "reliable", "landmarks": "latched",
+                  "plan": "reliable",
                   "plan_status": "reliable", "points": "reliable", "markers": "reliable",
                   "annotated_image": "reliable", "stats": "reliable"}
         for name, typename in OUTPUTS.items():
+            if not have_interface(typename):  # map_msgs not built: whole maps only
+                continue
             self._pubs[name] = node.create_publisher(ros_class(typename), topics[name],
                                                      self.qos[qos_of[name]])
+        self._updates = "costmap_updates" in self._pubs
+        if not p.always_send_full_costmap and not self._updates:
+            self.log.warning("map_msgs is not importable: publishing whole costmaps (run "
+                             "`travnav ros --build-interfaces`)")
         self._store = typestore()
         detector = _build_detector(p)
         self.core = NodeCore(p, self._publish, self._log, detector=detector,
@@ -172,7 +182,9 @@ class TravnavRosNode:
                                                         self.qos[qos], raw=True))
 
     def _publish(self, name: str, msg: Any) -> None:
-        pub = self._pubs[name]
+        pub = self._pubs.get(name)
+        if pub is None:
+            return
         try:
             pub.publish(bytes(self._store.serialize_cdr(msg, msg.__msgtype__)))
         except Exception as exc:  # a context shut down under us at exit, or a bad message
@@ -194,9 +206,8 @@ class TravnavRosNode:
             self.log.info(text)
 
     def _publish_costmap(self) -> None:
-        msg = self.core.costmap_message()
-        if msg is not None:
-            self._publish("costmap", msg)
+        for name, msg in self.core.costmap_outputs(updates=self._updates):
+            self._publish(name, msg)
 
     def _publish_stats(self) -> None:
         self._publish("stats", msg_class("std_msgs/msg/String")(

@@ -58,6 +58,8 @@ class NodeParams(BaseModel):
     detections_topic: str = "/detections"
     # outputs
     costmap_topic: str = "/travnav/costmap"
+    costmap_updates_topic: str = "/travnav/costmap_updates"
+    always_send_full_costmap: bool = True
     plan_topic: str = "/travnav/plan"
     plan_status_topic: str = "/travnav/plan_status"
     points_topic: str = "/travnav/points"
