@@ -363,3 +363,31 @@ def test_locally_built_interfaces_have_the_upstream_type_hashes(ros_domain):
             info = probe.node.get_publishers_info_by_topic(topic)
             assert str(info[0].topic_type_hash) == store.hash_rihs01(typename), typename
     assert store.hash_rihs01("map_msgs/msg/OccupancyGridUpdate") == upstream_map
+
+
+def test_sim_ros_drives_the_robot_from_cmd_vel(ros_domain, procs, tmp_path):
+    """--drive cmd_vel --realtime: the robot integrates geometry_msgs/Twist (0.4 m/s straight
+    ahead from this test) instead of following the plan."""
+    from travnav.io.typestore import msg_class
+
+    sc = load_scenario(scenario_path("hospital_ward"))
+    _start(procs, ["ros", "--params", str(_node_params(sc, tmp_path))], tmp_path / "node.log")
+    sim = _start(procs, ["sim-ros", "hospital_ward", "--drive", "cmd_vel", "--max-steps", "6",
+                         "--send-task", "--realtime",
+                         "--out", str(tmp_path / "result.json")], tmp_path / "sim.log")
+    V3 = msg_class("geometry_msgs/msg/Vector3")
+    twist = msg_class("geometry_msgs/msg/Twist")(linear=V3(x=0.4, y=0.0, z=0.0),
+                                                  angular=V3(x=0.0, y=0.0, z=0.0))
+    with Probe(ros_domain) as probe:
+        probe.publisher("/cmd_vel", "geometry_msgs/msg/Twist")
+        probe.wait_subscribers([("/cmd_vel", "geometry_msgs/msg/Twist")], 60.0)
+        deadline = time.monotonic() + 120.0
+        while sim.proc.poll() is None and time.monotonic() < deadline:
+            probe.publish("/cmd_vel", twist)
+            time.sleep(0.05)
+    assert sim.wait(10.0) == 0, sim.output()
+    result = json.loads((tmp_path / "result.json").read_text())
+    x0 = sc.robot.start.x
+    # 6 steps of dt 0.5 s at 0.4 m/s, less the steps before the first Twist arrived
+    assert 0.2 < result["final_pose"][0] - x0 <= 6 * 0.5 * 0.4 + 1e-6, result
+    assert abs(result["final_pose"][1] - sc.robot.start.y) < 1e-6
