@@ -37,10 +37,11 @@ def _rows(path: Path) -> list[dict]:
 # figure is reported, its safety asserted.
 # instructions_heldout_fresh.jsonl was written after those fixes and run once
 # (benchmarks/results/instructions_fresh_first_run.txt); its false traversables were fixed as
-# classes, its safe misses remain.
+# classes, its safe misses remain; the same for instructions_heldout_fresh2.jsonl
+# (benchmarks/results/instructions_fresh2_first_run.txt).
 UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_review.jsonl", "instructions_heldout_new.jsonl",
-           "instructions_heldout_fresh.jsonl"}
+           "instructions_heldout_fresh.jsonl", "instructions_heldout_fresh2.jsonl"}
 
 
 def _labelled_files(untuned: bool = False) -> list[Path]:

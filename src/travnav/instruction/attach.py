@@ -433,6 +433,9 @@ class Attachment:
         if n in ("all", "each", "both", "any") and self.norm(i + 1) == "of" and \
                 self.norm(i + 2) in lx.PRONOUNS_REF:
             return self.pronoun(i + 2, plural=True)  # "go around all of that"
+        if n == "all" and self.norm(i + 1) in lx.QUANTIFIERS and (
+                i + 2 >= len(self.toks) or not is_content(self.toks[i + 2])):
+            return self.pronoun(i + 1, plural=True)  # "avoid all three"
         if n in lx.CLAUSE_NEGATORS:
             c.forced_neg = True
         if neg.is_negation_signal(self.norm, i, self.is_punct):
@@ -504,7 +507,8 @@ class Attachment:
             if np is not None:
                 nxt = self.norm(np.last + 1)
                 if bare and (nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or (
-                        np.last == i and lx.lemma(nxt) in lx.KNOWN_LEMMAS)):
+                        np.last == i and lx.lemma(nxt) in lx.KNOWN_LEMMAS and
+                        nxt not in ("'s", "'re"))):
                     c.has_verb = True  # an unknown verb before its object: "ignore the X"
                     self.note_negated_verb(i)
                     return i + 1
@@ -617,8 +621,9 @@ class Attachment:
 
     def new_subject_ahead(self, j: int) -> bool:
         """Whether the phrase from ``j`` to the next comma has its own subject and modal
-        ("the balloons floating by the window you can nudge through"): a fronted topic, not
-        a coordinated object."""
+        ("the balloons floating by the window you can nudge through") or its own predicate
+        ("..., and the cable protector on the floor is fine to drive over"): a new clause,
+        not a coordinated object."""
         k = j
         while k + 1 < len(self.toks) and self.norm(k) not in _HARD and \
                 self.norm(k) not in _SOFT_PUNCT:
@@ -626,6 +631,14 @@ class Attachment:
                     self.norm(k + 1) in lx.AUXILIARIES and self.norm(k - 1) not in \
                     lx.PREPOSITIONS:
                 return True
+            if k > j and self.c.cue_has_object and self.c.mode is not None and \
+                    self.norm(k) in lx.AUXILIARIES and self.norm(k) not in lx.NEGATORS \
+                    and self.norm(k) not in ("do", "does", "did") and self.norm(k - 1) not in \
+                    lx.RELATIVE_PRONOUNS and self.norm(k - 1) not in lx.PRONOUNS_OTHER and \
+                    is_content(self.toks[k - 1]) and self.norm(k + 1) not in _HARD and \
+                    self.norm(k + 1) not in _SOFT_PUNCT and self.norm(k + 1) not in \
+                    lx.CONJUNCTIONS:
+                return True  # "the Y (on the floor) is ...", not "the watering can."
             k += 1
         return False
 
@@ -835,8 +848,9 @@ class Attachment:
         c = self.c
         p = self.norm(i)
         mode = Mode.LOC
-        if self.last_np_end == i - 1 and p in lx.POSTMODIFIER_PREPS and c.mentions and \
-                p not in lx.TRAVERSE_PREPS:
+        if self.last_np_end == i - 1 and c.mentions and p not in lx.TRAVERSE_PREPS and (
+                p in lx.POSTMODIFIER_PREPS or (p in ("to", "into") and c.motion is None
+                                               and c.mode != Mode.CARGO)):
             # "the blanket on the floor", "the IV stand next to the window": a location of
             # the noun before, not a new path or goal
             c.postmod_of = c.postmod_of or c.mentions[-1]
@@ -1001,7 +1015,8 @@ class Attachment:
         if c.mode not in LANDMARK_MODES or c.cue_has_object or at < 0:
             return False
         lead = self.norm(at - 1) == "to" and at - 1 == c.start
-        if not (lead or (at == c.start and self.norm(at).endswith("ing"))):
+        verbless = at == c.start and self.norm(at) in lx.TRAVERSE_PREPS  # "through X's a no-go"
+        if not (lead or verbless or (at == c.start and self.norm(at).endswith("ing"))):
             return False
         neg, j = False, k
         while self.norm(j) in lx.AUXILIARIES or self.norm(j) in lx.NEGATORS or self.norm(j) in (

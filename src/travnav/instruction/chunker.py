@@ -164,6 +164,8 @@ def _starts_clause(norm: str) -> bool:
     "speed bumps" and "steps" stay nouns)."""
     if norm.endswith("s") and not norm.endswith("ss") and norm not in lx.IRREGULAR_LEMMAS:
         return False
+    if norm in lx.ING_ED_NOUNS:
+        return False  # "the painted crossing"
     return lx.lemma(norm) in lx.CLAUSE_VERBS
 
 

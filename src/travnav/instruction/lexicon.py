@@ -209,7 +209,7 @@ PERMISSION_ADJECTIVES = words("fine okay safe alright allowed free good permitte
 # Predicate adjectives under which "X is ADJ to go through" lets the robot through.
 EASE_ADJECTIVES = PERMISSION_ADJECTIVES | words(
     "easy soft light thin flimsy harmless loose low possible passable traversable")
-OBSTACLE_NOUNS = words("obstacle obstacles hazard hazards problem")
+OBSTACLE_NOUNS = words("obstacle obstacles hazard hazards problem no-go")
 
 # Words that start a correction of what was just said.
 CORRECTION_STARTS = words("actually sorry correction wait oops")
@@ -238,7 +238,7 @@ COMMON_VERBS = words(
     "give hand tell ask need want can could may might must should will would is are was "
     "were beware circumvent bypass skirt approach visit avoid ignore refrain quit prevent "
     "forbid resist cease think prohibit ban worry hesitate bother panic fear forget "
-    "scratch cancel disregard strike"
+    "scratch cancel disregard strike listen hear"
 )
 
 # Verbs that, after a noun, start a new clause rather than continue a compound noun.
@@ -296,7 +296,8 @@ COPULA = words("is are was were 's 're be been am")
 NEG_COPULA = words("isn't aren't wasn't weren't")
 # Adverbs that may stand between a motion verb and its preposition: "go straight through".
 PREP_SKIP_ADVERBS = words(
-    "straight right directly carefully slowly gently just please back quickly safely through"
+    "straight right directly carefully slowly gently just please back quickly safely through "
+    "anywhere somewhere"
 )
 # Adverbs skipped when looking back from a cue for an avoiding verb: "avoid even going".
 CUE_PREFIX_ADVERBS = words("even ever just accidentally actually always")
@@ -317,7 +318,8 @@ COMMA_FILLERS: tuple[tuple[str, ...], ...] = (("like",), ("you", "know"), ("i", 
                                               ("kind", "of"), ("sort", "of"))
 # Interjections: never part of a noun phrase ("Oh, and the plant ...").
 INTERJECTIONS = words(
-    "oh ah aha ahh ooh wow gosh hey hmm oops whoa yikes ugh huh eh well alright honestly "
+    "oh ah aha ahh ooh wow gosh hey hmm oops whoa yikes ugh huh eh well alright honestly oi "
+    "yo psst ahem hiya "
     "basically literally anyway anyhow"
 )
 # Idioms around cues: skipped whole, so none of their words becomes a landmark or a cue
