@@ -133,9 +133,14 @@ def sim_ros_command(
     _need_rclpy()
     from travnav.ros.sim_bridge import run_sim_ros
 
-    result = run_sim_ros(sc, ros_args, drive=drive, send_task=send_task,  # type: ignore[arg-type]
-                         lockstep=not realtime, step_timeout_s=step_timeout,
-                         max_steps=max_steps, wait_node_s=wait_node)
+    try:
+        result = run_sim_ros(sc, ros_args, drive=drive,  # type: ignore[arg-type]
+                             send_task=send_task, lockstep=not realtime,
+                             step_timeout_s=step_timeout, max_steps=max_steps,
+                             wait_node_s=wait_node)
+    except TravnavError as exc:
+        typer.echo(f"travnav sim-ros: error: {exc}", err=True)
+        raise typer.Exit(1) from None
     text = json.dumps(result.report(), indent=2)
     if out is not None:
         out.parent.mkdir(parents=True, exist_ok=True)

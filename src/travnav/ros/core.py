@@ -280,10 +280,16 @@ class NodeCore:
             self._enqueue(_FrameJob(scan, image, msgs.stamp_to_ns(scan.header.stamp),
                                     msgs.stamp_to_ns(image.header.stamp), now))
 
-    def _enqueue(self, job: Any) -> None:
-        frames = sum(1 for j in list(self._jobs.queue) if isinstance(j, _FrameJob))
-        if isinstance(job, _FrameJob) and frames >= self.params.frame_queue_size:
-            self.bad_input(self.params.scan_topic, "frame_queue_full")
+    def _enqueue(self, job: Any, topic: str | None = None) -> None:
+        """Queue a job for the worker; a frame beyond ``frame_queue_size`` waiting frames, or
+        anything beyond ten times that many jobs (a flood of maps), is dropped and counted."""
+        jobs = list(self._jobs.queue)
+        if isinstance(job, _FrameJob):
+            if sum(1 for j in jobs if isinstance(j, _FrameJob)) >= self.params.frame_queue_size:
+                self.bad_input(self.params.scan_topic, "frame_queue_full")
+                return
+        elif len(jobs) >= 10 * self.params.frame_queue_size:
+            self.bad_input(topic or "worker", "queue_full")
             return
         self._jobs.put(job)
 
@@ -333,14 +339,14 @@ class NodeCore:
         except TravnavError as exc:
             self.bad_input(topic, exc)
             return
-        self._jobs.put(grid)
+        self._enqueue(grid, topic)
 
     def on_instruction(self, msg: Any) -> None:
         text = getattr(msg, "data", None)
         if not isinstance(text, str):
             self.bad_input(self.params.instruction_topic, "not_a_string")
             return
-        self._jobs.put(_TextJob(text))
+        self._enqueue(_TextJob(text), self.params.instruction_topic)
 
     def on_goal(self, msg: Any) -> None:
         topic = self.params.goal_topic
@@ -359,7 +365,7 @@ class NodeCore:
         with self.costmap_lock:
             self.goal = (x, y)
         self.log("info", f"goal set to ({x:.2f}, {y:.2f})")
-        self._jobs.put("replan")
+        self._enqueue("replan", topic)
 
     def on_detections(self, msg: Any) -> None:
         topic = self.params.detections_topic

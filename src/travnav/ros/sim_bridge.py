@@ -396,6 +396,13 @@ def run_sim_ros(sc: Scenario, ros_args: list[str] | tuple[str, ...] = (), *,
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     from rclpy.node import Node
 
+    from travnav.errors import TravnavError
+    from travnav.ros.node import have_interface
+
+    for typename in ("tf2_msgs/msg/TFMessage", "vision_msgs/msg/Detection2DArray"):
+        if not have_interface(typename):
+            raise TravnavError(f"sim-ros publishes {typename}, which is not importable: run "
+                               f"`travnav ros --build-interfaces` first")
     args = ["travnav_sim", "--ros-args", *ros_args] if ros_args else ["travnav_sim"]
     context = rclpy.Context()
     rclpy.init(args=args, context=context)
