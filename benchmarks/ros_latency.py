@@ -15,7 +15,8 @@ private domain (as the tests); the publisher is this process.
   /travnav/costmap that includes it (costmap_rate_hz 50, so <= 20 ms of timer wait);
 - sustained rate: frames published at a fixed rate for ``--seconds``; processed = frames the
   node answered; it keeps up while processed/published >= 0.95;
-- reference: the in-process Navigator (assemble + process + plan) on the same frames.
+- references: the node's logic without DDS (NodeCore fed the same messages as objects) and
+  the in-process Navigator (assemble + process + plan) on the same frames.
 """
 
 from __future__ import annotations
@@ -102,6 +103,36 @@ def _in_process(sc, static, frames) -> float:
     return len(frames) / (time.perf_counter() - t0)
 
 
+def _core_only(sc, static, frames) -> float:
+    """Frames per second of the node's logic without DDS: NodeCore fed the same messages as
+    objects (the worker thread, pairing, waits; plan and status built, not sent)."""
+    from travnav.ros.core import NodeCore
+    from travnav.ros.params import from_flat
+    from travnav.ros.sim_bridge import scenario_params
+    from travnav.sim.static_map import static_map_for
+
+    core = NodeCore(from_flat({**scenario_params(sc), "goal": [sc.goal.x, sc.goal.y],
+                               "frame_queue_size": 10_000}),
+                    lambda name, msg: None, lambda level, text: None,
+                    has_subscribers=lambda name: False)  # as in the node run: nobody listens
+    core.set_static_map(static_map_for(sc))
+    core.on_instruction(typestore().types["std_msgs/msg/String"](data=sc.instruction))
+    core.on_tf(static, static=True)
+    core.start()
+    t0 = time.perf_counter()
+    for m, dets in frames:
+        core.on_tf(m.tf, static=False)
+        core.on_camera_info(m.camera_info)
+        core.on_detections(dets)
+        core.on_scan(m.scan)
+        core.on_image(m.image)
+    while not core.idle():
+        time.sleep(0.001)
+    fps = core.counts["frames"] / (time.perf_counter() - t0)
+    core.close()
+    return fps
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--frames", type=int, default=300)
@@ -127,6 +158,7 @@ def main() -> None:
     serial = [(raw(m.tf), raw(m.camera_info), raw(d), raw(m.scan), raw(m.image), m.stamp_ns)
               for m, d in frames]
     ref_fps = _in_process(sc, static, frames)
+    core_fps = _core_only(sc, static, frames)
 
     domain = random_domain()
     os.environ.update(safe_env(domain, {}))
@@ -139,7 +171,8 @@ def main() -> None:
     node = NodeProcess(travnav_command("ros", "--params", str(params)), dict(os.environ),
                        tmp / "node.log")
     results: dict = {"scenario": sc.name, "frames": len(frames),
-                     "in_process_fps": round(ref_fps, 1)}
+                     "in_process_fps": round(ref_fps, 1),
+                     "node_core_without_dds_fps": round(core_fps, 1)}
     try:
         with Probe(domain) as probe:
             answered: dict[int, float] = {}
@@ -244,6 +277,7 @@ def main() -> None:
           f"p95 {lat['scan_to_costmap'].get('p95')} ms (timer 50 Hz)")
     print(f"sustained: travnav ros keeps up to {results['max_rate_kept_up_hz']} Hz "
           f"(highest processed {max(r['processed_hz'] for r in results['rates'])} Hz) | "
+          f"its logic without DDS {results['node_core_without_dds_fps']} frames/s | "
           f"in-process Navigator {results['in_process_fps']} frames/s")
 
 
