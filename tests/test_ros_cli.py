@@ -46,3 +46,13 @@ def test_build_interfaces_is_a_no_op_when_the_cached_build_is_current():
         pytest.skip("interfaces not built here (travnav ros --build-interfaces)")
     res = CliRunner().invoke(app, ["ros", "--build-interfaces"])
     assert res.exit_code == 0 and "already built" in res.output
+
+
+def test_shm_profile_is_written_and_names_only_the_shared_memory_transport():
+    from pathlib import Path
+
+    res = CliRunner().invoke(app, ["ros", "--shm-profile"])
+    assert res.exit_code == 0
+    text = Path(res.output.strip()).read_text()
+    assert "<type>SHM</type>" in text and "UDPv4" not in text
+    assert "<useBuiltinTransports>false</useBuiltinTransports>" in text

@@ -49,6 +49,10 @@ def ros_command(
                      ] = False,
     duration: Annotated[float | None, typer.Option(
         "--duration", help="stop after this many seconds (default: until Ctrl-C)")] = None,
+    shm_profile: Annotated[bool, typer.Option(
+        "--shm-profile", help="write a Fast DDS profile (shared memory only, 32 MiB segment "
+                              "for camera images) and print its path for "
+                              "FASTDDS_DEFAULT_PROFILES_FILE")] = False,
 ) -> None:
     """Run travnav as a ROS 2 node: sensors in, action-aware costmap and plan out.
 
@@ -57,6 +61,11 @@ def ros_command(
     """
     from travnav.errors import TravnavError
 
+    if shm_profile:
+        from travnav.ros.testing import shm_profile as write_profile
+
+        typer.echo(str(write_profile()))
+        return
     if build_interfaces:
         from travnav.ros.interfaces import build_interfaces as build
 
