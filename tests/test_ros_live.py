@@ -316,11 +316,15 @@ def test_bad_messages_on_every_topic_are_counted_and_the_node_keeps_working(
     bad_counts = counters["bad"]
     for topic in topics.values():
         assert topic in bad_counts, (topic, bad_counts)
-    assert bad_counts["/scan"]["undecodable"] == 2
-    assert bad_counts["/scan"]["nan_ranges"] == 2
-    assert bad_counts["/camera/color/image_raw"]["encoding:bayer_rggb8"] == 2
+    # sensor topics are best effort (a sample may in principle be lost); the others reliable
+    assert bad_counts["/scan"]["undecodable"] >= 1
+    assert bad_counts["/scan"]["nan_ranges"] >= 1
+    assert bad_counts["/camera/color/image_raw"]["encoding:bayer_rggb8"] >= 1
     assert bad_counts["/goal_pose"]["goal_frame:odom"] == 2
+    assert bad_counts["/goal_pose"]["goal_not_finite"] == 2
     assert bad_counts["/tf"]["tf_invalid"] == 2
+    assert bad_counts["/travnav/instruction"]["undecodable"] == 2
+    assert any("info.width" in c for c in bad_counts["/map"])
     log = node.output()
     for topic, causes in bad_counts.items():
         for cause in causes:
