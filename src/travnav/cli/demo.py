@@ -77,8 +77,9 @@ def _run_one(path: Path, out: Path | None, instruction: str | None, noise_text: 
         raise
     if recorder is not None:
         recorder.close()
-    for m in MODES:
-        progress.update(tasks[m], completed=budget)
+    for m in MODES:  # the bar ends at the step the run ended, not at the budget
+        steps = outcome.runs[m].steps
+        progress.update(tasks[m], total=steps, completed=steps)
     report = outcome.report()
     report["instruction_source"] = record_info
     report["detector"] = detector
