@@ -395,3 +395,16 @@ def test_sim_ros_drives_the_robot_from_cmd_vel(ros_domain, procs, tmp_path):
     # 6 steps of dt 0.5 s at 0.4 m/s, less the steps before the first Twist arrived
     assert 0.2 < result["final_pose"][0] - x0 <= 6 * 0.5 * 0.4 + 1e-6, result
     assert abs(result["final_pose"][1] - sc.robot.start.y) < 1e-6
+
+
+@pytest.mark.parametrize("sig", ["SIGTERM", "SIGINT"])
+def test_the_node_stops_cleanly_on_a_signal(ros_domain, procs, tmp_path, sig):
+    import signal
+
+    node = _start(procs, ["ros"], tmp_path / "node.log")
+    with Probe(ros_domain) as probe:
+        probe.publisher("/scan", "sensor_msgs/msg/LaserScan")
+        probe.wait_subscribers([("/scan", "sensor_msgs/msg/LaserScan")], 60.0)
+    node.proc.send_signal(getattr(signal, sig))
+    assert node.wait(15.0) == 0, node.output()
+    assert "Traceback" not in node.output()

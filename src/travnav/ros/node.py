@@ -17,6 +17,7 @@ import importlib
 import json
 import signal
 import threading
+import time
 from collections.abc import Sequence
 from typing import Any
 
@@ -246,10 +247,12 @@ def run(ros_args: Sequence[str] = (), *, duration_s: float | None = None) -> int
 
     args = ["travnav", "--ros-args", *ros_args] if ros_args else ["travnav"]
     rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
-    stop = threading.Event()
+    # The handler only sets a flag the main thread polls: taking a lock inside a signal
+    # handler (Event.set) can deadlock with the interrupted main thread.
+    stopped: list[bool] = []
 
     def on_signal(signum: int, _frame: Any) -> None:
-        stop.set()
+        stopped.append(True)
 
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     ros_node: TravnavRosNode | None = None
@@ -264,7 +267,10 @@ def run(ros_args: Sequence[str] = (), *, duration_s: float | None = None) -> int
         spin = threading.Thread(target=_spin, args=(executor, ExternalShutdownException),
                                 daemon=True)
         spin.start()
-        stop.wait(duration_s)
+        deadline = None if duration_s is None else time.monotonic() + duration_s
+        while not stopped and spin.is_alive() and (deadline is None
+                                                   or time.monotonic() < deadline):
+            time.sleep(0.05)
         executor.shutdown(timeout_sec=2.0)
         spin.join(2.0)
         return 0
