@@ -215,7 +215,14 @@ class SimRosBridge:
             self.twist = (float(msg.linear.x), float(msg.angular.z))
 
     def _send(self, name: str, msg: Any) -> None:
-        self.pubs[name].publish(bytes(self.store.serialize_cdr(msg, msg.__msgtype__)))
+        if not self.node.context.ok():
+            return  # shutting down: the loop ends at the next step
+        try:
+            self.pubs[name].publish(bytes(self.store.serialize_cdr(msg, msg.__msgtype__)))
+        except Exception as exc:  # the context went down between the check and the publish
+            if self.node.context.ok():
+                raise
+            self.log(f"not published ({name}): shutting down ({type(exc).__name__})")
 
     # -- the run -------------------------------------------------------------------------------
     def _wait_for_node(self) -> bool:
@@ -223,7 +230,7 @@ class SimRosBridge:
         topics, so nothing the node needs is published into the void."""
         deadline = time.monotonic() + self.wait_node_s
         names = ["scan", "image", "map"] + (["instruction", "goal"] if self.send_task else [])
-        while time.monotonic() < deadline:
+        while time.monotonic() < deadline and self.node.context.ok():
             if all(self.pubs[n].get_subscription_count() > 0 for n in names):
                 return True
             time.sleep(0.05)
@@ -279,6 +286,9 @@ class SimRosBridge:
         for step in range(self.max_steps):
             if math.dist(pose[:2], goal) <= sc.goal.tolerance:
                 res.reached_goal = True
+                break
+            if not self.node.context.ok():  # Ctrl-C / SIGTERM: rclpy shut the context down
+                res.gave_up = "interrupted"
                 break
             res.steps = step + 1
             stamp = (step + 1) * dt_ns
