@@ -121,8 +121,10 @@ def test_core_fed_a_recording_builds_the_replays_costmap(recording):
         assert core.counts["frames"] == expected.summary["frames"]["used"] == STEPS
         assert dict(core.bad) == {}
         np.testing.assert_array_equal(core.nav.costmap.costmap.data, expected.costmap.data)
-        grid = core.costmap_message()
-        assert grid is not None and core.costmap_message() is None  # only when changed
+        outputs = core.costmap_outputs()
+        assert [n for n, _ in outputs] == ["costmap"]  # a whole map by default ...
+        assert core.costmap_outputs() == []  # ... and only when it changed
+        grid = outputs[0][1]
         np.testing.assert_array_equal(
             grid.data, msgs.costmap_to_occupancy_grid(expected.costmap, 0).data)
         assert core.last_plan is not None and expected.plan is not None

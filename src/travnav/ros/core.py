@@ -37,7 +37,7 @@ from travnav.errors import MessageError, TransformError, TravnavError
 from travnav.frames import Frame
 from travnav.instruction.types import InstructionParser
 from travnav.io import msgs
-from travnav.io.assemble import FrameAssembler
+from travnav.io.assemble import FrameAssembler, scan_points
 from travnav.io.sync import ApproximateSync
 from travnav.io.tf import TransformBuffer
 from travnav.io.typestore import msg_class
@@ -142,8 +142,7 @@ class NodeCore:
 
     def __init__(self, params: NodeParams, publish: Publish, log: Log, *,
                  detector: Detector | None = None, parser: InstructionParser | None = None,
-                 has_subscribers: Callable[[str], bool] | None = None,
-                 clock_ns: Callable[[], int] | None = None) -> None:
+                 has_subscribers: Callable[[str], bool] | None = None) -> None:
         from travnav.instruction import get_parser
         from travnav.ros.interfaces import register_types
 
@@ -152,7 +151,6 @@ class NodeCore:
         self.publish = publish
         self.log = log
         self.has_subscribers = has_subscribers or (lambda name: True)
-        self.clock_ns = clock_ns or time.time_ns
         self.parser = parser if parser is not None else get_parser(params.parser)
         self.detector = detector
         self.costmap_lock = threading.RLock()
@@ -247,7 +245,7 @@ class NodeCore:
         if ns is None:
             return
         try:  # convert now: a malformed scan is refused here, not in the worker
-            pts, _hit = _scan_check(msg)
+            pts, _hit = scan_points(msg)
         except TravnavError as exc:
             self.bad_input(topic, exc)
             return
@@ -588,18 +586,6 @@ class NodeCore:
             self.publish("annotated_image", annotated_image(frame, fr))
 
     # -- timers -------------------------------------------------------------------------------
-    def costmap_message(self, force: bool = False) -> Any | None:
-        """The costmap as an OccupancyGrid when it changed since the last call (or ``force``),
-        stamped with the newest frame it includes."""
-        with self.costmap_lock:
-            if self.nav is None or (not force and self.costmap_version == self._published_version):
-                return None
-            self._published_version = self.costmap_version
-            # the stamp of the newest frame it includes; 0 ("no sensor data yet") before any
-            stamp = self.last_stamp_ns if self.last_stamp_ns is not None else 0
-            return msgs.costmap_to_occupancy_grid(self.nav.costmap.costmap, stamp,
-                                                  self.params.world_frame)
-
     def costmap_outputs(self, updates: bool = True) -> list[tuple[str, Any]]:
         """What the costmap timer publishes: the whole map, or (``always_send_full_costmap``
         false, ``updates`` possible, same geometry as the last whole map) a
@@ -649,12 +635,6 @@ class NodeCore:
             out["async"] = {"applied": a.applied, "discarded": a.discarded,
                             "buffered": a.buffered, "forgotten": a.forgotten}
         return out
-
-
-def _scan_check(msg: Any) -> tuple[np.ndarray, np.ndarray]:
-    from travnav.io.assemble import scan_points
-
-    return scan_points(msg)
 
 
 def detection_markers(fr: FrameResult, frame_id: str) -> Any:
