@@ -22,12 +22,13 @@ so ``save_map`` then ``load_map`` gives the same costs back for a static map (va
 from __future__ import annotations
 
 import math
+import struct
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
 import numpy as np
-import yaml
 from PIL import Image, UnidentifiedImageError
 
 from travnav.costmap.cost_values import (
@@ -39,6 +40,7 @@ from travnav.costmap.cost_values import (
 )
 from travnav.costmap.grid import Costmap2D
 from travnav.errors import ConfigError
+from travnav.safe_load import load_yaml_file
 
 MapMode = Literal["trinary", "scale", "raw"]
 
@@ -49,7 +51,15 @@ PGM_UNKNOWN = 205
 OCC_UNKNOWN = -1
 #: Largest map loaded (cells). A layered costmap keeps ~5 bytes a cell and the planner ~12
 #: more, so this is ~3.4 GB; beyond it a clear error beats running out of memory.
-MAX_MAP_CELLS = 200_000_000
+MAX_MAP_CELLS = 100_000_000
+#: Cell sizes accepted (metres): below a millimetre a map's inflation kernel alone would need
+#: more cells than any computer has (0.55 m / 1e-9 m); above 10 m a cell is larger than any
+#: robot it could describe.
+MIN_RESOLUTION = 1e-3
+MAX_RESOLUTION = 10.0
+#: Largest |origin| accepted (metres): far beyond any building, small enough that world
+#: coordinates keep millimetre precision.
+MAX_ORIGIN_M = 1e6
 
 
 @dataclass(frozen=True)
@@ -77,14 +87,7 @@ def _number(doc: dict, key: str, source: str) -> float:
 def read_map_yaml(yaml_path: str | Path) -> MapMetadata:
     """Parse and validate a map_server YAML file; errors name the file and field."""
     source = str(yaml_path)
-    try:
-        text = Path(yaml_path).read_text()
-    except OSError as exc:
-        raise ConfigError(f"cannot read map YAML: {exc.strerror}", source=source) from exc
-    try:
-        doc = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"not valid YAML: {exc}", source=source) from exc
+    doc = load_yaml_file(yaml_path, "map YAML", max_bytes=1024 * 1024)
     if not isinstance(doc, dict):
         raise ConfigError("a map YAML must be a mapping of fields", source=source, value=doc)
     image = doc.get("image")
@@ -94,11 +97,17 @@ def read_map_yaml(yaml_path: str | Path) -> MapMetadata:
     resolution = _number(doc, "resolution", source)
     if resolution <= 0:
         raise ConfigError("must be > 0", source=source, field="resolution", value=resolution)
+    if not MIN_RESOLUTION <= resolution <= MAX_RESOLUTION:
+        raise ConfigError(f"must be between {MIN_RESOLUTION} and {MAX_RESOLUTION} m per cell",
+                          source=source, field="resolution", value=resolution)
     origin = doc.get("origin")
     if (not isinstance(origin, list | tuple) or len(origin) != 3
             or not all(isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
                        for v in origin)):
         raise ConfigError("must be a list of three finite numbers [x, y, yaw]", source=source,
+                          field="origin", value=origin)
+    if any(abs(float(v)) > MAX_ORIGIN_M for v in origin[:2]):
+        raise ConfigError(f"x and y must be within +-{MAX_ORIGIN_M:g} m", source=source,
                           field="origin", value=origin)
     if abs(float(origin[2])) > 1e-9:
         raise ConfigError("costmaps need an origin yaw of 0 (nav2 ignores map yaw)",
@@ -166,40 +175,98 @@ def occupancy_to_cost(occ_grid: np.ndarray, trinary: bool) -> np.ndarray:
     return cost
 
 
+def image_header_size(path: str | Path) -> tuple[int, int] | None:
+    """(width, height) read from a PGM/PPM/PBM or PNG header without decoding anything, or None
+    for other formats (PIL's lazy open reads those headers). Used to check the cell budget
+    before PIL (whose own bomb check fires at 89 M pixels with a warning on stderr) allocates.
+    Hand-written: PIL offers no header-only size query that skips its bomb check."""
+    with open(path, "rb") as fh:
+        head = fh.read(4096)
+    if head[:8] == b"\x89PNG\r\n\x1a\n" and head[12:16] == b"IHDR" and len(head) >= 24:
+        width, height = struct.unpack(">II", head[16:24])
+        return int(width), int(height)
+    if len(head) >= 2 and head[:1] == b"P" and head[1:2] in b"123456":
+        tokens: list[bytes] = []
+        for line in head[2:].split(b"\n"):
+            tokens.extend(line.split(b"#", 1)[0].split())
+            if len(tokens) >= 2:
+                break
+        if len(tokens) >= 2 and tokens[0].isdigit() and tokens[1].isdigit():
+            return int(tokens[0]), int(tokens[1])
+    return None
+
+
+def _check_cells(width: int, height: int, image_path: Path) -> None:
+    if width * height > MAX_MAP_CELLS:
+        raise ConfigError(f"map image is {width}x{height} pixels, more than "
+                          f"{MAX_MAP_CELLS:,} cells", source=str(image_path))
+    if width < 1 or height < 1:
+        raise ConfigError(f"map image is {width}x{height} pixels (empty)", source=str(image_path))
+
+
+def _occupancy_lut(levels: int, divisor: float, meta: MapMetadata) -> np.ndarray:
+    """Occupancy for every integer channel sum 0..levels-1 (the shade is sum/divisor), computed
+    by :func:`image_to_occupancy` itself so the table equals the per-pixel result exactly."""
+    sums = np.arange(levels, dtype=np.float64)[None, :] / divisor
+    return image_to_occupancy(sums, None, meta)[0]
+
+
 def load_map(yaml_path: str | Path, *, trinary_costmap: bool = True) -> Costmap2D:
     """Load a map_server map (YAML + PGM/PNG) as a Costmap2D of nav2 static-layer costs.
 
     ``trinary_costmap`` is nav2's static-layer parameter of that name (default true): every
     known cell below lethal becomes FREE; false keeps a scale map's grey levels as costs.
+    The image's size is checked against :data:`MAX_MAP_CELLS` from its header before any
+    pixel is decoded; occupancy comes from a lookup table over the integer channel sums, so a
+    map costs ~4 bytes a cell while loading rather than the 24 of a float RGB copy.
     """
     meta = read_map_yaml(yaml_path)
     image_path = Path(meta.image)
     if not image_path.is_absolute():
         image_path = Path(yaml_path).parent / image_path
     try:
-        with Image.open(image_path) as img:
-            if img.width * img.height > MAX_MAP_CELLS:
-                raise ConfigError(f"map image is {img.width}x{img.height} pixels, more than "
-                                  f"{MAX_MAP_CELLS:,} cells", source=str(image_path))
-            img.load()
-            alpha = None
-            if img.mode in ("LA", "RGBA", "PA"):
-                alpha = np.asarray(img.getchannel("A"))
-            if img.mode in ("I", "I;16", "F"):
-                raise ConfigError(f"unsupported image mode {img.mode}; use 8-bit grey or RGB",
-                                  source=str(image_path))
-            rgb = np.asarray(img.convert("RGB"), dtype=np.float64)
+        if image_path.is_dir():
+            raise ConfigError("is a directory, not an image", source=str(yaml_path),
+                              field="image", value=str(image_path))
+        size = image_header_size(image_path)
+        if size is not None:
+            _check_cells(*size, image_path)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+            with Image.open(image_path) as img:
+                _check_cells(img.width, img.height, image_path)
+                if img.mode not in ("1", "L", "LA", "P", "PA", "RGB", "RGBA"):
+                    raise ConfigError(f"unsupported image mode {img.mode}; use 8-bit grey or "
+                                      "RGB", source=str(image_path))
+                img.load()
+                alpha = None
+                if img.mode in ("LA", "RGBA", "PA"):
+                    alpha = np.asarray(img.getchannel("A"))
+                if img.mode in ("1", "L"):
+                    total = np.asarray(img.convert("L"), dtype=np.uint16)
+                    levels, divisor = 256, 1.0
+                else:
+                    rgb = np.asarray(img.convert("RGB"))
+                    total = rgb.sum(axis=2, dtype=np.uint16)
+                    del rgb
+                    levels, divisor = 766, 3.0
+    except ConfigError:
+        raise
     except FileNotFoundError as exc:
         raise ConfigError("image file not found", source=str(yaml_path), field="image",
                           value=str(image_path)) from exc
-    except (UnidentifiedImageError, OSError) as exc:
+    except Image.DecompressionBombError as exc:
+        raise ConfigError(f"map image too large: {exc}", source=str(image_path)) from None
+    except (UnidentifiedImageError, OSError, ValueError, SyntaxError, EOFError) as exc:
+        # PIL raises SyntaxError/EOFError/ValueError on some malformed headers
         raise ConfigError(f"cannot read map image: {exc}", source=str(image_path)) from exc
     if meta.mode == "trinary" and alpha is not None:
         # nav2's map_io averages the opacity in with the colour channels in trinary mode.
-        pixels = (rgb.sum(axis=2) + alpha) / 4.0
-    else:
-        pixels = rgb.mean(axis=2)
-    occ_grid = image_to_occupancy(pixels, alpha, meta)
+        total = total + alpha
+        levels, divisor = levels + 255, divisor + 1.0
+    occ_grid = _occupancy_lut(levels, divisor, meta)[total[::-1]]
+    if meta.mode == "scale" and alpha is not None:
+        occ_grid[alpha[::-1] < 255] = OCC_UNKNOWN
     cost = occupancy_to_cost(occ_grid, trinary=trinary_costmap or meta.mode == "trinary")
     return Costmap2D(cost, meta.resolution, meta.origin[0], meta.origin[1])
 

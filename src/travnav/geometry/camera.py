@@ -25,7 +25,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from travnav.errors import ConfigError
 
@@ -111,18 +110,10 @@ class PinholeCamera:
         ``rectified=True`` builds the camera of the *rectified* image from
         ``projection_matrix`` (no distortion) instead of the raw one from ``camera_matrix`` + D.
         """
-        path = Path(path)
+        from travnav.safe_load import load_yaml_file  # bounded, UTF-8-checked, strict keys
+
         src = str(path)
-        try:
-            text = path.read_text()
-        except OSError as exc:
-            raise ConfigError(f"cannot read camera_info file: {exc.strerror}", source=src) from exc
-        try:
-            data = yaml.safe_load(text)
-        except yaml.YAMLError as exc:
-            where = getattr(exc, "problem_mark", None)
-            line = f" at line {where.line + 1}" if where is not None else ""
-            raise ConfigError(f"not valid YAML{line}: {exc}", source=src) from exc
+        data = load_yaml_file(path, "camera_info file", max_bytes=1024 * 1024)
         if not isinstance(data, Mapping):
             raise ConfigError("top level must be a mapping of camera_info fields", source=src,
                               value=type(data).__name__)
