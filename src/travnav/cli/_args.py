@@ -12,6 +12,9 @@ from travnav.errors import InputError
 from travnav.instruction.types import DEFAULT_AVOID
 
 DEFAULT_AVOID_TEXT = ",".join(DEFAULT_AVOID)
+#: Largest |coordinate| an "X,Y" option accepts (metres): far beyond any map (whose origin is
+#: within 1e6 m), small enough that metres / resolution never overflows a cell index.
+MAX_COORDINATE_M = 1e9
 AvoidOption = Annotated[str, typer.Option(
     "--avoid", help="comma-separated objects always looked for and avoided ('' for none)")]
 
@@ -32,4 +35,6 @@ def parse_xy(text: str, option: str) -> tuple[float, float]:
         raise InputError(f"{option} must be X,Y in metres (two numbers), got {text!r}") from None
     if not (math.isfinite(x) and math.isfinite(y)):
         raise InputError(f"{option} must be finite, got {text!r}")
+    if max(abs(x), abs(y)) > MAX_COORDINATE_M:
+        raise InputError(f"{option} must be within +-{MAX_COORDINATE_M:g} m, got {text!r}")
     return x, y

@@ -3,13 +3,19 @@
 
 from __future__ import annotations
 
+import math
+import stat
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
+from travnav.errors import InputError
 from travnav.instruction.types import InstructionParser, ParseResult
+
+#: Longest ``--timeout`` accepted (seconds): an hour per request is already no answer.
+MAX_TIMEOUT_S = 3600.0
 
 AudioOption = Annotated[Path | None, typer.Option(
     "--audio", help="a spoken instruction (WAV/FLAC/...); needs pip install -e '.[speech]'")]
@@ -34,6 +40,28 @@ class InstructionSource:
     model_dir: Path | None = None
     avoid: tuple[str, ...] = ()
 
+    def check(self) -> None:
+        """Check the options before any work: a finite ``--timeout`` in (0, 1 h] and an
+        ``--audio`` that is a non-empty regular file (a directory or /dev/null is not "not
+        found"); InputError naming the option and value otherwise."""
+        if not (math.isfinite(self.timeout) and 0 < self.timeout <= MAX_TIMEOUT_S):
+            raise InputError(f"--timeout must be a number of seconds in (0, {MAX_TIMEOUT_S:g}], "
+                             f"got {self.timeout!r}")
+        if self.audio is not None:
+            try:
+                st = self.audio.stat()
+            except FileNotFoundError:
+                raise InputError(f"--audio: file not found: {str(self.audio)!r}") from None
+            except (OSError, ValueError) as exc:
+                raise InputError(f"--audio: cannot read {str(self.audio)!r}: {exc}") from None
+            if stat.S_ISDIR(st.st_mode):
+                raise InputError(f"--audio: {str(self.audio)!r} is a directory, not an audio "
+                                 "file")
+            if not stat.S_ISREG(st.st_mode):
+                raise InputError(f"--audio: {str(self.audio)!r} is not a regular file")
+            if st.st_size == 0:
+                raise InputError(f"--audio: {str(self.audio)!r} is empty")
+
     def build_parser(self) -> InstructionParser:
         from travnav.instruction import get_parser
 
@@ -55,6 +83,7 @@ class InstructionSource:
         """Recognise (with --audio) and parse; returns the parse and the record that
         report.json / the bag summary keep: text, source, parser and the parse."""
         source = origin
+        self.check()
         if self.audio is not None:
             text, source = self.text(text)
         if text is None:

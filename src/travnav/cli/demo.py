@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 import json
+import math
+import signal
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -28,6 +32,65 @@ from travnav.cli._instruction import (
 )
 from travnav.perception.types import Detector
 
+#: Exit code of ``--check`` when a scenario's ``expected`` is not met (1 is bad input, 2 a
+#: usage error).
+EXIT_CHECK_FAILED = 3
+
+
+def expectation_failures(expected: Any, runs: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """What ``--check`` fails on, one sentence each (empty: the run meets ``expected``).
+
+    The scenario's ``expected``: the baseline finds a path or not, the action-aware run
+    reaches the goal or not, with exactly ``expected.collisions`` collisions and, when given,
+    a driven path length in ``expected.path_length_m``. Beyond that, any collision of the
+    baseline and any cleared solid cell fails, except the action-aware run's cleared solid
+    cells in a scenario that expects collisions (the bumper finds those cells).
+    """
+    fails: list[str] = []
+    base, aware = runs.get("baseline"), runs.get("action_aware")
+    if base is not None:
+        if bool(base["path_found"]) is not bool(expected.baseline_path_found):
+            fails.append(f"baseline path_found is {base['path_found']}, expected "
+                         f"{expected.baseline_path_found}")
+        if base["collisions"]:
+            fails.append(f"baseline had {base['collisions']} collision(s), expected 0")
+        if base["cleared_solid_cells"]:
+            fails.append(f"baseline cleared {base['cleared_solid_cells']} solid cell(s)")
+    if aware is not None:
+        if bool(aware["reached_goal"]) is not bool(expected.action_aware_reaches_goal):
+            fails.append(f"action_aware reached_goal is {aware['reached_goal']}, expected "
+                         f"{expected.action_aware_reaches_goal}")
+        if aware["collisions"] != expected.collisions:
+            fails.append(f"action_aware had {aware['collisions']} collision(s), expected "
+                         f"{expected.collisions}")
+        if aware["cleared_solid_cells"] and not expected.collisions:
+            fails.append(f"action_aware cleared {aware['cleared_solid_cells']} solid cell(s), "
+                         "expected 0")
+        window = expected.path_length_m
+        if window is not None:
+            length = aware["path_length_m"]
+            if length is None or not (math.isfinite(length) and window[0] <= length <= window[1]):
+                fails.append(f"action_aware path_length_m is {length}, expected within "
+                             f"[{window[0]}, {window[1]}]")
+    return fails
+
+
+@contextmanager
+def _sigterm_as_exit() -> Iterator[None]:
+    """SIGTERM raises SystemExit (143) so the staging folder and lock are cleaned up."""
+    def handler(signum: int, frame: object) -> None:
+        raise SystemExit(128 + signum)
+
+    try:
+        old = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
 
 def _fmt(v: object, unit: str = "") -> str:
     if v is None:
@@ -41,7 +104,10 @@ def _fmt(v: object, unit: str = "") -> str:
 
 def _run_one(path: Path, out: Path | None, instruction: str | None, noise_text: str,
              max_steps: int | None, use_masks: bool, progress, source: InstructionSource,
-             detector: str, record: Path | None, real: Detector | None) -> dict:
+             detector: str, record: Path | None, real: Detector | None,
+             failures: list[str]) -> dict:
+    """Run one scenario's two runs, write its results into ``out`` (a staging folder) and
+    append what ``--check`` fails on to ``failures``; returns the report.json record."""
     from travnav.perception.sim_detector import DetectorNoise
     from travnav.segmentation import SegmentationOptions
     from travnav.sim.figures import write_figures
@@ -83,14 +149,21 @@ def _run_one(path: Path, out: Path | None, instruction: str | None, noise_text: 
     report = outcome.report()
     report["instruction_source"] = record_info
     report["detector"] = detector
+    failures.extend(expectation_failures(sc.expected, report["runs"]))
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
-        write_figures(out, outcome.runs, outcome.parse.attributes, (sc.goal.x, sc.goal.y))
         from travnav.costmap import save_map
+        from travnav.errors import TravnavError
         from travnav.sim.static_map import static_map_for
 
-        save_map(static_map_for(sc), out / "static_map.yaml")  # map_server PGM + YAML
+        try:  # a full disk or a vanished folder: a clear error, the staged set is dropped
+            out.mkdir(parents=True, exist_ok=True)
+            write_figures(out, outcome.runs, outcome.parse.attributes, (sc.goal.x, sc.goal.y))
+            save_map(static_map_for(sc), out / "static_map.yaml")  # map_server PGM + YAML
+            # report.json last: a folder with it holds the complete set
+            (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
+        except OSError as exc:
+            raise TravnavError(f"--out: cannot write the results to {str(out)!r}: "
+                               f"{exc.strerror or exc}") from None
     return report
 
 
@@ -114,7 +187,7 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
         max_steps: int | None, use_masks: bool, nested: bool, source: InstructionSource,
         detector: str = "sim", record: Path | None = None,
         detector_model: Path | None = None, detector_device: str = "auto",
-        detector_threshold: float | None = None) -> None:
+        detector_threshold: float | None = None, check: bool = False) -> None:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -124,7 +197,14 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
     if not console.is_terminal:
         console = Console(width=max(console.width, 120))
     reports = []
+    failed: list[tuple[str, str]] = []
+    folder = None
     try:
+        source.check()
+        if out is not None:
+            from travnav.cli._outdir import OutputFolder
+
+            folder = OutputFolder(out)  # checks --out before any work
         real = None
         if detector == "sim" and (detector_model is not None or detector_threshold is not None
                                   or detector_device != "auto"):
@@ -135,27 +215,52 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
                 raise TravnavError("--detector-noise applies to the simulated detector only")
             real = open_vocabulary_detector(detector, detector_model, detector_device,
                                             detector_threshold)
-        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                      TimeElapsedColumn(), console=console, transient=False) as progress:
+        with _sigterm_as_exit(), _maybe(folder) as staged, Progress(
+                TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                TimeElapsedColumn(), console=console, transient=False) as progress:
             for p in paths:
-                sub = None if out is None else (out / p.stem if nested else out)
+                sub = None if staged is None else (staged / p.stem if nested else staged)
+                fails: list[str] = []
                 reports.append(_run_one(p, sub, instruction, noise, max_steps, use_masks,
-                                        progress, source, detector, record, real))
+                                        progress, source, detector, record, real, fails))
+                failed.extend((reports[-1]["scenario"], f) for f in fails)
+            if folder is not None:
+                folder.commit()
     except TravnavError as exc:
         console.print(f"[red]error:[/red] {exc}")
         raise typer.Exit(1) from None
     console.print(_table(reports))
     if out is not None:
         console.print(f"report and figures in {out}")
+    if check:
+        for name, f in failed:
+            console.print(f"[red]check failed:[/red] {name}: {f}")
+        if failed:
+            raise typer.Exit(EXIT_CHECK_FAILED)
+        console.print(f"check passed: {len(reports)} scenario(s) meet their expected outcome")
     if record is not None:
         console.print(f"recorded the action-aware run's sensor streams to {record}")
+
+
+@contextmanager
+def _maybe(folder: Any) -> Iterator[Path | None]:
+    """The staging folder of ``folder`` (an OutputFolder) for the block, or None."""
+    if folder is None:
+        yield None
+        return
+    with folder as f:
+        yield f.staging
 
 
 # Options shared by ``demo`` and ``run``.
 OutOption = Annotated[Path | None, typer.Option("--out", help="write report.json + PNGs here")]
 NoiseOption = Annotated[str, typer.Option(
     "--detector-noise", help="e.g. jitter=2,miss=0.1,split=0.5,fp=0.05,seed=3")]
-MaxStepsOption = Annotated[int | None, typer.Option("--max-steps", min=1)]
+MaxStepsOption = Annotated[int | None, typer.Option("--max-steps", min=1, max=100_000)]
+CheckOption = Annotated[bool, typer.Option(
+    "--check", help="exit 3 unless every scenario meets its `expected` (baseline path, goal "
+                    "reached, collisions, path length) with no other collision or cleared "
+                    "solid cell")]
 BoxesOption = Annotated[bool, typer.Option(
     "--boxes/--masks", help="boxes only, as Grounding DINO gives them (the default), or the "
                             "simulated detector's pixel masks, as a promptable segmenter "
@@ -187,6 +292,7 @@ def demo(
     detector_model: DetectorModelOption = None,
     detector_device: DetectorDeviceOption = "auto",
     detector_threshold: DetectorThresholdOption = None,
+    check: CheckOption = False,
 ) -> None:
     """Run a shipped scenario (default hospital_ward) twice: baseline and action-aware."""
     from travnav.errors import TravnavError
@@ -205,7 +311,7 @@ def demo(
                                avoid=parse_names(avoid))
     _go(paths, out, instruction, detector_noise, max_steps, not boxes, nested=all_,
         source=source, detector=detector, record=record, detector_model=detector_model,
-        detector_device=detector_device, detector_threshold=detector_threshold)
+        detector_device=detector_device, detector_threshold=detector_threshold, check=check)
 
 
 @app.command()
@@ -229,10 +335,11 @@ def run(
     detector_model: DetectorModelOption = None,
     detector_device: DetectorDeviceOption = "auto",
     detector_threshold: DetectorThresholdOption = None,
+    check: CheckOption = False,
 ) -> None:
     """Run a scenario file twice: baseline and action-aware."""
     source = InstructionSource(parser, model, base_url, timeout, audio, model_dir,
                                avoid=parse_names(avoid))
     _go([file], out, instruction, detector_noise, max_steps, not boxes, nested=False,
         source=source, detector=detector, record=record, detector_model=detector_model,
-        detector_device=detector_device, detector_threshold=detector_threshold)
+        detector_device=detector_device, detector_threshold=detector_threshold, check=check)

@@ -76,6 +76,25 @@ def _save_png(costmap: Any, result: Any, out: FsPath) -> None:
         raise _fail(f"--png: cannot write {str(out)!r}: {exc}") from None
 
 
+def map_diagonal_m(costmap: Any) -> float:
+    """The map's diagonal (metres): no two cells are farther apart."""
+    return float(math.hypot(costmap.size_x, costmap.size_y) * costmap.resolution)
+
+
+def _check_sizes(costmap: Any, robot_radius: float, inflation_radius: float,
+                 map_yaml: FsPath) -> float:
+    """Check the radii against the map before the inflation kernel is allocated; returns the
+    inflation radius to use. A robot wider than the map is bad input. An inflation radius
+    beyond the diagonal inflates exactly as the diagonal does (no cell lies farther from any
+    obstacle), so it is clipped there: ``--inflation-radius 1000`` on an 8 x 6 m map costs a
+    10 m kernel, not a 1000 m one (nav2 would allocate the full kernel)."""
+    diagonal = map_diagonal_m(costmap)
+    if robot_radius > diagonal:
+        raise InputError(f"--robot-radius {robot_radius:g} m is larger than the map's diagonal "
+                         f"({diagonal:.3g} m, {map_yaml})")
+    return min(inflation_radius, diagonal)
+
+
 @app.command("plan", cls=_BadInputIsOne)
 def plan_command(
     map_yaml: Annotated[FsPath, typer.Option("--map", help="map_server YAML (PGM/PNG image).")],
@@ -119,7 +138,8 @@ def plan_command(
                                epsilon=epsilon, smooth=smooth)
         costmap = load_map(map_yaml)
         if not no_inflation:
-            costmap = inflate(costmap, robot_radius, inflation_radius=inflation_radius,
+            radius = _check_sizes(costmap, robot_radius, inflation_radius, map_yaml)
+            costmap = inflate(costmap, robot_radius, inflation_radius=radius,
                               cost_scaling_factor=cost_scaling_factor)
         result = plan(costmap, sxy, gxy, config)
     except TravnavError as exc:

@@ -1,0 +1,230 @@
+"""CLI hardening (issue 14): sizes checked against the map, --out checked before any work and
+replaced whole, concurrent runs refused, --check's exit code."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from PIL import Image
+from typer.testing import CliRunner
+
+from travnav.cli import app
+from travnav.cli._outdir import MARKER, OutputFolder, check_out
+from travnav.cli.demo import EXIT_CHECK_FAILED, expectation_failures
+from travnav.errors import InputError
+from travnav.sim.scenario import scenario_path
+
+STEPS = "40"
+
+
+def _room(tmp_path: Path) -> Path:
+    """An 8 x 6 m room at 5 cm: walls around, free inside."""
+    img = np.full((120, 160), 254, np.uint8)
+    img[0, :] = img[-1, :] = img[:, 0] = img[:, -1] = 0
+    Image.fromarray(img).save(tmp_path / "room.pgm")
+    (tmp_path / "room.yaml").write_text(
+        "image: room.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
+        "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    return tmp_path / "room.yaml"
+
+
+def _plan(*args: str):
+    return CliRunner().invoke(app, ["plan", *args])
+
+
+# --- sizes against the map ------------------------------------------------------------------
+
+@pytest.mark.parametrize("args, needle", [
+    (["--robot-radius", "1e9"], "larger than the map's diagonal"),
+    (["--start", "1e308,1e308"], "--start must be within"),
+    (["--goal", "-1e300,2"], "--goal must be within"),
+])
+def test_plan_sizes_are_bad_input(tmp_path, args, needle) -> None:
+    m = _room(tmp_path)
+    opts = {"--start": "1,1", "--goal": "7,5"}
+    for k, v in zip(args[::2], args[1::2], strict=True):
+        opts[k] = v
+    r = _plan("--map", str(m), *[x for kv in opts.items() for x in kv])
+    assert r.exit_code == 1, r.output
+    assert needle in r.output and "Traceback" not in r.output
+
+
+def test_huge_inflation_radius_is_clipped_to_the_diagonal(tmp_path) -> None:
+    """--inflation-radius 1e9 / 1000 inflate exactly as the diagonal (10 m) does, quickly."""
+    m = _room(tmp_path)
+    base = ["--map", str(m), "--start", "1,1", "--goal", "7,5", "--json"]
+    docs = []
+    for radius in ("10.0", "1000", "1e9"):
+        t0 = time.perf_counter()
+        r = _plan(*base, "--inflation-radius", radius, "--cost-scaling-factor", "0.5")
+        assert r.exit_code == 0, r.output
+        assert time.perf_counter() - t0 < 20
+        docs.append(json.loads(r.stdout))
+    assert docs[0]["cost"] == docs[1]["cost"] == docs[2]["cost"]
+    assert docs[0]["waypoints"] == docs[2]["waypoints"]
+
+
+# --- --out ----------------------------------------------------------------------------------
+
+def test_check_out_refuses_files_and_foreign_folders(tmp_path) -> None:
+    f = tmp_path / "file"
+    f.write_text("x")
+    with pytest.raises(InputError, match="is a file, not a folder"):
+        check_out(f)
+    with pytest.raises(InputError, match=r"lies inside .* which is a file"):
+        check_out(f / "sub" / "deeper")
+    mine = tmp_path / "thesis"
+    mine.mkdir()
+    (mine / "chapter1.tex").write_text("...")
+    with pytest.raises(InputError, match="holds files travnav did not write"):
+        check_out(mine)
+    assert check_out(tmp_path / "new") == tmp_path / "new"
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes anywhere")
+def test_check_out_refuses_a_read_only_parent(tmp_path) -> None:
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o555)
+    try:
+        with pytest.raises(InputError, match="not writable"):
+            check_out(ro / "out")
+    finally:
+        ro.chmod(0o755)
+
+
+def test_output_folder_replaces_the_old_set_whole(tmp_path) -> None:
+    out = tmp_path / "out"
+    with OutputFolder(out) as f:
+        assert f.staging is not None
+        (f.staging / "report.json").write_text("old")
+        (f.staging / "stale.png").write_bytes(b"png")
+        f.commit()
+    assert (out / "report.json").read_text() == "old" and (out / MARKER).exists()
+    with OutputFolder(out) as f:
+        assert f.staging is not None
+        (f.staging / "report.json").write_text("new")
+        f.commit()
+    assert (out / "report.json").read_text() == "new"
+    assert not (out / "stale.png").exists()  # old results never sit beside new ones
+    # a failure before commit leaves the old set and no staging folder or lock
+    with pytest.raises(RuntimeError), OutputFolder(out) as f:
+        assert f.staging is not None
+        (f.staging / "report.json").write_text("half")
+        raise RuntimeError("killed")
+    assert (out / "report.json").read_text() == "new"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+def test_concurrent_run_is_refused_and_a_stale_lock_taken_over(tmp_path) -> None:
+    out = tmp_path / "out"
+    with OutputFolder(out) as f, pytest.raises(InputError, match="another travnav run"):
+        OutputFolder(out).__enter__()
+    assert f.staging is None
+    # a lock and staging folder left by a killed process (a pid that does not exist)
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    (tmp_path / ".out.lock").write_text(dead + "\n")
+    (tmp_path / f".out.tmp-{dead}-abc").mkdir()
+    with OutputFolder(out) as f:
+        f.commit()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+def test_demo_out_is_checked_before_any_work(tmp_path) -> None:
+    f = tmp_path / "file"
+    f.write_text("x")
+    t0 = time.perf_counter()
+    r = CliRunner().invoke(app, ["demo", "--out", str(f / "x")])
+    assert r.exit_code == 1 and "lies inside" in r.output and "Traceback" not in r.output
+    assert time.perf_counter() - t0 < 5  # no simulation ran
+
+
+def test_sigkill_mid_demo_leaves_the_old_complete_set(tmp_path) -> None:
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / MARKER).write_text("")
+    (out / "report.json").write_text('{"old": true}')
+    cmd = [sys.executable, "-c", "from travnav.cli import main; main()", "demo",
+           "--out", str(out), "--max-steps", STEPS]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 60
+        while not list(tmp_path.glob(".out.tmp-*")) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(0.5)
+        proc.send_signal(signal.SIGKILL)
+    finally:
+        proc.wait(30)
+    assert json.loads((out / "report.json").read_text()) == {"old": True}
+    # the next run cleans up after the killed one and replaces the set
+    r = CliRunner().invoke(app, ["demo", "--out", str(out), "--max-steps", STEPS, "--check"])
+    assert r.exit_code == 0, r.output
+    assert "scenario" in json.loads((out / "report.json").read_text())
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+# --- --check --------------------------------------------------------------------------------
+
+def _runs(**aware):
+    base = {"path_found": False, "reached_goal": False, "collisions": 0,
+            "cleared_solid_cells": 0, "path_length_m": None}
+    a = {"path_found": True, "reached_goal": True, "collisions": 0, "cleared_solid_cells": 0,
+         "path_length_m": 5.0, **aware}
+    return {"baseline": base, "action_aware": a}
+
+
+def _expected(**kw):
+    d = {"baseline_path_found": False, "action_aware_reaches_goal": True, "collisions": 0,
+         "path_length_m": None, **kw}
+    return SimpleNamespace(**d)
+
+
+def test_expectation_failures() -> None:
+    assert expectation_failures(_expected(), _runs()) == []
+    assert "reached_goal" in expectation_failures(_expected(), _runs(reached_goal=False))[0]
+    assert "1 collision" in expectation_failures(_expected(), _runs(collisions=1))[0]
+    # exactly the expected number: one too few fails too
+    assert expectation_failures(_expected(collisions=1), _runs(collisions=1,
+                                                             cleared_solid_cells=3)) == []
+    assert "0 collision" in expectation_failures(_expected(collisions=1), _runs())[0]
+    assert "solid cell" in expectation_failures(_expected(), _runs(cleared_solid_cells=2))[0]
+    assert "path_length_m" in expectation_failures(_expected(path_length_m=(6.0, 7.0)),
+                                                   _runs())[0]
+    assert expectation_failures(_expected(path_length_m=(4.0, 7.0)), _runs()) == []
+    assert "path_length_m is None" in expectation_failures(
+        _expected(path_length_m=(4.0, 7.0)), _runs(path_length_m=None))[0]
+
+
+def test_run_check_exits_3_when_expected_is_not_met(tmp_path) -> None:
+    text = scenario_path("hospital_ward").read_text().replace(
+        "expected: {baseline_path_found: false, action_aware_reaches_goal: true}",
+        "expected: {baseline_path_found: false, action_aware_reaches_goal: true, "
+        "path_length_m: [0.5, 1.0]}")
+    sc = tmp_path / "short.yaml"
+    sc.write_text(text)
+    r = CliRunner().invoke(app, ["run", str(sc), "--max-steps", STEPS, "--check"])
+    assert r.exit_code == EXIT_CHECK_FAILED, r.output
+    assert "check failed" in r.output and "path_length_m" in r.output
+
+
+# --- instruction options --------------------------------------------------------------------
+
+@pytest.mark.parametrize("args, needle", [
+    (["--timeout", "nan"], "--timeout must be"),
+    (["--timeout", "-1"], "--timeout must be"),
+    (["--audio", "."], "is a directory"),
+    (["--audio", "/dev/null"], "not a regular file"),
+])
+def test_instruction_options_checked_first(args, needle) -> None:
+    r = CliRunner().invoke(app, ["demo", *args])
+    assert r.exit_code == 1 and needle in r.output, r.output
