@@ -166,7 +166,7 @@ def test_explanation_names_the_deciding_clause() -> None:
     a = RulesParser().analyse("Avoid the bin. The ribbons near the lamp are soft, go "
                               "through them.")
     got = {lm.name: clause for lm, clause in a.explain()}
-    assert got == {"bin": "Avoid the bin", "ribbons": "go through them"}
+    assert got == {"bin": "Avoid the bin", "ribbons": "go through them [them = ribbons]"}
     assert "lamp" in a.locations
 
 

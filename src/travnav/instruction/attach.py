@@ -15,7 +15,7 @@ object is resolved to the topic in ``end_clause``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from travnav.instruction import lexicon as lx
 from travnav.instruction import negation as neg
@@ -48,6 +48,7 @@ class _Mention:
     inner: bool = False  # inside a participle/relative/location phrase: never a topic
     carried: tuple[str, ...] | None = None  # modifiers "the X one" takes over (None: all)
     describes: bool = False  # inside a participle/relative clause about another noun
+    via: str | None = None  # the pronoun that referred to it here ("them"), for --explain
 
 
 @dataclass
@@ -339,6 +340,8 @@ class Attachment:
         key = m.name.lower()
         e = self.entries.get(key)
         clause = self.clause_text()
+        if m.via:
+            clause = f"{clause} [{m.via} = {m.name}]"
         if e is None:
             self.entries[key] = _Entry(m.name, traversable, cue, m.span, self.stamp, weak,
                                        clause)
@@ -898,9 +901,11 @@ class Attachment:
         nxt = self.norm(i + 1)
         if c.postmod_of is not None and c.mode == Mode.LOC:
             return i + 1  # "the grass mat around it": a location
+        via = self.toks[i].text
         if nxt in lx.AUXILIARIES and nxt not in lx.NEGATORS:
-            c.subjects = list(refs)
-            c.mentions.extend(refs)
+            subjects = [replace(m, via=via) for m in refs]
+            c.subjects = subjects
+            c.mentions.extend(subjects)
             return i + 1
         if not refs and c.mode in LANDMARK_MODES and not c.cue_has_object:
             c.cue_has_object = True  # cataphora: the fragment that follows names it
@@ -908,7 +913,7 @@ class Attachment:
             return i + 1
         for m in refs:
             self.governed(_Mention(m.name, m.head, m.modifiers, m.span, m.role,
-                                  carried=m.carried), record=False)
+                                  carried=m.carried, via=via), record=False)
         c.coord_ok = bool(refs)
         return i + 1
 
