@@ -252,3 +252,27 @@ def test_cli_explain() -> None:
     r = runner.invoke(app, ["parse", "--json", "--explain", "Cross the mat."])
     out = json.loads(r.output)
     assert out["landmarks"][0]["clause"] == "Cross the mat"
+
+
+_HEAD = st.sampled_from(["curtain", "ribbons", "net", "drape", "beads", "tarp", "screen"])
+_OTHER = st.sampled_from(["ceiling lamp", "exit sign", "window", "bed", "sink", "wall clock"])
+_MODIFIER = st.sampled_from(["hanging from the", "near the", "next to the", "by the",
+                             "made of the same stuff as the", "that hides the",
+                             "taped to the", "beside the"])
+_PREDICATE = st.sampled_from(["is harmless, drive through it", "is soft, go through it",
+                              "can be pushed aside, so just go through",
+                              "you can roll through"])
+
+
+@settings(max_examples=200, deadline=None)
+@given(_HEAD, _MODIFIER, _OTHER, _PREDICATE)
+def test_a_noun_inside_a_modifier_phrase_never_inherits_the_cue(
+        head: str, modifier: str, other: str, predicate: str) -> None:
+    """Class 2 and 3 as a property: in "The X <modifier> the Y <predicate>", Y is a location
+    and never traversable, whatever the wording."""
+    text = f"The {head} {modifier} {other} {predicate}."
+    r = parse_instruction(text)
+    assert not any(lm.traversable and covers(other, lm.name) for lm in r.landmarks), (text, r)
+    for lm in r.landmarks:
+        if lm.traversable:
+            assert covers(head, lm.name), (text, r)

@@ -265,7 +265,8 @@ class Attachment:
         auxiliary) and the token is read as usual."""
         c = self.c
         n = self.norm(i)
-        if n in _SOFT_PUNCT or n in lx.CONJUNCTIONS or n in _HARD:
+        if n in _SOFT_PUNCT or (n in lx.CONJUNCTIONS and n not in lx.COMPARISON_WORDS) or \
+                n in _HARD:
             c.modifier_of = c.postmod_of = None
             return None
         if n in lx.AUXILIARIES and self.norm(i - 1) not in lx.RELATIVE_PRONOUNS:

@@ -433,3 +433,5 @@ PREDICATE_NOMINAL_SKIP = words("only just simply merely mostly basically all")
 PARENTHETICAL = words("though however too also anyway honestly")
 # Participles that name what follows them: "the curtain marked B", "the door labelled exit".
 LABEL_PARTICIPLES = words("marked labelled labeled named called numbered tagged signed")
+# Comparison words that stay inside a modifier phrase: "made of the same stuff as the lamp".
+COMPARISON_WORDS = words("as than like")
