@@ -110,7 +110,7 @@ def test_smooth_and_png(tmp_path):
     base = ["--map", str(yaml_path), "--start", "-0.5,-1.5", "--goal", "4.5,-1.5", "--json",
             "--robot-radius", "0.1"]
     raw = json.loads(invoke(base).stdout)
-    r = invoke([*base, "--smooth", "--png", str(out)])
+    r = invoke([*base, "--smooth", "--png", str(out), "--png-scale", "1"])
     assert r.exit_code == 0
     sm = json.loads(r.stdout)
     assert len(sm["waypoints"]) < len(raw["waypoints"])

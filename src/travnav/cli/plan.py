@@ -46,10 +46,33 @@ def _parse_xy(text: str, option: str) -> tuple[float, float]:
         raise _fail(str(exc)) from None
 
 
-def _save_png(costmap: Any, result: Any, out: FsPath) -> None:
-    """The costmap picture (row 0 = top) with the path in magenta, start green, goal red."""
+#: ``--png-scale 0`` (auto) scales a map up until its longer side has this many pixels.
+PNG_TARGET_PX = 600
+MAX_PNG_SCALE = 16
+
+
+def auto_png_scale(costmap: Any, requested: int) -> int:
+    """Pixels per cell: ``requested``, or for 0 the integer that brings the longer side to
+    about :data:`PNG_TARGET_PX` (1 for maps already that large, at most 16)."""
+    if requested > 0:
+        return requested
+    longest = max(costmap.size_x, costmap.size_y, 1)
+    return int(max(1, min(MAX_PNG_SCALE, PNG_TARGET_PX // longest)))
+
+
+def _scale_bar_m(width_m: float) -> float:
+    """A round length (1, 2, 5 x 10^k m) of about a fifth of the picture's width."""
+    target = max(width_m / 5.0, 1e-9)
+    base = 10.0 ** math.floor(math.log10(target))
+    return max(m * base for m in (1.0, 2.0, 5.0) if m * base <= target)
+
+
+def _save_png(costmap: Any, result: Any, out: FsPath, scale: int = 1) -> None:
+    """The costmap picture (row 0 = top) with the path in magenta, start green, goal red,
+    each cell ``scale`` x ``scale`` pixels; a scaled picture gets a caption strip with a
+    legend and a scale bar in metres."""
     import numpy as np
-    from PIL import Image
+    from PIL import Image, ImageDraw
 
     from travnav.costmap.render import costmap_to_rgb
 
@@ -70,10 +93,44 @@ def _save_png(costmap: Any, result: Any, out: FsPath) -> None:
         gx, gy = result.cells[-1]
         rgb[top - sy, sx] = (0, 200, 0)
         rgb[top - gy, gx] = (230, 0, 0)
+    img = Image.fromarray(rgb)
+    if scale > 1:
+        img = _captioned(img.resize((img.width * scale, img.height * scale),
+                                    Image.Resampling.NEAREST), costmap, result, scale, ImageDraw)
     try:
-        Image.fromarray(rgb).save(out)
+        img.save(out)
     except (OSError, ValueError) as exc:
         raise _fail(f"--png: cannot write {str(out)!r}: {exc}") from None
+
+
+def _captioned(img: Any, costmap: Any, result: Any, scale: int, image_draw: Any) -> Any:
+    """``img`` with start/goal rings and a strip below: legend and a scale bar."""
+    from PIL import Image
+
+    from travnav.costmap.render import label_font
+
+    draw = image_draw.Draw(img)
+    top = costmap.size_y - 1
+    if result.found:
+        for (cx, cy), colour in ((result.cells[0], (0, 160, 0)), (result.cells[-1], (230, 0, 0))):
+            px, py = (int(cx) + 0.5) * scale, (top - int(cy) + 0.5) * scale
+            r = max(4, 2 * scale)
+            draw.ellipse([px - r, py - r, px + r, py + r], outline=colour, width=max(2, scale // 2))
+    font = label_font(14)
+    strip = Image.new("RGB", (img.width, 44), (255, 255, 255))
+    d = image_draw.Draw(strip)
+    bar_m = _scale_bar_m(costmap.size_x * costmap.resolution)
+    bar_px = int(round(bar_m / costmap.resolution * scale))
+    d.rectangle([8, 8, 8 + bar_px, 14], fill=(0, 0, 0))
+    d.text((8, 18), f"{bar_m:g} m", fill=(0, 0, 0), font=font)
+    d.text((max(16 + bar_px, 70), 6), "path magenta, start green, goal red",
+           fill=(0, 0, 0), font=font)
+    d.text((max(16 + bar_px, 70), 24), f"1 cell = {costmap.resolution:g} m", fill=(0, 0, 0),
+           font=font)
+    out = Image.new("RGB", (img.width, img.height + strip.height), (255, 255, 255))
+    out.paste(img, (0, 0))
+    out.paste(strip, (0, img.height))
+    return out
 
 
 def map_diagonal_m(costmap: Any) -> float:
@@ -120,6 +177,9 @@ def plan_command(
         "--no-inflation", help="Plan on the map's costs as they are.")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
     png: Annotated[FsPath | None, typer.Option(help="Write a picture of the plan here.")] = None,
+    png_scale: Annotated[int, typer.Option(
+        min=0, max=64, help="--png pixels per cell; 0 (default) scales a small map up to about "
+                            "600 px and adds a legend and a scale bar.")] = 0,
 ) -> None:
     """Plan a path with A* on a map_server map after nav2 inflation."""
     from travnav.costmap import inflate, load_map
@@ -146,7 +206,7 @@ def plan_command(
         raise _fail(str(exc)) from None
 
     if png is not None:
-        _save_png(costmap, result, png)
+        _save_png(costmap, result, png, auto_png_scale(costmap, png_scale))
     if as_json:
         doc = {
             "found": result.found,

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+from functools import cache
 from pathlib import Path
 
 import numpy as np
-from PIL import Image
+from PIL import Image, ImageFont
 
 from travnav.costmap.cost_values import (
     FREE_SPACE,
@@ -56,3 +57,16 @@ def save_costmap_png(costmap: Costmap2D, path: str | Path, cleared: np.ndarray |
     path = Path(path)
     Image.fromarray(rgb).save(path)
     return path
+
+
+@cache
+def label_font(size: int) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
+    """A readable TrueType font for labels drawn with PIL: DejaVu Sans as matplotlib ships it
+    (a dependency), else PIL's own scalable default; never the bitmap glyphs that run
+    together."""
+    try:
+        from matplotlib import font_manager
+
+        return ImageFont.truetype(font_manager.findfont("DejaVu Sans"), size)
+    except (OSError, ValueError, ImportError):
+        return ImageFont.load_default(size)
