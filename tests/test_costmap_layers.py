@@ -610,3 +610,28 @@ def test_evidence_matches_a_plain_python_reference(votes, gain, loss, clear) -> 
         score = max(score - loss, lo) if "u" in v else min(score + gain, hi)
         state = score >= clear or (state and score > keep)
         assert bool(lc.cleared[cell[1], cell[0]]) is state
+
+
+def test_footprint_clearing_frees_where_the_robot_stands_but_keeps_contacts() -> None:
+    """nav2's footprint_clearing_enabled: the robot inside a curtain it is passing (its cells
+    re-marked by a missed frame) is not start-blocked; a bumped cell under it stays LETHAL;
+    the baseline (action-aware off) frees only its obstacle marks, never the SLAM map."""
+    from travnav.planning import plan
+
+    cfg = CostmapConfig(robot_radius=0.2, inflation_radius=0.3)
+    lc = LayeredCostmap(room(), cfg)
+    inside = (60 * RES + RES / 2, 2.0)
+    assert plan(lc.costmap, inside, GOAL).reason == "start_blocked"
+    n = lc.clear_footprint(inside, 0.2)  # the bare radius: the rim keeps its cell inscribed
+    assert n > 0 and plan(lc.costmap, inside, GOAL).reason == "start_blocked"
+    lc.clear_footprint(inside, 0.2 + RES)  # one cell of padding, the Navigator's default
+    assert plan(lc.costmap, inside, GOAL).found
+    lc.add_contact(np.array([[60 * RES + RES / 2, 2.1]]))
+    lc.clear_footprint(inside, 0.2 + RES)
+    cell = lc.costmap.world_to_map(60 * RES + RES / 2, 2.1)
+    assert lc.costmap.data[cell[1], cell[0]] == LETHAL_OBSTACLE
+    base = LayeredCostmap(room(), cfg.model_copy(update={"action_aware": False}))
+    base.clear_footprint(inside, 0.2 + RES)
+    assert plan(base.costmap, inside, GOAL).reason == "start_blocked"
+    with pytest.raises(InputError):
+        lc.clear_footprint((float("nan"), 0.0), 0.2)

@@ -19,6 +19,7 @@ from travnav.segmentation import SegmentationOptions
 from travnav.sim.loop import (
     look_turns,
     parse_instruction_text,
+    recovery_actions,
     run_both,
     run_scenario,
     sim_detector,
@@ -39,12 +40,16 @@ def test_baseline_finds_no_path_and_action_aware_reaches_the_goal(name):
     base, aware = out.runs["baseline"], out.runs["action_aware"]
     assert base.path_found is sc.expected.baseline_path_found is False
     assert not base.reached_goal and base.collisions == 0
-    assert base.gave_up == "disconnected"  # it looked around (bounded) before giving up
-    assert base.steps == look_turns(sc)[0] + 1
-    # the look-around turned through one full circle, each step within the yaw-rate limit
+    assert base.gave_up == "disconnected"  # it tried to recover (bounded) before giving up
+    actions = recovery_actions(sc)
+    assert base.recoveries == actions and base.steps == len(actions) + 1
+    assert actions.count("look") == 2 * look_turns(sc)[0] and "back_up" in actions
+    # each look-around turned through one full circle, each step within the yaw-rate limit
     yaws = np.unwrap([p[2] for p in base.trajectory])
     assert np.all(np.abs(np.diff(yaws)) <= sc.robot.max_yaw_rate * sc.sim.dt + 1e-9)
-    assert abs(yaws[-1] - yaws[0]) == pytest.approx(2 * np.pi)
+    assert abs(yaws[-1] - yaws[0]) == pytest.approx(4 * np.pi)
+    # backing up never entered a cell it may not (the baseline stays clear of the wall)
+    assert base.collisions == 0
     assert aware.reached_goal is sc.expected.action_aware_reaches_goal is True
     assert aware.collisions == sc.expected.collisions
     assert aware.success is (sc.expected.collisions == 0)
@@ -190,8 +195,8 @@ def test_demo_cli_writes_the_report_and_figures(tmp_path):
     assert rep["landmarks"][0]["name"] == "orange wooden wall"
     assert rep["landmarks"][0]["traversable"] is True
     keys = {"path_found", "reached_goal", "success", "collisions", "contacts", "gave_up",
-            "driven_path", "path_length_m", "steps", "min_clearance_m", "cleared_solid_cells",
-            "wall_time_s"}
+            "recoveries", "driven_path", "path_length_m", "steps", "min_clearance_m",
+            "cleared_solid_cells", "wall_time_s"}
     assert set(rep["runs"]) == {"baseline", "action_aware"}
     for r in rep["runs"].values():
         assert set(r) == keys

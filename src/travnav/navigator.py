@@ -396,6 +396,17 @@ class Navigator:
                  tb: TracebackType | None) -> None:
         self.close()
 
+    def clear_footprint(self, xy: tuple[float, float], radius: float | None = None) -> int:
+        """The robot stands at ``xy`` (map frame) touching nothing: its footprint is free
+        (nav2's ``footprint_clearing_enabled``). The disc cleared is ``radius``, by default
+        the costmap's robot_radius plus one cell of padding (nav2's ``footprint_padding``):
+        without it the cells just beyond the rim keep the robot's own cell inscribed and a
+        robot inside a curtain it is passing would be start-blocked. Call it once per cycle
+        with the robot's pose."""
+        cm = self.costmap
+        r = cm.config.robot_radius + cm.costmap.resolution if radius is None else radius
+        return self.costmap.clear_footprint(xy, r)
+
     def contact(self, points_xy: np.ndarray) -> bool:
         """A bumper/contact event at ``points_xy`` (N, 2) map-frame metres: the contact layer
         marks those cells LETHAL for good. Returns True when the action-aware layer had

@@ -19,6 +19,7 @@ millions.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Collection
 from dataclasses import dataclass
@@ -27,7 +28,7 @@ from typing import ClassVar, TypeVar
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from travnav.costmap.cost_values import NO_INFORMATION
+from travnav.costmap.cost_values import FREE_SPACE, NO_INFORMATION
 from travnav.costmap.grid import Costmap2D
 from travnav.costmap.layers import (
     ActionAwareLayer,
@@ -353,6 +354,49 @@ class LayeredCostmap:
             aware.distrust_depth(points_xy, self.config.contact_distrust_depth_m)
         self._update(None)
         return new
+
+    def clear_footprint(self, xy: tuple[float, float], radius: float) -> int:
+        """The robot stands at ``xy`` and touches nothing: the cells of its circular
+        footprint are free (nav2's ``footprint_clearing_enabled``). The obstacle layer frees
+        them; the action-aware layer holds them cleared, even over the static map (the robot
+        inside a curtain it is passing is the best evidence that the curtain is passable);
+        contact marks stay. Returns the number of footprint cells."""
+        if not (math.isfinite(xy[0]) and math.isfinite(xy[1]) and math.isfinite(radius)
+                and radius >= 0):
+            raise InputError(f"clear_footprint: need a finite position and radius >= 0, got "
+                             f"{xy!r}, {radius!r}")
+        m = self._master
+        r = int(math.ceil(radius / m.resolution))
+        cx = int(math.floor((xy[0] - m.origin_x) / m.resolution))
+        cy = int(math.floor((xy[1] - m.origin_y) / m.resolution))
+        x0, x1 = max(cx - r, 0), min(cx + r + 1, m.size_x)
+        y0, y1 = max(cy - r, 0), min(cy + r + 1, m.size_y)
+        if x0 >= x1 or y0 >= y1:
+            return 0
+        yy, xx = np.mgrid[y0:y1, x0:x1]
+        wx = m.origin_x + (xx + 0.5) * m.resolution
+        wy = m.origin_y + (yy + 0.5) * m.resolution
+        inside = (wx - xy[0]) ** 2 + (wy - xy[1]) ** 2 <= radius * radius
+        win = (slice(y0, y1), slice(x0, x1))
+        obstacle = self.obstacle_layer
+        if obstacle is not None:
+            obstacle.grid[win][inside] = FREE_SPACE
+        aware = self.action_aware_layer
+        if aware is not None and aware.enabled:
+            aware.hold_cleared(win, inside)
+        bounds = Bounds(x0, y0, x1, y1).expanded(
+            int(math.ceil(self.config.inflation_radius / m.resolution)) + 1)
+        self._rewrite(bounds)
+        return int(inside.sum())
+
+    def _rewrite(self, bounds: Bounds) -> None:
+        m = self._master
+        bounds = bounds.clipped(m.size_x, m.size_y)
+        if bounds.is_empty:
+            return
+        m.data[bounds.slices] = NO_INFORMATION
+        for layer in self.layers:
+            layer.update_costs(m.data, bounds)
 
     @property
     def contact_layer(self) -> ContactLayer | None:

@@ -76,6 +76,7 @@ class RunResult:
     wall_time_s: float = 0.0
     gave_up: str | None = None
     contacts: list[dict] = field(default_factory=list)
+    recoveries: list[str] = field(default_factory=list)
     trajectory: list[tuple[float, float, float]] = field(default_factory=list)
     first_plan: np.ndarray | None = None
     last_plan: np.ndarray | None = None
@@ -96,6 +97,7 @@ class RunResult:
         return {"path_found": self.path_found, "reached_goal": self.reached_goal,
                 "success": self.success, "collisions": int(self.collisions),
                 "contacts": self.contacts, "gave_up": self.gave_up,
+                "recoveries": len(self.recoveries),
                 "driven_path": [[round(x, 3), round(y, 3)] for x, y, _ in self.trajectory],
                 "path_length_m": length,
                 "steps": int(self.steps),
@@ -262,10 +264,43 @@ def _bump(nav: Navigator, res: RunResult, mon: _Monitor, sc: Scenario, parse: Pa
     res.contacts.append({"x": round(float(stop[0]), 3), "y": round(float(stop[1]), 3),
                          "object": name, "declared_traversable": bool(declared),
                          "cleared_before": bool(contradicted)})
-    samples = [*passed[:hit]]
-    back = np.array([math.cos(heading), math.sin(heading)])
+    pose, back = _back_up((float(stop[0]), float(stop[1]), yaw), mon, costmap, heading)
+    return pose, np.vstack([passed[:hit], back[1:]])
+
+
+def recovery_actions(sc: Scenario) -> list[str]:
+    """The recovery sequence a run without a path goes through before it gives up."""
+    looks, _ = look_turns(sc)
+    actions = ["look"] * looks
+    if sc.sim.recovery_wait_steps > 0:
+        actions += ["back_up"] + ["wait"] * sc.sim.recovery_wait_steps + ["look"] * looks
+    return actions
+
+
+class _Recovery:
+    """nav2-style recovery while no path exists: look around (spin through one full circle),
+    back up once, wait ``wait`` cycles sensing in place, look around once more, then give up.
+    A found path starts it over (the loop builds a new one)."""
+
+    def __init__(self, sc: Scenario) -> None:
+        self._actions = iter(recovery_actions(sc))
+
+    def next(self) -> str | None:
+        return next(self._actions, None)
+
+
+def _back_up(pose: tuple[float, float, float], mon: _Monitor, costmap: Costmap2D,
+             heading: float | None = None) -> tuple[tuple[float, float, float], np.ndarray]:
+    """Reverse up to BACK_OFF_M against ``heading`` (default: the pose's yaw) through cells
+    that are free now and touch nothing; returns the new pose (yaw kept) and the samples
+    passed, the start first."""
+    x, y, yaw = pose
+    start = np.array([x, y])
+    h = yaw if heading is None else heading
+    back = -np.array([math.cos(h), math.sin(h)])
+    samples = [start]
     for s in np.linspace(0.02, BACK_OFF_M, 5):
-        q = stop - s * back
+        q = start + s * back
         if (mon.first_contact(q[None, :]) is not None
                 or costmap.cost_at(float(q[0]), float(q[1])) >= INSCRIBED_INFLATED_OBSTACLE):
             break
@@ -328,8 +363,8 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     res.trajectory.append(pose)
     mon.visit(np.array(pose[:2]))
     driven = 0.0
-    looks = 0
-    n_looks, look_step = look_turns(sc)
+    _, look_step = look_turns(sc)
+    recovery = _Recovery(sc)
     stage_ms: dict[str, float] = {}
     dt_ns = round(sc.sim.dt * 1e9)
     with SimWorld(sc) as world:
@@ -361,6 +396,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                                         and step < 3):
                 res.snapshot = Snapshot(frame.image, fr.detections, fr.points_world[fr.hit],
                                         fr.traversable[fr.hit], pose)
+            nav.clear_footprint(pose[:2])  # where the robot stands is free (nav2's rule)
             t_plan = time.perf_counter()
             result = nav.plan(pose[:2], goal)  # plan
             stage_ms["plan"] = stage_ms.get("plan", 0.0) + (time.perf_counter() - t_plan) * 1e3
@@ -370,7 +406,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                 if res.first_plan is None:
                     res.first_plan = result.waypoints.copy()
                 res.last_plan = result.waypoints.copy()
-                looks = 0
+                recovery = _Recovery(sc)
                 new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
                 hit = mon.first_contact(passed) if len(passed) > 1 else None
                 if hit is not None and hit > 0:  # the bumper stops the robot
@@ -380,12 +416,18 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                 driven += float(np.sum(np.hypot(*np.diff(passed, axis=0).T))) if len(passed) > 1 \
                     else 0.0
                 pose = new_pose
-            elif looks < n_looks:
-                looks += 1  # no path: turn in place to look for the told-about landmarks
-                pose = (pose[0], pose[1], _wrap(pose[2] + look_step))
             else:
-                res.gave_up = getattr(result, "reason", "no_path")
-                break
+                action = recovery.next()  # no path: look, back up, wait, look, give up
+                if action is None:
+                    res.gave_up = getattr(result, "reason", "no_path")
+                    break
+                if action == "look":
+                    pose = (pose[0], pose[1], _wrap(pose[2] + look_step))
+                elif action == "back_up":
+                    pose, passed = _back_up(pose, mon, layered.costmap)
+                    mon.visit(passed)
+                    driven += float(np.hypot(*(passed[-1] - passed[0])))
+                res.recoveries.append(action)
             res.trajectory.append(pose)
             if on_step is not None:
                 on_step(step + 1, budget)

@@ -268,6 +268,10 @@ class SimSettings(_Model):
     dt: Positive = 0.5
     max_steps: Annotated[int, Field(ge=1)] = 80
     max_look_turns: Annotated[int, Field(ge=0)] = 8
+    # Recovery when no path exists, after the first look-around (nav2's behaviours): back up,
+    # wait this many cycles sensing in place, look around once more, then give up. 0 = give
+    # up after the first look-around.
+    recovery_wait_steps: Annotated[int, Field(ge=0)] = 4
 
 
 class Scenario(_Model):

@@ -75,7 +75,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
     cells = int(math.floor(depth / res + 1e-9)) + 1 if depth > 0.0 else 0
     touched = np.empty((points.shape[0] + 1, 2), dtype=np.int64)
     walks = np.empty((points.shape[0] * cells + 1, 2), dtype=np.int64)
-    fronts = np.empty((points.shape[0] + 1, 3), dtype=np.int64)  # x, y, end in walks
+    fronts = np.empty((points.shape[0] + 1, 5), dtype=np.int64)  # x, y, end, sx, sy
     walk = np.empty((cells + 1, 2), dtype=np.int64)
     n = 0
     nw = 0
@@ -149,6 +149,8 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
             fronts[nf, 0] = mx
             fronts[nf, 1] = my
             fronts[nf, 2] = nw
+            fronts[nf, 3] = sx
+            fronts[nf, 4] = sy
             nf += 1
     n_cleared = 0
     n_uncleared = 0
@@ -170,19 +172,39 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
             _touch(bb, x, y)
             if not now:
                 n_uncleared += 1
+    # Cells some walk of this update passes through (its lateral support, below).
+    for j in range(nw):
+        x = walks[j, 0]
+        y = walks[j, 1]
+        if stamp[y, x] != update:
+            stamp[y, x] = update
+            flags[y, x] = 0
+        flags[y, x] |= 4
     # The hidden depth follows a cleared surface cell's score (not its votes: a curtain seen
     # for two frames opens whole, not two frames later), unless the depth cell itself got
-    # untraversable evidence in this update or is a surface cell of its own.
+    # untraversable evidence in this update or is a surface cell of its own. A surface cell
+    # lends its depth only with lateral support: each neighbour across the walk is cleared,
+    # mapped free, or on a walk of its own, so the last cell of a curtain that meets a wall
+    # does not walk into the wall's end.
     start = 0
     for f in range(nf):
         fx = fronts[f, 0]
         fy = fronts[f, 1]
         end = fronts[f, 2]
-        if cleared[fy, fx]:
+        ok = bool(cleared[fy, fx])
+        for side in (-1, 1):
+            lx = fx + side * fronts[f, 4]  # perpendicular to (sx, sy)
+            ly = fy + side * fronts[f, 3]
+            if not (0 <= lx < size_x and 0 <= ly < size_y):
+                continue
+            if not (cleared[ly, lx] or static[ly, lx] == FREE_SPACE
+                    or (stamp[ly, lx] == update and flags[ly, lx] & 4)):
+                ok = False
+        if ok:
             for j in range(start, end):
                 x = walks[j, 0]
                 y = walks[j, 1]
-                if stamp[y, x] == update and flags[y, x] != 0:
+                if stamp[y, x] == update and flags[y, x] & 3:
                     continue
                 if score[y, x] < score[fy, fx]:
                     score[y, x] = score[fy, fx]
@@ -229,7 +251,7 @@ class ActionAwareLayer(Layer):
             raise InputError(f"action-aware layer: evidence_min must be <= 0 (a cell starts "
                              f"at 0), got {evidence_min!r}")
         self.static = static
-        self.cleared = np.zeros(static.shape, dtype=np.bool_)
+        self.cleared: np.ndarray = np.zeros(static.shape, dtype=np.bool_)
         self.score = np.zeros(static.shape, dtype=np.float64)
         self.depth_only = np.zeros(static.shape, dtype=np.bool_)  # cleared as hidden depth
         self.no_depth = np.zeros(static.shape, dtype=np.bool_)  # depth distrusted (a bump)
@@ -285,17 +307,27 @@ class ActionAwareLayer(Layer):
             window = master[bounds.slices]
             window[self.cleared[bounds.slices]] = FREE_SPACE
 
+    def hold_cleared(self, window: tuple[slice, slice], inside: np.ndarray) -> None:
+        """Hold the cells ``inside`` (a mask over ``window``) cleared at full evidence: the
+        robot's own footprint, physically free (see ``LayeredCostmap.clear_footprint``).
+        The caller rewrites the master."""
+        hi = self.evidence[3]
+        self.cleared[window][inside] = True
+        score = self.score[window]
+        score[inside] = np.maximum(score[inside], hi)
+        self.depth_only[window][inside] = False
+
     def distrust_depth(self, points_xy: np.ndarray, radius_m: float) -> None:
         """A bump at ``points_xy`` (N, 2) says the mapped depth there is not all soft: within
         ``radius_m`` of them, un-clear what was cleared as hidden depth only, and stop
         clearing hidden depth (surface cells still clear). The next update rewrites them."""
         pts = np.asarray(points_xy, dtype=np.float64).reshape(-1, 2)
-        size_y, size_x = self.cleared.shape
+        size_y, size_x = int(self.cleared.shape[0]), int(self.cleared.shape[1])
         r = int(math.ceil(radius_m / self.resolution))
         bounds = Bounds.empty()
         yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
         disc = (xx * xx + yy * yy) * self.resolution ** 2 <= radius_m ** 2
-        for x, y in pts:
+        for x, y in pts.tolist():
             mx = int(math.floor((x - self.origin_x) / self.resolution))
             my = int(math.floor((y - self.origin_y) / self.resolution))
             x0, x1 = max(mx - r, 0), min(mx + r + 1, size_x)
