@@ -276,3 +276,48 @@ def test_a_noun_inside_a_modifier_phrase_never_inherits_the_cue(
     for lm in r.landmarks:
         if lm.traversable:
             assert covers(head, lm.name), (text, r)
+
+
+_N = st.sampled_from(["curtain", "drape", "tarp", "net", "screen", "flap"])
+_A = st.sampled_from(["red", "green", "striped", "left", "grey", "plastic"])
+_B = st.sampled_from(["blue", "yellow", "plain", "right", "white", "glass"])
+_CUE = st.sampled_from(["go through", "push through", "drive through", "roll under"])
+_CONTRAST = st.sampled_from([
+    "{C} the {n}, the {a} one, not the {b} one.", "{C} the {b} {n}, no wait, the {a}.",
+    "{C} the {n}, I mean the {a} one, not the {b}.", "Don't {c} the {b} {n}. The {a} one is fine.",
+    "{C} the {a} {n} but never the {b} {n}.", "{C} the {a} {n}, not the {b}."])
+
+
+@settings(max_examples=300, deadline=None)
+@given(_CONTRAST, _CUE, _N, _A, _B)
+def test_contrasts_keep_the_modifier_of_the_traversable_one(
+        form: str, cue: str, n: str, a: str, b: str) -> None:
+    """Class 5 as a property: whatever the contrast or correction, a traversable name is the
+    allowed one with its modifier, never the bare noun, the excluded one or an adjective."""
+    text = form.format(C=cue.capitalize(), c=cue, n=n, a=a, b=b)
+    r = parse_instruction(text)
+    for lm in r.landmarks:
+        if lm.traversable:
+            assert covers(f"{a} {n}", lm.name), (text, r)
+
+
+_WHERE = st.sampled_from(["by the", "near the", "next to the", "beside the", "in front of the",
+                          "behind the", "under the", "over the"])
+_THING = st.sampled_from(["bed", "chair", "lamp", "sink", "bin"])
+_IMPLICIT = st.sampled_from([
+    "The {n} {w} {o} can be pushed aside, so just go through.",
+    "The {n} {w} {o}, you can just go through.", "The {n} {w} {o} is light, push through it.",
+    "There's a {o} {w} {n}, go through it.", "There's a {n} {w} {o}, just go through."])
+
+
+@settings(max_examples=300, deadline=None)
+@given(_IMPLICIT, _N, _WHERE, _THING)
+def test_implicit_objects_never_reach_a_location_noun(form: str, n: str, w: str,
+                                                      o: str) -> None:
+    """Class 3 as a property: an implicit object or pronoun reaches the topic or nothing,
+    never the noun of a location phrase (nor, when ambiguous, either one)."""
+    text = form.format(n=n, w=w, o=o)
+    r = parse_instruction(text)
+    for lm in r.landmarks:
+        if lm.traversable:
+            assert covers(n, lm.name) and not text.startswith("There's a " + o), (text, r)

@@ -49,6 +49,7 @@ class _Mention:
     carried: tuple[str, ...] | None = None  # modifiers "the X one" takes over (None: all)
     describes: bool = False  # inside a participle/relative clause about another noun
     via: str | None = None  # the pronoun that referred to it here ("them"), for --explain
+    existential: bool = False  # introduced by "there is": no predicate says what it is
 
 
 @dataclass
@@ -852,9 +853,12 @@ class Attachment:
         c = self.c
         p = self.norm(i)
         mode = Mode.LOC
-        if self.last_np_end == i - 1 and c.mentions and p not in lx.TRAVERSE_PREPS and (
+        if self.last_np_end == i - 1 and c.mentions and (
+                p not in lx.TRAVERSE_PREPS or c.motion is None) and (
+                p in lx.TRAVERSE_PREPS or
                 p in lx.POSTMODIFIER_PREPS or (p in ("to", "into") and c.motion is None
                                                and c.mode != Mode.CARGO)):
+            # "the curtain under the bed" (no verb yet) is a location too
             # "the blanket on the floor", "the IV stand next to the window": a location of
             # the noun before, not a new path or goal
             c.postmod_of = c.postmod_of or c.mentions[-1]
@@ -912,6 +916,13 @@ class Attachment:
             c.cue_has_object = True  # cataphora: the fragment that follows names it
             self.inherit = (c.mode, c.neg, c.cue)
             return i + 1
+        if c.mode == Mode.TRAVERSE and any(r.existential for r in refs) and \
+                self.competing(refs):
+            # "there's a bed by the curtain, go through it": which one? neither passes
+            c.cue_has_object = True
+            for m in refs:
+                self.assign(replace(m, via=via), False, f"{c.cue} (ambiguous {via!r})")
+            return i + 1
         for m in refs:
             self.governed(_Mention(m.name, m.head, m.modifiers, m.span, m.role,
                                   carried=m.carried, via=via), record=False)
@@ -926,6 +937,8 @@ class Attachment:
         poss = self.possessive(np)
         if poss is not None:
             return poss
+        if self.material_ellipsis(np):  # "the red curtain, no wait, the glass."
+            np = replace(np, elliptical=True)
         if head in ("one", "ones") or np.elliptical:
             refs = self.antecedent(plural=False)
             if np.elliptical:  # "not the blue" -> "blue <antecedent's head>"
@@ -956,7 +969,9 @@ class Attachment:
         if head in lx.AGENT_NOUNS:  # "the robot can go through it"
             self.mentions.append(_Mention(name, head, mods, span, Role.AGENT))
             return np.last + 1
-        m = _Mention(name, head, mods, span, Role.NONE, carried=carried)
+        m = _Mention(name, head, mods, span, Role.NONE, carried=carried,
+                     existential=self.norm(np.first - 1) in _COPULA and
+                     self.norm(np.first - 2) == "there")
         if c.postmod_of is not None and c.mode == Mode.LOC:
             m.role, m.inner = Role.LOC, True  # "the IV stand next to the window"
             c.mentions.append(m)
@@ -982,6 +997,28 @@ class Attachment:
         if np.clause_after and not self.cue_follows(np.last + 1):
             c.modifier_of = m  # "the ribbons hanging from ...", "the curtain that ..."
         return np.last + 1
+
+    def competing(self, refs: list[_Mention]) -> bool:
+        """Whether the sentence names another noun (not one describing the topic) that a
+        pronoun could also mean."""
+        names = {r.name for r in refs}
+        return any(m.name not in names and m.role != Role.AGENT and not m.describes
+                   for m in self.mentions[self.sent_first_mention:])
+
+    def material_ellipsis(self, np: NounPhrase) -> bool:
+        """A bare material after a correction stands for the antecedent's head: "go through
+        the red curtain, no wait, the glass" -> "glass curtain" (a traversable "glass" would
+        clear every window). After an exclusion ("not the glass") and alone ("go through the
+        glass") it stays the noun "glass"."""
+        if np.modifiers or np.head not in lx.MATERIAL_WORDS or np.elliptical:
+            return False
+        nxt = self.norm(np.last + 1)
+        if nxt and nxt not in _HARD and nxt not in _SOFT_PUNCT:
+            return False
+        if self.inherit is None or self.exclude_cue is not None:
+            return False
+        refs = self.antecedent(plural=False)
+        return bool(refs) and singular(refs[0].head) != singular(np.head)
 
     def cue_follows(self, k: int) -> bool:
         """Whether the word at ``k`` after a noun is a cue verb ("the grass avoiding the

@@ -435,3 +435,9 @@ PARENTHETICAL = words("though however too also anyway honestly")
 LABEL_PARTICIPLES = words("marked labelled labeled named called numbered tagged signed")
 # Comparison words that stay inside a modifier phrase: "made of the same stuff as the lamp".
 COMPARISON_WORDS = words("as than like")
+# Materials that, alone after a correction or exclusion, stand for the antecedent's noun
+# ("the red curtain, no wait, the glass" -> "glass curtain").
+MATERIAL_WORDS = words(
+    "glass plastic wooden wood metal steel paper cloth fabric vinyl rubber foam cardboard "
+    "mesh canvas silk cotton bamboo rope felt"
+)
