@@ -282,7 +282,9 @@ def _build(width: int, height: int, K: np.ndarray, model: object, coeffs: object
            names: tuple[str, str, str, str]) -> PinholeCamera:
     k_name, d_name, r_name, p_name = names
     model_name, D = _normalise_distortion(model, coeffs, src, d_name)
-    if R is not None and not np.allclose(R @ R.T, np.eye(3), atol=1e-6):
+    # entries of a rotation lie in [-1, 1]; checked first so R @ R.T cannot overflow
+    if R is not None and (not np.all(np.abs(R) <= 1 + 1e-6)
+                          or not np.allclose(R @ R.T, np.eye(3), atol=1e-6)):
         raise ConfigError("must be a rotation matrix", source=src, field=r_name,
                           value=R.ravel().tolist())
     if rectified:
