@@ -159,3 +159,18 @@ def test_scenario_duplicate_key_in_a_shipped_file(tmp_path) -> None:
     path.write_text(text + "\ninstruction: go\n")
     with pytest.raises(ConfigError, match="duplicate key 'instruction'"):
         load_scenario(path)
+
+
+def test_pil_bomb_warning_never_prints(tmp_path, monkeypatch) -> None:
+    """A map between PIL's warning limit and ours loads without PIL's DecompressionBombWarning
+    (here with PIL's limit lowered so a 12 x 16 map crosses it)."""
+    monkeypatch.setattr(Image, "MAX_IMAGE_PIXELS", 150)
+    path = _map(tmp_path, "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n" + REQ,
+                np.full((12, 16), 254, np.uint8))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert load_map(path).data.shape == (12, 16)
+    # beyond twice PIL's limit PIL refuses; that too is a ConfigError naming the file
+    monkeypatch.setattr(Image, "MAX_IMAGE_PIXELS", 50)
+    with pytest.raises(ConfigError, match=r"m\.pgm: map image too large"):
+        load_map(path)

@@ -228,3 +228,16 @@ def test_run_check_exits_3_when_expected_is_not_met(tmp_path) -> None:
 def test_instruction_options_checked_first(args, needle) -> None:
     r = CliRunner().invoke(app, ["demo", *args])
     assert r.exit_code == 1 and needle in r.output, r.output
+
+
+def test_record_and_noise_checked_before_any_work(tmp_path) -> None:
+    f = tmp_path / "file"
+    f.write_text("x")
+    r = CliRunner().invoke(app, ["demo", "--record", str(f / "run.mcap")])
+    assert r.exit_code == 1 and "--record" in r.output
+    r = CliRunner().invoke(app, ["demo", "--record", str(tmp_path)])
+    assert r.exit_code == 1 and "is a folder" in r.output
+    r = CliRunner().invoke(app, ["demo", "--detector-noise", "wobble=1",
+                                 "--out", str(tmp_path / "o")])
+    assert r.exit_code == 1 and "wobble" in r.output
+    assert not (tmp_path / "o").exists() and not list(tmp_path.glob(".o.*"))

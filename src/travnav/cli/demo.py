@@ -201,6 +201,12 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
     folder = None
     try:
         source.check()
+        if detector == "sim":
+            from travnav.perception.sim_detector import DetectorNoise
+
+            DetectorNoise.parse(noise)  # a bad --detector-noise fails before any work
+        if record is not None:
+            _check_record(record)
         if out is not None:
             from travnav.cli._outdir import OutputFolder
 
@@ -240,6 +246,21 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
         console.print(f"check passed: {len(reports)} scenario(s) meet their expected outcome")
     if record is not None:
         console.print(f"recorded the action-aware run's sensor streams to {record}")
+
+
+def _check_record(record: Path) -> None:
+    """``--record`` must name a file in a writable folder, checked before the simulation."""
+    import os
+
+    from travnav.errors import InputError
+
+    if record.is_dir():
+        raise InputError(f"--record: {str(record)!r} is a folder; name a .mcap file")
+    parent = record.parent if str(record.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(f"--record: folder {str(parent)!r} does not exist or is a file")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"--record: folder {str(parent)!r} is not writable")
 
 
 @contextmanager
