@@ -118,6 +118,9 @@ def test_enums() -> None:
     ("The flap beside the cot can be pushed open, just go through.", {}),  # which one?
     ("The beaded strands by the sofa you can push through.", {"beaded strands": True}),
     ("The trolley, keep away from.", {"trolley": False}),
+    # a reduced relative clause after a predicate: the noun before "you can" is the object
+    ("Mind the cot; it is next to the drape you can push through.",
+     {"cot": False, "drape": True}),
     ("There is a mesh screen ahead, just go through.", {"mesh screen": True}),
     # ... but not when the sentence names another noun the cue could mean
     ("There's a stool by the drape, go through.", {}),
@@ -321,3 +324,27 @@ def test_implicit_objects_never_reach_a_location_noun(form: str, n: str, w: str,
     for lm in r.landmarks:
         if lm.traversable:
             assert covers(n, lm.name) and not text.startswith("There's a " + o), (text, r)
+
+
+_OBSTACLE = st.sampled_from(["chair", "bed", "trolley", "wheelchair", "table"])
+_AVOID = st.sampled_from(["avoid", "stay away from", "don't touch", "keep clear of", "go around",
+                          "mind", "watch out for", "be careful with"])
+_MIXED = st.sampled_from([
+    "{C} the {n} and {a} the {o}.", "{A} the {o}, then {c} the {n}.",
+    "{A} the {o} next to the {n}.", "{A} the {o}; it is next to the {n} you can {c}.",
+    "The {o} by the {n} must not be touched, {c} the {n} though.",
+    "Um, so, like, {c} the, uh, the {n}, and {a} the {o}, yeah?",
+    "Don't {c} the {o}, {c} the {n}.", "{C} the {n} that is beside the {o}."])
+
+
+@settings(max_examples=300, deadline=None)
+@given(_MIXED, _CUE, _N, _AVOID, _OBSTACLE)
+def test_an_obstacle_next_to_a_traversable_one_never_passes(
+        form: str, cue: str, n: str, avoid: str, o: str) -> None:
+    """Mixed wordings: the obstacle is never traversable, only the allowed name is (this
+    property found the reduced relative "it is next to the curtain you can go through")."""
+    text = form.format(C=cue.capitalize(), c=cue, A=avoid.capitalize(), a=avoid, n=n, o=o)
+    r = parse_instruction(text)
+    for lm in r.landmarks:
+        if lm.traversable:
+            assert covers(n, lm.name) and "{A} the {o} next to" not in form, (text, r)

@@ -86,6 +86,7 @@ class _Clause:
     neg_verb_at: int = -1
     pred_adj: str | None = None  # "the hedge is [too] thick (to go through)"
     pred_too: bool = False  # the predicate adjective is negated or has "too"
+    predicated: bool = False  # a subject already had its predicate ("it is next to ...")
     modifier_of: _Mention | None = None  # inside a participle/relative clause modifying it
     postmod_of: _Mention | None = None  # inside a location phrase after it ("X near Y")
     optional: bool = False  # "no need to", "don't have to": an avoid cue states nothing
@@ -186,7 +187,8 @@ class Attachment:
         c = self.c
         if c.mode not in LANDMARK_MODES or c.cue_has_object or c.mode is None:
             return
-        topics = self.topics()
+        head = self.reduced_relative_head()
+        topics = [head] if head is not None else self.topics()
         if not topics:
             return
         # "X is soft enough to drive through" yes; "X is too thick / impossible to ..." no
@@ -197,6 +199,20 @@ class Attachment:
         for m in topics:
             self.assign(m, c.mode == Mode.TRAVERSE and not c.neg and ok and not c.optional,
                         c.cue, explicit=bool(c.subjects))
+
+    def reduced_relative_head(self) -> _Mention | None:
+        """'it is next to the curtain you can go through': after a subject and its predicate,
+        "NOUN you can CUE" is a relative clause on that noun, which is the cue's object."""
+        c = self.c
+        if not c.predicated or c.cue_at < 1:
+            return None
+        k = c.cue_at - 1
+        while k > 0 and (self.norm(k) in lx.AUXILIARIES or self.norm(k) in lx.ADVERBS):
+            k -= 1
+        if self.norm(k) not in ("you", "we", "they", "i") or k == 0:
+            return None
+        end = self.toks[k - 1].end
+        return next((m for m in reversed(c.mentions) if m.span[1] == end), None)
 
     def caution_lifted(self) -> bool:
         """The clause's avoid cue is lifted, not stated: "no need to avoid", "you don't have
@@ -650,6 +666,8 @@ class Attachment:
     def predicate(self, i: int) -> int | None:
         """After a subject: 'is traversable', 'is fragile', 'is not', 'is fine to ...'."""
         c = self.c
+        if self.norm(i - 1) not in ("you", "we", "they", "i"):
+            c.predicated = True  # the subject's own predicate, not "the X you can ..."
         j = i
         is_copula = self.norm(i) in _COPULA or self.norm(i) in _NEG_COPULA
         neg = self.norm(i) in lx.NEGATORS  # "isn't", "can't"
