@@ -367,6 +367,7 @@ ING_ED_NOUNS = words(
 # Participles that are irregular ("made of", "strung across", "left there").
 IRREGULAR_PARTICIPLES = words(
     "made strung hung left drawn put set laid built held kept worn spread stuck thrown meant "
+    "hidden fallen broken frozen stolen written given taken forgotten beaten shaken tucked "
     "lying sitting"
 )
 # Third-person verbs that end a noun phrase ("the metal door stays closed"); plural nouns
