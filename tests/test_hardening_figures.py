@@ -59,7 +59,11 @@ def test_last_plan_drawn_first_plan_kept_and_legend() -> None:
     for want in ("first plan", "planned path (last plan)", "start", "goal", "lethal",
                  "cleared (traversable)"):
         assert want in labels, labels
-    assert any(lbl.startswith("driven path (") and lbl.endswith(" m)") for lbl in labels)
+    assert "driven path" in labels  # no length in the report: none in the figure
+    with_len = _legend(costmap_plot(_run(path_length_m=7.404, contacts=[
+        {"x": 1.0, "y": 1.0, "object": "glass", "declared_traversable": False,
+         "cleared_before": True}]), (3.0, 2.0)))
+    assert "driven path (7.40 m)" in with_len and "contact (1)" in with_len
     lines = {ln.get_label(): ln for ln in fig.axes[0].get_lines()}
     np.testing.assert_allclose(lines["planned path (last plan)"].get_xydata(), _run().last_plan)
     assert lines["first plan"].get_color() != lines["planned path (last plan)"].get_color()

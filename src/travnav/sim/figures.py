@@ -134,9 +134,16 @@ def costmap_plot(run: RunResult, goal: tuple[float, float]) -> Any:
         handles.append(h)
     traj = np.array([p[:2] for p in run.trajectory], dtype=float).reshape(-1, 2)
     if len(traj) > 1:
-        driven = float(np.sum(np.hypot(*np.diff(traj, axis=0).T)))
+        # the length report.json gives (backing up included), not one recomputed here
+        length = "" if run.path_length_m is None else f" ({run.path_length_m:.2f} m)"
         (h,) = ax.plot(traj[:, 0], traj[:, 1], "-", color=DRIVEN, lw=3.0, alpha=0.8,
-                       label=f"driven path ({driven:.2f} m)")
+                       label=f"driven path{length}")
+        handles.append(h)
+    if run.contacts:
+        cx = [float(c["x"]) for c in run.contacts]
+        cy = [float(c["y"]) for c in run.contacts]
+        (h,) = ax.plot(cx, cy, "X", ms=12, color="#ffd000", mec="black", mew=1.2, zorder=6,
+                       label=f"contact ({len(run.contacts)})")
         handles.append(h)
     if len(traj):
         (h,) = ax.plot(traj[0, 0], traj[0, 1], "o", ms=10, mfc="none", mec="#00a000", mew=2.5,
