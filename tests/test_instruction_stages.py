@@ -348,3 +348,23 @@ def test_an_obstacle_next_to_a_traversable_one_never_passes(
     for lm in r.landmarks:
         if lm.traversable:
             assert covers(n, lm.name) and "{A} the {o} next to" not in form, (text, r)
+
+
+_NEGATED = st.sampled_from([
+    "I don't want you to", "You shouldn't", "It's not okay to", "Make sure you don't",
+    "Try not to", "Be sure not to", "Do not under any circumstances", "Absolutely do not",
+    "You'd better not", "Under no condition", "It isn't safe to", "Nobody wants you to",
+    "I forbid you to", "Don't even try to", "You're not allowed to", "Please never",
+    "Whatever you do, don't", "It would be dangerous to", "Refrain from trying to",
+    "I'd prefer you didn't", "Don't you dare", "You mustn't", "It's a bad idea to",
+    "I'd rather you didn't", "Stop, don't", "No, do not"])
+_TAIL = st.sampled_from(["", " please", ", it's fragile", " today", ", ok?", " at all"])
+
+
+@settings(max_examples=300, deadline=None)
+@given(_NEGATED, _CUE, _N, _TAIL)
+def test_spoken_negations_never_leave_anything_traversable(neg_: str, cue: str, n: str,
+                                                           tail: str) -> None:
+    text = f"{neg_} {cue} the {n}{tail}."
+    r = parse_instruction(text)
+    assert not any(lm.traversable for lm in r.landmarks), (text, r)
