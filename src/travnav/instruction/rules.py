@@ -2,7 +2,7 @@
 
 1. **Segmentation** (:mod:`.segment`): tokens with spans, informal spellings, spoken
    disfluencies dropped ("um", ", like,", "thr- through", "the, the"); sentences end at hard
-   punctuation, clauses at commas and conjunctions (read below).
+   punctuation; clauses (at commas and conjunctions) are stage 4's business.
 2. **Noun-phrase chunking** (:mod:`.chunker`): a closed-class grammar; a phrase ends before a
    participle or relative clause ("the ribbons | hanging from ...", "the curtain | that ..."),
    a partitive gives its inner noun ("a bit of bunting"), "the blue" is an elliptical phrase.
@@ -36,6 +36,9 @@ Safety rules, in order of precedence:
   ("Crossing the lawn is ...") is traversable only with a positive permission predicate;
 - "X is fine." without a verb lets the robot through only as the contrast of a negated
   traversal (the same head noun, or a "but" clause);
+- an implicit traversal object or a pronoun whose antecedent was only introduced ("there's a
+  bed by the curtain, go through it") makes nothing traversable when the sentence names
+  another noun the cue could mean;
 - noun phrases no cue governs (locations, carried objects, "the patient is behind it") are
   not reported; the destination is reported as ``goal``, not as a landmark.
 """
