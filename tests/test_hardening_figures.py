@@ -85,6 +85,12 @@ def test_birdseye_legend_counts_what_it_shows() -> None:
     assert "traversable (1)" in labels and "untraversable / other hits (2)" in labels
     offsets = [c.get_offsets() for c in fig.axes[0].collections]
     assert sorted(len(o) for o in offsets) == [1, 2]
+    # with an untraversable mask: three classes, each counted
+    from types import SimpleNamespace
+
+    snap3 = SimpleNamespace(**vars(snap), untraversable=np.array([False, True, False]))
+    labels3 = _legend(birdseye_plot(snap3, _cm()))
+    assert {"traversable (1)", "untraversable (1)", "other hits (1)"} <= set(labels3)
 
 
 def test_write_figures_files(tmp_path) -> None:

@@ -181,9 +181,20 @@ def birdseye_plot(snap: Snapshot, cm: Costmap2D) -> Any:
     pts = np.asarray(snap.points_world, dtype=float)
     pts = pts.reshape(len(pts), -1) if pts.size else np.zeros((0, 2))
     trav = np.asarray(snap.traversable, dtype=bool).reshape(-1)
-    other = ~trav
-    ax.scatter(pts[other, 0], pts[other, 1], s=9, color=np.array(BLUE) / 255,
-               label=f"untraversable / other hits ({int(other.sum())})", zorder=3)
+    # a Snapshot that also keeps the untraversable mask gets three classes; one without it
+    # (the loop's today) shows every other hit as untraversable, as the costmap treats it
+    untrav_mask = getattr(snap, "untraversable", None)
+    if untrav_mask is not None:
+        untrav = np.asarray(untrav_mask, dtype=bool).reshape(-1) & ~trav
+        other = ~trav & ~untrav
+        ax.scatter(pts[other, 0], pts[other, 1], s=9, color="0.45",
+                   label=f"other hits ({int(other.sum())})", zorder=3)
+        blue_label = f"untraversable ({int(untrav.sum())})"
+    else:
+        untrav = ~trav
+        blue_label = f"untraversable / other hits ({int(untrav.sum())})"
+    ax.scatter(pts[untrav, 0], pts[untrav, 1], s=9, color=np.array(BLUE) / 255,
+               label=blue_label, zorder=3)
     ax.scatter(pts[trav, 0], pts[trav, 1], s=9, color=np.array(RED) / 255,
                label=f"traversable ({int(trav.sum())})", zorder=4)
     ax.plot(snap.pose[0], snap.pose[1], "o", ms=11, mfc="none", mec="black", mew=2,
