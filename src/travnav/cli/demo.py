@@ -249,18 +249,23 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
 
 
 def _check_record(record: Path) -> None:
-    """``--record`` must name a file in a writable folder, checked before the simulation."""
+    """``--record`` must name a file whose nearest existing folder is writable (missing
+    folders are made, as ``--out``'s are), checked before the simulation."""
     import os
 
     from travnav.errors import InputError
 
     if record.is_dir():
         raise InputError(f"--record: {str(record)!r} is a folder; name a .mcap file")
-    parent = record.parent if str(record.parent) else Path(".")
-    if not parent.is_dir():
-        raise InputError(f"--record: folder {str(parent)!r} does not exist or is a file")
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise InputError(f"--record: folder {str(parent)!r} is not writable")
+    for parent in Path(os.path.abspath(record)).parents:
+        if not parent.exists():
+            continue
+        if not parent.is_dir():
+            raise InputError(f"--record: {str(record)!r} lies inside {str(parent)!r}, which "
+                             "is a file")
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise InputError(f"--record: folder {str(parent)!r} is not writable")
+        return
 
 
 @contextmanager
