@@ -241,3 +241,17 @@ def test_record_and_noise_checked_before_any_work(tmp_path) -> None:
                                  "--out", str(tmp_path / "o")])
     assert r.exit_code == 1 and "wobble" in r.output
     assert not (tmp_path / "o").exists() and not list(tmp_path.glob(".o.*"))
+
+
+def test_output_folder_through_a_symlink(tmp_path) -> None:
+    real = tmp_path / "real"
+    with OutputFolder(real) as f:
+        f.commit()
+    link = tmp_path / "link"
+    link.symlink_to(real)
+    with OutputFolder(link) as f:
+        assert f.staging is not None
+        (f.staging / "report.json").write_text("via link")
+        f.commit()
+    assert link.is_symlink() and (link / "report.json").read_text() == "via link"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link", "real"]

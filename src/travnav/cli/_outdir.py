@@ -64,6 +64,8 @@ def check_out(out: Path) -> Path:
     """``out`` made absolute after checking it can become a result folder; InputError naming
     ``--out`` and the path otherwise. Nothing is created."""
     out = Path(os.path.abspath(out))
+    if out.is_symlink():  # replace the folder it points at, not the link
+        out = out.resolve()
     shown = str(out)
     for parent in [out, *out.parents]:
         try:
