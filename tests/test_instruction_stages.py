@@ -155,6 +155,15 @@ def test_enums() -> None:
     ("Don't drive anywhere near the heater.", {"heater": False}),
     ("Dad's scooter is by the sofa, don't hit it.", {"scooter": False}),
     ("You may cross the zebra crossing.", {"zebra crossing": True}),
+    # informal spelling, vocatives, participles of motion verbs, "hang on"; a refined name
+    ("u can drive over the mats theyre flat", {"mats": True}),
+    ("Go round the cot, love.", {"cot": False}),
+    ("The hoses running along the floor are covered, roll over them.", {"hoses": True}),
+    ("Go through the grey drape, hang on, no, the beige one.",
+     {"grey drape": False, "beige drape": True}),
+    ("The shutters are fine to push through, they're those paper ones.",
+     {"paper shutters": True}),
+    ("Go under the fairy lights.", {"fairy lights": True}),
     # what must stay untraversable
     ("Hey, through the glass door is a no-go.", {"glass door": False}),
     ("Don't bump into the cart standing by the door.", {"cart": False}),

@@ -50,6 +50,7 @@ class _Mention:
     describes: bool = False  # inside a participle/relative clause about another noun
     via: str | None = None  # the pronoun that referred to it here ("them"), for --explain
     existential: bool = False  # introduced by "there is": no predicate says what it is
+    refines: str | None = None  # the antecedent name "the X one" made more specific
 
 
 @dataclass
@@ -420,6 +421,13 @@ class Attachment:
         landmarks = tuple(Landmark(e.name, e.traversable, e.cue, e.span) for e in entries)
         return ParseResult(self.text, landmarks, self.goal)
 
+    def mentioned(self) -> tuple[tuple[str, str | None, tuple[int, int]], ...]:
+        """Every noun phrase the instruction named (landmark or not) as (name, the name it
+        refines or None, span), for the specificity check: a traversable name must be at
+        least as specific as the instruction's."""
+        return tuple(dict.fromkeys((m.name, m.refines, m.span) for m in self.mentions
+                                   if m.role != Role.AGENT))
+
     def locations(self) -> tuple[str, ...]:
         """Names read as locations: inside a modifier phrase, or governed by no cue."""
         return tuple(dict.fromkeys(
@@ -537,6 +545,9 @@ class Attachment:
         if lx.lemma(n) in lx.KNOWN_LEMMAS:
             c.has_verb = True
             self.note_negated_verb(i)
+        if n in lx.LOCATIVE_ADVERBS and self.last_np_end == i - 1:
+            self.last_np_end = i  # "the curtain there, the green one": still apposable
+            return i + 1
         c.coord_ok = False
         return i + 1
 
@@ -952,6 +963,7 @@ class Attachment:
         c = self.c
         self.last_np_end = np.last
         carried: tuple[str, ...] | None = None
+        refines: str | None = None  # "the green one" refines its antecedent's name
         poss = self.possessive(np)
         if poss is not None:
             return poss
@@ -973,6 +985,7 @@ class Attachment:
                         if w.lower() not in lx.ELLIPTICAL_ADJECTIVES and w.lower() not in
                         lx.COMMON_ADJECTIVES and w.lower() not in mods]
                 carried = tuple(keep)
+                refines = ref.name
                 if np.elliptical:
                     name = " ".join((name, *keep, ref_head))
                 else:
@@ -981,7 +994,7 @@ class Attachment:
                 head = ref_head
             elif not mods or np.elliptical:
                 return np.last + 1
-        elif head in lx.NEVER_LANDMARK or head in lx.COMMON_ADJECTIVES:
+        elif head in lx.NEVER_LANDMARK or (head in lx.COMMON_ADJECTIVES and not mods):
             c.coord_ok = False
             return np.last + 1  # "a bit cluttered", "no worries": no landmark
         if head in lx.AGENT_NOUNS:  # "the robot can go through it"
@@ -989,7 +1002,7 @@ class Attachment:
             return np.last + 1
         m = _Mention(name, head, mods, span, Role.NONE, carried=carried,
                      existential=self.norm(np.first - 1) in _COPULA and
-                     self.norm(np.first - 2) == "there")
+                     self.norm(np.first - 2) == "there", refines=refines)
         if c.postmod_of is not None and c.mode == Mode.LOC:
             m.role, m.inner = Role.LOC, True  # "the IV stand next to the window"
             c.mentions.append(m)
@@ -1045,8 +1058,9 @@ class Attachment:
         lem = lx.lemma(w)
         if w in lx.IRREGULAR_PARTICIPLES or w in lx.STATE_VERBS_S or w in lx.RELATIVE_PRONOUNS:
             return False
-        return lem in lx.TRANSITIVE_CUES or lem in lx.AVOIDING_VERBS or (
-            lem in lx.MOTION_VERBS and w.endswith("ing"))
+        # a motion verb's -ing form after a noun is a participle ("the cables running along
+        # the floor", "the hose snaking across"), not a cue
+        return lem in lx.TRANSITIVE_CUES or lem in lx.AVOIDING_VERBS
 
     def possessive(self, np: NounPhrase) -> int | None:
         """"my dad's coat" -> the noun phrase after "'s" (the possessor is no landmark);

@@ -28,6 +28,8 @@ INFORMAL: dict[str, str] = {
     "n": "and", "&": "and", "+": "and", "cuz": "because", "coz": "because", "thx": "thanks",
     "ok": "okay", "k": "okay", "b4": "before",
     "w/": "with", "abt": "about", "gonna": "going", "wanna": "want",
+    "theyre": "they're", "youre": "you're", "thats": "that's", "theres": "there's",
+    "whats": "what's", "im": "i'm",
     "carefull": "careful", "avoiding": "avoiding", "twds": "towards",
 }
 NUMBER_WORDS_BEFORE_NP: dict[str, str] = {"4": "for", "2": "to"}
@@ -218,7 +220,8 @@ CORRECTION_PHRASES: tuple[tuple[str, ...], ...] = (
     ("no", "wait"), ("just", "kidding"), ("just", "joking"), ("i'm", "kidding"),
     ("i'm", "joking"), ("kidding",), ("joking",), ("jk",), ("never", "mind"), ("nevermind",),
     ("forget", "that"), ("forget", "it"), ("cancel", "that"), ("disregard", "that"),
-    ("ignore", "that"), ("strike", "that"), ("or", "not"), ("or", "rather"),
+    ("ignore", "that"), ("strike", "that"), ("or", "not"), ("or", "rather"), ("hang", "on"),
+    ("hold", "on"),
 )
 # Verbs that, at the start of a clause, take back what was said about their object:
 # "Scratch the hedge.", "Forget the curtain.", "Cancel the hedge."
@@ -319,7 +322,7 @@ COMMA_FILLERS: tuple[tuple[str, ...], ...] = (("like",), ("you", "know"), ("i", 
 # Interjections: never part of a noun phrase ("Oh, and the plant ...").
 INTERJECTIONS = words(
     "oh ah aha ahh ooh wow gosh hey hmm oops whoa yikes ugh huh eh well alright honestly oi "
-    "yo psst ahem hiya "
+    "yo psst ahem hiya dear love mate darling sweetheart hun buddy pal lol omg "
     "basically literally anyway anyhow"
 )
 # Idioms around cues: skipped whole, so none of their words becomes a landmark or a cue
@@ -335,6 +338,7 @@ IDIOMS: tuple[tuple[str, ...], ...] = (
     ("you", "are", "good", "to"), ("good", "to", "go"), ("if", "you", "can"),
     ("if", "possible"), ("as", "well"), ("all", "right"), ("by", "the", "way"),
     ("at", "the", "end"), ("in", "a", "minute"), ("for", "now"), ("of", "course"),
+    ("mind", "you"),
 )
 # "no need to avoid X", "you don't have to go around X": the caution is lifted, nothing is
 # stated (a later "just go through it" decides). Before a traversal cue these read as negation
@@ -442,3 +446,5 @@ MATERIAL_WORDS = words(
     "glass plastic wooden wood metal steel paper cloth fabric vinyl rubber foam cardboard "
     "mesh canvas silk cotton bamboo rope felt"
 )
+# Adverbs that may follow a noun before its appositive: "the curtain there, the green one".
+LOCATIVE_ADVERBS = words("there here ahead yonder")

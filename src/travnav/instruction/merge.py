@@ -32,6 +32,9 @@ _NOT_HEADS = (lx.PRONOUNS_REF | lx.PRONOUNS_OTHER | lx.DETERMINERS | lx.QUANTIFI
               | lx.NEVER_LANDMARK | lx.COMMON_ADJECTIVES | lx.AGENT_NOUNS | lx.STATE_VERBS_S)
 
 
+_NEVER_HEADS = _NOT_HEADS - lx.COMMON_ADJECTIVES
+
+
 def is_landmark_name(name: str) -> bool:
     """A noun phrase with a noun head: not an adjective, adverb, pronoun, participle, filler
     or idiom word, and no filler inside."""
@@ -39,7 +42,9 @@ def is_landmark_name(name: str) -> bool:
     if not words:
         return False
     head = words[-1]
-    if head in _NOT_HEADS or is_adverb(head) or is_participle(head) or head.isdigit():
+    if len(words) > 1 and head in lx.COMMON_ADJECTIVES and head not in _NEVER_HEADS:
+        pass  # a noun after its modifiers: "fairy lights", "ceiling light"
+    elif head in _NOT_HEADS or is_adverb(head) or is_participle(head) or head.isdigit():
         return False
     return not any(w in lx.FILLERS or w in lx.INTERJECTIONS for w in words)
 
@@ -64,8 +69,14 @@ def clean_name(name: str) -> str:
     return " ".join(words)
 
 
-def finalize(landmarks: tuple[Landmark, ...] | list[Landmark]) -> tuple[Landmark, ...]:
-    """The veto and merge described in the module docstring; order is kept."""
+def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
+             mentioned: tuple[tuple[str, str | None, tuple[int, int]], ...] = ()
+             ) -> tuple[Landmark, ...]:
+    """The veto and merge described in the module docstring; order is kept. ``mentioned``:
+    every noun phrase of the instruction as (name, the name it refines, span). A traversable
+    name that a later "the X one" refines takes the refined name ("the blinds ..., they're
+    those plastic ones" -> "plastic blinds"); one less specific than another noun phrase of
+    the instruction that is no traversable landmark is made untraversable."""
     kept = [lm for lm in landmarks if is_landmark_name(lm.name)]
     merged: dict[str, Landmark] = {}
     for lm in kept:
@@ -82,6 +93,16 @@ def finalize(landmarks: tuple[Landmark, ...] | list[Landmark]) -> tuple[Landmark
         finer = [o for o in items if o is not lm and head_and_modifiers(o.name)[0] == head
                  and mods < head_and_modifiers(o.name)[1]]
         if not finer:
+            fine = [(m, ref, sp) for m, ref, sp in mentioned if _finer_name(lm.name, m)]
+            if lm.traversable and fine:
+                refined = [(m, sp) for m, ref, sp in fine
+                           if ref is not None and normalise(ref) == normalise(lm.name)]
+                if len(refined) == 1 and len(fine) == 1:  # "..., they're those plastic ones"
+                    lm = replace(lm, name=refined[0][0], span=refined[0][1])
+                else:
+                    lm = replace(lm, traversable=False,
+                                 cue=f"{lm.cue} (untraversable: the instruction also names "
+                                     f"{fine[0][0]!r})")
             out.append(lm)
             continue
         if any(o.traversable for o in finer) and (lm.traversable or "(corrected)" in (
@@ -94,6 +115,13 @@ def finalize(landmarks: tuple[Landmark, ...] | list[Landmark]) -> tuple[Landmark
             lm = replace(lm, traversable=False, cue=cue)
         out.append(lm)
     return tuple(out)
+
+
+def _finer_name(coarse: str, fine: str) -> bool:
+    """``fine`` has the head of ``coarse`` and strictly more modifiers."""
+    hc, mc = head_and_modifiers(coarse)
+    hf, mf = head_and_modifiers(fine)
+    return bool(hc) and hc == hf and mc < mf and is_landmark_name(fine)
 
 
 __all__ = ["clean_name", "finalize", "is_landmark_name"]

@@ -81,7 +81,7 @@ class RulesParser:
         tokens = clean(tokenize(text))  # 1. segmentation: tokens, disfluencies dropped
         run = Attachment(text, tokens)  # 2.-4. chunking, negation scope, cue attachment
         raw = run.run()
-        landmarks = finalize(raw.landmarks)  # 5. merging and the name veto
+        landmarks = finalize(raw.landmarks, mentioned=run.mentioned())  # 5. merge, veto
         return Analysis(ParseResult(text, landmarks, raw.goal), run.clauses, run.locations())
 
 
