@@ -41,7 +41,8 @@ PNG = _buf.getvalue()
 #: Cases per test and in all; hypothesis may stop early only when it runs out of inputs.
 N = int(os.environ.get("TRAVNAV_FUZZ_CASES", "200"))
 CASES = {"yaml_text": N, "json_text": N, "map_yaml": N, "map_image": N, "scenario": N,
-         "camera_info": N, "scenario_values": N, "camera_values": N, "map_values": N}
+         "camera_info": N, "scenario_values": N, "camera_values": N, "map_values": N,
+         "plan_options": int(os.environ.get("TRAVNAV_FUZZ_PLAN", "60"))}
 FUZZ = settings(max_examples=N, deadline=timedelta(seconds=3), derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 
@@ -203,4 +204,39 @@ def test_fuzz_map_values(data: bytes) -> None:
 
 def test_case_count() -> None:
     """The README's figure: the sum of the cases above."""
-    assert sum(CASES.values()) == 9 * N
+    assert sum(CASES.values()) == 9 * N + CASES["plan_options"]
+
+
+# --- plan's numeric options: exit 0/1/2 with a message, never a traceback -------------------
+
+_NUM = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**12, 10**12),
+                 st.sampled_from([0, 1e-300, 1e9, 1e308, -1.0, 1000.0])).map(str)
+
+
+PLAN_CASES = int(os.environ.get("TRAVNAV_FUZZ_PLAN", "60"))
+
+
+@settings(max_examples=PLAN_CASES, deadline=timedelta(seconds=5), derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(st.tuples(st.sampled_from(["--robot-radius", "--inflation-radius",
+                                           "--cost-scaling-factor", "--goal-tolerance",
+                                           "--epsilon", "--cost-multiplier"]), _NUM),
+                max_size=3),
+       _NUM, _NUM)
+def test_fuzz_plan_options(opts: list[tuple[str, str]], sx: str, gy: str) -> None:
+    from typer.testing import CliRunner
+
+    from travnav.cli import app
+
+    with tempfile.TemporaryDirectory() as d:
+        (Path(d) / "m.pgm").write_bytes(PGM)
+        (Path(d) / "m.yaml").write_bytes(MAP_YAML)
+        args = ["plan", "--map", str(Path(d) / "m.yaml"), "--start", f"{sx},-1.7",
+                "--goal", f"-0.2,{gy}", "--json"]
+        for k, v in opts:
+            args += [k, v]
+        r = CliRunner().invoke(app, args)
+        assert r.exit_code in (0, 1, 2), r.output
+        assert r.exception is None or isinstance(r.exception, SystemExit), repr(r.exception)
+        if r.exit_code == 1:
+            assert "error" in r.output.lower()
