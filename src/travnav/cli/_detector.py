@@ -12,7 +12,7 @@ from travnav.perception.types import Detector
 
 DetectorOption = Annotated[str, typer.Option(
     "--detector", help="detector backend: sim (the simulator's), grounding-dino or owlv2 "
-                       "(pip install -e '.[vlm]'; docs/detectors.md)")]
+                       "(pip install -e '.\\[vlm]'; docs/detectors.md)")]
 DetectorModelOption = Annotated[Path | None, typer.Option(
     "--detector-model", help="grounding-dino / owlv2: a local model directory (default: the "
                              "model id's copy in the Hugging Face cache; never downloaded)")]

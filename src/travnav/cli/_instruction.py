@@ -18,7 +18,7 @@ from travnav.instruction.types import InstructionParser, ParseResult
 MAX_TIMEOUT_S = 3600.0
 
 AudioOption = Annotated[Path | None, typer.Option(
-    "--audio", help="a spoken instruction (WAV/FLAC/...); needs pip install -e '.[speech]'")]
+    "--audio", help="a spoken instruction (WAV/FLAC/...); needs pip install -e '.\\[speech]'")]
 ParserOption = Annotated[str, typer.Option(
     "--parser", help="instruction parser: rules (offline, default) or openai")]
 ModelOption = Annotated[str | None, typer.Option("--model", help="openai: model name")]

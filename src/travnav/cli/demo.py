@@ -281,7 +281,9 @@ def _maybe(folder: Any) -> Iterator[Path | None]:
 # Options shared by ``demo`` and ``run``.
 OutOption = Annotated[Path | None, typer.Option("--out", help="write report.json + PNGs here")]
 NoiseOption = Annotated[str, typer.Option(
-    "--detector-noise", help="e.g. jitter=2,miss=0.1,split=0.5,fp=0.05,seed=3")]
+    "--detector-noise", help="simulated detector noise, comma-separated KEY=VALUE of jitter "
+                             "(px), miss, split, fp (probabilities), score, score_std, seed; "
+                             "e.g. jitter=2,miss=0.1 ('' or none: the defaults)")]
 MaxStepsOption = Annotated[int | None, typer.Option("--max-steps", min=1, max=100_000)]
 CheckOption = Annotated[bool, typer.Option(
     "--check", help="exit 3 unless every scenario meets its `expected` (baseline path, goal "
