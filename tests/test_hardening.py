@@ -174,3 +174,17 @@ def test_pil_bomb_warning_never_prints(tmp_path, monkeypatch) -> None:
     monkeypatch.setattr(Image, "MAX_IMAGE_PIXELS", 50)
     with pytest.raises(ConfigError, match=r"m\.pgm: map image too large"):
         load_map(path)
+
+
+def test_fifos_and_devices_are_not_read(tmp_path) -> None:
+    import os
+
+    fifo = tmp_path / "pipe.yaml"
+    os.mkfifo(fifo)
+    with pytest.raises(ConfigError, match="not a regular file"):
+        load_scenario(fifo)  # would block forever on open()
+    path = _map(tmp_path, "image: /dev/zero\nresolution: 0.05\norigin: [0, 0, 0]\n" + REQ)
+    with pytest.raises(ConfigError, match=r"field 'image': is not a regular file"):
+        load_map(path)
+    with pytest.raises(ConfigError, match="not a regular file"):
+        PinholeCamera.from_camera_info_yaml("/dev/zero")

@@ -51,6 +51,8 @@ def read_text(path: str | Path, what: str, *, max_bytes: int = MAX_TEXT_BYTES) -
     try:
         if p.is_dir():
             raise ConfigError(f"cannot read {what}: is a directory", source=source)
+        if p.exists() and not p.is_file():  # a FIFO would block, a device never end
+            raise ConfigError(f"cannot read {what}: not a regular file", source=source)
         with p.open("rb") as fh:
             data = fh.read(max_bytes + 1)
     except OSError as exc:

@@ -228,6 +228,9 @@ def load_map(yaml_path: str | Path, *, trinary_costmap: bool = True) -> Costmap2
         if image_path.is_dir():
             raise ConfigError("is a directory, not an image", source=str(yaml_path),
                               field="image", value=str(image_path))
+        if image_path.exists() and not image_path.is_file():  # a FIFO would block
+            raise ConfigError("is not a regular file", source=str(yaml_path), field="image",
+                              value=str(image_path))
         size = image_header_size(image_path)
         if size is not None:
             _check_cells(*size, image_path)
