@@ -635,3 +635,22 @@ def test_footprint_clearing_frees_where_the_robot_stands_but_keeps_contacts() ->
     assert plan(base.costmap, inside, GOAL).reason == "start_blocked"
     with pytest.raises(InputError):
         lc.clear_footprint((float("nan"), 0.0), 0.2)
+
+
+def test_optimistic_map_frees_only_what_no_sensor_marked() -> None:
+    """Exploration's what-if map: a mapped curtain no scan has marked is free there (its
+    inflation gone too), a marked one and a bumped cell stay LETHAL; the real map is
+    untouched."""
+    from travnav.planning import plan
+
+    lc = LayeredCostmap(room(), CostmapConfig().paper())
+    assert not plan(lc.costmap, START, GOAL).found
+    opt = lc.optimistic()
+    assert plan(opt, START, GOAL).found
+    assert (opt.data[1:-1, 1:-1] == FREE_SPACE).all()  # room walls unmarked too: what-if
+    assert not plan(lc.costmap, START, GOAL).found  # the real map unchanged
+    lc.update(np.array([*START, 0.3]), fan(START, CURTAIN_HIT_X), np.zeros(181, bool))
+    assert not plan(lc.optimistic(), START, GOAL).found  # seen as an obstacle: stays
+    lc2 = LayeredCostmap(room(), CostmapConfig().paper())
+    lc2.add_contact(np.array([[CURTAIN_HIT_X, y] for y in np.arange(0.05, 4.0, 0.05)]))
+    assert not plan(lc2.optimistic(), START, GOAL).found  # bumped: stays

@@ -29,7 +29,7 @@ from travnav.sim.shapes import object_footprint
 from travnav.sim.static_map import footprint_mask
 
 pytestmark = pytest.mark.slow
-STEPS = 45  # the scenarios need 20-35 steps
+STEPS = 60  # the scenarios need 20-51 steps
 
 
 @pytest.mark.parametrize("name", list_scenarios())
@@ -41,13 +41,15 @@ def test_baseline_finds_no_path_and_action_aware_reaches_the_goal(name):
     assert base.path_found is sc.expected.baseline_path_found is False
     assert not base.reached_goal and base.collisions == 0
     assert base.gave_up == "disconnected"  # it tried to recover (bounded) before giving up
-    actions = recovery_actions(sc)
-    assert base.recoveries == actions and base.steps == len(actions) + 1
+    # look around, explore while that makes progress, back up, wait, look again, give up
+    actions = [a for a in recovery_actions(sc) if a != "explore"]
+    assert [a for a in base.recoveries if a != "explore"] == actions
+    assert base.steps == len(base.recoveries) + 1
+    assert base.recoveries.count("explore") <= sc.sim.max_explore_steps
     assert actions.count("look") == 2 * look_turns(sc)[0] and "back_up" in actions
-    # each look-around turned through one full circle, each step within the yaw-rate limit
+    # each step within the yaw-rate limit (looks turn through two full circles in all)
     yaws = np.unwrap([p[2] for p in base.trajectory])
     assert np.all(np.abs(np.diff(yaws)) <= sc.robot.max_yaw_rate * sc.sim.dt + 1e-9)
-    assert abs(yaws[-1] - yaws[0]) == pytest.approx(4 * np.pi)
     # backing up never entered a cell it may not (the baseline stays clear of the wall)
     assert base.collisions == 0
     assert aware.reached_goal is sc.expected.action_aware_reaches_goal is True

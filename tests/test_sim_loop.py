@@ -170,7 +170,8 @@ def test_no_look_turns_when_disabled():
 
 
 def test_baseline_look_around_respects_the_yaw_limit():
-    sc = _scenario(lambda d: d["sim"].update(max_look_turns=2, recovery_wait_steps=0))
+    sc = _scenario(lambda d: d["sim"].update(max_look_turns=2, recovery_wait_steps=0,
+                                             max_explore_steps=0))
     run = run_scenario(sc, "baseline", parse_instruction_text(sc.instruction),
                        detector=sim_detector(sc), max_steps=20)
     yaws = np.unwrap([p[2] for p in run.trajectory])

@@ -28,7 +28,7 @@ from typing import ClassVar, TypeVar
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from travnav.costmap.cost_values import FREE_SPACE, NO_INFORMATION
+from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE, NO_INFORMATION
 from travnav.costmap.grid import Costmap2D
 from travnav.costmap.layers import (
     ActionAwareLayer,
@@ -388,6 +388,28 @@ class LayeredCostmap:
             int(math.ceil(self.config.inflation_radius / m.resolution)) + 1)
         self._rewrite(bounds)
         return int(inside.sum())
+
+    def optimistic(self) -> Costmap2D:
+        """A what-if map for exploration: this costmap as it would be if every cell the SLAM
+        map marks occupied that no scan has marked as an obstacle (beyond the obstacle range,
+        or not seen yet) were free: a door the map shows beyond sensor range may turn out
+        passable. Sensor marks, the action-aware layer's verdicts and contacts stay. Never
+        for driving: the robot follows such a plan through the real costmap."""
+        static = self.static_layer
+        obstacle = self.obstacle_layer
+        m = self._master
+        out = Costmap2D.filled(m.size_x, m.size_y, m.resolution, m.origin_x, m.origin_y,
+                               int(NO_INFORMATION))
+        full = Bounds(0, 0, m.size_x, m.size_y)
+        for layer in self.layers:
+            if layer is static and static is not None:
+                opt = static.map.data.copy()
+                if obstacle is not None:
+                    opt[(opt == LETHAL_OBSTACLE) & (obstacle.grid != LETHAL_OBSTACLE)] = FREE_SPACE
+                out.data[...] = opt
+            else:
+                layer.update_costs(out.data, full)
+        return out
 
     def _rewrite(self, bounds: Bounds) -> None:
         m = self._master

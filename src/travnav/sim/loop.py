@@ -39,7 +39,7 @@ from travnav.navigator import Navigator
 from travnav.perception import get_detector
 from travnav.perception.sim_detector import CatalogueEntry, DetectorNoise
 from travnav.perception.types import Detection, Detector
-from travnav.planning import NoPath, Path, PlannerConfig
+from travnav.planning import NoPath, Path, PlannerConfig, plan
 from travnav.segmentation import SegmentationOptions
 from travnav.sim.scenario import Scenario
 from travnav.sim.sensors import SensorMessages, SimSensors
@@ -269,9 +269,10 @@ def _bump(nav: Navigator, res: RunResult, mon: _Monitor, sc: Scenario, parse: Pa
 
 
 def recovery_actions(sc: Scenario) -> list[str]:
-    """The recovery sequence a run without a path goes through before it gives up."""
+    """The recovery sequence a run without a path goes through before it gives up (an
+    ``explore`` step that cannot make progress is skipped with the rest of its run)."""
     looks, _ = look_turns(sc)
-    actions = ["look"] * looks
+    actions = ["look"] * looks + ["explore"] * sc.sim.max_explore_steps
     if sc.sim.recovery_wait_steps > 0:
         actions += ["back_up"] + ["wait"] * sc.sim.recovery_wait_steps + ["look"] * looks
     return actions
@@ -279,14 +280,39 @@ def recovery_actions(sc: Scenario) -> list[str]:
 
 class _Recovery:
     """nav2-style recovery while no path exists: look around (spin through one full circle),
-    back up once, wait ``wait`` cycles sensing in place, look around once more, then give up.
-    A found path starts it over (the loop builds a new one)."""
+    explore (drive towards what the SLAM map shows beyond what the sensors have seen, while
+    that makes progress), back up once, wait ``wait`` cycles sensing in place, look around once
+    more, then give up. A found path starts it over (the loop builds a new one)."""
 
     def __init__(self, sc: Scenario) -> None:
-        self._actions = iter(recovery_actions(sc))
+        self._actions = recovery_actions(sc)
+        self._i = 0
 
     def next(self) -> str | None:
-        return next(self._actions, None)
+        if self._i >= len(self._actions):
+            return None
+        self._i += 1
+        return self._actions[self._i - 1]
+
+    def stop_exploring(self) -> None:
+        """Exploring made no progress: skip the rest of its steps."""
+        while self._i < len(self._actions) and self._actions[self._i] == "explore":
+            self._i += 1
+
+
+def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, float],
+             goal: tuple[float, float], sc: Scenario
+             ) -> tuple[bool, tuple[float, float, float], np.ndarray]:
+    """One exploration step: plan on the optimistic map (the SLAM map's unseen obstacles
+    free, :meth:`LayeredCostmap.optimistic`) and follow it one step through the real
+    costmap, which stops the robot short of anything lethal, inscribed or unknown now.
+    Returns whether the robot moved at least 1 cm, the new pose and the samples passed."""
+    result = plan(layered.optimistic(), pose[:2], goal, nav.planner)
+    if not result.found:
+        return False, pose, np.array([pose[:2]])
+    new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
+    moved = math.dist(new_pose[:2], pose[:2]) >= 0.01 or abs(_wrap(new_pose[2] - pose[2])) > 1e-3
+    return moved, new_pose, passed
 
 
 def _back_up(pose: tuple[float, float, float], mon: _Monitor, costmap: Costmap2D,
@@ -421,6 +447,17 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                 if action is None:
                     res.gave_up = getattr(result, "reason", "no_path")
                     break
+                if action == "explore":
+                    moved, pose, passed = _explore(nav, layered, pose, goal, sc)
+                    if not moved:
+                        recovery.stop_exploring()
+                        action = recovery.next()
+                        if action is None:
+                            res.gave_up = getattr(result, "reason", "no_path")
+                            break
+                    else:
+                        mon.visit(passed)
+                        driven += float(np.sum(np.hypot(*np.diff(passed, axis=0).T)))
                 if action == "look":
                     pose = (pose[0], pose[1], _wrap(pose[2] + look_step))
                 elif action == "back_up":

@@ -272,6 +272,9 @@ class SimSettings(_Model):
     # wait this many cycles sensing in place, look around once more, then give up. 0 = give
     # up after the first look-around.
     recovery_wait_steps: Annotated[int, Field(ge=0)] = 4
+    # Exploration within reason: after the first look-around, at most this many steps
+    # towards what the SLAM map shows beyond the sensors' reach (0 = never explore).
+    max_explore_steps: Annotated[int, Field(ge=0)] = 30
 
 
 class Scenario(_Model):
