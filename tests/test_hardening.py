@@ -188,3 +188,12 @@ def test_fifos_and_devices_are_not_read(tmp_path) -> None:
         load_map(path)
     with pytest.raises(ConfigError, match="not a regular file"):
         PinholeCamera.from_camera_info_yaml("/dev/zero")
+
+
+def test_node_budget_stops_composition_early() -> None:
+    """A long flat list is refused by its node count while composing (before it is built)."""
+    from travnav.safe_load import MAX_EXPANDED_NODES
+
+    with pytest.raises(ConfigError, match=f"more than {MAX_EXPANDED_NODES:,} nodes"):
+        load_yaml("[" + "1," * (MAX_EXPANDED_NODES + 5) + "1]", "long.yaml")
+    assert len(load_yaml("[" + "1," * 1000 + "1]", "ok.yaml")) == 1001

@@ -30,13 +30,14 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 from travnav.errors import ConfigError
 
 #: Largest text file read (bytes): scenario, map and camera_info files are a few kB.
-MAX_TEXT_BYTES = 4 * 1024 * 1024
+MAX_TEXT_BYTES = 1024 * 1024
 #: Deepest nesting of sequences/mappings accepted (scenarios need 4).
 MAX_DEPTH = 64
 #: Most aliases (``*name``) a document may hold.
 MAX_ALIASES = 256
-#: Most nodes the document may expand to, counting every alias as a copy of its anchor.
-MAX_EXPANDED_NODES = 100_000
+#: Most nodes the document may hold, and expand to counting every alias as a copy of its
+#: anchor (a scenario has ~200).
+MAX_EXPANDED_NODES = 20_000
 
 # YAML 1.2 core schema float (a superset of YAML 1.1's for what matters here: "5e-2").
 _FLOAT_12 = re.compile(r"""^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?
@@ -84,6 +85,7 @@ class _BoundedLoader(yaml.SafeLoader):
         super().__init__(stream)
         self._depth = 0
         self._aliases = 0
+        self._nodes = 0
 
     def compose_node(self, parent: Node | None, index: Any) -> Node | None:
         if self.check_event(yaml.AliasEvent):
@@ -91,6 +93,9 @@ class _BoundedLoader(yaml.SafeLoader):
             if self._aliases > MAX_ALIASES:
                 raise _marked(f"more than {MAX_ALIASES} aliases", self.peek_event().start_mark)
             return super().compose_node(parent, index)
+        self._nodes += 1
+        if self._nodes > MAX_EXPANDED_NODES:
+            raise _marked(f"more than {MAX_EXPANDED_NODES:,} nodes", self.peek_event().start_mark)
         self._depth += 1
         try:
             if self._depth > self.max_depth:
