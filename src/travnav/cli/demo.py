@@ -187,7 +187,8 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
         max_steps: int | None, use_masks: bool, nested: bool, source: InstructionSource,
         detector: str = "sim", record: Path | None = None,
         detector_model: Path | None = None, detector_device: str = "auto",
-        detector_threshold: float | None = None, check: bool = False) -> None:
+        detector_threshold: float | None = None, check: bool = False,
+        command: str = "demo") -> None:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -233,7 +234,8 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
             if folder is not None:
                 folder.commit()
     except TravnavError as exc:
-        console.print(f"[red]error:[/red] {exc}")
+        # one line on stderr, as the other commands: "travnav run: error: FILE: field 'X': ..."
+        typer.echo(f"travnav {command}: error: {' '.join(str(exc).split())}", err=True)
         raise typer.Exit(1) from None
     console.print(_table(reports))
     if out is not None:
@@ -330,10 +332,11 @@ def demo(
         paths = ([scenario_path(n) for n in list_scenarios()] if all_
                  else [scenario_path(scenario)])
     except TravnavError as exc:
-        typer.echo(f"error: {exc}", err=True)
+        typer.echo(f"travnav demo: error: {exc}", err=True)
         raise typer.Exit(1) from None
     if record is not None and all_:
-        typer.echo("error: --record writes one scenario's run; drop --all", err=True)
+        typer.echo("travnav demo: error: --record writes one scenario's run; drop --all",
+                   err=True)
         raise typer.Exit(1)
     source = InstructionSource(parser, model, base_url, timeout, audio, model_dir,
                                avoid=parse_names(avoid))
@@ -370,4 +373,5 @@ def run(
                                avoid=parse_names(avoid))
     _go([file], out, instruction, detector_noise, max_steps, not boxes, nested=False,
         source=source, detector=detector, record=record, detector_model=detector_model,
-        detector_device=detector_device, detector_threshold=detector_threshold, check=check)
+        detector_device=detector_device, detector_threshold=detector_threshold, check=check,
+        command="run")
