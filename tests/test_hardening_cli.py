@@ -255,3 +255,25 @@ def test_output_folder_through_a_symlink(tmp_path) -> None:
         f.commit()
     assert link.is_symlink() and (link / "report.json").read_text() == "via link"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["link", "real"]
+
+
+def test_full_disk_keeps_the_old_set(tmp_path, monkeypatch) -> None:
+    """ENOSPC while writing the figures: a one-line error, the old set intact, no staging."""
+    import errno
+
+    import travnav.sim.figures as figures
+
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / MARKER).write_text("")
+    (out / "report.json").write_text('{"old": true}')
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(figures, "write_figures", full)
+    r = CliRunner().invoke(app, ["demo", "--out", str(out), "--max-steps", "3"])
+    assert r.exit_code == 1 and "No space left on device" in r.output, r.output
+    assert "Traceback" not in r.output
+    assert json.loads((out / "report.json").read_text()) == {"old": True}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
