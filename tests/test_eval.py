@@ -339,15 +339,25 @@ def test_entered_detects_driving_through_a_thin_curtain():
 
 
 def test_ablation_tokens_map_to_existing_knobs():
-    a = Ablation.parse(["boxes,no-gates", "min-updates=3", "depth-gate=0.2"])
-    assert (a.masks, a.gates, a.min_updates, a.depth_gate_m) == (False, False, 3, 0.2)
+    from travnav.costmap import CostmapConfig
+
+    a = Ablation.parse(["masks,no-gates", "paper-evidence", "depth-gate=0.2", "no-thickness"])
+    assert (a.masks, a.gates, a.paper_evidence, a.depth_gate_m, a.thickness) == (
+        True, False, True, 0.2, False)
     seg = a.segmentation()
-    assert not seg.use_masks and seg.trust_margin_px == 0 and seg.min_traversable_score == 0
+    assert seg.use_masks and seg.trust_margin_px == 0 and seg.min_traversable_score == 0
     assert seg.depth_gate_m == 0.2
+    cm = a.costmap(CostmapConfig())
+    assert cm.traversable_depth_m == 0 and cm.evidence_clear == 1.0  # the paper's rule
     assert a.run_flags() is None
-    assert Ablation.parse(["boxes", "no-avoid"]).run_flags() == ["--boxes", "--avoid", "''"]
-    assert Ablation().segmentation().use_masks
-    for bad in (["sideways"], ["min-updates=0"], ["depth-gate=x"], ["depth-gate=-1"]):
+    assert Ablation.parse(["masks", "no-avoid"]).run_flags() == ["--masks", "--avoid", "''"]
+    default = Ablation()
+    assert not default.segmentation().use_masks  # boxes, as the simulator's default
+    assert default.segmentation().depth_gate_m == 0.3 and default.run_flags() == []
+    assert default.costmap(CostmapConfig()) == CostmapConfig()
+    assert Ablation.parse(["no-depth-gate"]).segmentation().depth_gate_m is None
+    assert Ablation.parse(["no-depth-gate"]).label() == "no-depth-gate"
+    for bad in (["sideways"], ["min-updates=2"], ["depth-gate=x"], ["depth-gate=-1"]):
         with pytest.raises(InputError):
             Ablation.parse(bad)
 
@@ -457,13 +467,14 @@ def test_a_line_reruns_alone_with_travnav_run(suite_dir):
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.lists(st.text(alphabet="abdeghimnopstuvx-=,.0123456789 ", max_size=20), max_size=4))
+@given(st.lists(st.text(alphabet="abcdeghiklmnoprstuvx-=,.0123456789 ", max_size=20),
+                max_size=4))
 def test_ablation_parser_fuzz_input_error_or_a_valid_ablation(tokens):
     try:
         a = Ablation.parse(tokens)
     except InputError as exc:
         assert "--ablation" in str(exc)
     else:
-        assert a.min_updates >= 1
-        assert a.depth_gate_m is None or a.depth_gate_m > 0
+        assert isinstance(a.paper_evidence, bool) and isinstance(a.thickness, bool)
+        assert a.depth_gate_m is None or a.depth_gate_m >= 0
         assert Ablation.parse([a.label()]) == a

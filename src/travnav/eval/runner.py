@@ -22,10 +22,13 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, ClassVar, Literal
 
 from travnav.errors import BackendError, ConfigError, InputError
 from travnav.eval.generator import Size, derived_seed
+
+if TYPE_CHECKING:
+    from travnav.costmap import CostmapConfig
 
 Executor = Literal["auto", "ray", "pool", "serial"]
 MODES = ("baseline", "action_aware")
@@ -37,19 +40,27 @@ WORKER_ENV = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_TH
 
 @dataclass(frozen=True)
 class Ablation:
-    """Pipeline options an ablation turns, each an existing knob: ``masks`` (the simulated
-    detector's pixel masks; False = boxes only, as Grounding DINO), ``gates`` (the
-    segmentation's safety margins and score gate; False = the paper's rule as given),
-    ``avoid`` (the always-avoid prompts, person and chair), ``depth_gate_m`` (the segmentation's
-    depth gate), ``min_updates`` (the action-aware layer's evidence over time)."""
+    """Pipeline options an ablation turns away from the defaults, each an existing knob:
+    ``masks`` (the simulated detector's pixel masks; the default is boxes only, as Grounding
+    DINO), ``gates`` (the segmentation's safety margins and score gate; False = the paper's
+    rule as given), ``avoid`` (the always-avoid prompts, person and chair), ``depth_gate_m``
+    (the segmentation's depth gate: None = its default, 0 = off), ``paper_evidence`` (the
+    action-aware layer's one-frame rule instead of evidence over time), ``thickness`` (False:
+    ``traversable_depth_m`` 0, only the hit cells are cleared)."""
 
-    masks: bool = True
+    masks: bool = False
     gates: bool = True
     avoid: bool = True
     depth_gate_m: float | None = None
-    min_updates: int = 1
+    paper_evidence: bool = False
+    thickness: bool = True
 
-    TOKENS = ("default", "boxes", "no-gates", "no-avoid", "depth-gate=M", "min-updates=K")
+    TOKENS = ("default", "masks", "no-gates", "no-avoid", "depth-gate=M", "no-depth-gate",
+              "paper-evidence", "no-thickness")
+    _FLAGS: ClassVar[dict[str, tuple[str, Any]]] = {
+        "masks": ("masks", True), "no-gates": ("gates", False), "no-avoid": ("avoid", False),
+        "no-depth-gate": ("depth_gate_m", 0.0), "paper-evidence": ("paper_evidence", True),
+        "no-thickness": ("thickness", False)}
 
     @classmethod
     def parse(cls, tokens: Sequence[str]) -> Ablation:
@@ -58,53 +69,61 @@ class Ablation:
         for raw in tokens:
             for tok in (t.strip() for t in raw.split(",")):
                 key, _, val = tok.partition("=")
-                known = tok in ("boxes", "no-gates", "no-avoid", "default", "") or (
-                    key in ("depth-gate", "min-updates") and bool(val))
-                if not known:
+                if tok in ("default", ""):
+                    continue
+                if tok in cls._FLAGS:
+                    name, value = cls._FLAGS[tok]
+                    kw[name] = value
+                    continue
+                if key != "depth-gate" or not val:
                     raise InputError(f"--ablation: unknown option {tok!r}; expected some "
                                      f"of {', '.join(cls.TOKENS)}")
                 try:
-                    if tok == "boxes":
-                        kw["masks"] = False
-                    elif tok == "no-gates":
-                        kw["gates"] = False
-                    elif tok == "no-avoid":
-                        kw["avoid"] = False
-                    elif key == "depth-gate" and val:
-                        kw["depth_gate_m"] = float(val)
-                        if not (math.isfinite(kw["depth_gate_m"]) and kw["depth_gate_m"] > 0):
-                            raise ValueError
-                    elif key == "min-updates" and val:
-                        kw["min_updates"] = int(val)
-                        if kw["min_updates"] < 1:
-                            raise ValueError
+                    kw["depth_gate_m"] = float(val)
+                    if not (math.isfinite(kw["depth_gate_m"]) and kw["depth_gate_m"] > 0):
+                        raise ValueError
                 except ValueError:
                     raise InputError(f"--ablation: {key} needs a positive number, got "
                                      f"{val!r}") from None
         return cls(**kw)
 
     def label(self) -> str:
-        parts = [] if self.masks else ["boxes"]
+        parts = ["masks"] if self.masks else []
         parts += [] if self.gates else ["no-gates"]
         parts += [] if self.avoid else ["no-avoid"]
-        if self.depth_gate_m is not None:
+        if self.depth_gate_m == 0:
+            parts.append("no-depth-gate")
+        elif self.depth_gate_m is not None:
             parts.append(f"depth-gate={self.depth_gate_m!r}")
-        if self.min_updates != 1:
-            parts.append(f"min-updates={self.min_updates}")
+        parts += ["paper-evidence"] if self.paper_evidence else []
+        parts += [] if self.thickness else ["no-thickness"]
         return ",".join(parts) or "default"
 
     def segmentation(self):  # -> SegmentationOptions (imported lazily: workers import late)
         from travnav.segmentation import SegmentationOptions
 
+        kw: dict[str, Any] = {"use_masks": self.masks}
+        if self.depth_gate_m is not None:
+            kw["depth_gate_m"] = self.depth_gate_m or None
         if self.gates:
-            return SegmentationOptions(use_masks=self.masks, depth_gate_m=self.depth_gate_m)
-        return SegmentationOptions.paper(use_masks=self.masks, depth_gate_m=self.depth_gate_m)
+            return SegmentationOptions(**kw)
+        return SegmentationOptions.paper(**kw)
+
+    def costmap(self, config: CostmapConfig) -> CostmapConfig:
+        """``config`` with this ablation's costmap knobs."""
+        update: dict[str, Any] = {}
+        if self.paper_evidence:
+            update.update(config.PAPER_EVIDENCE)
+        if not self.thickness:
+            update["traversable_depth_m"] = 0.0
+        return config.model_copy(update=update) if update else config
 
     def run_flags(self) -> list[str] | None:
         """``travnav run`` flags that reproduce this ablation, or None if it has none."""
-        if not self.gates or self.depth_gate_m is not None or self.min_updates != 1:
+        if (not self.gates or self.depth_gate_m is not None or self.paper_evidence
+                or not self.thickness):
             return None
-        return ([] if self.masks else ["--boxes"]) + ([] if self.avoid else ["--avoid", "''"])
+        return (["--masks"] if self.masks else []) + ([] if self.avoid else ["--avoid", "''"])
 
 
 @dataclass(frozen=True)
@@ -245,7 +264,6 @@ def run_episode(options: EvalOptions, index: int) -> dict[str, Any]:
 
 
 def _episode_records(options: EvalOptions, index: int, folder: Path) -> list[dict[str, Any]]:
-    from travnav.costmap import CostmapConfig
     from travnav.eval.generator import generate_episode, write_episode
     from travnav.eval.ground_truth import ground_truth
     from travnav.eval.instructions import allowed_indices
@@ -274,10 +292,7 @@ def _episode_records(options: EvalOptions, index: int, folder: Path) -> list[dic
         noise = replace(DetectorNoise.parse(spec), seed=det_seed)
         runs = {}
         for mode in MODES:
-            cm: CostmapConfig | None = None
-            if ab.min_updates != 1:
-                cm = costmap_config(sc, mode == "action_aware").model_copy(
-                    update={"min_traversable_updates": ab.min_updates})
+            cm = ab.costmap(costmap_config(sc, mode == "action_aware"))
             run = run_scenario(sc, mode, parse, detector=sim_detector(sc, noise, masks=ab.masks),
                                max_steps=budget, segmentation_options=seg, costmap=cm)
             runs[mode] = run_metrics(sc, run, gt)
