@@ -9,8 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from travnav.errors import ConfigError
-from travnav.instruction import ParseResult, get_parser, parse_instruction
+from travnav.errors import ConfigError, InputError
+from travnav.instruction import ParseResult, check_text, get_parser, parse_instruction
 from travnav.instruction.chunker import chunk_at, tokenize
 from travnav.instruction.matching import names_match, occurs_in, singular
 from travnav.names import covers
@@ -348,8 +348,18 @@ def test_never_traversable_without_a_traversal_cue(words: list[str]) -> None:
 @settings(max_examples=200, deadline=None)
 @given(st.text(max_size=80))
 def test_any_text_parses_without_inventing(text: str) -> None:
+    # issue 14: a control/format character or surrogate is refused (InputError naming its
+    # position) rather than splitting a word; tabs and line breaks become spaces
+    try:
+        cleaned = check_text(text)
+    except InputError as e:
+        assert "position" in str(e)
+        with pytest.raises(InputError):
+            parse_instruction(text)
+        return
     r = parse_instruction(text)
-    assert isinstance(r, ParseResult) and r.text == text
+    assert isinstance(r, ParseResult) and r.text == cleaned
+    text = cleaned
     for lm in r.landmarks:
         assert occurs_in(lm.name, text), (text, lm)
         assert lm.span is not None and 0 <= lm.span[0] < lm.span[1] <= len(text)

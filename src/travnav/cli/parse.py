@@ -23,6 +23,10 @@ from travnav.cli._app import app
 from travnav.instruction.types import ParseResult
 
 EXIT_ERROR = 1
+#: Largest --jsonl file read (bytes): the repository's instruction sets are 45 kB together.
+MAX_JSONL_BYTES = 16 * 1024 * 1024
+#: Deepest JSON nesting accepted on a --jsonl line (a row is one flat object).
+MAX_JSON_DEPTH = 16
 
 
 @app.command("parse")
@@ -45,8 +49,8 @@ def parse_command(
     ] = None,
 ) -> None:
     """Parse an instruction into landmarks (traversable or not) and the goal."""
-    from travnav.errors import TravnavError
-    from travnav.instruction import get_parser
+    from travnav.errors import InputError, TravnavError
+    from travnav.instruction import check_text, get_parser
 
     given = [x is not None for x in (text, jsonl, audio)]
     if sum(given) != 1:
@@ -59,8 +63,11 @@ def parse_command(
     try:
         parser = get_parser(backend, **options)
         if jsonl is not None:
-            for obj in _read_jsonl(jsonl):
-                row = parser.parse(obj["text"])
+            for k, obj in _read_jsonl(jsonl):
+                try:
+                    row = parser.parse(obj["text"])
+                except InputError as e:
+                    raise InputError(f"{jsonl}: line {k}: {e}") from None
                 out_row = row.to_dict()
                 if explain:
                     _add_clauses(out_row, row)
@@ -73,6 +80,9 @@ def parse_command(
             heard = transcribe(audio, model_dir=model_dir)
             text = heard
         assert text is not None
+        # argv bytes that are not UTF-8 arrive as surrogates (surrogateescape): refused here,
+        # never printed as invalid JSON
+        text = check_text(text)
         res = parser.parse(text)
     except TravnavError as e:
         _fail(str(e))
@@ -125,27 +135,35 @@ def _add_clauses(out: dict, res: ParseResult) -> None:
         d["clause"] = clauses.get(d["name"], "")
 
 
-def _read_jsonl(path: Path) -> list[dict]:
-    """All lines of ``path`` as objects with a string "text"; errors name file and line."""
+def _read_jsonl(path: Path) -> list[tuple[int, dict]]:
+    """(line number, object) for each non-blank line of ``path``, each an object with a string
+    "text" that passes :func:`check_text`; all lines are checked before any is parsed, so a bad
+    line prints nothing. Read through :mod:`travnav.safe_load`: a regular file of at most
+    ``MAX_JSONL_BYTES``, strict UTF-8, JSON nested at most ``MAX_JSON_DEPTH`` deep per line
+    (a line of 100k brackets is an error naming the line, not a RecursionError)."""
     from travnav.errors import ConfigError, InputError
+    from travnav.instruction import check_text
+    from travnav.safe_load import load_json, read_text
 
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except OSError as e:
-        raise InputError(f"{path}: cannot read ({e.strerror})") from None
+    text = read_text(path, "JSONL file", max_bytes=MAX_JSONL_BYTES)
     rows = []
-    for k, line in enumerate(lines, 1):
+    for k, line in enumerate(text.splitlines(), 1):
         if not line.strip():
             continue
         try:
-            obj = json.loads(line)
-        except json.JSONDecodeError as e:
-            raise ConfigError(f"line {k}: not JSON ({e.msg})", source=str(path)) from None
+            obj = load_json(line, "", max_depth=MAX_JSON_DEPTH)
+        except ConfigError as e:
+            raise ConfigError(f"line {k}: {str(e).replace('not valid JSON', 'not JSON', 1)}",
+                              source=str(path)) from None
         if not isinstance(obj, dict) or not isinstance(obj.get("text"), str):
             raise ConfigError(f"line {k}: needs a string 'text'", source=str(path),
                               field="text", value=obj.get("text") if isinstance(obj, dict)
                               else obj)
-        rows.append(obj)
+        try:
+            obj["text"] = check_text(obj["text"], "text")
+        except InputError as e:
+            raise ConfigError(f"line {k}: {e}", source=str(path)) from None
+        rows.append((k, obj))
     return rows
 
 

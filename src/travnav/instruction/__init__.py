@@ -11,6 +11,7 @@ from typing import Any
 
 from travnav.errors import ConfigError
 from travnav.instruction.types import InstructionParser, Landmark, ParseResult
+from travnav.instruction.validate import check_text
 
 BACKENDS = ("rules", "openai")
 
@@ -33,9 +34,11 @@ def get_parser(backend: str = "rules", **options: Any) -> InstructionParser:
 
 
 def parse_instruction(text: str, backend: str = "rules", **options: Any) -> ParseResult:
-    """Parse one instruction with a fresh parser of ``backend``."""
+    """Parse one instruction with a fresh parser of ``backend``; InputError for a non-str or
+    a text with control characters or non-UTF-8 bytes (see :func:`check_text`)."""
+    text = check_text(text)
     return get_parser(backend, **options).parse(text)
 
 
-__all__ = ["BACKENDS", "InstructionParser", "Landmark", "ParseResult", "get_parser",
+__all__ = ["BACKENDS", "InstructionParser", "Landmark", "ParseResult", "check_text", "get_parser",
            "parse_instruction"]

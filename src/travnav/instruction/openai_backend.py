@@ -41,6 +41,7 @@ from travnav.instruction.matching import head_and_modifiers, names_match, occurs
 from travnav.instruction.merge import clean_name, finalize, is_landmark_name
 from travnav.instruction.rules import RulesParser
 from travnav.instruction.types import Landmark, ParseResult
+from travnav.instruction.validate import check_text
 
 log = logging.getLogger(__name__)
 
@@ -250,6 +251,7 @@ class OpenAIParser:
     # ------------------------------------------------------------------ parse
     def parse(self, text: str) -> ParseResult:
         """Ask the endpoint, validate the reply, drop what the instruction does not support."""
+        text = check_text(text)  # before any request: no control characters sent or parsed
         body = self._request_body(text)
         last = ""
         for attempt in range(self.max_retries + 1):

@@ -51,6 +51,7 @@ from travnav.instruction.attach import Attachment
 from travnav.instruction.merge import finalize
 from travnav.instruction.segment import clean, tokenize
 from travnav.instruction.types import Landmark, ParseResult
+from travnav.instruction.validate import check_text
 
 
 @dataclass(frozen=True)
@@ -77,7 +78,9 @@ class RulesParser:
         return self.analyse(text).result
 
     def analyse(self, text: str) -> Analysis:
-        """The parse, the clause that decided each landmark, and the location phrases."""
+        """The parse, the clause that decided each landmark, and the location phrases.
+        InputError for a non-str or a control character (see :func:`check_text`)."""
+        text = check_text(text)
         tokens = clean(tokenize(text))  # 1. segmentation: tokens, disfluencies dropped
         run = Attachment(text, tokens)  # 2.-4. chunking, negation scope, cue attachment
         raw = run.run()

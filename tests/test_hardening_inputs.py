@@ -1,0 +1,160 @@
+"""Issue 14, second half: instruction/JSONL input, config contracts, scenario bounds and
+``plan``'s exit code for a start/goal outside the map. Every bad input is a TravnavError
+naming file/field/position, never a traceback, invalid JSON or a split landmark."""
+
+from __future__ import annotations
+
+import json
+import unicodedata
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from typer.testing import CliRunner
+
+from travnav.cli import app
+from travnav.errors import InputError, TravnavError
+from travnav.instruction import check_text, parse_instruction
+
+runner = CliRunner()
+
+# ---------------------------------------------------------------- 1. instruction / JSONL
+
+
+def test_deeply_nested_jsonl_line_is_an_error_naming_file_and_line(tmp_path: Path) -> None:
+    f = tmp_path / "deep.jsonl"
+    f.write_text('{"text": "go to the door"}\n' + "[" * 100_000 + "]" * 100_000 + "\n")
+    r = runner.invoke(app, ["parse", "--jsonl", str(f)])
+    assert r.exit_code == 1
+    assert "deep.jsonl" in r.output and "line 2" in r.output and "nested deeper" in r.output
+    assert r.exception is None or isinstance(r.exception, SystemExit)
+    assert "go to the door" not in r.output  # nothing printed before the error
+
+
+def test_non_utf8_jsonl_and_argv_are_clear_errors(tmp_path: Path) -> None:
+    f = tmp_path / "latin1.jsonl"
+    f.write_bytes(b'{"text": "go"}\n{"text": "pass the caf\xe9 curtain"}\n')
+    r = runner.invoke(app, ["parse", "--jsonl", str(f)])
+    assert r.exit_code == 1 and "latin1.jsonl" in r.output and "not UTF-8" in r.output
+    assert "line 2" in r.output and "0xe9" in r.output
+    # argv bytes b"\xff" arrive as "\udcff" (surrogateescape): an error, never printed
+    r = runner.invoke(app, ["parse", "--json", "go to the door \udcff"])
+    assert r.exit_code == 1 and "not UTF-8" in r.output and "0xff" in r.output
+    assert "\udcff" not in r.output and "{" not in r.output
+    # a lone surrogate escape in JSON is the same: no invalid JSON out
+    g = tmp_path / "sur.jsonl"
+    g.write_text('{"text": "go \\ud800 now"}\n')
+    r = runner.invoke(app, ["parse", "--jsonl", str(g)])
+    assert r.exit_code == 1 and "line 1" in r.output and "surrogate" in r.output
+
+
+def test_jsonl_control_character_names_line_and_position(tmp_path: Path) -> None:
+    f = tmp_path / "ctl.jsonl"
+    f.write_text('{"text": "go"}\n\n{"text": "pass the cur\\u0000tain"}\n')
+    r = runner.invoke(app, ["parse", "--jsonl", str(f)])
+    assert r.exit_code == 1
+    assert "ctl.jsonl: line 3" in r.output and "U+0000" in r.output and "position 12" in r.output
+    for bad in ("[1]", '{"text": 3}', "not json"):
+        f.write_text(bad + "\n")
+        r = runner.invoke(app, ["parse", "--jsonl", str(f)])
+        assert r.exit_code == 1 and "line 1" in r.output, (bad, r.output)
+
+
+@pytest.mark.parametrize("ch", ["\x00", "\x07", "\x1b", "\x7f", "\x9b", "\u200b", "\u00ad",
+                                "\ufeff"])
+def test_control_character_inside_a_word_is_refused_not_split(ch: str) -> None:
+    text = f"go through the cur{ch}tain to the door"
+    with pytest.raises(InputError, match=r"position 18"):
+        parse_instruction(text)
+    r = runner.invoke(app, ["parse", "--json", text])
+    assert r.exit_code == 1 and "position 18" in r.output and '"tain"' not in r.output
+
+
+def test_tab_and_newline_become_spaces_and_keep_spans() -> None:
+    res = parse_instruction("walk through the\tcurtain\r\nto the door")
+    assert res.text == "walk through the curtain  to the door"
+    (lm,) = res.landmarks
+    assert (lm.name, lm.traversable) == ("curtain", True)
+    assert lm.span is not None and res.text[lm.span[0]:lm.span[1]] == "curtain"
+    r = runner.invoke(app, ["parse", "--json", "walk through the\tcurtain\nto the door"])
+    assert r.exit_code == 0 and json.loads(r.output)["goal"] == "door"
+
+
+@pytest.mark.parametrize("value", [None, 3, b"go to the door", ["go"], 1.5])
+def test_parse_instruction_non_str_is_an_input_error(value: object) -> None:
+    with pytest.raises(InputError, match="must be a string"):
+        parse_instruction(value)  # type: ignore[arg-type]
+    from travnav.instruction.rules import RulesParser
+
+    with pytest.raises(TravnavError):
+        RulesParser().parse(value)  # type: ignore[arg-type]
+
+
+def test_openai_backend_checks_before_any_request() -> None:
+    from travnav.instruction.openai_backend import OpenAIParser
+
+    p = OpenAIParser(model="m", base_url="http://127.0.0.1:9/v1", timeout=0.1)
+    with pytest.raises(InputError, match=r"U\+0007"):
+        p.parse("pass the cur\x07tain")
+
+
+_REFUSED = ("Cc", "Cf", "Cs")
+
+
+def _reference_check(text: str) -> str | None:
+    """Independent reference: the cleaned text, or None when it must be refused."""
+    out = []
+    for ch in text:
+        if ch in "\t\n\x0b\x0c\r\x85\u2028\u2029":
+            out.append(" ")
+        elif unicodedata.category(ch) in _REFUSED:
+            return None
+        else:
+            out.append(ch)
+    return "".join(out)
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(st.text(alphabet=st.characters(exclude_categories=()), max_size=60))  # surrogates too
+def test_check_text_matches_the_category_reference(text: str) -> None:
+    want = _reference_check(text)
+    if want is None:
+        with pytest.raises(InputError, match="position"):
+            check_text(text)
+    else:
+        assert check_text(text) == want
+
+
+_WORD = st.text(alphabet="abcdefghijklmnopqrstuvwxyz", min_size=2, max_size=8)
+_CTRL = st.characters(categories=["Cc", "Cf"]).filter(
+    lambda c: c not in "\t\n\x0b\x0c\r\x85\u2028\u2029")
+
+
+@settings(max_examples=150, deadline=None, derandomize=True)
+@given(_WORD, _WORD, _CTRL)
+def test_a_control_character_never_yields_a_traversable_fragment(a: str, b: str,
+                                                                 c: str) -> None:
+    """Safety: a word broken by a control character never becomes landmarks."""
+    with pytest.raises(InputError):
+        parse_instruction(f"go through the {a}{c}{b} and stop")
+
+
+@settings(max_examples=150, deadline=None, derandomize=True)
+@given(st.binary(max_size=300))
+def test_fuzz_jsonl_reader(data: bytes) -> None:
+    import tempfile
+
+    from travnav.cli.parse import _read_jsonl
+
+    with tempfile.TemporaryDirectory() as d:
+        f = Path(d) / "f.jsonl"
+        f.write_bytes(data)
+        try:
+            rows = _read_jsonl(f)
+        except TravnavError as e:
+            assert str(e)
+            return
+    for k, obj in rows:
+        assert k >= 1 and isinstance(obj["text"], str)
+        json.dumps(obj, ensure_ascii=False).encode("utf-8")  # writable as UTF-8
