@@ -564,11 +564,11 @@ def test_evidence_over_time_needs_two_votes_and_survives_one_miss():
     lc.reset(("action_aware_layer",))  # and a reset forgets the votes
     lc.update(np.zeros(3), pt, np.array([True]))
     assert not cleared()
-    from pydantic import ValidationError
+    from travnav.errors import ConfigError
 
-    with pytest.raises(ValidationError):
+    with pytest.raises(ConfigError, match="evidence_clear"):
         CostmapConfig(evidence_clear=0.0, evidence_keep=0.0)
-    with pytest.raises(ValidationError):
+    with pytest.raises(ConfigError, match="evidence_untraversable_hit"):
         CostmapConfig(evidence_untraversable_hit=float("nan"))
 
 

@@ -158,3 +158,76 @@ def test_fuzz_jsonl_reader(data: bytes) -> None:
     for k, obj in rows:
         assert k >= 1 and isinstance(obj["text"], str)
         json.dumps(obj, ensure_ascii=False).encode("utf-8")  # writable as UTF-8
+
+
+# ---------------------------------------------------------------- 2. contracts
+
+
+@pytest.mark.parametrize(("kwargs", "field"), [
+    ({"robot_radius": -1}, "robot_radius"),
+    ({"robot_radius": float("nan")}, "robot_radius"),
+    ({"inflation_radius": float("inf")}, "inflation_radius"),
+    ({"robot_radius": "wide"}, "robot_radius"),
+    ({"no_such_field": 1}, "no_such_field"),
+    ({"obstacle_max_range": float("nan")}, "obstacle_max_range"),
+    ({"obstacle_min_range": 3.0}, "obstacle_max_range"),
+    ({"min_obstacle_height": 3.0}, "max_obstacle_height"),
+    ({"evidence_clear": 0.0, "evidence_keep": 0.0}, "evidence_clear"),
+])
+def test_costmap_config_raises_config_error_naming_field(kwargs: dict, field: str) -> None:
+    from travnav.costmap import CostmapConfig
+    from travnav.errors import ConfigError
+
+    with pytest.raises(ConfigError) as info:
+        CostmapConfig(**kwargs)
+    assert info.value.field == field and f"field {field!r}" in str(info.value)
+    with pytest.raises(ConfigError, match=field):
+        CostmapConfig.model_validate(kwargs)
+    assert isinstance(info.value, ValueError)  # callers catching ValueError still do
+
+
+def test_costmap_config_still_accepts_good_values() -> None:
+    from travnav.costmap import CostmapConfig
+
+    c = CostmapConfig(robot_radius=0.3, inflation_radius=0.6, raytrace_max_range=float("inf"))
+    assert (c.robot_radius, c.raytrace_max_range) == (0.3, float("inf"))
+    assert CostmapConfig() == CostmapConfig.model_validate({})
+
+
+def test_ros_parameters_name_the_costmap_field() -> None:
+    from travnav.errors import ConfigError
+    from travnav.ros.params import from_flat
+
+    with pytest.raises(ConfigError, match=r"costmap\.robot_radius") as info:
+        from_flat({"costmap.robot_radius": -1.0})
+    assert info.value.value == -1.0
+
+
+def _scenario(name: str = "lab_curtain_1") -> dict:
+    import yaml
+
+    from travnav.sim.scenario import scenario_path
+
+    return yaml.safe_load(scenario_path(name).read_text())
+
+
+def _config_error(data: dict):
+    from travnav.errors import ConfigError
+    from travnav.sim.scenario import parse_scenario
+
+    with pytest.raises(ConfigError) as info:
+        parse_scenario(data, "s.yaml")
+    return info.value
+
+
+@pytest.mark.parametrize("name", ["obstacle_max_range", "raytrace_max_range"])
+def test_scenario_costmap_range_below_lidar_min_range(name: str) -> None:
+    d = _scenario()
+    d.setdefault("sensors", {}).setdefault("lidar", {})["min_range"] = 0.2
+    d.setdefault("costmap", {})[name] = 0.1
+    e = _config_error(d)
+    assert e.field == f"costmap.{name}" and e.value == 0.1 and "min_range" in str(e)
+
+
+# A detector returning None: already an InputError ("returned NoneType"), asserted in
+# tests/test_navigator.py.

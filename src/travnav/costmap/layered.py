@@ -23,10 +23,10 @@ import math
 import time
 from collections.abc import Callable, Collection
 from dataclasses import dataclass
-from typing import ClassVar, TypeVar
+from typing import TYPE_CHECKING, Any, ClassVar, TypeVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE, NO_INFORMATION
 from travnav.costmap.grid import Costmap2D
@@ -40,7 +40,7 @@ from travnav.costmap.layers import (
     ObstacleLayer,
     StaticLayer,
 )
-from travnav.errors import ConfigError, InputError
+from travnav.errors import ConfigError, FieldValueError, InputError, config_error_from_validation
 
 #: nav2's default plugin names, in update order.
 DEFAULT_PLUGINS: tuple[str, ...] = ("static_layer", "obstacle_layer", "action_aware_layer",
@@ -75,18 +75,54 @@ class CostmapConfig(BaseModel):
     contact_distrust_depth_m: float = Field(1.0, ge=0.0, allow_inf_nan=False)
     plugins: tuple[str, ...] = DEFAULT_PLUGINS
 
+    if not TYPE_CHECKING:  # mypy keeps the plugin's typed __init__
+        def __init__(self, **data: Any) -> None:
+            """Validate; a bad field is a :class:`ConfigError` naming it and its value (one
+            error type for every configuration, not pydantic's ValidationError)."""
+            try:
+                super().__init__(**data)
+            except ValidationError as exc:
+                raise config_error_from_validation(exc, source="CostmapConfig") from None
+
+    @classmethod
+    def model_validate(cls, obj: Any, *args: Any, **kwargs: Any) -> CostmapConfig:
+        """As :meth:`pydantic.BaseModel.model_validate`, errors as :class:`ConfigError`."""
+        try:
+            return super().model_validate(obj, *args, **kwargs)
+        except ValidationError as exc:
+            raise config_error_from_validation(exc, source="CostmapConfig") from None
+
+    @field_validator("robot_radius", "inflation_radius", "cost_scaling_factor",
+                     "obstacle_min_range", "raytrace_min_range", "min_obstacle_height",
+                     "max_obstacle_height")
+    @classmethod
+    def _finite(cls, v: float) -> float:
+        # inf/NaN radii or heights would allocate without bound or compare false everywhere
+        if not math.isfinite(v):
+            raise ValueError("must be a finite number")
+        return v
+
+    @field_validator("obstacle_max_range", "raytrace_max_range")
+    @classmethod
+    def _not_nan(cls, v: float) -> float:
+        if math.isnan(v):
+            raise ValueError("must be a number (inf means unlimited)")
+        return v
+
     @model_validator(mode="after")
     def _ranges(self) -> CostmapConfig:
-        if self.obstacle_min_range > self.obstacle_max_range:
-            raise ValueError("obstacle_min_range must be <= obstacle_max_range")
-        if self.raytrace_min_range > self.raytrace_max_range:
-            raise ValueError("raytrace_min_range must be <= raytrace_max_range")
-        if self.min_obstacle_height > self.max_obstacle_height:
-            raise ValueError("min_obstacle_height must be <= max_obstacle_height")
+        for lo, hi in (("obstacle_min_range", "obstacle_max_range"),
+                       ("raytrace_min_range", "raytrace_max_range"),
+                       ("min_obstacle_height", "max_obstacle_height")):
+            if getattr(self, lo) > getattr(self, hi):
+                raise FieldValueError(f"must be >= {lo} ({getattr(self, lo)})", field=hi,
+                                      value=getattr(self, hi))
         if not (self.evidence_min <= self.evidence_keep < self.evidence_clear
                 <= self.evidence_max):
-            raise ValueError("need evidence_min <= evidence_keep < evidence_clear <= "
-                             "evidence_max")
+            raise FieldValueError(
+                "need evidence_min <= evidence_keep < evidence_clear <= evidence_max, got "
+                f"{self.evidence_min} <= {self.evidence_keep} < {self.evidence_clear} <= "
+                f"{self.evidence_max}", field="evidence_clear", value=self.evidence_clear)
         return self
 
     #: The paper's one-frame rule: a traversable hit clears, an untraversable one re-marks.

@@ -167,6 +167,9 @@ def from_flat(values: dict[str, Any], source: str = "parameters") -> NodeParams:
     if "costmap" in nested and isinstance(nested["costmap"], dict):
         try:
             nested["costmap"] = CostmapConfig(**nested["costmap"])
+        except ConfigError as exc:  # CostmapConfig raises ConfigError since issue 14
+            raise ConfigError(exc.message, source=source, field=f"costmap.{exc.field}",
+                              value=exc.value) from None
         except ValidationError as exc:
             err = exc.errors()[0]
             loc = ".".join(str(x) for x in err.get("loc", ()))

@@ -343,6 +343,18 @@ class Scenario(_Model):
                                  value=self.sensors.T_cam_lidar)
         return self
 
+    @model_validator(mode="after")
+    def _costmap_ranges(self) -> Scenario:
+        """The costmap marks obstacles from the LiDAR's min range out: a max range below it
+        would be an invalid CostmapConfig at run time (and see nothing)."""
+        lo = self.sensors.lidar.min_range
+        for name in ("obstacle_max_range", "raytrace_max_range"):
+            v = getattr(self.costmap, name)
+            if v <= lo:
+                raise FieldError(f"must be > sensors.lidar.min_range ({lo})",
+                                 field=f"costmap.{name}", value=v)
+        return self
+
     def _derived_T_cam_lidar(self) -> np.ndarray:  # noqa: N802
         T_lidar_camera_body = compose(invert_transform(self.T_base_lidar()),
                                       self.T_base_camera_body())
