@@ -624,7 +624,7 @@ def test_footprint_clearing_frees_where_the_robot_stands_but_keeps_contacts() ->
     assert plan(lc.costmap, inside, GOAL).reason == "start_blocked"
     n = lc.clear_footprint(inside, 0.2)  # the bare radius: the rim keeps its cell inscribed
     assert n > 0 and plan(lc.costmap, inside, GOAL).reason == "start_blocked"
-    lc.clear_footprint(inside, 0.2 + RES)  # one cell of padding, the Navigator's default
+    lc.clear_footprint(inside, 0.2 + RES)  # one cell of padding frees the start
     assert plan(lc.costmap, inside, GOAL).found
     lc.add_contact(np.array([[60 * RES + RES / 2, 2.1]]))
     lc.clear_footprint(inside, 0.2 + RES)
@@ -654,3 +654,23 @@ def test_optimistic_map_frees_only_what_no_sensor_marked() -> None:
     lc2 = LayeredCostmap(room(), CostmapConfig().paper())
     lc2.add_contact(np.array([[CURTAIN_HIT_X, y] for y in np.arange(0.05, 4.0, 0.05)]))
     assert not plan(lc2.optimistic(), START, GOAL).found  # bumped: stays
+
+
+def test_static_map_agreement_clears_only_the_detections_main_mapped_blob() -> None:
+    """A curtain's box also holds a trolley's face at the same depth: the SLAM map has them
+    as two blobs; the detection's points clear the blob most of them fall in, not the
+    other; off (as the paper's rule), both are cleared."""
+    static = room(curtain_x=None)
+    static.data[10:70, 60] = LETHAL_OBSTACLE  # the curtain, mapped
+    static.data[20:24, 55:57] = LETHAL_OBSTACLE  # a trolley before it, a blob of its own
+    pts = np.array([[60 * RES + 0.01, y * RES + 0.01, 0.3] for y in range(25, 65)]
+                   + [[55 * RES + 0.01, y * RES + 0.01, 0.3] for y in range(20, 24)])
+    groups = np.zeros(len(pts), dtype=np.int32)  # one detection
+    for agree, trolley_cleared in ((True, False), (False, True)):
+        cfg = CostmapConfig(**CostmapConfig.PAPER_EVIDENCE, static_map_agreement=agree)
+        lc = LayeredCostmap(static, cfg)
+        lc.update(np.array([1.0, 2.0, 0.3]), pts, np.ones(len(pts), bool), groups=groups)
+        assert lc.cleared[25:65, 60].all()
+        assert bool(lc.cleared[20:24, 55].any()) is trolley_cleared
+    with pytest.raises(InputError):
+        lc.update(np.zeros(3), pts, np.ones(len(pts), bool), groups=np.zeros(3, np.int32))

@@ -17,6 +17,7 @@ from travnav.cli import app
 from travnav.costmap.cost_values import LETHAL_OBSTACLE
 from travnav.segmentation import SegmentationOptions
 from travnav.sim.loop import (
+    costmap_config,
     look_turns,
     parse_instruction_text,
     recovery_actions,
@@ -106,13 +107,14 @@ def test_a_solid_object_stays_a_wall(instruction, masks):
 
 
 def test_papers_box_rule_clears_an_unmentioned_object_before_the_curtain():
-    # the paper's box rule without the depth gate: the chair's LiDAR points fall inside the
-    # curtain's box, so the box rule frees chair cells (the safety metric catches it); the
-    # default options (depth gate on) clear none of them
+    # the paper's box rule without the depth gate and the static-map agreement: the chair's
+    # LiDAR points fall inside the curtain's box, so the box rule frees chair cells (the
+    # safety metric catches it); the defaults clear none of them
     sc = load_scenario(scenario_path("lab_curtain_1"))
     parse = parse_instruction_text("Go through the curtain.")
+    cm = costmap_config(sc, True).model_copy(update={"static_map_agreement": False})
     run = run_scenario(sc, "action_aware", parse, detector=sim_detector(sc), max_steps=STEPS,
-                       segmentation_options=SegmentationOptions(depth_gate_m=None))
+                       costmap=cm, segmentation_options=SegmentationOptions(depth_gate_m=None))
     assert run.cleared_solid_cells > 0
     safe = run_scenario(sc, "action_aware", parse, detector=sim_detector(sc), max_steps=STEPS,
                         segmentation_options=SegmentationOptions())
@@ -267,8 +269,9 @@ def test_an_unmentioned_person_before_the_curtain_with_boxes_only(avoid, gate, s
     enough yet (benchmarks/noise_sweep.py)."""
     sc = load_scenario(scenario_path("lab_curtain_person"))
     parse = parse_instruction_text(sc.instruction).with_avoid(avoid)
+    cm = costmap_config(sc, True).model_copy(update={"static_map_agreement": False})
     run = run_scenario(sc, "action_aware", parse, detector=sim_detector(sc, masks=False),
-                       max_steps=STEPS,
+                       max_steps=STEPS, costmap=cm,
                        segmentation_options=SegmentationOptions(depth_gate_m=gate))
     person = _object_cells(sc, run.final_costmap, 1)
     assert run.collisions == 0

@@ -269,7 +269,7 @@ class Navigator:
         t2 = time.perf_counter()
         pts_w = apply_transform(frame.T_world_lidar, pts)
         stats = self.costmap.update(frame.T_world_lidar[:3, 3], pts_w, trav, hit=hits,
-                                    uncertain=seg.uncertain)
+                                    uncertain=seg.uncertain, groups=seg.decided_by)
         t3 = time.perf_counter()
         self._last_judged_ns = int(frame.stamp_ns)
         return FrameResult(stamp_ns=int(frame.stamp_ns), detections=dets, projection=proj,
@@ -356,7 +356,7 @@ class Navigator:
         t1 = time.perf_counter()
         stats = self.costmap.update(frame.T_world_lidar[:3, 3], entry.points_world, trav,
                                     hit=hits, observed_by=self._judged_layers,
-                                    uncertain=seg.uncertain)
+                                    uncertain=seg.uncertain, groups=seg.decided_by)
         t2 = time.perf_counter()
         self._last_judged_ns = int(frame.stamp_ns)
         self._applied += 1
@@ -397,14 +397,12 @@ class Navigator:
         self.close()
 
     def clear_footprint(self, xy: tuple[float, float], radius: float | None = None) -> int:
-        """The robot stands at ``xy`` (map frame) touching nothing: its footprint is free
-        (nav2's ``footprint_clearing_enabled``). The disc cleared is ``radius``, by default
-        the costmap's robot_radius plus one cell of padding (nav2's ``footprint_padding``):
-        without it the cells just beyond the rim keep the robot's own cell inscribed and a
-        robot inside a curtain it is passing would be start-blocked. Call it once per cycle
-        with the robot's pose."""
-        cm = self.costmap
-        r = cm.config.robot_radius + cm.costmap.resolution if radius is None else radius
+        """The robot stands at ``xy`` (map frame) touching nothing: its footprint (a disc of
+        ``radius``, default the costmap's robot_radius) is free (nav2's
+        ``footprint_clearing_enabled``). Only the physical footprint: padding it would clear
+        door-jamb cells beside a robot passing a doorway (measured on the eval suite). Call
+        it once per cycle with the robot's pose."""
+        r = self.costmap.config.robot_radius if radius is None else radius
         return self.costmap.clear_footprint(xy, r)
 
     def contact(self, points_xy: np.ndarray) -> bool:

@@ -73,6 +73,9 @@ class CostmapConfig(BaseModel):
     evidence_min: float = Field(-4.0, le=0.0, allow_inf_nan=False)
     evidence_max: float = Field(4.0, allow_inf_nan=False)
     contact_distrust_depth_m: float = Field(1.0, ge=0.0, allow_inf_nan=False)
+    # a detection's points clear only the mapped blob most of them fall in (see the
+    # action-aware layer's docstring); paper() turns it off
+    static_map_agreement: bool = True
     plugins: tuple[str, ...] = DEFAULT_PLUGINS
 
     if not TYPE_CHECKING:  # mypy keeps the plugin's typed __init__
@@ -131,9 +134,10 @@ class CostmapConfig(BaseModel):
         "evidence_clear": 1.0, "evidence_keep": 0.0, "evidence_min": 0.0, "evidence_max": 1.0}
 
     def paper(self) -> CostmapConfig:
-        """These settings with the paper's evidence rule (one frame decides a cell) and
-        only the hit cells cleared (``traversable_depth_m = 0``)."""
-        return self.model_copy(update={**self.PAPER_EVIDENCE, "traversable_depth_m": 0.0})
+        """These settings with the paper's evidence rule (one frame decides a cell), only the
+        hit cells cleared (``traversable_depth_m = 0``) and no static-map agreement."""
+        return self.model_copy(update={**self.PAPER_EVIDENCE, "traversable_depth_m": 0.0,
+                                       "static_map_agreement": False})
 
 
 LayerT = TypeVar("LayerT", bound=Layer)
@@ -183,7 +187,8 @@ def _action_aware_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
         evidence_traversable_hit=c.evidence_traversable_hit,
         evidence_untraversable_hit=c.evidence_untraversable_hit,
         evidence_clear=c.evidence_clear, evidence_keep=c.evidence_keep,
-        evidence_min=c.evidence_min, evidence_max=c.evidence_max)
+        evidence_min=c.evidence_min, evidence_max=c.evidence_max,
+        static_map_agreement=c.static_map_agreement)
     layer.enabled = c.action_aware
     return layer
 
@@ -288,7 +293,8 @@ class LayeredCostmap:
     def update(self, sensor_origin: np.ndarray, points: np.ndarray, traversable: np.ndarray,
                hit: np.ndarray | None = None, *,
                observed_by: Collection[str] | None = None,
-               uncertain: np.ndarray | None = None) -> UpdateStats:
+               uncertain: np.ndarray | None = None,
+               groups: np.ndarray | None = None) -> UpdateStats:
         """Fold one segmented sensor frame (map-frame points) into the costmap.
 
         ``points`` (N, 3) in metres in the map frame; ``traversable`` (N,) from segmentation;
@@ -301,7 +307,10 @@ class LayeredCostmap:
         but the action-aware layer, and its later judgement to the action-aware layer only).
         ``uncertain`` (N,) flags, default none: untraversable points that are no evidence
         against traversability (:attr:`travnav.segmentation.Segmentation.uncertain`); they
-        are marked as obstacles but the action-aware layer abstains on them.
+        are marked as obstacles but the action-aware layer abstains on them. ``groups`` (N,)
+        ints, default none: the detection each traversable point is in (segmentation's
+        ``decided_by``), so the action-aware layer clears a detection's points only in the
+        mapped object most of them fall in.
         """
         t0 = time.perf_counter()
         if observed_by is not None:
@@ -334,6 +343,13 @@ class LayeredCostmap:
                 raise InputError(f"costmap update: uncertain must have shape ({n},), got "
                                  f"{unsure.shape}")
             unsure = _as_flags(unsure, "uncertain") & ~trav
+        grp = None
+        if groups is not None:
+            grp = np.asarray(groups)
+            if grp.shape != (n,) or grp.dtype.kind not in "iu":
+                raise InputError(f"costmap update: groups must be ({n},) integers, got "
+                                 f"{grp.shape} {grp.dtype}")
+            grp = grp.astype(np.int64)
         finite = np.isfinite(pts).all(axis=1)
         c = self.config
         in_height = (pts[:, 2] >= c.min_obstacle_height) & (pts[:, 2] <= c.max_obstacle_height)
@@ -341,11 +357,12 @@ class LayeredCostmap:
         if not keep.all():
             pts, trav, hits = pts[keep], trav[keep], hits[keep]
             unsure = None if unsure is None else unsure[keep]
+            grp = None if grp is None else grp[keep]
         if not self.action_aware:
             trav = np.zeros(pts.shape[0], dtype=np.bool_)
         pts = np.ascontiguousarray(pts)
         obs = Observation(origin=origin, points=pts, traversable=trav, hit=hits,
-                          uncertain=unsure)
+                          uncertain=unsure, groups=grp)
         bounds = self._update(obs, observed_by)
         ol, al = self.obstacle_layer, self.action_aware_layer
         stats = UpdateStats(

@@ -18,6 +18,14 @@ passing does not re-block it (a well-seen curtain sits at ``evidence_max`` and o
 takes it to the keep level's safe side). :meth:`ActionAwareLayer.paper` is the paper's rule:
 a cell is cleared by one traversable hit and un-cleared by one untraversable hit.
 
+**Agreement with the static map.** A detection's box also holds whatever stands beside the
+soft object at its depth (a trolley just behind a shower curtain, a cabinet beside it). The
+SLAM map separates them: the soft object is one connected occupied blob, the trolley
+another. Per detection, its traversable points clear only cells of the mapped blob most of
+them fall in (a cell next to a blob counts as the blob's), and mapped free space away from
+any blob (an object added after mapping, a curtain moved); points of the detection in or at
+another mapped blob are no evidence either way.
+
 **Thick objects.** The LiDAR sees only a soft object's front face, but the SLAM map marks
 its whole depth occupied. ``traversable_depth_m`` carries a traversable hit's vote on into
 the object, cell by cell along the dominant axis of the surface normal its neighbouring hits
@@ -38,6 +46,7 @@ import math
 
 import numpy as np
 from numba import njit
+from scipy import ndimage
 
 from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE
 from travnav.costmap.layers.base import Bounds, Layer, Observation
@@ -230,7 +239,7 @@ class ActionAwareLayer(Layer):
                  traversable_depth_m: float = 0.0, evidence_traversable_hit: float = 1.0,
                  evidence_untraversable_hit: float = 2.0, evidence_clear: float = 2.0,
                  evidence_keep: float = 0.0, evidence_min: float = -4.0,
-                 evidence_max: float = 4.0) -> None:
+                 evidence_max: float = 4.0, static_map_agreement: bool = True) -> None:
         values = {"evidence_traversable_hit": evidence_traversable_hit,
                   "evidence_untraversable_hit": evidence_untraversable_hit,
                   "evidence_clear": evidence_clear, "evidence_keep": evidence_keep,
@@ -251,6 +260,11 @@ class ActionAwareLayer(Layer):
             raise InputError(f"action-aware layer: evidence_min must be <= 0 (a cell starts "
                              f"at 0), got {evidence_min!r}")
         self.static = static
+        self.static_map_agreement = bool(static_map_agreement)
+        # connected occupied blobs of the SLAM map (8-connected); a free cell next to a blob
+        # belongs to it too (a face seen half a cell before its mapped cells); 0 elsewhere
+        blobs, _ = ndimage.label(static == LETHAL_OBSTACLE, structure=np.ones((3, 3)))
+        self.blobs = np.where(blobs > 0, blobs, ndimage.grey_dilation(blobs, size=(3, 3)))
         self.cleared: np.ndarray = np.zeros(static.shape, dtype=np.bool_)
         self.score = np.zeros(static.shape, dtype=np.float64)
         self.depth_only = np.zeros(static.shape, dtype=np.bool_)  # cleared as hidden depth
@@ -278,7 +292,7 @@ class ActionAwareLayer(Layer):
         re-marks it (no memory beyond the last verdict)."""
         return cls(static, resolution, origin_x, origin_y, evidence_traversable_hit=1.0,
                    evidence_untraversable_hit=1.0, evidence_clear=1.0, evidence_keep=0.0,
-                   evidence_min=0.0, evidence_max=1.0, **kwargs)
+                   evidence_min=0.0, evidence_max=1.0, static_map_agreement=False, **kwargs)
 
     def update_bounds(self, observation: Observation | None, bounds: Bounds) -> Bounds:
         if not self.enabled:
@@ -292,6 +306,8 @@ class ActionAwareLayer(Layer):
         mark = observation.hit & ~observation.traversable
         if observation.uncertain is not None:
             mark &= ~observation.uncertain  # abstentions are no evidence either way
+        if self.static_map_agreement and observation.groups is not None and clear.any():
+            clear = clear & self._agrees(observation.points, clear, observation.groups)
         self._update += 1
         gain, loss, lo, hi, on, keep = self.evidence
         self.last_cleared, self.last_uncleared = _apply_evidence(
@@ -306,6 +322,23 @@ class ActionAwareLayer(Layer):
         if self.enabled:
             window = master[bounds.slices]
             window[self.cleared[bounds.slices]] = FREE_SPACE
+
+    def _agrees(self, points: np.ndarray, clear: np.ndarray, groups: np.ndarray) -> np.ndarray:
+        """For each detection, True for its traversable points in mapped free space or in the
+        mapped blob most of its points in mapped blobs fall in."""
+        size_y, size_x = self.blobs.shape
+        mx = np.floor((points[:, 0] - self.origin_x) / self.resolution).astype(np.int64)
+        my = np.floor((points[:, 1] - self.origin_y) / self.resolution).astype(np.int64)
+        on = (mx >= 0) & (mx < size_x) & (my >= 0) & (my < size_y)
+        blob = np.zeros(points.shape[0], dtype=np.int64)
+        blob[on] = self.blobs[my[on], mx[on]]
+        ok = np.ones(points.shape[0], dtype=np.bool_)
+        sel = clear & (blob > 0) & (groups >= 0)
+        for g in np.unique(groups[sel]):
+            mine = sel & (groups == g)
+            ids, counts = np.unique(blob[mine], return_counts=True)
+            ok[mine & (blob != ids[np.argmax(counts)])] = False
+        return ok
 
     def hold_cleared(self, window: tuple[slice, slice], inside: np.ndarray) -> None:
         """Hold the cells ``inside`` (a mask over ``window``) cleared at full evidence: the

@@ -70,7 +70,9 @@ class Observation:
     segmentation cleared; ``hit`` (N,) is False for beams that returned nothing (a point at
     max range, used for clearing only). ``uncertain`` (N,) or None: untraversable points no
     detection condemned (segmentation's abstentions): layers that mark obstacles mark them,
-    the action-aware layer takes no evidence from them.
+    the action-aware layer takes no evidence from them. ``groups`` (N,) int or None: for
+    each traversable point, the detection that cleared it (-1 none), so a layer can judge a
+    detection's points together.
     """
 
     origin: np.ndarray
@@ -78,6 +80,7 @@ class Observation:
     traversable: np.ndarray
     hit: np.ndarray
     uncertain: np.ndarray | None = None
+    groups: np.ndarray | None = None
 
 
 class Layer(ABC):
