@@ -44,7 +44,8 @@ def main() -> None:
     ap.add_argument("--min-score", type=float, default=None,
                     help="score a traversable detection needs to clear (default likewise)")
     ap.add_argument("--paper-evidence", action="store_true",
-                    help="the paper's one-frame rule instead of the evidence model")
+                    help="the paper's costmap rule: one frame decides a cell (no evidence over "
+                         "time) and no static-map agreement")
     ap.add_argument("--thickness", type=float, default=None,
                     help="traversable_depth_m: how deep behind a traversable hit the mapped "
                          "object is cleared (default: the scenario's)")
@@ -69,7 +70,8 @@ def main() -> None:
                 for seed in range(args.seeds):
                     cm = costmap_config(sc, True)
                     if args.paper_evidence:
-                        cm = cm.model_copy(update=cm.PAPER_EVIDENCE)
+                        cm = cm.model_copy(update={**cm.PAPER_EVIDENCE,
+                                                   "static_map_agreement": False})
                     if args.thickness is not None:
                         cm = cm.model_copy(update={"traversable_depth_m": args.thickness})
                     run = run_scenario(sc, "action_aware", parse, costmap=cm,
