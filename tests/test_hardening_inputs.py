@@ -231,3 +231,130 @@ def test_scenario_costmap_range_below_lidar_min_range(name: str) -> None:
 
 # A detector returning None: already an InputError ("returned NoneType"), asserted in
 # tests/test_navigator.py.
+
+
+# ---------------------------------------------------------------- 3. scenario bounds
+
+
+@pytest.mark.parametrize(("field", "value"), [("fx", 1e-9), ("fy", 1e9), ("fx", 0.5),
+                                              ("fy", 100_001.0)])
+def test_camera_focal_length_bounds(field: str, value: float) -> None:
+    d = _scenario()
+    d["sensors"]["camera"][field] = value
+    e = _config_error(d)
+    assert e.field == f"sensors.camera.{field}" and e.value == value and "focal" in str(e)
+
+
+def test_camera_image_size_bound() -> None:
+    from travnav.sim.scenario import MAX_IMAGE_PX, parse_scenario
+
+    d = _scenario()
+    cam = d["sensors"]["camera"]
+    cam.update(width=4096, cx=2047.5)
+    e = _config_error(d)
+    assert e.field == "sensors.camera.width" and e.value == 4096
+    cam.update(width=MAX_IMAGE_PX, height=MAX_IMAGE_PX, cx=1023.5, cy=1023.5, fx=1e5, fy=1.0)
+    sc = parse_scenario(d, "s.yaml")  # the limits themselves are accepted
+    assert sc.sensors.camera.width == MAX_IMAGE_PX
+
+
+def _box(x: float, y: float, length: float = 0.4, yaw: float = 0.0) -> dict:
+    return {"name": "crate", "pose": {"x": x, "y": y, "yaw": yaw},
+            "size": {"l": length, "w": 0.4, "h": 0.5}}
+
+
+@pytest.mark.parametrize(("obj", "word"), [
+    (_box(50.0, 2.0), "lies outside"),        # wholly outside the 7 x 5 m room
+    (_box(-3.0, -3.0), "lies outside"),
+    (_box(6.9, 1.0), "extends beyond"),       # through the east wall
+    (_box(3.5, 4.9, length=0.4, yaw=0.8), "extends beyond"),  # rotated corner pokes out
+])
+def test_object_outside_the_room_names_objects_index(obj: dict, word: str) -> None:
+    d = _scenario()
+    d["objects"] = [*d.get("objects", []), obj]
+    i = len(d["objects"]) - 1
+    e = _config_error(d)
+    assert e.field == f"objects[{i}]" and word in str(e) and "crate" in str(e)
+
+
+def test_interior_wall_outside_the_room() -> None:
+    from travnav.sim.scenario import parse_scenario
+
+    d = _scenario()
+    d["world"]["walls"] = [{"start": [3.0, -0.1], "end": [3.0, 1.0]}]  # into the wall: fine
+    assert len(parse_scenario(d, "s.yaml").world.walls) == 1
+    d["world"]["walls"] = [{"start": [3.0, 1.0], "end": [3.0, 1.5]},
+                           {"start": [3.0, 1.0], "end": [3.0, 9.0]}]
+    e = _config_error(d)
+    assert e.field == "world.walls[1]" and "extends beyond" in str(e)
+
+
+def test_generated_map_resolution_at_most_one_metre() -> None:
+    from travnav.sim.scenario import parse_scenario
+
+    d = _scenario()
+    d["map"] = {"resolution": 10.0}
+    e = _config_error(d)
+    assert e.field == "map.resolution" and e.value == 10.0
+    d["map"] = {"resolution": 1.0}
+    assert parse_scenario(d, "s.yaml").map.resolution == 1.0
+
+
+def _write_map(folder: Path, origin: tuple[float, float], size: tuple[int, int],
+               res: float = 0.1) -> str:
+    w, h = size
+    (folder / "m.pgm").write_bytes(b"P5 %d %d 255\n" % (w, h) + bytes([254]) * (w * h))
+    (folder / "m.yaml").write_text(
+        f"image: m.pgm\nresolution: {res}\norigin: [{origin[0]}, {origin[1]}, 0]\n"
+        "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    return "m.yaml"
+
+
+def test_map_file_of_another_world_is_an_error_and_partial_cover_warns(tmp_path: Path) -> None:
+    import warnings
+
+    from travnav.errors import TravnavWarning
+    from travnav.sim.scenario import parse_scenario
+
+    d = _scenario()  # room 7 x 5 m
+    src = str(tmp_path / "s.yaml")
+    d["map"] = {"file": _write_map(tmp_path, (100.0, 100.0), (80, 60))}
+    with pytest.raises(TravnavError, match="does not overlap the room") as info:
+        parse_scenario(d, src)
+    assert getattr(info.value, "field", None) == "map.file"
+    _write_map(tmp_path, (-0.5, -0.5), (40, 60))  # x up to 3.5 m of 7
+    with pytest.warns(TravnavWarning, match=r"map\.file.*not all of the room"):
+        parse_scenario(d, src)
+    _write_map(tmp_path, (-0.5, -0.5), (80, 60))  # covers [-0.5, 7.5] x [-0.5, 5.5]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", TravnavWarning)
+        assert parse_scenario(d, src).map.file == "m.yaml"
+
+
+def test_lidar_noise_above_two_centimetres_warns() -> None:
+    import warnings
+
+    from travnav.errors import TravnavWarning
+    from travnav.sim.scenario import parse_scenario
+
+    d = _scenario()
+    d["sensors"]["lidar"]["noise_std"] = 0.05
+    with pytest.warns(TravnavWarning, match=r"noise_std.*0\.05"):
+        parse_scenario(d, "s.yaml")
+    d["sensors"]["lidar"]["noise_std"] = 0.02
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", TravnavWarning)
+        parse_scenario(d, "s.yaml")
+
+
+def test_run_shows_a_scenario_warning_once(tmp_path: Path) -> None:
+    import yaml
+
+    d = _scenario()
+    d["sensors"]["lidar"]["noise_std"] = 0.05
+    f = tmp_path / "noisy.yaml"
+    f.write_text(yaml.safe_dump(d))
+    r = runner.invoke(app, ["run", str(f), "--max-steps", "1", "--out", str(tmp_path / "o")])
+    assert r.exit_code == 0, r.output
+    assert r.output.count("travnav run: warning:") == 1
+    assert "sensors.lidar.noise_std" in r.output

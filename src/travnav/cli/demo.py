@@ -92,6 +92,29 @@ def _sigterm_as_exit() -> Iterator[None]:
         signal.signal(signal.SIGTERM, old)
 
 
+@contextmanager
+def _travnav_warnings(command: str) -> Iterator[None]:
+    """Show each :class:`~travnav.errors.TravnavWarning` (a scenario setting that is accepted
+    but likely wrong) once, as one line on stderr: ``travnav run: warning: ...``."""
+    import warnings
+
+    from travnav.errors import TravnavWarning
+
+    def show(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+             file: Any = None, line: str | None = None) -> None:
+        if issubclass(category, TravnavWarning):
+            typer.echo(f"travnav {command}: warning: {' '.join(str(message).split())}",
+                       err=True)
+        else:
+            previous(message, category, filename, lineno, file, line)
+
+    with warnings.catch_warnings():
+        previous = warnings.showwarning
+        warnings.simplefilter("once", TravnavWarning)
+        warnings.showwarning = show
+        yield
+
+
 def _fmt(v: object, unit: str = "") -> str:
     if v is None:
         return "-"
@@ -340,9 +363,11 @@ def demo(
         raise typer.Exit(1)
     source = InstructionSource(parser, model, base_url, timeout, audio, model_dir,
                                avoid=parse_names(avoid))
-    _go(paths, out, instruction, detector_noise, max_steps, not boxes, nested=all_,
-        source=source, detector=detector, record=record, detector_model=detector_model,
-        detector_device=detector_device, detector_threshold=detector_threshold, check=check)
+    with _travnav_warnings("demo"):
+        _go(paths, out, instruction, detector_noise, max_steps, not boxes, nested=all_,
+            source=source, detector=detector, record=record, detector_model=detector_model,
+            detector_device=detector_device, detector_threshold=detector_threshold,
+            check=check)
 
 
 @app.command()
@@ -371,7 +396,8 @@ def run(
     """Run a scenario file twice: baseline and action-aware."""
     source = InstructionSource(parser, model, base_url, timeout, audio, model_dir,
                                avoid=parse_names(avoid))
-    _go([file], out, instruction, detector_noise, max_steps, not boxes, nested=False,
-        source=source, detector=detector, record=record, detector_model=detector_model,
-        detector_device=detector_device, detector_threshold=detector_threshold, check=check,
-        command="run")
+    with _travnav_warnings("run"):
+        _go([file], out, instruction, detector_noise, max_steps, not boxes, nested=False,
+            source=source, detector=detector, record=record, detector_model=detector_model,
+            detector_device=detector_device, detector_threshold=detector_threshold,
+            check=check, command="run")

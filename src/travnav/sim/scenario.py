@@ -35,6 +35,21 @@ several arrays of that size): a tiny ``map.resolution`` fails with a ConfigError
 MemoryError."""
 
 
+MIN_FOCAL_PX = 1.0
+MAX_FOCAL_PX = 100_000.0
+"""Camera focal lengths accepted (pixels): 1 px is a 180-degree-wide view of a tiny image,
+1e5 px a 0.2-degree telescope at 320 px; pybullet's renderer hangs near 1e9."""
+MAX_IMAGE_PX = 2048
+"""Largest camera width/height (pixels): the step time grows with the pixel count (see
+docs/scenarios.md, "Bounds")."""
+MAX_GENERATED_RESOLUTION = 1.0
+"""Largest cell size (metres) of a generated static map: a cell larger than the robot makes
+the map meaningless (every object fills cells far beyond it)."""
+LIDAR_NOISE_WARN_STD = 0.02
+"""LiDAR range noise (metres, std) above which a warning says it can clear wall cells: a beam
+that returns past a soft object's surface marks the wall behind as traversable evidence."""
+
+
 class FieldError(ValueError):
     """A whole-file check failed on one field: carries the dotted ``field`` and its ``value``
     so :func:`parse_scenario` reports them (pydantic alone would name the enclosing model)."""
@@ -199,6 +214,18 @@ class Camera(_Model):
     def _clip(self) -> Camera:
         if self.near >= self.far:
             raise ValueError("near must be < far")
+        # documented renderer bounds (docs/scenarios.md, "Bounds"): pybullet's renderer
+        # hangs on a focal length of 1e9 px and costs seconds per step above 2048 px
+        for name in ("fx", "fy"):
+            f = getattr(self, name)
+            if not MIN_FOCAL_PX <= f <= MAX_FOCAL_PX:
+                raise FieldError(f"focal length must be in [{MIN_FOCAL_PX:g}, "
+                                 f"{MAX_FOCAL_PX:g}] px", field=name, value=f)
+        for name in ("width", "height"):
+            n = getattr(self, name)
+            if n > MAX_IMAGE_PX:
+                raise FieldError(f"at most {MAX_IMAGE_PX} px (the renderer's cost grows with "
+                                 f"the pixel count; see docs/scenarios.md)", field=name, value=n)
         # ROS camera_info convention: pixel centres at integers, the image spans
         # [-0.5, width - 0.5] x [-0.5, height - 0.5]
         for name, c, size in (("cx", self.cx, self.width), ("cy", self.cy, self.height)):
@@ -341,6 +368,100 @@ class Scenario(_Model):
                                  "or omit T_cam_lidar. Derived: "
                                  f"{np.round(derived, 6).tolist()}", field="sensors.T_cam_lidar",
                                  value=self.sensors.T_cam_lidar)
+        return self
+
+    @model_validator(mode="after")
+    def _in_room(self) -> Scenario:
+        """Objects inside the room; interior walls inside it or into the perimeter wall (an
+        object or wall outside is never seen by the robot yet is in the static map)."""
+        from travnav.sim.shapes import object_footprint, wall_footprints
+
+        sx, sy = self.world.size
+        t = self.world.wall_thickness
+        checks = [(f"objects[{i}]", object_footprint(o, i), 1e-9, o.name)
+                  for i, o in enumerate(self.objects)]
+        checks += [(f"world.walls[{i}]", f, t + 1e-9, "wall")
+                   for i, f in enumerate(wall_footprints(self)[4:])]
+        for label, f, tol, name in checks:
+            if f.radius is not None:
+                ex = ey = f.radius
+            else:
+                c, s = abs(math.cos(f.yaw)), abs(math.sin(f.yaw))
+                ex, ey = c * f.hx + s * f.hy, s * f.hx + c * f.hy
+            lo_x, hi_x, lo_y, hi_y = f.cx - ex, f.cx + ex, f.cy - ey, f.cy + ey
+            if lo_x < -tol or hi_x > sx + tol or lo_y < -tol or hi_y > sy + tol:
+                where = ("lies outside" if hi_x < 0 or lo_x > sx or hi_y < 0 or lo_y > sy
+                         else "extends beyond")
+                raise FieldError(f"{name!r} {where} the room [0, {sx}] x [0, {sy}]: its "
+                                 f"footprint spans [{lo_x:.3f}, {hi_x:.3f}] x "
+                                 f"[{lo_y:.3f}, {hi_y:.3f}]", field=label,
+                                 value={"x": f.cx, "y": f.cy})
+        return self
+
+    @model_validator(mode="after")
+    def _map_bounds(self) -> Scenario:
+        """A generated map's cells at most 1 m; a map file must overlap the room (error) and
+        should cover it (warning)."""
+        if self.map.file is None:
+            if self.map.resolution > MAX_GENERATED_RESOLUTION:
+                raise FieldError(f"must be <= {MAX_GENERATED_RESOLUTION} m for a generated map",
+                                 field="map.resolution", value=self.map.resolution)
+            return self
+        cover = self._map_file_extent()
+        if cover is None:
+            return self
+        (x0, y0, x1, y1), path = cover
+        sx, sy = self.world.size
+        if x1 <= 0 or y1 <= 0 or x0 >= sx or y0 >= sy:
+            raise FieldError(f"the map {str(path)!r} covers [{x0:g}, {x1:g}] x [{y0:g}, {y1:g}] "
+                             f"m, which does not overlap the room [0, {sx}] x [0, {sy}]: a map of "
+                             "another world?", field="map.file", value=self.map.file)
+        if x0 > 1e-6 or y0 > 1e-6 or x1 < sx - 1e-6 or y1 < sy - 1e-6:
+            import warnings
+
+            from travnav.errors import TravnavWarning
+
+            warnings.warn(f"{self.source or 'scenario'}: field 'map.file': the map {str(path)!r} "
+                          f"covers [{x0:g}, {x1:g}] x [{y0:g}, {y1:g}] m, not all of the room "
+                          f"[0, {sx}] x [0, {sy}]; the rest cannot be planned through",
+                          TravnavWarning,
+                          stacklevel=2)
+        return self
+
+    def _map_file_extent(self) -> tuple[tuple[float, float, float, float], Path] | None:
+        """(x0, y0, x1, y1) the map file covers and its path, or None when it cannot be read
+        here (the map loader reports that, naming the file)."""
+        from travnav.costmap.map_io import image_header_size, read_map_yaml
+
+        assert self.map.file is not None
+        base = Path(self.source).parent if self.source else Path.cwd()
+        path = base / self.map.file
+        try:
+            meta = read_map_yaml(path)
+            img = Path(meta.image) if Path(meta.image).is_absolute() else path.parent / meta.image
+            size = image_header_size(img)
+            if size is None:
+                from PIL import Image
+
+                with Image.open(img) as im:
+                    size = im.size
+        except (ConfigError, OSError, ValueError):
+            return None
+        x0, y0 = meta.origin[0], meta.origin[1]
+        return (x0, y0, x0 + size[0] * meta.resolution, y0 + size[1] * meta.resolution), path
+
+    @model_validator(mode="after")
+    def _lidar_noise(self) -> Scenario:
+        if self.sensors.lidar.noise_std > LIDAR_NOISE_WARN_STD:
+            import warnings
+
+            from travnav.errors import TravnavWarning
+
+            warnings.warn(f"{self.source or 'scenario'}: field 'sensors.lidar.noise_std': "
+                          f"{self.sensors.lidar.noise_std} m is above {LIDAR_NOISE_WARN_STD} m; "
+                          "returns that land past a soft object's surface can clear the wall "
+                          "cells beside it (see docs/scenarios.md)", TravnavWarning,
+                          stacklevel=2)
         return self
 
     @model_validator(mode="after")
