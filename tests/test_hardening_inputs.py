@@ -358,3 +358,26 @@ def test_run_shows_a_scenario_warning_once(tmp_path: Path) -> None:
     assert r.exit_code == 0, r.output
     assert r.output.count("travnav run: warning:") == 1
     assert "sensors.lidar.noise_std" in r.output
+
+
+# ---------------------------------------------------------------- 4. plan: outside the map
+
+
+@pytest.mark.parametrize(("option", "point"), [("--start", "-50,0"), ("--goal", "0,40"),
+                                               ("--start", "3.01,0")])  # just past the east edge
+def test_plan_start_or_goal_outside_the_map_is_bad_input(tmp_path: Path, option: str,
+                                                         point: str) -> None:
+    _write_map(tmp_path, (-1.0, -1.0), (40, 30))  # covers [-1, 3] x [-1, 2] m
+    args = {"--start": "0,0", "--goal": "2,1", option: point}
+    import typer
+
+    # with a single registered command typer runs it without its name; with several, by name
+    prefix = ["plan"] if isinstance(typer.main.get_command(app), typer.main.TyperGroup) else []
+    r = CliRunner().invoke(app, [*prefix, "--map", str(tmp_path / "m.yaml"), "--json",
+                                 "--no-inflation", *[x for kv in args.items() for x in kv]])
+    assert r.exit_code == 1, r.output
+    assert f"{option} (" in r.stderr and "outside the map" in r.stderr and "[-1, 3]" in r.stderr
+    assert r.stdout == ""
+    ok = CliRunner().invoke(app, [*prefix, "--map", str(tmp_path / "m.yaml"), "--json",
+                                  "--no-inflation", "--start", "0,0", "--goal", "2,1"])
+    assert ok.exit_code == 0 and json.loads(ok.stdout)["found"] is True

@@ -83,8 +83,9 @@ def test_no_path_exit_code_two(tmp_path):
     doc = json.loads(r.stdout)
     assert set(doc) == KEYS and doc["found"] is False and doc["reason"] == "goal_blocked"
     assert doc["waypoints"] == [] and doc["cost"] is None
+    # a goal outside the map is bad input (issue 14): exit 1 and a message, not "no path"
     r = invoke([*base, "--goal", "99,0"])
-    assert r.exit_code == 2 and json.loads(r.stdout)["reason"] == "goal_outside_map"
+    assert r.exit_code == 1 and r.stdout == "" and "--goal (99, 0) is outside the map" in r.stderr
     # a robot too wide for the 0.5 m gap: start and goal disconnected
     r = invoke(["--map", str(yaml_path), "--start", "-0.5,-1.5", "--goal", "4.5,-1.5",
                 "--json", "--robot-radius", "0.55"])

@@ -152,6 +152,18 @@ def _check_sizes(costmap: Any, robot_radius: float, inflation_radius: float,
     return min(inflation_radius, diagonal)
 
 
+def _check_inside(costmap: Any, start: tuple[float, float], goal: tuple[float, float],
+                  map_yaml: FsPath) -> None:
+    """A start or goal outside the map is bad input (issue 14), not "no path": InputError
+    naming the option, the point and the map's extent."""
+    w, h = costmap.size_in_meters
+    x0, y0 = costmap.origin_x, costmap.origin_y
+    for name, (x, y) in (("--start", start), ("--goal", goal)):
+        if costmap.world_to_map(x, y) is None:
+            raise InputError(f"{name} ({x:g}, {y:g}) is outside the map, which covers "
+                             f"[{x0:g}, {x0 + w:g}] x [{y0:g}, {y0 + h:g}] m ({map_yaml})")
+
+
 @app.command("plan", cls=_BadInputIsOne)
 def plan_command(
     map_yaml: Annotated[FsPath, typer.Option("--map", help="map_server YAML (PGM/PNG image).")],
@@ -197,6 +209,7 @@ def plan_command(
                                unknown_cost=unknown_cost, goal_tolerance=goal_tolerance,
                                epsilon=epsilon, smooth=smooth)
         costmap = load_map(map_yaml)
+        _check_inside(costmap, sxy, gxy, map_yaml)  # exit 1 (bad input), not 2 (no path)
         if not no_inflation:
             radius = _check_sizes(costmap, robot_radius, inflation_radius, map_yaml)
             costmap = inflate(costmap, robot_radius, inflation_radius=radius,
