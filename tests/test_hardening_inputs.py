@@ -381,3 +381,19 @@ def test_plan_start_or_goal_outside_the_map_is_bad_input(tmp_path: Path, option:
     ok = CliRunner().invoke(app, [*prefix, "--map", str(tmp_path / "m.yaml"), "--json",
                                   "--no-inflation", "--start", "0,0", "--goal", "2,1"])
     assert ok.exit_code == 0 and json.loads(ok.stdout)["found"] is True
+
+
+def test_scenario_instruction_with_a_control_character_is_refused_at_load(tmp_path: Path) -> None:
+    from travnav.errors import ConfigError
+    from travnav.sim.scenario import load_scenario
+
+    text = (tmp_path / "s.yaml")
+    from travnav.sim.scenario import scenario_path
+
+    base = scenario_path("lab_curtain_1")
+    lines = [ln for ln in base.read_text().splitlines() if not ln.startswith("instruction:")]
+    for esc, word in (("\\a", r"U\+0007"), ("\\udcff", "unicode|0xff")):  # pydantic: no str
+        text.write_text("\n".join(lines) + f'\ninstruction: "go through the cur{esc}tain"\n')
+        with pytest.raises(ConfigError, match=word) as info:
+            load_scenario(text)
+        assert info.value.field == "instruction"

@@ -321,6 +321,20 @@ class Scenario(_Model):
     sim: SimSettings = SimSettings()
     source: str | None = Field(default=None, exclude=True, description="file it was read from")
 
+    @field_validator("instruction")
+    @classmethod
+    def _instruction_text(cls, v: str) -> str:
+        """Refused at load time, naming the field, what the parser would refuse at run time: a
+        control character inside a word, a lone surrogate (travnav.instruction.check_text)."""
+        from travnav.errors import InputError
+        from travnav.instruction.validate import check_text
+
+        try:
+            check_text(v)
+        except InputError as exc:
+            raise ValueError(str(exc).removeprefix("instruction: ")) from None
+        return v
+
     @model_validator(mode="after")
     def _inside_room(self) -> Scenario:
         sx, sy = self.world.size
