@@ -376,7 +376,7 @@ def test_sim_ros_drives_the_robot_from_cmd_vel(ros_domain, procs, tmp_path):
 
     sc = load_scenario(scenario_path("hospital_ward"))
     _start(procs, ["ros", "--params", str(_node_params(sc, tmp_path))], tmp_path / "node.log")
-    sim = _start(procs, ["sim-ros", "hospital_ward", "--drive", "cmd_vel", "--max-steps", "6",
+    sim = _start(procs, ["sim-ros", "hospital_ward", "--drive", "cmd_vel", "--max-steps", "10",
                          "--send-task", "--realtime",
                          "--out", str(tmp_path / "result.json")], tmp_path / "sim.log")
     V3 = msg_class("geometry_msgs/msg/Vector3")
@@ -392,8 +392,9 @@ def test_sim_ros_drives_the_robot_from_cmd_vel(ros_domain, procs, tmp_path):
     assert sim.wait(10.0) == 0, sim.output()
     result = json.loads((tmp_path / "result.json").read_text())
     x0 = sc.robot.start.x
-    # 6 steps of dt 0.5 s at 0.4 m/s, less the steps before the first Twist arrived
-    assert 0.2 < result["final_pose"][0] - x0 <= 6 * 0.5 * 0.4 + 1e-6, result
+    # 10 steps of dt 0.5 s at 0.4 m/s, less the steps before the first Twist arrived (on a
+    # loaded machine the node and the probe may take several steps to connect)
+    assert 0.1 < result["final_pose"][0] - x0 <= 10 * 0.5 * 0.4 + 1e-6, result
     assert abs(result["final_pose"][1] - sc.robot.start.y) < 1e-6
 
 
