@@ -21,8 +21,7 @@ import tempfile
 import time
 from pathlib import Path
 
-import yaml
-
+from _sensors import benchmark_scenario  # benchmarks/ is on sys.path when run as a script
 from travnav.costmap import save_map
 from travnav.instruction import get_parser
 from travnav.io.bag import BagOptions, BagSource
@@ -31,21 +30,14 @@ from travnav.planning import PlannerConfig
 from travnav.segmentation import SegmentationOptions
 from travnav.sim.loop import costmap_config, parse_instruction_text, run_scenario, sim_detector
 from travnav.sim.record import SimRecorder
-from travnav.sim.scenario import load_scenario, parse_scenario, scenario_path
+from travnav.sim.scenario import load_scenario, scenario_path
 from travnav.sim.static_map import static_map_for
 
 
 def _scenario(name: str, steps: int):
     """The shipped scenario with the benchmark's sensors: 720 beams, a 640x480 camera, and
     a step budget."""
-    data = yaml.safe_load(scenario_path(name).read_text())
-    data["sensors"]["lidar"].update(beams=720)
-    cam = data["sensors"]["camera"]
-    scale = 640 / cam["width"]
-    cam.update(width=640, height=480, fx=cam["fx"] * scale, fy=cam["fy"] * scale,
-               cx=(cam["cx"] + 0.5) * scale - 0.5, cy=(cam["cy"] + 0.5) * scale - 0.5)
-    data["sim"]["max_steps"] = steps
-    return parse_scenario(data, f"{name} (benchmark sensors)")
+    return benchmark_scenario(name, steps)
 
 
 def main() -> None:

@@ -35,17 +35,9 @@ from travnav.io.typestore import typestore
 
 
 def _scenario(name: str):
-    import yaml
+    from _sensors import benchmark_scenario  # benchmarks/ is on sys.path when run as a script
 
-    from travnav.sim.scenario import parse_scenario, scenario_path
-
-    data = yaml.safe_load(scenario_path(name).read_text())
-    data["sensors"]["lidar"].update(beams=720)
-    cam = data["sensors"]["camera"]
-    scale = 640 / cam["width"]
-    cam.update(width=640, height=480, fx=cam["fx"] * scale, fy=cam["fy"] * scale,
-               cx=(cam["cx"] + 0.5) * scale - 0.5, cy=(cam["cy"] + 0.5) * scale - 0.5)
-    return parse_scenario(data, f"{name} (benchmark sensors)")
+    return benchmark_scenario(name)
 
 
 def _frames(sc, n: int, dt_ns: int):
