@@ -79,16 +79,16 @@ def ros_command(
         typer.echo(what)
         return
     ros_args = _ros_args(ctx)
-    _need_rclpy()
     if params is not None:
         from travnav.ros.params import from_flat, read_params_yaml
 
-        try:  # refuse a bad file with a clear message before rclpy sees it
+        try:  # refuse a bad file with a clear message before rclpy sees it (or is missing)
             from_flat(read_params_yaml(params), source=str(params))
         except TravnavError as exc:
             typer.echo(f"travnav ros: error: {exc}", err=True)
             raise typer.Exit(1) from None
         ros_args = ["--params-file", str(params), *ros_args]
+    _need_rclpy()
     from travnav.ros.node import run
 
     raise typer.Exit(run(ros_args, duration_s=duration))
