@@ -613,25 +613,32 @@ def test_evidence_matches_a_plain_python_reference(votes, gain, loss, clear) -> 
 
 
 def test_footprint_clearing_frees_where_the_robot_stands_but_keeps_contacts() -> None:
-    """nav2's footprint_clearing_enabled: the robot inside a curtain it is passing (its cells
-    re-marked by a missed frame) is not start-blocked; a bumped cell under it stays LETHAL;
-    the baseline (action-aware off) frees only its obstacle marks, never the SLAM map."""
+    """nav2's footprint_clearing_enabled: only cells wholly inside the disc are freed (a cell
+    the rim crosses may hold a wall the robot passes close to); a large enough disc frees a
+    robot standing in a curtain band; a bumped cell under it stays LETHAL; the baseline
+    (action-aware off) frees only its obstacle marks, never the SLAM map."""
     from travnav.planning import plan
 
     cfg = CostmapConfig(robot_radius=0.2, inflation_radius=0.3)
     lc = LayeredCostmap(room(), cfg)
     inside = (60 * RES + RES / 2, 2.0)
     assert plan(lc.costmap, inside, GOAL).reason == "start_blocked"
-    n = lc.clear_footprint(inside, 0.2)  # the bare radius: the rim keeps its cell inscribed
-    assert n > 0 and plan(lc.costmap, inside, GOAL).reason == "start_blocked"
-    lc.clear_footprint(inside, 0.2 + RES)  # one cell of padding frees the start
+    n = lc.clear_footprint(inside, 0.2)
+    ys, xs = np.nonzero(lc.cleared)
+    assert n == len(xs) > 0
+    for dx in (0, 1):  # every corner of every freed cell lies inside the disc
+        for dy in (0, 1):
+            d = np.hypot((xs + dx) * RES - inside[0], (ys + dy) * RES - inside[1])
+            assert (d <= 0.2 + 1e-9).all()
+    assert plan(lc.costmap, inside, GOAL).reason == "start_blocked"  # the rim's cells stay
+    lc.clear_footprint(inside, 0.2 + 2 * RES)
     assert plan(lc.costmap, inside, GOAL).found
     lc.add_contact(np.array([[60 * RES + RES / 2, 2.1]]))
-    lc.clear_footprint(inside, 0.2 + RES)
+    lc.clear_footprint(inside, 0.2 + 2 * RES)
     cell = lc.costmap.world_to_map(60 * RES + RES / 2, 2.1)
     assert lc.costmap.data[cell[1], cell[0]] == LETHAL_OBSTACLE
     base = LayeredCostmap(room(), cfg.model_copy(update={"action_aware": False}))
-    base.clear_footprint(inside, 0.2 + RES)
+    base.clear_footprint(inside, 0.2 + 2 * RES)
     assert plan(base.costmap, inside, GOAL).reason == "start_blocked"
     with pytest.raises(InputError):
         lc.clear_footprint((float("nan"), 0.0), 0.2)

@@ -409,11 +409,11 @@ class LayeredCostmap:
         return new
 
     def clear_footprint(self, xy: tuple[float, float], radius: float) -> int:
-        """The robot stands at ``xy`` and touches nothing: the cells of its circular
-        footprint are free (nav2's ``footprint_clearing_enabled``). The obstacle layer frees
-        them; the action-aware layer holds them cleared, even over the static map (the robot
-        inside a curtain it is passing is the best evidence that the curtain is passable);
-        contact marks stay. Returns the number of footprint cells."""
+        """The robot stands at ``xy`` and touches nothing: the cells wholly inside its
+        circular footprint are free (nav2's ``footprint_clearing_enabled``). The obstacle
+        layer frees them; the action-aware layer holds them cleared, even over the static map
+        (the robot inside a curtain it is passing is the best evidence that the curtain is
+        passable); contact marks stay. Returns the number of footprint cells."""
         if not (math.isfinite(xy[0]) and math.isfinite(xy[1]) and math.isfinite(radius)
                 and radius >= 0):
             raise InputError(f"clear_footprint: need a finite position and radius >= 0, got "
@@ -429,7 +429,10 @@ class LayeredCostmap:
         yy, xx = np.mgrid[y0:y1, x0:x1]
         wx = m.origin_x + (xx + 0.5) * m.resolution
         wy = m.origin_y + (yy + 0.5) * m.resolution
-        inside = (wx - xy[0]) ** 2 + (wy - xy[1]) ** 2 <= radius * radius
+        # only cells wholly inside the disc: a cell the rim only crosses may hold the wall
+        # the robot passes 1 cm from
+        whole = radius - m.resolution * math.sqrt(0.5)
+        inside = (wx - xy[0]) ** 2 + (wy - xy[1]) ** 2 <= max(whole, 0.0) ** 2
         win = (slice(y0, y1), slice(x0, x1))
         obstacle = self.obstacle_layer
         if obstacle is not None:

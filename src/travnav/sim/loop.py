@@ -150,8 +150,9 @@ def _wrap(a: float) -> float:
 
 BACK_OFF_M = 0.1
 """How far the robot reverses after a bump before it replans."""
-BUMPER_HALF_ANGLE = math.radians(35)
-"""The bumper arc that reports a contact: the front +-35 degrees of the robot's rim."""
+BUMPER_HALF_ANGLE = math.radians(90)
+"""The bumper arc that reports a contact: the front half of the robot's rim (a side graze
+is reported too)."""
 
 
 class _Monitor:
@@ -241,6 +242,25 @@ def _follow(pose: tuple[float, float, float], path: Path, sc: Scenario, costmap,
     return (float(end[0]), float(end[1]), yaw), np.array(samples)
 
 
+def _bumper(nav: Navigator, res: RunResult, mon: _Monitor, sc: Scenario, parse: ParseResult,
+            start: tuple[float, float, float] | np.ndarray, new_pose: tuple[float, float, float],
+            passed: np.ndarray, costmap: Costmap2D
+            ) -> tuple[tuple[float, float, float], np.ndarray]:
+    """The bumper on one move from ``start`` along ``passed``: if a sample touches a solid,
+    the robot stops before it and reports the contact (:func:`_bump`); if it already
+    touches one where it stands, that is reported and it does not move."""
+    hit = mon.first_contact(passed) if len(passed) > 0 else None
+    if hit is None:
+        return new_pose, passed
+    if hit == 0:
+        here = np.asarray(passed[0], dtype=float)
+        yaw = float(new_pose[2])
+        ahead = here + 0.02 * np.array([math.cos(yaw), math.sin(yaw)])
+        pose, back = _bump(nav, res, mon, sc, parse, np.array([here, ahead]), 1, yaw, costmap)
+        return pose, back
+    return _bump(nav, res, mon, sc, parse, passed, hit, new_pose[2], costmap)
+
+
 def _bump(nav: Navigator, res: RunResult, mon: _Monitor, sc: Scenario, parse: ParseResult,
           passed: np.ndarray, hit: int, yaw: float,
           costmap: Costmap2D) -> tuple[tuple[float, float, float], np.ndarray]:
@@ -252,7 +272,7 @@ def _bump(nav: Navigator, res: RunResult, mon: _Monitor, sc: Scenario, parse: Pa
     d = passed[hit] - stop
     heading = math.atan2(d[1], d[0]) if np.hypot(*d) > 1e-12 else yaw
     reach = sc.robot.radius + 0.5 * costmap.resolution
-    arc = heading + np.linspace(-BUMPER_HALF_ANGLE, BUMPER_HALF_ANGLE, 7)
+    arc = heading + np.linspace(-BUMPER_HALF_ANGLE, BUMPER_HALF_ANGLE, 13)  # 15 deg apart
     ring = stop + reach * np.stack([np.cos(arc), np.sin(arc)], axis=1)
     contradicted = nav.contact(ring)
     fp = mon.touched(passed[hit])
@@ -281,8 +301,9 @@ def recovery_actions(sc: Scenario) -> list[str]:
 class _Recovery:
     """nav2-style recovery while no path exists: look around (spin through one full circle),
     explore (drive towards what the SLAM map shows beyond what the sensors have seen, while
-    that makes progress), back up once, wait ``wait`` cycles sensing in place, look around once
-    more, then give up. A found path starts it over (the loop builds a new one)."""
+    that makes progress), then, when ``sim.recovery_wait_steps`` > 0, back up once, wait that
+    many cycles sensing in place and look around once more; then give up. A found path
+    starts it over (the loop builds a new one)."""
 
     def __init__(self, sc: Scenario) -> None:
         self._actions = recovery_actions(sc)
@@ -434,10 +455,8 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                 res.last_plan = result.waypoints.copy()
                 recovery = _Recovery(sc)
                 new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
-                hit = mon.first_contact(passed) if len(passed) > 1 else None
-                if hit is not None and hit > 0:  # the bumper stops the robot
-                    new_pose, passed = _bump(nav, res, mon, sc, parse, passed, hit,
-                                             new_pose[2], layered.costmap)
+                new_pose, passed = _bumper(nav, res, mon, sc, parse, pose, new_pose, passed,
+                                           layered.costmap)
                 mon.visit(passed)
                 driven += float(np.sum(np.hypot(*np.diff(passed, axis=0).T))) if len(passed) > 1 \
                     else 0.0
@@ -456,6 +475,8 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                             res.gave_up = getattr(result, "reason", "no_path")
                             break
                     else:
+                        pose, passed = _bumper(nav, res, mon, sc, parse, passed[0], pose,
+                                               passed, layered.costmap)
                         mon.visit(passed)
                         driven += float(np.sum(np.hypot(*np.diff(passed, axis=0).T)))
                 if action == "look":

@@ -32,8 +32,9 @@ the object, cell by cell along the dominant axis of the surface normal its neigh
 give, through the cells the static
 map marks lethal, but only when the walk comes out into mapped free space within that depth:
 it stops at the first free cell (never past it), and a walk that runs on into a wall or into
-unknown carries nothing; and only from a hit cell that earlier updates already cleared, so a solid
-edge seen traversable in a stray frame lends nothing to what lies behind it. Cells with
+unknown carries nothing; only from a hit cell the map marks occupied and that is cleared (after this
+update's vote: with the default evidence a stray frame clears nothing, so it lends nothing),
+with lateral support. Cells with
 untraversable evidence resist through their own score. A 2D scan cannot
 tell a thick curtain from a curtain hung against a solid panel: anything the SLAM map joins
 to the curtain within that depth is cleared too (``docs/scenarios.md`` shows what the robot
@@ -100,8 +101,9 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
             n = _vote(flags, stamp, touched, n, mx, my, update, 2)
             continue
         n = _vote(flags, stamp, touched, n, mx, my, update, 1)
-        if cells == 0 or no_depth[my, mx]:
-            continue
+        if cells == 0 or no_depth[my, mx] or static[my, mx] != LETHAL_OBSTACLE:
+            continue  # only a mapped surface has a mapped depth (a free front cell could
+            # belong to an unmapped curtain before a thin wall)
         px = points[i, 0]
         py = points[i, 1]
         # Walk along the surface normal, from the neighbouring beams' hits (points come in
@@ -140,7 +142,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
         for c in range(1, cells + 1):
             cx = mx + c * sx
             cy = my + c * sy
-            if not (0 <= cx < size_x and 0 <= cy < size_y):
+            if not (0 <= cx < size_x and 0 <= cy < size_y) or no_depth[cy, cx]:
                 break
             if static[cy, cx] == FREE_SPACE:
                 through = True
@@ -205,6 +207,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
             lx = fx + side * fronts[f, 4]  # perpendicular to (sx, sy)
             ly = fy + side * fronts[f, 3]
             if not (0 <= lx < size_x and 0 <= ly < size_y):
+                ok = False
                 continue
             if not (cleared[ly, lx] or static[ly, lx] == FREE_SPACE
                     or (stamp[ly, lx] == update and flags[ly, lx] & 4)):
@@ -213,8 +216,8 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
             for j in range(start, end):
                 x = walks[j, 0]
                 y = walks[j, 1]
-                if stamp[y, x] == update and flags[y, x] & 3:
-                    continue
+                if (stamp[y, x] == update and flags[y, x] & 3) or score[y, x] < 0.0:
+                    continue  # its own evidence this update, or untraversable before
                 if score[y, x] < score[fy, fx]:
                     score[y, x] = score[fy, fx]
                     if not cleared[y, x]:
@@ -378,7 +381,8 @@ class ActionAwareLayer(Layer):
         self._pending = self._pending.union(bounds)
 
     def reset(self) -> None:
+        """Forget the evidence (a new instruction); where a bump distrusted hidden depth
+        stays distrusted: a contact is a physical fact, as the contact layer's marks."""
         self.cleared[:] = False
         self.score[:] = 0.0
         self.depth_only[:] = False
-        self.no_depth[:] = False
