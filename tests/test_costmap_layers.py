@@ -681,3 +681,37 @@ def test_static_map_agreement_clears_only_the_detections_main_mapped_blob() -> N
         assert bool(lc.cleared[20:24, 55].any()) is trolley_cleared
     with pytest.raises(InputError):
         lc.update(np.zeros(3), pts, np.ones(len(pts), bool), groups=np.zeros(3, np.int32))
+
+
+def test_depth_walk_respects_evidence_mapped_fronts_and_bumps_across_resets() -> None:
+    """Review findings, kept as regressions: (1) a depth cell that earlier frames saw solid
+    is not lifted by the walk; (2) a traversable hit in a mapped-free cell (an unmapped
+    curtain before a thin wall) lends no depth into the wall; (3) a reset (a new
+    instruction) keeps the depth distrusted where the bumper hit."""
+    cfg = CostmapConfig(traversable_depth_m=0.3, static_map_agreement=False)
+    fan_pts = fan(START, 60 * RES + 0.001)
+    # (1) cell 61 behind the surface was seen solid three times (from the far side)
+    lc = LayeredCostmap(_thick_static(2, wall=False), cfg)
+    far = np.array([[61 * RES + 0.01, y * RES + 0.01, 0.3] for y in range(35, 46)])
+    for _ in range(3):
+        lc.update(np.array([4.5, 2.0, 0.3]), far, np.zeros(len(far), bool))
+    for _ in range(3):
+        lc.update(np.array([*START, 0.3]), fan_pts, np.ones(181, bool))
+    assert lc.cleared[35:46, 60].all() and not lc.cleared[35:46, 61].any()
+    assert lc.cleared[5:10, 61].all()  # elsewhere the depth opens as before
+    # (2) the hit lands one cell before a 3-cell wall the map has (free cell 59)
+    static = room(curtain_x=None)
+    static.data[:, 60:63] = LETHAL_OBSTACLE
+    lc = LayeredCostmap(static, cfg)
+    before = fan(START, 59 * RES + 0.01)
+    for _ in range(3):
+        lc.update(np.array([*START, 0.3]), before, np.ones(181, bool))
+    assert not lc.cleared[:, 60:63].any()
+    # (3) a bump distrusts depth; a reset of the action-aware layer keeps that
+    lc = LayeredCostmap(_thick_static(2, wall=False),
+                        CostmapConfig(**CostmapConfig.PAPER_EVIDENCE, traversable_depth_m=0.3))
+    lc.update(np.array([*START, 0.3]), fan_pts, np.ones(181, bool))
+    lc.add_contact(np.array([[61 * RES + 0.01, 40 * RES + 0.01]]))
+    lc.reset(("action_aware_layer",))
+    lc.update(np.array([*START, 0.3]), fan_pts, np.ones(181, bool))
+    assert lc.cleared[35:46, 60].all() and not lc.cleared[35:46, 61].any()
