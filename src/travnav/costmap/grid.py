@@ -84,11 +84,8 @@ class Costmap2D:
 
     def world_to_map_array(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Vectorised world->map for an (N, 2) array: (mx, my, inside) with int64 indices."""
-        xy = np.asarray(xy, dtype=np.float64)
-        mx = np.floor((xy[:, 0] - self.origin_x) / self.resolution).astype(np.int64)
-        my = np.floor((xy[:, 1] - self.origin_y) / self.resolution).astype(np.int64)
-        inside = (mx >= 0) & (mx < self.size_x) & (my >= 0) & (my < self.size_y)
-        return mx, my, inside
+        return world_to_cells(xy, self.origin_x, self.origin_y, self.resolution, self.size_x,
+                              self.size_y)
 
     def cost_at(self, wx: float, wy: float) -> int:
         """Cost at a world point; NO_INFORMATION outside the map (when in doubt, unknown)."""
@@ -96,3 +93,14 @@ class Costmap2D:
         if cell is None:
             return int(NO_INFORMATION)
         return int(self.data[cell[1], cell[0]])
+
+
+def world_to_cells(xy: np.ndarray, origin_x: float, origin_y: float, resolution: float,
+                   size_x: int, size_y: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """World (N, 2) points -> (mx, my, inside) int64 cell indices of a grid with this
+    geometry; for layers that keep a grid's geometry but not a Costmap2D."""
+    xy = np.asarray(xy, dtype=np.float64)
+    mx = np.floor((xy[:, 0] - origin_x) / resolution).astype(np.int64)
+    my = np.floor((xy[:, 1] - origin_y) / resolution).astype(np.int64)
+    inside = (mx >= 0) & (mx < size_x) & (my >= 0) & (my < size_y)
+    return mx, my, inside

@@ -382,14 +382,7 @@ class LayeredCostmap:
         for layer in self.layers:
             seen = obs if observed_by is None or layer.name in observed_by else None
             bounds = layer.update_bounds(seen, bounds)
-        m = self._master
-        bounds = bounds.clipped(m.size_x, m.size_y)
-        if bounds.is_empty:
-            return bounds
-        m.data[bounds.slices] = NO_INFORMATION
-        for layer in self.layers:
-            layer.update_costs(m.data, bounds)
-        return bounds
+        return self._rewrite(bounds)
 
     def add_contact(self, points_xy: np.ndarray) -> int:
         """A bumper touched something at ``points_xy`` (N, 2) map-frame metres: the contact
@@ -467,14 +460,16 @@ class LayeredCostmap:
                 layer.update_costs(out.data, full)
         return out
 
-    def _rewrite(self, bounds: Bounds) -> None:
+    def _rewrite(self, bounds: Bounds) -> Bounds:
+        """Recompute the master in ``bounds`` (clipped) from every layer's costs."""
         m = self._master
         bounds = bounds.clipped(m.size_x, m.size_y)
         if bounds.is_empty:
-            return
+            return bounds
         m.data[bounds.slices] = NO_INFORMATION
         for layer in self.layers:
             layer.update_costs(m.data, bounds)
+        return bounds
 
     @property
     def contact_layer(self) -> ContactLayer | None:

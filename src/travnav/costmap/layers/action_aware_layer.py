@@ -50,6 +50,7 @@ from numba import njit
 from scipy import ndimage
 
 from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE
+from travnav.costmap.grid import world_to_cells
 from travnav.costmap.layers.base import Bounds, Layer, Observation
 from travnav.costmap.layers.obstacle_layer import _touch, point_cell
 from travnav.errors import InputError
@@ -330,9 +331,8 @@ class ActionAwareLayer(Layer):
         """For each detection, True for its traversable points in mapped free space or in the
         mapped blob most of its points in mapped blobs fall in."""
         size_y, size_x = self.blobs.shape
-        mx = np.floor((points[:, 0] - self.origin_x) / self.resolution).astype(np.int64)
-        my = np.floor((points[:, 1] - self.origin_y) / self.resolution).astype(np.int64)
-        on = (mx >= 0) & (mx < size_x) & (my >= 0) & (my < size_y)
+        mx, my, on = world_to_cells(points[:, :2], self.origin_x, self.origin_y,
+                                    self.resolution, size_x, size_y)
         blob = np.zeros(points.shape[0], dtype=np.int64)
         blob[on] = self.blobs[my[on], mx[on]]
         ok = np.ones(points.shape[0], dtype=np.bool_)

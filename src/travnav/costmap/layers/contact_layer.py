@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from travnav.costmap.cost_values import LETHAL_OBSTACLE
+from travnav.costmap.grid import world_to_cells
 from travnav.costmap.layers.base import Bounds, Layer, Observation
 from travnav.errors import InputError
 
@@ -37,10 +38,9 @@ class ContactLayer(Layer):
         if pts.ndim != 2 or pts.shape[1] != 2 or not np.isfinite(pts).all():
             raise InputError(f"contact layer: points must be finite (N, 2) map-frame x, y, got "
                              f"shape {pts.shape}")
-        mx = np.floor((pts[:, 0] - self.origin_x) / self.resolution).astype(np.int64)
-        my = np.floor((pts[:, 1] - self.origin_y) / self.resolution).astype(np.int64)
         size_y, size_x = self.marked.shape
-        on = (mx >= 0) & (mx < size_x) & (my >= 0) & (my < size_y)
+        mx, my, on = world_to_cells(pts, self.origin_x, self.origin_y, self.resolution,
+                                    size_x, size_y)
         mx, my = mx[on], my[on]
         if mx.size == 0:
             return 0
