@@ -43,7 +43,7 @@ from travnav.planning import NoPath, Path, PlannerConfig, plan
 from travnav.segmentation import SegmentationOptions
 from travnav.sim.scenario import Scenario
 from travnav.sim.sensors import SensorMessages, SimSensors
-from travnav.sim.shapes import Footprint, all_footprints, min_distance
+from travnav.sim.shapes import Footprint, min_distance, robot_footprints
 from travnav.sim.static_map import solid_mask, static_map_for
 from travnav.sim.world import SimWorld
 
@@ -159,7 +159,7 @@ class _Monitor:
     """Ground-truth collision and clearance bookkeeping along the driven path."""
 
     def __init__(self, sc: Scenario, avoid: list[int]) -> None:
-        fps = all_footprints(sc)
+        fps = robot_footprints(sc)  # what the robot's body can touch (robot.height)
         self.radius = sc.robot.radius
         self.solid: list[Footprint] = [f for f in fps if f.solid]
         self.untraversable = [f for f in fps if f.index >= 0 and (f.solid or f.index in avoid)]
@@ -532,3 +532,12 @@ def run_both(sc: Scenario, parse: ParseResult, make_detector: Callable[[], Detec
                                   segmentation_options=segmentation_options, on_step=cb,
                                   recorder=recorder if mode == "action_aware" else None)
     return ScenarioOutcome(sc, parse, runs)
+
+
+# Public names for the sim-ros bridge (travnav.ros.sim_bridge), which drives the same follower,
+# bumper and ground-truth monitor as this loop; the loop keeps using the private names.
+Monitor = _Monitor
+follow = _follow
+bumper = _bumper
+back_up = _back_up
+wrap_angle = _wrap

@@ -4,9 +4,10 @@ A scenario is a YAML file validated by the pydantic models below (schema: docs/s
 Every validation error becomes a :class:`travnav.errors.ConfigError` that names the file, the
 dotted field and the offending value. Besides each field's type and range, the whole file is
 checked for mistakes that would otherwise run silently but wrong: a start or goal inside (or
-within the robot's radius of) a solid object, a principal point outside the image, a given
-``T_cam_lidar`` that disagrees with the sensor poses the renderer uses, an inflation radius
-below the robot's radius, and a generated map too large to allocate. Units are REP-103: metres
+within the robot's radius of) a solid object whose bottom is below ``robot.height``, a
+principal point outside the image, a given ``T_cam_lidar`` that disagrees with the sensor poses
+the renderer uses, an inflation radius below the robot's radius, and a generated map too large
+to allocate. Units are REP-103: metres
 and radians, x forward, y left, z up; world coordinates have their origin at the room's
 lower-left inner corner.
 """
@@ -21,7 +22,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from travnav.errors import ConfigError
+from travnav.errors import ConfigError, FieldValueError, config_error_from_validation
 from travnav.geometry import camera_extrinsic, compose, invert_transform, transform_from_xyz_rpy
 
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
@@ -50,15 +51,9 @@ LIDAR_NOISE_WARN_STD = 0.02
 that returns past a soft object's surface marks the wall behind as traversable evidence."""
 
 
-class FieldError(ValueError):
-    """A whole-file check failed on one field: carries the dotted ``field`` and its ``value``
-    so :func:`parse_scenario` reports them (pydantic alone would name the enclosing model)."""
-
-    def __init__(self, message: str, field: str, value: object = None) -> None:
-        super().__init__(message)
-        self.message = message
-        self.field = field
-        self.value = value
+FieldError = FieldValueError
+"""A whole-file check failed on one field: carries the dotted ``field`` and its ``value`` so
+:func:`parse_scenario` reports them (pydantic alone would name the enclosing model)."""
 
 
 class _Model(BaseModel):
@@ -99,19 +94,31 @@ class Wall(_Model):
 
 class WorldObject(_Model):
     """A physical object. ``solid`` objects block the robot; soft ones (curtain, grass) block
-    the LiDAR and camera like anything else but the robot may pass them."""
+    the LiDAR and camera like anything else but the robot may pass them. ``z`` lifts the
+    object's bottom off the floor (a curtain with a floor gap, a shelf board): it spans
+    [z, z + size.h]; a 2-D LiDAR whose plane passes below ``z`` sees under it, and it blocks
+    the robot only when ``z`` is below ``robot.height``."""
 
     name: str = Field(min_length=1)
     aliases: tuple[str, ...] = ()
     shape: Literal["box", "cylinder"] = "box"
     pose: Pose2D
     size: Size3D
+    z: NonNeg = 0.0
+    """Height of the object's bottom above the floor (metres)."""
     colour: tuple[Unit, Unit, Unit, Unit] = (0.6, 0.6, 0.6, 1.0)
     texture: Literal["none", "stripes", "checker", "noise"] = "none"
     solid: bool = True
     in_map: bool = True
     """False: the object is in the world but not in the generated static (SLAM) map, as one
-    moved or added after mapping; the LiDAR still sees it."""
+    moved or added after mapping; the LiDAR still sees it. True: it is in the map where it
+    crosses the LiDAR's plane (``sensors.lidar.height``), as a 2-D LiDAR SLAM map shows it;
+    an object wholly above or below that plane is never in the map."""
+
+    @property
+    def top(self) -> float:
+        """Height of the object's top above the floor (metres)."""
+        return float(self.z + self.size.h)
 
     @property
     def length(self) -> float:
@@ -154,7 +161,11 @@ class MapSpec(_Model):
 
 
 class Robot(_Model):
+    """The robot: a disc of ``radius`` and ``height`` (its body spans [0, height] above the
+    floor; an object whose bottom is at or above ``height`` passes over it)."""
+
     radius: Positive = 0.2
+    height: Positive = 0.5
     start: Pose2D
     max_speed: Positive = 0.5
     max_yaw_rate: Positive = 1.5
@@ -347,9 +358,9 @@ class Scenario(_Model):
     @model_validator(mode="after")
     def _consistent(self) -> Scenario:
         """Whole-file checks for settings that would run silently but wrong."""
-        from travnav.sim.shapes import all_footprints  # shapes imports this module
+        from travnav.sim.shapes import robot_footprints  # shapes imports this module
 
-        solid = [f for f in all_footprints(self) if f.solid]
+        solid = [f for f in robot_footprints(self) if f.solid]  # what the robot's body hits
         r = self.robot.radius
         for label, px, py in (("robot.start", self.robot.start.x, self.robot.start.y),
                               ("goal", self.goal.x, self.goal.y)):
@@ -516,17 +527,8 @@ def parse_scenario(data: object, source: str = "<scenario>") -> Scenario:
                           value=type(data).__name__)
     try:
         sc = Scenario.model_validate({**data, "source": source})
-    except ValidationError as exc:
-        err = exc.errors()[0]
-        loc = ".".join(str(p) for p in err.get("loc", ())) or None
-        more = f" (and {exc.error_count() - 1} more errors)" if exc.error_count() > 1 else ""
-        cause = (err.get("ctx") or {}).get("error")
-        if isinstance(cause, FieldError):  # a whole-model check that names its own field
-            field = f"{loc}.{cause.field}" if loc else cause.field
-            raise ConfigError(cause.message + more, source=source, field=field,
-                              value=cause.value) from None
-        raise ConfigError(err.get("msg", "invalid value") + more, source=source, field=loc,
-                          value=err.get("input")) from None
+    except ValidationError as exc:  # the one conversion travnav uses (file, field, value)
+        raise config_error_from_validation(exc, source=source) from None
     return sc
 
 

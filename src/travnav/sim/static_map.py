@@ -1,10 +1,12 @@
 """The static map a SLAM run would have produced of a scenario's world.
 
-Walls and *all* objects are occupied, soft ones included (Cartographer saw the curtain as a
-wall: that is the problem the action-aware layer solves); the room's inside is free and
-everything outside the walls is unknown. Objects with ``in_map: false`` (moved or added after
-mapping) are left out. A cell is occupied when its centre lies within half a
-cell of a footprint (the object touches the cell)."""
+Walls and *all* objects the LiDAR's plane cuts are occupied, soft ones included (Cartographer
+saw the curtain as a wall: that is the problem the action-aware layer solves); the room's
+inside is free and everything outside the walls is unknown. Objects with ``in_map: false``
+(moved or added after mapping) are left out, and so are objects wholly above or below the
+plane of ``sensors.lidar.height`` (a curtain with a floor gap the LiDAR sees under, a shelf
+board above it): a 2-D LiDAR SLAM run never saw them. A cell is occupied when its centre lies
+within half a cell of a footprint (the object touches the cell)."""
 
 from __future__ import annotations
 
@@ -17,7 +19,7 @@ from travnav.costmap.grid import Costmap2D
 from travnav.costmap.map_io import load_map
 from travnav.errors import ConfigError
 from travnav.sim.scenario import Scenario
-from travnav.sim.shapes import Footprint, all_footprints
+from travnav.sim.shapes import Footprint, lidar_plane_footprints, robot_footprints
 
 
 def cell_centres(costmap: Costmap2D) -> np.ndarray:
@@ -49,22 +51,25 @@ def generate_static_map(sc: Scenario) -> Costmap2D:
     c = cell_centres(cm)
     inside = ((c[:, 0] > 0) & (c[:, 0] < sx) & (c[:, 1] > 0) & (c[:, 1] < sy)).reshape(ny, nx)
     cm.data[inside] = FREE_SPACE
-    mapped = [f for f in all_footprints(sc) if f.index < 0 or sc.objects[f.index].in_map]
+    mapped = [f for f in lidar_plane_footprints(sc)
+              if f.index < 0 or sc.objects[f.index].in_map]
     cm.data[footprint_mask(cm, mapped, dilate=res / 2)] = LETHAL_OBSTACLE
     return cm
 
 
 def solid_mask(sc: Scenario, costmap: Costmap2D) -> np.ndarray:
-    """Cells a solid footprint (walls and solid objects) touches and no soft object does.
+    """Cells a solid footprint (walls and solid objects the robot's body can touch) touches
+    and no soft object in the LiDAR's plane does.
 
     "Touches" is the static map's own rule (centre within half a cell), so a thin or
     off-centre solid object whose footprint misses every cell centre still counts. The
     action-aware layer must never clear these (the cleared_solid_cells safety metric). A cell
     where a curtain meets a wall holds curtain too, so a traversable curtain point may rightly
-    clear it."""
-    fps = all_footprints(sc)
-    solid = footprint_mask(costmap, [f for f in fps if f.solid], dilate=costmap.resolution / 2)
-    soft = [f for f in fps if not f.solid]
+    clear it; a soft object the LiDAR sees under (a floor gap) gives no curtain point there,
+    so it does not. A solid object wholly above the robot (``robot.height``) never counts."""
+    solid = footprint_mask(costmap, [f for f in robot_footprints(sc) if f.solid],
+                           dilate=costmap.resolution / 2)
+    soft = [f for f in lidar_plane_footprints(sc) if not f.solid]
     if soft:
         solid &= ~footprint_mask(costmap, soft, dilate=costmap.resolution / 2 + 1e-9)
     return solid

@@ -171,17 +171,19 @@ class SimWorld:
                             physicsClientId=self._cid)
 
     def _object(self, obj: WorldObject, index: int) -> int:
+        """The object's body, its bottom ``obj.z`` above the floor (a floor gap under it)."""
         c = self._cid
         h = obj.size.h
+        zc = obj.z + h / 2
         if obj.shape == "box":
             return self._box([obj.length / 2, obj.width / 2, h / 2],
-                             [obj.pose.x, obj.pose.y, h / 2], obj.pose.yaw, obj.colour, index,
+                             [obj.pose.x, obj.pose.y, zc], obj.pose.yaw, obj.colour, index,
                              obj.texture, index)
         r = obj.length / 2
         col = p.createCollisionShape(p.GEOM_CYLINDER, radius=r, height=h, physicsClientId=c)
         vis = p.createVisualShape(p.GEOM_CYLINDER, radius=r, length=h, rgbaColor=list(obj.colour),
                                   physicsClientId=c)
-        body = p.createMultiBody(0, col, vis, basePosition=[obj.pose.x, obj.pose.y, h / 2],
+        body = p.createMultiBody(0, col, vis, basePosition=[obj.pose.x, obj.pose.y, zc],
                                  physicsClientId=c)
         self._texture(body, obj.texture, obj.colour, index)
         self.body_to_object[body] = index
@@ -272,7 +274,7 @@ class SimWorld:
         Bullet reports no hit for rays that start inside a shape, a real sensor sees nothing."""
 
         for i, obj in enumerate(self.scenario.objects):
-            if origin[2] <= obj.size.h and object_footprint(obj, i).signed_distance(
+            if obj.z <= origin[2] <= obj.top and object_footprint(obj, i).signed_distance(
                     origin[None, :2])[0] <= 0.0:
                 return True
         return False
