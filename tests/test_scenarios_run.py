@@ -39,6 +39,8 @@ def test_baseline_finds_no_path_and_action_aware_reaches_the_goal(name):
     out = run_both(sc, parse_instruction_text(sc.instruction),
                    lambda: sim_detector(sc), max_steps=STEPS)
     base, aware = out.runs["baseline"], out.runs["action_aware"]
+    if sc.expected.baseline_path_found:  # nothing in the SLAM map blocks the way (a floor gap)
+        return _check_open_way(sc, base, aware)
     assert base.path_found is sc.expected.baseline_path_found is False
     assert not base.reached_goal and base.collisions == 0
     assert base.gave_up == "disconnected"  # it tried to recover (bounded) before giving up
@@ -72,6 +74,25 @@ def test_baseline_finds_no_path_and_action_aware_reaches_the_goal(name):
     # the robot ends within the goal tolerance
     x, y, _ = aware.trajectory[-1]
     assert np.hypot(x - sc.goal.x, y - sc.goal.y) <= sc.goal.tolerance
+
+
+def _check_open_way(sc, base, aware):
+    """A scenario whose SLAM map leaves the way open (lab_curtain_floor_gap: the LiDAR scans
+    under the curtain): both runs plan and drive it; each reaches the goal as expected, with
+    the expected bumps, within the path-length window and without freeing a solid cell."""
+    for run in (base, aware):
+        assert run.path_found and run.gave_up is None
+        assert run.reached_goal is sc.expected.action_aware_reaches_goal
+        assert run.collisions == len(run.contacts) == sc.expected.collisions
+        assert run.success is (sc.expected.action_aware_reaches_goal
+                               and sc.expected.collisions == 0)
+        assert run.cleared_solid_cells == 0
+        if sc.expected.path_length_m is not None:
+            lo, hi = sc.expected.path_length_m
+            assert lo <= run.path_length_m <= hi
+        x, y, _ = run.trajectory[-1]
+        if run.reached_goal:
+            assert np.hypot(x - sc.goal.x, y - sc.goal.y) <= sc.goal.tolerance
 
 
 def _object_cells(sc, costmap, index):

@@ -56,6 +56,12 @@ def _write(tmp_path: Path, mutate) -> Path:
     (lambda d: d["robot"].update(start={"x": 7.175, "y": 1.0}), "robot.start",  # 0.075 m off
      {"x": 7.175, "y": 1.0}),
     (lambda d: d["goal"].update(x=0.1, y=3.0), "goal", {"x": 0.1, "y": 3.0}),  # the room wall
+    (lambda d: d["objects"][0].update(z=-0.1), "objects.0.z", -0.1),
+    (lambda d: d["objects"][0].update(z=float("inf")), "objects.0.z", None),
+    (lambda d: d["robot"].update(height=0.0), "robot.height", 0.0),
+    # the cabinet lifted to 0.49 m still reaches a 0.5 m robot standing under it
+    (lambda d: (d["objects"][5].update(z=0.49), d["robot"].update(
+        start={"x": 7.5, "y": 1.0}, height=0.5)), "robot.start", {"x": 7.5, "y": 1.0}),
 ])
 def test_schema_errors_name_file_field_and_value(tmp_path, mutate, field, value):
     p = _write(tmp_path, mutate)
@@ -68,6 +74,28 @@ def test_schema_errors_name_file_field_and_value(tmp_path, mutate, field, value)
     if value is not None:
         assert err.value == value
         assert repr(value) in str(err)
+
+
+def test_the_robot_may_start_under_a_solid_object_above_its_height(tmp_path):
+    # hospital_ward's cabinet lifted to 0.5 m over a 0.5 m robot: a table top, not an obstacle
+    p = _write(tmp_path, lambda d: (d["objects"][5].update(z=0.5), d["robot"].update(
+        start={"x": 7.5, "y": 1.0}, height=0.5)))
+    sc = load_scenario(p)
+    assert sc.objects[5].name == "cabinet"
+    assert sc.objects[5].z == 0.5 and sc.objects[5].top == 0.5 + sc.objects[5].size.h
+    assert sc.robot.height == 0.5
+
+
+def test_messages_come_from_the_shared_converter(tmp_path):
+    # parse_scenario uses travnav.errors.config_error_from_validation: pydantic's "Value
+    # error, " prefix is gone and a whole-file check names the field, not the model
+    p = _write(tmp_path, lambda d: d["world"].update(
+        walls=[{"start": [1.0, 1.0], "end": [1.0, 1.0]}]))
+    with pytest.raises(ConfigError) as ei:
+        load_scenario(p)
+    assert ei.value.field == "world.walls.0"
+    assert "wall start and end must differ" in str(ei.value)
+    assert "Value error" not in str(ei.value)
 
 
 def test_goal_outside_the_room_is_rejected(tmp_path):
