@@ -24,6 +24,7 @@ from travnav.instruction.chunker import (
     chunk_at,
     is_content,
     is_participle,
+    placeholder_named,
 )
 from travnav.instruction.matching import singular
 from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
@@ -532,6 +533,10 @@ class Attachment:
                 if pred is not None:  # a predicate noun: "it's only paper", "it's Mr Bear"
                     c.coord_ok = False
                     return pred.last + 1
+            if bare and self.verb_position(i):
+                c.has_verb = True  # "I misspoke", "do not attempt to": a verb, not a noun
+                self.note_negated_verb(i)
+                return i + 1
             np = chunk_at(self.toks, i, text=self.text)
             if np is not None:
                 nxt = self.norm(np.last + 1)
@@ -550,6 +555,16 @@ class Attachment:
             return i + 1
         c.coord_ok = False
         return i + 1
+
+    def verb_position(self, i: int) -> bool:
+        """Whether a bare word at ``i`` stands where only a verb can: right after a subject
+        pronoun ("I misspoke", "they've finished") or after do-support with a negator ("do
+        not attempt", "don't route"). An unknown verb there is never a noun phrase."""
+        prev = self.norm(i - 1)
+        if prev in lx.SUBJECT_PRONOUNS:
+            return True
+        return prev in ("don't", "doesn't", "didn't") or (
+            prev in ("not", "never") and self.norm(i - 2) in ("do", "does", "did"))
 
     def note_negated_verb(self, i: int) -> None:
         """A negated verb that is no cue ("do not ram", "don't even think about"): its object
@@ -994,7 +1009,8 @@ class Attachment:
                 head = ref_head
             elif not mods or np.elliptical:
                 return np.last + 1
-        elif head in lx.NEVER_LANDMARK or (head in lx.COMMON_ADJECTIVES and not mods):
+        elif (head in lx.NEVER_LANDMARK and not placeholder_named(head, mods)) or (
+                head in lx.COMMON_ADJECTIVES and not mods):
             c.coord_ok = False
             return np.last + 1  # "a bit cluttered", "no worries": no landmark
         if head in lx.AGENT_NOUNS:  # "the robot can go through it"

@@ -65,6 +65,16 @@ def is_content(tok: Token) -> bool:
                 or n in lx.FILLERS)
 
 
+def placeholder_named(head: str, modifiers: tuple[str, ...] | list[str]) -> bool:
+    """"the bead thing", "the foam stuff": a placeholder head ("thing", "stuff") is a usable
+    name only after a modifier that is no adjective, participle or non-visual word (a noun
+    used as a modifier: "bead"); "the other thing", "the big thing" name nothing."""
+    return head in lx.PLACEHOLDER_HEADS and any(
+        w not in lx.COMMON_ADJECTIVES and w not in lx.NON_DISTINGUISHING and
+        w not in lx.NEVER_LANDMARK and not is_participle(w) and not is_adverb(w)
+        for w in modifiers)
+
+
 def is_participle(norm: str) -> bool:
     """-ing/-ed forms and irregular participles that are no nouns ("hanging", "made")."""
     if norm in lx.ING_ED_NOUNS:
@@ -177,4 +187,5 @@ def _surface(tok: Token) -> str:
 
 
 __all__ = ["NounPhrase", "Token", "chunk_at", "is_adverb", "is_content", "is_participle",
+           "placeholder_named",
            "starts_modifier_clause", "tokenize"]

@@ -24,7 +24,10 @@ INFORMAL: dict[str, str] = {
     "u": "you", "ur": "your", "pls": "please", "plz": "please", "plse": "please",
     "dont": "don't", "cant": "can't", "wont": "won't", "shouldnt": "shouldn't",
     "mustnt": "mustn't", "isnt": "isn't", "arent": "aren't", "doesnt": "doesn't",
-    "didnt": "didn't", "da": "the", "tha": "the", "teh": "the", "dat": "that", "dem": "them",
+    "didnt": "didn't", "wouldnt": "wouldn't", "couldnt": "couldn't", "havent": "haven't",
+    "hasnt": "hasn't", "aint": "ain't", "ive": "i've", "theyve": "they've", "weve": "we've",
+    "youve": "you've", "youll": "you'll", "theyll": "they'll", "itll": "it'll",
+    "da": "the", "tha": "the", "teh": "the", "dat": "that", "dem": "them",
     "n": "and", "&": "and", "+": "and", "cuz": "because", "coz": "because", "thx": "thanks",
     "ok": "okay", "k": "okay", "b4": "before",
     "w/": "with", "abt": "about", "gonna": "going", "wanna": "want",
@@ -53,11 +56,20 @@ NON_LANDMARK_HEADS = words(
     "account case cases means option options idea ideas mistake reason chance risk"
 )
 PRONOUNS_REF = words("it them those these that this one ones")
+# Pronouns with a contracted auxiliary ("they've", "I'd", "it'll"): pronouns, never nouns
+# (issue 13, fresh4: "they've" and "I've" were read as noun phrases, "they've" traversable).
+CONTRACTED_PRONOUNS = words(
+    "i'm i've i'll i'd you've you'll you'd we've we'll we'd they've they'll they'd he'll "
+    "he'd she'll she'd it'll it'd that'll that'd there'll there'd who've who'll who'd"
+)
 PRONOUNS_OTHER = words(
     "i me you we us he him she her they myself yourself ourselves itself themselves "
     "someone somebody something anyone anything everyone everything nothing nobody "
     "there here what who whom where when why how"
-)
+) | CONTRACTED_PRONOUNS
+# Subject pronouns: a bare word right after one is a verb, not a noun ("I misspoke", "we
+# reckon"), whatever the lexicon knows of it.
+SUBJECT_PRONOUNS = words("i we they he she you") | CONTRACTED_PRONOUNS
 PREPOSITIONS = words(
     "to for of in on at by with from into onto through across over under underneath beneath "
     "below above behind near beside besides next past around round towards toward between "
@@ -70,7 +82,8 @@ CONJUNCTIONS = words(
 AUXILIARIES = words(
     "is are was were be been being am 's 're can could may might must should will would shall "
     "do does did has have had don't doesn't didn't can't won't shouldn't mustn't isn't aren't "
-    "wasn't weren't cannot"
+    "wasn't weren't cannot wouldn't couldn't mightn't oughtn't hasn't haven't hadn't ain't "
+    "shan't needn't"
 )
 ADVERBS = words(
     "please carefully slowly quickly gently now too also just first then there here again "
@@ -90,9 +103,13 @@ LY_NOUNS = words(
     "family assembly supply belly jelly lily bully rally ally fly butterfly holly gully dolly "
     "trolly reply anomaly monopoly melancholy"
 )
+# Negated modals ("wouldn't", "couldn't", "ain't") and negative-polarity adverbs ("hardly a
+# good idea", "scarcely safe") negate like "not" (issue 13, fresh4: "I wouldn't drive across
+# X" and "Hardly a good idea to go through X" passed).
 NEGATORS = words(
     "not don't doesn't didn't never can't cannot shouldn't mustn't won't isn't aren't "
-    "wasn't weren't nor neither nobody noone no-one"
+    "wasn't weren't nor neither nobody noone no-one wouldn't couldn't mightn't oughtn't "
+    "hasn't haven't hadn't ain't shan't hardly scarcely barely"
 )
 # Negators that scope over their whole clause wherever they stand ("go through neither the
 # curtain nor the hedge", "nobody should cross"): every landmark of the clause is untraversable.
@@ -366,6 +383,9 @@ ING_ED_NOUNS = words(
     "flooring packaging wiring padding bedding matting scaffolding fencing piping plumbing "
     "lighting thing king evening morning painting drawing landing crossing opening stuffing "
     "awning ping pudding siding shelving decking cladding carpeting covering "
+    "grating hoarding fitting housing casing lining tiling ducting trunking boarding seating "
+    "packing wrapping edging skirting lagging guttering plating roofing panelling paneling "
+    "hosing marking "
     "bed shed sled red seed reed weed speed feed need"
 )
 # Participles that are irregular ("made of", "strung across", "left there").
@@ -406,13 +426,29 @@ COMMON_ADJECTIVES = ELLIPTICAL_ADJECTIVES | words(
     "cluttered messy tidy clear blocked sticky fresh crowded empty ready able sure careful "
     "good bad great nice lovely"
 )
+# Placeholder nouns a speaker uses for a name they cannot recall ("the thingy", "the
+# whatsit"): never a landmark alone. "thing"/"stuff" after a noun modifier ("the bead
+# thing") name it well enough for a detector (see ``PLACEHOLDER_HEADS``).
+PLACEHOLDER_NOUNS = words(
+    "thingy thingie thingamajig thingamabob thingummy thingumajig whatsit whatsits "
+    "whatchamacallit whatchamacallits doodah doohickey oojamaflip"
+)
+PLACEHOLDER_HEADS = words("thing things stuff")
 # Words that are never a landmark whatever the grammar says: idiom words, fillers, discourse
 # markers ("feel free" -> not "free", "no worries" -> not "worries").
 NEVER_LANDMARK = (FILLERS | INTERJECTIONS | words(
     "free worries worry problem problems ages reason time speed favour favor way thing stuff "
     "something anything everything nothing lot bit please thanks sorry okay plan idea "
     "hand eye attention care distance"
-) | NON_LANDMARK_HEADS)
+) | NON_LANDMARK_HEADS | PLACEHOLDER_NOUNS)
+# Punctuation read out by a speech recogniser or a speaker ("... the bead curtain comma then
+# ..."): the mark it names, unless a determiner makes it a noun ("a full stop").
+SPOKEN_PUNCTUATION: dict[tuple[str, ...], str] = {
+    ("comma",): ",", ("period",): ".", ("full", "stop"): ".", ("fullstop",): ".",
+    ("semicolon",): ";", ("semi", "colon"): ";", ("colon",): ":", ("question", "mark"): "?",
+    ("exclamation", "mark"): "!", ("exclamation", "point"): "!", ("new", "sentence"): ".",
+    ("new", "line"): ".", ("new", "paragraph"): ".", ("dash",): "-",
+}
 # Direction words that may sit between a coordinator and a preposition: "then left past".
 DIRECTION_WORDS = words("left right straight ahead back around")
 # "give X a wide berth", "give them plenty of room": an avoid cue around its object.

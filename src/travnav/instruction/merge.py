@@ -23,7 +23,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from travnav.instruction import lexicon as lx
-from travnav.instruction.chunker import is_adverb, is_participle
+from travnav.instruction.chunker import is_adverb, is_participle, placeholder_named
 from travnav.instruction.types import Landmark
 from travnav.names import head_and_modifiers, normalise
 
@@ -44,6 +44,8 @@ def is_landmark_name(name: str) -> bool:
     head = words[-1]
     if len(words) > 1 and head in lx.COMMON_ADJECTIVES and head not in _NEVER_HEADS:
         pass  # a noun after its modifiers: "fairy lights", "ceiling light"
+    elif placeholder_named(head, words[:-1]):
+        pass  # "bead thing": a placeholder head after a noun modifier
     elif head in _NOT_HEADS or is_adverb(head) or is_participle(head) or head.isdigit():
         return False
     return not any(w in lx.FILLERS or w in lx.INTERJECTIONS for w in words)

@@ -67,11 +67,41 @@ def _is_soft(t: Token) -> bool:
     return t.norm in lx.SOFT_PUNCT
 
 
+def spoken_punctuation(tokens: list[Token]) -> list[Token]:
+    """Punctuation read out as words ("the bead curtain comma then ...", "full stop") becomes
+    the mark it names: a transcript otherwise makes "bead curtain comma"
+    one noun phrase. After a determiner or adjective-like word it stays a word ("a full
+    stop", "the comma"); only a mark between two other words, or at the end, is read."""
+    out: list[Token] = []
+    k = 0
+    n = len(tokens)
+    while k < n:
+        hit = None
+        prev = out[-1].norm if out else ""
+        if k > 0 and prev not in lx.DETERMINERS and prev not in lx.PREPOSITIONS and \
+                not tokens[k - 1].is_punct:
+            for phrase, mark in lx.SPOKEN_PUNCTUATION.items():
+                m = len(phrase)
+                if tuple(t.norm for t in tokens[k:k + m]) == phrase and (
+                        hit is None or m > hit[0]):
+                    hit = (m, mark)
+        if hit is not None:
+            m, mark = hit
+            a = tokens[k]  # the mark keeps the first word's span (spans stay exact)
+            out.append(Token(a.text, mark, a.start, a.end))
+            k += m
+            continue
+        out.append(tokens[k])
+        k += 1
+    return out
+
+
 def clean(tokens: list[Token]) -> list[Token]:
     """Drop spoken disfluencies: fillers (and one comma next to them), comma-bounded fillers
     (", like,"), a cut-off word before its completion ("thr- through"), and an immediate
-    repetition of a word ("the, the curtain", "I, I don't")."""
-    toks = list(tokens)
+    repetition of a word ("the, the curtain", "I, I don't"). Punctuation read out as words
+    becomes punctuation (:func:`spoken_punctuation`)."""
+    toks = spoken_punctuation(list(tokens))
     out: list[Token] = []
     k = 0
     n = len(toks)
@@ -130,4 +160,4 @@ def _comma_filler(toks: list[Token], k: int) -> int | None:
     return None
 
 
-__all__ = ["Token", "clean", "tokenize"]
+__all__ = ["Token", "clean", "spoken_punctuation", "tokenize"]
