@@ -15,6 +15,13 @@ lock step: after each step's sensors it waits (up to ``step_timeout_s``) for the
 status at that stamp, as a paused simulator does; ``lockstep=False`` runs in real time.
 With no path it looks around in place as the in-process loop does, then gives up.
 Collisions and clearance are measured against the scenario's ground truth.
+
+The robot has the in-process loop's bumper (:func:`travnav.sim.loop.bumper`, the same code):
+a move that would touch a solid the robot's body reaches (walls, solid objects whose bottom is
+below ``robot.height``) stops where the bumper touched, the robot backs off up to
+``loop.BACK_OFF_M`` and the run counts the contact (``contacts``, ``collisions``). The contact
+arc is published on ``/travnav/contact`` (sensor_msgs/PointCloud2, map frame, reliable) for a
+node that marks it lethal, as the loop's navigator does with ``Navigator.contact``.
 """
 
 from __future__ import annotations
@@ -29,6 +36,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from travnav.costmap.cost_values import INSCRIBED_INFLATED_OBSTACLE, LETHAL_OBSTACLE
 from travnav.io import msgs
 from travnav.io.typestore import msg_class, typestore
 from travnav.planning import Path as PlanPath
@@ -39,6 +47,8 @@ from travnav.sim.sensors import BASE, MAP, ODOM, TOPICS, SimSensors
 from travnav.sim.static_map import static_map_for
 
 Drive = Literal["plan", "cmd_vel"]
+CONTACT_TOPIC = "/travnav/contact"
+"""Where the bridge publishes each bumper contact's arc (PointCloud2, map frame)."""
 
 
 def scenario_params(sc: Scenario, *, action_aware: bool = True) -> dict[str, Any]:
@@ -85,6 +95,7 @@ class SimRosResult:
     gave_up: str | None = None
     no_path_reason: str | None = None
     timeouts: int = 0
+    contacts: list[dict] = field(default_factory=list)
     final_pose: tuple[float, float, float] | None = None
     trajectory: list[tuple[float, float, float]] = field(default_factory=list)
     wall_time_s: float = 0.0
@@ -92,7 +103,7 @@ class SimRosResult:
     def report(self) -> dict[str, Any]:
         return {"scenario": self.scenario, "reached_goal": self.reached_goal,
                 "path_found": self.path_found, "steps": self.steps,
-                "collisions": self.collisions,
+                "collisions": self.collisions, "contacts": self.contacts,
                 "min_clearance_m": (None if self.min_clearance_m is None
                                     else round(self.min_clearance_m, 3)),
                 "gave_up": self.gave_up, "no_path_reason": self.no_path_reason,
@@ -106,8 +117,10 @@ class _CostFromGrid:
     """``cost_at`` over a received OccupancyGrid for the follower's safety check (the
     translation keeps 99 = inscribed, 100 = lethal, -1 = unknown, all of which block)."""
 
-    def __init__(self, msg: Any | None) -> None:
+    def __init__(self, msg: Any | None, resolution: float = 0.05) -> None:
         self.grid = None if msg is None else occupancy_grid_to_costmap(msg)
+        # cell size (metres): the bumper's contact arc reaches half a cell past the rim
+        self.resolution = resolution if self.grid is None else float(self.grid.resolution)
         self.raw = None if msg is None else np.asarray(msg.data).reshape(
             int(msg.info.height), int(msg.info.width))
 
@@ -119,6 +132,40 @@ class _CostFromGrid:
             return 255
         v = int(self.raw[cell[1], cell[0]])
         return 255 if v < 0 else 254 if v >= 100 else 253 if v >= 99 else 0
+
+
+class _ContactRelay:
+    """Stands in for the loop's navigator in :func:`travnav.sim.loop.bumper`: publishes the
+    contact arc and says whether the node had cleared a cell of it (a cell the SLAM map has
+    lethal that the node's last costmap shows below inscribed: something declared traversable
+    that the bumper found solid)."""
+
+    def __init__(self, bridge: SimRosBridge, static: Any, stamp: Callable[[], int]) -> None:
+        self.bridge = bridge
+        self.static = static
+        self.stamp = stamp
+
+    def contact(self, points_xy: np.ndarray) -> bool:
+        pts = np.asarray(points_xy, dtype=np.float64).reshape(-1, 2)
+        with self.bridge._lock:
+            grid = _CostFromGrid(self.bridge.costmap_msg)
+        cleared = False
+        for x, y in pts:
+            cell = self.static.world_to_map(float(x), float(y))
+            if (cell is not None and grid.grid is not None
+                    and int(self.static.data[cell[1], cell[0]]) == LETHAL_OBSTACLE
+                    and grid.cost_at(float(x), float(y)) < INSCRIBED_INFLATED_OBSTACLE):
+                cleared = True
+        xyz = np.column_stack([pts, np.zeros(len(pts))]).astype(np.float32)
+        self.bridge._send("contact", msgs.points_to_pointcloud2(xyz, self.stamp(), MAP))
+        return cleared
+
+
+class _NoLandmarks:
+    """A parse with no landmarks, for the contact record when the instruction does not
+    parse here (the node parses it; the record's ``declared_traversable`` is then false)."""
+
+    landmarks: tuple = ()
 
 
 class SimRosBridge:
@@ -157,6 +204,7 @@ class SimRosBridge:
             "instruction": pub(C("std_msgs/msg/String"), "/travnav/instruction",
                                q["reliable"]),
             "goal": pub(C("geometry_msgs/msg/PoseStamped"), "/goal_pose", q["reliable"]),
+            "contact": pub(C("sensor_msgs/msg/PointCloud2"), CONTACT_TOPIC, q["reliable"]),
         }
         self._lock = threading.Condition()
         self.prompts: list[str] = []
@@ -271,10 +319,18 @@ class SimRosBridge:
 
     def _loop(self, sc: Scenario, sensors: SimSensors, detector: Any,
               res: SimRosResult) -> None:
+        from travnav.errors import TravnavError
         from travnav.sim import loop as sim_loop
 
         # clearance is measured to the solid objects (the parse lives in the node)
-        mon = sim_loop._Monitor(sc, [])
+        mon = sim_loop.Monitor(sc, [])
+        try:  # for the contact record only: was the touched object declared traversable?
+            parse: Any = sim_loop.parse_instruction_text(sc.instruction)
+        except TravnavError:
+            parse = _NoLandmarks()
+        stamp = 0
+        relay: Any = _ContactRelay(self, static_map_for(sc), lambda: stamp)
+        record: Any = res  # the bumper appends to ``contacts``, as to the loop's RunResult
         pose = (sc.robot.start.x, sc.robot.start.y, sc.robot.start.yaw)
         goal = (sc.goal.x, sc.goal.y)
         res.trajectory.append(pose)
@@ -297,6 +353,8 @@ class SimRosBridge:
             status = self._wait_status(stamp) if self.lockstep else self._latest_status()
             if status is None:
                 res.timeouts += 1
+            with self._lock:  # the follower's and the bumper's back-off cost check
+                grid: Any = _CostFromGrid(self.costmap_msg, relay.static.resolution)
             if self.drive == "cmd_vel":
                 with self._lock:
                     v, w = self.twist
@@ -304,25 +362,31 @@ class SimRosBridge:
                 w = max(-sc.robot.max_yaw_rate, min(sc.robot.max_yaw_rate, w))
                 yaw = pose[2] + w * dt
                 new = (pose[0] + v * dt * math.cos(yaw), pose[1] + v * dt * math.sin(yaw),
-                       sim_loop._wrap(yaw))
-                mon.visit(np.array([pose[:2], new[:2]]))
+                       sim_loop.wrap_angle(yaw))
+                n = max(2, math.ceil(abs(v) * dt / 0.02) + 1)  # the loop's 2 cm samples
+                passed = np.linspace(pose[:2], new[:2], n)
+                new, passed = sim_loop.bumper(relay, record, mon, sc, parse, pose, new, passed,
+                                              grid)
+                mon.visit(passed)
                 pose = new
             elif status is not None and status.get("found"):
                 res.path_found = True
                 looks = 0
                 with self._lock:
-                    plan, grid = self.plan, self.costmap_msg
+                    plan = self.plan
                 if plan is not None and len(plan[1]):
                     path = PlanPath(waypoints=plan[1], cells=np.zeros((0, 2), int), cost=0.0,
                                     length_m=0.0, expansions=0, time_ms=0.0)
-                    new, passed = sim_loop._follow(pose, path, sc, _CostFromGrid(grid), dt)
+                    new, passed = sim_loop.follow(pose, path, sc, grid, dt)
+                    new, passed = sim_loop.bumper(relay, record, mon, sc, parse, pose, new,
+                                                  passed, grid)
                     mon.visit(passed)
                     pose = new
             elif status is not None:
                 res.no_path_reason = str(status.get("reason", "no_path"))
                 if looks < n_looks:
                     looks += 1
-                    pose = (pose[0], pose[1], sim_loop._wrap(pose[2] + look_step))
+                    pose = (pose[0], pose[1], sim_loop.wrap_angle(pose[2] + look_step))
                 else:
                     res.gave_up = res.no_path_reason
                     break
@@ -332,7 +396,7 @@ class SimRosBridge:
         else:
             if math.dist(pose[:2], goal) <= sc.goal.tolerance:
                 res.reached_goal = True
-        res.collisions = mon.collisions
+        res.collisions = mon.collisions + len(res.contacts)  # as the in-process loop counts
         res.min_clearance_m = mon.min_clearance
         res.final_pose = pose
 
