@@ -197,7 +197,9 @@ def test_solid_mask_is_the_static_maps_solid_cells(sc):
     # either touched by a soft object or belongs to the solid mask, and vice versa
     static = generate_static_map(sc)
     fps = all_footprints(sc)
-    soft = footprint_mask(static, [f for f in fps if not f.solid],
+    # (a soft object the LiDAR scans under, lab_curtain_floor_gap's, gives no point to clear)
+    z = sc.sensors.lidar.height
+    soft = footprint_mask(static, [f for f in fps if not f.solid and f.crosses_plane(z)],
                           dilate=static.resolution / 2 + 1e-9)
     lethal = static.data == LETHAL_OBSTACLE
     np.testing.assert_array_equal(solid_mask(sc, static), lethal & ~soft)
