@@ -316,3 +316,61 @@ def test_the_sim_ros_bridge_drives_under_a_board_above_the_robot():
     b._loop(sc, None, None, res)
     assert not res.contacts and res.collisions == 0 and not sent
     assert res.reached_goal
+
+
+def test_sim_ros_over_ros_bumps_into_the_overhang_and_reports_it(tmp_path, monkeypatch):
+    """Over real ROS 2 topics (shared memory only, a private domain: travnav.ros.testing's
+    safe_env, as tests/test_ros_live.py): travnav ros plans through the shelf board it cannot
+    see; sim-ros's bumper stops the robot at the board every time, publishes each contact on
+    /travnav/contact and reports the contacts as collisions."""
+    pytest.importorskip("rclpy")
+    import importlib
+    import os
+    import shutil
+
+    from travnav.ros.interfaces import build_interfaces
+    from travnav.ros.params import params_yaml
+    from travnav.ros.sim_bridge import CONTACT_TOPIC, scenario_params
+    from travnav.ros.testing import NodeProcess, Probe, random_domain, safe_env, travnav_command
+
+    if shutil.which("cmake") is None:
+        pytest.skip("cmake is needed to build tf2_msgs / vision_msgs")
+    build_interfaces()
+    importlib.invalidate_caches()
+    domain = random_domain()
+    for key, value in safe_env(domain, {}).items():
+        monkeypatch.setenv(key, value)
+    d = yaml.safe_load(scenario_path("lab_curtain_1").read_text())
+    d["robot"]["height"], d["sensors"]["lidar"]["height"] = 0.5, 0.2
+    d["objects"].append({"name": "shelf board", "shape": "box", "pose": {"x": BOARD_X, "y": 2.5},
+                         "size": {"l": BOARD_DEPTH, "w": 1.2, "h": 0.2}, "z": 0.25})
+    scenario = tmp_path / "overhang.yaml"
+    scenario.write_text(yaml.safe_dump(d))
+    sc = parse_scenario(d, str(scenario))
+    params = tmp_path / "params.yaml"
+    params.write_text(params_yaml({**scenario_params(sc), "costmap_rate_hz": 20.0,
+                                   "tf_timeout_s": 3.0, "detections_timeout_s": 3.0}))
+    procs: list[NodeProcess] = []
+    try:
+        with Probe(domain) as probe:
+            contacts = probe.subscribe(CONTACT_TOPIC, "sensor_msgs/msg/PointCloud2")
+            procs.append(NodeProcess(travnav_command("ros", "--params", str(params)),
+                                     dict(os.environ), tmp_path / "node.log"))
+            sim = NodeProcess(travnav_command("sim-ros", str(scenario), "--send-task",
+                                              "--max-steps", "12", "--step-timeout", "10",
+                                              "--out", str(tmp_path / "result.json")),
+                              dict(os.environ), tmp_path / "sim.log")
+            procs.append(sim)
+            assert sim.wait(150.0) == 0, sim.output()
+            result = json.loads((tmp_path / "result.json").read_text())
+            probe.wait_for(lambda: len(contacts) >= len(result["contacts"]), 10.0,
+                           "the contact clouds")
+    finally:
+        for proc in procs:
+            proc.stop()
+    assert result["timeouts"] == 0 and result["path_found"], result
+    assert result["contacts"] and {c["object"] for c in result["contacts"]} == {"shelf board"}
+    assert result["collisions"] == len(result["contacts"])
+    front = BOARD_X - BOARD_DEPTH / 2
+    assert result["final_pose"][0] < front - sc.robot.radius + 1e-3
+    assert all(msg.header.frame_id == "map" for msg in contacts)
