@@ -21,6 +21,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from travnav.costmap.cost_values import LETHAL_OBSTACLE
+from travnav.errors import TravnavWarning
 from travnav.sim import loop
 from travnav.sim.loop import parse_instruction_text, run_both, run_scenario, sim_detector
 from travnav.sim.scenario import load_scenario, parse_scenario, scenario_path
@@ -33,6 +34,8 @@ from travnav.sim.shapes import (
 from travnav.sim.static_map import footprint_mask, generate_static_map, solid_mask
 from travnav.sim.world import STRUCTURE, SimWorld
 
+# the rooms here put solids where the LiDAR cannot see them on purpose (asserted in _overhang)
+pytestmark = pytest.mark.filterwarnings("ignore:.*only the bumper can find it")
 STEPS = 60
 BOARD_X, BOARD_DEPTH = 1.8, 0.3  # the shelf board's centre x and its depth along x
 
@@ -65,7 +68,10 @@ def _overhang(board_z=0.25, lidar_height=0.2, robot_height=0.5):
                          "pose": {"x": BOARD_X, "y": 2.5},
                          "size": {"l": BOARD_DEPTH, "w": 1.2, "h": 0.2}, "z": board_z,
                          "colour": [0.5, 0.35, 0.2, 1.0]})
-    return parse_scenario(d, "overhang")
+    if board_z >= robot_height:
+        return parse_scenario(d, "overhang")
+    with pytest.warns(TravnavWarning, match=r"objects\[4\].*only the bumper can find it"):
+        return parse_scenario(d, "overhang")
 
 
 # -- the world ----------------------------------------------------------------------------------

@@ -490,6 +490,26 @@ class Scenario(_Model):
         return self
 
     @model_validator(mode="after")
+    def _unseen_solids(self) -> Scenario:
+        """A solid object the robot's body reaches (bottom below ``robot.height``) that the
+        2-D LiDAR's plane misses (a shelf board above it, a low step below it) is in neither
+        the SLAM map nor the scans: accepted (real rooms have them), with a warning that only
+        the bumper can find it."""
+        import warnings
+
+        from travnav.errors import TravnavWarning
+
+        lz = self.sensors.lidar.height
+        for i, o in enumerate(self.objects):
+            if o.solid and o.z < self.robot.height and not o.z <= lz <= o.top:
+                warnings.warn(f"{self.source or 'scenario'}: field 'objects[{i}]': solid "
+                              f"{o.name!r} spans [{o.z:g}, {o.top:g}] m: the robot "
+                              f"({self.robot.height:g} m tall) hits it but the LiDAR's plane "
+                              f"({lz:g} m) misses it, so only the bumper can find it",
+                              TravnavWarning, stacklevel=2)
+        return self
+
+    @model_validator(mode="after")
     def _costmap_ranges(self) -> Scenario:
         """The costmap marks obstacles from the LiDAR's min range out: a max range below it
         would be an invalid CostmapConfig at run time (and see nothing)."""
