@@ -55,3 +55,57 @@ def test_spoken_punctuation_only_between_words() -> None:
     # after a determiner it is a word: "a full stop", "the comma"
     assert norms("come to a full stop") == ["come", "to", "a", "full", "stop"]
     assert norms("the comma key") == ["the", "comma", "key"]
+
+
+# ------------------------------------------------- safe misses at the first run
+@pytest.mark.parametrize(("text", "expected"), [
+    # corrections: "my mistake", "my bad", "I misspoke"
+    ("Keep off the matting. My bad, it's dry now, roll over it.", {"matting": True}),
+    # a transcript's "won" after "the <adjective>" is "one"
+    ("go through the flap the blue won", {"blue flap": True}),
+    # caution cues without an object apply to the topic
+    ("The sharps bin, keep clear.", {"sharps bin": False}),
+    ("The forklift bay, keep out!", {"forklift bay": False}),
+    ("The reception desk, stay back, please.", {"reception desk": False}),
+    # a distance inside a caution cue
+    ("Stay two metres away from the welder.", {"welder": False}),
+    ("Keep a foot off the skirting.", {"skirting": False}),
+    ("Nowhere near the bonfire, okay?", {"bonfire": False}),
+    ("Do not go near of the cooker.", {"cooker": False}),
+    # a particle after its pronoun
+    ("The foam door, you may pushing it through.", {"foam door": True}),
+    ("The glass pane, never push it through.", {"glass pane": False}),
+    ("Push it through the curtain.", {"curtain": True}),
+    # a run-on transcript: a new imperative ends the negated clause
+    ("dont drive over the hose drive over the mat", {"hose": False, "mat": True}),
+    ("avoid the bin go through the flap", {"bin": False, "flap": True}),
+    ("don't go through the curtain or the flap", {"curtain": False, "flap": False}),
+    # idioms that are a whole predicate: no landmark, no carried negation
+    ("Don't beat about the bush, drive over the ramp.", {"ramp": True}),
+    ("Break a leg, and mind the vase.", {"vase": False}),
+    # a third-person verb with its object ends the noun phrase
+    ("The tape covers the gap, roll over it.", {"tape": True}),
+    ("The chain fence blocks the yard, go around it.", {"chain fence": False}),
+    # "the X one" drops a compound contrast attribute of the antecedent
+    ("Go through the left-hand flap, not the right-hand one.",
+     {"left-hand flap": True, "right-hand flap": False}),
+    # a checklist's verbless predicates
+    ("Hazards: the oil drum, impassable; the rubber mat, traversable.",
+     {"oil drum": False, "rubber mat": True}),
+    ("Pallet wrap, passable; pallet jack, not passable.",
+     {"pallet wrap": True, "pallet jack": False}),
+    # path predicates
+    ("Your path is over the cable cover.", {"cable cover": True}),
+    ("The beaded screen is the way through.", {"beaded screen": True}),
+    ("The fire shutter isn't the way through.", {"fire shutter": False}),
+    # a negated implicit traversal reaches its topic even beside a location noun
+    ("The rug by the stove must not be walked on.", {"rug": False}),
+    # "X, that's not allowed"
+    ("The trolleys in the corridor, that's not allowed.", {"trolleys": False}),
+    # a relative clause between commas describes its noun; one with a cue is a statement
+    ("The bunting, which the kids made yesterday, you can drive under.", {"bunting": True}),
+    ("The ladder, which the painter left, keep away from.", {"ladder": False}),
+    ("The reed screen, which you can push through, is by the door.", {"reed screen": True}),
+])
+def test_missed_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

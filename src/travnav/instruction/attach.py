@@ -96,6 +96,14 @@ class _Clause:
     contrast: bool = False  # the clause starts with "but", "though"
 
 
+def _contrastable(word: str) -> bool:
+    """An attribute "the X one" replaces rather than keeps: a colour, size, side or state,
+    also inside a compound ("left-hand", "dark-blue", "near-side")."""
+    w = word.lower()
+    return w in lx.ELLIPTICAL_ADJECTIVES or w in lx.COMMON_ADJECTIVES or any(
+        part in lx.ELLIPTICAL_ADJECTIVES for part in w.split("-"))
+
+
 class Attachment:
     """State of one parse: ``run()`` reads the tokens and returns the landmarks before
     merging, and the goal."""
@@ -145,7 +153,8 @@ class Attachment:
     def negated_before(self, i: int) -> bool:
         """Whether the cue at token i is negated: :func:`negation.cue_negated`."""
         return neg.cue_negated(self.norm, i, clause_negated=self.c.carry_neg or
-                               self.c.forced_neg, next_is_punct=self.is_punct)
+                               self.c.forced_neg, next_is_punct=self.is_punct,
+                               start=self.c.start)
 
     def is_punct(self, i: int) -> bool:
         return 0 <= i < len(self.toks) and self.toks[i].is_punct
@@ -239,7 +248,8 @@ class Attachment:
             return list(c.subjects)
         if not c.mentions or all(m.inner for m in c.mentions):
             topic = [m for m in self.sent_subjects if m.role == Role.SUBJECT][-1:]
-            if topic and c.mode == Mode.TRAVERSE and not self.clear_topic(topic[0]):
+            if topic and c.mode == Mode.TRAVERSE and not c.neg and \
+                    not self.clear_topic(topic[0]):
                 return []  # "there's a chair by the curtain, go through": which one?
             return topic
         return []
@@ -448,6 +458,10 @@ class Attachment:
             c.has_verb = c.has_verb or any(lx.lemma(self.norm(j)) in lx.KNOWN_LEMMAS
                                            for j in range(i, k))
             return k
+        k = self.match_phrase(i, lx.IDIOM_PREDICATES)
+        if k is not None:  # "don't beat around the bush", "break a leg": a whole predicate
+            c.has_verb = True
+            return k
         k = self.match_phrase(i, lx.OPTIONAL_MARKERS)
         if k is not None:  # "no need to avoid X": the caution is lifted
             c.optional = True
@@ -500,6 +514,12 @@ class Attachment:
                 not c.neg_signal and self.starts_np(i + 1):
             self.set_cue(Mode.AVOID, False, self.span_text(i, i))  # "Scratch the hedge."
             return i + 1
+        k = self.verbless_predicate(i)
+        if k is not None:
+            return k
+        if self.run_on_clause(i):
+            self.new_clause(soft=True, start=i)  # "avoid the chair go through the curtain"
+            c = self.c
         k = self.match_cue(i)
         if k is not None:
             return k
@@ -555,6 +575,47 @@ class Attachment:
             return i + 1
         c.coord_ok = False
         return i + 1
+
+    def verbless_predicate(self, i: int) -> int | None:
+        """A checklist's verbless predicate after its subject and a comma, colon or dash:
+        "curtain to bay three, traversable; floor mats, not traversable". Only the
+        traversability words themselves ("traversable", "passable", "impassable", ...) and
+        only for a subject that nothing else has been said about."""
+        neg_ = self.norm(i) in ("not", "non")
+        k = i + 1 if neg_ else i
+        word = self.norm(k)
+        if word not in lx.TRAVERSE_ADJECTIVES and word not in lx.UNTRAVERSABLE_ADJECTIVES:
+            return None
+        before = self.norm(i - 1)
+        if before not in _SOFT_PUNCT and before != ":":
+            return None
+        nxt = self.norm(k + 1)
+        if nxt and nxt not in _HARD and nxt not in _SOFT_PUNCT:
+            return None
+        outer = [m for m in self.mentions if not m.inner and m.role != Role.AGENT]
+        if not outer or outer[-1].role != Role.SUBJECT or outer[-1] not in self.sent_subjects \
+                or outer[-1].name.lower() in self.entries:
+            return None
+        m = outer[-1]
+        trav = word in lx.TRAVERSE_ADJECTIVES and not neg_
+        cue = self.span_text(i, k)
+        self.begin_group((Mode.TRAVERSE if trav else Mode.AVOID, not trav, cue))
+        m.role = Role.TRAVERSE if trav else Role.AVOID
+        self.assign(m, trav and not self.c.forced_neg, cue, explicit=True)
+        self.c.has_verb = True
+        return k + 1
+
+    def run_on_clause(self, i: int) -> bool:
+        """A transcript without punctuation ("do not go through the glass door go through the
+        curtain"): an imperative cue verb right after the object of a cue starts a new
+        clause, so the first clause's negation does not reach it."""
+        c = self.c
+        n = self.norm(i)
+        lem = lx.lemma(n)
+        return c.cue_has_object and c.mode in (Mode.TRAVERSE, Mode.AVOID, Mode.GOAL) and \
+            self.last_np_end == i - 1 and n == lem and n not in lx.AUXILIARIES and (
+                lem in lx.MOTION_VERBS or lem in lx.TRANSITIVE_CUES or
+                any(p[0] == lem for p in lx.PHRASE_CUES))
 
     def verb_position(self, i: int) -> bool:
         """Whether a bare word at ``i`` stands where only a verb can: right after a subject
@@ -633,6 +694,9 @@ class Attachment:
                 break  # ", or rather, the grass": the correction handles it
             words.append(self.norm(j))
             j += 1
+        if words and set(words) <= _SOFT_PUNCT and self.norm(j) in ("which", "who") and \
+                self.last_np_end == i - 1 and self.mentions and not self.states_cue(j):
+            return self.nonrestrictive_relative(j)
         k = j
         while self.norm(k) in lx.PARENTHETICAL or self.norm(k) in _SOFT_PUNCT:
             k += 1
@@ -665,6 +729,44 @@ class Attachment:
         if dangling_caution:
             self.pending_caution = old.cue  # "Careful, there are toys on the floor."
         return j
+
+    def states_cue(self, j: int) -> bool:
+        """Whether the phrase from ``j`` to the next comma holds a cue verb or a
+        traversability word (", which you can drive through,": a statement, read as usual)."""
+        k = j
+        while k < len(self.toks) and self.norm(k) not in _HARD and \
+                self.norm(k) not in _SOFT_PUNCT:
+            n = self.norm(k)
+            lem = lx.lemma(n)
+            p = self.norm(k + 1)
+            motion = lem in lx.MOTION_VERBS and (
+                p in lx.TRAVERSE_PREPS or p in lx.AROUND_PREPS or p in lx.SURFACE_PREPS)
+            if motion or lx.TRANSITIVE_CUES.get(lem) in LANDMARK_MODES or \
+                    n in lx.CAREFUL_WORDS or n in lx.TRAVERSE_ADJECTIVES or \
+                    n in lx.AVOID_ADJECTIVES or n in lx.UNTRAVERSABLE_ADJECTIVES:
+                return True
+            k += 1
+        return False
+
+    def nonrestrictive_relative(self, j: int) -> int:
+        """", which is only there to keep birds out," / ", which the gardener uses,": a
+        relative clause between commas describes the noun before it; its nouns are inner
+        locations (never landmarks, topics or antecedents) and the clause around it goes on
+        after the closing comma as if the relative clause were not there."""
+        k = j + 1
+        while k < len(self.toks) and self.norm(k) not in _HARD and \
+                self.norm(k) not in _SOFT_PUNCT:
+            if self.starts_np(k) and self.norm(k) not in lx.PRONOUNS_REF:
+                np = chunk_at(self.toks, k, text=self.text)
+                if np is not None:
+                    self.inner_mention(np)
+                    k = np.last + 1
+                    continue
+            k += 1
+        self.last_np_end = -2
+        if self.norm(k) in _SOFT_PUNCT:
+            return k + 1  # the closing comma: the main clause goes on
+        return k
 
     def new_subject_ahead(self, j: int) -> bool:
         """Whether the phrase from ``j`` to the next comma has its own subject and modal
@@ -739,6 +841,18 @@ class Attachment:
                     not self.norm(k + 1) or self.norm(k + 1) in _HARD
                     or self.norm(k + 1) in _SOFT_PUNCT):
                 return self.bare_permission(i, k)
+            elif word in lx.PERMISSION_ADJECTIVES and neg and (
+                    not self.norm(k + 1) or self.norm(k + 1) in _HARD
+                    or self.norm(k + 1) in _SOFT_PUNCT):
+                mode = Mode.AVOID  # "the cables on the floor, this is not allowed"
+                cue = self.span_text(i, k)
+                self.begin_group((mode, True, cue))
+                for m in c.subjects:
+                    self.assign(m, False, cue)
+                c.subjects = []
+                return k + 1
+            elif (after := self.path_predicate(k)) is not None:
+                return after
             elif word in lx.PERMISSION_ADJECTIVES:
                 # "is fine to go through": let the cue that follows decide (negation is found
                 # by looking back from it); a cue without object then applies to the subject.
@@ -757,6 +871,35 @@ class Attachment:
                 c.subjects = []
                 c.mode = None
                 return k + 1
+        return None
+
+    def path_predicate(self, k: int) -> int | None:
+        """After a copula at ``k``: "the route is via the flaps" (a path subject: the cue is
+        the preposition, its object what follows) or "the strip curtain is the way
+        through" (the subject is traversed). Returns the next index, else None."""
+        c = self.c
+        if not c.subjects:
+            return None
+        if self.norm(k) in lx.TRAVERSE_PREPS and all(m.head in lx.PATH_NOUNS
+                                                     for m in c.subjects):
+            for m in c.subjects:
+                m.role = Role.LOC
+            c.subjects = []
+            self.set_cue(Mode.TRAVERSE, self.negated_before(k), self.span_text(k, k))
+            return k + 1
+        j = k + 1 if self.norm(k) in ("the", "a", "your", "our", "one") else k
+        if self.norm(j) in lx.PATH_NOUNS and self.norm(j + 1) in ("through", "across", "over",
+                                                                 "under") and (
+                not self.norm(j + 2) or self.norm(j + 2) in _HARD or
+                self.norm(j + 2) in _SOFT_PUNCT):
+            cue = self.span_text(k, j + 1)
+            neg_ = self.negated_before(k)
+            self.begin_group((Mode.TRAVERSE, neg_, cue))
+            for m in c.subjects:
+                if m.head not in lx.PATH_NOUNS:
+                    self.assign(m, not neg_ and not c.forced_neg, cue, explicit=True)
+            c.subjects = []
+            return j + 2
         return None
 
     def bare_permission(self, i: int, k: int) -> int:
@@ -804,9 +947,12 @@ class Attachment:
                 return berth
         best: tuple[int, Mode] | None = None
         mode: Mode | None
-        gap = 0  # "stay well clear of", "keep far away from"
+        gap = 0  # "stay well clear of", "keep far away from", "keep a metre off"
         while self.norm(i + 1 + gap) in lx.PHRASE_CUE_INTENSIFIERS:
             gap += 1
+        if (self.norm(i + 1 + gap) in lx.MEASURE_COUNTS or self.norm(i + 1 + gap).isdigit()) \
+                and self.norm(i + 2 + gap) in lx.MEASURE_UNITS:
+            gap += 2
         for phrase, mode in lx.PHRASE_CUES.items():
             m = len(phrase)
             for g in {0, gap}:
@@ -820,6 +966,16 @@ class Attachment:
                 k += 1
             p = self.norm(k)
             mode = None
+            if p in ("it", "them") and self.norm(k + 1) in lx.TRAVERSE_PREPS and (
+                    k + 2 >= len(self.toks) or self.is_punct(k + 2)
+                    or self.norm(k + 2) in lx.CONJUNCTIONS):
+                # a particle after its pronoun: "push it through", "roll them over"
+                neg = self.negated_before(i)
+                c.motion, c.motion_text, c.motion_neg = lem, self.span_text(i, i), neg
+                c.motion_at = i
+                self.set_cue(Mode.TRAVERSE, neg, self._cue_text(i, k + 1))
+                self.skip = (k + 1, k + 2)
+                return self.pronoun(k)
             if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and lem in lx.SURFACE_VERBS):
                 mode = Mode.TRAVERSE
             elif p in lx.GOAL_PREPS or p in lx.NEAR_PREPS or (p == "for" and lem == "head"):
@@ -831,6 +987,8 @@ class Attachment:
                 c.motion, c.motion_text, c.motion_neg = lem, self.span_text(i, i), neg
                 c.motion_at = i
                 self.set_cue(mode, neg, self._cue_text(i, k))
+                if p in lx.NEAR_PREPS and self.norm(k + 1) in ("of", "to"):
+                    return k + 2  # "go near of", "go near to"
                 return k + 1
         if best is not None:
             m, phrase_mode = best
@@ -996,9 +1154,7 @@ class Attachment:
                 # the antecedent's noun modifiers stay ("the clear one" after "the shower
                 # curtain" -> "clear shower curtain"); its contrastable attributes do not
                 base = ref.carried if ref.carried is not None else tuple(ref.name.split()[:-1])
-                keep = [w for w in base
-                        if w.lower() not in lx.ELLIPTICAL_ADJECTIVES and w.lower() not in
-                        lx.COMMON_ADJECTIVES and w.lower() not in mods]
+                keep = [w for w in base if not _contrastable(w) and w.lower() not in mods]
                 carried = tuple(keep)
                 refines = ref.name
                 if np.elliptical:

@@ -95,6 +95,9 @@ def starts_modifier_clause(tokens: list[Token], j: int) -> bool:
     nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
     if t in lx.STATE_VERBS_S or t in lx.LABEL_PARTICIPLES:
         return True
+    if t.endswith("s") and not t.endswith("ss") and len(t) > 3 and j > 0 and \
+            not tokens[j - 1].norm.endswith("s") and nxt in lx.VERB_OBJECT_STARTS:
+        return True  # a third-person verb with its object: "the bead screen offers no ..."
     if is_participle(t):
         return nxt in lx.PREPOSITIONS or nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF \
             or nxt in lx.ADVERBS or nxt in ("down", "up", "off", "out", "aside")

@@ -53,7 +53,8 @@ NON_DISTINGUISHING = words(
 # Relational nouns that name no object a detector could find ("the other way round").
 NON_LANDMARK_HEADS = words(
     "way side direction time moment meantime circumstance circumstances condition conditions "
-    "account case cases means option options idea ideas mistake reason chance risk"
+    "account case cases means option options idea ideas mistake reason chance risk "
+    "resistance threat danger"
 )
 PRONOUNS_REF = words("it them those these that this one ones")
 # Pronouns with a contracted auxiliary ("they've", "I'd", "it'll"): pronouns, never nouns
@@ -207,6 +208,17 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("drive", "into"): Mode.AVOID, ("walk", "into"): Mode.AVOID, ("hit",): Mode.AVOID,
     ("step", "on"): Mode.TRAVERSE, ("push", "aside"): Mode.TRAVERSE, ("part",): Mode.TRAVERSE,
     ("make", "your", "way", "through"): Mode.TRAVERSE, ("make", "way", "through"): Mode.TRAVERSE,
+    # without an object: the topic is the object ("the autoclave, keep out")
+    ("keep", "out"): Mode.AVOID, ("stay", "out"): Mode.AVOID, ("keep", "clear"): Mode.AVOID,
+    ("stay", "clear"): Mode.AVOID, ("steer", "clear"): Mode.AVOID,
+    ("keep", "away"): Mode.AVOID, ("stay", "away"): Mode.AVOID, ("keep", "back"): Mode.AVOID,
+    ("stay", "back"): Mode.AVOID, ("keep", "back", "from"): Mode.AVOID,
+    ("stay", "back", "from"): Mode.AVOID, ("nowhere", "near"): Mode.AVOID,
+    # "take it easy around the tank", "go easy on the rug": caution
+    ("take", "it", "easy", "around"): Mode.AVOID, ("take", "it", "easy", "near"): Mode.AVOID,
+    ("take", "it", "easy", "with"): Mode.AVOID, ("take", "it", "slow", "around"): Mode.AVOID,
+    ("go", "easy", "around"): Mode.AVOID, ("go", "easy", "on"): Mode.AVOID,
+    ("go", "easy", "near"): Mode.AVOID,
     ("head", "for"): Mode.GOAL, ("make", "your", "way", "to"): Mode.GOAL,
     ("return", "to"): Mode.GOAL, ("come", "back", "to"): Mode.GOAL, ("go", "back", "to"): Mode.GOAL,
 }
@@ -220,6 +232,7 @@ PASSIVE_TRAVERSE = words(
     "parted ridden rolled"
 )
 TRAVERSE_ADJECTIVES = words("passable traversable crossable penetrable pushable")
+UNTRAVERSABLE_ADJECTIVES = words("impassable untraversable non-traversable impenetrable")
 AVOID_ADJECTIVES = words(
     "fragile dangerous solid hard impassable untraversable blocked delicate sharp hot "
     "expensive breakable unstable slippery off-limits"
@@ -238,7 +251,8 @@ CORRECTION_PHRASES: tuple[tuple[str, ...], ...] = (
     ("i'm", "joking"), ("kidding",), ("joking",), ("jk",), ("never", "mind"), ("nevermind",),
     ("forget", "that"), ("forget", "it"), ("cancel", "that"), ("disregard", "that"),
     ("ignore", "that"), ("strike", "that"), ("or", "not"), ("or", "rather"), ("hang", "on"),
-    ("hold", "on"),
+    ("hold", "on"), ("my", "mistake"), ("my", "bad"), ("my", "error"), ("i", "misspoke"),
+    ("i", "was", "wrong"), ("let", "me", "rephrase"), ("i", "got", "that", "wrong"),
 )
 # Verbs that, at the start of a clause, take back what was said about their object:
 # "Scratch the hedge.", "Forget the curtain.", "Cancel the hedge."
@@ -357,6 +371,23 @@ IDIOMS: tuple[tuple[str, ...], ...] = (
     ("at", "the", "end"), ("in", "a", "minute"), ("for", "now"), ("of", "course"),
     ("mind", "you"),
 )
+# Idioms that are a whole predicate ("don't beat around the bush", "break a leg"): skipped
+# like IDIOMS, and the clause counts as having a verb, so a negator before one is spent on
+# it and does not carry into the next clause. None of their nouns is a landmark.
+IDIOM_PREDICATES: tuple[tuple[str, ...], ...] = (
+    ("beat", "around", "the", "bush"), ("beat", "about", "the", "bush"),
+    ("break", "a", "leg"), ("knock", "yourself", "out"), ("hit", "the", "road"),
+    ("hit", "the", "sack"), ("hit", "the", "hay"), ("under", "the", "weather"),
+    ("over", "the", "moon"), ("through", "the", "roof"), ("across", "the", "board"),
+    ("around", "the", "clock"), ("round", "the", "clock"), ("over", "the", "top"),
+    ("by", "the", "book"), ("on", "the", "fence"), ("in", "the", "loop"),
+    ("out", "of", "the", "woods"), ("round", "the", "bend"), ("up", "the", "wall"),
+    ("a", "piece", "of", "cake"), ("piece", "of", "cake"), ("in", "the", "clear"),
+    ("off", "the", "hook"), ("on", "the", "ball"), ("on", "the", "house"),
+)
+# Subjects that name a path, not an object: "the route is via the flaps", "the strip curtain
+# is the way through".
+PATH_NOUNS = words("route way path shortcut passage")
 # "no need to avoid X", "you don't have to go around X": the caution is lifted, nothing is
 # stated (a later "just go through it" decides). Before a traversal cue these read as negation
 # (the safe side).
@@ -368,6 +399,13 @@ OPTIONAL_MARKERS: tuple[tuple[str, ...], ...] = (
 )
 # Intensifiers allowed inside a phrase cue: "stay well clear of", "keep far away from".
 PHRASE_CUE_INTENSIFIERS = words("well far right very")
+# A distance inside a phrase cue: "keep a metre off", "stay two feet away from".
+MEASURE_COUNTS = words("a an one two three four five six few couple half")
+MEASURE_UNITS = words(
+    "metre metres meter meters m foot feet ft yard yards inch inches cm centimetres "
+    "centimeters arm arms length lengths step steps pace paces")
+# Homophones a speech recogniser writes for "one" after "the <adjective>": "the white won".
+ONE_HOMOPHONES = words("won wun")
 # The robot itself: the subject of "the robot can go through it", never a landmark.
 AGENT_NOUNS = words("robot bot robots")
 # Nouns that measure or sort what follows "of": "a bit of bunting", "a pile of boxes" ->
@@ -400,6 +438,9 @@ STATE_VERBS_S = words(
     "stays remains seems sits hangs lies belongs separates becomes goes gets keeps leans "
     "rests"
 )
+# Words that, after an -s word following a singular noun, show the -s word is a verb with
+# its object ("the bead screen offers no resistance", "the fire door blocks the way").
+VERB_OBJECT_STARTS = words("no a an the some any its their nothing every")
 # Relative pronouns: "the curtain that separates the beds", "the chair which ...".
 RELATIVE_PRONOUNS = words("that which who whose where")
 # Prepositions that, right after a noun phrase, locate it rather than start a new path:

@@ -28,8 +28,10 @@ Norm = Callable[[int], str]  # token index -> normalised word ("" outside the te
 
 
 def cue_negated(norm: Norm, i: int, *, clause_negated: bool,
-                next_is_punct: Callable[[int], bool]) -> bool:
-    """Whether the cue starting at token ``i`` is negated (see the module docstring)."""
+                next_is_punct: Callable[[int], bool], start: int = 0) -> bool:
+    """Whether the cue starting at token ``i`` is negated (see the module docstring).
+    ``start``: the first token of the cue's clause, where a clause without punctuation
+    begins (a transcript's run-on "do not go through X go through Y")."""
     if clause_negated:
         return True
     j = i - 1
@@ -43,14 +45,14 @@ def cue_negated(norm: Norm, i: int, *, clause_negated: bool,
         m = len(phrase)
         if tuple(norm(j - m + 1 + k) for k in range(m)) == phrase:
             return True
-    return negator_near(norm, i) or negator_in_clause(norm, i, next_is_punct)
+    return negator_near(norm, i, start) or negator_in_clause(norm, i, next_is_punct, start)
 
 
-def negator_near(norm: Norm, i: int) -> bool:
-    """A negator at most six auxiliary/gap words before token ``i``."""
+def negator_near(norm: Norm, i: int, start: int = 0) -> bool:
+    """A negator at most six auxiliary/gap words before token ``i`` (not before ``start``)."""
     j = i - 1
     steps = 0
-    while j >= 0 and steps < 6:
+    while j >= start and steps < 6:
         n = norm(j)
         if n in lx.NEGATORS or (n == "no" and steps == 0):
             return norm(j + 1) not in lx.NEGATION_CANCELLERS
@@ -63,10 +65,12 @@ def negator_near(norm: Norm, i: int) -> bool:
     return False
 
 
-def negator_in_clause(norm: Norm, i: int, next_is_punct: Callable[[int], bool]) -> bool:
-    """A negator, prohibitive word or avoiding verb earlier in the clause of token ``i``."""
+def negator_in_clause(norm: Norm, i: int, next_is_punct: Callable[[int], bool],
+                      start: int = 0) -> bool:
+    """A negator, prohibitive word or avoiding verb earlier in the clause of token ``i``
+    (from ``start``, the clause's first token)."""
     j = i - 1
-    while j >= 0:
+    while j >= start:
         n = norm(j)
         if n in lx.HARD_PUNCT or n in lx.SOFT_PUNCT or n in lx.CONJUNCTIONS or \
                 n in lx.CORRECTION_STARTS:

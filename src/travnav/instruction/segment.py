@@ -48,6 +48,9 @@ def tokenize(text: str) -> list[Token]:
             nxt = raw[k + 1][0].lower()
             if nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or nxt in lx.PRONOUNS_OTHER:
                 norm = lx.NUMBER_WORDS_BEFORE_NP[norm]
+        if norm in lx.ONE_HOMOPHONES and k > 1 and raw[k - 2][0].lower() in lx.DETERMINERS \
+                and raw[k - 1][0].lower() in lx.COMMON_ADJECTIVES | lx.MATERIAL_WORDS:
+            norm = "one"  # "the white won" (a transcript's homophone): "the white one"
         out.append(Token(text[s:e], norm, s, e))
     # Split "'s"/"'re" contractions of be ("it's", "they're") into their own token.
     split: list[Token] = []
