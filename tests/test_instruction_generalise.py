@@ -109,3 +109,25 @@ def test_spoken_punctuation_only_between_words() -> None:
 ])
 def test_missed_classes(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # a subject without a determiner (telegraphic style) before its copula
+    ("Hatch cover is traversable.", {"hatch cover": True}),
+    ("Route is over the rubber ramp.", {"rubber ramp": True}),
+    # a number after the noun names which one; the noun is the landmark
+    ("Keep away from the cot number two and the hoist.", {"cot": False, "hoist": False}),
+    ("Avoid bay 6, please.", {"bay": False}),
+    # a dislocated topic after a coordinator, resumed by a pronoun
+    ("Go round the pram, and the bead drape, honestly, just push through it.",
+     {"pram": False, "bead drape": True}),
+    ("Avoid the easel and the stool, go through the drape.",
+     {"easel": False, "stool": False, "drape": True}),
+    # definite anaphora keeps the indefinite introduction's modifiers
+    ("The doorway has a mesh screen on it; roll through the screen.", {"mesh screen": True}),
+    # ... only when one introduction is possible
+    ("There's a mesh screen and a glass screen; roll through the screen.",
+     {"screen": False}),
+])
+def test_subjects_numbers_topics_and_anaphora(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

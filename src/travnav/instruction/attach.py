@@ -52,6 +52,7 @@ class _Mention:
     via: str | None = None  # the pronoun that referred to it here ("them"), for --explain
     existential: bool = False  # introduced by "there is": no predicate says what it is
     refines: str | None = None  # the antecedent name "the X one" made more specific
+    indefinite: bool = False  # introduced with "a"/"an": "the X" later may refer back to it
 
 
 @dataclass
@@ -527,6 +528,12 @@ class Attachment:
             return self.preposition(i)
         demonstrative_det = n in ("that", "this", "those", "these") and i + 1 < len(self.toks) \
             and is_content(self.toks[i + 1])
+        if self.last_np_end == i - 1 and (n in lx.NUMBER_WORDS or n.isdigit() or (
+                n in ("number", "no") and (self.norm(i + 1) in lx.NUMBER_WORDS or
+                                          self.norm(i + 1).isdigit()))):
+            k = i + 1 if n in lx.NUMBER_WORDS or n.isdigit() else i + 2
+            self.last_np_end = k - 1  # "the bed number three", "bay 4": still the noun
+            return k
         if n in lx.PRONOUNS_REF and not demonstrative_det:
             return self.pronoun(i)
         if self.starts_np(i):
@@ -562,7 +569,7 @@ class Attachment:
                 nxt = self.norm(np.last + 1)
                 if bare and (nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or (
                         np.last == i and lx.lemma(nxt) in lx.KNOWN_LEMMAS and
-                        nxt not in ("'s", "'re"))):
+                        nxt not in ("'s", "'re") and nxt not in lx.AUXILIARIES)):
                     c.has_verb = True  # an unknown verb before its object: "ignore the X"
                     self.note_negated_verb(i)
                     return i + 1
@@ -789,6 +796,30 @@ class Attachment:
                     lx.CONJUNCTIONS:
                 return True  # "the Y (on the floor) is ...", not "the watering can."
             k += 1
+        if self.norm(k) not in _SOFT_PUNCT:
+            return False
+        np = chunk_at(self.toks, j, text=self.text)
+        return np is not None and np.last == k - 1 and self.resumptive_ahead(k + 1)
+
+    def resumptive_ahead(self, m: int) -> bool:
+        """Whether the clause from ``m`` (after a parenthetical such as "honestly,") is a cue
+        whose object is "it"/"them": "..., and the play tunnel, just drive through it" makes
+        "the play tunnel" a dislocated topic, not another object of the earlier cue."""
+        while self.norm(m) in _SOFT_PUNCT or (
+                self.norm(m + 1) in _SOFT_PUNCT and (self.norm(m) in lx.INTERJECTIONS or
+                                                     self.norm(m) in lx.PARENTHETICAL or
+                                                     self.norm(m) in lx.ADVERBS)):
+            m += 1 if self.norm(m) in _SOFT_PUNCT else 2
+        seen_cue = False
+        while m < len(self.toks) and self.norm(m) not in _HARD and \
+                self.norm(m) not in _SOFT_PUNCT:
+            lem = lx.lemma(self.norm(m))
+            if lem in lx.MOTION_VERBS or lem in lx.TRANSITIVE_CUES or \
+                    any(p[0] == lem for p in lx.PHRASE_CUES):
+                seen_cue = True
+            elif seen_cue and self.norm(m) in ("it", "them"):
+                return True
+            m += 1
         return False
 
     def predicate(self, i: int) -> int | None:
@@ -1172,9 +1203,14 @@ class Attachment:
         if head in lx.AGENT_NOUNS:  # "the robot can go through it"
             self.mentions.append(_Mention(name, head, mods, span, Role.AGENT))
             return np.last + 1
+        if self.norm(np.first) == "the" and not np.elliptical and carried is None:
+            intro = self.introduced(head, mods)
+            if intro is not None:  # "has a paper tablecloth ...; ... the tablecloth"
+                name, mods = intro.name, intro.modifiers
         m = _Mention(name, head, mods, span, Role.NONE, carried=carried,
                      existential=self.norm(np.first - 1) in _COPULA and
-                     self.norm(np.first - 2) == "there", refines=refines)
+                     self.norm(np.first - 2) == "there", refines=refines,
+                     indefinite=self.norm(np.first) in ("a", "an"))
         if c.postmod_of is not None and c.mode == Mode.LOC:
             m.role, m.inner = Role.LOC, True  # "the IV stand next to the window"
             c.mentions.append(m)
@@ -1200,6 +1236,20 @@ class Attachment:
         if np.clause_after and not self.cue_follows(np.last + 1):
             c.modifier_of = m  # "the ribbons hanging from ...", "the curtain that ..."
         return np.last + 1
+
+    def introduced(self, head: str, mods: tuple[str, ...]) -> _Mention | None:
+        """Definite anaphora: "the tablecloth" after "a paper tablecloth" is that
+        tablecloth, so it keeps the introduction's modifiers (a bare "tablecloth" would be
+        less specific than what the instruction named). Only when exactly one earlier noun
+        phrase of that head was introduced with "a"/"an", it is more specific, and no other
+        noun phrase of that head was named."""
+        same = [m for m in self.mentions if singular(m.head) == singular(head)
+                and m.role != Role.AGENT]
+        intros = [m for m in same if m.indefinite and set(mods) < set(m.modifiers)]
+        names = {m.name.lower() for m in same}
+        if len(intros) == 1 and names == {intros[0].name.lower()}:
+            return intros[0]
+        return None
 
     def competing(self, refs: list[_Mention]) -> bool:
         """Whether the sentence names another noun (not one describing the topic) that a

@@ -145,6 +145,10 @@ def chunk_at(tokens: list[Token], i: int, *, text: str) -> NounPhrase | None:
             words.append(j)  # the noun "can": "the trash can", "watering can."
             j += 1
             break
+        if words and (t.norm in lx.NUMBER_WORDS or (
+                t.norm in ("number", "no") and j + 1 < n and (
+                    tokens[j + 1].norm in lx.NUMBER_WORDS or tokens[j + 1].norm.isdigit()))):
+            break  # "the bed number three", "bay four": the noun, not the number
         if not is_content(t):
             break
         if words and _starts_clause(t.norm):

@@ -45,6 +45,8 @@ QUANTIFIERS = words(
     "one two three four five six seven eight nine ten few several many much more most "
     "lots lot couple pair bunch"
 )
+# Number words after a noun end its phrase ("bed number three" -> "bed", as "bed 3" does).
+NUMBER_WORDS = words("one two three four five six seven eight nine ten eleven twelve")
 # Non-visual words that do not help a detector ("the damn chair" -> "chair").
 NON_DISTINGUISHING = words(
     "very really quite so too damn stupid nice lovely little poor big-ass same whole entire "
