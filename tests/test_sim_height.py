@@ -40,7 +40,7 @@ STEPS = 60
 BOARD_X, BOARD_DEPTH = 1.8, 0.3  # the shelf board's centre x and its depth along x
 
 
-def _room(objects, lidar_height=0.3, robot_height=0.5):
+def _room(objects, lidar_height=0.3, robot_height=0.5, instruction="go"):
     """A bare 6 m x 4 m room, the robot at (1, 2) facing +x, a full-circle LiDAR."""
     return parse_scenario({
         "name": "t", "world": {"size": [6.0, 4.0]}, "objects": objects,
@@ -48,7 +48,7 @@ def _room(objects, lidar_height=0.3, robot_height=0.5):
         "sensors": {"camera": {"fx": 160.0, "fy": 160.0, "cx": 159.5, "cy": 119.5,
                                "width": 320, "height": 240},
                     "lidar": {"height": lidar_height, "fov": 2 * math.pi, "beams": 360}},
-        "goal": {"x": 5.0, "y": 2.0}, "instruction": "go"}, source="test")
+        "goal": {"x": 5.0, "y": 2.0}, "instruction": instruction}, source="test")
 
 
 def _panel(z, h, x=3.0, solid=True, w=3.0, in_map=True):
@@ -310,6 +310,46 @@ def test_the_sim_ros_bridge_has_the_loops_bumper(drive):
     stop = np.array([res.contacts[0]["x"], res.contacts[0]["y"]])
     assert np.allclose(np.hypot(*(pts[:, :2] - stop).T), sc.robot.radius + 0.025, atol=1e-3)
     assert pts[:, 0].max() > stop[0] + sc.robot.radius
+
+
+def test_the_sim_ros_bridge_reports_a_solid_the_node_had_cleared():
+    # the instruction calls a solid panel passable; the node's costmap (played here: the SLAM
+    # map with the panel's cells freed, as the action-aware layer does) lets the robot drive
+    # at it; the bumper stops it and the contact says the panel was declared traversable and
+    # its cells cleared
+    from travnav.costmap.cost_values import FREE_SPACE
+    from travnav.io import msgs
+    from travnav.ros.sim_bridge import SimRosResult
+
+    sc = _room([_panel(0.0, 1.5)], instruction="Go through the panel.")
+    static = generate_static_map(sc)
+    node_view = static.copy()
+    panel = footprint_mask(static, [object_footprint(sc.objects[0], 0)],
+                           dilate=static.resolution / 2)
+    node_view.data[panel] = FREE_SPACE
+    b, _sent = _bridge(sc, "plan")
+    b.max_steps = 10  # 0.25 m a step: the panel's face is 1.95 m ahead
+    b.costmap_msg = msgs.costmap_to_occupancy_grid(node_view, 0, "map")
+    res = SimRosResult(scenario=sc.name)
+    b._loop(sc, None, None, res)
+    assert res.contacts
+    assert all(c["object"] == "panel" and c["declared_traversable"] and c["cleared_before"]
+               for c in res.contacts)
+    fp = object_footprint(sc.objects[0], 0)
+    poses = np.array([q[:2] for q in res.trajectory])
+    assert (fp.signed_distance(poses) >= sc.robot.radius - 0.002).all()
+    # the same panel left lethal in the node's costmap (inflated by the robot's radius, as
+    # the node publishes it): the follower stops short of it and the bumper never fires
+    inflated = static.copy()
+    inflated.data[footprint_mask(static, [fp], dilate=sc.robot.radius + static.resolution)] = \
+        LETHAL_OBSTACLE
+    b, _sent = _bridge(sc, "plan")
+    b.max_steps = 10
+    b.costmap_msg = msgs.costmap_to_occupancy_grid(inflated, 0, "map")
+    res = SimRosResult(scenario=sc.name)
+    b._loop(sc, None, None, res)
+    assert not res.contacts and res.collisions == 0
+    assert res.final_pose is not None and res.final_pose[0] > 2.4  # it did drive up to it
 
 
 def test_the_sim_ros_bridge_drives_under_a_board_above_the_robot():
