@@ -715,3 +715,49 @@ def test_depth_walk_respects_evidence_mapped_fronts_and_bumps_across_resets() ->
     lc.reset(("action_aware_layer",))
     lc.update(np.array([*START, 0.3]), fan_pts, np.ones(181, bool))
     assert lc.cleared[35:46, 60].all() and not lc.cleared[35:46, 61].any()
+
+
+def test_depth_walk_stops_at_the_objects_own_depth_not_the_wall_behind_a_drape() -> None:
+    """A drape 2 cells thick hangs before a wall 3 cells thick that has a doorway behind the
+    drape's middle (rows 30..50). Where the doorway is, the walk shows the drape's depth (one
+    hidden cell, then free); where the wall is, the same walk runs on through the wall into
+    the next room. The wall is not the drape: the deeper walks carry nothing."""
+    static = room(curtain_x=None)
+    static.data[10:70, 60:62] = LETHAL_OBSTACLE  # the drape, mapped
+    static.data[1:30, 62:65] = LETHAL_OBSTACLE  # the wall it hangs before
+    static.data[50:79, 62:65] = LETHAL_OBSTACLE
+    cfg = CostmapConfig(traversable_depth_m=0.3)  # 6 cells: enough for drape and wall
+    lc = LayeredCostmap(static, cfg)
+    pts = fan(START, 60 * RES + 0.001)
+    rows = np.floor(pts[:, 1] / RES).astype(int)
+    trav = (rows >= 10) & (rows < 70)
+    for _ in range(2):
+        lc.update(np.array([*START, 0.3]), pts, trav)
+    assert lc.cleared[32:48, 60:62].all()  # the drape before the doorway, whole
+    assert not lc.cleared[:, 62:65].any()  # never the wall behind it
+    assert connected(lc.costmap, START, GOAL)
+
+
+def test_a_traversable_hit_before_another_mapped_blob_is_no_evidence() -> None:
+    """A trolley stands before a curtain and the curtain's box reaches down over it: at the
+    LiDAR's height most of the box's points are the trolley's. The beam continued past the
+    trolley meets the curtain's mapped cells, so the trolley may stand before what the camera
+    sees: its points clear nothing (the static map keeps it), the curtain's do."""
+    static = room(curtain_x=None)
+    static.data[10:70, 60] = LETHAL_OBSTACLE  # the curtain
+    static.data[30:50, 50:52] = LETHAL_OBSTACLE  # a trolley 0.4 m before it
+    trolley = np.array([[50 * RES + 0.001, (y + 0.5) * RES, 0.3] for y in range(30, 50)])
+    curtain = np.array([[60 * RES + 0.001, (y + 0.5) * RES, 0.3]
+                        for y in (*range(20, 24), *range(56, 60))])
+    origin = np.array([1.0, 2.0, 0.3])
+    pts = np.r_[curtain[:4], trolley, curtain[4:]]  # scan order
+    groups = np.zeros(len(pts), dtype=np.int32)  # one detection
+    for agree, trolley_cleared in ((True, False), (False, True)):
+        cfg = CostmapConfig(**CostmapConfig.PAPER_EVIDENCE, static_map_agreement=agree)
+        lc = LayeredCostmap(static, cfg)
+        lc.update(origin, pts, np.ones(len(pts), bool), groups=groups)
+        assert bool(lc.cleared[30:50, 50].any()) is trolley_cleared
+    # a curtain with free space behind it: its points clear as before
+    lc = LayeredCostmap(static, CostmapConfig(**CostmapConfig.PAPER_EVIDENCE))
+    lc.update(origin, curtain, np.ones(len(curtain), bool), groups=np.zeros(8, np.int32))
+    assert lc.cleared[20:24, 60].all() and lc.cleared[56:60, 60].all()

@@ -34,11 +34,20 @@ map marks lethal, but only when the walk comes out into mapped free space within
 it stops at the first free cell (never past it), and a walk that runs on into a wall or into
 unknown carries nothing; only from a hit cell the map marks occupied and that is cleared (after this
 update's vote: with the default evidence a stray frame clears nothing, so it lends nothing),
-with lateral support. Cells with
-untraversable evidence resist through their own score. A 2D scan cannot
-tell a thick curtain from a curtain hung against a solid panel: anything the SLAM map joins
-to the curtain within that depth is cleared too (``docs/scenarios.md`` shows what the robot
-does when its bumper then finds the panel; the contact layer keeps it lethal).
+with lateral support, and only as deep as the object shows itself: per detection and update,
+a walk longer than the shortest walk that reached free space by more than one cell ran on
+into something the map joins to the object (the wall a drape hangs before) and carries
+nothing. Cells with untraversable evidence resist through their own score.
+
+**Hits before another mapped object.** A box also reaches down over whatever stands before
+the soft object (a trolley before a curtain, the camera seeing the curtain above it). A
+traversable hit whose beam, continued past it for ``OCCLUSION_CHECK_M``, meets another mapped
+blob may be such a thing: it is no evidence either way (the static layer keeps its cells).
+
+A 2D scan cannot tell a thick curtain from a curtain hung against a solid panel: anything
+the SLAM map joins to the curtain within that depth is cleared too (``docs/scenarios.md``
+shows what the robot does when its bumper then finds the panel; the contact layer keeps it
+lethal).
 """
 
 from __future__ import annotations
@@ -54,6 +63,8 @@ from travnav.costmap.grid import world_to_cells
 from travnav.costmap.layers.base import Bounds, Layer, Observation
 from travnav.costmap.layers.obstacle_layer import _touch, point_cell
 from travnav.errors import InputError
+
+OCCLUSION_CHECK_M = 1.0  # how far past a traversable hit another mapped blob makes it suspect
 
 
 @njit(cache=True, inline="always")
@@ -78,7 +89,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
                     map_oy: float, res: float, min_range: float, max_range: float,
                     depth: float, bb: np.ndarray, flags: np.ndarray, stamp: np.ndarray,
                     update: int, gain: float, loss: float, lo: float, hi: float, on: float,
-                    keep: float) -> tuple[int, int]:
+                    keep: float, groups: np.ndarray, slack: int) -> tuple[int, int]:
     size_y, size_x = cleared.shape
     max_sq = max_range * max_range
     min_sq = min_range * min_range
@@ -86,7 +97,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
     cells = int(math.floor(depth / res + 1e-9)) + 1 if depth > 0.0 else 0
     touched = np.empty((points.shape[0] + 1, 2), dtype=np.int64)
     walks = np.empty((points.shape[0] * cells + 1, 2), dtype=np.int64)
-    fronts = np.empty((points.shape[0] + 1, 5), dtype=np.int64)  # x, y, end, sx, sy
+    fronts = np.empty((points.shape[0] + 1, 7), dtype=np.int64)  # x, y, end, sx, sy, k, g
     walk = np.empty((cells + 1, 2), dtype=np.int64)
     n = 0
     nw = 0
@@ -163,6 +174,8 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
             fronts[nf, 2] = nw
             fronts[nf, 3] = sx
             fronts[nf, 4] = sy
+            fronts[nf, 5] = k
+            fronts[nf, 6] = groups[i] + 1  # 0: no group
             nf += 1
     n_cleared = 0
     n_uncleared = 0
@@ -198,12 +211,22 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
     # lends its depth only with lateral support: each neighbour across the walk is cleared,
     # mapped free, or on a walk of its own, so the last cell of a curtain that meets a wall
     # does not walk into the wall's end.
+    # The object's own depth is what it shows where free space follows it: per detection,
+    # the shortest walk of this update. A walk deeper than that by more than ``slack`` cells
+    # ran on into something the SLAM map joins to it (the wall a drape hangs in front of).
+    n_groups = 1
+    for f in range(nf):
+        n_groups = max(n_groups, fronts[f, 6] + 1)
+    shortest = np.full(n_groups, cells + 1, dtype=np.int64)
+    for f in range(nf):
+        g = fronts[f, 6]
+        shortest[g] = min(shortest[g], fronts[f, 5])
     start = 0
     for f in range(nf):
         fx = fronts[f, 0]
         fy = fronts[f, 1]
         end = fronts[f, 2]
-        ok = bool(cleared[fy, fx])
+        ok = bool(cleared[fy, fx]) and fronts[f, 5] <= shortest[fronts[f, 6]] + slack
         for side in (-1, 1):
             lx = fx + side * fronts[f, 4]  # perpendicular to (sx, sy)
             ly = fy + side * fronts[f, 3]
@@ -268,6 +291,7 @@ class ActionAwareLayer(Layer):
         # connected occupied blobs of the SLAM map (8-connected); a free cell next to a blob
         # belongs to it too (a face seen half a cell before its mapped cells); 0 elsewhere
         blobs, _ = ndimage.label(static == LETHAL_OBSTACLE, structure=np.ones((3, 3)))
+        self.mapped = blobs  # the blob of each occupied cell, 0 elsewhere
         self.blobs = np.where(blobs > 0, blobs, ndimage.grey_dilation(blobs, size=(3, 3)))
         self.cleared: np.ndarray = np.zeros(static.shape, dtype=np.bool_)
         self.score = np.zeros(static.shape, dtype=np.float64)
@@ -286,6 +310,7 @@ class ActionAwareLayer(Layer):
         self.evidence = (float(evidence_traversable_hit), float(evidence_untraversable_hit),
                          float(evidence_min), float(evidence_max), float(evidence_clear),
                          float(evidence_keep))
+        self.depth_slack_cells = 1
         self.last_cleared = 0
         self.last_uncleared = 0
 
@@ -312,14 +337,19 @@ class ActionAwareLayer(Layer):
             mark &= ~observation.uncertain  # abstentions are no evidence either way
         if self.static_map_agreement and observation.groups is not None and clear.any():
             clear = clear & self._agrees(observation.points, clear, observation.groups)
+        if self.static_map_agreement and clear.any():
+            clear = clear & ~self._before_mapped(observation.origin, observation.points, clear)
         self._update += 1
         gain, loss, lo, hi, on, keep = self.evidence
+        groups = (np.full(observation.points.shape[0], -1, dtype=np.int64)
+                  if observation.groups is None
+                  else np.asarray(observation.groups, dtype=np.int64))
         self.last_cleared, self.last_uncleared = _apply_evidence(
             self.cleared, self.score, self.depth_only, self.no_depth, self.static,
             observation.origin, observation.points,
             clear, mark, self.origin_x, self.origin_y, self.resolution, self.obstacle_min_range,
             self.obstacle_max_range, self.traversable_depth_m, bb, self._flags, self._stamp,
-            self._update, gain, loss, lo, hi, on, keep)
+            self._update, gain, loss, lo, hi, on, keep, groups, self.depth_slack_cells)
         return bounds.union(Bounds(int(bb[0]), int(bb[1]), int(bb[2]), int(bb[3])))
 
     def update_costs(self, master: np.ndarray, bounds: Bounds) -> None:
@@ -342,6 +372,38 @@ class ActionAwareLayer(Layer):
             ids, counts = np.unique(blob[mine], return_counts=True)
             ok[mine & (blob != ids[np.argmax(counts)])] = False
         return ok
+
+    def _before_mapped(self, origin: np.ndarray, points: np.ndarray, clear: np.ndarray
+                       ) -> np.ndarray:
+        """True for the traversable points whose beam, continued past the hit, meets another
+        mapped blob within ``OCCLUSION_CHECK_M``: what was hit may stand in front of the soft
+        object the camera sees above it (a trolley before a curtain, where the box reaches
+        down over the trolley). Such points are no evidence either way (the static layer keeps
+        their mapped cells; what is really soft behind is seen from elsewhere)."""
+        idx = np.flatnonzero(clear)
+        p = points[idx, :2]
+        d = p - np.asarray(origin, dtype=np.float64)[:2]
+        r = np.hypot(d[:, 0], d[:, 1])
+        good = r > 0
+        u = np.zeros_like(d)
+        u[good] = d[good] / r[good, None]
+        size_y, size_x = self.blobs.shape
+        hx, hy, on = world_to_cells(p, self.origin_x, self.origin_y, self.resolution, size_x,
+                                    size_y)
+        own = np.zeros(idx.shape[0], dtype=np.int64)
+        own[on] = self.blobs[hy[on], hx[on]]
+        t = np.arange(1, int(OCCLUSION_CHECK_M / (self.resolution / 2)) + 1) * (
+            self.resolution / 2)
+        q = p[:, None, :] + u[:, None, :] * t[None, :, None]
+        qx, qy, qon = world_to_cells(q.reshape(-1, 2), self.origin_x, self.origin_y,
+                                     self.resolution, size_x, size_y)
+        seen = np.zeros(qx.shape[0], dtype=np.int64)
+        seen[qon] = self.mapped[qy[qon], qx[qon]]
+        seen = seen.reshape(idx.shape[0], t.shape[0])
+        other = ((seen > 0) & (seen != own[:, None])).any(axis=1) & good
+        out = np.zeros(points.shape[0], dtype=np.bool_)
+        out[idx[other]] = True
+        return out
 
     def hold_cleared(self, window: tuple[slice, slice], inside: np.ndarray) -> None:
         """Hold the cells ``inside`` (a mask over ``window``) cleared at full evidence: the
