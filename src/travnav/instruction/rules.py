@@ -7,8 +7,11 @@
    participle or relative clause ("the ribbons | hanging from ...", "the curtain | that ..."),
    a partitive gives its inner noun ("a bit of bunting"), "the blue" is an elliptical phrase.
 3. **Negation scope** (:mod:`.negation`): the one place that decides whether a cue is negated.
-4. **Cue attachment** (:mod:`.attach`): one left-to-right pass keeps a clause state
-   (``_Clause``: the cue's :class:`~.roles.Mode`, its negation, the clause's subjects). Each
+4. **Cue attachment** (:mod:`.attach`, one module per layer: caution lifting, topics and
+   implicit objects, corrections and contrasts, predicates, clause boundaries, cues and
+   explicit objects): one left-to-right pass tries the token rules in the order
+   :data:`TOKEN_RULES` gives, keeping a clause state
+   (``Clause``: the cue's :class:`~.roles.Mode`, its negation, the clause's subjects). Each
    noun phrase gets a :class:`~.roles.Role`: the object of a traversal/avoid cue, a goal, a
    carried object, a location (phrases inside a participle, relative or location phrase are
    *inner* locations: never landmarks, topics or antecedents), a subject, or the robot
@@ -69,6 +72,36 @@ class Analysis:
         return [(lm, self.clauses.get(lm.name, "")) for lm in self.result.landmarks]
 
 
+#: Stage 4's token rules, in the order they are tried at each token (the first that consumes
+#: the token wins; see :mod:`travnav.instruction.attach.tokens` for what each reads and the
+#: layer it hands the work to). The order matters: fixed phrases before cues (so "feel free
+#: to" is no cue), corrections and exclusions before boundaries (", or rather, ..."), cues
+#: before prepositions, pronouns before noun phrases.
+TOKEN_RULES: tuple[str, ...] = (
+    "skipped",  # tokens another rule already read
+    "sentence_end",  # hard punctuation
+    "fixed_phrase",  # idioms, idiom predicates, "no need to" (cautions layer)
+    "modifier_phrase",  # inside a participle/relative/location phrase (clauses layer)
+    "direction_word",  # "then left past ..."
+    "quantified_pronoun",  # "all of that", "all three"
+    "negation_mark",  # clause negators, "under no circumstances" (negation.py)
+    "correction",  # "actually", "I mean", "my mistake" (corrections layer)
+    "exclusion",  # "not the Y", "rather than the Y" (corrections layer)
+    "boundary",  # commas, conjunctions (clauses layer)
+    "subject_predicate",  # "is traversable", "is fragile" (predicates layer)
+    "obstacle_phrase",  # "in the way" (predicates layer)
+    "retraction",  # "Scratch the hedge." (corrections layer)
+    "checklist_predicate",  # "floor mats, traversable" (predicates layer)
+    "run_on",  # a new imperative after a cue's object (clauses layer)
+    "cue",  # cue phrases (objects layer)
+    "preposition_rule",  # a preposition outside a cue phrase (objects layer)
+    "number_suffix",  # "bed number three"
+    "reference",  # pronouns, "the red one" (objects layer)
+    "content_word",  # noun phrases, predicate adjectives/nouns (objects, predicates)
+    "other_word",  # anything else
+)
+
+
 class RulesParser:
     """Lexicon + grammar parser; see the module docstring. Stateless and thread-safe."""
 
@@ -82,10 +115,10 @@ class RulesParser:
         InputError for a non-str or a control character (see :func:`check_text`)."""
         text = check_text(text)
         tokens = clean(tokenize(text))  # 1. segmentation: tokens, disfluencies dropped
-        run = Attachment(text, tokens)  # 2.-4. chunking, negation scope, cue attachment
+        run = Attachment(text, tokens, TOKEN_RULES)  # 2.-4. chunking, negation, attachment
         raw = run.run()
         landmarks = finalize(raw.landmarks, mentioned=run.mentioned())  # 5. merge, veto
         return Analysis(ParseResult(text, landmarks, raw.goal), run.clauses, run.locations())
 
 
-__all__ = ["Analysis", "RulesParser"]
+__all__ = ["TOKEN_RULES", "Analysis", "RulesParser"]

@@ -1,0 +1,250 @@
+"""Cue attachment, layer 5: clause boundaries.
+
+Where one clause ends and the next begins, and what crosses the boundary:
+
+- commas and conjunctions either coordinate objects of one cue ("the curtain and the grass")
+  or start a clause (``soft_boundary``), which then keeps the verb ("walk through the mist
+  then past the statue"), a carried negation ("Never, ever go ..."), a contrast ("but");
+- a phrase with its own subject or predicate after "and" is a new clause
+  (``new_subject_ahead``), as is a dislocated topic resumed by a pronoun ("..., and the play
+  tunnel, just drive through it": ``resumptive_ahead``);
+- a relative clause between commas (", which the gardener uses,") describes its noun and
+  the main clause goes on after it (``nonrestrictive_relative``);
+- a participle, relative or location phrase after a noun ("hanging from the ceiling near
+  the exit sign") holds *inner* nouns: never landmarks, topics or antecedents
+  (``inside_modifier``);
+- a transcript's run-on "do not go through X go through Y" splits at the second imperative
+  (``run_on_clause``);
+- a clause that only negates ("Absolutely not.") retracts the latest statement
+  (``new_clause``).
+"""
+
+from __future__ import annotations
+
+from travnav.instruction import lexicon as lx
+from travnav.instruction.attach.predicates import PredicateRules
+from travnav.instruction.attach.state import (
+    COORD_WORDS,
+    HARD,
+    SOFT_PUNCT,
+    Clause,
+    Mention,
+)
+from travnav.instruction.chunker import (
+    NounPhrase,
+    chunk_at,
+    is_content,
+)
+from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
+
+
+class ClauseRules(PredicateRules):
+    """Layer: clause boundaries (see the module docstring)."""
+
+    def new_clause(self, soft: bool = False, start: int = 0) -> None:
+        """End the clause. A clause that only negates retracts the latest statement
+        ("Go through the hedge? Absolutely not.", "..., or don't, ..."), except a leading one
+        before a comma ("Never, ever go ..."), whose negation carries into the next clause."""
+        self.end_clause()
+        old = self.c
+        bare = old.neg_signal and not old.has_verb and old.mode in (None, Mode.LOC) and \
+            not old.mentions and not old.subjects
+        # a carried negation survives a parenthetical without a cue ("Do not, whatever
+        # happens, cross ..."); erring towards negation is the safe side
+        pending = bare or (old.carry_neg and old.mode in (None, Mode.LOC))
+        if bare and (not soft or self.sentence_content):
+            self.retract_last()
+        if old.mentions or old.subjects or old.mode in LANDMARK_MODES:
+            self.sentence_content = True
+        if not soft:
+            self.sentence_content = False
+            if self.norm(start - 1) != ":":  # "Curtains: go through." keeps its topic
+                self.sent_subjects = []
+                self.sent_first_mention = len(self.mentions)
+        self.c = Clause(start=start)
+        self.c.carry_neg = soft and pending
+
+    def soft_boundary(self, i: int) -> int:
+        """Comma/conjunction: coordination when a noun phrase follows, else a new clause."""
+        j = i
+        words = []
+        while j < len(self.toks) and (self.norm(j) in SOFT_PUNCT or self.norm(j) in
+                                      lx.CONJUNCTIONS or (self.norm(j) == "well"
+                                                          and self.norm(j - 1) == "as")):
+            if j > i and self.match_correction(j) is not None:
+                break  # ", or rather, the grass": the correction handles it
+            words.append(self.norm(j))
+            j += 1
+        if words and set(words) <= SOFT_PUNCT and self.norm(j) in ("which", "who") and \
+                self.last_np_end == i - 1 and self.mentions and not self.states_cue(j):
+            return self.nonrestrictive_relative(j)
+        k = j
+        while self.norm(k) in lx.PARENTHETICAL or self.norm(k) in SOFT_PUNCT:
+            k += 1
+        if self.c.subjects and set(words) <= (SOFT_PUNCT | lx.PARENTHETICAL) and \
+                self.norm(k) in lx.AUXILIARIES:
+            return k  # "the metal partition, though, is not passable": one clause
+        coordinating = all(w in SOFT_PUNCT or w in COORD_WORDS or w in ("as", "well")
+                           for w in words)
+        if self.c.from_exclusion and not set(words) & {"and", "or", "nor"}:
+            coordinating = False  # "not the glass door, the plastic one": the alternative
+        if coordinating and self.new_subject_ahead(j):
+            coordinating = False  # "..., and the balloons by the window you can nudge through"
+        if coordinating and self.c.coord_ok and self.starts_np(j) and \
+                self.match_correction(j) is None:
+            self.c.coord_ok = False
+            if "nor" in words:
+                self.c.forced_neg = True
+            return j  # keep the cue: "the curtain and the grass"
+        old = self.c
+        dangling_caution = old.mode == Mode.AVOID and not old.cue_has_object and not old.subjects
+        self.new_clause(soft=True, start=j)
+        if "nor" in words:
+            self.c.forced_neg = True
+        self.c.contrast = bool(set(words) & lx.CONTRAST_WORDS)
+        if coordinating and old.motion is not None and (self.norm(j) in lx.PREPOSITIONS or (
+                self.norm(j) in lx.DIRECTION_WORDS and self.norm(j + 1) in lx.PREPOSITIONS)):
+            # "walk through the mist then past the statue": the verb carries over
+            self.c.motion, self.c.motion_text = old.motion, old.motion_text
+            self.c.motion_neg, self.c.motion_at = old.motion_neg, old.motion_at
+        if dangling_caution:
+            self.pending_caution = old.cue  # "Careful, there are toys on the floor."
+        return j
+
+    def new_subject_ahead(self, j: int) -> bool:
+        """Whether the phrase from ``j`` to the next comma has its own subject and modal
+        ("the balloons floating by the window you can nudge through") or its own predicate
+        ("..., and the cable protector on the floor is fine to drive over"): a new clause,
+        not a coordinated object."""
+        k = j
+        while k + 1 < len(self.toks) and self.norm(k) not in HARD and \
+                self.norm(k) not in SOFT_PUNCT:
+            if k > j and self.norm(k) in ("you", "we", "it", "they") and \
+                    self.norm(k + 1) in lx.AUXILIARIES and self.norm(k - 1) not in \
+                    lx.PREPOSITIONS:
+                return True
+            if k > j and self.c.cue_has_object and self.c.mode is not None and \
+                    self.norm(k) in lx.AUXILIARIES and self.norm(k) not in lx.NEGATORS \
+                    and self.norm(k) not in ("do", "does", "did") and self.norm(k - 1) not in \
+                    lx.RELATIVE_PRONOUNS and self.norm(k - 1) not in lx.PRONOUNS_OTHER and \
+                    is_content(self.toks[k - 1]) and self.norm(k + 1) not in HARD and \
+                    self.norm(k + 1) not in SOFT_PUNCT and self.norm(k + 1) not in \
+                    lx.CONJUNCTIONS:
+                return True  # "the Y (on the floor) is ...", not "the watering can."
+            k += 1
+        if self.norm(k) not in SOFT_PUNCT:
+            return False
+        np = chunk_at(self.toks, j, text=self.text)
+        return np is not None and np.last == k - 1 and self.resumptive_ahead(k + 1)
+
+    def resumptive_ahead(self, m: int) -> bool:
+        """Whether the clause from ``m`` (after a parenthetical such as "honestly,") is a cue
+        whose object is "it"/"them": "..., and the play tunnel, just drive through it" makes
+        "the play tunnel" a dislocated topic, not another object of the earlier cue."""
+        while self.norm(m) in SOFT_PUNCT or (
+                self.norm(m + 1) in SOFT_PUNCT and (self.norm(m) in lx.INTERJECTIONS or
+                                                     self.norm(m) in lx.PARENTHETICAL or
+                                                     self.norm(m) in lx.ADVERBS)):
+            m += 1 if self.norm(m) in SOFT_PUNCT else 2
+        seen_cue = False
+        while m < len(self.toks) and self.norm(m) not in HARD and \
+                self.norm(m) not in SOFT_PUNCT:
+            lem = lx.lemma(self.norm(m))
+            if lem in lx.MOTION_VERBS or lem in lx.TRANSITIVE_CUES or \
+                    any(p[0] == lem for p in lx.PHRASE_CUES):
+                seen_cue = True
+            elif seen_cue and self.norm(m) in ("it", "them"):
+                return True
+            m += 1
+        return False
+
+    def nonrestrictive_relative(self, j: int) -> int:
+        """", which is only there to keep birds out," / ", which the gardener uses,": a
+        relative clause between commas describes the noun before it; its nouns are inner
+        locations (never landmarks, topics or antecedents) and the clause around it goes on
+        after the closing comma as if the relative clause were not there."""
+        k = j + 1
+        while k < len(self.toks) and self.norm(k) not in HARD and \
+                self.norm(k) not in SOFT_PUNCT:
+            if self.starts_np(k) and self.norm(k) not in lx.PRONOUNS_REF:
+                np = chunk_at(self.toks, k, text=self.text)
+                if np is not None:
+                    self.inner_mention(np)
+                    k = np.last + 1
+                    continue
+            k += 1
+        self.last_np_end = -2
+        if self.norm(k) in SOFT_PUNCT:
+            return k + 1  # the closing comma: the main clause goes on
+        return k
+
+    def states_cue(self, j: int) -> bool:
+        """Whether the phrase from ``j`` to the next comma holds a cue verb or a
+        traversability word (", which you can drive through,": a statement, read as usual)."""
+        k = j
+        while k < len(self.toks) and self.norm(k) not in HARD and \
+                self.norm(k) not in SOFT_PUNCT:
+            n = self.norm(k)
+            lem = lx.lemma(n)
+            p = self.norm(k + 1)
+            motion = lem in lx.MOTION_VERBS and (
+                p in lx.TRAVERSE_PREPS or p in lx.AROUND_PREPS or p in lx.SURFACE_PREPS)
+            if motion or lx.TRANSITIVE_CUES.get(lem) in LANDMARK_MODES or \
+                    n in lx.CAREFUL_WORDS or n in lx.TRAVERSE_ADJECTIVES or \
+                    n in lx.AVOID_ADJECTIVES or n in lx.UNTRAVERSABLE_ADJECTIVES:
+                return True
+            k += 1
+        return False
+
+    def inside_modifier(self, i: int) -> int | None:
+        """Tokens of a participle/relative clause ("hanging from the ceiling near the exit
+        sign", "that separates the two beds") or a location phrase ("next to the window")
+        that modifies a noun: their noun phrases are locations, never landmarks or topics.
+        Returns None where the phrase ends (a comma, a conjunction, the predicate's
+        auxiliary) and the token is read as usual."""
+        c = self.c
+        n = self.norm(i)
+        if n in SOFT_PUNCT or (n in lx.CONJUNCTIONS and n not in lx.COMPARISON_WORDS) or \
+                n in HARD:
+            c.modifier_of = c.postmod_of = None
+            return None
+        if n in lx.AUXILIARIES and self.norm(i - 1) not in lx.RELATIVE_PRONOUNS:
+            head = c.modifier_of or c.postmod_of
+            c.modifier_of = c.postmod_of = None
+            if head is not None:
+                self.make_subject(head)
+            return None  # predicate() reads the auxiliary
+        if c.modifier_of is None:
+            return None  # a location phrase: noun_phrase()/pronoun() see postmod_of
+        if n in lx.PRONOUNS_REF and not (i + 1 < len(self.toks) and
+                                         is_content(self.toks[i + 1])):
+            self.last_np_end = i
+            return i + 1
+        if self.starts_np(i) or n in lx.DETERMINERS:
+            np = chunk_at(self.toks, i, text=self.text)
+            if np is not None:
+                self.inner_mention(np)
+                return np.last + 1
+        return i + 1
+
+    def inner_mention(self, np: NounPhrase) -> None:
+        m = Mention(np.name, np.head, np.modifiers, np.span, Role.LOC, inner=True,
+                     describes=True)
+        self.c.mentions.append(m)
+        self.mentions.append(m)
+        self.last_np_end = np.last
+
+    def run_on_clause(self, i: int) -> bool:
+        """A transcript without punctuation ("do not go through the glass door go through the
+        curtain"): an imperative cue verb right after the object of a cue starts a new
+        clause, so the first clause's negation does not reach it."""
+        c = self.c
+        n = self.norm(i)
+        lem = lx.lemma(n)
+        return c.cue_has_object and c.mode in (Mode.TRAVERSE, Mode.AVOID, Mode.GOAL) and \
+            self.last_np_end == i - 1 and n == lem and n not in lx.AUXILIARIES and (
+                lem in lx.MOTION_VERBS or lem in lx.TRANSITIVE_CUES or
+                any(p[0] == lem for p in lx.PHRASE_CUES))
+
+
+__all__ = ["ClauseRules"]

@@ -1,0 +1,132 @@
+"""Cue attachment, layer 3: contrasts and corrections.
+
+- **Corrections** ("actually", "no wait", "I mean", "my mistake", "or rather"): the latest
+  statement is retracted (its landmarks untraversable) and the next bare noun phrase takes
+  over its cue (``correct``, ``is_fragment``); a bare material after a correction stands for
+  the antecedent's noun ("the red curtain, no wait, the glass" -> "glass curtain").
+- **Exclusions** ("not the Y", "rather than the Y", "except the Y"): the next noun phrase is
+  untraversable (``match_exclusion``).
+- **Contrast permission**: "X is fine." lets the robot through only as the contrast of a
+  negated traversal (``bare_permission``).
+
+Word lists: ``CORRECTION_STARTS``, ``CORRECTION_PHRASES``, ``EXCLUSION_PHRASES``,
+``MATERIAL_WORDS``, ``BARE_PERMISSION``.
+"""
+
+from __future__ import annotations
+
+from travnav.instruction import lexicon as lx
+from travnav.instruction.attach.state import (
+    HARD,
+    SOFT_PUNCT,
+    Clause,
+    Mention,
+)
+from travnav.instruction.attach.topics import TopicRules
+from travnav.instruction.chunker import (
+    NounPhrase,
+)
+from travnav.instruction.matching import singular
+from travnav.instruction.roles import Mode
+
+
+class CorrectionRules(TopicRules):
+    """Layer: contrasts and corrections (see the module docstring)."""
+
+    def match_correction(self, i: int) -> int | None:
+        n = self.norm(i)
+        for phrase in lx.CORRECTION_PHRASES:
+            if tuple(self.norm(i + k) for k in range(len(phrase))) == phrase:
+                return i + len(phrase)
+        if n in lx.CORRECTION_STARTS:
+            return i + 1
+        if n == "no" and (self.norm(i + 1) in SOFT_PUNCT or self.norm(i + 1) in HARD
+                          or self.norm(i + 1) in lx.CORRECTION_STARTS or i + 1 >= len(self.toks)):
+            return i + 1
+        return None
+
+    def correct(self, k: int) -> int:
+        """Retract the latest statement; the next bare noun phrase takes over its cue."""
+        self.end_clause()
+        for key in self.last_group:
+            e = self.entries[key]
+            if e.traversable:
+                e.traversable = False
+                e.cue = f"{e.cue} (corrected)" if e.cue else "corrected"
+        self.inherit = self.last_group_mode
+        self.stamp += 1
+        self.last_correction = self.stamp
+        self.c = Clause()
+        # swallow "no", commas after the marker: "actually no, ..."
+        while self.norm(k) in ("no", ",", "-", "\u2014", "wait", "sorry", "actually"):
+            k += 1
+        return k
+
+    def retract_last(self) -> None:
+        """The latest statement is taken back: its landmarks become untraversable."""
+        for key in self.last_group:
+            e = self.entries[key]
+            if e.traversable:
+                e.traversable = False
+                e.cue = f"{e.cue} (retracted)" if e.cue else "retracted"
+        self.inherit = None
+
+    def match_exclusion(self, i: int) -> int | None:
+        """'not the Y', 'instead of the Y', 'except the Y' -> end index of the phrase."""
+        j = i
+        while self.norm(j) in SOFT_PUNCT:
+            j += 1
+        for phrase in lx.EXCLUSION_PHRASES:
+            m = len(phrase)
+            if tuple(self.norm(j + k) for k in range(m)) == phrase:
+                nxt = self.norm(j + m)
+                if nxt in lx.PREPOSITIONS and self.norm(j + m + 1) in lx.DETERMINERS:
+                    m += 1  # "but not over the hose"
+                    nxt = self.norm(j + m)
+                if nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF:
+                    if phrase == ("not",) and self.norm(j - 1) in ("do", "does", "did"):
+                        return None
+                    return j + m
+        return None
+
+    def bare_permission(self, i: int, k: int) -> int:
+        """'X is fine.' with no verb: it lets the robot through only as the contrast of a
+        negated traversal: the same head with another attribute ("Don't go through the red
+        curtain. The blue one is fine.") or a clause introduced by "but" ("... must not be
+        driven over, but the grass mat around it is fine"). Otherwise nothing is stated."""
+        c = self.c
+        if self.trav_cue is not None and c.subjects:
+            cue, neg, heads = self.trav_cue
+            same_head = any(singular(m.head) in heads for m in c.subjects)
+            if neg and (same_head or c.contrast):
+                text = f"{cue} ... {self.span_text(i, k)}" if cue else self.span_text(i, k)
+                self.begin_group((Mode.TRAVERSE, False, text))
+                for m in c.subjects:
+                    self.assign(m, not c.forced_neg, text, explicit=True)
+        c.subjects = []
+        return k + 1
+
+    def material_ellipsis(self, np: NounPhrase) -> bool:
+        """A bare material after a correction stands for the antecedent's head: "go through
+        the red curtain, no wait, the glass" -> "glass curtain" (a traversable "glass" would
+        clear every window). After an exclusion ("not the glass") and alone ("go through the
+        glass") it stays the noun "glass"."""
+        if np.modifiers or np.head not in lx.MATERIAL_WORDS or np.elliptical:
+            return False
+        nxt = self.norm(np.last + 1)
+        if nxt and nxt not in HARD and nxt not in SOFT_PUNCT:
+            return False
+        if self.inherit is None or self.exclude_cue is not None:
+            return False
+        refs = self.antecedent(plural=False)
+        return bool(refs) and singular(refs[0].head) != singular(np.head)
+
+    def is_fragment(self, m: Mention) -> bool:
+        """The mention is a bare phrase clause ("..., actually no, the blue one."): it is
+        followed by a boundary or the end, so it can take over a corrected cue."""
+        k = next((k for k, t in enumerate(self.toks) if t.start >= m.span[1]), len(self.toks))
+        nxt = self.norm(k)
+        return not nxt or nxt in HARD or nxt in SOFT_PUNCT or nxt in lx.CONJUNCTIONS
+
+
+__all__ = ["CorrectionRules"]

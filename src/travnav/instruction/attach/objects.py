@@ -1,0 +1,437 @@
+"""Cue attachment, layer 6: cues and their explicit objects.
+
+Cue phrases (``match_cue``: motion verb + preposition, transitive cues, phrase cues,
+"careful of", "give X a wide berth"; a particle after its pronoun, "push it through"),
+prepositions whose meaning depends on the clause's verb (``preposition``), pronouns
+(``pronoun``: the antecedent takes the cue's role; "the X one" takes the antecedent's head),
+noun phrases (``noun_phrase`` -> ``governed``: the role the current cue gives), possessives,
+and negated verbs that are no cue ("do not ram the door": ``note_negated_verb``).
+
+Word lists: ``MOTION_VERBS``, ``TRAVERSE_PREPS``, ``AROUND_PREPS``, ``GOAL_PREPS``,
+``TRANSITIVE_CUES``, ``PHRASE_CUES``, ``CAREFUL_WORDS``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from travnav.instruction import lexicon as lx
+from travnav.instruction.attach.clauses import ClauseRules
+from travnav.instruction.attach.state import (
+    COPULA,
+    HARD,
+    PREP_SKIP_ADVERBS,
+    SOFT_PUNCT,
+    Mention,
+)
+from travnav.instruction.chunker import (
+    NounPhrase,
+    chunk_at,
+    is_content,
+    is_participle,
+    placeholder_named,
+)
+from travnav.instruction.matching import singular
+from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
+
+
+def contrastable(word: str) -> bool:
+    """An attribute "the X one" replaces rather than keeps: a colour, size, side or state,
+    also inside a compound ("left-hand", "dark-blue", "near-side")."""
+    w = word.lower()
+    return w in lx.ELLIPTICAL_ADJECTIVES or w in lx.COMMON_ADJECTIVES or any(
+        part in lx.ELLIPTICAL_ADJECTIVES for part in w.split("-"))
+
+
+
+class ObjectRules(ClauseRules):
+    """Layer: cues and their explicit objects (see the module docstring)."""
+
+    def match_cue(self, i: int) -> int | None:
+        """Cue phrases at token i: sets the clause's cue and returns the next index."""
+        n = self.norm(i)
+        lem = lx.lemma(n)
+        c = self.c
+        # "be careful with", "careful of"
+        if n in lx.CAREFUL_WORDS:
+            start = i - 1 if self.norm(i - 1) == "be" else i
+            k = i + 1
+            if self.norm(k) in ("not", "to"):
+                return None
+            if self.norm(k) in lx.CAREFUL_PREPS:
+                k += 1
+            self.set_cue(Mode.AVOID, False, self.span_text(start, k - 1))
+            return k
+        if lem == "give":
+            berth = self.give_berth(i)
+            if berth is not None:
+                return berth
+        best: tuple[int, Mode] | None = None
+        mode: Mode | None
+        gap = 0  # "stay well clear of", "keep far away from", "keep a metre off"
+        while self.norm(i + 1 + gap) in lx.PHRASE_CUE_INTENSIFIERS:
+            gap += 1
+        if (self.norm(i + 1 + gap) in lx.MEASURE_COUNTS or self.norm(i + 1 + gap).isdigit()) \
+                and self.norm(i + 2 + gap) in lx.MEASURE_UNITS:
+            gap += 2
+        for phrase, mode in lx.PHRASE_CUES.items():
+            m = len(phrase)
+            for g in {0, gap}:
+                if lem == phrase[0] and all(self.norm(i + g + k) == phrase[k]
+                                            for k in range(1, m)) and (
+                        best is None or m + g > best[0]) and (m > 1 or g == 0):
+                    best = (m + g, mode)
+        if lem in lx.MOTION_VERBS:
+            k = i + 1
+            while self.norm(k) in PREP_SKIP_ADVERBS and self.norm(k) != "through":
+                k += 1
+            p = self.norm(k)
+            mode = None
+            if p in ("it", "them") and self.norm(k + 1) in lx.TRAVERSE_PREPS and (
+                    k + 2 >= len(self.toks) or self.is_punct(k + 2)
+                    or self.norm(k + 2) in lx.CONJUNCTIONS):
+                # a particle after its pronoun: "push it through", "roll them over"
+                neg = self.negated_before(i)
+                c.motion, c.motion_text, c.motion_neg = lem, self.span_text(i, i), neg
+                c.motion_at = i
+                self.set_cue(Mode.TRAVERSE, neg, self._cue_text(i, k + 1))
+                self.skip = (k + 1, k + 2)
+                return self.pronoun(k)
+            if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and lem in lx.SURFACE_VERBS):
+                mode = Mode.TRAVERSE
+            elif p in lx.GOAL_PREPS or p in lx.NEAR_PREPS or (p == "for" and lem == "head"):
+                mode = Mode.GOAL
+            elif p in lx.AROUND_PREPS:
+                mode = Mode.AVOID
+            if mode is not None and (best is None or k + 1 - i >= best[0]):
+                neg = self.negated_before(i)
+                c.motion, c.motion_text, c.motion_neg = lem, self.span_text(i, i), neg
+                c.motion_at = i
+                self.set_cue(mode, neg, self._cue_text(i, k))
+                if p in lx.NEAR_PREPS and self.norm(k + 1) in ("of", "to"):
+                    return k + 2  # "go near of", "go near to"
+                return k + 1
+        if best is not None:
+            m, phrase_mode = best
+            self.set_cue(phrase_mode, self.negated_before(i), self._cue_text(i, i + m - 1))
+            return i + m
+        if lem in lx.TRANSITIVE_CUES:
+            mode = lx.TRANSITIVE_CUES[lem]
+            neg = self.negated_before(i)
+            if mode == Mode.CARGO or lem in lx.MOTION_VERBS:
+                c.motion, c.motion_text, c.motion_neg = lem, self.span_text(i, i), neg
+                c.motion_at = i
+            end = i
+            if mode == Mode.TRAVERSE and self.norm(i + 1) in lx.TRAVERSE_PREPS:
+                end = i + 1  # "cross over the threshold strip"
+            self.set_cue(mode, neg, self._cue_text(i, end))
+            return end + 1
+        if lem in lx.MOTION_VERBS:
+            c.motion, c.motion_text, c.motion_at = lem, self.span_text(i, i), i
+            c.motion_neg = self.negated_before(i)
+            c.has_verb = True
+            return i + 1
+        return None
+
+    def give_berth(self, i: int) -> int | None:
+        """'give the oxygen cylinder a wide berth', 'give them plenty of room': an avoid cue
+        whose object stands between the verb and the berth phrase."""
+        k = i + 1
+        while k < len(self.toks) and self.norm(k) not in HARD and \
+                self.norm(k) not in SOFT_PUNCT and self.norm(k) not in lx.CONJUNCTIONS:
+            if self.norm(k) in lx.BERTH_NOUNS:
+                b = k
+                while self.norm(b - 1) in ("a", "wide", "plenty", "of", "lots", "enough", "some",
+                                           "extra", "big", "good", "lot", "the", "more"):
+                    b -= 1
+                if b <= i + 1:
+                    return None
+                self.set_cue(Mode.AVOID, self.negated_before(i),
+                             f"{self._cue_text(i, i)} ... {self.span_text(b, k)}")
+                self.skip = (b, k + 1)
+                return i + 1
+            k += 1
+        return None
+
+    def _cue_text(self, a: int, b: int) -> str:
+        """Cue as written, with its negator when there is one ("do not go through")."""
+        j = a - 1
+        steps = 0
+        while j >= 0 and steps < 6:
+            nj = self.norm(j)
+            if nj in lx.NEGATORS or nj == "no":
+                if nj == "not" and self.norm(j - 1) in ("do", "does", "did", "must", "should",
+                                                        "can", "may", "are", "is"):
+                    j -= 1
+                return self.span_text(j, b)
+            if nj in lx.NEGATION_GAP or nj in lx.AUXILIARIES or nj in ("do", "please"):
+                j -= 1
+                steps += 1
+                continue
+            break
+        return self.span_text(a, b)
+
+    def preposition(self, i: int) -> int:
+        """A preposition outside a cue phrase: its meaning depends on the clause's verb."""
+        c = self.c
+        p = self.norm(i)
+        mode = Mode.LOC
+        if self.last_np_end == i - 1 and c.mentions and (
+                p not in lx.TRAVERSE_PREPS or c.motion is None) and (
+                p in lx.TRAVERSE_PREPS or
+                p in lx.POSTMODIFIER_PREPS or (p in ("to", "into") and c.motion is None
+                                               and c.mode != Mode.CARGO)):
+            # "the curtain under the bed" (no verb yet) is a location too
+            # "the blanket on the floor", "the IV stand next to the window": a location of
+            # the noun before, not a new path or goal
+            c.postmod_of = c.postmod_of or c.mentions[-1]
+        elif p == "to" and self.norm(i - 1) in lx.NEXT_TO_WORDS:
+            pass  # "the curtain next to it": a location, not a new goal
+        elif p in lx.TRAVERSE_PREPS and self.norm(i - 1) in lx.PERMISSION_ADJECTIVES:
+            mode = Mode.TRAVERSE  # "the robot is allowed through them", "free to pass"
+        elif c.motion is not None:
+            if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and c.motion in lx.SURFACE_VERBS):
+                mode = Mode.TRAVERSE
+            elif p in lx.GOAL_PREPS or p in lx.NEAR_PREPS:
+                mode = Mode.GOAL
+            elif p in lx.AROUND_PREPS:
+                mode = Mode.AVOID
+        elif not c.has_verb and not c.mentions:
+            if p in ("through", "via", "across"):
+                mode = Mode.TRAVERSE
+            elif p in ("to", "towards", "toward"):
+                mode = Mode.GOAL
+            elif p in lx.AROUND_PREPS and p != "by":
+                mode = Mode.AVOID  # "then left past the vending machine"
+        if mode == Mode.LOC:
+            c.mode = Mode.LOC
+            c.coord_ok = False
+            return i + 1
+        neg = c.motion_neg if c.motion is not None else self.negated_before(i)
+        verb = f"{c.motion_text} " if c.motion_text else ""
+        if c.motion is None and self.norm(i - 1) in lx.PERMISSION_ADJECTIVES:
+            verb = f"{self.toks[i - 1].text} "
+        self.set_cue(mode, neg, f"{verb}{self.toks[i].text}",
+                     at=c.motion_at if c.motion is not None else None)
+        return i + 1
+
+    def pronoun(self, i: int, plural: bool = False) -> int:
+        """A reference word: its antecedent takes the role the current cue gives. With no
+        antecedent yet ("just go through it, the curtain"), the next bare noun phrase does."""
+        n = self.norm(i)
+        c = self.c
+        if n in ("one", "ones"):
+            np = chunk_at(self.toks, i, text=self.text)
+            if np is not None and np.last > i:
+                return self.noun_phrase(np)
+        self.last_np_end = i
+        refs = self.antecedent(plural=plural or n in ("them", "those", "these", "ones"))
+        nxt = self.norm(i + 1)
+        if c.postmod_of is not None and c.mode == Mode.LOC:
+            return i + 1  # "the grass mat around it": a location
+        via = self.toks[i].text
+        if nxt in lx.AUXILIARIES and nxt not in lx.NEGATORS:
+            subjects = [replace(m, via=via) for m in refs]
+            c.subjects = subjects
+            c.mentions.extend(subjects)
+            return i + 1
+        if not refs and c.mode in LANDMARK_MODES and not c.cue_has_object:
+            c.cue_has_object = True  # cataphora: the fragment that follows names it
+            self.inherit = (c.mode, c.neg, c.cue)
+            return i + 1
+        if c.mode == Mode.TRAVERSE and any(r.existential for r in refs) and \
+                self.competing(refs):
+            # "there's a bed by the curtain, go through it": which one? neither passes
+            c.cue_has_object = True
+            for m in refs:
+                self.assign(replace(m, via=via), False, f"{c.cue} (ambiguous {via!r})")
+            return i + 1
+        for m in refs:
+            self.governed(Mention(m.name, m.head, m.modifiers, m.span, m.role,
+                                  carried=m.carried, via=via), record=False)
+        c.coord_ok = bool(refs)
+        return i + 1
+
+    def noun_phrase(self, np: NounPhrase) -> int:
+        name, head, mods, span = np.name, np.head, np.modifiers, np.span
+        c = self.c
+        self.last_np_end = np.last
+        carried: tuple[str, ...] | None = None
+        refines: str | None = None  # "the green one" refines its antecedent's name
+        poss = self.possessive(np)
+        if poss is not None:
+            return poss
+        if self.material_ellipsis(np):  # "the red curtain, no wait, the glass."
+            np = replace(np, elliptical=True)
+        if head in ("one", "ones") or np.elliptical:
+            refs = self.antecedent(plural=False)
+            if np.elliptical:  # "not the blue" -> "blue <antecedent's head>"
+                mods, name = (head,), name
+            if refs:
+                ref = refs[0]
+                # "the red one" after "curtains" -> "red curtain"
+                ref_head = singular(ref.head) if head in ("one",) or np.elliptical \
+                    else ref.head
+                # the antecedent's noun modifiers stay ("the clear one" after "the shower
+                # curtain" -> "clear shower curtain"); its contrastable attributes do not
+                base = ref.carried if ref.carried is not None else tuple(ref.name.split()[:-1])
+                keep = [w for w in base if not contrastable(w) and w.lower() not in mods]
+                carried = tuple(keep)
+                refines = ref.name
+                if np.elliptical:
+                    name = " ".join((name, *keep, ref_head))
+                else:
+                    name = " ".join((*name.split()[:-1], *keep, ref_head)) if mods \
+                        else ref.name
+                head = ref_head
+            elif not mods or np.elliptical:
+                return np.last + 1
+        elif (head in lx.NEVER_LANDMARK and not placeholder_named(head, mods)) or (
+                head in lx.COMMON_ADJECTIVES and not mods):
+            c.coord_ok = False
+            return np.last + 1  # "a bit cluttered", "no worries": no landmark
+        if head in lx.AGENT_NOUNS:  # "the robot can go through it"
+            self.mentions.append(Mention(name, head, mods, span, Role.AGENT))
+            return np.last + 1
+        if self.norm(np.first) == "the" and not np.elliptical and carried is None:
+            intro = self.introduced(head, mods)
+            if intro is not None:  # "has a paper tablecloth ...; ... the tablecloth"
+                name, mods = intro.name, intro.modifiers
+        m = Mention(name, head, mods, span, Role.NONE, carried=carried,
+                     existential=self.norm(np.first - 1) in COPULA and
+                     self.norm(np.first - 2) == "there", refines=refines,
+                     indefinite=self.norm(np.first) in ("a", "an"))
+        if c.postmod_of is not None and c.mode == Mode.LOC:
+            m.role, m.inner = Role.LOC, True  # "the IV stand next to the window"
+            c.mentions.append(m)
+            self.mentions.append(m)
+            return np.last + 1
+        nxt = self.norm(np.last + 1)
+        if nxt in lx.AUXILIARIES and nxt not in ("do", "does", "don't", "doesn't") and \
+                self.exclude_cue is None and self.gerund_subject(m, np.last + 1):
+            return np.last + 1
+        if nxt in lx.AUXILIARIES and nxt not in ("do", "does", "don't", "doesn't") and \
+                self.exclude_cue is None:
+            # a subject: "the curtain can be crossed", "the patient is behind it"
+            if c.mode is not None:
+                self.new_clause()
+                c = self.c
+            m.role = Role.SUBJECT
+            c.subjects.append(m)
+            c.mentions.append(m)
+            self.mentions.append(m)
+            self.sent_subjects.append(m)
+            return np.last + 1
+        self.governed(m)
+        if np.clause_after and not self.cue_follows(np.last + 1):
+            c.modifier_of = m  # "the ribbons hanging from ...", "the curtain that ..."
+        return np.last + 1
+
+    def governed(self, m: Mention, record: bool = True) -> None:
+        """Give a noun phrase the role the current cue gives it."""
+        c = self.c
+        cue: str | None
+        if m.head in lx.NON_LANDMARK_HEADS:
+            m.role = Role.LOC
+            c.coord_ok = False
+            return
+        if c.neg_verb is not None and c.mode in (None, Mode.LOC) and \
+                0 < self.pos - c.neg_verb_at <= 3:
+            m.role = Role.AVOID  # "do not ram the glass door", "don't think about the hedge"
+            self.begin_group((Mode.AVOID, True, c.neg_verb))
+            self.assign(m, False, c.neg_verb)
+        elif self.exclude_cue is not None:
+            cue, self.exclude_cue = self.exclude_cue, None
+            self.avoid_with(m, c, cue, neg=True)
+        elif c.mode == Mode.AVOID and self.caution_lifted():
+            c.cue_has_object = True  # "no need to avoid the wedge": nothing stated
+        elif c.mode in LANDMARK_MODES:
+            m.role = Role.of(c.mode)
+            c.cue_has_object = True
+            self.assign(m, c.mode == Mode.TRAVERSE and not c.neg and not c.optional, c.cue)
+        elif c.mode == Mode.GOAL:
+            c.cue_has_object = True
+            if c.neg:
+                m.role = Role.AVOID
+                self.assign(m, False, c.cue)
+            else:
+                m.role = Role.GOAL
+                self.goal = m.name
+        elif c.mode == Mode.CARGO:
+            m.role = Role.CARGO
+        elif c.mode == Mode.LOC:
+            m.role = Role.LOC
+        elif self.inherit is not None and self.is_fragment(m):
+            mode, neg, cue = self.inherit
+            c.mode, c.neg, c.cue, c.cue_has_object = mode, neg, cue, True
+            self.begin_group((mode, neg, cue))
+            self.inherit = None
+            self.fragment_cued = True
+            if mode in LANDMARK_MODES:
+                m.role = Role.of(mode)
+                self.assign(m, mode == Mode.TRAVERSE and not neg, cue)
+            elif mode == Mode.GOAL and not neg:
+                m.role = Role.GOAL
+                self.goal = m.name
+        elif self.pending_caution is not None:
+            cue, self.pending_caution = self.pending_caution, None
+            self.avoid_with(m, c, cue, neg=False)
+        else:
+            m.role = Role.SUBJECT
+            c.subjects.append(m)
+            self.sent_subjects.append(m)
+        c.coord_ok = True
+        c.mentions.append(m)
+        if record:
+            self.mentions.append(m)
+
+    def possessive(self, np: NounPhrase) -> int | None:
+        """"my dad's coat" -> the noun phrase after "'s" (the possessor is no landmark);
+        "they're my wife's," -> nothing. None when "'s" is the verb ("the door's locked")."""
+        k = np.last + 1
+        if self.norm(k) != "'s" or np.head in lx.PRONOUNS_REF:
+            return None
+        nxt = self.norm(k + 1)
+        if not nxt or nxt in HARD or nxt in SOFT_PUNCT:
+            return k + 1  # "my wife's,": an elided possession
+        if k + 1 >= len(self.toks) or not is_content(self.toks[k + 1]) or is_participle(nxt) \
+                or nxt in lx.COMMON_ADJECTIVES or nxt in lx.DEGREE_ADVERBS or \
+                nxt in lx.TRAVERSE_ADJECTIVES or nxt in lx.AVOID_ADJECTIVES or \
+                nxt in lx.PERMISSION_ADJECTIVES or lx.lemma(nxt) in lx.KNOWN_LEMMAS:
+            return None
+        inner = chunk_at(self.toks, k + 1, text=self.text)
+        if inner is None:
+            return None
+        return self.noun_phrase(inner)
+
+    def cue_follows(self, k: int) -> bool:
+        """Whether the word at ``k`` after a noun is a cue verb ("the grass avoiding the
+        flowers"), not the participle of a modifier clause."""
+        w = self.norm(k)
+        lem = lx.lemma(w)
+        if w in lx.IRREGULAR_PARTICIPLES or w in lx.STATE_VERBS_S or w in lx.RELATIVE_PRONOUNS:
+            return False
+        # a motion verb's -ing form after a noun is a participle ("the cables running along
+        # the floor", "the hose snaking across"), not a cue
+        return lem in lx.TRANSITIVE_CUES or lem in lx.AVOIDING_VERBS
+
+    def note_negated_verb(self, i: int) -> None:
+        """A negated verb that is no cue ("do not ram", "don't even think about"): its object
+        is something to keep away from."""
+        n = self.norm(i)
+        if n not in lx.AUXILIARIES and lx.lemma(n) not in lx.NEGATION_CANCELLERS | {"be"} and \
+                self.negated_before(i):
+            self.c.neg_verb, self.c.neg_verb_at = self._cue_text(i, i), i
+
+    def verb_position(self, i: int) -> bool:
+        """Whether a bare word at ``i`` stands where only a verb can: right after a subject
+        pronoun ("I misspoke", "they've finished") or after do-support with a negator ("do
+        not attempt", "don't route"). An unknown verb there is never a noun phrase."""
+        prev = self.norm(i - 1)
+        if prev in lx.SUBJECT_PRONOUNS:
+            return True
+        return prev in ("don't", "doesn't", "didn't") or (
+            prev in ("not", "never") and self.norm(i - 2) in ("do", "does", "did"))
+
+
+__all__ = ["ObjectRules"]

@@ -1,0 +1,210 @@
+"""Cue attachment, layer 4: predicates about a subject.
+
+What a clause says about its subject without a cue verb: "the curtain is traversable", "the
+vase is fragile", "the woven one can be driven over; the shaggy one can't.", "the cables ...,
+this is not allowed", "the route is via the flaps", "the strip curtain is the way through"
+(``predicate``, ``path_predicate``); a checklist's verbless "floor mats, traversable"
+(``verbless_predicate``); a gerund or infinitive subject ("Crossing the lawn is forbidden")
+traversable only under a positive permission (``gerund_subject``); "the chair in the way".
+
+Word lists: ``TRAVERSE_ADJECTIVES``, ``UNTRAVERSABLE_ADJECTIVES``, ``AVOID_ADJECTIVES``,
+``PERMISSION_ADJECTIVES``, ``OBSTACLE_NOUNS``, ``PATH_NOUNS``.
+"""
+
+from __future__ import annotations
+
+from travnav.instruction import lexicon as lx
+from travnav.instruction.attach.corrections import CorrectionRules
+from travnav.instruction.attach.state import (
+    COPULA,
+    HARD,
+    NEG_COPULA,
+    SOFT_PUNCT,
+    Mention,
+)
+from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
+
+
+class PredicateRules(CorrectionRules):
+    """Layer: predicates about a subject (see the module docstring)."""
+
+    def predicate(self, i: int) -> int | None:
+        """After a subject: 'is traversable', 'is fragile', 'is not', 'is fine to ...'."""
+        c = self.c
+        if self.norm(i - 1) not in ("you", "we", "they", "i"):
+            c.predicated = True  # the subject's own predicate, not "the X you can ..."
+        j = i
+        is_copula = self.norm(i) in COPULA or self.norm(i) in NEG_COPULA
+        neg = self.norm(i) in lx.NEGATORS  # "isn't", "can't"
+        nxt = self.norm(i + 1)
+        if neg and not is_copula and (not nxt or nxt in HARD or nxt in SOFT_PUNCT):
+            cue = self.span_text(i, i)  # "the shaggy one can't.": an elided negated predicate
+            self.begin_group((Mode.AVOID, True, cue))
+            for m in c.subjects:
+                self.assign(m, False, cue)
+            c.subjects = []
+            return i + 1
+        if neg and not is_copula:
+            return None  # "can't be crossed": the cue that follows finds the negation
+        j = i + 1
+        if self.norm(j) in lx.NEGATORS:
+            neg = True
+            j += 1
+        nj = self.norm(j)
+        if is_copula and (nj in HARD or nj in SOFT_PUNCT or nj in lx.CONJUNCTIONS or not nj) \
+                and neg:
+            self.begin_group((Mode.AVOID, True, self.span_text(i, j - 1)))
+            for m in c.subjects:
+                self.assign(m, False, self.span_text(i, j - 1))
+            c.subjects = []
+            return j
+        if is_copula:
+            k = j
+            while self.norm(k) in ("a", "an", "no", "very", "really", "quite", "totally",
+                                   "completely", "easily", "safely"):
+                if self.norm(k) == "no":
+                    neg = not neg
+                k += 1
+            word = self.norm(k)
+            mode = None
+            if word in lx.TRAVERSE_ADJECTIVES:
+                mode = Mode.TRAVERSE
+            elif word in lx.AVOID_ADJECTIVES:
+                mode = Mode.AVOID
+            elif word in lx.OBSTACLE_NOUNS:
+                mode = Mode.TRAVERSE if neg else Mode.AVOID
+                neg = False
+            elif word in lx.BARE_PERMISSION and not neg and (
+                    not self.norm(k + 1) or self.norm(k + 1) in HARD
+                    or self.norm(k + 1) in SOFT_PUNCT):
+                return self.bare_permission(i, k)
+            elif word in lx.PERMISSION_ADJECTIVES and neg and (
+                    not self.norm(k + 1) or self.norm(k + 1) in HARD
+                    or self.norm(k + 1) in SOFT_PUNCT):
+                mode = Mode.AVOID  # "the cables on the floor, this is not allowed"
+                cue = self.span_text(i, k)
+                self.begin_group((mode, True, cue))
+                for m in c.subjects:
+                    self.assign(m, False, cue)
+                c.subjects = []
+                return k + 1
+            elif (after := self.path_predicate(k)) is not None:
+                return after
+            elif word in lx.PERMISSION_ADJECTIVES:
+                # "is fine to go through": let the cue that follows decide (negation is found
+                # by looking back from it); a cue without object then applies to the subject.
+                k += 1
+                if self.norm(k) == "to":
+                    k += 1
+                return k
+            if mode == Mode.AVOID and neg:
+                c.subjects = []  # "is not solid" states nothing either way
+                return k + 1
+            if mode is not None:
+                cue = self.span_text(i, k)
+                self.begin_group((mode, neg, cue))
+                for m in c.subjects:
+                    self.assign(m, mode == Mode.TRAVERSE and not neg, cue, explicit=True)
+                c.subjects = []
+                c.mode = None
+                return k + 1
+        return None
+
+    def path_predicate(self, k: int) -> int | None:
+        """After a copula at ``k``: "the route is via the flaps" (a path subject: the cue is
+        the preposition, its object what follows) or "the strip curtain is the way
+        through" (the subject is traversed). Returns the next index, else None."""
+        c = self.c
+        if not c.subjects:
+            return None
+        if self.norm(k) in lx.TRAVERSE_PREPS and all(m.head in lx.PATH_NOUNS
+                                                     for m in c.subjects):
+            for m in c.subjects:
+                m.role = Role.LOC
+            c.subjects = []
+            self.set_cue(Mode.TRAVERSE, self.negated_before(k), self.span_text(k, k))
+            return k + 1
+        j = k + 1 if self.norm(k) in ("the", "a", "your", "our", "one") else k
+        if self.norm(j) in lx.PATH_NOUNS and self.norm(j + 1) in ("through", "across", "over",
+                                                                 "under") and (
+                not self.norm(j + 2) or self.norm(j + 2) in HARD or
+                self.norm(j + 2) in SOFT_PUNCT):
+            cue = self.span_text(k, j + 1)
+            neg_ = self.negated_before(k)
+            self.begin_group((Mode.TRAVERSE, neg_, cue))
+            for m in c.subjects:
+                if m.head not in lx.PATH_NOUNS:
+                    self.assign(m, not neg_ and not c.forced_neg, cue, explicit=True)
+            c.subjects = []
+            return j + 2
+        return None
+
+    def verbless_predicate(self, i: int) -> int | None:
+        """A checklist's verbless predicate after its subject and a comma, colon or dash:
+        "curtain to bay three, traversable; floor mats, not traversable". Only the
+        traversability words themselves ("traversable", "passable", "impassable", ...) and
+        only for a subject that nothing else has been said about."""
+        neg_ = self.norm(i) in ("not", "non")
+        k = i + 1 if neg_ else i
+        word = self.norm(k)
+        if word not in lx.TRAVERSE_ADJECTIVES and word not in lx.UNTRAVERSABLE_ADJECTIVES:
+            return None
+        before = self.norm(i - 1)
+        if before not in SOFT_PUNCT and before != ":":
+            return None
+        nxt = self.norm(k + 1)
+        if nxt and nxt not in HARD and nxt not in SOFT_PUNCT:
+            return None
+        outer = [m for m in self.mentions if not m.inner and m.role != Role.AGENT]
+        if not outer or outer[-1].role != Role.SUBJECT or outer[-1] not in self.sent_subjects \
+                or outer[-1].name.lower() in self.entries:
+            return None
+        m = outer[-1]
+        trav = word in lx.TRAVERSE_ADJECTIVES and not neg_
+        cue = self.span_text(i, k)
+        self.begin_group((Mode.TRAVERSE if trav else Mode.AVOID, not trav, cue))
+        m.role = Role.TRAVERSE if trav else Role.AVOID
+        self.assign(m, trav and not self.c.forced_neg, cue, explicit=True)
+        self.c.has_verb = True
+        return k + 1
+
+    def gerund_subject(self, m: Mention, k: int) -> bool:
+        """'Crossing the lawn is forbidden', 'To go through the hedge is not an option': the
+        cue and its object are the subject. Traversable only when the predicate is a positive
+        permission ("is fine", "is allowed"); any other predicate makes it untraversable."""
+        c = self.c
+        at = c.cue_at
+        if c.mode not in LANDMARK_MODES or c.cue_has_object or at < 0:
+            return False
+        lead = self.norm(at - 1) == "to" and at - 1 == c.start
+        verbless = at == c.start and self.norm(at) in lx.TRAVERSE_PREPS  # "through X's a no-go"
+        if not (lead or verbless or (at == c.start and self.norm(at).endswith("ing"))):
+            return False
+        neg, j = False, k
+        while self.norm(j) in lx.AUXILIARIES or self.norm(j) in lx.NEGATORS or self.norm(j) in (
+                "a", "an", "no", "totally", "perfectly", "completely", "absolutely", "really",
+                "quite", "strictly", "very", "generally", "usually", "always"):
+            if self.norm(j) in lx.NEGATORS or self.norm(j) == "no":
+                neg = not neg
+            j += 1
+        word = self.norm(j)
+        permitted = not neg and (word in lx.PERMISSION_ADJECTIVES or
+                                 word in lx.TRAVERSE_ADJECTIVES)
+        m.role = Role.of(c.mode)
+        self.begin_group((c.mode, c.neg, c.cue))
+        cue = f"{c.cue} ... {self.span_text(k, min(j, len(self.toks) - 1))}"
+        self.assign(m, c.mode == Mode.TRAVERSE and not c.neg and permitted, cue, explicit=True)
+        c.mentions.append(m)
+        self.mentions.append(m)
+        c.mode, c.cue_has_object, c.coord_ok = None, True, False
+        return True
+
+    def in_the_way(self, i: int) -> None:
+        """'the chair (that is) in the way': an obstacle."""
+        ms = [m for m in self.c.mentions if m.role in (Role.SUBJECT, Role.NONE)]
+        if ms:
+            self.begin_group((Mode.AVOID, False, "in the way"))
+            self.assign(ms[-1], False, self.span_text(i, i + 2))
+
+
+__all__ = ["PredicateRules"]

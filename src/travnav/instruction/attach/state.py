@@ -1,0 +1,237 @@
+"""Cue attachment, layer 0: the shared state and the statement ledger.
+
+Every layer of :mod:`travnav.instruction.attach` reads and writes one ``AttachmentState``:
+
+- the tokens and helpers to read them (``norm``, ``span_text``, ``starts_np``, ``is_punct``,
+  ``match_phrase``), and ``negated_before``, which asks :mod:`..negation` (the only place
+  negation scope is decided) about a cue;
+- the current clause (``Clause``: its cue's :class:`~..roles.Mode`, negation, subjects,
+  mentions) and the noun phrases read so far (``Mention``, each with a :class:`~..roles.Role`);
+- the **ledger** of statements (``Entry`` per landmark name, ``assign``): a name stated twice
+  stays traversable only if every statement says so, unless a correction came between (the
+  later wins) or the earlier was a weak caution and the later an explicit statement of
+  traversability ("pass the drape carefully: it is traversable");
+- ``antecedent``: what a pronoun refers to (never an inner noun or the robot).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from travnav.instruction import lexicon as lx
+from travnav.instruction import negation as neg
+from travnav.instruction.chunker import is_content
+from travnav.instruction.matching import singular
+from travnav.instruction.roles import Mode, Role
+from travnav.instruction.segment import Token
+
+HARD = lx.HARD_PUNCT
+SOFT_PUNCT = lx.SOFT_PUNCT
+COORD_WORDS = lx.COORD_WORDS
+COPULA = lx.COPULA
+NEG_COPULA = lx.NEG_COPULA
+PREP_SKIP_ADVERBS = lx.PREP_SKIP_ADVERBS
+
+
+@dataclass
+class Mention:
+    name: str
+    head: str
+    modifiers: tuple[str, ...]
+    span: tuple[int, int]
+    role: Role
+    inner: bool = False  # inside a participle/relative/location phrase: never a topic
+    carried: tuple[str, ...] | None = None  # modifiers "the X one" takes over (None: all)
+    describes: bool = False  # inside a participle/relative clause about another noun
+    via: str | None = None  # the pronoun that referred to it here ("them"), for --explain
+    existential: bool = False  # introduced by "there is": no predicate says what it is
+    refines: str | None = None  # the antecedent name "the X one" made more specific
+    indefinite: bool = False  # introduced with "a"/"an": "the X" later may refer back to it
+
+
+@dataclass
+class Entry:
+    name: str
+    traversable: bool
+    cue: str | None
+    span: tuple[int, int]
+    stamp: int  # index of the statement that last set it
+    weak: bool = False  # set by a weak caution ("pass X carefully") an explicit statement
+    clause: str = ""  # the clause that decided it (for --explain)
+
+
+@dataclass
+class Clause:
+    mode: Mode | None = None
+    neg: bool = False
+    cue: str | None = None
+    motion: str | None = None  # lemma of the clause's motion verb
+    motion_text: str | None = None
+    motion_neg: bool = False
+    motion_at: int = -1
+    cue_has_object: bool = False
+    coord_ok: bool = False
+    subjects: list[Mention] = field(default_factory=list)
+    mentions: list[Mention] = field(default_factory=list)
+    has_verb: bool = False
+    start: int = 0  # token index where the clause starts
+    cue_at: int = -1  # token index of the cue's first word
+    neg_signal: bool = False  # a negator (not cancelled) occurs in the clause
+    carry_neg: bool = False  # a verb-less negation before a comma carries into this clause
+    forced_neg: bool = False  # a clause negator: nothing in this clause is traversable
+    neg_verb: str | None = None  # a negated verb that is no cue: "do not ram (the door)"
+    neg_verb_at: int = -1
+    pred_adj: str | None = None  # "the hedge is [too] thick (to go through)"
+    pred_too: bool = False  # the predicate adjective is negated or has "too"
+    predicated: bool = False  # a subject already had its predicate ("it is next to ...")
+    modifier_of: Mention | None = None  # inside a participle/relative clause modifying it
+    postmod_of: Mention | None = None  # inside a location phrase after it ("X near Y")
+    optional: bool = False  # "no need to", "don't have to": an avoid cue states nothing
+    from_exclusion: bool = False  # the cue is an exclusion ("not the Y")
+    contrast: bool = False  # the clause starts with "but", "though"
+
+
+class AttachmentState:
+    """The state of one parse and the helpers every layer shares (see the module
+    docstring)."""
+
+    def __init__(self, text: str, tokens: list[Token]) -> None:
+        self.text = text
+        self.toks: list[Token] = tokens
+        self.entries: dict[str, Entry] = {}
+        self.mentions: list[Mention] = []
+        self.goal: str | None = None
+        self.stamp = 0
+        self.last_correction = -1
+        self.last_group: list[str] = []  # entry keys set by the latest cue
+        self.last_group_mode: tuple[Mode, bool, str | None] | None = None
+        self.inherit: tuple[Mode, bool, str | None] | None = None
+        self.exclude_cue: str | None = None
+        self.pending_caution: str | None = None
+        self.sentence_content = False  # an earlier clause of this sentence said something
+        self.pos = 0  # token being processed
+        self.c = Clause()
+        self.sent_subjects: list[Mention] = []  # topics of the sentence so far
+        self.sent_first_mention = 0  # index in self.mentions where the sentence starts
+        self.skip: tuple[int, int] | None = None  # tokens already read ("a wide berth")
+        self.last_np_end = -2  # token index where the latest noun phrase/pronoun ended
+        self.fragment_cued = False  # the latest statement was a bare fragment's
+        self.trav_cue: tuple[str | None, bool, set[str]] | None = None  # latest traversal
+        self.clauses: dict[str, str] = {}
+
+    def norm(self, i: int) -> str:
+        return self.toks[i].norm if 0 <= i < len(self.toks) else ""
+
+    def span_text(self, a: int, b: int) -> str:
+        """Original text of tokens a..b inclusive."""
+        return self.text[self.toks[a].start:self.toks[b].end]
+
+    def starts_np(self, i: int) -> bool:
+        """Whether a noun phrase (or a reference pronoun) starts at token i."""
+        n = self.norm(i)
+        if not n:
+            return False
+        if n in lx.DETERMINERS or n in lx.PRONOUNS_REF or n.isdigit() or n in lx.QUANTIFIERS:
+            return True
+        return is_content(self.toks[i]) and lx.lemma(n) not in lx.KNOWN_LEMMAS and \
+            n not in lx.CAREFUL_WORDS and n not in lx.CORRECTION_STARTS
+
+    def negated_before(self, i: int) -> bool:
+        """Whether the cue at token i is negated: :func:`negation.cue_negated`."""
+        return neg.cue_negated(self.norm, i, clause_negated=self.c.carry_neg or
+                               self.c.forced_neg, next_is_punct=self.is_punct,
+                               start=self.c.start)
+
+    def is_punct(self, i: int) -> bool:
+        return 0 <= i < len(self.toks) and self.toks[i].is_punct
+
+    def match_phrase(self, i: int, phrases: tuple[tuple[str, ...], ...]) -> int | None:
+        """End index of the longest of ``phrases`` starting at token ``i``, else None."""
+        best = None
+        for phrase in phrases:
+            m = len(phrase)
+            if tuple(self.norm(i + k) for k in range(m)) == phrase and (
+                    best is None or i + m > best):
+                best = i + m
+        return best
+
+    def begin_group(self, mode: tuple[Mode, bool, str | None]) -> None:
+        self.stamp += 1
+        self.last_group = []
+        self.last_group_mode = mode
+
+    def avoid_with(self, m: Mention, c: Clause, cue: str, neg: bool) -> None:
+        """``m`` is the object of an avoid cue (an exclusion or a caution stated before it)."""
+        self.begin_group((Mode.AVOID, neg, cue))
+        c.mode, c.neg, c.cue, c.cue_has_object = Mode.AVOID, neg, cue, True
+        c.from_exclusion = neg
+        m.role = Role.AVOID
+        self.assign(m, False, cue)
+
+    def assign(self, m: Mention, traversable: bool, cue: str | None,
+               explicit: bool = False) -> None:
+        """Merge one statement about ``m`` into its entry: a name stated twice stays
+        traversable only if every statement says so, unless a correction came between (the
+        later wins) or the earlier was a weak caution and this an explicit statement of
+        traversability ("pass the drape carefully: it is traversable")."""
+        if traversable and (self.c.forced_neg or self.c.carry_neg):
+            traversable = False  # the safety net: a clause negator scopes over everything
+        if self.last_group_mode is not None and self.last_group_mode[0] == Mode.TRAVERSE \
+                and self.trav_cue is not None:
+            self.trav_cue[2].add(singular(m.head))
+        weak = not traversable and not self.c.neg and bool(cue) and any(
+            lx.lemma(w) in lx.WEAK_CAUTION_LEMMAS for w in (cue or "").lower().split())
+        key = m.name.lower()
+        e = self.entries.get(key)
+        clause = self.clause_text()
+        if m.via:
+            clause = f"{clause} [{m.via} = {m.name}]"
+        if e is None:
+            self.entries[key] = Entry(m.name, traversable, cue, m.span, self.stamp, weak,
+                                       clause)
+        elif e.stamp < self.last_correction <= self.stamp or (
+                e.weak and traversable and explicit):
+            e.traversable, e.cue, e.stamp, e.weak, e.clause = (traversable, cue, self.stamp,
+                                                               weak, clause)
+        else:
+            if not traversable:
+                e.cue, e.clause = cue, clause
+                e.weak = weak if e.traversable else (e.weak and weak)
+            e.traversable = e.traversable and traversable
+            e.stamp = self.stamp
+        if key not in self.last_group:
+            self.last_group.append(key)
+
+    def clause_text(self) -> str:
+        """The sentence being read, from its clause's start to its end (for --explain)."""
+        a = min(self.c.start, self.pos, len(self.toks) - 1)
+        b = self.pos
+        while b + 1 < len(self.toks) and self.norm(b + 1) not in HARD:
+            b += 1
+        if a < 0 or not self.toks:
+            return ""
+        return self.span_text(a, max(a, min(b, len(self.toks) - 1)))
+
+    def antecedent(self, plural: bool) -> list[Mention]:
+        """Mentions a pronoun refers to: the latest (plural: its coordinated group). Nouns
+        inside a participle/relative/location phrase ("the ribbons near the ceiling lamp")
+        and the robot itself are never antecedents."""
+        live = [m for m in self.mentions if not m.inner and m.role != Role.AGENT]
+        cands = [m for m in live if m.role not in (Role.LOC, Role.CARGO)]
+        if not cands:  # "Don't worry about the curtain, just go through it."
+            cands = [m for m in live if m.role == Role.LOC]
+        if not cands:
+            return []
+        if not plural:
+            return [cands[-1]]
+        last_role = cands[-1].role
+        group = []
+        for m in reversed(cands):
+            if m.role != last_role:
+                break
+            group.append(m)
+        return list(reversed(group))[-4:]
+
+
+__all__ = ["COORD_WORDS", "COPULA", "HARD", "NEG_COPULA", "PREP_SKIP_ADVERBS", "SOFT_PUNCT",
+           "AttachmentState", "Clause", "Entry", "Mention"]

@@ -1,0 +1,327 @@
+"""Cue attachment, layer 7: the token rules and the pass that runs them.
+
+``Attachment.run`` reads the tokens left to right; at each token it tries the *token rules*
+in the order :data:`travnav.instruction.rules.TOKEN_RULES` gives, and the first rule that
+returns an index consumes the tokens up to it. A rule returns ``None`` to let the next one
+try (some only note something first: ``negation_mark`` records a negator, ``run_on``
+starts a clause). Each rule is a method here, a few lines that hand the work to a layer:
+
+======================  ===============================================  =================
+rule                    reads                                            layer
+======================  ===============================================  =================
+``skipped``             tokens another rule already read                 --
+``sentence_end``        hard punctuation: a new sentence                 clauses
+``fixed_phrase``        idioms, idiom predicates, "no need to" markers   cautions
+``modifier_phrase``     inside a participle/relative/location phrase    clauses
+``direction_word``      "then left past ...": a direction, not a verb    --
+``quantified_pronoun``  "all of that", "avoid all three"                 objects
+``negation_mark``       clause negators, "under no circumstances"        (negation.py)
+``correction``          "actually", "no wait", "I mean", "my mistake"    corrections
+``exclusion``           "not the Y", "rather than the Y"                 corrections
+``boundary``            commas and conjunctions                          clauses
+``subject_predicate``   "is traversable", "is fragile", "is not"         predicates
+``obstacle_phrase``     "in the way"                                     predicates
+``retraction``          "Scratch the hedge."                             corrections
+``checklist_predicate``  "floor mats, traversable"                       predicates
+``run_on``              a new imperative after a cue's object            clauses
+``cue``                 cue phrases                                      objects
+``preposition``         a preposition outside a cue phrase               objects
+``number_suffix``       "bed number three", "bay 4"                      --
+``reference``           pronouns and "one"                               objects
+``content_word``        noun phrases, predicate adjectives and nouns     objects, predicates
+``other_word``          anything else (a verb, an adverb)                --
+======================  ===============================================  =================
+
+To add a rule: write a method ``name(self, i) -> int | None`` here (or in the layer it
+belongs to), add its name to ``TOKEN_RULES`` at the place it must be tried, and test it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+from travnav.instruction import lexicon as lx
+from travnav.instruction import negation as neg
+from travnav.instruction.attach.objects import ObjectRules
+from travnav.instruction.attach.state import COPULA, HARD, NEG_COPULA, SOFT_PUNCT
+from travnav.instruction.chunker import chunk_at, is_content, is_participle
+from travnav.instruction.roles import Mode, Role
+from travnav.instruction.segment import Token
+from travnav.instruction.types import Landmark, ParseResult
+
+Rule = Callable[[int], "int | None"]
+
+
+class Attachment(ObjectRules):
+    """State of one parse: ``run()`` reads the tokens with the token rules named in
+    ``rules`` (in that order) and returns the landmarks before merging, and the goal."""
+
+    def __init__(self, text: str, tokens: list[Token], rules: Sequence[str]) -> None:
+        super().__init__(text, tokens)
+        self.rules: list[Rule] = []
+        for name in rules:
+            rule = getattr(self, name, None)
+            if not callable(rule):
+                raise ValueError(f"unknown token rule {name!r}")
+            self.rules.append(rule)
+
+    def run(self) -> ParseResult:
+        """Read every token; the landmarks before merging."""
+        i = 0
+        n = len(self.toks)
+        while i < n:
+            self.pos = i
+            i = self.step(i)
+        self.new_clause()
+        entries = sorted(self.entries.values(), key=lambda e: e.span[0])
+        self.clauses = {e.name: e.clause for e in entries}
+        landmarks = tuple(Landmark(e.name, e.traversable, e.cue, e.span) for e in entries)
+        return ParseResult(self.text, landmarks, self.goal)
+
+    def step(self, i: int) -> int:
+        """The first token rule that consumes token ``i``; the index after what it read."""
+        for rule in self.rules:
+            k = rule(i)
+            if k is not None:
+                return k
+        raise AssertionError("the last token rule (other_word) always consumes a token")
+
+    def mentioned(self) -> tuple[tuple[str, str | None, tuple[int, int]], ...]:
+        """Every noun phrase the instruction named (landmark or not) as (name, the name it
+        refines or None, span), for the specificity check: a traversable name must be at
+        least as specific as the instruction's."""
+        return tuple(dict.fromkeys((m.name, m.refines, m.span) for m in self.mentions
+                                   if m.role != Role.AGENT))
+
+    def locations(self) -> tuple[str, ...]:
+        """Names read as locations: inside a modifier phrase, or governed by no cue."""
+        return tuple(dict.fromkeys(
+            m.name for m in self.mentions if m.inner or m.role == Role.LOC))
+
+    # ----------------------------------------------------------------- token rules
+    def skipped(self, i: int) -> int | None:
+        """Tokens a rule already read ("a wide berth" after "give the X")."""
+        if self.skip is not None and self.skip[0] <= i < self.skip[1]:
+            return self.skip[1]
+        return None
+
+    def sentence_end(self, i: int) -> int | None:
+        """Hard punctuation ends the sentence and its clause."""
+        if self.norm(i) in HARD:
+            self.new_clause(start=i + 1)
+            return i + 1
+        return None
+
+    def fixed_phrase(self, i: int) -> int | None:
+        """Idioms ("feel free to", "no worries"), idiom predicates ("don't beat around the
+        bush") and optional markers ("no need to avoid X": the caution is lifted), read
+        whole so none of their words is a landmark or a cue."""
+        c = self.c
+        k = self.match_phrase(i, lx.IDIOMS)
+        if k is not None:
+            c.has_verb = c.has_verb or any(lx.lemma(self.norm(j)) in lx.KNOWN_LEMMAS
+                                           for j in range(i, k))
+            return k
+        k = self.match_phrase(i, lx.IDIOM_PREDICATES)
+        if k is not None:
+            c.has_verb = True
+            return k
+        k = self.match_phrase(i, lx.OPTIONAL_MARKERS)
+        if k is not None:
+            c.optional = True
+            c.has_verb = True
+            return k
+        return None
+
+    def modifier_phrase(self, i: int) -> int | None:
+        """Inside a participle, relative or location phrase after a noun."""
+        if self.c.modifier_of is not None or self.c.postmod_of is not None:
+            return self.inside_modifier(i)
+        return None
+
+    def direction_word(self, i: int) -> int | None:
+        """"then left past the machine": a direction, not a verb."""
+        c = self.c
+        if self.norm(i) in lx.DIRECTION_WORDS and self.norm(i + 1) in lx.PREPOSITIONS and \
+                self.norm(i + 1) not in ("of", "to") and (c.motion is not None or not c.has_verb):
+            return i + 1
+        return None
+
+    def quantified_pronoun(self, i: int) -> int | None:
+        """"go around all of that", "avoid all three": a plural reference."""
+        n = self.norm(i)
+        if n in ("all", "each", "both", "any") and self.norm(i + 1) == "of" and \
+                self.norm(i + 2) in lx.PRONOUNS_REF:
+            return self.pronoun(i + 2, plural=True)
+        if n == "all" and self.norm(i + 1) in lx.QUANTIFIERS and (
+                i + 2 >= len(self.toks) or not is_content(self.toks[i + 2])):
+            return self.pronoun(i + 1, plural=True)
+        return None
+
+    def negation_mark(self, i: int) -> int | None:
+        """Records a clause negator or a negation signal (consumes nothing); reads a
+        negative adverbial ("under no circumstances": nothing in the clause traversable)."""
+        c = self.c
+        if self.norm(i) in lx.CLAUSE_NEGATORS:
+            c.forced_neg = True
+        if neg.is_negation_signal(self.norm, i, self.is_punct):
+            c.neg_signal = True
+        adverbial = neg.negative_adverbial(self.norm, i)
+        if adverbial is not None:
+            if adverbial[1]:
+                c.forced_neg = c.neg_signal = True
+            return adverbial[0]
+        return None
+
+    def correction(self, i: int) -> int | None:
+        """A correction marker retracts the latest statement."""
+        k = self.match_correction(i)
+        if k is None:
+            return None
+        if self.fragment_cued and (k >= len(self.toks) or self.norm(k) in HARD):
+            return k  # "..., the grey one, sorry." / "..., the curtain, I mean."
+        return self.correct(k)
+
+    def exclusion(self, i: int) -> int | None:
+        """"not the Y", "instead of the Y": the next noun phrase is excluded."""
+        k = self.match_exclusion(i)
+        if k is None:
+            return None
+        first = i
+        while self.norm(first) in SOFT_PUNCT:
+            first += 1
+        self.exclude_cue = self.span_text(first, k - 1)
+        return k
+
+    def boundary(self, i: int) -> int | None:
+        """A comma or conjunction: coordination or a new clause."""
+        if self.norm(i) in SOFT_PUNCT or self.norm(i) in lx.CONJUNCTIONS:
+            return self.soft_boundary(i)
+        return None
+
+    def subject_predicate(self, i: int) -> int | None:
+        """An auxiliary after a subject: its predicate."""
+        if self.c.subjects and self.norm(i) in lx.AUXILIARIES:
+            return self.predicate(i)
+        return None
+
+    def obstacle_phrase(self, i: int) -> int | None:
+        """"the chair (that is) in the way": an obstacle."""
+        if self.norm(i) == "in" and self.norm(i + 1) == "the" and self.norm(i + 2) == "way":
+            self.in_the_way(i)
+            return i + 3
+        return None
+
+    def retraction(self, i: int) -> int | None:
+        """"Scratch the hedge.": a retracting verb at a clause's start."""
+        c = self.c
+        if lx.lemma(self.norm(i)) in lx.RETRACTING_VERBS and not c.has_verb and \
+                not c.mentions and not c.neg_signal and self.starts_np(i + 1):
+            self.set_cue(Mode.AVOID, False, self.span_text(i, i))
+            return i + 1
+        return None
+
+    def checklist_predicate(self, i: int) -> int | None:
+        """"floor mats, traversable": see ``verbless_predicate``."""
+        return self.verbless_predicate(i)
+
+    def run_on(self, i: int) -> int | None:
+        """A run-on transcript: starts a new clause (consumes nothing)."""
+        if self.run_on_clause(i):
+            self.new_clause(soft=True, start=i)  # "avoid the chair go through the curtain"
+        return None
+
+    def cue(self, i: int) -> int | None:
+        """A cue phrase: sets the clause's cue."""
+        return self.match_cue(i)
+
+    def preposition_rule(self, i: int) -> int | None:
+        """A preposition outside a cue phrase."""
+        if self.norm(i) in lx.PREPOSITIONS:
+            return self.preposition(i)
+        return None
+
+    def number_suffix(self, i: int) -> int | None:
+        """"the bed number three", "bay 4": the number names which one; the noun stays."""
+        n = self.norm(i)
+        if self.last_np_end == i - 1 and (n in lx.NUMBER_WORDS or n.isdigit() or (
+                n in ("number", "no") and (self.norm(i + 1) in lx.NUMBER_WORDS or
+                                          self.norm(i + 1).isdigit()))):
+            k = i + 1 if n in lx.NUMBER_WORDS or n.isdigit() else i + 2
+            self.last_np_end = k - 1
+            return k
+        return None
+
+    def reference(self, i: int) -> int | None:
+        """A reference word ("it", "them", "the red one"), not a demonstrative determiner
+        ("that curtain")."""
+        n = self.norm(i)
+        demonstrative_det = n in ("that", "this", "those", "these") and i + 1 < len(self.toks) \
+            and is_content(self.toks[i + 1])
+        if n in lx.PRONOUNS_REF and not demonstrative_det:
+            return self.pronoun(i)
+        return None
+
+    def content_word(self, i: int) -> int | None:
+        """A content word: a predicate adjective or noun after a copula, an unknown verb
+        (after a subject pronoun, or before its object), else a noun phrase."""
+        if not self.starts_np(i):
+            return None
+        c = self.c
+        n = self.norm(i)
+        bare = n not in lx.DETERMINERS and n not in lx.QUANTIFIERS
+        b = i  # skip degree adverbs back to the copula: "is way too dense"
+        while self.norm(b - 1) in lx.DEGREE_ADVERBS or \
+                self.norm(b - 1) in lx.PREDICATE_NOMINAL_SKIP:
+            b -= 1
+        after_copula = (self.norm(b - 1) in COPULA or self.norm(b - 1) in NEG_COPULA or (
+            self.norm(b - 1) == "not" and self.norm(b - 2) in COPULA)) and \
+            self.norm(b - 2) != "there" and self.norm(b - 1) != "be"
+        one_word = i + 1 >= len(self.toks) or not is_content(self.toks[i + 1])
+        if after_copula and bare and is_participle(n):
+            c.coord_ok = False  # "are meant to be pushed through": a passive, no adjective
+            return i + 1
+        if after_copula and bare and one_word:
+            c.coord_ok = False  # predicate adjective: "the vines are harmless"
+            c.pred_adj = n
+            c.pred_too = c.pred_too or "too" in (self.norm(k) for k in range(b, i)) or \
+                self.norm(b - 1) == "not"
+            return i + 1
+        if after_copula and n not in lx.PRONOUNS_REF:
+            pred = chunk_at(self.toks, i, text=self.text)
+            if pred is not None:  # a predicate noun: "it's only paper", "it's Mr Bear"
+                c.coord_ok = False
+                return pred.last + 1
+        if bare and self.verb_position(i):
+            c.has_verb = True  # "I misspoke", "do not attempt to": a verb, not a noun
+            self.note_negated_verb(i)
+            return i + 1
+        np = chunk_at(self.toks, i, text=self.text)
+        if np is None:
+            return None
+        nxt = self.norm(np.last + 1)
+        if bare and (nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or (
+                np.last == i and lx.lemma(nxt) in lx.KNOWN_LEMMAS and
+                nxt not in ("'s", "'re") and nxt not in lx.AUXILIARIES)):
+            c.has_verb = True  # an unknown verb before its object: "ignore the X"
+            self.note_negated_verb(i)
+            return i + 1
+        return self.noun_phrase(np)
+
+    def other_word(self, i: int) -> int:
+        """Anything else: a verb (noted, with its negation), a locative adverb that keeps
+        the noun before apposable ("the curtain there, the green one"), or a word that ends
+        a coordination."""
+        c = self.c
+        n = self.norm(i)
+        if lx.lemma(n) in lx.KNOWN_LEMMAS:
+            c.has_verb = True
+            self.note_negated_verb(i)
+        if n in lx.LOCATIVE_ADVERBS and self.last_np_end == i - 1:
+            self.last_np_end = i
+            return i + 1
+        c.coord_ok = False
+        return i + 1
+
+
+__all__ = ["Attachment"]

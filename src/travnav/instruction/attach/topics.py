@@ -1,0 +1,141 @@
+"""Cue attachment, layer 2: implicit objects and topics.
+
+A cue left without an explicit object ("X can be pushed aside, so just go through", "the
+coat rack, stay away from", "the autoclave, keep out") applies to the *topic*: the clause's
+subject, else the sentence's (``end_clause`` -> ``topics``). A topic is never a noun inside a
+participle, relative or location phrase. An implicit *traversal* object reaches a sentence
+topic only when nothing else in the sentence could be meant (``clear_topic``): "there's a
+stool by the drape, go through" states nothing. Definite anaphora ("a paper tablecloth ...
+the tablecloth") keeps the introduction's modifiers (``introduced``). ``set_cue`` starts a new
+cue in the clause, resolving a dangling one first.
+
+To extend: a new kind of topic (a new construction that names what the clause is about) is
+recorded in ``Clause.subjects``/``sent_subjects`` by the layer that reads it; ``topics`` only
+chooses among them.
+"""
+
+from __future__ import annotations
+
+from travnav.instruction import lexicon as lx
+from travnav.instruction.attach.cautions import CautionRules
+from travnav.instruction.attach.state import (
+    Mention,
+)
+from travnav.instruction.matching import singular
+from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
+
+
+class TopicRules(CautionRules):
+    """Layer: implicit objects and topics (see the module docstring)."""
+
+    def end_clause(self) -> None:
+        """A cue left without an object (an implicit object) applies to the topic: the
+        clause's subject ("X can be crossed", "the tinsel curtain you can drive through"), else
+        the sentence's ("X can be pushed aside, so just go through")."""
+        c = self.c
+        if c.mode not in LANDMARK_MODES or c.cue_has_object or c.mode is None:
+            return
+        head = self.reduced_relative_head()
+        topics = [head] if head is not None else self.topics()
+        if not topics:
+            return
+        # "X is soft enough to drive through" yes; "X is too thick / impossible to ..." no
+        ok = c.pred_adj is None or (c.pred_adj in lx.EASE_ADJECTIVES and not c.pred_too)
+        if c.mode == Mode.AVOID and self.caution_lifted():
+            return  # "no need to go around", "don't go around it": nothing stated
+        self.begin_group((c.mode, c.neg, c.cue))
+        for m in topics:
+            self.assign(m, c.mode == Mode.TRAVERSE and not c.neg and ok and not c.optional,
+                        c.cue, explicit=bool(c.subjects))
+
+    def reduced_relative_head(self) -> Mention | None:
+        """'it is next to the curtain you can go through': after a subject and its predicate,
+        "NOUN you can CUE" is a relative clause on that noun, which is the cue's object."""
+        c = self.c
+        if not c.predicated or c.cue_at < 1:
+            return None
+        k = c.cue_at - 1
+        while k > 0 and (self.norm(k) in lx.AUXILIARIES or self.norm(k) in lx.ADVERBS):
+            k -= 1
+        if self.norm(k) not in ("you", "we", "they", "i") or k == 0:
+            return None
+        end = self.toks[k - 1].end
+        return next((m for m in reversed(c.mentions) if m.span[1] == end), None)
+
+    def topics(self) -> list[Mention]:
+        """The topic an implicit object refers to: the clause's subjects when the last
+        mention of the clause that is no location is one of them, else the sentence's."""
+        c = self.c
+        outer = [m for m in c.mentions if not m.inner and m.role != Role.LOC]
+        if c.subjects and outer and outer[-1] in c.subjects:
+            return list(c.subjects)
+        if not c.mentions or all(m.inner for m in c.mentions):
+            topic = [m for m in self.sent_subjects if m.role == Role.SUBJECT][-1:]
+            if topic and c.mode == Mode.TRAVERSE and not c.neg and \
+                    not self.clear_topic(topic[0]):
+                return []  # "there's a chair by the curtain, go through": which one?
+            return topic
+        return []
+
+    def clear_topic(self, topic: Mention) -> bool:
+        """Whether an implicit traversal object can safely be the sentence topic: the topic
+        was already stated traversable ("X can be pushed aside, so just go through"), or the
+        sentence names no other noun that the cue could mean. Nouns of a participle or
+        relative clause describe the topic ("the partition made of card", "the strings
+        hanging in the arch") and do not compete; a location phrase names another object
+        that might be meant ("there's a stool by the drape, go through": nothing)."""
+        e = self.entries.get(topic.name.lower())
+        if e is not None and e.traversable:
+            return True
+        others = [m for m in self.mentions[self.sent_first_mention:]
+                  if m.name != topic.name and m.role != Role.AGENT and not m.describes]
+        return not others
+
+    def make_subject(self, m: Mention) -> None:
+        """``m`` (the head a participle or location phrase modified) is the subject of the
+        predicate that follows."""
+        if m.role in (Role.SUBJECT, Role.NONE):
+            m.role = Role.SUBJECT
+            if m not in self.c.subjects:
+                self.c.subjects.append(m)
+
+    def competing(self, refs: list[Mention]) -> bool:
+        """Whether the sentence names another noun (not one describing the topic) that a
+        pronoun could also mean."""
+        names = {r.name for r in refs}
+        return any(m.name not in names and m.role != Role.AGENT and not m.describes
+                   for m in self.mentions[self.sent_first_mention:])
+
+    def introduced(self, head: str, mods: tuple[str, ...]) -> Mention | None:
+        """Definite anaphora: "the tablecloth" after "a paper tablecloth" is that
+        tablecloth, so it keeps the introduction's modifiers (a bare "tablecloth" would be
+        less specific than what the instruction named). Only when exactly one earlier noun
+        phrase of that head was introduced with "a"/"an", it is more specific, and no other
+        noun phrase of that head was named."""
+        same = [m for m in self.mentions if singular(m.head) == singular(head)
+                and m.role != Role.AGENT]
+        intros = [m for m in same if m.indefinite and set(mods) < set(m.modifiers)]
+        names = {m.name.lower() for m in same}
+        if len(intros) == 1 and names == {intros[0].name.lower()}:
+            return intros[0]
+        return None
+
+    def set_cue(self, mode: Mode, neg: bool, cue: str, at: int | None = None) -> None:
+        c = self.c
+        if c.mode in LANDMARK_MODES and not c.cue_has_object:
+            self.end_clause()  # an earlier dangling cue in the same clause
+        c.mode, c.neg, c.cue = mode, neg or c.forced_neg or c.carry_neg, cue
+        c.cue_at = self.pos if at is None else at
+        c.cue_has_object = False
+        c.coord_ok = False
+        c.has_verb = True
+        c.from_exclusion = False
+        c.modifier_of = c.postmod_of = None
+        self.inherit = None
+        self.fragment_cued = False
+        self.begin_group((mode, neg, cue))
+        if mode == Mode.TRAVERSE:
+            self.trav_cue = (cue, c.neg, set())
+
+
+__all__ = ["TopicRules"]
