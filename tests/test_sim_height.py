@@ -400,17 +400,22 @@ def test_sim_ros_over_ros_bumps_into_the_overhang_and_reports_it(tmp_path, monke
     try:
         with Probe(domain) as probe:
             contacts = probe.subscribe(CONTACT_TOPIC, "sensor_msgs/msg/PointCloud2")
-            procs.append(NodeProcess(travnav_command("ros", "--params", str(params)),
-                                     dict(os.environ), tmp_path / "node.log"))
+            # sim-ros first: it waits for the node; the probe discovers its contact publisher
+            # before the node starts and the run (a few seconds) begins, so no cloud is lost
             sim = NodeProcess(travnav_command("sim-ros", str(scenario), "--send-task",
                                               "--max-steps", "12", "--step-timeout", "10",
+                                              "--wait-node", "90",
                                               "--out", str(tmp_path / "result.json")),
                               dict(os.environ), tmp_path / "sim.log")
             procs.append(sim)
+            probe.wait_for(lambda: probe.node.count_publishers(CONTACT_TOPIC) > 0, 60.0,
+                           f"sim-ros's {CONTACT_TOPIC} publisher\n{sim.output()}")
+            procs.append(NodeProcess(travnav_command("ros", "--params", str(params)),
+                                     dict(os.environ), tmp_path / "node.log"))
             assert sim.wait(150.0) == 0, sim.output()
             result = json.loads((tmp_path / "result.json").read_text())
             probe.wait_for(lambda: len(contacts) >= len(result["contacts"]), 10.0,
-                           "the contact clouds")
+                           f"every contact cloud ({len(contacts)} so far); result {result}")
     finally:
         for proc in procs:
             proc.stop()
@@ -419,4 +424,5 @@ def test_sim_ros_over_ros_bumps_into_the_overhang_and_reports_it(tmp_path, monke
     assert result["collisions"] == len(result["contacts"])
     front = BOARD_X - BOARD_DEPTH / 2
     assert result["final_pose"][0] < front - sc.robot.radius + 1e-3
+    assert len(contacts) == len(result["contacts"])
     assert all(msg.header.frame_id == "map" for msg in contacts)
