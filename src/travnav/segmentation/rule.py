@@ -41,6 +41,7 @@ from travnav.geometry.projection import Projection
 from travnav.names import normalise
 from travnav.perception.types import Detection
 from travnav.segmentation._raster import direct_kernel, segment_kernel
+from travnav.segmentation._seams import joined_pixels, touching_groups
 from travnav.segmentation.depth_gate import depth_gate
 
 
@@ -226,6 +227,10 @@ class _Attributes:
             raise InputError(f"attributes must be a mapping name -> bool or a sequence of bool "
                              f"per prompt, got {type(attributes).__name__}")
 
+    def key(self, det: Detection) -> object:
+        """What a detection names: its prompt index, or its normalised label."""
+        return det.prompt_index if self.by_index is not None else normalise(det.label)
+
     def traversable(self, det: Detection, i: int) -> bool:
         if self.by_index is not None:
             k = det.prompt_index
@@ -271,6 +276,9 @@ def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool] | S
     scores = np.zeros(m)
     masks: list[np.ndarray] = []
     offsets = np.zeros(m + 1, dtype=np.int64)
+    keys: list[object | None] = [None] * m  # accepted traversable regions, for the seams
+    raw_rects = np.zeros((m, 4), dtype=np.int64)
+    raw_masks: dict[int, np.ndarray] = {}
     for i, det in enumerate(detections):
         if not isinstance(det, Detection):
             raise InputError(f"detections[{i}] must be a Detection, got {type(det).__name__}")
@@ -285,6 +293,15 @@ def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool] | S
                                  f"pixels, got {size!r}")
         trav[i] = lookup.traversable(det, i)
         margin = opts.trust_margin_px if trav[i] else opts.avoid_margin_px
+        if (trav[i] and margin > 0 and scores[i] >= opts.min_traversable_score
+                and not (opts.use_masks and det.mask is not None)):
+            # its box as given, for joining it with touching boxes of its landmark: a strip
+            # seen edge-on may be too narrow for the margin alone, not within the door
+            raw = np.array([math.ceil(cx - w / 2), math.floor(cx + w / 2),
+                            math.ceil(cy - h / 2), math.floor(cy + h / 2)], dtype=np.float64)
+            if raw[1] > raw[0] and raw[3] > raw[2]:
+                keys[i] = lookup.key(det)
+                raw_rects[i] = np.clip(raw, -2 * width - 2 * height, 3 * width + 3 * height)
         if trav[i] and (not scores[i] >= opts.min_traversable_score
                         or w <= 2 * margin or h <= 2 * margin):
             offsets[i + 1] = offsets[i]  # clears nothing: an empty box region
@@ -299,6 +316,12 @@ def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool] | S
                     raise InputError(f"detections[{i}] ({det.label!r}): mask must be boolean "
                                      f"(or 0/1), got dtype {mask.dtype}")
                 mask = mask.astype(np.bool_)
+            if trav[i] and margin > 0:
+                raw_masks[i] = np.flatnonzero(mask).astype(np.int32)
+                cols, rows = raw_masks[i] % width, raw_masks[i] // width
+                if raw_masks[i].size:
+                    keys[i] = lookup.key(det)
+                    raw_rects[i] = (cols.min(), cols.max() + 1, rows.min(), rows.max() + 1)
             mask = _margin_mask(mask, margin, grow=not trav[i])
             pix = np.flatnonzero(mask).astype(np.int32)
             is_mask[i] = True
@@ -319,11 +342,39 @@ def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool] | S
         edges = np.array([lo[0], hi[0], lo[1], hi[1]])
         np.clip(edges, 0, [width, width, height, height], out=edges)
         bounds[:, i] = edges.astype(np.int64)
+    if any(k is not None for k in keys):
+        _join_seams(keys, raw_rects, raw_masks, scores, opts.trust_margin_px, width, height,
+                    bounds, is_mask, masks, offsets)
     mask_pix = np.concatenate(masks) if masks else np.zeros(0, dtype=np.int32)
     order = np.argsort(-scores, kind="stable").astype(np.int64)
     regions = _Regions(trav, bounds[0], bounds[1], bounds[2], bounds[3], is_mask, mask_pix,
                        offsets, width)
     return regions, order
+
+
+def _join_seams(keys: list[object | None], raw_rects: np.ndarray,
+                raw_masks: dict[int, np.ndarray], scores: np.ndarray, margin: float,
+                width: int, height: int, bounds: np.ndarray, is_mask: np.ndarray,
+                masks: list[np.ndarray], offsets: np.ndarray) -> None:
+    """Join touching traversable regions of one landmark (see :mod:`._seams`), in place: the
+    best-scoring member becomes a mask region of the eroded union, the others empty."""
+    groups = touching_groups(keys, raw_rects)
+    if not groups:
+        return
+    m = len(keys)
+    every = np.concatenate(masks) if masks else np.zeros(0, dtype=np.int32)
+    per = [every[offsets[i]:offsets[i + 1]] for i in range(m)]  # one entry per detection
+    for g in groups:
+        best = max(g, key=lambda i: (scores[i], -i))
+        pix = joined_pixels(g, raw_rects, raw_masks, margin, width, height)
+        for i in g:
+            per[i] = np.zeros(0, dtype=np.int32)
+            is_mask[i] = i == best
+            bounds[:, i] = 0
+        per[best] = pix
+    masks[:] = per
+    for i in range(m):
+        offsets[i + 1] = offsets[i] + per[i].shape[0]
 
 
 def _region_widths(r: _Regions) -> np.ndarray:

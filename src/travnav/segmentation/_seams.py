@@ -1,0 +1,81 @@
+"""Touching traversable regions of one landmark share one trust margin.
+
+A detector often boxes a strip door strip by strip, or a split curtain half by half. The
+trust margin shrinks a traversable region because its rim is where a detector is least sure;
+where two regions of the same landmark meet, the seam lies inside the object, not on its rim,
+and shrinking both sides leaves a band of uncleared cells across the doorway (the robot sees
+the door, clears every strip, and still finds no path). So regions of one landmark that
+touch or overlap are joined: their union, eroded by the margin, becomes one mask region (a
+lone box eroded is the box shrunk, so a region that touches nothing is left as it was).
+
+Hand-written because it is a few lines over scipy's erosion; no library joins detections so.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Hashable, Sequence
+
+import numpy as np
+from scipy.ndimage import binary_erosion
+
+
+def _touch(a: np.ndarray, b: np.ndarray) -> bool:
+    """Do two [x0, x1, y0, y1) rectangles overlap or share an edge?"""
+    return bool(a[0] <= b[1] and b[0] <= a[1] and a[2] <= b[3] and b[2] <= a[3])
+
+
+def touching_groups(keys: Sequence[Hashable | None], rects: np.ndarray) -> list[list[int]]:
+    """Groups (two or more) of indices whose ``keys`` are equal (None: never joined) and
+    whose rectangles (M, 4: x0, x1, y0, y1) touch, directly or through others."""
+    parent = list(range(len(keys)))
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i in range(len(keys)):
+        if keys[i] is None:
+            continue
+        for j in range(i + 1, len(keys)):
+            if keys[j] == keys[i] and _touch(rects[i], rects[j]):
+                parent[root(j)] = root(i)
+    groups: dict[int, list[int]] = {}
+    for i in range(len(keys)):
+        if keys[i] is not None:
+            groups.setdefault(root(i), []).append(i)
+    return [g for g in groups.values() if len(g) > 1]
+
+
+def joined_pixels(members: Sequence[int], rects: np.ndarray,
+                  masks: dict[int, np.ndarray], margin: float, width: int,
+                  height: int) -> np.ndarray:
+    """Sorted flat pixel indices of the union of the members' raw regions (a rectangle of
+    the pixels wholly inside the box, or a mask's flat pixels in ``masks``) eroded by
+    ``margin`` pixels (square element), clipped to the image. Beyond the image the regions
+    count as they are (a box running off the image is not shrunk at the image's edge)."""
+    r = int(math.ceil(margin))
+    lo_x = min(max(int(min(rects[i, 0] for i in members)), -r), width + r) - r
+    hi_x = max(min(int(max(rects[i, 1] for i in members)), width + r), -r) + r
+    lo_y = min(max(int(min(rects[i, 2] for i in members)), -r), height + r) - r
+    hi_y = max(min(int(max(rects[i, 3] for i in members)), height + r), -r) + r
+    if hi_x <= lo_x or hi_y <= lo_y:
+        return np.zeros(0, dtype=np.int32)
+    canvas = np.zeros((hi_y - lo_y, hi_x - lo_x), dtype=np.bool_)
+    for i in members:
+        if i in masks:
+            pix = masks[i]
+            canvas[pix // width - lo_y, pix % width - lo_x] = True
+            continue
+        x0, x1, y0, y1 = (int(np.clip(v, lo, hi)) for v, lo, hi in
+                          zip(rects[i], (lo_x, lo_x, lo_y, lo_y), (hi_x, hi_x, hi_y, hi_y),
+                              strict=True))
+        canvas[y0 - lo_y:y1 - lo_y, x0 - lo_x:x1 - lo_x] = True
+    if r > 0:
+        canvas = binary_erosion(canvas, structure=np.ones((2 * r + 1, 2 * r + 1), bool))
+    ys, xs = np.nonzero(canvas)
+    ys, xs = ys + lo_y, xs + lo_x
+    keep = (xs >= 0) & (xs < width) & (ys >= 0) & (ys < height)
+    return (ys[keep] * width + xs[keep]).astype(np.int32)
