@@ -21,7 +21,7 @@ from typer.testing import CliRunner
 
 from travnav.cli import app
 from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE, NO_INFORMATION
-from travnav.errors import InputError
+from travnav.errors import ConfigError, InputError
 from travnav.eval.generator import generate_episode, write_episode
 from travnav.eval.ground_truth import ground_truth
 from travnav.eval.instructions import allowed_indices, phrase_covers
@@ -363,11 +363,11 @@ def test_ablation_tokens_map_to_existing_knobs():
 
 
 def test_options_are_checked():
-    with pytest.raises(InputError, match="jitter"):
+    with pytest.raises(ConfigError, match="jitter"):
         EvalOptions(episodes=2, noise=("jitter=-1",))
-    with pytest.raises(InputError, match="episodes"):
+    with pytest.raises(ConfigError, match="episodes"):
         EvalOptions(episodes=0)
-    with pytest.raises(InputError, match="repeat"):
+    with pytest.raises(ConfigError, match="repeat"):
         EvalOptions(episodes=2, noise=("none", "none"))
     n = DetectorNoise(jitter=2.0, miss=0.2, seed=7)
     assert DetectorNoise.parse(noise_text(n)) == n

@@ -10,7 +10,7 @@ import pytest
 
 from travnav.costmap import Costmap2D, CostmapConfig, LayeredCostmap
 from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE
-from travnav.errors import InputError
+from travnav.errors import ConfigError, InputError
 from travnav.frames import Frame
 from travnav.geometry import T_OPTICAL_FROM_BODY, PinholeCamera
 from travnav.instruction.types import Landmark, ParseResult
@@ -198,11 +198,11 @@ def test_bad_input_is_reported():
     with pytest.raises(InputError, match="camera is 100x100"):
         Frame(0, np.zeros((50, 100, 3), np.uint8), CAM, np.zeros((1, 3)), np.ones(1, bool),
               np.eye(4), np.eye(4))
-    with pytest.raises(InputError, match="avoid_margin"):
+    with pytest.raises(ConfigError, match="avoid_margin"):
         SegmentationOptions(avoid_margin_px=-1)
-    with pytest.raises(InputError, match="min_traversable_score"):
+    with pytest.raises(ConfigError, match="min_traversable_score"):
         SegmentationOptions(min_traversable_score=1.5)
-    with pytest.raises(InputError, match="trust_margin"):
+    with pytest.raises(ConfigError, match="trust_margin"):
         SegmentationOptions(trust_margin_px=float("nan"))
     with pytest.raises(InputError, match="Frame"):
         pipe.nav.process((img, np.zeros((1, 3))))  # type: ignore[arg-type]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from travnav.errors import InputError
+from travnav.errors import ConfigError, InputError
 from travnav.geometry import PinholeCamera, Projection, camera_extrinsic, project
 from travnav.perception.types import Detection
 from travnav.segmentation import SegmentationOptions, foreground_depth, segment
@@ -191,7 +191,7 @@ def test_foreground_depth() -> None:
     ],
 )
 def test_option_validation(kwargs, match: str) -> None:
-    with pytest.raises(InputError, match=match):
+    with pytest.raises(ConfigError, match=match):
         SegmentationOptions(**kwargs)
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from travnav.errors import BackendError, InputError
+from travnav.errors import BackendError, ConfigError, InputError
 from travnav.perception.sim_detector import (
     CatalogueEntry,
     DetectorNoise,
@@ -102,7 +102,7 @@ def test_noise_parsing():
         DetectorNoise.parse("wobble=3")
     with pytest.raises(InputError, match="number"):
         DetectorNoise.parse("miss=lots")
-    with pytest.raises(InputError, match="probability"):
+    with pytest.raises(ConfigError, match="probability"):
         DetectorNoise.parse("miss=1.5")
 
 
@@ -112,9 +112,9 @@ def test_noise_parsing():
     ("split_min_frac=nan", "split_min_frac"),
 ])
 def test_bad_noise_values_are_input_errors(spec, match):
-    with pytest.raises(InputError, match=match):
+    with pytest.raises((InputError, ConfigError), match=match):  # syntax / value
         DetectorNoise.parse(spec)
-    with pytest.raises(InputError):
+    with pytest.raises(ConfigError, match="DetectorNoise: field 'seed'"):
         DetectorNoise(seed=-1)
 
 

@@ -24,7 +24,9 @@ from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar, Literal
 
-from travnav.errors import BackendError, ConfigError, InputError
+from pydantic import field_validator
+
+from travnav.errors import BackendError, ConfigError, InputError, config_dataclass
 from travnav.eval.generator import Size, derived_seed
 
 if TYPE_CHECKING:
@@ -38,7 +40,7 @@ WORKER_ENV = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_TH
               "MKL_NUM_THREADS": "1"}
 
 
-@dataclass(frozen=True)
+@config_dataclass
 class Ablation:
     """Pipeline options an ablation turns away from the defaults, each an existing knob:
     ``masks`` (the simulated detector's pixel masks; the default is boxes only, as Grounding
@@ -54,6 +56,13 @@ class Ablation:
     depth_gate_m: float | None = None
     paper_evidence: bool = False
     thickness: bool = True
+
+    @field_validator("depth_gate_m")
+    @classmethod
+    def _gate(cls, v: float | None) -> float | None:
+        if v is not None and not (math.isfinite(v) and v >= 0):
+            raise ValueError("must be None, 0 (off) or a finite number of metres > 0")
+        return v
 
     TOKENS = ("default", "masks", "no-gates", "no-avoid", "depth-gate=M", "no-depth-gate",
               "paper-evidence", "no-thickness")
@@ -126,7 +135,7 @@ class Ablation:
         return (["--masks"] if self.masks else []) + ([] if self.avoid else ["--avoid", "''"])
 
 
-@dataclass(frozen=True)
+@config_dataclass
 class EvalOptions:
     """A suite: ``episodes`` from ``seed``, each at every ``noise`` spec (DetectorNoise
     syntax; the per-episode seed is derived), with ``ablation``, ``parser`` backend, world
@@ -134,29 +143,47 @@ class EvalOptions:
 
     episodes: int
     seed: int = 0
-    noise: tuple[str, ...] = ("none",)
+    noise: tuple[str, ...] = field(default=("none",), metadata={"strict": False})  # a list too
     ablation: Ablation = field(default_factory=Ablation)
     parser: str = "rules"
     size: Size = "default"
     max_steps: int | None = None
 
-    def __post_init__(self) -> None:
+    @field_validator("episodes", "max_steps")
+    @classmethod
+    def _positive(cls, v: int | None) -> int | None:
+        if v is not None and v < 1:
+            raise ValueError("must be >= 1")
+        return v
+
+    @field_validator("seed")
+    @classmethod
+    def _seed(cls, v: int) -> int:
+        if v < 0:
+            raise ValueError("must be >= 0")
+        return v
+
+    @field_validator("parser")
+    @classmethod
+    def _parser(cls, v: str) -> str:
+        from travnav.instruction import BACKENDS
+
+        if v not in BACKENDS:
+            raise ValueError(f"unknown instruction backend, expected one of {BACKENDS}")
+        return v
+
+    @field_validator("noise")
+    @classmethod
+    def _noise(cls, specs: tuple[str, ...]) -> tuple[str, ...]:
         from travnav.perception.sim_detector import DetectorNoise
 
-        if self.episodes < 1:
-            raise InputError(f"--episodes must be >= 1, got {self.episodes}")
-        if self.seed < 0:
-            raise InputError(f"--seed must be >= 0, got {self.seed}")
-        if not self.noise:
-            raise InputError("at least one --noise spec is needed")
-        for spec in self.noise:
-            DetectorNoise.parse(spec)  # an InputError naming the key and value
-        if len(set(self.noise)) != len(self.noise):
-            raise InputError(f"--noise specs repeat: {list(self.noise)}")
-        if self.size not in ("small", "default"):
-            raise InputError(f"--size must be small or default, got {self.size!r}")
-        if self.max_steps is not None and self.max_steps < 1:
-            raise InputError(f"--max-steps must be >= 1, got {self.max_steps}")
+        if not specs:
+            raise ValueError("at least one --noise spec is needed")
+        for spec in specs:
+            DetectorNoise.parse(spec)  # a TravnavError naming the spec, key and value
+        if len(set(specs)) != len(specs):
+            raise ValueError(f"--noise specs repeat: {list(specs)}")
+        return specs
 
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)

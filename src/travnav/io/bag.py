@@ -21,7 +21,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from travnav.errors import MessageError, TransformError, TravnavError
+from pydantic import field_validator
+
+from travnav.errors import MessageError, TransformError, TravnavError, config_dataclass
 from travnav.frames import Frame
 from travnav.io.assemble import FrameAssembler
 from travnav.io.msgs import detections_from_msg, pose_to_matrix, stamp_to_ns
@@ -49,17 +51,35 @@ class BagError(TravnavError, OSError):
     """A log that cannot be opened or read (missing, truncated, corrupt, unknown format)."""
 
 
-@dataclass
+@config_dataclass(frozen=False)
 class BagOptions:
-    """What to read. Topics are auto-detected by message type unless given here."""
+    """What to read. Topics are auto-detected by message type unless given here (role ->
+    topic, roles as :data:`ROLE_TYPES`); ``slop_s`` pairs a scan with an image at most that many
+    seconds apart; ``start_s`` / ``end_s`` (seconds from the log's first message) bound the
+    replay."""
 
     topics: dict[str, str] = field(default_factory=dict)
     world_frame: str = "map"
     base_frame: str = "base_link"
-    slop_s: float = 0.05
+    slop_s: float = 0.05  # checked by BagSource (a BagError naming --slop)
     start_s: float | None = None
     end_s: float | None = None
     recorded_detections: bool | None = None  # None: use them when the log has them
+
+    @field_validator("topics")
+    @classmethod
+    def _roles(cls, topics: dict[str, str]) -> dict[str, str]:
+        unknown = sorted(set(topics) - set(ROLE_TYPES))
+        if unknown:
+            raise ValueError(f"unknown role(s) {unknown}; expected some of {list(ROLE_TYPES)}")
+        return topics
+
+    @field_validator("start_s", "end_s")
+    @classmethod
+    def _seconds(cls, v: float | None) -> float | None:
+        if v is not None and not (math.isfinite(v) and v >= 0):
+            raise ValueError("must be None or a finite number of seconds >= 0")
+        return v
 
 
 @dataclass

@@ -21,10 +21,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from pydantic import field_validator
 
 from travnav.costmap import Costmap2D, CostmapConfig, LayeredCostmap, load_map, save_map
 from travnav.costmap.cost_values import NO_INFORMATION
-from travnav.errors import InputError, MessageError
+from travnav.costmap.map_io import MAX_RESOLUTION, MIN_RESOLUTION
+from travnav.errors import InputError, MessageError, config_dataclass
 from travnav.instruction.types import InstructionParser, ParseResult
 from travnav.io import msgs
 from travnav.io.bag import BagOptions, BagSource
@@ -39,20 +41,43 @@ OUT_TOPICS = {"costmap": "/travnav/costmap", "plan": "/travnav/plan",
               "points": "/travnav/points", "detections": "/travnav/detections"}
 
 
-@dataclass
+@config_dataclass(frozen=False)
 class ReplayConfig:
-    """Everything ``travnav bag`` takes beyond the bag itself."""
+    """Everything ``travnav bag`` takes beyond the bag itself: ``resolution`` (m) of the
+    unknown grid made when there is no ``map_yaml``, ``goal`` (x, y) in the world frame
+    (default: the bag's goal topic), ``costmap_period_s`` between published costmaps."""
 
     bag: BagOptions = field(default_factory=BagOptions)
     costmap: CostmapConfig = field(default_factory=CostmapConfig)
     segmentation: SegmentationOptions = field(default_factory=SegmentationOptions)
     planner: PlannerConfig = field(default_factory=PlannerConfig)
-    map_yaml: Path | None = None
+    map_yaml: Path | None = field(default=None, metadata={"strict": False})  # str or Path
     resolution: float = 0.05
-    goal: tuple[float, float] | None = None
+    goal: tuple[float, float] | None = field(default=None, metadata={"strict": False})
     instruction: str | None = None
-    avoid: tuple[str, ...] = ()
+    avoid: tuple[str, ...] = field(default=(), metadata={"strict": False})
     costmap_period_s: float = 1.0
+
+    @field_validator("resolution")
+    @classmethod
+    def _resolution(cls, v: float) -> float:
+        if not (math.isfinite(v) and MIN_RESOLUTION <= v <= MAX_RESOLUTION):
+            raise ValueError(f"must be metres in [{MIN_RESOLUTION}, {MAX_RESOLUTION}]")
+        return v
+
+    @field_validator("goal")
+    @classmethod
+    def _goal(cls, v: tuple[float, float] | None) -> tuple[float, float] | None:
+        if v is not None and not all(math.isfinite(x) and abs(x) <= 1e7 for x in v):
+            raise ValueError("must be finite metres within 1e7")
+        return v
+
+    @field_validator("costmap_period_s")
+    @classmethod
+    def _period(cls, v: float) -> float:
+        if not (math.isfinite(v) and v >= 0):
+            raise ValueError("must be a finite number of seconds >= 0")
+        return v
 
 
 @dataclass

@@ -19,8 +19,9 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
+from pydantic import field_validator
 
-from travnav.errors import BackendError, InputError
+from travnav.errors import BackendError, ConfigError, InputError, config_dataclass
 from travnav.names import covers
 from travnav.perception.types import Detection
 
@@ -31,7 +32,7 @@ def phrase_matches(prompt: str, name: str) -> bool:
     return covers(prompt, name)
 
 
-@dataclass(frozen=True)
+@config_dataclass
 class DetectorNoise:
     """Seeded noise. By default no geometric noise, and scores spread as Grounding DINO's
     are around its 0.35 box threshold (mean 0.6, std 0.1: about one true detection in six
@@ -56,22 +57,33 @@ class DetectorNoise:
     threshold: float = 0.35
     seed: int = 0
 
-    def __post_init__(self) -> None:
-        for name in ("miss", "split", "fp", "score", "threshold"):
-            v = getattr(self, name)
-            if not 0.0 <= v <= 1.0:
-                raise InputError(f"detector noise {name!r} must be a probability in [0, 1], "
-                                 f"got {v}")
-        if not (math.isfinite(self.score_std) and self.score_std >= 0):
-            raise InputError(f"detector noise 'score_std' must be a finite number >= 0, got "
-                             f"{self.score_std}")
-        jitter_ok = math.isfinite(self.jitter) and self.jitter >= 0
-        if not jitter_ok or not 0 < self.split_min_frac <= 1:
-            raise InputError(f"detector noise: jitter must be a finite number >= 0 and "
-                             f"split_min_frac in (0, 1], got jitter={self.jitter}, "
-                             f"split_min_frac={self.split_min_frac}")
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise InputError(f"detector noise 'seed' must be an integer >= 0, got {self.seed!r}")
+    @field_validator("miss", "split", "fp", "score", "threshold")
+    @classmethod
+    def _probability(cls, v: float) -> float:
+        if not 0.0 <= v <= 1.0:
+            raise ValueError("must be a probability in [0, 1]")
+        return v
+
+    @field_validator("score_std", "jitter")
+    @classmethod
+    def _spread(cls, v: float) -> float:
+        if not (math.isfinite(v) and v >= 0):
+            raise ValueError("must be a finite number >= 0")
+        return v
+
+    @field_validator("split_min_frac")
+    @classmethod
+    def _fraction(cls, v: float) -> float:
+        if not 0 < v <= 1:
+            raise ValueError("must be a fraction of the image width in (0, 1]")
+        return v
+
+    @field_validator("seed")
+    @classmethod
+    def _seed(cls, v: int) -> int:
+        if v < 0:
+            raise ValueError("must be an integer >= 0")
+        return v
 
     @classmethod
     def parse(cls, text: str) -> DetectorNoise:
@@ -80,18 +92,25 @@ class DetectorNoise:
         if text in ("", "none", "0"):
             return cls()
         known = {f.name: f.type for f in fields(cls)}
+        source = f"detector noise {text!r}"
         kw: dict[str, Any] = {}  # keys checked against the fields above
         for item in text.split(","):
             key, sep, val = item.partition("=")
             key = key.strip()
-            if not sep or key not in known:
-                raise InputError(f"--detector-noise: expected key=value with keys "
+            if not sep or key not in known:  # the spec's syntax: bad input, as parse_xy's
+                raise InputError(f"{source}: expected key=value with keys "
                                  f"{', '.join(known)}, got {item.strip()!r}")
             try:
                 kw[key] = int(val) if key == "seed" else float(val)
             except ValueError:
-                raise InputError(f"--detector-noise: {key} must be a number, got {val!r}") from None
-        return cls(**kw)
+                raise InputError(f"{source}: {key} must be "
+                                 f"{'an integer' if key == 'seed' else 'a number'}, got "
+                                 f"{val.strip()!r}") from None
+        try:
+            return cls(**kw)
+        except ConfigError as exc:  # the spec, not the class, is what the user wrote
+            raise ConfigError(exc.message, source=source, field=exc.field,
+                              value=exc.value) from None
 
 
 @dataclass(frozen=True)

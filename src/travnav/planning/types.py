@@ -7,8 +7,9 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
+from pydantic import field_validator
 
-from travnav.errors import ConfigError
+from travnav.errors import config_dataclass
 
 CostModel = Literal["nav2", "pyastar2d", "skimage"]
 NoPathReason = Literal[
@@ -17,7 +18,7 @@ NoPathReason = Literal[
 COST_MODELS: tuple[str, ...] = ("nav2", "pyastar2d", "skimage")
 
 
-@dataclass(frozen=True)
+@config_dataclass
 class PlannerConfig:
     """Settings of :func:`travnav.planning.plan`.
 
@@ -43,24 +44,33 @@ class PlannerConfig:
     smooth: bool = False
     cost_model: CostModel = "nav2"
 
-    def __post_init__(self) -> None:
-        def bad(name: str, msg: str) -> ConfigError:
-            return ConfigError(msg, source="PlannerConfig", field=name, value=getattr(self, name))
+    @field_validator("cost_multiplier")
+    @classmethod
+    def _multiplier(cls, m: float) -> float:
+        if not (math.isfinite(m) and m >= 0):
+            raise ValueError("must be a finite number >= 0")
+        return m
 
-        m = self.cost_multiplier
-        if isinstance(m, bool) or not isinstance(m, (int, float)) or not math.isfinite(m) or m < 0:
-            raise bad("cost_multiplier", "must be a finite number >= 0")
-        u = self.unknown_cost
-        if isinstance(u, bool) or not isinstance(u, (int, np.integer)) or not 0 <= int(u) <= 252:
-            raise bad("unknown_cost", "must be an integer cost in 0..252 (253+ would be blocked)")
-        t = self.goal_tolerance
-        if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t) or t < 0:
-            raise bad("goal_tolerance", "must be a finite distance in metres >= 0")
-        e = self.epsilon
-        if isinstance(e, bool) or not isinstance(e, (int, float)) or not math.isfinite(e) or e < 1:
-            raise bad("epsilon", "must be a finite number >= 1 (1 = optimal A*)")
-        if self.cost_model not in COST_MODELS:
-            raise bad("cost_model", f"must be one of {COST_MODELS}")
+    @field_validator("unknown_cost")
+    @classmethod
+    def _unknown_cost(cls, u: int) -> int:
+        if not 0 <= u <= 252:
+            raise ValueError("must be an integer cost in 0..252 (253+ would be blocked)")
+        return u
+
+    @field_validator("goal_tolerance")
+    @classmethod
+    def _tolerance(cls, t: float) -> float:
+        if not (math.isfinite(t) and t >= 0):
+            raise ValueError("must be a finite distance in metres >= 0")
+        return t
+
+    @field_validator("epsilon")
+    @classmethod
+    def _epsilon(cls, e: float) -> float:
+        if not (math.isfinite(e) and e >= 1):
+            raise ValueError("must be a finite number >= 1 (1 = optimal A*)")
+        return e
 
 
 @dataclass(frozen=True)

@@ -19,10 +19,10 @@ from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from travnav.costmap import CostmapConfig
-from travnav.errors import ConfigError
+from travnav.errors import ConfigError, raise_config_errors
 from travnav.instruction.types import DEFAULT_AVOID
 
 #: Detector backends: ``topic`` takes vision_msgs/Detection2DArray from ``detections_topic``
@@ -31,6 +31,7 @@ from travnav.instruction.types import DEFAULT_AVOID
 DetectorName = Literal["topic", "none", "grounding-dino", "owlv2"]
 
 
+@raise_config_errors  # NodeParams(...) and model_validate raise ConfigError naming the field
 class NodeParams(BaseModel):
     """Every parameter of ``travnav ros`` (see docs/ros.md for the table)."""
 
@@ -164,38 +165,19 @@ def from_flat(values: dict[str, Any], source: str = "parameters") -> NodeParams:
             nested.setdefault(head, {})[rest] = value
         else:
             nested[key] = value
-    if "costmap" in nested and isinstance(nested["costmap"], dict):
-        try:
-            nested["costmap"] = CostmapConfig(**nested["costmap"])
-        except ConfigError as exc:  # CostmapConfig raises ConfigError since issue 14
-            raise ConfigError(exc.message, source=source, field=f"costmap.{exc.field}",
-                              value=exc.value) from None
-        except ValidationError as exc:
-            err = exc.errors()[0]
-            loc = ".".join(str(x) for x in err.get("loc", ()))
-            raise ConfigError(str(err.get("msg")), source=source, field=f"costmap.{loc}",
-                              value=err.get("input")) from None
-        except TypeError as exc:
-            raise ConfigError(str(exc), source=source, field="costmap") from None
-    try:
+    try:  # a nested costmap mapping is validated as CostmapConfig, its fields dotted
         return NodeParams(**nested)
-    except ValidationError as exc:
-        err = exc.errors()[0]
-        loc = ".".join(str(x) for x in err.get("loc", ()))
-        raise ConfigError(str(err.get("msg")), source=source, field=loc,
-                          value=err.get("input")) from None
+    except ConfigError as exc:
+        raise ConfigError(exc.message, source=source, field=exc.field, value=exc.value) from None
 
 
 def read_params_yaml(path: str | Path, node_name: str = "travnav") -> dict[str, Any]:
     """The flat parameters a ROS 2 params YAML gives the node ``node_name`` (``/**`` and
     the node's own section, ``ros__parameters``), for checking a file before rclpy gets it."""
+    from travnav.safe_load import load_yaml_file  # bounded, UTF-8, duplicate keys refused
+
     source = str(path)
-    try:
-        doc = yaml.safe_load(Path(path).read_text())
-    except OSError as exc:
-        raise ConfigError(f"cannot read: {exc.strerror or exc}", source=source) from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"not YAML: {exc}", source=source) from None
+    doc = load_yaml_file(path, "params file")
     if not isinstance(doc, dict):
         raise ConfigError("a params file is a mapping of node name -> ros__parameters",
                           source=source)

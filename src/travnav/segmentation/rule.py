@@ -34,9 +34,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from pydantic import field_validator
 from scipy.ndimage import binary_dilation, binary_erosion
 
-from travnav.errors import InputError
+from travnav.errors import InputError, config_dataclass
 from travnav.geometry.projection import Projection
 from travnav.names import normalise
 from travnav.perception.types import Detection
@@ -45,7 +46,7 @@ from travnav.segmentation._seams import joined_pixels, touching_groups
 from travnav.segmentation.depth_gate import depth_gate
 
 
-@dataclass(frozen=True)
+@config_dataclass
 class SegmentationOptions:
     """The safety rules and refinements beyond the paper.
 
@@ -89,37 +90,37 @@ class SegmentationOptions:
         depth gate."""
         base: dict[str, Any] = {"avoid_margin_px": 0.0, "trust_margin_px": 0.0,
                                 "min_traversable_score": 0.0, "depth_gate_m": None}
-        base.update(changes)  # values are validated by __post_init__
+        base.update(changes)  # values are validated by the constructor
         return cls(**base)
 
-    def __post_init__(self) -> None:
-        for name in ("avoid_margin_px", "trust_margin_px"):
-            value = getattr(self, name)
-            if (isinstance(value, bool) or not isinstance(value, (int, float))
-                    or not math.isfinite(value) or value < 0):
-                raise InputError(f"SegmentationOptions.{name} must be a finite number >= 0 "
-                                 f"(pixels), got {value!r}")
-        score = self.min_traversable_score
-        if (isinstance(score, bool) or not isinstance(score, (int, float))
-                or not 0.0 <= score <= 1.0):
-            raise InputError(f"SegmentationOptions.min_traversable_score must be in [0, 1], "
-                             f"got {score!r}")
-        if not isinstance(self.use_masks, (bool, np.bool_)):
-            raise InputError(f"SegmentationOptions.use_masks must be a bool, got "
-                             f"{self.use_masks!r}")
-        gate = self.depth_gate_m
-        if gate is not None and (isinstance(gate, bool) or not isinstance(gate, (int, float))
-                                 or not math.isfinite(gate) or gate <= 0):
-            raise InputError(f"SegmentationOptions.depth_gate_m must be None or a finite "
-                             f"number > 0 (metres), got {gate!r}")
-        n = self.depth_gate_min_points
-        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-            raise InputError(f"SegmentationOptions.depth_gate_min_points must be an integer "
-                             f">= 1, got {n!r}")
-        for name in ("depth_gate_min_fraction", "depth_gate_min_coverage"):
-            f = getattr(self, name)
-            if isinstance(f, bool) or not isinstance(f, (int, float)) or not 0 <= f <= 1:
-                raise InputError(f"SegmentationOptions.{name} must be in [0, 1], got {f!r}")
+    @field_validator("avoid_margin_px", "trust_margin_px")
+    @classmethod
+    def _margin(cls, value: float) -> float:
+        if not (math.isfinite(value) and value >= 0):
+            raise ValueError("must be a finite number >= 0 (pixels)")
+        return value
+
+    @field_validator("min_traversable_score", "depth_gate_min_fraction",
+                     "depth_gate_min_coverage")
+    @classmethod
+    def _fraction(cls, value: float) -> float:
+        if not 0.0 <= value <= 1.0:
+            raise ValueError("must be in [0, 1]")
+        return value
+
+    @field_validator("depth_gate_m")
+    @classmethod
+    def _gate(cls, gate: float | None) -> float | None:
+        if gate is not None and not (math.isfinite(gate) and gate > 0):
+            raise ValueError("must be None or a finite number > 0 (metres)")
+        return gate
+
+    @field_validator("depth_gate_min_points")
+    @classmethod
+    def _points(cls, n: int) -> int:
+        if n < 1:
+            raise ValueError("must be an integer >= 1")
+        return n
 
 
 @dataclass(frozen=True)
