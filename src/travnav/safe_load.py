@@ -56,6 +56,8 @@ def read_text(path: str | Path, what: str, *, max_bytes: int = MAX_TEXT_BYTES) -
             raise ConfigError(f"cannot read {what}: not a regular file", source=source)
         with p.open("rb") as fh:
             data = fh.read(max_bytes + 1)
+    except ConfigError:
+        raise  # ours, above (it is a ValueError too: not the NUL case below)
     except OSError as exc:
         raise ConfigError(f"cannot read {what}: {exc.strerror or exc}", source=source) from None
     except ValueError as exc:  # an embedded NUL in the path

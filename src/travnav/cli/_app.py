@@ -2,6 +2,8 @@
 
 import typer
 
+from travnav.cli._output import travnav_warnings
+
 app = typer.Typer(
     name="travnav",
     help="Navigate through obstacles you are told you may pass (action-aware costmap + A*).",
@@ -11,5 +13,7 @@ app = typer.Typer(
 
 
 @app.callback()
-def _root() -> None:
+def _root(ctx: typer.Context) -> None:
     """travnav: language -> detection -> LiDAR segmentation -> action-aware costmap -> A*."""
+    # every command shows each TravnavWarning once as "travnav CMD: warning: ..." (stderr)
+    ctx.with_resource(travnav_warnings(ctx.invoked_subcommand))

@@ -60,11 +60,12 @@ def _pid_alive(pid: int) -> bool:
     return True
 
 
-def check_out(out: Path) -> Path:
-    """``out`` made absolute after checking it can become a result folder; InputError naming
-    ``--out`` and the path otherwise. Nothing is created."""
+def check_folder_path(out: Path, option: str = "--out") -> Path:
+    """``out`` made absolute after checking it is, or can be made as, a folder: not a file,
+    not inside a file, and when it does not exist yet, its nearest existing folder writable;
+    InputError naming ``option`` and the path otherwise. Nothing is created."""
     out = Path(os.path.abspath(out))
-    if out.is_symlink():  # replace the folder it points at, not the link
+    if out.is_symlink():  # the folder it points at, not the link
         out = out.resolve()
     shown = str(out)
     for parent in [out, *out.parents]:
@@ -73,13 +74,23 @@ def check_out(out: Path) -> Path:
         except (FileNotFoundError, NotADirectoryError):
             continue  # a parent further up says which (a file or nothing)
         except (OSError, ValueError) as exc:
-            raise InputError(f"--out: cannot use {shown!r}: {exc}") from None
+            raise InputError(f"{option}: cannot use {shown!r}: {exc}") from None
         if not stat.S_ISDIR(st.st_mode):
             where = "is" if parent == out else f"lies inside {str(parent)!r}, which is"
-            raise InputError(f"--out: {shown!r} {where} a file, not a folder")
+            raise InputError(f"{option}: {shown!r} {where} a file, not a folder")
         if parent != out and not os.access(parent, os.W_OK | os.X_OK):
-            raise InputError(f"--out: cannot create {shown!r}: {str(parent)!r} is not writable")
+            raise InputError(f"{option}: cannot create {shown!r}: {str(parent)!r} is not "
+                             "writable")
         break
+    return out
+
+
+def check_out(out: Path) -> Path:
+    """``out`` made absolute after checking it can become a result folder (see
+    :func:`check_folder_path`; an existing folder must hold only travnav's results, which
+    are replaced); InputError naming ``--out`` and the path otherwise. Nothing is created."""
+    out = check_folder_path(out)
+    shown = str(out)
     if out.is_dir():
         if out.parent == out:
             raise InputError(f"--out: {shown!r} is a file system root; name a folder in it")

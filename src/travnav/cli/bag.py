@@ -30,6 +30,7 @@ from travnav.cli._instruction import (
     TimeoutOption,
     WhisperDirOption,
 )
+from travnav.cli._output import fail
 
 EXIT_NO_FRAMES = 2
 
@@ -58,13 +59,6 @@ def _check_options(start: float | None, end: float | None, slop: float) -> None:
         raise InputError(f"--end ({end}) must come after --start ({start})")
     if not (math.isfinite(slop) and 0 <= slop <= 3600):
         raise InputError(f"--slop: seconds in [0, 3600], got {slop}")
-
-
-def _first_error(exc: object) -> str:
-    """'field: message' of a pydantic ValidationError's first error."""
-    err = exc.errors()[0]  # type: ignore[attr-defined]
-    loc = ".".join(str(x) for x in err.get("loc", ()))
-    return f"{loc.replace('_', '-')}: {err.get('msg')} (got {err.get('input')!r})"
 
 
 @app.command("bag")
@@ -115,7 +109,6 @@ def bag_command(
     as_json: Annotated[bool, typer.Option("--json", help="print the summary as JSON")] = False,
 ) -> None:
     """Replay a recorded log through the action-aware costmap and plan to the goal."""
-    from pydantic import ValidationError
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -145,12 +138,9 @@ def bag_command(
                             ("--inflation-radius", inflation_radius)):
             if not value <= 50.0:  # also refuses NaN
                 raise InputError(f"{name}: metres in [0, 50], got {value}")
-        try:
-            costmap_cfg = CostmapConfig(robot_radius=robot_radius,
-                                        inflation_radius=inflation_radius,
-                                        action_aware=not baseline)
-        except ValidationError as exc:
-            raise InputError(f"costmap options: {_first_error(exc)}") from None
+        # a bad value is a ConfigError naming the field (CostmapConfig's own conversion)
+        costmap_cfg = CostmapConfig(robot_radius=robot_radius, inflation_radius=inflation_radius,
+                                    action_aware=not baseline)
         cfg = ReplayConfig(
             bag=BagOptions(topics=topics, world_frame=world_frame, base_frame=base_frame,
                            slop_s=slop, start_s=start, end_s=end,
@@ -176,8 +166,7 @@ def bag_command(
             result = replay_bag(bag, cfg, detector=det, parser=source.build_parser(), out=out,
                                 instruction_record=record, on_frame=on_frame)
     except TravnavError as exc:
-        typer.echo(f"travnav bag: error: {exc}", err=True)
-        raise typer.Exit(1) from None
+        raise fail("bag", exc) from None
     summary = result.summary
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
@@ -198,6 +187,5 @@ def bag_command(
     if out is not None:
         typer.echo(f"wrote {', '.join(summary['outputs'])} to {out}")
     if f["used"] == 0:
-        typer.echo("travnav bag: error: no frame could be used (see the skip reasons above)",
-                   err=True)
-        raise typer.Exit(EXIT_NO_FRAMES)
+        raise fail("bag", "no frame could be used (see the skip reasons above)",
+                   EXIT_NO_FRAMES)

@@ -30,6 +30,7 @@ from travnav.cli._instruction import (
     TimeoutOption,
     WhisperDirOption,
 )
+from travnav.cli._output import fail
 from travnav.perception.types import Detector
 
 #: Exit code of ``--check`` when a scenario's ``expected`` is not met (1 is bad input, 2 a
@@ -90,29 +91,6 @@ def _sigterm_as_exit() -> Iterator[None]:
         yield
     finally:
         signal.signal(signal.SIGTERM, old)
-
-
-@contextmanager
-def _travnav_warnings(command: str) -> Iterator[None]:
-    """Show each :class:`~travnav.errors.TravnavWarning` (a scenario setting that is accepted
-    but likely wrong) once, as one line on stderr: ``travnav run: warning: ...``."""
-    import warnings
-
-    from travnav.errors import TravnavWarning
-
-    def show(message: Warning | str, category: type[Warning], filename: str, lineno: int,
-             file: Any = None, line: str | None = None) -> None:
-        if issubclass(category, TravnavWarning):
-            typer.echo(f"travnav {command}: warning: {' '.join(str(message).split())}",
-                       err=True)
-        else:
-            previous(message, category, filename, lineno, file, line)
-
-    with warnings.catch_warnings():
-        previous = warnings.showwarning
-        warnings.simplefilter("once", TravnavWarning)
-        warnings.showwarning = show
-        yield
 
 
 def _fmt(v: object, unit: str = "") -> str:
@@ -258,8 +236,7 @@ def _go(paths: list[Path], out: Path | None, instruction: str | None, noise: str
                 folder.commit()
     except TravnavError as exc:
         # one line on stderr, as the other commands: "travnav run: error: FILE: field 'X': ..."
-        typer.echo(f"travnav {command}: error: {' '.join(str(exc).split())}", err=True)
-        raise typer.Exit(1) from None
+        raise fail(command, exc) from None
     console.print(_table(reports))
     if out is not None:
         console.print(f"report and figures in {out}")
@@ -355,19 +332,14 @@ def demo(
         paths = ([scenario_path(n) for n in list_scenarios()] if all_
                  else [scenario_path(scenario)])
     except TravnavError as exc:
-        typer.echo(f"travnav demo: error: {exc}", err=True)
-        raise typer.Exit(1) from None
+        raise fail("demo", exc) from None
     if record is not None and all_:
-        typer.echo("travnav demo: error: --record writes one scenario's run; drop --all",
-                   err=True)
-        raise typer.Exit(1)
+        raise fail("demo", "--record writes one scenario's run; drop --all")
     source = InstructionSource(parser, model, base_url, timeout, audio, model_dir,
                                avoid=parse_names(avoid))
-    with _travnav_warnings("demo"):
-        _go(paths, out, instruction, detector_noise, max_steps, not boxes, nested=all_,
-            source=source, detector=detector, record=record, detector_model=detector_model,
-            detector_device=detector_device, detector_threshold=detector_threshold,
-            check=check)
+    _go(paths, out, instruction, detector_noise, max_steps, not boxes, nested=all_,
+        source=source, detector=detector, record=record, detector_model=detector_model,
+        detector_device=detector_device, detector_threshold=detector_threshold, check=check)
 
 
 @app.command()
@@ -396,8 +368,7 @@ def run(
     """Run a scenario file twice: baseline and action-aware."""
     source = InstructionSource(parser, model, base_url, timeout, audio, model_dir,
                                avoid=parse_names(avoid))
-    with _travnav_warnings("run"):
-        _go([file], out, instruction, detector_noise, max_steps, not boxes, nested=False,
-            source=source, detector=detector, record=record, detector_model=detector_model,
-            detector_device=detector_device, detector_threshold=detector_threshold,
-            check=check, command="run")
+    _go([file], out, instruction, detector_noise, max_steps, not boxes, nested=False,
+        source=source, detector=detector, record=record, detector_model=detector_model,
+        detector_device=detector_device, detector_threshold=detector_threshold, check=check,
+        command="run")

@@ -22,6 +22,7 @@ from typing import Annotated, Any, NoReturn
 import typer
 
 from travnav.cli._app import app
+from travnav.cli._output import fail
 
 EXIT_ERROR = 1
 BACKENDS = ("grounding-dino", "owlv2")
@@ -176,5 +177,4 @@ def _write_png(path: Path, rgb: Any, dets: list, traversable: list[bool]) -> Non
 
 
 def _fail(message: str) -> NoReturn:
-    typer.echo(f"travnav detect: error: {' '.join(message.split())}", err=True)
-    raise typer.Exit(EXIT_ERROR)
+    raise fail("detect", message, EXIT_ERROR)

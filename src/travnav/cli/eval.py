@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from travnav.cli._app import app
+from travnav.cli._output import fail
 
 
 @app.command("eval")
@@ -52,6 +53,13 @@ def eval_(
     if not console.is_terminal:
         console = Console(width=max(console.width, 140))
     try:
+        import os
+
+        from travnav.cli._outdir import check_folder_path
+
+        # a file, inside a file or read-only: refused before any work (eval writes into it)
+        if check_folder_path(out).is_dir() and not os.access(out, os.W_OK | os.X_OK):
+            raise TravnavError(f"--out: {str(out)!r} is not writable")
         if executor not in ("auto", "ray", "pool", "serial"):
             raise TravnavError(f"--executor must be auto, ray, pool or serial, got {executor!r}")
         options = EvalOptions(episodes=episodes, seed=seed, noise=tuple(noise or ["none"]),
@@ -69,9 +77,8 @@ def eval_(
                               ray_address=ray_address,
                               on_done=lambda d, n: progress.update(task, completed=d))
         summary = write_outputs(out, suite, options)
-    except TravnavError as exc:
-        console.print(f"[red]error:[/red] {exc}")
-        raise typer.Exit(1) from None
+    except TravnavError as exc:  # one line on stderr, as every command
+        raise fail("eval", exc) from None
     console.print(table(summary))
     errors = sum("error" in r for r in suite.records)
     console.print(f"{suite.episodes_per_s:.3f} episodes/s ({suite.wall_s:.1f} s, JIT warm-up "

@@ -15,11 +15,12 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, NoReturn
 
 import typer
 
 from travnav.cli._app import app
+from travnav.cli._output import fail
 from travnav.instruction.types import ParseResult
 
 EXIT_ERROR = 1
@@ -61,6 +62,10 @@ def parse_command(
                    "structured": structured}
         options = {k: v for k, v in options.items() if v is not None}
     try:
+        from travnav.cli._instruction import InstructionSource
+
+        # --timeout finite in (0, 1 h], --audio a non-empty regular file: before any work
+        InstructionSource(parser=backend, timeout=timeout, audio=audio).check()
         parser = get_parser(backend, **options)
         if jsonl is not None:
             for k, obj in _read_jsonl(jsonl):
@@ -167,6 +172,5 @@ def _read_jsonl(path: Path) -> list[tuple[int, dict]]:
     return rows
 
 
-def _fail(message: str) -> None:
-    typer.echo(f"travnav parse: error: {message}", err=True)
-    raise typer.Exit(EXIT_ERROR)
+def _fail(message: str) -> NoReturn:
+    raise fail("parse", message, EXIT_ERROR)

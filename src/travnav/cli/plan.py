@@ -17,6 +17,7 @@ from typer.core import TyperCommand
 
 from travnav.cli._app import app
 from travnav.cli._args import parse_xy
+from travnav.cli._output import fail
 from travnav.errors import InputError
 
 EXIT_FOUND, EXIT_BAD_INPUT, EXIT_NO_PATH = 0, 1, 2
@@ -34,9 +35,8 @@ class _BadInputIsOne(TyperCommand):
             raise
 
 
-def _fail(message: str) -> typer.Exit:
-    typer.echo(f"travnav plan: error: {message}", err=True)
-    return typer.Exit(EXIT_BAD_INPUT)
+def _fail(message: object) -> typer.Exit:
+    return fail("plan", message, EXIT_BAD_INPUT)
 
 
 def _parse_xy(text: str, option: str) -> tuple[float, float]:
@@ -101,6 +101,26 @@ def _save_png(costmap: Any, result: Any, out: FsPath, scale: int = 1) -> None:
         img.save(out)
     except (OSError, ValueError) as exc:
         raise _fail(f"--png: cannot write {str(out)!r}: {exc}") from None
+
+
+def _check_png(out: FsPath) -> None:
+    """``--png`` before any work: a file name (not a folder) in an existing, writable
+    folder, ending in an image format PIL writes."""
+    import os
+
+    from PIL import Image
+
+    Image.init()
+    if out.is_dir():
+        raise _fail(f"--png: {str(out)!r} is a folder; name a .png file")
+    parent = out.parent if str(out.parent) else FsPath(".")
+    if not parent.is_dir():
+        what = "is a file" if parent.exists() else "does not exist"
+        raise _fail(f"--png: cannot write {str(out)!r}: {str(parent)!r} {what}")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise _fail(f"--png: cannot write {str(out)!r}: {str(parent)!r} is not writable")
+    if out.suffix.lower() not in Image.EXTENSION:
+        raise _fail(f"--png: {str(out)!r} has no image file extension (.png)")
 
 
 def _captioned(img: Any, costmap: Any, result: Any, scale: int, image_draw: Any) -> Any:
@@ -200,6 +220,8 @@ def plan_command(
 
     sxy = _parse_xy(start, "--start")
     gxy = _parse_xy(goal, "--goal")
+    if png is not None:
+        _check_png(png)
     for name, value in (("--robot-radius", robot_radius), ("--inflation-radius", inflation_radius),
                         ("--cost-scaling-factor", cost_scaling_factor)):
         if not (math.isfinite(value) and value >= 0):

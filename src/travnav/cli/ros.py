@@ -13,6 +13,7 @@ from typing import Annotated
 import typer
 
 from travnav.cli._app import app
+from travnav.cli._output import fail
 
 _EXTRA = {"allow_extra_args": True, "ignore_unknown_options": True}
 
@@ -32,9 +33,8 @@ def _need_rclpy() -> None:
     try:
         import rclpy  # noqa: F401
     except ImportError:
-        typer.echo("travnav: error: rclpy is not installed; pip install -e '.[ros]' (or "
-                   "source a ROS 2 install)", err=True)
-        raise typer.Exit(1) from None
+        raise fail(None, "rclpy is not installed; pip install -e '.[ros]' (or source a ROS 2 "
+                         "install)") from None
 
 
 @app.command("ros", context_settings=_EXTRA)
@@ -72,8 +72,7 @@ def ros_command(
         try:
             res = build(force=force, progress=lambda s: typer.echo(f"  {s}", err=True))
         except TravnavError as exc:
-            typer.echo(f"travnav ros: error: {exc}", err=True)
-            raise typer.Exit(1) from None
+            raise fail("ros", exc) from None
         what = (f"built {', '.join(res.packages)} into {res.prefix} in {res.seconds:.0f} s"
                 if res.built else f"{', '.join(res.packages)} already built in {res.prefix}")
         typer.echo(what)
@@ -85,8 +84,7 @@ def ros_command(
         try:  # refuse a bad file with a clear message before rclpy sees it (or is missing)
             from_flat(read_params_yaml(params), source=str(params))
         except TravnavError as exc:
-            typer.echo(f"travnav ros: error: {exc}", err=True)
-            raise typer.Exit(1) from None
+            raise fail("ros", exc) from None
         ros_args = ["--params-file", str(params), *ros_args]
     _need_rclpy()
     from travnav.ros.node import run
@@ -124,8 +122,7 @@ def sim_ros_command(
     try:
         sc = load_scenario(scenario_path(scenario))
     except TravnavError as exc:
-        typer.echo(f"travnav sim-ros: error: {exc}", err=True)
-        raise typer.Exit(1) from None
+        raise fail("sim-ros", exc) from None
     if params_out is not None:
         from travnav.ros.params import params_yaml
         from travnav.ros.sim_bridge import scenario_params
@@ -135,9 +132,7 @@ def sim_ros_command(
         typer.echo(f"wrote {params_out}")
         return
     if drive not in ("plan", "cmd_vel"):
-        typer.echo(f"travnav sim-ros: error: --drive must be plan or cmd_vel, got {drive!r}",
-                   err=True)
-        raise typer.Exit(1)
+        raise fail("sim-ros", f"--drive must be plan or cmd_vel, got {drive!r}")
     ros_args = _ros_args(ctx)
     _need_rclpy()
     from travnav.ros.sim_bridge import run_sim_ros
@@ -148,8 +143,7 @@ def sim_ros_command(
                              step_timeout_s=step_timeout, max_steps=max_steps,
                              wait_node_s=wait_node)
     except TravnavError as exc:
-        typer.echo(f"travnav sim-ros: error: {exc}", err=True)
-        raise typer.Exit(1) from None
+        raise fail("sim-ros", exc) from None
     text = json.dumps(result.report(), indent=2)
     if out is not None:
         out.parent.mkdir(parents=True, exist_ok=True)
