@@ -1,5 +1,5 @@
 """Fuzz every reader issue 14 hardened (map YAML + PGM/PNG, scenario, camera_info, bounded
-YAML/JSON) with hypothesis: random bytes, truncations and mutated valid files. The only
+YAML/JSON, the ROS 2 params file) with hypothesis: random bytes, truncations and mutated valid files. The only
 outcomes allowed are a result or a TravnavError with a message, each case within hypothesis's
 deadline (the time bound). CASES below is the number of cases run (the README quotes it)."""
 
@@ -42,7 +42,7 @@ PNG = _buf.getvalue()
 N = int(os.environ.get("TRAVNAV_FUZZ_CASES", "200"))
 CASES = {"yaml_text": N, "json_text": N, "map_yaml": N, "map_image": N, "scenario": N,
          "camera_info": N, "scenario_values": N, "camera_values": N, "map_values": N,
-         "plan_options": int(os.environ.get("TRAVNAV_FUZZ_PLAN", "60"))}
+         "ros_params": N, "plan_options": int(os.environ.get("TRAVNAV_FUZZ_PLAN", "60"))}
 FUZZ = settings(max_examples=N, deadline=timedelta(seconds=3), derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 
@@ -202,9 +202,28 @@ def test_fuzz_map_values(data: bytes) -> None:
         _allowed(load_map, Path(d) / "m.yaml")
 
 
+ROS_PARAMS = (b"travnav:\n  ros__parameters:\n    detector: topic\n    slop_s: 0.05\n"
+              b"    goal: [2.0, 1.5]\n    avoid: [person, chair]\n"
+              b"    static_transforms: ['base_link laser 0.1 0 0.2 0 0 0']\n"
+              b"    costmap:\n      robot_radius: 0.3\n      plugins: [static_layer]\n")
+
+
+@FUZZ
+@given(mutated(ROS_PARAMS))
+def test_fuzz_ros_params(data: bytes) -> None:
+    """``travnav ros --params``: the file and the parameters it gives (NodeParams)."""
+    from travnav.ros.params import from_flat, read_params_yaml
+
+    with tempfile.TemporaryDirectory() as d:
+        (Path(d) / "p.yaml").write_bytes(data)
+        flat = _allowed(read_params_yaml, Path(d) / "p.yaml")
+        if flat is not None:
+            _allowed(from_flat, flat, "p.yaml")
+
+
 def test_case_count() -> None:
     """The README's figure: the sum of the cases above."""
-    assert sum(CASES.values()) == 9 * N + CASES["plan_options"]
+    assert sum(CASES.values()) == 10 * N + CASES["plan_options"]
 
 
 # --- plan's numeric options: exit 0/1/2 with a message, never a traceback -------------------
