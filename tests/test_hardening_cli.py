@@ -277,3 +277,29 @@ def test_full_disk_keeps_the_old_set(tmp_path, monkeypatch) -> None:
     assert "Traceback" not in r.output
     assert json.loads((out / "report.json").read_text()) == {"old": True}
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+def test_a_killed_unreaped_run_does_not_hold_the_lock(tmp_path) -> None:
+    """kill -9 of a background run leaves a zombie until its parent reaps it: signal 0 still
+    reaches it, but it writes nothing, so its lock is stale and the next run proceeds."""
+    out = tmp_path / "out"
+    child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    try:
+        (tmp_path / ".out.lock").write_text(str(child.pid))
+        with pytest.raises(InputError, match="another travnav run"):
+            OutputFolder(out).__enter__()
+        child.kill()
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline:  # dead, not reaped: a zombie
+            with open(f"/proc/{child.pid}/stat", "rb") as fh:
+                if fh.read().rsplit(b")", 1)[1].split()[0] == b"Z":
+                    break
+            time.sleep(0.05)
+        with OutputFolder(out) as f:
+            assert f.staging is not None
+            (f.staging / "report.json").write_text("{}")
+            f.commit()
+        assert (out / "report.json").read_text() == "{}"
+    finally:
+        child.kill()
+        child.wait()

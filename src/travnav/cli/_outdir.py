@@ -49,6 +49,9 @@ def _looks_like_results(folder: Path, depth: int = 0) -> bool:
 
 
 def _pid_alive(pid: int) -> bool:
+    """Whether ``pid`` runs. A killed process that its parent has not reaped yet (a zombie:
+    ``kill -9`` of a run started in the background) answers signal 0 but holds nothing, so
+    on Linux its state in /proc counts too."""
     if pid <= 0:
         return False
     try:
@@ -57,7 +60,12 @@ def _pid_alive(pid: int) -> bool:
         return False
     except PermissionError:
         return True
-    return True
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as fh:
+            state = fh.read().rsplit(b")", 1)[1].split()[0]
+        return state not in (b"Z", b"X")
+    except (OSError, IndexError):
+        return True
 
 
 def check_folder_path(out: Path, option: str = "--out") -> Path:
