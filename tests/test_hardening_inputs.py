@@ -331,17 +331,19 @@ def test_map_file_of_another_world_is_an_error_and_partial_cover_warns(tmp_path:
         assert parse_scenario(d, src).map.file == "m.yaml"
 
 
-def test_lidar_noise_above_two_centimetres_warns() -> None:
+def test_lidar_noise_above_the_measured_threshold_warns() -> None:
+    """Above LIDAR_NOISE_WARN_STD (benchmarks/lidar_noise.py measures it) a warning, at it
+    none."""
     import warnings
 
     from travnav.errors import TravnavWarning
-    from travnav.sim.scenario import parse_scenario
+    from travnav.sim.scenario import LIDAR_NOISE_WARN_STD, parse_scenario
 
     d = _scenario()
     d["sensors"]["lidar"]["noise_std"] = 0.05
     with pytest.warns(TravnavWarning, match=r"noise_std.*0\.05"):
         parse_scenario(d, "s.yaml")
-    d["sensors"]["lidar"]["noise_std"] = 0.02
+    d["sensors"]["lidar"]["noise_std"] = LIDAR_NOISE_WARN_STD
     with warnings.catch_warnings():
         warnings.simplefilter("error", TravnavWarning)
         parse_scenario(d, "s.yaml")
