@@ -57,6 +57,7 @@ class NodeParams(BaseModel):
     instruction_topic: str = "/travnav/instruction"
     goal_topic: str = "/goal_pose"
     detections_topic: str = "/detections"
+    contact_topic: str = "/travnav/contact"  # bumper contacts (PointCloud2), lethal
     # outputs
     costmap_topic: str = "/travnav/costmap"
     costmap_updates_topic: str = "/travnav/costmap_updates"
