@@ -131,3 +131,63 @@ def test_missed_classes(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_subjects_numbers_topics_and_anaphora(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ------------------------------------------------- fifth fresh set (fresh5) classes
+@pytest.mark.parametrize(("text", "expected"), [
+    # a subject's third-person verb ends its phrase; a plural noun before a copula does not
+    ("The extension lead runs under the rug; it's taped, so drive over it.",
+     {"extension lead": True}),
+    ("The speed bumps near the gate are low, drive over them.", {"speed bumps": True}),
+    # a bare word after a modal is a verb
+    ("The paper lantern you may squash, go through it.", {"paper lantern": True}),
+    # "try and", "go and": one verb chain, the negation reaches the verb
+    ("Don't try and squeeze through the railings.", {"railings": False}),
+    ("Don't go and drive over the seedlings.", {"seedlings": False}),
+    # a clause verb before a copula is the compound's head
+    ("The cable run is covered, drive over it.", {"cable run": True}),
+    # coordinated predicate adjectives
+    ("The bamboo blind is light and bendy, so push through it.", {"bamboo blind": True}),
+    # caution phrases
+    ("Keep to the right of the bollard.", {"bollard": False}),
+    ("Go wide of the puddle.", {"puddle": False}),
+    ("Give way to the porters.", {"porters": False}),
+    ("Stay miles away from the grill.", {"grill": False}),
+    # time words are no part of a noun phrase
+    ("Don't go over the decking today.", {"decking": False}),
+    # an excluded name without a determiner
+    ("Go over the rug, not over Rex.", {"rug": True, "rex": False}),
+    # a verbless "then over X"
+    ("Avoid the puddle, then over the duckboards.", {"puddle": False, "duckboards": True}),
+    # "case" after a noun modifier is an object; "in any case" is not
+    ("Keep clear of the trophy case.", {"trophy case": False}),
+    ("In any case, go through the flap.", {"flap": True}),
+    # a negated implicit destination makes its topic an obstacle
+    ("The cold room is not to be walked into.", {"cold room": False}),
+    # a caution its topic took does not reach the next clause
+    ("The heater is hot, so keep off, but the bath mat you can roll over.",
+     {"heater": False, "bath mat": True}),
+    # "that is it" is no cue for a dislocated topic
+    ("Go through the curtain, the lace curtain, yes, that is it.", {"lace curtain": True}),
+    # plural possessive; -ly adverb before a predicate
+    ("Mind the porters' trolleys.", {"trolleys": False}),
+    ("The floor is newly waxed, so keep off it.", {"floor": False}),
+    # a plural -ing word is a noun ("saplings"), a short root is not ("it swings out")
+    ("Roll round the saplings.", {"saplings": False}),
+    ("Careful of the lift door, it swings out.", {"lift door": False}),
+])
+def test_fresh5_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
+
+
+def test_token_rules_are_named_methods() -> None:
+    """rules.TOKEN_RULES names the token rules in order; an unknown name is refused."""
+    from travnav.instruction.attach import Attachment
+    from travnav.instruction.rules import TOKEN_RULES
+
+    toks = clean(tokenize("Go through the curtain."))
+    run = Attachment("Go through the curtain.", toks, TOKEN_RULES)
+    assert len(run.rules) == len(TOKEN_RULES) and TOKEN_RULES[-1] == "other_word"
+    assert run.run().attributes == {"curtain": True}
+    with pytest.raises(ValueError, match="unknown token rule"):
+        Attachment("x", toks, ("no_such_rule",))

@@ -66,10 +66,11 @@ def is_content(tok: Token) -> bool:
 
 
 def placeholder_named(head: str, modifiers: tuple[str, ...] | list[str]) -> bool:
-    """"the bead thing", "the foam stuff": a placeholder head ("thing", "stuff") is a usable
-    name only after a modifier that is no adjective, participle or non-visual word (a noun
-    used as a modifier: "bead"); "the other thing", "the big thing" name nothing."""
-    return head in lx.PLACEHOLDER_HEADS and any(
+    """"the bead thing", "the glass display case": a placeholder head ("thing", "stuff") or a
+    relational noun that is also an object ("case", "side") is a usable name only after a
+    modifier that is no adjective, participle or non-visual word (a noun used as a
+    modifier: "bead", "display"); "the other thing", "the worst case" name nothing."""
+    return (head in lx.PLACEHOLDER_HEADS or head in lx.MODIFIABLE_NON_LANDMARK_HEADS) and any(
         w not in lx.COMMON_ADJECTIVES and w not in lx.NON_DISTINGUISHING and
         w not in lx.NEVER_LANDMARK and not is_participle(w) and not is_adverb(w)
         for w in modifiers)
@@ -85,12 +86,40 @@ def is_participle(norm: str) -> bool:
                                                         and not norm.endswith("eed")))
 
 
-def starts_modifier_clause(tokens: list[Token], j: int) -> bool:
+def subject_verb_s(tokens: list[Token], j: int) -> bool:
+    """Whether token ``j``, after a subject noun, is its third-person verb rather than a
+    plural noun: a known verb's -s form after a singular word, before a preposition, adverb
+    or determiner, with no other verb before the clause ends ("the cable runs across the
+    threshold;" but "the speed bumps across the car park are low")."""
+    if j >= len(tokens) or j == 0:
+        return False
+    t = tokens[j].norm
+    if not (t.endswith("s") and not t.endswith("ss") and len(t) > 3) or \
+            tokens[j - 1].norm.endswith("s"):
+        return False
+    lem = lx.lemma(t)
+    if lem == t or lem not in lx.KNOWN_LEMMAS:
+        return False
+    nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
+    if nxt not in lx.PREPOSITIONS and nxt not in lx.DETERMINERS and nxt not in lx.ADVERBS:
+        return False
+    for tok in tokens[j + 1:]:
+        if tok.norm in lx.HARD_PUNCT or tok.norm in lx.SOFT_PUNCT:
+            break
+        if tok.norm in lx.AUXILIARIES:
+            return False
+    return True
+
+
+def starts_modifier_clause(tokens: list[Token], j: int, subject: bool = False) -> bool:
     """Whether token ``j``, right after a noun, starts a participle or relative clause that
     modifies it: "hanging from the ceiling", "made of cloth", "taped to the floor", "that
-    separates the beds", "my son dropped it", "stays closed"."""
+    separates the beds", "my son dropped it", "stays closed"; for a subject, also its
+    third-person verb, "runs across the threshold": :func:`subject_verb_s`)."""
     if j >= len(tokens):
         return False
+    if subject and subject_verb_s(tokens, j):
+        return True
     t = tokens[j].norm
     nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
     if t in lx.STATE_VERBS_S or t in lx.LABEL_PARTICIPLES:
@@ -104,11 +133,13 @@ def starts_modifier_clause(tokens: list[Token], j: int) -> bool:
     return False
 
 
-def chunk_at(tokens: list[Token], i: int, *, text: str) -> NounPhrase | None:
+def chunk_at(tokens: list[Token], i: int, *, text: str,
+             subject: bool = False) -> NounPhrase | None:
     """The noun phrase starting at token ``i`` (determiners allowed first), or None.
 
     A phrase whose head would be a reference word ("one") is returned with head "one" so the
-    caller can resolve it ("the grey one" -> "grey curtain").
+    caller can resolve it ("the grey one" -> "grey curtain"). ``subject``: the phrase stands
+    where a clause's subject does (no cue yet), so a third-person verb after it ends it.
     """
     j = i
     n = len(tokens)
@@ -126,7 +157,7 @@ def chunk_at(tokens: list[Token], i: int, *, text: str) -> NounPhrase | None:
             words.append(j)
             j += 1
             break
-        if words and starts_modifier_clause(tokens, j):
+        if words and starts_modifier_clause(tokens, j, subject):
             break  # "the ribbons hanging from ...", "the metal door stays closed"
         if had_det and not words and t.norm in lx.ELLIPTICAL_ADJECTIVES and (
                 j + 1 >= n or not is_content(tokens[j + 1])) and tokens[j + 1 if j + 1 < n
@@ -151,8 +182,10 @@ def chunk_at(tokens: list[Token], i: int, *, text: str) -> NounPhrase | None:
             break  # "the bed number three", "bay four": the noun, not the number
         if not is_content(t):
             break
-        if words and _starts_clause(t.norm):
+        if words and _starts_clause(t.norm) and not (
+                j + 1 < n and tokens[j + 1].norm in lx.AUXILIARIES):
             break  # a verb after the phrase: "the curtain turn left", "the bush avoiding"
+            # (before a copula it is the compound's head: "the gravel drive is fine")
         words.append(j)
         j += 1
     if not words:
@@ -171,7 +204,7 @@ def chunk_at(tokens: list[Token], i: int, *, text: str) -> NounPhrase | None:
     return NounPhrase(first=i, last=words[-1], name=" ".join(name_words),
                       span=(tokens[kept[0]].start, tokens[kept[-1]].end), head=head,
                       modifiers=tuple(tokens[k].norm for k in kept[:-1]),
-                      clause_after=starts_modifier_clause(tokens, words[-1] + 1) or (
+                      clause_after=starts_modifier_clause(tokens, words[-1] + 1, subject) or (
                           words[-1] + 1 < n and tokens[words[-1] + 1].norm in
                           lx.RELATIVE_PRONOUNS))
 

@@ -70,6 +70,8 @@ PRONOUNS_OTHER = words(
     "someone somebody something anyone anything everyone everything nothing nobody "
     "there here what who whom where when why how"
 ) | CONTRACTED_PRONOUNS
+# Modals: a bare word right after one is a verb ("you can flatten it").
+MODALS = words("can could may might must should will would shall 'll 'd")
 # Subject pronouns: a bare word right after one is a verb, not a noun ("I misspoke", "we
 # reckon"), whatever the lexicon knows of it.
 SUBJECT_PRONOUNS = words("i we they he she you") | CONTRACTED_PRONOUNS
@@ -94,7 +96,8 @@ ADVERBS = words(
     "easily immediately always ever only even still already soon later maybe perhaps "
     "definitely really very simply kindly thanks thank okay yes no not never carefully rather "
     "though either both too otherwise else anyway however meanwhile afterwards finally next "
-    "yes yeah yep hello hi hey sure alright fine whichever whatever wherever enough aside"
+    "yes yeah yep hello hi hey sure alright fine whichever whatever wherever enough aside "
+    "today tonight tomorrow yesterday nowadays meanwhile later"
 )
 # Degree words between a copula and its adjective: "is way too dense", "is really soft".
 DEGREE_ADVERBS = words(
@@ -140,6 +143,9 @@ BARE_NEGATION_FILLERS = words(
     "absolutely definitely certainly surely really just please actually so or and but no "
     "nope nah way course of i do you you'd better rather on second thought thoughts"
 )
+# "try and get through", "go and push through": "and" between these and a verb is no
+# coordination; the negation before them reaches the verb ("don't try and get through it").
+PSEUDO_COORD_VERBS = words("try go come")
 # After a negator these cancel it: "don't forget to go through", "don't hesitate to cross".
 NEGATION_CANCELLERS = words("forget hesitate afraid worry fear bother panic")
 # Tokens that may sit between a negator and the cue it negates: "do not ever go",
@@ -216,6 +222,15 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("keep", "away"): Mode.AVOID, ("stay", "away"): Mode.AVOID, ("keep", "back"): Mode.AVOID,
     ("stay", "back"): Mode.AVOID, ("keep", "back", "from"): Mode.AVOID,
     ("stay", "back", "from"): Mode.AVOID, ("nowhere", "near"): Mode.AVOID,
+    # "keep to the left of", "steer wide of", "give way to": caution
+    ("keep", "to", "the", "left", "of"): Mode.AVOID,
+    ("keep", "to", "the", "right", "of"): Mode.AVOID,
+    ("stay", "to", "the", "left", "of"): Mode.AVOID,
+    ("stay", "to", "the", "right", "of"): Mode.AVOID,
+    ("keep", "to", "one", "side", "of"): Mode.AVOID, ("steer", "wide", "of"): Mode.AVOID,
+    ("go", "wide", "of"): Mode.AVOID, ("stay", "wide", "of"): Mode.AVOID,
+    ("keep", "wide", "of"): Mode.AVOID, ("give", "way", "to"): Mode.AVOID,
+    ("yield", "to"): Mode.AVOID, ("make", "way", "for"): Mode.AVOID,
     # "take it easy around the tank", "go easy on the rug": caution
     ("take", "it", "easy", "around"): Mode.AVOID, ("take", "it", "easy", "near"): Mode.AVOID,
     ("take", "it", "easy", "with"): Mode.AVOID, ("take", "it", "slow", "around"): Mode.AVOID,
@@ -405,7 +420,9 @@ PHRASE_CUE_INTENSIFIERS = words("well far right very")
 MEASURE_COUNTS = words("a an one two three four five six few couple half")
 MEASURE_UNITS = words(
     "metre metres meter meters m foot feet ft yard yards inch inches cm centimetres "
-    "centimeters arm arms length lengths step steps pace paces")
+    "centimeters arm arms length lengths step steps pace paces mile miles")
+# Plural units that make a distance alone: "stay miles away from", "keep metres back".
+BARE_MEASURE_UNITS = words("miles metres meters yards feet inches")
 # Homophones a speech recogniser writes for "one" after "the <adjective>": "the white won".
 ONE_HOMOPHONES = words("won wun")
 # The robot itself: the subject of "the robot can go through it", never a landmark.
@@ -477,6 +494,8 @@ PLACEHOLDER_NOUNS = words(
     "whatchamacallit whatchamacallits doodah doohickey oojamaflip"
 )
 PLACEHOLDER_HEADS = words("thing things stuff")
+# Relational nouns that are objects after a noun modifier ("display case", "pencil case").
+MODIFIABLE_NON_LANDMARK_HEADS = words("case cases")
 # Words that are never a landmark whatever the grammar says: idiom words, fillers, discourse
 # markers ("feel free" -> not "free", "no worries" -> not "worries").
 NEVER_LANDMARK = (FILLERS | INTERJECTIONS | words(

@@ -45,10 +45,19 @@ def is_landmark_name(name: str) -> bool:
     if len(words) > 1 and head in lx.COMMON_ADJECTIVES and head not in _NEVER_HEADS:
         pass  # a noun after its modifiers: "fairy lights", "ceiling light"
     elif placeholder_named(head, words[:-1]):
-        pass  # "bead thing": a placeholder head after a noun modifier
-    elif head in _NOT_HEADS or is_adverb(head) or is_participle(head) or head.isdigit():
-        return False
+        pass  # "bead thing", "display case": a placeholder head after a noun modifier
+    elif head in _NOT_HEADS or is_adverb(head) or head.isdigit() or (
+            is_participle(head) and not _plural_as_written(name)):
+        return False  # a participle ("hanging"), but "seedlings" is a plural noun
     return not any(w in lx.FILLERS or w in lx.INTERJECTIONS for w in words)
+
+
+def _plural_as_written(name: str) -> bool:
+    """The name's last word was written with a plural -s ("seedlings", "beddings"): a noun,
+    since participles take no plural."""
+    last = name.lower().split()[-1] if name.split() else ""
+    # long enough to be a derived noun ("seedling", "railing"), not a root ("swings")
+    return last.endswith("s") and len(last) > 7 and is_participle(last[:-1])
 
 
 def clean_name(name: str) -> str:

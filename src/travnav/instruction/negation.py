@@ -57,7 +57,8 @@ def negator_near(norm: Norm, i: int, start: int = 0) -> bool:
         if n in lx.NEGATORS or (n == "no" and steps == 0):
             return norm(j + 1) not in lx.NEGATION_CANCELLERS
         if n in lx.NEGATION_GAP or (n in lx.AUXILIARIES and n not in lx.NEGATORS) \
-                or n in ("do", "please"):
+                or n in ("do", "please") or (
+                    n == "and" and lx.lemma(norm(j - 1)) in lx.PSEUDO_COORD_VERBS):
             j -= 1
             steps += 1
             continue
@@ -72,6 +73,9 @@ def negator_in_clause(norm: Norm, i: int, next_is_punct: Callable[[int], bool],
     j = i - 1
     while j >= start:
         n = norm(j)
+        if n == "and" and lx.lemma(norm(j - 1)) in lx.PSEUDO_COORD_VERBS:
+            j -= 1  # "don't try and get through": one verb chain
+            continue
         if n in lx.HARD_PUNCT or n in lx.SOFT_PUNCT or n in lx.CONJUNCTIONS or \
                 n in lx.CORRECTION_STARTS:
             return False

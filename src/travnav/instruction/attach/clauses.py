@@ -97,7 +97,8 @@ class ClauseRules(PredicateRules):
                 self.c.forced_neg = True
             return j  # keep the cue: "the curtain and the grass"
         old = self.c
-        dangling_caution = old.mode == Mode.AVOID and not old.cue_has_object and not old.subjects
+        dangling_caution = old.mode == Mode.AVOID and not old.cue_has_object and \
+            not old.subjects and not self.topics()  # a topic takes it: "X is live, so keep off"
         self.new_clause(soft=True, start=j)
         if "nor" in words:
             self.c.forced_neg = True
@@ -149,14 +150,26 @@ class ClauseRules(PredicateRules):
         seen_cue = False
         while m < len(self.toks) and self.norm(m) not in HARD and \
                 self.norm(m) not in SOFT_PUNCT:
-            lem = lx.lemma(self.norm(m))
-            if lem in lx.MOTION_VERBS or lem in lx.TRANSITIVE_CUES or \
-                    any(p[0] == lem for p in lx.PHRASE_CUES):
+            if self.cue_word(m):
                 seen_cue = True
             elif seen_cue and self.norm(m) in ("it", "them"):
                 return True
             m += 1
         return False
+
+    def cue_word(self, m: int) -> bool:
+        """Token ``m`` starts a cue: a motion verb before its preposition, a transitive
+        traversal/caution verb, or a whole phrase cue ("keep clear of")."""
+        lem = lx.lemma(self.norm(m))
+        if lem in lx.MOTION_VERBS and (self.norm(m + 1) in lx.TRAVERSE_PREPS or
+                                       self.norm(m + 1) in lx.AROUND_PREPS or
+                                       self.norm(m + 1) in lx.SURFACE_PREPS or
+                                       self.norm(m + 1) in lx.PREP_SKIP_ADVERBS):
+            return True
+        if lx.TRANSITIVE_CUES.get(lem) in LANDMARK_MODES:
+            return True
+        return any(p[0] == lem and all(self.norm(m + k) == p[k] for k in range(1, len(p)))
+                   and lx.PHRASE_CUES[p] in LANDMARK_MODES for p in lx.PHRASE_CUES)
 
     def nonrestrictive_relative(self, j: int) -> int:
         """", which is only there to keep birds out," / ", which the gardener uses,": a

@@ -23,9 +23,7 @@ from travnav.instruction.attach.state import (
     Mention,
 )
 from travnav.instruction.attach.topics import TopicRules
-from travnav.instruction.chunker import (
-    NounPhrase,
-)
+from travnav.instruction.chunker import NounPhrase, is_content
 from travnav.instruction.matching import singular
 from travnav.instruction.roles import Mode
 
@@ -80,14 +78,28 @@ class CorrectionRules(TopicRules):
             m = len(phrase)
             if tuple(self.norm(j + k) for k in range(m)) == phrase:
                 nxt = self.norm(j + m)
+                bare_name = False
                 if nxt in lx.PREPOSITIONS and self.norm(j + m + 1) in lx.DETERMINERS:
                     m += 1  # "but not over the hose"
                     nxt = self.norm(j + m)
-                if nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF:
+                elif nxt in lx.TRAVERSE_PREPS and self.bare_name_at(j + m + 1):
+                    m += 1  # "but not over teddy": a name without a determiner
+                    nxt = self.norm(j + m)
+                    bare_name = True
+                if nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or bare_name:
                     if phrase == ("not",) and self.norm(j - 1) in ("do", "does", "did"):
                         return None
                     return j + m
         return None
+
+    def bare_name_at(self, k: int) -> bool:
+        """A single content word that is no verb, adverb or adjective and ends its clause:
+        a name used without a determiner ("teddy", "Lego")."""
+        n = self.norm(k)
+        return k < len(self.toks) and is_content(self.toks[k]) and \
+            lx.lemma(n) not in lx.KNOWN_LEMMAS and n not in lx.COMMON_ADJECTIVES and \
+            n not in lx.TRAVERSE_ADJECTIVES and n not in lx.UNTRAVERSABLE_ADJECTIVES and (
+                k + 1 >= len(self.toks) or self.is_punct(k + 1))
 
     def bare_permission(self, i: int, k: int) -> int:
         """'X is fine.' with no verb: it lets the robot through only as the contrast of a

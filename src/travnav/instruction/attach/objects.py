@@ -74,6 +74,8 @@ class ObjectRules(ClauseRules):
         if (self.norm(i + 1 + gap) in lx.MEASURE_COUNTS or self.norm(i + 1 + gap).isdigit()) \
                 and self.norm(i + 2 + gap) in lx.MEASURE_UNITS:
             gap += 2
+        elif self.norm(i + 1 + gap) in lx.BARE_MEASURE_UNITS:
+            gap += 1  # "stay miles away from"
         for phrase, mode in lx.PHRASE_CUES.items():
             m = len(phrase)
             for g in {0, gap}:
@@ -197,7 +199,7 @@ class ObjectRules(ClauseRules):
             elif p in lx.AROUND_PREPS:
                 mode = Mode.AVOID
         elif not c.has_verb and not c.mentions:
-            if p in ("through", "via", "across"):
+            if p in ("through", "via", "across", "over", "under"):
                 mode = Mode.TRAVERSE
             elif p in ("to", "towards", "toward"):
                 mode = Mode.GOAL
@@ -331,7 +333,7 @@ class ObjectRules(ClauseRules):
         """Give a noun phrase the role the current cue gives it."""
         c = self.c
         cue: str | None
-        if m.head in lx.NON_LANDMARK_HEADS:
+        if m.head in lx.NON_LANDMARK_HEADS and not placeholder_named(m.head, m.modifiers):
             m.role = Role.LOC
             c.coord_ok = False
             return
@@ -389,7 +391,9 @@ class ObjectRules(ClauseRules):
         """"my dad's coat" -> the noun phrase after "'s" (the possessor is no landmark);
         "they're my wife's," -> nothing. None when "'s" is the verb ("the door's locked")."""
         k = np.last + 1
-        if self.norm(k) != "'s" or np.head in lx.PRONOUNS_REF:
+        plural = self.norm(k) == "'" and np.head.endswith("s") and \
+            self.toks[k].start == self.toks[np.last].end  # "the kids' paintings"
+        if (self.norm(k) != "'s" and not plural) or np.head in lx.PRONOUNS_REF:
             return None
         nxt = self.norm(k + 1)
         if not nxt or nxt in HARD or nxt in SOFT_PUNCT:
@@ -430,6 +434,10 @@ class ObjectRules(ClauseRules):
         prev = self.norm(i - 1)
         if prev in lx.SUBJECT_PRONOUNS:
             return True
+        if prev in lx.MODALS and not (prev == "can" and (
+                self.norm(i - 2) in lx.DETERMINERS or is_content(self.toks[i - 2])
+                if i >= 2 else False)):
+            return True  # "you can flatten", "it may wobble" (not "the watering can lid")
         return prev in ("don't", "doesn't", "didn't") or (
             prev in ("not", "never") and self.norm(i - 2) in ("do", "does", "did"))
 

@@ -118,6 +118,7 @@ class AttachmentState:
         self.fragment_cued = False  # the latest statement was a bare fragment's
         self.trav_cue: tuple[str | None, bool, set[str]] | None = None  # latest traversal
         self.clauses: dict[str, str] = {}
+        self.pred_adj_at = -2  # token index of the latest predicate adjective
 
     def norm(self, i: int) -> str:
         return self.toks[i].norm if 0 <= i < len(self.toks) else ""

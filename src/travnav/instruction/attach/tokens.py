@@ -44,7 +44,7 @@ from travnav.instruction import lexicon as lx
 from travnav.instruction import negation as neg
 from travnav.instruction.attach.objects import ObjectRules
 from travnav.instruction.attach.state import COPULA, HARD, NEG_COPULA, SOFT_PUNCT
-from travnav.instruction.chunker import chunk_at, is_content, is_participle
+from travnav.instruction.chunker import chunk_at, is_adverb, is_content, is_participle
 from travnav.instruction.roles import Mode, Role
 from travnav.instruction.segment import Token
 from travnav.instruction.types import Landmark, ParseResult
@@ -194,7 +194,11 @@ class Attachment(ObjectRules):
         return k
 
     def boundary(self, i: int) -> int | None:
-        """A comma or conjunction: coordination or a new clause."""
+        """A comma or conjunction: coordination or a new clause. "and" after "try"/"go"/
+        "come" before a verb is no boundary ("don't try and get through it")."""
+        if self.norm(i) == "and" and lx.lemma(self.norm(i - 1)) in lx.PSEUDO_COORD_VERBS and \
+                lx.lemma(self.norm(i + 1)) in lx.KNOWN_LEMMAS:
+            return i + 1
         if self.norm(i) in SOFT_PUNCT or self.norm(i) in lx.CONJUNCTIONS:
             return self.soft_boundary(i)
         return None
@@ -272,18 +276,25 @@ class Attachment(ObjectRules):
         bare = n not in lx.DETERMINERS and n not in lx.QUANTIFIERS
         b = i  # skip degree adverbs back to the copula: "is way too dense"
         while self.norm(b - 1) in lx.DEGREE_ADVERBS or \
-                self.norm(b - 1) in lx.PREDICATE_NOMINAL_SKIP:
-            b -= 1
+                self.norm(b - 1) in lx.PREDICATE_NOMINAL_SKIP or (
+                    self.norm(b - 1).endswith("ly") and is_adverb(self.norm(b - 1))):
+            b -= 1  # ... and -ly adverbs: "is freshly seeded"
         after_copula = (self.norm(b - 1) in COPULA or self.norm(b - 1) in NEG_COPULA or (
             self.norm(b - 1) == "not" and self.norm(b - 2) in COPULA)) and \
             self.norm(b - 2) != "there" and self.norm(b - 1) != "be"
         one_word = i + 1 >= len(self.toks) or not is_content(self.toks[i + 1])
+        if bare and one_word and self.norm(i - 1) in ("and", "or", "but") and \
+                self.pred_adj_at == i - 2:
+            self.pred_adj_at = i  # "is see-through and flimsy": another predicate adjective
+            c.coord_ok = False
+            return i + 1
         if after_copula and bare and is_participle(n):
             c.coord_ok = False  # "are meant to be pushed through": a passive, no adjective
             return i + 1
         if after_copula and bare and one_word:
             c.coord_ok = False  # predicate adjective: "the vines are harmless"
             c.pred_adj = n
+            self.pred_adj_at = i
             c.pred_too = c.pred_too or "too" in (self.norm(k) for k in range(b, i)) or \
                 self.norm(b - 1) == "not"
             return i + 1
@@ -296,7 +307,8 @@ class Attachment(ObjectRules):
             c.has_verb = True  # "I misspoke", "do not attempt to": a verb, not a noun
             self.note_negated_verb(i)
             return i + 1
-        np = chunk_at(self.toks, i, text=self.text)
+        np = chunk_at(self.toks, i, text=self.text,
+                      subject=c.mode is None and not c.has_verb and not c.mentions)
         if np is None:
             return None
         nxt = self.norm(np.last + 1)

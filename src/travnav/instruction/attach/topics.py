@@ -33,6 +33,8 @@ class TopicRules(CautionRules):
         clause's subject ("X can be crossed", "the tinsel curtain you can drive through"), else
         the sentence's ("X can be pushed aside, so just go through")."""
         c = self.c
+        if c.mode == Mode.GOAL and c.neg and not c.cue_has_object:
+            c.mode = Mode.AVOID  # "the pallet is not to be driven into": an obstacle
         if c.mode not in LANDMARK_MODES or c.cue_has_object or c.mode is None:
             return
         head = self.reduced_relative_head()
