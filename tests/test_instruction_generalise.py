@@ -5,9 +5,12 @@ sentences is in a labelled file)."""
 from __future__ import annotations
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from travnav.instruction import parse_instruction
 from travnav.instruction.segment import clean, tokenize
+from travnav.names import covers
 
 
 def attrs(text: str) -> dict[str, bool]:
@@ -191,3 +194,47 @@ def test_token_rules_are_named_methods() -> None:
     assert run.run().attributes == {"curtain": True}
     with pytest.raises(ValueError, match="unknown token rule"):
         Attachment("x", toks, ("no_such_rule",))
+
+
+# ------------------------------------------------- properties over the new classes
+_NEW_NEGATIONS = st.sampled_from([
+    "I wouldn't", "You couldn't possibly", "It ain't safe to", "Hardly a good idea to",
+    "Scarcely wise to", "Don't try and", "Don't go and", "Let's not", "Do not attempt to",
+    "You've no business trying to", "I'd prefer it if you didn't", "Best not to",
+    "Never once", "You mustn't ever", "It's barely safe to"])
+_NEW_CUES = st.sampled_from(["go through", "drive over", "roll across", "push through",
+                             "cross", "walk over", "squeeze through"])
+_NEW_NOUNS = st.sampled_from(["privet", "glass screen", "flower border", "hose reel",
+                              "cable tray", "draught excluder"])
+_NEW_TAILS = st.sampled_from(["", " comma then stop", " today", " if I were you", ", ok?",
+                              " full stop"])
+
+
+@settings(max_examples=300, deadline=None)
+@given(_NEW_NEGATIONS, _NEW_CUES, _NEW_NOUNS, _NEW_TAILS)
+def test_new_negation_forms_never_leave_anything_traversable(
+        neg_: str, cue: str, n: str, tail: str) -> None:
+    """The negations fresh4/fresh5 taught (negated modals, hardly/scarcely/barely, "try
+    and", do-support before an unknown verb), with spoken punctuation and time words after
+    the object: nothing is traversable."""
+    text = f"{neg_} {cue} the {n}{tail}"
+    r = parse_instruction(text)
+    assert not any(lm.traversable for lm in r.landmarks), (text, r)
+
+
+_SPOKEN_MARKS = st.sampled_from(["comma", "period", "full stop", "semicolon", "new line"])
+
+
+@settings(max_examples=200, deadline=None)
+@given(_NEW_CUES, _NEW_NOUNS, _SPOKEN_MARKS, _NEW_NOUNS)
+def test_spoken_punctuation_is_never_part_of_a_name(cue: str, n: str, mark: str,
+                                                    o: str) -> None:
+    """A transcript's read-out punctuation ends the phrase: no landmark name holds it, and
+    the obstacle after it never inherits the traversal cue."""
+    text = f"{cue} the {n} {mark} avoid the {o}"
+    r = parse_instruction(text)
+    for lm in r.landmarks:
+        assert not any(w in lm.name.split() for w in ("comma", "period", "stop", "semicolon",
+                                                      "line")), (text, r)
+        if lm.traversable:
+            assert covers(n, lm.name), (text, r)
