@@ -5,6 +5,7 @@ the params YAML and the interface package sources are what ROS expects. No rclpy
 from __future__ import annotations
 
 import json
+import re
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -455,5 +456,156 @@ def test_costmap_updates_applied_to_the_first_map_give_the_current_one(recording
         # the update serialises with the registered map_msgs definition
         upd = typestore().serialize_cdr(out, "map_msgs/msg/OccupancyGridUpdate")
         assert len(upd) > 0
+    finally:
+        core.close()
+
+
+# -- bumper contacts ------------------------------------------------------------------------
+
+
+def _arc(stop: tuple[float, float], heading: float, reach: float) -> np.ndarray:
+    """The bumper's front half-rim (13 points), as sim-ros publishes it."""
+    a = heading + np.linspace(-np.pi / 2, np.pi / 2, 13)
+    return np.asarray(stop) + reach * np.stack([np.cos(a), np.sin(a)], axis=1)
+
+
+def _cloud(xy: np.ndarray, frame_id: str = "map", stamp_ns: int = 1) -> object:
+    xyz = np.column_stack([xy, np.zeros(len(xy))]).astype(np.float32)
+    return msgs.points_to_pointcloud2(xyz, stamp_ns, frame_id)
+
+
+def _fed(recording, **extra) -> tuple[NodeCore, _Sink]:
+    sc, bag, map_yaml = recording
+    core, sink = _core(sc, map_yaml, **extra)
+    for topic, msg in _messages(bag):
+        _feed(core, topic, msg)
+    _drain(core)
+    return core, sink
+
+
+def test_a_contact_marks_its_cells_lethal_and_the_next_plan_goes_round_it(recording):
+    sc = recording[0]
+    core, sink = _fed(recording)
+    try:
+        before = core.last_plan
+        assert before is not None and before.found
+        wp = np.asarray(before.waypoints)
+        # a bump on free floor the plan crosses, past the curtain: the robot stopped 0.6 m
+        # short of the goal's straight line end, facing along the path
+        i = int(np.argmin(np.abs(wp[:, 0] - 5.5)))
+        stop = wp[i - 5]
+        heading = float(np.arctan2(*(wp[i] - wp[i - 5])[::-1]))
+        r = sc.robot.radius
+        cm = core.nav.costmap.costmap
+        arc = _arc((float(stop[0]), float(stop[1])), heading, r + cm.resolution / 2)
+        cells = [cm.world_to_map(float(x), float(y)) for x, y in arc]
+        assert all(core.nav.costmap.costmap.data[my, mx] != LETHAL_OBSTACLE
+                   for mx, my in cells)  # the floor there was free
+        n_status = sum(1 for n, _m in sink.out if n == "plan_status")
+        core.on_contact(_cloud(arc))
+        _drain(core)
+        cm = core.nav.costmap.costmap
+        assert all(cm.data[my, mx] == LETHAL_OBSTACLE for mx, my in cells)
+        assert core.counts["contacts"] == 1 and core.counts["contacts_on_cleared"] == 0
+        # replanned at once (one more status, same stamp: the pose of the last frame)
+        statuses = [json.loads(m.data) for n, m in sink.out if n == "plan_status"]
+        assert len(statuses) == n_status + 1
+        assert statuses[-1]["stamp_ns"] == core.last_stamp_ns and statuses[-1]["found"]
+        after = np.asarray(core.last_plan.waypoints)
+        # round the contact: every waypoint keeps the robot's radius from every touched point
+        d = np.hypot(*(after[:, None, :] - arc[None, :, :]).transpose(2, 0, 1))
+        assert d.min() >= r
+        assert np.hypot(*(wp[:, None, :] - arc[None, :, :]).transpose(2, 0, 1)).min() < r
+        # logged once, at warn level, with its position
+        cx, cy = arc.mean(axis=0)
+        logged = [t for lvl, t in sink.logs if "bumper contact" in t]
+        assert logged == [t for lvl, t in sink.logs if lvl == "warn" and "bumper contact" in t]
+        assert len(logged) == 1
+        m = re.search(r"bumper contact at \((-?[\d.]+), (-?[\d.]+)\) in map", logged[0])
+        assert m and abs(float(m[1]) - cx) <= 0.006 and abs(float(m[2]) - cy) <= 0.006
+        # the mark stays: the next frames do not clear it
+        for topic, msg in _messages(recording[1])[-30:]:
+            _feed(core, topic, msg)
+        _drain(core)
+        cm = core.nav.costmap.costmap
+        assert all(cm.data[my, mx] == LETHAL_OBSTACLE for mx, my in cells)
+    finally:
+        core.close()
+
+
+def test_a_contact_on_a_cleared_curtain_says_a_traversable_thing_was_solid(recording):
+    core, sink = _fed(recording)
+    try:
+        cleared = np.argwhere(core.nav.costmap.cleared)
+        assert len(cleared)
+        cm = core.nav.costmap.costmap
+        my, mx = cleared[len(cleared) // 2]
+        x, y = cm.map_to_world(int(mx), int(my))
+        core.on_contact(_cloud(np.array([[x, y]])))
+        _drain(core)
+        assert core.nav.costmap.costmap.data[my, mx] == LETHAL_OBSTACLE
+        assert core.counts["contacts_on_cleared"] == 1
+        assert any("declared traversable is solid" in t for lvl, t in sink.logs
+                   if lvl == "warn")
+    finally:
+        core.close()
+
+
+def test_a_contact_in_another_frame_is_transformed_by_tf(recording):
+    core, sink = _fed(recording)
+    try:
+        stamp = core.last_stamp_ns
+        T = core.tf.lookup("map", "base_link", stamp)
+        local = np.array([[0.3, -0.1], [0.3, 0.0], [0.3, 0.1]])  # ahead of the base
+        world = local @ T[:2, :2].T + T[:2, 3]
+        core.on_contact(_cloud(local, "base_link", stamp))
+        _drain(core)
+        cm = core.nav.costmap.costmap
+        for x, y in world:
+            mx, my = cm.world_to_map(float(x), float(y))
+            assert cm.data[my, mx] == LETHAL_OBSTACLE
+        assert core.counts["contacts"] == 1
+        # a frame tf does not know: refused with an error naming it, nothing marked
+        marked = int(np.count_nonzero(core.nav.costmap.contact_layer.marked))
+        core.on_contact(_cloud(local + 1.0, "bumper_link", stamp))
+        _drain(core)
+        assert int(np.count_nonzero(core.nav.costmap.contact_layer.marked)) == marked
+        assert core.counts["contacts"] == 1
+        assert core.bad[(NodeParams().contact_topic, "tf_unknown_frame")] == 1
+        errors = [t for lvl, t in sink.logs if lvl == "error"]
+        assert any("not marked" in t and "map <- bumper_link" in t for t in errors)
+    finally:
+        core.close()
+
+
+def test_bad_contact_messages_are_counted_and_mark_nothing(recording):
+    from dataclasses import replace as dc_replace
+
+    core, _sink = _fed(recording)
+    topic = NodeParams().contact_topic
+    try:
+        good = _cloud(np.array([[5.0, 3.2]]))
+        no_x = dc_replace(good, fields=[f for f in good.fields if f.name != "x"])
+        nan = _cloud(np.array([[np.nan, 3.2]]))
+        for msg in (no_x, nan, object()):
+            core.on_contact(msg)
+        _drain(core)
+        assert core.counts["contacts"] == 0
+        assert not core.nav.costmap.contact_layer.marked.any()
+        causes = {c for t, c in core.bad if t == topic}
+        assert "no_finite_point" in causes and any("fields" in c for c in causes)
+        assert "AttributeError" in causes
+    finally:
+        core.close()
+
+
+def test_a_contact_before_the_map_is_an_error_not_a_crash(recording):
+    sc = recording[0]
+    core, sink = _core(sc, None)
+    try:
+        core.on_contact(_cloud(np.array([[1.0, 1.0]])))
+        _drain(core)
+        assert core.bad[(NodeParams().contact_topic, "no_map_yet")] == 1
+        assert any(lvl == "error" and "before any map" in t for lvl, t in sink.logs)
     finally:
         core.close()

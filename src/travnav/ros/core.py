@@ -13,6 +13,12 @@ planned on or copied for publication, as nav2's costmap mutex is.
 
 Bad input never stops the node: each message that cannot be used is counted under
 ``(topic, cause)`` and the first of each cause is logged with the topic and the reason.
+
+Bumper contacts (``contact_topic``, sensor_msgs/PointCloud2) go to
+:meth:`Navigator.contact <travnav.navigator.Navigator.contact>` as in the in-process loop:
+the touched cells become lethal for good, the action-aware layer stops clearing hidden depth
+there, and the node replans at once. Each contact is logged (warn) with its position; a
+contact that cannot be placed in the world frame is logged as an error every time.
 """
 
 from __future__ import annotations
@@ -131,6 +137,14 @@ class _FrameJob:
 @dataclass
 class _TextJob:
     text: str
+
+
+@dataclass
+class _ContactJob:
+    points: np.ndarray  # (N, 3) finite, in ``frame_id``
+    frame_id: str
+    stamp_ns: int
+    t_arrival: float
 
 
 _STOP = object()
@@ -365,6 +379,27 @@ class NodeCore:
         self.log("info", f"goal set to ({x:.2f}, {y:.2f})")
         self._enqueue("replan", topic)
 
+    def on_contact(self, msg: Any) -> None:
+        """A bumper contact: sensor_msgs/PointCloud2 of the touched points (the sim bridge
+        sends the front arc of the robot's rim). Converted and checked here, marked and
+        replanned in the worker, in arrival order with the frames. An unset stamp is taken
+        (a contact is never dropped for it): the world frame needs no time, another frame is
+        transformed at the latest common time."""
+        topic = self.params.contact_topic
+        try:
+            frame_id = str(msg.header.frame_id).strip().lstrip("/")
+            stamp_ns = msgs.stamp_to_ns(msg.header.stamp)
+            pts = msgs.pointcloud2_to_points(msg)
+        except (MessageError, AttributeError, TypeError, ValueError) as exc:
+            self.bad_input(topic, exc)
+            return
+        pts = pts[np.isfinite(pts).all(axis=1)]
+        if not len(pts):
+            self.bad_input(topic, "no_finite_point")
+            return
+        self._enqueue(_ContactJob(pts, frame_id or self.params.world_frame, stamp_ns,
+                                  time.monotonic()), topic)
+
     def on_detections(self, msg: Any) -> None:
         topic = self.params.detections_topic
         ns = self._stamp(msg, topic)
@@ -448,6 +483,8 @@ class NodeCore:
                     self._frame_job(job)
                 elif isinstance(job, _TextJob):
                     self._instruct(job.text)
+                elif isinstance(job, _ContactJob):
+                    self._contact_job(job)
                 elif isinstance(job, Costmap2D):
                     self.set_static_map(job, self.params.map_topic)
                 elif job == "replan" and self.last_stamp_ns is not None:
@@ -527,6 +564,69 @@ class NodeCore:
             except TravnavError as exc:
                 self.bad_input(p.image_topic if "Image" in str(exc) else p.scan_topic, exc)
                 return None
+
+    def _contact_job(self, job: _ContactJob) -> None:
+        """Mark a contact lethal (:meth:`Navigator.contact`), log it, replan."""
+        p = self.params
+        topic = p.contact_topic
+        where = f"{len(job.points)} points in {job.frame_id!r}"
+        if self.nav is None:
+            self.bad_input(topic, "no_map_yet")
+            self.log("error", f"{topic}: bumper contact ({where}) before any map: not "
+                              f"marked")
+            return
+        xy = self._contact_in_world(job)
+        if xy is None:
+            return
+        with self.costmap_lock:
+            nav = self.nav
+            layer = nav.costmap.contact_layer
+            before = int(np.count_nonzero(layer.marked)) if layer is not None else 0
+            declared = nav.contact(xy)
+            new = (int(np.count_nonzero(layer.marked)) - before) if layer is not None else 0
+            self.costmap_version += 1
+        self.counts["contacts"] += 1
+        if declared:
+            self.counts["contacts_on_cleared"] += 1
+        cx, cy = (float(v) for v in xy.mean(axis=0))
+        text = (f"{topic}: bumper contact at ({cx:.2f}, {cy:.2f}) in {p.world_frame} "
+                f"({len(xy)} points, {new} cells newly lethal)")
+        if declared:
+            text += ("; the action-aware layer had cleared a cell of it: something declared "
+                     "traversable is solid")
+        if layer is None:
+            self.log("error", f"{text}: the costmap has no contact_layer (costmap.plugins): "
+                              f"nothing marked")
+        else:
+            self.log("warn", f"{text}; replanning")
+        if self.last_stamp_ns is not None:
+            self._plan(self.last_stamp_ns)
+
+    def _contact_in_world(self, job: _ContactJob) -> np.ndarray | None:
+        """(N, 2) world-frame x, y of a contact; waits for its transform up to
+        ``tf_timeout_s`` as frames do; None (logged as an error) when there is none."""
+        p = self.params
+        if job.frame_id == p.world_frame:
+            return np.ascontiguousarray(job.points[:, :2], dtype=np.float64)
+        deadline = job.t_arrival + p.tf_timeout_s
+        while True:
+            try:
+                with self._tf_lock:
+                    T = self.tf.lookup(p.world_frame, job.frame_id, job.stamp_ns)
+                break
+            except TransformError as exc:
+                if exc.reason in ("in_future", "unknown_frame", "not_connected") and \
+                        time.monotonic() < deadline and not self._closed:
+                    with self._arrived:
+                        self._arrived.wait(0.02)
+                    continue
+                self.bad_input(p.contact_topic, exc)
+                self.log("error", f"{p.contact_topic}: bumper contact ({len(job.points)} "
+                                  f"points in {job.frame_id!r}) not marked: no transform "
+                                  f"{p.world_frame} <- {job.frame_id}: {exc}")
+                return None
+        world = job.points @ T[:3, :3].T + T[:3, 3]
+        return np.ascontiguousarray(world[:, :2], dtype=np.float64)
 
     def base_pose(self, stamp_ns: int) -> tuple[float, float, float] | None:
         """(x, y, yaw) of the base frame in the world frame at ``stamp_ns``, if known."""

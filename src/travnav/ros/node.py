@@ -7,7 +7,10 @@ both (``tests/test_ros_interfaces.py``), so the bytes are those rclpy itself wou
 
 QoS: scan, image and camera_info sensor-data (best effort, keep last 5: matches reliable and
 best-effort publishers); /tf reliable depth 100; /tf_static, the map and /travnav/costmap
-transient local (as map_server and nav2 publish maps); the rest reliable.
+transient local (as map_server and nav2 publish maps); the rest reliable. The bumper's
+contacts (``contact_topic``, default /travnav/contact, PointCloud2) are an event stream:
+reliable, volatile, depth 100 (matches sim-ros's reliable publisher; a best-effort one would
+not match, so a bumper that publishes best effort is refused by DDS, not silently lossy).
 """
 
 from __future__ import annotations
@@ -150,6 +153,7 @@ class TravnavRosNode:
             self._sub(p.map_topic, "nav_msgs/msg/OccupancyGrid", core.on_map, "latched")
         self._sub(p.instruction_topic, "std_msgs/msg/String", core.on_instruction, "reliable")
         self._sub(p.goal_topic, "geometry_msgs/msg/PoseStamped", core.on_goal, "reliable")
+        self._sub(p.contact_topic, "sensor_msgs/msg/PointCloud2", core.on_contact, "deep")
         if p.detector == "topic":
             if have_interface("vision_msgs/msg/Detection2DArray"):
                 self._sub(p.detections_topic, "vision_msgs/msg/Detection2DArray",
@@ -161,7 +165,7 @@ class TravnavRosNode:
                         node.create_timer(1.0 / p.stats_rate_hz, self._publish_stats)]
         core.start()
         self.log.info(f"travnav ready: scan {p.scan_topic}, image {p.image_topic} "
-                      f"({image_type}), detector {p.detector}, tf "
+                      f"({image_type}), contacts {p.contact_topic}, detector {p.detector}, tf "
                       f"{'yes' if self.tf_available else 'no (odometry)'}")
 
     # -- plumbing --------------------------------------------------------------------------
