@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 import threading
+import time
 
 import numpy as np
 import pybullet as p
@@ -364,28 +365,19 @@ def test_the_sim_ros_bridge_drives_under_a_board_above_the_robot():
     assert res.reached_goal
 
 
-def test_sim_ros_over_ros_bumps_into_the_overhang_and_reports_it(tmp_path, monkeypatch):
-    """Over real ROS 2 topics (shared memory only, a private domain: travnav.ros.testing's
-    safe_env, as tests/test_ros_live.py): travnav ros plans through the shelf board it cannot
-    see; sim-ros's bumper stops the robot at the board every time, publishes each contact on
-    /travnav/contact and reports the contacts as collisions."""
-    pytest.importorskip("rclpy")
-    import importlib
+def _overhang_over_ros(tmp_path, domain, contact_topic, max_steps):
+    """sim-ros on the overhang (lab_curtain_1, the shelf board at 0.25-0.45 m, LiDAR at
+    0.2 m) and travnav ros taking contacts on ``contact_topic``, in separate processes over
+    real ROS 2 topics (shared memory only, the private ``domain``). Returns sim-ros's result,
+    the contact clouds a probe saw on /travnav/contact, the node's last /travnav/costmap and
+    its log."""
     import os
-    import shutil
 
-    from travnav.ros.interfaces import build_interfaces
     from travnav.ros.params import params_yaml
     from travnav.ros.sim_bridge import CONTACT_TOPIC, scenario_params
-    from travnav.ros.testing import NodeProcess, Probe, random_domain, safe_env, travnav_command
+    from travnav.ros.testing import NodeProcess, Probe, travnav_command
 
-    if shutil.which("cmake") is None:
-        pytest.skip("cmake is needed to build tf2_msgs / vision_msgs")
-    build_interfaces()
-    importlib.invalidate_caches()
-    domain = random_domain()
-    for key, value in safe_env(domain, {}).items():
-        monkeypatch.setenv(key, value)
+    tmp_path.mkdir(parents=True, exist_ok=True)
     d = yaml.safe_load(scenario_path("lab_curtain_1").read_text())
     d["robot"]["height"], d["sensors"]["lidar"]["height"] = 0.5, 0.2
     d["objects"].append({"name": "shelf board", "shape": "box", "pose": {"x": BOARD_X, "y": 2.5},
@@ -395,34 +387,106 @@ def test_sim_ros_over_ros_bumps_into_the_overhang_and_reports_it(tmp_path, monke
     sc = parse_scenario(d, str(scenario))
     params = tmp_path / "params.yaml"
     params.write_text(params_yaml({**scenario_params(sc), "costmap_rate_hz": 20.0,
-                                   "tf_timeout_s": 3.0, "detections_timeout_s": 3.0}))
+                                   "tf_timeout_s": 3.0, "detections_timeout_s": 3.0,
+                                   "contact_topic": contact_topic}))
     procs: list[NodeProcess] = []
     try:
         with Probe(domain) as probe:
             contacts = probe.subscribe(CONTACT_TOPIC, "sensor_msgs/msg/PointCloud2")
+            costmaps = probe.subscribe("/travnav/costmap", "nav_msgs/msg/OccupancyGrid")
             # sim-ros first: it waits for the node; the probe discovers its contact publisher
             # before the node starts and the run (a few seconds) begins, so no cloud is lost
             sim = NodeProcess(travnav_command("sim-ros", str(scenario), "--send-task",
-                                              "--max-steps", "12", "--step-timeout", "10",
-                                              "--wait-node", "90",
+                                              "--max-steps", str(max_steps),
+                                              "--step-timeout", "10", "--wait-node", "90",
                                               "--out", str(tmp_path / "result.json")),
                               dict(os.environ), tmp_path / "sim.log")
             procs.append(sim)
             probe.wait_for(lambda: probe.node.count_publishers(CONTACT_TOPIC) > 0, 60.0,
                            f"sim-ros's {CONTACT_TOPIC} publisher\n{sim.output()}")
-            procs.append(NodeProcess(travnav_command("ros", "--params", str(params)),
-                                     dict(os.environ), tmp_path / "node.log"))
-            assert sim.wait(150.0) == 0, sim.output()
+            node = NodeProcess(travnav_command("ros", "--params", str(params)),
+                               dict(os.environ), tmp_path / "node.log")
+            procs.append(node)
+            assert sim.wait(240.0) == 0, sim.output()
             result = json.loads((tmp_path / "result.json").read_text())
             probe.wait_for(lambda: len(contacts) >= len(result["contacts"]), 10.0,
                            f"every contact cloud ({len(contacts)} so far); result {result}")
+            probe.wait_for(lambda: bool(costmaps), 10.0, "the node's costmap")
+            time.sleep(0.3)  # the costmap timer (20 Hz) publishes the last contact's marks
+            costmap = costmaps[-1]
     finally:
         for proc in procs:
             proc.stop()
-    assert result["timeouts"] == 0 and result["path_found"], result
-    assert result["contacts"] and {c["object"] for c in result["contacts"]} == {"shelf board"}
-    assert result["collisions"] == len(result["contacts"])
+    return sc, result, list(contacts), costmap, node.output()
+
+
+def test_sim_ros_over_ros_the_node_marks_each_bump_and_stops_bumping_the_board(tmp_path,
+                                                                              monkeypatch):
+    """Over real ROS 2 topics (shared memory only, a private domain: travnav.ros.testing's
+    safe_env, as tests/test_ros_live.py) travnav ros plans through the shelf board it cannot
+    see and sim-ros's bumper stops the robot at it, publishing each contact on
+    /travnav/contact. A node deaf to that topic (contact_topic remapped) keeps planning
+    through the board: the robot bumps the same spot step after step. The node that listens
+    marks each contact lethal, replans, gets round the board and reaches the goal, each bump
+    at a new place (as the in-process loop: 2 bumps)."""
+    pytest.importorskip("rclpy")
+    import importlib
+    import shutil
+
+    from travnav.ros.interfaces import build_interfaces
+    from travnav.ros.params import NodeParams
+    from travnav.ros.testing import random_domain, safe_env
+
+    if shutil.which("cmake") is None:
+        pytest.skip("cmake is needed to build tf2_msgs / vision_msgs")
+    build_interfaces()
+    importlib.invalidate_caches()
+    domain = random_domain()
+    for key, value in safe_env(domain, {}).items():
+        monkeypatch.setenv(key, value)
     front = BOARD_X - BOARD_DEPTH / 2
-    assert result["final_pose"][0] < front - sc.robot.radius + 1e-3
-    assert len(contacts) == len(result["contacts"])
-    assert all(msg.header.frame_id == "map" for msg in contacts)
+
+    def spots(result):
+        return np.array([[c["x"], c["y"]] for c in result["contacts"]])
+
+    # before: the node does not hear the bumper (12 steps)
+    sc, deaf, clouds, _cm, log = _overhang_over_ros(tmp_path / "deaf", domain,
+                                                    "/travnav/contact_unheard", 12)
+    assert deaf["timeouts"] == 0 and deaf["path_found"], deaf
+    assert deaf["contacts"] and {c["object"] for c in deaf["contacts"]} == {"shelf board"}
+    assert deaf["collisions"] == len(deaf["contacts"]) >= 4
+    assert deaf["final_pose"][0] < front - sc.robot.radius + 1e-3
+    assert len(clouds) == len(deaf["contacts"])
+    assert all(msg.header.frame_id == "map" for msg in clouds)
+    p = spots(deaf)
+    # the same spot again and again: the last bumps are within 2 cm of each other
+    assert np.hypot(*(p[-3:] - p[-1]).T).max() < 0.02
+    assert "bumper contact" not in log
+
+    # after: the node listens on /travnav/contact (the default)
+    topic = NodeParams().contact_topic
+    sc, heard, clouds, costmap, log = _overhang_over_ros(tmp_path / "heard", domain, topic, 60)
+    assert heard["timeouts"] == 0 and heard["reached_goal"], heard
+    assert {c["object"] for c in heard["contacts"]} == {"shelf board"}
+    assert 1 <= len(heard["contacts"]) <= 3 and heard["collisions"] == len(heard["contacts"])
+    assert len(heard["contacts"]) < len(deaf["contacts"])
+    assert len(clouds) == len(heard["contacts"])
+    p = spots(heard)
+    if len(p) > 1:  # never the same spot twice: each bump is marked and planned round
+        gaps = np.hypot(*(p[:, None, :] - p[None, :, :]).transpose(2, 0, 1))
+        assert gaps[np.triu_indices(len(p), 1)].min() > 0.1
+    # each contact logged once (warn, with its position) and its points lethal in the
+    # node's published costmap (nav_msgs cost 100)
+    warned = [ln for ln in log.splitlines() if "bumper contact at" in ln]
+    assert len(warned) == len(heard["contacts"]) and all("WARN" in ln for ln in warned)
+    from travnav.io import msgs
+    from travnav.ros.core import occupancy_grid_to_costmap
+
+    grid = occupancy_grid_to_costmap(costmap)
+    for msg in clouds:
+        for x, y, _z in msgs.pointcloud2_to_points(msg):
+            cell = grid.world_to_map(float(x), float(y))
+            assert cell is not None and grid.data[cell[1], cell[0]] == LETHAL_OBSTACLE
+    print(f"over ROS, overhang: deaf node {len(deaf['contacts'])} contacts in "
+          f"{deaf['steps']} steps; listening node {len(heard['contacts'])} contacts, goal "
+          f"in {heard['steps']} steps")
