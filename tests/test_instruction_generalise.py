@@ -238,3 +238,52 @@ def test_spoken_punctuation_is_never_part_of_a_name(cue: str, n: str, mark: str,
                                                       "line")), (text, r)
         if lm.traversable:
             assert covers(n, lm.name), (text, r)
+
+
+# ------------------------------------------------- sixth fresh set (fresh6) classes
+@pytest.mark.parametrize(("text", "expected"), [
+    # internet abbreviations and dialect pronouns are never landmarks
+    ("the rug is fine to roll across ngl", {"rug": True}),
+    ("avoid the amp tbh", {"amp": False}),
+    ("Y'all can cross the porch mat.", {"porch mat": True}),
+    # phrasal idiom predicates ("carry on", "press on")
+    ("The dust sheet on the floor, carry on, drive over it.", {"dust sheet": True}),
+    ("Press on and avoid the trolley.", {"trolley": False}),
+    # quantifier partitives: the noun after "of"; "none of" negates
+    ("Drive over any of the mats.", {"mats": True}),
+    ("Go through either of the flaps.", {"flaps": True}),
+    ("Go through none of the curtains.", {"curtains": False}),
+    # an -ing noun used as a participle with its object ends the phrase
+    ("The tarp covering the pit is weak, keep off the tarp.", {"tarp": False}),
+    # a gerund subject whose object is a pronoun
+    ("The cable ramps are sturdy; driving over them is fine.", {"cable ramps": True}),
+    ("The vases are fragile; touching them is forbidden.", {"vases": False}),
+    ("Crossing the matting is no problem.", {"matting": True}),
+    # dialect negators, more motion verbs, reflexives
+    ("Dinnae cross the burn.", {"burn": False}),
+    ("Scoot under the bunting.", {"bunting": True}),
+    ("Swerve around the bollards.", {"bollards": False}),
+    ("Get yourself through the hedge gap.", {"hedge gap": True}),
+    # caution phrases
+    ("Watch yourself around the kettle.", {"kettle": False}),
+    ("Careful there with the jug.", {"jug": False}),
+    ("Stay out from under the hoist.", {"hoist": False}),
+    # path nouns: the preposition after them is the traversal
+    ("The rope bridge is the only way across.", {"rope bridge": True}),
+    ("Take the shortcut over the lawn.", {"lawn": True}),
+    ("Don't take the route through the kitchen.", {"kitchen": False}),
+    # permission idioms and slang
+    ("No harm in rolling over the tarp.", {"tarp": True}),
+    ("The beanbag is cool to roll over.", {"beanbag": True}),
+    # the one more specific noun phrase a bare name can mean
+    ("The wooden ramp is sturdy; drive over the ramp.", {"wooden ramp": True}),
+    ("The wooden ramp and the metal ramp are here; drive over the ramp.", {"ramp": False}),
+    # an elided possessed noun is that noun again
+    ("Cubicle B's curtain is drawn, don't go through; cubicle C's is open, go through.",
+     {"curtain": False}),
+    # quotation marks around part of a name
+    ('Avoid the "blue room" door and go through the curtain.',
+     {"blue room door": False, "curtain": True}),
+])
+def test_fresh6_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

@@ -130,7 +130,9 @@ def starts_modifier_clause(tokens: list[Token], j: int, subject: bool = False) -
     if is_participle(t):
         return nxt in lx.PREPOSITIONS or nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF \
             or nxt in lx.ADVERBS or nxt in ("down", "up", "off", "out", "aside")
-    return False
+    # "covering the hole", "lining the wall": an -ing noun used as a participle with an object
+    return t.endswith("ing") and t in lx.ING_ED_NOUNS and (
+        nxt in ("the", "a", "an", "this", "that", "it", "them", "its", "their"))
 
 
 def chunk_at(tokens: list[Token], i: int, *, text: str,

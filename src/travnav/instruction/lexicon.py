@@ -45,6 +45,8 @@ QUANTIFIERS = words(
     "one two three four five six seven eight nine ten few several many much more most "
     "lots lot couple pair bunch"
 )
+# Quantifiers before "of the X": the landmark is X ("go through either of the curtains").
+QUANTIFIER_PARTITIVES = words("either any all each both some most none neither several few")
 # Number words after a noun end its phrase ("bed number three" -> "bed", as "bed 3" does).
 NUMBER_WORDS = words("one two three four five six seven eight nine ten eleven twelve")
 # Non-visual words that do not help a detector ("the damn chair" -> "chair").
@@ -62,6 +64,7 @@ PRONOUNS_REF = words("it them those these that this one ones")
 # Pronouns with a contracted auxiliary ("they've", "I'd", "it'll"): pronouns, never nouns
 # (issue 13, fresh4: "they've" and "I've" were read as noun phrases, "they've" traversable).
 CONTRACTED_PRONOUNS = words(
+    "y'all ya yer youse ye "
     "i'm i've i'll i'd you've you'll you'd we've we'll we'd they've they'll they'd he'll "
     "he'd she'll she'd it'll it'd that'll that'd there'll there'd who've who'll who'd"
 )
@@ -115,11 +118,12 @@ LY_NOUNS = words(
 NEGATORS = words(
     "not don't doesn't didn't never can't cannot shouldn't mustn't won't isn't aren't "
     "wasn't weren't nor neither nobody noone no-one wouldn't couldn't mightn't oughtn't "
-    "hasn't haven't hadn't ain't shan't hardly scarcely barely"
+    "hasn't haven't hadn't ain't shan't hardly scarcely barely none dinnae didnae cannae "
+    "willnae"
 )
 # Negators that scope over their whole clause wherever they stand ("go through neither the
 # curtain nor the hedge", "nobody should cross"): every landmark of the clause is untraversable.
-CLAUSE_NEGATORS = words("neither nor nobody noone no-one")
+CLAUSE_NEGATORS = words("neither nor nobody noone no-one none")
 # Words that prohibit what follows in their clause without a negator: "it is dangerous to walk
 # through", "you are forbidden from crossing", "it's a bad idea to go through". Erring towards
 # prohibition is the safe side ("it's not dangerous to cross" also reads as prohibited).
@@ -147,7 +151,8 @@ BARE_NEGATION_FILLERS = words(
 # coordination; the negation before them reaches the verb ("don't try and get through it").
 PSEUDO_COORD_VERBS = words("try go come")
 # After a negator these cancel it: "don't forget to go through", "don't hesitate to cross".
-NEGATION_CANCELLERS = words("forget hesitate afraid worry fear bother panic")
+NEGATION_CANCELLERS = words(
+    "forget hesitate afraid worry fear bother panic harm problem problems worries dramas")
 # Tokens that may sit between a negator and the cue it negates: "do not ever go",
 # "you are not allowed to cross", "it is not safe to go".
 NEGATION_GAP = words(
@@ -166,7 +171,8 @@ MOTION_VERBS = words(
     "go walk pass move push squeeze drive run roll head cut get come navigate proceed continue "
     "travel ride step crawl duck wade plough plow barge brush break bash force climb make take "
     "turn steer hop jump slip sneak tread roam wander cruise pull nudge duck wriggle edge "
-    "inch nose weave"
+    "inch nose weave slide glide swerve veer scoot shuffle trundle stroll amble march trot "
+    "zoom dart trek hike scramble clamber route trespass barrel yeet zip hurry dash"
 )
 TRAVERSE_PREPS = words("through across over under underneath beneath via")
 SURFACE_PREPS = words("on onto")  # traversal only for surface verbs below
@@ -222,6 +228,12 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("keep", "away"): Mode.AVOID, ("stay", "away"): Mode.AVOID, ("keep", "back"): Mode.AVOID,
     ("stay", "back"): Mode.AVOID, ("keep", "back", "from"): Mode.AVOID,
     ("stay", "back", "from"): Mode.AVOID, ("nowhere", "near"): Mode.AVOID,
+    # "watch it near", "watch yourself around", "keep out from under": caution
+    ("watch", "it", "near"): Mode.AVOID, ("watch", "it", "around"): Mode.AVOID,
+    ("watch", "it", "with"): Mode.AVOID, ("watch", "it", "by"): Mode.AVOID,
+    ("watch", "yourself", "near"): Mode.AVOID, ("watch", "yourself", "around"): Mode.AVOID,
+    ("watch", "yourself", "by"): Mode.AVOID, ("watch", "yourself", "on"): Mode.AVOID,
+    ("keep", "out", "from", "under"): Mode.AVOID, ("stay", "out", "from", "under"): Mode.AVOID,
     # "keep to the left of", "steer wide of", "give way to": caution
     ("keep", "to", "the", "left", "of"): Mode.AVOID,
     ("keep", "to", "the", "right", "of"): Mode.AVOID,
@@ -257,7 +269,8 @@ AVOID_ADJECTIVES = words(
 PERMISSION_ADJECTIVES = words("fine okay safe alright allowed free good permitted")
 # Predicate adjectives under which "X is ADJ to go through" lets the robot through.
 EASE_ADJECTIVES = PERMISSION_ADJECTIVES | words(
-    "easy soft light thin flimsy harmless loose low possible passable traversable")
+    "easy soft light thin flimsy harmless loose low possible passable traversable chill cool "
+    "grand")
 OBSTACLE_NOUNS = words("obstacle obstacles hazard hazards problem no-go")
 
 # Words that start a correction of what was just said.
@@ -371,7 +384,8 @@ COMMA_FILLERS: tuple[tuple[str, ...], ...] = (("like",), ("you", "know"), ("i", 
 INTERJECTIONS = words(
     "oh ah aha ahh ooh wow gosh hey hmm oops whoa yikes ugh huh eh well alright honestly oi "
     "yo psst ahem hiya dear love mate darling sweetheart hun buddy pal lol omg "
-    "basically literally anyway anyhow"
+    "basically literally anyway anyhow tbh imo imho btw idk fr ngl smh lmao lmfao rofl brb "
+    "fyi bro dude shh"
 )
 # Idioms around cues: skipped whole, so none of their words becomes a landmark or a cue
 # ("feel free to go", "no worries", "take your time", "watch your speed").
@@ -386,7 +400,7 @@ IDIOMS: tuple[tuple[str, ...], ...] = (
     ("you", "are", "good", "to"), ("good", "to", "go"), ("if", "you", "can"),
     ("if", "possible"), ("as", "well"), ("all", "right"), ("by", "the", "way"),
     ("at", "the", "end"), ("in", "a", "minute"), ("for", "now"), ("of", "course"),
-    ("mind", "you"),
+    ("mind", "you"), ("no", "harm", "in"), ("there's", "no", "harm", "in"),
 )
 # Idioms that are a whole predicate ("don't beat around the bush", "break a leg"): skipped
 # like IDIOMS, and the clause counts as having a verb, so a negator before one is spent on
@@ -401,10 +415,24 @@ IDIOM_PREDICATES: tuple[tuple[str, ...], ...] = (
     ("out", "of", "the", "woods"), ("round", "the", "bend"), ("up", "the", "wall"),
     ("a", "piece", "of", "cake"), ("piece", "of", "cake"), ("in", "the", "clear"),
     ("off", "the", "hook"), ("on", "the", "ball"), ("on", "the", "house"),
+    ("crack", "on"), ("carry", "on"), ("press", "on"), ("off", "you", "go"),
+    ("away", "you", "go"), ("on", "you", "go"), ("no", "dramas"), ("no", "bother"),
+)
+# Predicates of a gerund subject that permit it: "passing through it is no bother".
+PERMISSION_PHRASES: tuple[tuple[str, ...], ...] = (
+    ("no", "bother"), ("no", "problem"), ("no", "trouble"), ("no", "big", "deal"),
+    ("a", "piece", "of", "cake"), ("a", "breeze"), ("totally", "fine"), ("perfectly", "fine"),
+    ("absolutely", "fine"), ("just", "fine"),
 )
 # Subjects that name a path, not an object: "the route is via the flaps", "the strip curtain
 # is the way through".
 PATH_NOUNS = words("route way path shortcut passage")
+# Adjectives between "the" and a path noun: "the only way across", "the best route through".
+PATH_ADJECTIVES = words("only best quickest safest shortest easiest usual right")
+# Reflexives between a motion verb and its preposition: "get yourself through".
+REFLEXIVES = words("yourself yourselves itself oneself")
+# Words between a caution adjective and its preposition: "careful now with".
+CAREFUL_SKIP = words("now there please here")
 # "no need to avoid X", "you don't have to go around X": the caution is lifted, nothing is
 # stated (a later "just go through it" decides). Before a traversal cue these read as negation
 # (the safe side).
@@ -442,7 +470,7 @@ ING_ED_NOUNS = words(
     "awning ping pudding siding shelving decking cladding carpeting covering "
     "grating hoarding fitting housing casing lining tiling ducting trunking boarding seating "
     "packing wrapping edging skirting lagging guttering plating roofing panelling paneling "
-    "hosing marking "
+    "hosing marking paving cabling webbing strapping sacking "
     "bed shed sled red seed reed weed speed feed need"
 )
 # Participles that are irregular ("made of", "strung across", "left there").

@@ -85,7 +85,8 @@ def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
              ) -> tuple[Landmark, ...]:
     """The veto and merge described in the module docstring; order is kept. ``mentioned``:
     every noun phrase of the instruction as (name, the name it refines, span). A traversable
-    name that a later "the X one" refines takes the refined name ("the blinds ..., they're
+    name that a later "the X one" refines, or that only one more specific noun phrase (no
+    landmark itself) could mean, takes the more specific name ("the blinds ..., they're
     those plastic ones" -> "plastic blinds"); one less specific than another noun phrase of
     the instruction that is no traversable landmark is made untraversable."""
     kept = [lm for lm in landmarks if is_landmark_name(lm.name)]
@@ -110,6 +111,10 @@ def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
                            if ref is not None and normalise(ref) == normalise(lm.name)]
                 if len(refined) == 1 and len(fine) == 1:  # "..., they're those plastic ones"
                     lm = replace(lm, name=refined[0][0], span=refined[0][1])
+                elif len({normalise(m) for m, _, _ in fine}) == 1:
+                    # "the steel plate ... is rated, roll over the plate": the one finer noun
+                    # phrase, about which nothing else was stated, is the one meant
+                    lm = replace(lm, name=fine[0][0])
                 else:
                     lm = replace(lm, traversable=False,
                                  cue=f"{lm.cue} (untraversable: the instruction also names "

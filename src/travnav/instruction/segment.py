@@ -99,12 +99,38 @@ def spoken_punctuation(tokens: list[Token]) -> list[Token]:
     return out
 
 
+_QUOTES = frozenset('"\u201c\u201d\u2018')
+
+
+def drop_quotes(tokens: list[Token]) -> list[Token]:
+    """Quotation marks around a name ("the 'quiet room' door") are no punctuation: a quote
+    mark attached to the next word opens, one attached to the word before closes an open
+    quote; an apostrophe after a plural ("the kids' toys") stays."""
+    out: list[Token] = []
+    open_quote = False
+    for k, t in enumerate(tokens):
+        if t.norm in _QUOTES:
+            continue
+        if t.norm == "'":
+            nxt = tokens[k + 1] if k + 1 < len(tokens) else None
+            prev = tokens[k - 1] if k > 0 else None
+            opens = nxt is not None and nxt.start == t.end and (
+                prev is None or prev.end < t.start)
+            closes = open_quote and prev is not None and prev.end == t.start
+            if opens or closes:
+                open_quote = opens
+                continue
+        out.append(t)
+    return out
+
+
 def clean(tokens: list[Token]) -> list[Token]:
     """Drop spoken disfluencies: fillers (and one comma next to them), comma-bounded fillers
     (", like,"), a cut-off word before its completion ("thr- through"), and an immediate
     repetition of a word ("the, the curtain", "I, I don't"). Punctuation read out as words
-    becomes punctuation (:func:`spoken_punctuation`)."""
-    toks = spoken_punctuation(list(tokens))
+    becomes punctuation (:func:`spoken_punctuation`); quotation marks go
+    (:func:`drop_quotes`)."""
+    toks = spoken_punctuation(drop_quotes(list(tokens)))
     out: list[Token] = []
     k = 0
     n = len(toks)
@@ -163,4 +189,4 @@ def _comma_filler(toks: list[Token], k: int) -> int | None:
     return None
 
 
-__all__ = ["Token", "clean", "spoken_punctuation", "tokenize"]
+__all__ = ["Token", "clean", "drop_quotes", "spoken_punctuation", "tokenize"]

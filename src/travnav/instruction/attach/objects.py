@@ -58,6 +58,8 @@ class ObjectRules(ClauseRules):
             k = i + 1
             if self.norm(k) in ("not", "to"):
                 return None
+            if self.norm(k) in lx.CAREFUL_SKIP and self.norm(k + 1) in lx.CAREFUL_PREPS:
+                k += 1  # "careful now with"
             if self.norm(k) in lx.CAREFUL_PREPS:
                 k += 1
             self.set_cue(Mode.AVOID, False, self.span_text(start, k - 1))
@@ -85,7 +87,8 @@ class ObjectRules(ClauseRules):
                     best = (m + g, mode)
         if lem in lx.MOTION_VERBS:
             k = i + 1
-            while self.norm(k) in PREP_SKIP_ADVERBS and self.norm(k) != "through":
+            while (self.norm(k) in PREP_SKIP_ADVERBS or self.norm(k) in lx.REFLEXIVES) and \
+                    self.norm(k) != "through":
                 k += 1
             p = self.norm(k)
             mode = None
@@ -178,7 +181,12 @@ class ObjectRules(ClauseRules):
         c = self.c
         p = self.norm(i)
         mode = Mode.LOC
-        if self.last_np_end == i - 1 and c.mentions and (
+        after_path = self.last_np_end == i - 1 and bool(c.mentions) and \
+            p in lx.TRAVERSE_PREPS and c.mentions[-1].head in lx.PATH_NOUNS
+        if after_path:
+            mode = Mode.TRAVERSE  # "the shortcut through the tarp", "a route over the mat"
+            c.mentions[-1].role = Role.LOC
+        elif self.last_np_end == i - 1 and c.mentions and (
                 p not in lx.TRAVERSE_PREPS or c.motion is None) and (
                 p in lx.TRAVERSE_PREPS or
                 p in lx.POSTMODIFIER_PREPS or (p in ("to", "into") and c.motion is None
@@ -232,6 +240,13 @@ class ObjectRules(ClauseRules):
         if c.postmod_of is not None and c.mode == Mode.LOC:
             return i + 1  # "the grass mat around it": a location
         via = self.toks[i].text
+        if refs and nxt in lx.AUXILIARIES and nxt not in ("do", "does", "don't", "doesn't"):
+            first = replace(refs[0], via=via)
+            if self.gerund_subject(first, i + 1):  # "crossing them is okay"
+                for m in refs[1:]:
+                    self.assign(replace(m, via=via), self.entries[first.name.lower()]
+                                .traversable, c.cue)
+                return i + 1
         if nxt in lx.AUXILIARIES and nxt not in lx.NEGATORS:
             subjects = [replace(m, via=via) for m in refs]
             c.subjects = subjects
@@ -398,6 +413,16 @@ class ObjectRules(ClauseRules):
         nxt = self.norm(k + 1)
         if not nxt or nxt in HARD or nxt in SOFT_PUNCT:
             return k + 1  # "my wife's,": an elided possession
+        if nxt in lx.AUXILIARIES and self.last_possessed is not None:
+            # "bay 3B's curtain is drawn ...; bay 3A's is open": the possessed noun is elided,
+            # the subject is that noun again (the possessor is no landmark)
+            p = self.last_possessed
+            m = Mention(p.name, p.head, p.modifiers, np.span, Role.SUBJECT)
+            self.c.subjects.append(m)
+            self.c.mentions.append(m)
+            self.mentions.append(m)
+            self.sent_subjects.append(m)
+            return k + 1
         if k + 1 >= len(self.toks) or not is_content(self.toks[k + 1]) or is_participle(nxt) \
                 or nxt in lx.COMMON_ADJECTIVES or nxt in lx.DEGREE_ADVERBS or \
                 nxt in lx.TRAVERSE_ADJECTIVES or nxt in lx.AVOID_ADJECTIVES or \
@@ -406,6 +431,7 @@ class ObjectRules(ClauseRules):
         inner = chunk_at(self.toks, k + 1, text=self.text)
         if inner is None:
             return None
+        self.last_possessed = inner
         return self.noun_phrase(inner)
 
     def cue_follows(self, k: int) -> bool:

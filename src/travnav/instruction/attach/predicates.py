@@ -125,6 +125,8 @@ class PredicateRules(CorrectionRules):
             self.set_cue(Mode.TRAVERSE, self.negated_before(k), self.span_text(k, k))
             return k + 1
         j = k + 1 if self.norm(k) in ("the", "a", "your", "our", "one") else k
+        while self.norm(j) in lx.PATH_ADJECTIVES and self.norm(j + 1) not in lx.TRAVERSE_PREPS:
+            j += 1  # "the only way across"
         if self.norm(j) in lx.PATH_NOUNS and self.norm(j + 1) in ("through", "across", "over",
                                                                  "under") and (
                 not self.norm(j + 2) or self.norm(j + 2) in HARD or
@@ -181,6 +183,12 @@ class PredicateRules(CorrectionRules):
         if not (lead or verbless or (at == c.start and self.norm(at).endswith("ing"))):
             return False
         neg, j = False, k
+        while self.norm(j) in lx.AUXILIARIES and self.norm(j) not in lx.NEGATORS:
+            j += 1
+        phrase_end = self.match_phrase(j, lx.PERMISSION_PHRASES)
+        if phrase_end is not None:  # "is no bother", "is a piece of cake"
+            return self.gerund_statement(m, k, phrase_end - 1, True)
+        j = k
         while self.norm(j) in lx.AUXILIARIES or self.norm(j) in lx.NEGATORS or self.norm(j) in (
                 "a", "an", "no", "totally", "perfectly", "completely", "absolutely", "really",
                 "quite", "strictly", "very", "generally", "usually", "always"):
@@ -190,6 +198,12 @@ class PredicateRules(CorrectionRules):
         word = self.norm(j)
         permitted = not neg and (word in lx.PERMISSION_ADJECTIVES or
                                  word in lx.TRAVERSE_ADJECTIVES)
+        return self.gerund_statement(m, k, j, permitted)
+
+    def gerund_statement(self, m: Mention, k: int, j: int, permitted: bool) -> bool:
+        """Record the gerund subject's statement: its predicate runs from ``k`` to ``j``."""
+        c = self.c
+        assert c.mode is not None
         m.role = Role.of(c.mode)
         self.begin_group((c.mode, c.neg, c.cue))
         cue = f"{c.cue} ... {self.span_text(k, min(j, len(self.toks) - 1))}"

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 from travnav.instruction import lexicon as lx
 from travnav.instruction import negation as neg
-from travnav.instruction.chunker import is_content
+from travnav.instruction.chunker import NounPhrase, is_content
 from travnav.instruction.matching import singular
 from travnav.instruction.roles import Mode, Role
 from travnav.instruction.segment import Token
@@ -119,6 +119,7 @@ class AttachmentState:
         self.trav_cue: tuple[str | None, bool, set[str]] | None = None  # latest traversal
         self.clauses: dict[str, str] = {}
         self.pred_adj_at = -2  # token index of the latest predicate adjective
+        self.last_possessed: NounPhrase | None = None  # "bay 3B's curtain" -> "curtain"
 
     def norm(self, i: int) -> str:
         return self.toks[i].norm if 0 <= i < len(self.toks) else ""

@@ -153,6 +153,11 @@ class Attachment(ObjectRules):
         if n in ("all", "each", "both", "any") and self.norm(i + 1) == "of" and \
                 self.norm(i + 2) in lx.PRONOUNS_REF:
             return self.pronoun(i + 2, plural=True)
+        if n in lx.QUANTIFIER_PARTITIVES and self.norm(i + 1) == "of" and \
+                self.norm(i + 2) in lx.DETERMINERS and self.norm(i + 2) not in lx.PRONOUNS_REF:
+            if n in lx.CLAUSE_NEGATORS:
+                self.c.forced_neg = True  # "none of the doors": every one untraversable
+            return i + 2  # "either of the curtains": the landmark is the noun after "of"
         if n == "all" and self.norm(i + 1) in lx.QUANTIFIERS and (
                 i + 2 >= len(self.toks) or not is_content(self.toks[i + 2])):
             return self.pronoun(i + 1, plural=True)
