@@ -179,14 +179,15 @@ def test_bad_input_on_every_topic_is_counted_per_cause_and_logged_once(recording
               "camera_info": p.camera_info_topic, "tf": p.tf_topic,
               "tf_static": p.tf_static_topic, "map": p.map_topic,
               "instruction": p.instruction_topic, "goal": p.goal_topic,
-              "detections": p.detections_topic}
+              "detections": p.detections_topic, "contact": p.contact_topic}
     core, sink = _core(sc, None)
     handlers = {p.scan_topic: core.on_scan, p.image_topic: core.on_image,
                 p.camera_info_topic: core.on_camera_info,
                 p.tf_topic: lambda m: core.on_tf(m, static=False),
                 p.tf_static_topic: lambda m: core.on_tf(m, static=True),
                 p.map_topic: core.on_map, p.goal_topic: core.on_goal,
-                p.detections_topic: core.on_detections, p.instruction_topic: core.on_instruction}
+                p.detections_topic: core.on_detections, p.instruction_topic: core.on_instruction,
+                p.contact_topic: core.on_contact}
     try:
         bad = [b for b in bad_messages(topics, good) if not isinstance(b[2], bytes)]
         for _ in range(2):
@@ -195,10 +196,11 @@ def test_bad_input_on_every_topic_is_counted_per_cause_and_logged_once(recording
         _drain(core)
         seen = {t for t, _c in core.bad}
         assert seen >= {p.scan_topic, p.image_topic, p.camera_info_topic, p.tf_topic,
-                        p.tf_static_topic, p.map_topic, p.goal_topic, p.detections_topic}
+                        p.tf_static_topic, p.map_topic, p.goal_topic, p.detections_topic,
+                        p.contact_topic}
         causes = {c for _t, c in core.bad}
         assert {"nan_ranges", "encoding:bayer_rggb8", "unset_stamp", "tf_invalid",
-                "goal_frame:odom", "goal_not_finite"} <= causes
+                "goal_frame:odom", "goal_not_finite", "no_finite_point"} <= causes
         assert any(c.endswith("range_max") for c in causes)
         assert any("info.width" in c for c in causes)
         assert all(n == 2 for n in core.bad.values()), dict(core.bad)

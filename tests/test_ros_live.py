@@ -276,7 +276,7 @@ def test_bad_messages_on_every_topic_are_counted_and_the_node_keeps_working(
     topics = {"scan": "/scan", "image": "/camera/color/image_raw",
               "camera_info": "/camera/color/camera_info", "tf": "/tf",
               "tf_static": "/tf_static", "map": "/map", "instruction": "/travnav/instruction",
-              "goal": "/goal_pose", "detections": "/detections"}
+              "goal": "/goal_pose", "detections": "/detections", "contact": "/travnav/contact"}
     bad = bad_messages(topics, good)
     qos = {"/tf_static": "tf_static", "/map": "latched", "/tf": "tf"}
     with Probe(ros_domain) as probe:
@@ -325,11 +325,15 @@ def test_bad_messages_on_every_topic_are_counted_and_the_node_keeps_working(
     assert bad_counts["/tf"]["tf_invalid"] == 2
     assert bad_counts["/travnav/instruction"]["undecodable"] == 2
     assert any("info.width" in c for c in bad_counts["/map"])
+    assert bad_counts["/travnav/contact"]["no_finite_point"] == 2  # reliable: both arrive
+    assert bad_counts["/travnav/contact"]["undecodable"] == 2
+    assert any(c.endswith(":fields") for c in bad_counts["/travnav/contact"])
     log = node.output()
     for topic, causes in bad_counts.items():
         for cause in causes:
             assert log.count(f"{topic}: ignoring bad input ({cause})") == 1, (topic, cause)
     assert "Traceback" not in log
+    assert "bumper contact" not in log  # no bad contact was taken as one
     assert counters["plan"]["found"] is True
 
 

@@ -260,8 +260,9 @@ class Probe:
 def bad_messages(topics: dict[str, str], good: dict[str, Any]) -> list[tuple[str, str, Any]]:
     """Malformed messages for every topic the node subscribes: (topic, typename, message or
     raw bytes). ``topics`` maps a role (scan, image, camera_info, tf, tf_static, map,
-    instruction, goal, detections) to its topic; ``good`` holds one valid message per role
-    (scan, image, camera_info, tf, detections) that the bad ones are made from."""
+    instruction, goal, detections, and optionally contact) to its topic; ``good`` holds one
+    valid message per role (scan, image, camera_info, tf, detections) that the bad ones are
+    made from."""
     from dataclasses import replace
 
     import numpy as np
@@ -293,7 +294,7 @@ def bad_messages(topics: dict[str, str], good: dict[str, Any]) -> list[tuple[str
     d0 = det0.detections[0]
     neg = replace(det0, detections=[replace(d0, bbox=replace(d0.bbox, size_x=-1.0))])
     junk = b"\x00\x01\x00\x00\xff\xff\xff\x7f"
-    return [
+    out: list[tuple[str, str, Any]] = [
         (topics["scan"], "sensor_msgs/msg/LaserScan",
          replace(scan, range_min=5.0, range_max=1.0)),
         (topics["scan"], "sensor_msgs/msg/LaserScan", replace(scan, ranges=nan_ranges)),
@@ -313,3 +314,10 @@ def bad_messages(topics: dict[str, str], good: dict[str, Any]) -> list[tuple[str
              x=float("nan"), y=0.0, z=0.0)))),
         (topics["detections"], "vision_msgs/msg/Detection2DArray", neg),
     ]
+    if "contact" in topics:  # a bumper contact: no x field; only NaN points; junk bytes
+        cloud = msgs.points_to_pointcloud2(np.zeros((3, 3), np.float32), 1, "map")
+        no_x = replace(cloud, fields=[f for f in cloud.fields if f.name != "x"])
+        nan = msgs.points_to_pointcloud2(np.full((2, 3), np.nan, np.float32), 1, "map")
+        out += [(topics["contact"], "sensor_msgs/msg/PointCloud2", m)
+                for m in (no_x, nan, junk)]
+    return out
