@@ -9,8 +9,8 @@ QoS: scan, image and camera_info sensor-data (best effort, keep last 5: matches 
 best-effort publishers); /tf reliable depth 100; /tf_static, the map and /travnav/costmap
 transient local (as map_server and nav2 publish maps); the rest reliable. The bumper's
 contacts (``contact_topic``, default /travnav/contact, PointCloud2) are an event stream:
-reliable, volatile, depth 100 (matches sim-ros's reliable publisher; a best-effort one would
-not match, so a bumper that publishes best effort is refused by DDS, not silently lossy).
+reliable, volatile, depth 100, as sim-ros publishes them (a best-effort bumper publisher does
+not match a reliable reader: rclpy logs the incompatible QoS instead of dropping contacts).
 """
 
 from __future__ import annotations
