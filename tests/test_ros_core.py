@@ -611,3 +611,20 @@ def test_a_contact_before_the_map_is_an_error_not_a_crash(recording):
         assert any(lvl == "error" and "before any map" in t for lvl, t in sink.logs)
     finally:
         core.close()
+
+
+def test_a_contact_without_a_contact_layer_is_an_error(recording):
+    sc = recording[0]
+    from travnav.ros.sim_bridge import scenario_params
+
+    plugins = [n for n in scenario_params(sc)["costmap.plugins"] if n != "contact_layer"]
+    core, sink = _fed(recording, **{"costmap.plugins": plugins})
+    try:
+        assert core.nav.costmap.contact_layer is None
+        core.on_contact(_cloud(np.array([[5.0, 3.2]])))
+        _drain(core)
+        errors = [t for lvl, t in sink.logs if lvl == "error"]
+        assert any("bumper contact at (5.00, 3.20)" in t and "no contact_layer" in t
+                   for t in errors)
+    finally:
+        core.close()
