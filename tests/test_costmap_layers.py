@@ -535,7 +535,9 @@ def test_evidence_over_time_needs_two_votes_and_survives_one_miss():
     seen traversable often survives one contrary frame, not two; a reset forgets."""
     static = Costmap2D.filled(40, 40, 0.05, -1.0, -1.0, value=int(FREE_SPACE))
     static.data[:, 30] = LETHAL_OBSTACLE  # the mapped curtain at x = 0.525
-    cfg = CostmapConfig(robot_radius=0.05, inflation_radius=0.1, min_obstacle_height=-1.0)
+    # one point has no neighbours to show a surface, so no depth walk: votes only
+    cfg = CostmapConfig(robot_radius=0.05, inflation_radius=0.1, min_obstacle_height=-1.0,
+                        traversable_depth_m=0.0)
     lc = LayeredCostmap(static, cfg)
     pt = np.array([[0.52, 0.0, 0.0]])
     cell = lc.costmap.world_to_map(0.52, 0.0)
@@ -677,7 +679,8 @@ def test_static_map_agreement_clears_only_the_detections_main_mapped_blob() -> N
         cfg = CostmapConfig(**CostmapConfig.PAPER_EVIDENCE, static_map_agreement=agree)
         lc = LayeredCostmap(static, cfg)
         lc.update(np.array([1.0, 2.0, 0.3]), pts, np.ones(len(pts), bool), groups=groups)
-        assert lc.cleared[25:65, 60].all()
+        # (a run's two end hits have no surface on one side to show the depth: no vote)
+        assert lc.cleared[26:64, 60].all() and not lc.cleared[[25, 64], 60].any()
         assert bool(lc.cleared[20:24, 55].any()) is trolley_cleared
     with pytest.raises(InputError):
         lc.update(np.zeros(3), pts, np.ones(len(pts), bool), groups=np.zeros(3, np.int32))
@@ -760,4 +763,4 @@ def test_a_traversable_hit_before_another_mapped_blob_is_no_evidence() -> None:
     # a curtain with free space behind it: its points clear as before
     lc = LayeredCostmap(static, CostmapConfig(**CostmapConfig.PAPER_EVIDENCE))
     lc.update(origin, curtain, np.ones(len(curtain), bool), groups=np.zeros(8, np.int32))
-    assert lc.cleared[20:24, 60].all() and lc.cleared[56:60, 60].all()
+    assert lc.cleared[21:23, 60].all() and lc.cleared[57:59, 60].all()  # (ends: no vote)

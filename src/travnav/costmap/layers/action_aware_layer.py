@@ -98,6 +98,8 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
     touched = np.empty((points.shape[0] + 1, 2), dtype=np.int64)
     walks = np.empty((points.shape[0] * cells + 1, 2), dtype=np.int64)
     fronts = np.empty((points.shape[0] + 1, 7), dtype=np.int64)  # x, y, end, sx, sy, k, g
+    pend = np.empty((points.shape[0] + 1, 4), dtype=np.int64)  # x, y, k, g: deferred votes
+    npend = 0
     walk = np.empty((cells + 1, 2), dtype=np.int64)
     n = 0
     nw = 0
@@ -112,10 +114,14 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
         if mark[i]:
             n = _vote(flags, stamp, touched, n, mx, my, update, 2)
             continue
-        n = _vote(flags, stamp, touched, n, mx, my, update, 1)
         if cells == 0 or no_depth[my, mx] or static[my, mx] != LETHAL_OBSTACLE:
-            continue  # only a mapped surface has a mapped depth (a free front cell could
-            # belong to an unmapped curtain before a thin wall)
+            # only a mapped surface has a mapped depth (a free front cell could belong to an
+            # unmapped curtain before a thin wall): the hit votes as it is
+            n = _vote(flags, stamp, touched, n, mx, my, update, 1)
+            continue
+        # A hit on a cell the SLAM map marks occupied votes only once the walk below shows
+        # the object's far side within its depth (decided after the loop): a wall's end in
+        # the box (a doorway's jamb before a strip door) has the whole wall behind it.
         px = points[i, 0]
         py = points[i, 1]
         # Walk along the surface normal, from the neighbouring beams' hits (points come in
@@ -164,7 +170,14 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
             walk[k, 0] = cx
             walk[k, 1] = cy
             k += 1
-        if through and k > 0:
+        if not through:
+            continue
+        pend[npend, 0] = mx
+        pend[npend, 1] = my
+        pend[npend, 2] = k
+        pend[npend, 3] = groups[i] + 1
+        npend += 1
+        if k > 0:
             for j in range(k):
                 walks[nw, 0] = walk[j, 0]
                 walks[nw, 1] = walk[j, 1]
@@ -177,6 +190,20 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
             fronts[nf, 5] = k
             fronts[nf, 6] = groups[i] + 1  # 0: no group
             nf += 1
+    # The object's own depth is what it shows where free space follows it: per detection,
+    # the shortest walk of this update. A walk deeper than that by more than ``slack`` cells
+    # ran on into something the SLAM map joins to it (the wall a drape hangs in front of, the
+    # jamb beside a strip door): it lends no depth, and its hit no vote.
+    n_groups = 1
+    for f in range(npend):
+        n_groups = max(n_groups, pend[f, 3] + 1)
+    shortest = np.full(n_groups, cells + 1, dtype=np.int64)
+    for f in range(npend):
+        g = pend[f, 3]
+        shortest[g] = min(shortest[g], pend[f, 2])
+    for f in range(npend):
+        if pend[f, 2] <= shortest[pend[f, 3]] + slack:
+            n = _vote(flags, stamp, touched, n, pend[f, 0], pend[f, 1], update, 1)
     n_cleared = 0
     n_uncleared = 0
     for k in range(n):
@@ -211,16 +238,6 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
     # lends its depth only with lateral support: each neighbour across the walk is cleared,
     # mapped free, or on a walk of its own, so the last cell of a curtain that meets a wall
     # does not walk into the wall's end.
-    # The object's own depth is what it shows where free space follows it: per detection,
-    # the shortest walk of this update. A walk deeper than that by more than ``slack`` cells
-    # ran on into something the SLAM map joins to it (the wall a drape hangs in front of).
-    n_groups = 1
-    for f in range(nf):
-        n_groups = max(n_groups, fronts[f, 6] + 1)
-    shortest = np.full(n_groups, cells + 1, dtype=np.int64)
-    for f in range(nf):
-        g = fronts[f, 6]
-        shortest[g] = min(shortest[g], fronts[f, 5])
     start = 0
     for f in range(nf):
         fx = fronts[f, 0]
@@ -397,9 +414,9 @@ class ActionAwareLayer(Layer):
         q = p[:, None, :] + u[:, None, :] * t[None, :, None]
         qx, qy, qon = world_to_cells(q.reshape(-1, 2), self.origin_x, self.origin_y,
                                      self.resolution, size_x, size_y)
-        seen = np.zeros(qx.shape[0], dtype=np.int64)
-        seen[qon] = self.mapped[qy[qon], qx[qon]]
-        seen = seen.reshape(idx.shape[0], t.shape[0])
+        flat = np.zeros(qx.shape[0], dtype=np.int64)
+        flat[qon] = self.mapped[qy[qon], qx[qon]]
+        seen = flat.reshape(idx.shape[0], t.shape[0])
         other = ((seen > 0) & (seen != own[:, None])).any(axis=1) & good
         out = np.zeros(points.shape[0], dtype=np.bool_)
         out[idx[other]] = True
