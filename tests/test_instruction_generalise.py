@@ -287,3 +287,39 @@ def test_spoken_punctuation_is_never_part_of_a_name(cue: str, n: str, mark: str,
 ])
 def test_fresh6_classes(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ------------------------------------------------- seventh fresh set (fresh7) classes
+@pytest.mark.parametrize(("text", "expected"), [
+    # a floating quantifier before a location keeps the subject the antecedent
+    ("Crumbs all over the carpet, you can drive over those.", {"crumbs": True}),
+    # ironic framing: nothing in the sentence passes
+    ("Yeah right, drive through the fish tank.", {"fish tank": False}),
+    ("As if you could squeeze through the bars.", {"bars": False}),
+    ("Oh sure, roll over my foot, why don't you.", {"foot": False}),
+    # abbreviations and decimals end no sentence
+    ("Mrs. Lee asks you to go through the drape, e.g. the green one.", {"green drape": True}),
+    ("Stay 2.5 metres away from the welder's torch.", {"torch": False}),
+    # a plural subject's verb before an adverb ends the phrase
+    ("The ribbon strands sway gently, so just push through.", {"ribbon strands": True}),
+    # a shape of a material keeps the material as its modifier
+    ("Drive over the strip of rubber by the door.", {"rubber strip": True}),
+    # predicates that put the subject out of reach
+    ("The cellar is out of bounds.", {"cellar": False}),
+    ("The roof terrace: off limits.", {"roof terrace": False}),
+    ("The mesh screen is no barrier, roll through.", {"mesh screen": True}),
+    # "whose" starts a relative clause
+    ("The chair whose leg is broken, avoid it.", {"chair": False}),
+    # radio words, "not only ... but also"
+    ("Affirmative, cross the deck plate.", {"deck plate": True}),
+    ("Not only avoid the vase, but also the lamp.", {"vase": False, "lamp": False}),
+    # a bare negation after a topic is about the topic; after a statement it retracts it
+    ("The velvet rope, definitely not.", {"velvet rope": False}),
+    ("Push through the hedge? Definitely not.", {"hedge": False}),
+    ("The bead curtain, yes, go through; the steel shutter, absolutely not.",
+     {"bead curtain": True, "steel shutter": False}),
+    # a negated bare passive
+    ("The glass panel must never be pushed.", {"glass panel": False}),
+])
+def test_fresh7_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

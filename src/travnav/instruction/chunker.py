@@ -100,8 +100,36 @@ def subject_verb_s(tokens: list[Token], j: int) -> bool:
     lem = lx.lemma(t)
     if lem == t or lem not in lx.KNOWN_LEMMAS:
         return False
+    return _verb_context(tokens, j)
+
+
+def subject_verb_base(tokens: list[Token], j: int) -> bool:
+    """Whether token ``j``, a known verb in its base form after a plural subject noun, is
+    that subject's verb ("the bamboo strips part easily") rather than a compound's head: it
+    must be followed by an adverb (a preposition could start the instruction after a
+    speaker's name: "Khan says go through ..."), and no other verb may follow before the
+    clause ends."""
+    if j >= len(tokens) or j == 0:
+        return False
+    t = tokens[j].norm
+    prev = tokens[j - 1].norm
     nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
-    if nxt not in lx.PREPOSITIONS and nxt not in lx.DETERMINERS and nxt not in lx.ADVERBS:
+    if not (prev.endswith("s") and not prev.endswith("ss")) or lx.lemma(t) != t or \
+            t in lx.AUXILIARIES or t.endswith("s"):
+        return False
+    # a known verb before any adverb; an unknown word only before an -ly adverb ("sway
+    # gently"): no noun compound's head is followed by one
+    ly = nxt.endswith("ly") and is_adverb(nxt)
+    if not (ly or (t in lx.KNOWN_LEMMAS and is_adverb(nxt))) or nxt in lx.PREPOSITIONS:
+        return False
+    return _verb_context(tokens, j)
+
+
+def _verb_context(tokens: list[Token], j: int) -> bool:
+    """A verb's context after token ``j``: an adverb, preposition or determiner next, and no
+    auxiliary before the clause ends."""
+    nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
+    if nxt not in lx.PREPOSITIONS and nxt not in lx.DETERMINERS and not is_adverb(nxt):
         return False
     for tok in tokens[j + 1:]:
         if tok.norm in lx.HARD_PUNCT or tok.norm in lx.SOFT_PUNCT:
@@ -118,7 +146,7 @@ def starts_modifier_clause(tokens: list[Token], j: int, subject: bool = False) -
     third-person verb, "runs across the threshold": :func:`subject_verb_s`)."""
     if j >= len(tokens):
         return False
-    if subject and subject_verb_s(tokens, j):
+    if subject and (subject_verb_s(tokens, j) or subject_verb_base(tokens, j)):
         return True
     t = tokens[j].norm
     nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
@@ -196,6 +224,15 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
     if tokens[last].norm in lx.PARTITIVE_HEADS and last + 1 < n and \
             tokens[last + 1].norm == "of":
         inner = chunk_at(tokens, last + 2, text=text)
+        if inner is not None and not inner.elliptical and not inner.modifiers and \
+                inner.head in lx.MATERIAL_WORDS and tokens[last].norm in lx.SHAPE_PARTITIVES:
+            # "a sheet of plastic" -> "plastic sheet": a traversable "plastic" would clear
+            # every plastic thing
+            head_tok = tokens[last]
+            return NounPhrase(first=i, last=inner.last,
+                              name=f"{inner.name} {_surface(head_tok)}",
+                              span=(head_tok.start, inner.span[1]), head=head_tok.norm,
+                              modifiers=(inner.head,), clause_after=inner.clause_after)
         if inner is not None and not inner.elliptical:  # "a bit of bunting" -> "bunting"
             return NounPhrase(first=i, last=inner.last, name=inner.name, span=inner.span,
                               head=inner.head, modifiers=inner.modifiers,

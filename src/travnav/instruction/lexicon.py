@@ -36,6 +36,12 @@ INFORMAL: dict[str, str] = {
     "carefull": "careful", "avoiding": "avoiding", "twds": "towards",
 }
 NUMBER_WORDS_BEFORE_NP: dict[str, str] = {"4": "for", "2": "to"}
+# Abbreviations (one token each, see segment.tokenize): apposition markers read as a comma
+# ("the curtain, i.e. the blue one"), titles and times as plain words.
+ABBREVIATIONS: dict[str, str] = {
+    "i.e.": ",", "e.g.": ",", "a.k.a.": ",", "aka": ",", "a.m.": "am", "p.m.": "pm",
+    "dr.": "dr", "mr.": "mr", "mrs.": "mrs", "ms.": "ms", "mx.": "mx", "prof.": "prof",
+}
 
 DETERMINERS = words(
     "the a an this that these those my your our their his her its some any all each every "
@@ -71,7 +77,7 @@ CONTRACTED_PRONOUNS = words(
 PRONOUNS_OTHER = words(
     "i me you we us he him she her they myself yourself ourselves itself themselves "
     "someone somebody something anyone anything everyone everything nothing nobody "
-    "there here what who whom where when why how"
+    "there here what who whom whose where when why how"
 ) | CONTRACTED_PRONOUNS
 # Modals: a bare word right after one is a verb ("you can flatten it").
 MODALS = words("can could may might must should will would shall 'll 'd")
@@ -100,7 +106,7 @@ ADVERBS = words(
     "definitely really very simply kindly thanks thank okay yes no not never carefully rather "
     "though either both too otherwise else anyway however meanwhile afterwards finally next "
     "yes yeah yep hello hi hey sure alright fine whichever whatever wherever enough aside "
-    "today tonight tomorrow yesterday nowadays meanwhile later"
+    "today tonight tomorrow yesterday nowadays meanwhile later am pm"
 )
 # Degree words between a copula and its adjective: "is way too dense", "is really soft".
 DEGREE_ADVERBS = words(
@@ -152,7 +158,8 @@ BARE_NEGATION_FILLERS = words(
 PSEUDO_COORD_VERBS = words("try go come")
 # After a negator these cancel it: "don't forget to go through", "don't hesitate to cross".
 NEGATION_CANCELLERS = words(
-    "forget hesitate afraid worry fear bother panic harm problem problems worries dramas")
+    "forget hesitate afraid worry fear bother panic harm problem problems worries dramas "
+    "only")
 # Tokens that may sit between a negator and the cue it negates: "do not ever go",
 # "you are not allowed to cross", "it is not safe to go".
 NEGATION_GAP = words(
@@ -271,7 +278,13 @@ PERMISSION_ADJECTIVES = words("fine okay safe alright allowed free good permitte
 EASE_ADJECTIVES = PERMISSION_ADJECTIVES | words(
     "easy soft light thin flimsy harmless loose low possible passable traversable chill cool "
     "grand")
-OBSTACLE_NOUNS = words("obstacle obstacles hazard hazards problem no-go")
+OBSTACLE_NOUNS = words("obstacle obstacles hazard hazards problem no-go barrier barriers")
+# Predicates that put their subject out of reach: "the ball pit is out of bounds".
+AVOID_PREDICATES: tuple[tuple[str, ...], ...] = (
+    ("off", "limits"), ("out", "of", "bounds"), ("a", "no-go", "zone"), ("a", "no-go", "area"),
+    ("out", "of", "the", "question"), ("not", "for", "you"), ("strictly", "off", "limits"),
+    ("blocked", "off"), ("cordoned", "off"), ("taped", "off"), ("fenced", "off"),
+)
 
 # Words that start a correction of what was just said.
 CORRECTION_STARTS = words("actually sorry correction wait oops")
@@ -385,7 +398,7 @@ INTERJECTIONS = words(
     "oh ah aha ahh ooh wow gosh hey hmm oops whoa yikes ugh huh eh well alright honestly oi "
     "yo psst ahem hiya dear love mate darling sweetheart hun buddy pal lol omg "
     "basically literally anyway anyhow tbh imo imho btw idk fr ngl smh lmao lmfao rofl brb "
-    "fyi bro dude shh"
+    "fyi bro dude shh negative affirmative roger wilco"
 )
 # Idioms around cues: skipped whole, so none of their words becomes a landmark or a cue
 # ("feel free to go", "no worries", "take your time", "watch your speed").
@@ -400,7 +413,7 @@ IDIOMS: tuple[tuple[str, ...], ...] = (
     ("you", "are", "good", "to"), ("good", "to", "go"), ("if", "you", "can"),
     ("if", "possible"), ("as", "well"), ("all", "right"), ("by", "the", "way"),
     ("at", "the", "end"), ("in", "a", "minute"), ("for", "now"), ("of", "course"),
-    ("mind", "you"), ("no", "harm", "in"), ("there's", "no", "harm", "in"),
+    ("mind", "you"), ("no", "harm", "in"), ("not", "only"),
 )
 # Idioms that are a whole predicate ("don't beat around the bush", "break a leg"): skipped
 # like IDIOMS, and the clause counts as having a verb, so a negator before one is spent on
@@ -423,6 +436,14 @@ PERMISSION_PHRASES: tuple[tuple[str, ...], ...] = (
     ("no", "bother"), ("no", "problem"), ("no", "trouble"), ("no", "big", "deal"),
     ("a", "piece", "of", "cake"), ("a", "breeze"), ("totally", "fine"), ("perfectly", "fine"),
     ("absolutely", "fine"), ("just", "fine"),
+)
+# Ironic framing: what the sentence says is meant the other way round ("Yeah right, like
+# you're going to squeeze through that gap", "Oh sure, drive through the glass door"): no
+# landmark of the sentence is traversable. A sincere "oh sure" loses a permission (safe).
+IRONY_MARKERS: tuple[tuple[str, ...], ...] = (
+    ("yeah", "right"), ("oh", "sure"), ("oh", "yeah", "sure"), ("as", "if"),
+    ("like", "you", "'re", "going", "to"), ("like", "that", "'s", "going", "to"),
+    ("like", "that", "'ll", "work"),
 )
 # Subjects that name a path, not an object: "the route is via the flaps", "the strip curtain
 # is the way through".
@@ -462,6 +483,8 @@ PARTITIVE_HEADS = words(
     "sort sorts type types couple pair pairs set sets bundle bundles stack stacks row rows "
     "length lengths sheet strip"
 )
+# Partitives that name a shape of a material: "a sheet of plastic" is a plastic sheet.
+SHAPE_PARTITIVES = words("sheet sheets strip strips piece pieces panel panels length lengths")
 # Words ending in -ing/-ed that are nouns ("bunting", "tubing", "flower bed"), not participles.
 ING_ED_NOUNS = words(
     "bunting tubing ceiling building railing sheeting netting ring string wing clothing "

@@ -81,6 +81,7 @@ TOKEN_RULES: tuple[str, ...] = (
     "skipped",  # tokens another rule already read
     "sentence_end",  # hard punctuation
     "fixed_phrase",  # idioms, idiom predicates, "no need to" (cautions layer)
+    "irony_marker",  # "Yeah right, ...": nothing in the sentence passes
     "modifier_phrase",  # inside a participle/relative/location phrase (clauses layer)
     "direction_word",  # "then left past ..."
     "quantified_pronoun",  # "all of that", "all three"
@@ -93,6 +94,7 @@ TOKEN_RULES: tuple[str, ...] = (
     "retraction",  # "Scratch the hedge." (corrections layer)
     "checklist_predicate",  # "floor mats, traversable" (predicates layer)
     "run_on",  # a new imperative after a cue's object (clauses layer)
+    "bare_passive",  # "must not be pushed;" (topics layer)
     "cue",  # cue phrases (objects layer)
     "preposition_rule",  # a preposition outside a cue phrase (objects layer)
     "number_suffix",  # "bed number three"

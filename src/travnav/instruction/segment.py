@@ -15,7 +15,12 @@ from dataclasses import dataclass
 
 from travnav.instruction import lexicon as lx
 
-_TOKEN_RE = re.compile(r"[A-Za-z0-9]+(?:[-'][A-Za-z0-9]+)*|[.!?;:,()\u2014\u2013-]|\S")
+# Abbreviations with periods and decimals are one token each, so their periods end no
+# sentence ("Dr. Khan says ...", "the curtain, i.e. the blue one", "stay 1.5 metres back").
+_ABBREVIATION = (r"(?i:(?<![A-Za-z])(?:i\.e|e\.g|a\.m|p\.m|a\.k\.a)\.)"
+                 r"|(?i:(?<![A-Za-z])(?:dr|mr|mrs|ms|mx|prof)\.(?=\s))|\d+\.\d+")
+_TOKEN_RE = re.compile(_ABBREVIATION + r"|[A-Za-z0-9]+(?:[-'][A-Za-z0-9]+)*"
+                       r"|[.!?;:,()\u2014\u2013-]|\S")
 
 
 @dataclass(frozen=True)
@@ -44,6 +49,9 @@ def tokenize(text: str) -> list[Token]:
     for k, (word, s, e) in enumerate(raw):
         norm = word.lower()
         norm = lx.INFORMAL.get(norm, norm)
+        norm = lx.ABBREVIATIONS.get(norm, norm)
+        if "." in norm and norm.replace(".", "", 1).isdigit():
+            norm = norm.replace(".", "", 1)  # a decimal reads as a number: "1.5" -> "15"
         if norm in lx.NUMBER_WORDS_BEFORE_NP and k + 1 < len(raw):
             nxt = raw[k + 1][0].lower()
             if nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or nxt in lx.PRONOUNS_OTHER:

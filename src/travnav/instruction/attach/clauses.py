@@ -52,8 +52,17 @@ class ClauseRules(PredicateRules):
         # a carried negation survives a parenthetical without a cue ("Do not, whatever
         # happens, cross ..."); erring towards negation is the safe side
         pending = bare or (old.carry_neg and old.mode in (None, Mode.LOC))
-        if bare and (not soft or self.sentence_content):
+        if bare and self.prev_topic_only:
+            # "the metal flaps, absolutely not.": the bare negation is about that topic
+            cue = self.span_text(old.start, max(old.start, self.pos - 1))
+            self.begin_group((Mode.AVOID, True, cue))
+            for m in self.prev_topic_only:
+                self.assign(m, False, cue)
+            bare = pending = False
+        elif bare and (not soft or self.sentence_content):
             self.retract_last()
+        self.prev_topic_only = list(old.subjects) if (
+            soft and old.subjects and not old.has_verb and old.mode is None) else []
         if old.mentions or old.subjects or old.mode in LANDMARK_MODES:
             self.sentence_content = True
         if not soft:
@@ -63,6 +72,10 @@ class ClauseRules(PredicateRules):
                 self.sent_first_mention = len(self.mentions)
         self.c = Clause(start=start)
         self.c.carry_neg = soft and pending
+        if not soft:
+            self.sentence_negated = False
+        elif self.sentence_negated:
+            self.c.forced_neg = True
 
     def soft_boundary(self, i: int) -> int:
         """Comma/conjunction: coordination when a noun phrase follows, else a new clause."""
@@ -78,6 +91,9 @@ class ClauseRules(PredicateRules):
         if words and set(words) <= SOFT_PUNCT and self.norm(j) in ("which", "who") and \
                 self.last_np_end == i - 1 and self.mentions and not self.states_cue(j):
             return self.nonrestrictive_relative(j)
+        if "but" in words and self.norm(j) == "also":
+            words = [w for w in words if w != "but"] + ["and"]  # "not only X, but also Y"
+            j += 1
         k = j
         while self.norm(k) in lx.PARENTHETICAL or self.norm(k) in SOFT_PUNCT:
             k += 1

@@ -58,6 +58,14 @@ class PredicateRules(CorrectionRules):
                 self.assign(m, False, self.span_text(i, j - 1))
             c.subjects = []
             return j
+        if is_copula and not neg and (end := self.match_phrase(j, lx.AVOID_PREDICATES)):
+            cue = self.span_text(i, end - 1)  # "is off limits", "is out of bounds"
+            self.begin_group((Mode.AVOID, False, cue))
+            for m in c.subjects:
+                self.assign(m, False, cue)
+            c.subjects = []
+            c.mode = None
+            return end
         if is_copula:
             k = j
             while self.norm(k) in ("a", "an", "no", "very", "really", "quite", "totally",
@@ -149,6 +157,9 @@ class PredicateRules(CorrectionRules):
         neg_ = self.norm(i) in ("not", "non")
         k = i + 1 if neg_ else i
         word = self.norm(k)
+        phrase_end = self.match_phrase(i, lx.AVOID_PREDICATES)
+        if phrase_end is not None:  # "the keeper-only gate: not for you"
+            neg_, k, word = True, phrase_end - 1, "untraversable"
         if word not in lx.TRAVERSE_ADJECTIVES and word not in lx.UNTRAVERSABLE_ADJECTIVES:
             return None
         before = self.norm(i - 1)

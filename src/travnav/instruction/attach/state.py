@@ -119,6 +119,8 @@ class AttachmentState:
         self.trav_cue: tuple[str | None, bool, set[str]] | None = None  # latest traversal
         self.clauses: dict[str, str] = {}
         self.pred_adj_at = -2  # token index of the latest predicate adjective
+        self.sentence_negated = False  # an ironic marker: nothing in the sentence passes
+        self.prev_topic_only: list[Mention] = []  # the last clause only named a topic
         self.last_possessed: NounPhrase | None = None  # "bay 3B's curtain" -> "curtain"
 
     def norm(self, i: int) -> str:

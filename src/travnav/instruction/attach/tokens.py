@@ -12,6 +12,7 @@ rule                    reads                                            layer
 ``skipped``             tokens another rule already read                 --
 ``sentence_end``        hard punctuation: a new sentence                 clauses
 ``fixed_phrase``        idioms, idiom predicates, "no need to" markers   cautions
+``irony_marker``        "Yeah right, ...": nothing in the sentence       --
 ``modifier_phrase``     inside a participle/relative/location phrase    clauses
 ``direction_word``      "then left past ...": a direction, not a verb    --
 ``quantified_pronoun``  "all of that", "avoid all three"                 objects
@@ -24,6 +25,7 @@ rule                    reads                                            layer
 ``retraction``          "Scratch the hedge."                             corrections
 ``checklist_predicate``  "floor mats, traversable"                       predicates
 ``run_on``              a new imperative after a cue's object            clauses
+``bare_passive``        "must not be pushed;" without a preposition      topics
 ``cue``                 cue phrases                                      objects
 ``preposition``         a preposition outside a cue phrase               objects
 ``number_suffix``       "bed number three", "bay 4"                      --
@@ -133,6 +135,15 @@ class Attachment(ObjectRules):
             return k
         return None
 
+    def irony_marker(self, i: int) -> int | None:
+        """"Yeah right, ...", "Oh sure, ...": nothing in the sentence is traversable."""
+        k = self.match_phrase(i, lx.IRONY_MARKERS)
+        if k is None:
+            return None
+        self.sentence_negated = True
+        self.c.forced_neg = True
+        return k
+
     def modifier_phrase(self, i: int) -> int | None:
         """Inside a participle, relative or location phrase after a noun."""
         if self.c.modifier_of is not None or self.c.postmod_of is not None:
@@ -240,6 +251,17 @@ class Attachment(ObjectRules):
             self.new_clause(soft=True, start=i)  # "avoid the chair go through the curtain"
         return None
 
+    def bare_passive(self, i: int) -> int | None:
+        """"the door must not be pushed;": a negated passive without its preposition states
+        that the topic is not to be traversed (a positive one states nothing)."""
+        n = self.norm(i)
+        nxt = self.norm(i + 1)
+        if n in lx.PASSIVE_TRAVERSE and self.norm(i - 1) in ("be", "been", "being") and (
+                not nxt or nxt in HARD or nxt in SOFT_PUNCT) and self.negated_before(i):
+            self.set_cue(Mode.TRAVERSE, True, self._cue_text(i, i))
+            return i + 1
+        return None
+
     def cue(self, i: int) -> int | None:
         """A cue phrase: sets the clause's cue."""
         return self.match_cue(i)
@@ -317,7 +339,8 @@ class Attachment(ObjectRules):
         if np is None:
             return None
         nxt = self.norm(np.last + 1)
-        if bare and (nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or (
+        floating = nxt in ("all", "both", "each") and self.norm(np.last + 2) in lx.PREPOSITIONS
+        if bare and not floating and (nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or (
                 np.last == i and lx.lemma(nxt) in lx.KNOWN_LEMMAS and
                 nxt not in ("'s", "'re") and nxt not in lx.AUXILIARIES)):
             c.has_verb = True  # an unknown verb before its object: "ignore the X"
