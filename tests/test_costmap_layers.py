@@ -764,3 +764,18 @@ def test_a_traversable_hit_before_another_mapped_blob_is_no_evidence() -> None:
     lc = LayeredCostmap(static, CostmapConfig(**CostmapConfig.PAPER_EVIDENCE))
     lc.update(origin, curtain, np.ones(len(curtain), bool), groups=np.zeros(8, np.int32))
     assert lc.cleared[21:23, 60].all() and lc.cleared[57:59, 60].all()  # (ends: no vote)
+
+
+def test_an_unmapped_curtain_before_a_wall_end_clears_none_of_the_wall() -> None:
+    """A curtain hung after mapping (not in the SLAM map) covers a doorway and overlaps the
+    end of the wall beside it: most of its points fall in mapped free space, so the few on
+    the wall's cells are the wall's, whatever their walk through the thin wall shows."""
+    static = room(curtain_x=None)
+    static.data[1:30, 60:63] = LETHAL_OBSTACLE  # a wall 3 cells thick, ending at row 30
+    pts = np.array([[60 * RES + 0.001, (y + 0.5) * RES, 0.3] for y in range(20, 61)])
+    groups = np.zeros(len(pts), dtype=np.int32)
+    lc = LayeredCostmap(static, CostmapConfig(traversable_depth_m=0.3))
+    for _ in range(2):
+        lc.update(np.array([1.0, 2.0, 0.3]), pts, np.ones(len(pts), bool), groups=groups)
+    assert not lc.cleared[1:30, 60:63].any()
+    assert lc.costmap.data[45, 60] < LETHAL_OBSTACLE  # the curtain itself is no obstacle

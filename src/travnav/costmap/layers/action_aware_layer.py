@@ -21,10 +21,12 @@ a cell is cleared by one traversable hit and un-cleared by one untraversable hit
 **Agreement with the static map.** A detection's box also holds whatever stands beside the
 soft object at its depth (a trolley just behind a shower curtain, a cabinet beside it). The
 SLAM map separates them: the soft object is one connected occupied blob, the trolley
-another. Per detection, its traversable points clear only cells of the mapped blob most of
-them fall in (a cell next to a blob counts as the blob's), and mapped free space away from
-any blob (an object added after mapping, a curtain moved); points of the detection in or at
-another mapped blob are no evidence either way.
+another. Per detection, its traversable points clear mapped free space away from any blob
+(an object added after mapping, a curtain moved) and the cells of the mapped blob most of
+them fall in (a cell next to a blob counts as the blob's), unless most fall in mapped free
+space: then the object is not in the map, and its few points on a blob are the blob's (the
+wall end an unmapped curtain hangs before). Points of the detection in or at another mapped
+blob are no evidence either way.
 
 **Thick objects.** The LiDAR sees only a soft object's front face, but the SLAM map marks
 its whole depth occupied. ``traversable_depth_m`` carries a traversable hit's vote on into
@@ -383,11 +385,14 @@ class ActionAwareLayer(Layer):
         blob = np.zeros(points.shape[0], dtype=np.int64)
         blob[on] = self.blobs[my[on], mx[on]]
         ok = np.ones(points.shape[0], dtype=np.bool_)
-        sel = clear & (blob > 0) & (groups >= 0)
-        for g in np.unique(groups[sel]):
+        sel = clear & (groups >= 0)
+        for g in np.unique(groups[sel & (blob > 0)]):
             mine = sel & (groups == g)
             ids, counts = np.unique(blob[mine], return_counts=True)
-            ok[mine & (blob != ids[np.argmax(counts)])] = False
+            # Most points in mapped free space: the object is not in the map (a curtain hung
+            # after mapping), and its few points on a mapped blob are that blob's (the wall
+            # end it hangs before), not the object's.
+            ok[mine & (blob > 0) & (blob != ids[np.argmax(counts)])] = False
         return ok
 
     def _before_mapped(self, origin: np.ndarray, points: np.ndarray, clear: np.ndarray
