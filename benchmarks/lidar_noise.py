@@ -7,13 +7,16 @@ the scenario warning's threshold (``travnav.sim.scenario.LIDAR_NOISE_WARN_STD``)
                                      [NOISE_M ...]
 
 Default noise levels (m): 0 (the noise-free reference, run in the same invocation), 0.002
-(the shipped scenarios' value), 0.005, 0.01, 0.02, 0.05, 0.1. Each run is one scenario x one
-seed (the LiDAR's and the simulated detector's seed) at one noise level, run as ``travnav
-run`` runs it (boxes, the safety rules, always-avoid person and chair), action-aware;
+(the shipped scenarios' value), 0.005, 0.01, 0.015, 0.02, 0.05, 0.1; by default 4 scenarios x
+2 seeds (about a minute), ``--all`` every shipped scenario. Each run is one scenario x one seed
+(the LiDAR's and the simulated detector's seed) at one noise level, run as ``travnav run``
+runs it (boxes, the safety rules, always-avoid person and chair), action-aware;
 ``--baseline`` adds the baseline runs. Per level the table gives the runs reaching the goal,
 the runs with a collision and the solid cells cleared, next to the noise-free reference's,
-and the last line names the largest level at and below which no run collided or cleared a
-solid cell (safety first: the threshold for the warning).
+and the runs worse than their reference: more collisions or cleared solid cells than the
+noise-free run of the same scenario and seed (a scenario may expect some: lab_curtain_glass's
+bumper finds its glass wall). The last line names the largest level at and below which no run
+is worse than its reference (safety first: the warning's threshold).
 """
 
 from __future__ import annotations
@@ -35,7 +38,7 @@ from travnav.segmentation import SegmentationOptions
 from travnav.sim.loop import parse_instruction_text, run_scenario, sim_detector
 from travnav.sim.scenario import LIDAR_NOISE_WARN_STD, list_scenarios, parse_scenario, scenario_path
 
-DEFAULT_LEVELS = (0.0, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1)
+DEFAULT_LEVELS = (0.0, 0.002, 0.005, 0.01, 0.015, 0.02, 0.05, 0.1)
 #: A curtain wall to wall, a split curtain, a thick curtain, a glass wall behind a curtain:
 #: the shipped scenarios where noisy returns past a soft surface first clear solid cells
 #: (``--all`` runs every one).

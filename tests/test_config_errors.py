@@ -279,6 +279,24 @@ def test_every_command_shows_a_travnav_warning_once_in_one_format() -> None:
     assert len(seen) == 1
 
 
+@pytest.mark.parametrize(("args", "line"), [
+    (["run", "x.yaml", "--max-steps", "0"],
+     "travnav run: error: Invalid value for '--max-steps': "),
+    (["bag", "x.mcap", "--slop", "abc"], "travnav bag: error: Invalid value for '--slop': "),
+    (["plan", "--map", "m.yaml"], "travnav plan: error: Missing option '--start' "),
+    (["eval", "--out", "o", "--episodes", "0"], "travnav eval: error: Invalid value for "),
+    (["parse", "--bogus"], "travnav parse: error: No such option: --bogus "),
+    (["frobnicate"], "travnav: error: No such command 'frobnicate' "),
+])
+def test_a_usage_error_is_bad_input_in_one_line(args: list[str], line: str) -> None:
+    """Exit 1 with one line on stderr for every command: click's exit 2 would read as
+    "no path" (plan) or "no usable frame" (bag)."""
+    r = runner.invoke(app, args)
+    assert r.exit_code == 1, r.output
+    assert len(r.stderr.splitlines()) == 1 and r.stderr.startswith(line), r.stderr
+    assert r.stderr.rstrip().endswith("--help')") and r.stdout == ""
+
+
 def _noisy_scenario(tmp_path: Path) -> Path:
     import yaml
 

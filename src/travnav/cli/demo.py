@@ -33,8 +33,8 @@ from travnav.cli._instruction import (
 from travnav.cli._output import fail
 from travnav.perception.types import Detector
 
-#: Exit code of ``--check`` when a scenario's ``expected`` is not met (1 is bad input, 2 a
-#: usage error).
+#: Exit code of ``--check`` when a scenario's ``expected`` is not met (1 is bad input, usage
+#: errors included).
 EXIT_CHECK_FAILED = 3
 
 

@@ -1,7 +1,7 @@
 """``travnav plan``: A* on a map_server map (static layer + nav2 inflation).
 
-Exit codes: 0 path found, 2 no path, 1 bad input (click's own usage errors included, which
-would otherwise exit 2 and read as "no path").
+Exit codes: 0 path found, 2 no path, 1 bad input (click's own usage errors included: the
+application maps them to 1 for every command, see :mod:`travnav.cli._app`).
 """
 
 from __future__ import annotations
@@ -13,7 +13,6 @@ from pathlib import Path as FsPath
 from typing import Annotated, Any
 
 import typer
-from typer.core import TyperCommand
 
 from travnav.cli._app import app
 from travnav.cli._args import parse_xy
@@ -21,18 +20,6 @@ from travnav.cli._output import fail
 from travnav.errors import InputError
 
 EXIT_FOUND, EXIT_BAD_INPUT, EXIT_NO_PATH = 0, 1, 2
-
-
-class _BadInputIsOne(TyperCommand):
-    """Report usage errors (missing/unknown options, bad numbers) with exit code 1."""
-
-    def parse_args(self, ctx: Any, args: list[str]) -> list[str]:
-        try:
-            return super().parse_args(ctx, args)
-        except typer.TyperException as exc:  # typer vendors click: its UsageError is one of these
-            if getattr(exc, "exit_code", None) == EXIT_NO_PATH:
-                exc.exit_code = EXIT_BAD_INPUT
-            raise
 
 
 def _fail(message: object) -> typer.Exit:
@@ -184,7 +171,7 @@ def _check_inside(costmap: Any, start: tuple[float, float], goal: tuple[float, f
                              f"[{x0:g}, {x0 + w:g}] x [{y0:g}, {y0 + h:g}] m ({map_yaml})")
 
 
-@app.command("plan", cls=_BadInputIsOne)
+@app.command("plan")
 def plan_command(
     map_yaml: Annotated[FsPath, typer.Option("--map", help="map_server YAML (PGM/PNG image).")],
     start: Annotated[str, typer.Option(help="Start X,Y in metres (map frame).")],
