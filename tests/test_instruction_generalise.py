@@ -323,3 +323,38 @@ def test_fresh6_classes(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_fresh7_classes(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ------------------------------------------------- eighth fresh set (fresh8) classes
+@pytest.mark.parametrize(("text", "expected"), [
+    # post-nominal comparison words locate their noun
+    ("The flap closest to the sink, push through that.", {"flap": True}),
+    ("Avoid the stool nearest the till.", {"stool": False}),
+    # placement verbs carry their object (an imperative), not when someone placed it
+    ("Put the tray by the rug, then roll over it.", {}),  # the tray is cargo: never passed
+    ("I've put the crates by the rug, avoid them.", {"crates": False}),
+    # a negated motion verb with a direct object
+    ("The shutter is half down, don't push it.", {"shutter": False}),
+    # passive berth
+    ("The generators should be given a wide berth.", {"generators": False}),
+    # comparatives of contrastable adjectives are replaced, not kept
+    ("The thinner drape is fine to pass through, the thicker one isn't.",
+     {"thinner drape": True, "thicker drape": False}),
+    # "wide of" after more verbs; "impenetrable"
+    ("Swing wide of the ladder.", {"ladder": False}),
+    ("The bramble patch is impenetrable.", {"bramble patch": False}),
+    # a cue before a colon takes the list after it
+    ("Things to keep clear of: the kiln, the glaze buckets.",
+     {"kiln": False, "glaze buckets": False}),
+    ("Stuff you may roll over: the mats, the cable covers.", {"mats": True, "cable covers": True}),
+    # a stutter is the completed word; a reduplication is not a stutter
+    ("P-p-push through the f-flaps.", {"flaps": True}),
+    ("Go under the pom-poms.", {"pom-poms": True}),
+    # line breaks end sentences
+    ("- drape: ok to pass through\n- stool: avoid\n- mat: can be driven over",
+     {"drape": True, "stool": False, "mat": True}),
+    # an adjective written plural is a noun
+    ("Keep off the greens.", {"greens": False}),
+])
+def test_fresh8_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

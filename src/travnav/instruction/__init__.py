@@ -36,8 +36,8 @@ def get_parser(backend: str = "rules", **options: Any) -> InstructionParser:
 def parse_instruction(text: str, backend: str = "rules", **options: Any) -> ParseResult:
     """Parse one instruction with a fresh parser of ``backend``; InputError for a non-str or
     a text with control characters or non-UTF-8 bytes (see :func:`check_text`)."""
-    text = check_text(text)
-    return get_parser(backend, **options).parse(text)
+    check_text(text)  # refuse bad input before a parser is built; each backend cleans it
+    return get_parser(backend, **options).parse(text)  # (the rules keep its line breaks)
 
 
 __all__ = ["BACKENDS", "InstructionParser", "Landmark", "ParseResult", "check_text", "get_parser",

@@ -88,7 +88,8 @@ PREPOSITIONS = words(
     "to for of in on at by with from into onto through across over under underneath beneath "
     "below above behind near beside besides next past around round towards toward between "
     "along beyond inside outside off up down out than like without after before until via "
-    "against among amid upon within throughout except about"
+    "against among amid upon within throughout except about nearest closest furthest "
+    "farthest opposite"
 )
 CONJUNCTIONS = words(
     "and or but then so because while although though if when unless nor yet plus as"
@@ -205,7 +206,11 @@ TRANSITIVE_CUES: dict[str, Mode] = {
     # carried objects, not landmarks: "bring the medicine to the bed"
     "bring": Mode.CARGO, "deliver": Mode.CARGO, "carry": Mode.CARGO, "fetch": Mode.CARGO,
     "transport": Mode.CARGO, "hand": Mode.CARGO, "give": Mode.CARGO, "drop": Mode.CARGO,
+    "put": Mode.CARGO, "place": Mode.CARGO,
 }
+# Placement verbs: the robot's cargo only as an imperative ("put the parcel by the mat"), not
+# when someone else placed it ("I've put the boxes by the door": obstacles).
+PLACEMENT_VERBS = words("put place")
 # Multi-word cue phrases (lemma of the first word, rest literal) -> mode. Longest match wins.
 PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("watch", "out", "for"): Mode.AVOID, ("watch", "out", "of"): Mode.AVOID,
@@ -248,6 +253,8 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("stay", "to", "the", "right", "of"): Mode.AVOID,
     ("keep", "to", "one", "side", "of"): Mode.AVOID, ("steer", "wide", "of"): Mode.AVOID,
     ("go", "wide", "of"): Mode.AVOID, ("stay", "wide", "of"): Mode.AVOID,
+    ("swing", "wide", "of"): Mode.AVOID, ("pass", "wide", "of"): Mode.AVOID,
+    ("drive", "wide", "of"): Mode.AVOID, ("walk", "wide", "of"): Mode.AVOID,
     ("keep", "wide", "of"): Mode.AVOID, ("give", "way", "to"): Mode.AVOID,
     ("yield", "to"): Mode.AVOID, ("make", "way", "for"): Mode.AVOID,
     # "take it easy around the tank", "go easy on the rug": caution
@@ -337,6 +344,21 @@ IRREGULAR_LEMMAS: dict[str, str] = {
     "slipped": "slip", "slipping": "slip", "plodded": "plod", "forbidden": "forbid",
     "forbade": "forbid", "prohibited": "prohibit", "banned": "ban", "barred": "bar",
 }
+
+def adjective_bases(word: str) -> list[str]:
+    """Candidate positive forms of a comparative or superlative: "lighter" -> "light",
+    "heavier" -> "heavy", "bigger" -> "big", "widest" -> "wide"."""
+    out = []
+    for suffix in ("er", "est"):
+        if word.endswith(suffix) and len(word) > len(suffix) + 2:
+            stem = word[: -len(suffix)]
+            out += [stem, stem + "e"]
+            if stem.endswith("i"):
+                out.append(stem[:-1] + "y")
+            if len(stem) > 2 and stem[-1] == stem[-2]:
+                out.append(stem[:-1])
+    return out
+
 
 KNOWN_LEMMAS = (MOTION_VERBS | COMMON_VERBS | frozenset(TRANSITIVE_CUES)
                 | frozenset(p[0] for p in PHRASE_CUES))
@@ -517,7 +539,7 @@ RELATIVE_PRONOUNS = words("that which who whose where")
 # "the blanket on the floor", "the curtain by bed four", "the floor near the lifts".
 POSTMODIFIER_PREPS = words(
     "on onto at in by near beside behind next inside between among against from of with "
-    "around underneath above below"
+    "around underneath above below nearest closest furthest farthest opposite"
 )
 # Adjectives that can stand for a whole noun phrase in a contrast or correction: "the red
 # one, not the blue", "the left curtain, not the right". Alone they are never a landmark.

@@ -44,6 +44,9 @@ def is_landmark_name(name: str) -> bool:
     head = words[-1]
     if len(words) > 1 and head in lx.COMMON_ADJECTIVES and head not in _NEVER_HEADS:
         pass  # a noun after its modifiers: "fairy lights", "ceiling light"
+    elif head in lx.COMMON_ADJECTIVES and head not in _NEVER_HEADS and \
+            name.lower().split()[-1] != head and name.lower().endswith("s"):
+        pass  # an adjective written plural is a noun: "the greens"
     elif placeholder_named(head, words[:-1]):
         pass  # "bead thing", "display case": a placeholder head after a noun modifier
     elif head in _NOT_HEADS or is_adverb(head) or head.isdigit() or (

@@ -115,8 +115,10 @@ class RulesParser:
     def analyse(self, text: str) -> Analysis:
         """The parse, the clause that decided each landmark, and the location phrases.
         InputError for a non-str or a control character (see :func:`check_text`)."""
+        breaks = frozenset(k for k, ch in enumerate(text) if ch in "\n\r\u2028\u2029\x85") \
+            if isinstance(text, str) else frozenset()
         text = check_text(text)
-        tokens = clean(tokenize(text))  # 1. segmentation: tokens, disfluencies dropped
+        tokens = clean(tokenize(text, breaks))  # 1. segmentation: tokens, disfluencies dropped
         run = Attachment(text, tokens, TOKEN_RULES)  # 2.-4. chunking, negation, attachment
         raw = run.run()
         landmarks = finalize(raw.landmarks, mentioned=run.mentioned())  # 5. merge, veto

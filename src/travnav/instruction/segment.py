@@ -20,7 +20,7 @@ from travnav.instruction import lexicon as lx
 _ABBREVIATION = (r"(?i:(?<![A-Za-z])(?:i\.e|e\.g|a\.m|p\.m|a\.k\.a)\.)"
                  r"|(?i:(?<![A-Za-z])(?:dr|mr|mrs|ms|mx|prof)\.(?=\s))|\d+\.\d+")
 _TOKEN_RE = re.compile(_ABBREVIATION + r"|[A-Za-z0-9]+(?:[-'][A-Za-z0-9]+)*"
-                       r"|[.!?;:,()\u2014\u2013-]|\S")
+                       r"|[.!?;:,()\u2014\u2013-]|\n|\S")
 
 
 @dataclass(frozen=True)
@@ -37,17 +37,28 @@ class Token:
         return not self.norm[:1].isalnum() and self.norm not in ("'s", "'re")
 
 
-def tokenize(text: str) -> list[Token]:
+def tokenize(text: str, line_breaks: frozenset[int] = frozenset()) -> list[Token]:
     """Split ``text`` into tokens with character spans, normalising informal spellings.
 
     Curly apostrophes become straight ones; "thru" -> "through", "u" -> "you"; "4"/"2" become
     "for"/"to" only when a determiner or pronoun follows ("watch out 4 the rocks").
+    ``line_breaks``: positions where the caller's text had a line break (validation turns it
+    into a space): each ends a sentence, as a list or checklist line does.
     """
     clean_text = text.replace("\u2019", "'")
     raw = [(m.group(0), m.start(), m.end()) for m in _TOKEN_RE.finditer(clean_text)]
     out: list[Token] = []
     for k, (word, s, e) in enumerate(raw):
         norm = word.lower()
+        if norm == "\n":
+            norm = "."  # a line break ends a sentence (a list, a checklist)
+        parts = norm.split("-")
+        if len(parts) > 1 and parts[-1] and all(
+                p and parts[-1].startswith(p) and (
+                    len(p) <= 2 or (len(p) == 3 and len(parts[-1]) - len(p) >= 3))
+                for p in parts[:-1]):  # not a reduplication: "pom-poms", "tom-tom"
+            norm = parts[-1]  # a stutter: "g-g-go" -> "go", "c-curtain" -> "curtain"
+            s = e - len(norm)  # the token is the completed word, its span inside the text
         norm = lx.INFORMAL.get(norm, norm)
         norm = lx.ABBREVIATIONS.get(norm, norm)
         if "." in norm and norm.replace(".", "", 1).isdigit():
@@ -71,6 +82,10 @@ def tokenize(text: str) -> list[Token]:
                 break
         else:
             split.append(t)
+    if line_breaks:
+        marks = [Token(text[k:k + 1], ".", k, k + 1) for k in sorted(line_breaks)
+                 if 0 <= k < len(text) and not any(t.start <= k < t.end for t in split)]
+        split = sorted(split + marks, key=lambda t: t.start)
     return split
 
 

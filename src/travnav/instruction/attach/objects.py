@@ -37,10 +37,12 @@ from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
 
 def contrastable(word: str) -> bool:
     """An attribute "the X one" replaces rather than keeps: a colour, size, side or state,
-    also inside a compound ("left-hand", "dark-blue", "near-side")."""
+    also inside a compound ("left-hand", "dark-blue", "near-side") or compared ("lighter",
+    "heaviest")."""
     w = word.lower()
     return w in lx.ELLIPTICAL_ADJECTIVES or w in lx.COMMON_ADJECTIVES or any(
-        part in lx.ELLIPTICAL_ADJECTIVES for part in w.split("-"))
+        part in lx.ELLIPTICAL_ADJECTIVES for part in w.split("-")) or any(
+        b in lx.ELLIPTICAL_ADJECTIVES or b in lx.COMMON_ADJECTIVES for b in lx.adjective_bases(w))
 
 
 
@@ -120,6 +122,9 @@ class ObjectRules(ClauseRules):
             m, phrase_mode = best
             self.set_cue(phrase_mode, self.negated_before(i), self._cue_text(i, i + m - 1))
             return i + m
+        if lem in lx.PLACEMENT_VERBS and (self.norm(i - 1) in lx.SUBJECT_PRONOUNS or
+                                          self.norm(i - 1) in lx.AUXILIARIES):
+            return None  # "I've put the boxes there": not the robot's cargo
         if lem in lx.TRANSITIVE_CUES:
             mode = lx.TRANSITIVE_CUES[lem]
             neg = self.negated_before(i)
@@ -135,6 +140,7 @@ class ObjectRules(ClauseRules):
             c.motion, c.motion_text, c.motion_at = lem, self.span_text(i, i), i
             c.motion_neg = self.negated_before(i)
             c.has_verb = True
+            self.note_negated_verb(i)  # "don't push it", "don't climb it": its object
             return i + 1
         return None
 
@@ -149,6 +155,12 @@ class ObjectRules(ClauseRules):
                 while self.norm(b - 1) in ("a", "wide", "plenty", "of", "lots", "enough", "some",
                                            "extra", "big", "good", "lot", "the", "more"):
                     b -= 1
+                if b <= i + 1 and self.norm(i - 1) in ("be", "been", "being"):
+                    # "the trolleys should be given a wide berth": the topic is the object
+                    self.set_cue(Mode.AVOID, self.negated_before(i),
+                                 f"{self._cue_text(i, i)} {self.span_text(b, k)}")
+                    self.skip = (b, k + 1)
+                    return i + 1
                 if b <= i + 1:
                     return None
                 self.set_cue(Mode.AVOID, self.negated_before(i),
@@ -353,7 +365,7 @@ class ObjectRules(ClauseRules):
             c.coord_ok = False
             return
         if c.neg_verb is not None and c.mode in (None, Mode.LOC) and \
-                0 < self.pos - c.neg_verb_at <= 3:
+                0 < self.pos - c.neg_verb_at <= 3 and m.head not in lx.PATH_NOUNS:
             m.role = Role.AVOID  # "do not ram the glass door", "don't think about the hedge"
             self.begin_group((Mode.AVOID, True, c.neg_verb))
             self.assign(m, False, c.neg_verb)

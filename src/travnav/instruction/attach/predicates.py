@@ -77,7 +77,7 @@ class PredicateRules(CorrectionRules):
             mode = None
             if word in lx.TRAVERSE_ADJECTIVES:
                 mode = Mode.TRAVERSE
-            elif word in lx.AVOID_ADJECTIVES:
+            elif word in lx.AVOID_ADJECTIVES or word in lx.UNTRAVERSABLE_ADJECTIVES:
                 mode = Mode.AVOID
             elif word in lx.OBSTACLE_NOUNS:
                 mode = Mode.TRAVERSE if neg else Mode.AVOID

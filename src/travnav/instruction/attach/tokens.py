@@ -108,7 +108,14 @@ class Attachment(ObjectRules):
         return None
 
     def sentence_end(self, i: int) -> int | None:
-        """Hard punctuation ends the sentence and its clause."""
+        """Hard punctuation ends the sentence and its clause; a colon after a cue that has no
+        object yet introduces its objects ("Things to avoid: the vase, the lamp")."""
+        c = self.c
+        if self.norm(i) == ":" and c.mode in (Mode.TRAVERSE, Mode.AVOID) and \
+                not c.cue_has_object and self.starts_np(i + 1) and \
+                self.norm(i + 1) in lx.DETERMINERS:
+            c.coord_ok = False
+            return i + 1
         if self.norm(i) in HARD:
             self.new_clause(start=i + 1)
             return i + 1
