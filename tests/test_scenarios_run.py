@@ -286,11 +286,14 @@ def test_static_map_round_trips_through_map_server_files(tmp_path):
 ])
 def test_an_unmentioned_person_before_the_curtain_with_boxes_only(avoid, gate, safe):
     """Boxes only, as Grounding DINO gives them: a person standing in front of the curtain the
-    robot may pass (lab_curtain_person). Noise-free, with the static-map agreement off so each
-    remedy shows alone; under detector noise see benchmarks/noise_sweep.py."""
+    robot may pass (lab_curtain_person). Noise-free, with the static-map agreement and the
+    depth walk off (a mapped person's hits show no far side within the curtain's depth, so
+    they would not vote either) so each remedy shows alone; under detector noise see
+    benchmarks/noise_sweep.py."""
     sc = load_scenario(scenario_path("lab_curtain_person"))
     parse = parse_instruction_text(sc.instruction).with_avoid(avoid)
-    cm = costmap_config(sc, True).model_copy(update={"static_map_agreement": False})
+    cm = costmap_config(sc, True).model_copy(update={"static_map_agreement": False,
+                                                     "traversable_depth_m": 0.0})
     run = run_scenario(sc, "action_aware", parse, detector=sim_detector(sc, masks=False),
                        max_steps=STEPS, costmap=cm,
                        segmentation_options=SegmentationOptions(depth_gate_m=gate))

@@ -12,18 +12,22 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from travnav.costmap import Costmap2D
+from travnav.costmap import Costmap2D, LayeredCostmap
 from travnav.costmap.cost_values import (
     FREE_SPACE,
     INSCRIBED_INFLATED_OBSTACLE,
     LETHAL_OBSTACLE,
     NO_INFORMATION,
 )
+from travnav.navigator import Navigator
 from travnav.perception.sim_detector import DetectorNoise
-from travnav.planning.types import Path
+from travnav.planning.types import Path, PlannerConfig
 from travnav.sim.loop import (
+    APPROACH_M,
+    _explore,
     _follow,
     _Monitor,
+    costmap_config,
     look_turns,
     parse_instruction_text,
     run_scenario,
@@ -223,3 +227,24 @@ def test_different_noise_seeds_give_different_runs_and_equal_seeds_equal_ones():
     assert a == a2
     assert a[0] and b[0]
     assert a[0] != b[0]
+
+
+# --- exploring towards what the instruction names -------------------------------------------
+
+def test_explore_heads_for_the_traversable_landmark_it_saw_then_for_the_goal():
+    """Seen but not yet passable (a strip door seen edge-on, a curtain at the end of the
+    range), the landmark is approached on the real costmap before the optimistic plan takes
+    over; within APPROACH_M of it the optimistic plan does."""
+    sc = _scenario()
+    layered = LayeredCostmap(generate_static_map(sc), costmap_config(sc, True))
+    nav = Navigator(layered, sim_detector(sc), parse=parse_instruction_text(sc.instruction),
+                    planner=PlannerConfig(goal_tolerance=sc.goal.tolerance))
+    pose = (0.8, 2.5, 0.0)  # facing the goal (6.2, 2.5) through the curtain
+    seen = np.array([[2.0, 4.0], [2.1, 4.1]])  # up and to the left, 1.6 m away
+    moved, new, _ = _explore(nav, layered, pose, (6.2, 2.5), sc, seen)
+    bearing = math.atan2(4.05 - 2.5, 2.05 - 0.8)
+    assert moved and abs(new[2] - bearing) < abs(pose[2] - bearing)  # turning towards it
+    # with nothing seen, or already within APPROACH_M of it, it heads for the goal
+    for soft in (None, np.array([[0.8 + 0.9 * APPROACH_M, 2.9]])):
+        moved, new, _ = _explore(nav, layered, pose, (6.2, 2.5), sc, soft)
+        assert moved and new[0] > pose[0] and abs(new[1] - 2.5) < 0.1

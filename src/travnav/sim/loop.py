@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Protocol
 
 import numpy as np
@@ -153,6 +153,8 @@ BACK_OFF_M = 0.1
 BUMPER_HALF_ANGLE = math.radians(90)
 """The bumper arc that reports a contact: the front half of the robot's rim (a side graze
 is reported too)."""
+APPROACH_M = 1.0
+"""Exploring towards a traversable landmark seen, the robot stops this far before it."""
 
 
 class _Monitor:
@@ -322,12 +324,29 @@ class _Recovery:
 
 
 def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, float],
-             goal: tuple[float, float], sc: Scenario
+             goal: tuple[float, float], sc: Scenario, soft_seen: np.ndarray | None = None
              ) -> tuple[bool, tuple[float, float, float], np.ndarray]:
-    """One exploration step: plan on the optimistic map (the SLAM map's unseen obstacles
-    free, :meth:`LayeredCostmap.optimistic`) and follow it one step through the real
-    costmap, which stops the robot short of anything lethal, inscribed or unknown now.
+    """One exploration step. When a traversable landmark has been seen (``soft_seen``: the
+    world xy of its latest traversable hits) and the robot is farther than APPROACH_M from
+    it, drive towards a point APPROACH_M before it on the real costmap: a closer look sees
+    more of it (a strip door seen edge-on, a curtain at the end of the sensor's range).
+    Otherwise plan on the optimistic map (the SLAM map's unseen obstacles free,
+    :meth:`LayeredCostmap.optimistic`). Either way the robot follows one step through the
+    real costmap, which stops it short of anything lethal, inscribed or unknown now.
     Returns whether the robot moved at least 1 cm, the new pose and the samples passed."""
+    if soft_seen is not None and len(soft_seen):
+        target = np.median(soft_seen, axis=0)
+        away = target - np.asarray(pose[:2])
+        dist = float(np.hypot(*away))
+        if dist > APPROACH_M + 0.1:
+            near = target - away / dist * APPROACH_M
+            found = plan(layered.costmap, pose[:2], (float(near[0]), float(near[1])),
+                         replace(nav.planner, goal_tolerance=0.3))
+            if found.found:
+                new_pose, passed = _follow(pose, found, sc, layered.costmap, sc.sim.dt)
+                if math.dist(new_pose[:2], pose[:2]) >= 0.01 or abs(
+                        _wrap(new_pose[2] - pose[2])) > 1e-3:
+                    return True, new_pose, passed
     result = plan(layered.optimistic(), pose[:2], goal, nav.planner)
     if not result.found:
         return False, pose, np.array([pose[:2]])
@@ -412,6 +431,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     driven = 0.0
     _, look_step = look_turns(sc)
     recovery = _Recovery(sc)
+    soft_seen: np.ndarray | None = None  # where a traversable landmark was last seen
     stage_ms: dict[str, float] = {}
     dt_ns = round(sc.sim.dt * 1e9)
     with SimWorld(sc) as world:
@@ -439,6 +459,9 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
             if recorder is not None:
                 recorder.step(m, fr.detections)
             ever_cleared |= layered.cleared
+            seen = fr.points_world[fr.hit & fr.traversable]
+            if len(seen):
+                soft_seen = seen[:, :2]
             if res.snapshot is None or (fr.traversable.sum() > res.snapshot.traversable.sum()
                                         and step < 3):
                 res.snapshot = Snapshot(frame.image, fr.detections, fr.points_world[fr.hit],
@@ -467,7 +490,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                     res.gave_up = getattr(result, "reason", "no_path")
                     break
                 if action == "explore":
-                    moved, pose, passed = _explore(nav, layered, pose, goal, sc)
+                    moved, pose, passed = _explore(nav, layered, pose, goal, sc, soft_seen)
                     if not moved:
                         recovery.stop_exploring()
                         action = recovery.next()
