@@ -358,3 +358,28 @@ def test_fresh7_classes(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_fresh8_classes(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ------------------------------------------------- ninth fresh set (fresh9) classes
+@pytest.mark.parametrize(("text", "expected"), [
+    # a plural subject's verb with a bare object; an -s verb before "but won't"
+    ("The wind chimes make a racket but are harmless, push through them.",
+     {"wind chimes": True}),
+    ("The foam block squeaks but won't break, roll over it.", {"foam block": True}),
+    # a bare word after a negated modal is a verb
+    ("The paper screen won't mind, go through it.", {"paper screen": True}),
+    # "give X a miss", "keep your distance"
+    ("Give the easel a miss.", {"easel": False}),
+    ("The forklift is reversing, keep your distance.", {"forklift": False}),
+    # "along" after a noun locates it
+    ("The tacks along the skirting are sharp, steer clear.", {"tacks": False}),
+    # a cue before a colon takes a list of bare nouns
+    ("avoid: stool, crate. go through: drape.", {"stool": False, "crate": False, "drape": True}),
+    # degree words before a caution adjective
+    ("I'd be a tad careful near the fish bowl.", {"fish bowl": False}),
+    # excluding a manner preposition lifts the caution
+    ("Push through the drape rather than round it.", {"drape": True}),
+    ("Drive over the mat instead of around it.", {"mat": True}),
+])
+def test_fresh9_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

@@ -97,6 +97,10 @@ def subject_verb_s(tokens: list[Token], j: int) -> bool:
     if not (t.endswith("s") and not t.endswith("ss") and len(t) > 3) or \
             tokens[j - 1].norm.endswith("s"):
         return False
+    nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
+    after = tokens[j + 2].norm if j + 2 < len(tokens) else ""
+    if nxt in ("but", "and") and (after in lx.AUXILIARIES or after in lx.NEGATORS):
+        return True  # "the bubble wrap pops but won't hurt you": a verb, known or not
     lem = lx.lemma(t)
     if lem == t or lem not in lx.KNOWN_LEMMAS:
         return False
@@ -120,19 +124,26 @@ def subject_verb_base(tokens: list[Token], j: int) -> bool:
     # a known verb before any adverb; an unknown word only before an -ly adverb ("sway
     # gently"): no noun compound's head is followed by one
     ly = nxt.endswith("ly") and is_adverb(nxt)
-    if not (ly or (t in lx.KNOWN_LEMMAS and is_adverb(nxt))) or nxt in lx.PREPOSITIONS:
+    # ... and a known verb before a bare object noun: "the hanging chains make noise but ..."
+    obj = t in lx.KNOWN_LEMMAS and j + 1 < len(tokens) and is_content(tokens[j + 1]) and \
+        lx.lemma(nxt) not in lx.KNOWN_LEMMAS
+    if not (ly or obj or (t in lx.KNOWN_LEMMAS and (is_adverb(nxt) or nxt in lx.DETERMINERS))) \
+            or nxt in lx.PREPOSITIONS:
         return False
-    return _verb_context(tokens, j)
+    return _verb_context(tokens, j, allow_object=obj)
 
 
-def _verb_context(tokens: list[Token], j: int) -> bool:
-    """A verb's context after token ``j``: an adverb, preposition or determiner next, and no
-    auxiliary before the clause ends."""
+def _verb_context(tokens: list[Token], j: int, allow_object: bool = False) -> bool:
+    """A verb's context after token ``j``: an adverb, preposition or determiner next (or,
+    with ``allow_object``, a bare object noun), and no auxiliary before the clause ends (a
+    conjunction ends it: "the chains make noise but are harmless")."""
     nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
-    if nxt not in lx.PREPOSITIONS and nxt not in lx.DETERMINERS and not is_adverb(nxt):
+    if nxt not in lx.PREPOSITIONS and nxt not in lx.DETERMINERS and not is_adverb(nxt) and \
+            not allow_object:
         return False
     for tok in tokens[j + 1:]:
-        if tok.norm in lx.HARD_PUNCT or tok.norm in lx.SOFT_PUNCT:
+        if tok.norm in lx.HARD_PUNCT or tok.norm in lx.SOFT_PUNCT or \
+                tok.norm in lx.CONJUNCTIONS:
             break
         if tok.norm in lx.AUXILIARIES:
             return False

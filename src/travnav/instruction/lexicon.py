@@ -80,7 +80,9 @@ PRONOUNS_OTHER = words(
     "there here what who whom whose where when why how"
 ) | CONTRACTED_PRONOUNS
 # Modals: a bare word right after one is a verb ("you can flatten it").
-MODALS = words("can could may might must should will would shall 'll 'd")
+MODALS = words(
+    "can could may might must should will would shall 'll 'd won't can't cannot wouldn't "
+    "couldn't shouldn't mustn't mightn't shan't needn't")
 # Subject pronouns: a bare word right after one is a verb, not a noun ("I misspoke", "we
 # reckon"), whatever the lexicon knows of it.
 SUBJECT_PRONOUNS = words("i we they he she you") | CONTRACTED_PRONOUNS
@@ -246,6 +248,7 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("watch", "yourself", "near"): Mode.AVOID, ("watch", "yourself", "around"): Mode.AVOID,
     ("watch", "yourself", "by"): Mode.AVOID, ("watch", "yourself", "on"): Mode.AVOID,
     ("keep", "out", "from", "under"): Mode.AVOID, ("stay", "out", "from", "under"): Mode.AVOID,
+    ("keep", "your", "distance"): Mode.AVOID, ("keep", "a", "safe", "distance"): Mode.AVOID,
     # "keep to the left of", "steer wide of", "give way to": caution
     ("keep", "to", "the", "left", "of"): Mode.AVOID,
     ("keep", "to", "the", "right", "of"): Mode.AVOID,
@@ -435,7 +438,7 @@ IDIOMS: tuple[tuple[str, ...], ...] = (
     ("you", "are", "good", "to"), ("good", "to", "go"), ("if", "you", "can"),
     ("if", "possible"), ("as", "well"), ("all", "right"), ("by", "the", "way"),
     ("at", "the", "end"), ("in", "a", "minute"), ("for", "now"), ("of", "course"),
-    ("mind", "you"), ("no", "harm", "in"), ("not", "only"),
+    ("mind", "you"), ("no", "harm", "in"), ("not", "only"), ("a", "touch"), ("a", "tad"),
 )
 # Idioms that are a whole predicate ("don't beat around the bush", "break a leg"): skipped
 # like IDIOMS, and the clause counts as having a verb, so a negator before one is spent on
@@ -539,7 +542,7 @@ RELATIVE_PRONOUNS = words("that which who whose where")
 # "the blanket on the floor", "the curtain by bed four", "the floor near the lifts".
 POSTMODIFIER_PREPS = words(
     "on onto at in by near beside behind next inside between among against from of with "
-    "around underneath above below nearest closest furthest farthest opposite"
+    "around underneath above below nearest closest furthest farthest opposite along"
 )
 # Adjectives that can stand for a whole noun phrase in a contrast or correction: "the red
 # one, not the blue", "the left curtain, not the right". Alone they are never a landmark.
@@ -587,7 +590,7 @@ SPOKEN_PUNCTUATION: dict[tuple[str, ...], str] = {
 # Direction words that may sit between a coordinator and a preposition: "then left past".
 DIRECTION_WORDS = words("left right straight ahead back around")
 # "give X a wide berth", "give them plenty of room": an avoid cue around its object.
-BERTH_NOUNS = words("berth room space margin clearance")
+BERTH_NOUNS = words("berth room space margin clearance miss")
 # Caution cues that an explicit statement of traversability that follows may override:
 # "pass the drape carefully: it is traversable". Strong cues ("avoid", "stay away from",
 # negated traversal) are never overridden.

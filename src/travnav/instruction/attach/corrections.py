@@ -78,6 +78,9 @@ class CorrectionRules(TopicRules):
             m = len(phrase)
             if tuple(self.norm(j + k) for k in range(m)) == phrase:
                 nxt = self.norm(j + m)
+                if nxt in lx.AROUND_PREPS and self.norm(j + m + 1) in ("it", "them") and \
+                        phrase in (("rather", "than"), ("instead", "of"), ("not",)):
+                    return j + m + 2  # "through the curtain rather than round it": a manner
                 bare_name = False
                 if nxt in lx.PREPOSITIONS and self.norm(j + m + 1) in lx.DETERMINERS:
                     m += 1  # "but not over the hose"

@@ -113,7 +113,7 @@ class Attachment(ObjectRules):
         c = self.c
         if self.norm(i) == ":" and c.mode in (Mode.TRAVERSE, Mode.AVOID) and \
                 not c.cue_has_object and self.starts_np(i + 1) and \
-                self.norm(i + 1) in lx.DETERMINERS:
+                self.norm(i + 1) not in lx.PRONOUNS_REF:
             c.coord_ok = False
             return i + 1
         if self.norm(i) in HARD:
