@@ -303,3 +303,69 @@ def test_a_killed_unreaped_run_does_not_hold_the_lock(tmp_path) -> None:
     finally:
         child.kill()
         child.wait()
+
+
+# ---------------------------------------------------------------- output files (not folders)
+
+def _small_map(tmp_path: Path) -> Path:
+    Image.fromarray(np.full((20, 20), 254, np.uint8)).save(tmp_path / "m.pgm")
+    (tmp_path / "m.yaml").write_text("image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n"
+                                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    return tmp_path / "m.yaml"
+
+
+@pytest.mark.parametrize(("command", "option"), [
+    (["plan", "--map", "{map}", "--start", "0.2,0.2", "--goal", "0.8,0.8"], "--png"),
+    (["sim-ros", "lab_curtain_1"], "--params-out"),
+    (["sim-ros", "lab_curtain_1"], "--out"),
+    (["detect", "{map}", "--landmarks", "chair"], "--png"),
+])
+def test_an_output_file_is_checked_before_any_work(tmp_path, command, option) -> None:
+    """A folder, or a path inside a file, is one line naming the option, exit 1, before the
+    planning / the node / the model (detect has no model here and still names --png)."""
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    args = [a.replace("{map}", str(_small_map(tmp_path))) for a in command]
+    for bad, says in ((tmp_path, "is a folder"), (afile / "x.png", "which is a file")):
+        r = CliRunner().invoke(app, [*args, option, str(bad)])
+        assert r.exit_code == 1, r.output
+        assert len(r.stderr.splitlines()) == 1 and option in r.stderr and says in r.stderr
+        assert r.stdout == ""
+
+
+def test_plan_png_and_sim_ros_params_are_written_whole(tmp_path) -> None:
+    """Missing folders are made; the file appears by rename (no .partial left behind)."""
+    png = tmp_path / "new" / "plan.png"
+    r = CliRunner().invoke(app, ["plan", "--map", str(_small_map(tmp_path)), "--start",
+                                 "0.2,0.2", "--goal", "0.8,0.8", "--png", str(png)])
+    assert r.exit_code == 0, r.output
+    assert Image.open(png).format == "PNG" and os.listdir(png.parent) == ["plan.png"]
+    params = tmp_path / "p" / "params.yaml"
+    r = CliRunner().invoke(app, ["sim-ros", "lab_curtain_1", "--params-out", str(params)])
+    assert r.exit_code == 0, r.output
+    assert "ros__parameters" in params.read_text() and os.listdir(params.parent) == [
+        "params.yaml"]
+
+
+def test_write_atomic_keeps_the_old_file_on_a_full_disk(tmp_path, monkeypatch) -> None:
+    import errno
+    import io
+
+    from travnav.cli import _outdir
+
+    target = tmp_path / "report.json"
+    target.write_text("old")
+
+    class Full(io.BytesIO):
+        def write(self, data) -> int:  # type: ignore[override]
+            raise OSError(errno.ENOSPC, "No space left on device")
+
+    def fdopen(fd: int, mode: str) -> Full:
+        os.close(fd)
+        return Full()
+
+    monkeypatch.setattr(_outdir.os, "fdopen", fdopen)
+    with pytest.raises(InputError, match=r"--out: cannot write .*No space left"):
+        _outdir.write_atomic(target, "new", "--out")
+    monkeypatch.undo()
+    assert target.read_text() == "old" and os.listdir(tmp_path) == ["report.json"]

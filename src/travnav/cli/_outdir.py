@@ -93,6 +93,51 @@ def check_folder_path(out: Path, option: str = "--out") -> Path:
     return out
 
 
+def check_file_path(path: Path, option: str) -> Path:
+    """``path`` made absolute after checking a file can be written there: not a folder, its
+    nearest existing folder a folder (missing ones are made, as ``--out``'s are) and
+    writable; InputError naming ``option`` and the path otherwise. Nothing is created."""
+    path = Path(os.path.abspath(path))
+    shown = str(path)
+    if path.is_dir():
+        raise InputError(f"{option}: {shown!r} is a folder; name a file")
+    for parent in path.parents:
+        try:
+            st = parent.stat()
+        except (FileNotFoundError, NotADirectoryError):
+            continue  # made when the file is written
+        except (OSError, ValueError) as exc:
+            raise InputError(f"{option}: cannot use {shown!r}: {exc}") from None
+        if not stat.S_ISDIR(st.st_mode):
+            raise InputError(f"{option}: {shown!r} lies inside {str(parent)!r}, which is a "
+                             "file, not a folder")
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise InputError(f"{option}: cannot write {shown!r}: {str(parent)!r} is not "
+                             "writable")
+        break
+    return path
+
+
+def write_atomic(path: Path, data: str | bytes, option: str) -> None:
+    """Write ``data`` (text as UTF-8) to a temporary file beside ``path`` and rename it into
+    place, so a kill or a full disk never leaves a half-written file; InputError naming
+    ``option``."""
+    tmp: str | None = None
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data.encode("utf-8") if isinstance(data, str) else data)
+        os.replace(tmp, path)
+        tmp = None
+    except OSError as exc:
+        raise InputError(f"{option}: cannot write {str(path)!r}: {exc.strerror or exc}") from None
+    finally:
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+
+
 def check_out(out: Path) -> Path:
     """``out`` made absolute after checking it can become a result folder (see
     :func:`check_folder_path`; an existing folder must hold only travnav's results, which

@@ -58,6 +58,10 @@ def detect_command(
 
     try:
         names, trav = _landmarks(landmarks, traversable)
+        if png is not None:
+            from travnav.cli._outdir import check_file_path
+
+            check_file_path(png, "--png")  # before the model is loaded
         if backend not in BACKENDS:
             raise TravnavError(f"--backend: expected one of {', '.join(BACKENDS)}, "
                                f"got {backend!r}")
@@ -145,7 +149,6 @@ def _write_png(path: Path, rgb: Any, dets: list, traversable: list[bool]) -> Non
     """The image with one outlined, labelled box per detection and a legend."""
     from PIL import Image, ImageDraw
 
-    from travnav.errors import InputError
 
     img = Image.fromarray(rgb)
     d = ImageDraw.Draw(img)
@@ -169,11 +172,13 @@ def _write_png(path: Path, rgb: Any, dets: list, traversable: list[bool]) -> Non
         y = 8 + 16 * i
         d.rectangle([9, y + 2, 21, y + 12], fill=col)
         d.text((26, y + 1), text, fill=(0, 0, 0))
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        img.save(path, format="PNG")
-    except OSError as e:
-        raise InputError(f"{path}: cannot write the PNG ({e})") from None
+    import io
+
+    from travnav.cli._outdir import write_atomic
+
+    buf = io.BytesIO()
+    img.save(buf, format="PNG")
+    write_atomic(path, buf.getvalue(), "--png")  # never a truncated PNG
 
 
 def _fail(message: str) -> NoReturn:

@@ -84,30 +84,32 @@ def _save_png(costmap: Any, result: Any, out: FsPath, scale: int = 1) -> None:
     if scale > 1:
         img = _captioned(img.resize((img.width * scale, img.height * scale),
                                     Image.Resampling.NEAREST), costmap, result, scale, ImageDraw)
+    import io
+
+    from travnav.cli._outdir import write_atomic
+    from travnav.errors import TravnavError
+
+    buf = io.BytesIO()
     try:
-        img.save(out)
-    except (OSError, ValueError) as exc:
+        img.save(buf, format=Image.EXTENSION[out.suffix.lower()])
+        write_atomic(out, buf.getvalue(), "--png")  # a kill never leaves a truncated picture
+    except (KeyError, ValueError) as exc:
         raise _fail(f"--png: cannot write {str(out)!r}: {exc}") from None
+    except TravnavError as exc:
+        raise _fail(exc) from None
 
 
 def _check_png(out: FsPath) -> None:
-    """``--png`` before any work: a file name (not a folder) in an existing, writable
-    folder, ending in an image format PIL writes."""
-    import os
-
+    """``--png`` before any work: a file (not a folder) that can be written, ending in an
+    image format PIL writes."""
     from PIL import Image
 
+    from travnav.cli._outdir import check_file_path
+
+    check_file_path(out, "--png")
     Image.init()
-    if out.is_dir():
-        raise _fail(f"--png: {str(out)!r} is a folder; name a .png file")
-    parent = out.parent if str(out.parent) else FsPath(".")
-    if not parent.is_dir():
-        what = "is a file" if parent.exists() else "does not exist"
-        raise _fail(f"--png: cannot write {str(out)!r}: {str(parent)!r} {what}")
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise _fail(f"--png: cannot write {str(out)!r}: {str(parent)!r} is not writable")
     if out.suffix.lower() not in Image.EXTENSION:
-        raise _fail(f"--png: {str(out)!r} has no image file extension (.png)")
+        raise InputError(f"--png: {str(out)!r} has no image file extension (.png)")
 
 
 def _captioned(img: Any, costmap: Any, result: Any, scale: int, image_draw: Any) -> Any:
@@ -208,7 +210,10 @@ def plan_command(
     sxy = _parse_xy(start, "--start")
     gxy = _parse_xy(goal, "--goal")
     if png is not None:
-        _check_png(png)
+        try:
+            _check_png(png)
+        except InputError as exc:
+            raise _fail(exc) from None
     for name, value in (("--robot-radius", robot_radius), ("--inflation-radius", inflation_radius),
                         ("--cost-scaling-factor", cost_scaling_factor)):
         if not (math.isfinite(value) and value >= 0):

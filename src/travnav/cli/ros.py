@@ -116,19 +116,23 @@ def sim_ros_command(
                    ] = None,
 ) -> None:
     """Run a scenario's world over ROS 2 topics for `travnav ros` to navigate."""
+    from travnav.cli._outdir import check_file_path, write_atomic
     from travnav.errors import TravnavError
     from travnav.sim.scenario import load_scenario, scenario_path
 
     try:
         sc = load_scenario(scenario_path(scenario))
+        for option, path in (("--params-out", params_out), ("--out", out)):
+            if path is not None:
+                check_file_path(path, option)  # before the node is waited for
+        if params_out is not None:
+            from travnav.ros.params import params_yaml
+            from travnav.ros.sim_bridge import scenario_params
+
+            write_atomic(params_out, params_yaml(scenario_params(sc)), "--params-out")
     except TravnavError as exc:
         raise fail("sim-ros", exc) from None
     if params_out is not None:
-        from travnav.ros.params import params_yaml
-        from travnav.ros.sim_bridge import scenario_params
-
-        params_out.parent.mkdir(parents=True, exist_ok=True)
-        params_out.write_text(params_yaml(scenario_params(sc)))
         typer.echo(f"wrote {params_out}")
         return
     if drive not in ("plan", "cmd_vel"):
@@ -146,8 +150,11 @@ def sim_ros_command(
         raise fail("sim-ros", exc) from None
     text = json.dumps(result.report(), indent=2)
     if out is not None:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(text + "\n")
+        try:
+            write_atomic(out, text + "\n", "--out")
+        except TravnavError as exc:
+            typer.echo(text)  # the result is not lost
+            raise fail("sim-ros", exc) from None
     typer.echo(text)
     if result.gave_up == "node_not_found":
         raise typer.Exit(2)
