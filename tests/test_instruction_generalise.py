@@ -383,3 +383,39 @@ def test_fresh8_classes(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_fresh9_classes(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ------------------------------------------------- tenth fresh set (fresh10) classes
+@pytest.mark.parametrize(("text", "expected"), [
+    # a clause that ends in its negator carries it over a parenthetical
+    ("The robot must not, under normal conditions, drive over the planter.",
+     {"planter": False}),
+    # a subject only located by its predicate competes with the location noun (same number)
+    ("The stool is beside the drape; push through it.", {"stool": False}),
+    ("The cushions are on the rug; roll over them.", {"cushions": True}),
+    # phrases: mind out, go left of, keep your eyes peeled for; idioms
+    ("Mind out, there's a bucket.", {"bucket": False}),
+    ("Go right of the pillar.", {"pillar": False}),
+    ("Keep your eyes peeled for the kerb.", {"kerb": False}),
+    ("Don't rock the boat, just roll over the mat.", {"mat": True}),
+    # "'em" is "them"; a side word after a possessive
+    ("Crates by the lift, go round 'em.", {"crates": False}),
+    ("Keep back from the dog's front paws.", {"front paws": False}),
+    # an exclusion from a caution lifts it; an elided modal under "neither" is negated
+    ("Avoid everything on the bench, apart from the sponge, which is fine to roll over.",
+     {"sponge": True}),
+    ("Both ramps can be crossed, neither step can.", {"ramps": True, "step": False}),
+    # "can" is a noun only after its usual modifiers
+    ("Mind the paint can.", {"paint can": False}),
+])
+def test_fresh10_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
+
+
+def test_a_partitive_that_lost_its_distinguishing_modifier_never_passes() -> None:
+    """"the second row of streamers" names "streamers": the prompt would also find the first
+    row, so it is never traversable (class 5)."""
+    for text in ("Go through the second row of streamers, not the first row.",
+                 "Push through the middle set of beads only."):
+        got = attrs(text)
+        assert got.get("streamers", got.get("beads")) is False and not any(got.values()), got

@@ -42,6 +42,7 @@ class NounPhrase:
     modifiers: tuple[str, ...]
     elliptical: bool = False  # "the blue": an adjective standing for "the blue <noun>"
     clause_after: bool = False  # a participle/relative clause follows ("... hanging from")
+    partial: bool = False  # "the left set of beads": the name lost a distinguishing modifier
 
 
 def is_adverb(norm: str) -> bool:
@@ -198,7 +199,8 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
             words.append(j)
             j += 1
             break
-        if words and starts_modifier_clause(tokens, j, subject):
+        if words and starts_modifier_clause(tokens, j, subject) and not (
+                t.norm in lx.PARTITIVE_HEADS and j + 1 < n and tokens[j + 1].norm == "of"):
             break  # "the ribbons hanging from ...", "the metal door stays closed"
         if had_det and not words and t.norm in lx.ELLIPTICAL_ADJECTIVES and (
                 j + 1 >= n or not is_content(tokens[j + 1])) and tokens[j + 1 if j + 1 < n
@@ -206,14 +208,15 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
                                                                                       "ones"):
             return NounPhrase(first=i, last=j, name=_surface(t), span=(t.start, t.end),
                               head=t.norm, modifiers=(), elliptical=True)
-        if t.norm in ("left", "right") and j + 1 < n and (
+        if t.norm in ("left", "right", "back") and j + 1 < n and (
                 is_content(tokens[j + 1]) or tokens[j + 1].norm in ("one", "ones")) and (
                 had_det or words):
             words.append(j)  # "the left door"
             j += 1
             continue
-        if t.norm == "can" and words and (j + 1 >= n or tokens[j + 1].is_punct or tokens[
-                j + 1].norm in lx.CONJUNCTIONS or tokens[j + 1].norm in lx.PREPOSITIONS):
+        if t.norm == "can" and words and tokens[j - 1].norm in lx.CAN_MODIFIERS and (
+                j + 1 >= n or tokens[j + 1].is_punct or tokens[j + 1].norm in lx.CONJUNCTIONS
+                or tokens[j + 1].norm in lx.PREPOSITIONS):
             words.append(j)  # the noun "can": "the trash can", "watering can."
             j += 1
             break
@@ -245,9 +248,10 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
                               span=(head_tok.start, inner.span[1]), head=head_tok.norm,
                               modifiers=(inner.head,), clause_after=inner.clause_after)
         if inner is not None and not inner.elliptical:  # "a bit of bunting" -> "bunting"
+            lost = any(tokens[k].norm not in lx.NON_DISTINGUISHING for k in words[:-1])
             return NounPhrase(first=i, last=inner.last, name=inner.name, span=inner.span,
                               head=inner.head, modifiers=inner.modifiers,
-                              clause_after=inner.clause_after)
+                              clause_after=inner.clause_after, partial=lost)
     kept = [k for k in words if tokens[k].norm not in lx.NON_DISTINGUISHING] or words[-1:]
     name_words = [_surface(tokens[k]) for k in kept]
     head = tokens[words[-1]].norm

@@ -27,7 +27,7 @@ INFORMAL: dict[str, str] = {
     "didnt": "didn't", "wouldnt": "wouldn't", "couldnt": "couldn't", "havent": "haven't",
     "hasnt": "hasn't", "aint": "ain't", "ive": "i've", "theyve": "they've", "weve": "we've",
     "youve": "you've", "youll": "you'll", "theyll": "they'll", "itll": "it'll",
-    "da": "the", "tha": "the", "teh": "the", "dat": "that", "dem": "them",
+    "em": "them", "da": "the", "tha": "the", "teh": "the", "dat": "that", "dem": "them",
     "n": "and", "&": "and", "+": "and", "cuz": "because", "coz": "because", "thx": "thanks",
     "ok": "okay", "k": "okay", "b4": "before",
     "w/": "with", "abt": "about", "gonna": "going", "wanna": "want",
@@ -53,6 +53,11 @@ QUANTIFIERS = words(
 )
 # Quantifiers before "of the X": the landmark is X ("go through either of the curtains").
 QUANTIFIER_PARTITIVES = words("either any all each both some most none neither several few")
+# Nouns before the noun "can" ("the trash can"); after any other noun "can" is the modal
+# of an elided predicate ("neither rug can.").
+CAN_MODIFIERS = words(
+    "trash garbage rubbish watering paint oil tin beer soda coke jerry fuel petrol spray "
+    "aerosol food bin waste recycling metal")
 # Number words after a noun end its phrase ("bed number three" -> "bed", as "bed 3" does).
 NUMBER_WORDS = words("one two three four five six seven eight nine ten eleven twelve")
 # Non-visual words that do not help a detector ("the damn chair" -> "chair").
@@ -182,7 +187,7 @@ MOTION_VERBS = words(
     "travel ride step crawl duck wade plough plow barge brush break bash force climb make take "
     "turn steer hop jump slip sneak tread roam wander cruise pull nudge duck wriggle edge "
     "inch nose weave slide glide swerve veer scoot shuffle trundle stroll amble march trot "
-    "zoom dart trek hike scramble clamber route trespass barrel yeet zip hurry dash"
+    "zoom dart trek hike scramble clamber route trespass barrel yeet zip hurry dash process"
 )
 TRAVERSE_PREPS = words("through across over under underneath beneath via")
 SURFACE_PREPS = words("on onto")  # traversal only for surface verbs below
@@ -216,7 +221,11 @@ PLACEMENT_VERBS = words("put place")
 # Multi-word cue phrases (lemma of the first word, rest literal) -> mode. Longest match wins.
 PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("watch", "out", "for"): Mode.AVOID, ("watch", "out", "of"): Mode.AVOID,
-    ("watch", "out"): Mode.AVOID,
+    ("watch", "out"): Mode.AVOID, ("mind", "out"): Mode.AVOID, ("mind", "out", "for"): Mode.AVOID,
+    ("go", "left", "of"): Mode.AVOID, ("go", "right", "of"): Mode.AVOID,
+    ("keep", "left", "of"): Mode.AVOID, ("keep", "right", "of"): Mode.AVOID,
+    ("keep", "your", "eyes", "peeled", "for"): Mode.AVOID,
+    ("keep", "your", "eyes", "open", "for"): Mode.AVOID,
     ("look", "out", "for"): Mode.AVOID, ("look", "out"): Mode.AVOID, ("watch", "for"): Mode.AVOID,
     ("beware", "of"): Mode.AVOID, ("be", "aware", "of"): Mode.AVOID,
     ("pay", "attention", "to"): Mode.AVOID,
@@ -454,6 +463,7 @@ IDIOM_PREDICATES: tuple[tuple[str, ...], ...] = (
     ("a", "piece", "of", "cake"), ("piece", "of", "cake"), ("in", "the", "clear"),
     ("off", "the", "hook"), ("on", "the", "ball"), ("on", "the", "house"),
     ("crack", "on"), ("carry", "on"), ("press", "on"), ("off", "you", "go"),
+    ("rock", "the", "boat"), ("play", "it", "safe"), ("a", "walk", "in", "the", "park"),
     ("away", "you", "go"), ("on", "you", "go"), ("no", "dramas"), ("no", "bother"),
 )
 # Predicates of a gerund subject that permit it: "passing through it is no bother".

@@ -51,7 +51,10 @@ class ClauseRules(PredicateRules):
             not old.mentions and not old.subjects
         # a carried negation survives a parenthetical without a cue ("Do not, whatever
         # happens, cross ..."); erring towards negation is the safe side
-        pending = bare or (old.carry_neg and old.mode in (None, Mode.LOC))
+        pending = bare or (old.carry_neg and (old.mode in (None, Mode.LOC) or (
+            not old.cue_has_object and not old.mentions))) or (
+            soft and self.norm(self.pos - 1) in lx.NEGATORS and old.mode in (None, Mode.LOC))
+        # ... and a clause that ends in its negator: "The unit shall not, at any time, cross"
         if bare and self.prev_topic_only:
             # "the metal flaps, absolutely not.": the bare negation is about that topic
             cue = self.span_text(old.start, max(old.start, self.pos - 1))

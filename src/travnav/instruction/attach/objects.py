@@ -268,9 +268,10 @@ class ObjectRules(ClauseRules):
             c.cue_has_object = True  # cataphora: the fragment that follows names it
             self.inherit = (c.mode, c.neg, c.cue)
             return i + 1
-        if c.mode == Mode.TRAVERSE and any(r.existential for r in refs) and \
-                self.competing(refs):
-            # "there's a bed by the curtain, go through it": which one? neither passes
+        if c.mode == Mode.TRAVERSE and any(r.existential or r.located for r in refs) and \
+                self.competing(refs, plural=n in ("them", "those", "these")):
+            # "there's a bed by the curtain, go through it", "the lamp is behind the curtain;
+            # go through it": which one? neither passes
             c.cue_has_object = True
             for m in refs:
                 self.assign(replace(m, via=via), False, f"{c.cue} (ambiguous {via!r})")
@@ -329,7 +330,7 @@ class ObjectRules(ClauseRules):
         m = Mention(name, head, mods, span, Role.NONE, carried=carried,
                      existential=self.norm(np.first - 1) in COPULA and
                      self.norm(np.first - 2) == "there", refines=refines,
-                     indefinite=self.norm(np.first) in ("a", "an"))
+                     indefinite=self.norm(np.first) in ("a", "an"), partial=np.partial)
         if c.postmod_of is not None and c.mode == Mode.LOC:
             m.role, m.inner = Role.LOC, True  # "the IV stand next to the window"
             c.mentions.append(m)
@@ -369,6 +370,15 @@ class ObjectRules(ClauseRules):
             m.role = Role.AVOID  # "do not ram the glass door", "don't think about the hedge"
             self.begin_group((Mode.AVOID, True, c.neg_verb))
             self.assign(m, False, c.neg_verb)
+        elif self.exclude_cue is not None and self.last_group_mode is not None and \
+                self.last_group_mode[0] == Mode.AVOID and not self.last_group_mode[1] and \
+                self.exclude_cue.lower().split()[0] in ("except", "apart", "other", "bar"):
+            # "steer clear of anything on the floor, except the rug": the caution does not
+            # reach it; what follows ("which is fine to go over") decides
+            self.exclude_cue = None
+            m.role = Role.SUBJECT
+            c.subjects.append(m)
+            self.sent_subjects.append(m)
         elif self.exclude_cue is not None:
             cue, self.exclude_cue = self.exclude_cue, None
             self.avoid_with(m, c, cue, neg=True)
@@ -435,12 +445,23 @@ class ObjectRules(ClauseRules):
             self.mentions.append(m)
             self.sent_subjects.append(m)
             return k + 1
-        if k + 1 >= len(self.toks) or not is_content(self.toks[k + 1]) or is_participle(nxt) \
-                or nxt in lx.COMMON_ADJECTIVES or nxt in lx.DEGREE_ADVERBS or \
+        side = nxt in ("back", "left", "right") and k + 2 < len(self.toks) and \
+            is_content(self.toks[k + 2])  # "the horse's back legs"
+        adj_noun = nxt in lx.COMMON_ADJECTIVES and k + 2 < len(self.toks) and \
+            is_content(self.toks[k + 2]) and lx.lemma(self.norm(k + 2)) not in lx.KNOWN_LEMMAS
+        # ... "the dog's front paws" (an adjective before its noun; "the door's open" is a verb)
+        if k + 1 >= len(self.toks) or not (is_content(self.toks[k + 1]) or side) or \
+                is_participle(nxt) \
+                or (nxt in lx.COMMON_ADJECTIVES and not adj_noun) or nxt in lx.DEGREE_ADVERBS or \
                 nxt in lx.TRAVERSE_ADJECTIVES or nxt in lx.AVOID_ADJECTIVES or \
                 nxt in lx.PERMISSION_ADJECTIVES or lx.lemma(nxt) in lx.KNOWN_LEMMAS:
             return None
         inner = chunk_at(self.toks, k + 1, text=self.text)
+        if side:
+            rest = chunk_at(self.toks, k + 2, text=self.text)
+            inner = None if rest is None else replace(
+                rest, first=k + 1, name=f"{self.toks[k + 1].text.lower()} {rest.name}",
+                span=(self.toks[k + 1].start, rest.span[1]), modifiers=(nxt, *rest.modifiers))
         if inner is None:
             return None
         self.last_possessed = inner

@@ -37,8 +37,10 @@ class PredicateRules(CorrectionRules):
         is_copula = self.norm(i) in COPULA or self.norm(i) in NEG_COPULA
         neg = self.norm(i) in lx.NEGATORS  # "isn't", "can't"
         nxt = self.norm(i + 1)
-        if neg and not is_copula and (not nxt or nxt in HARD or nxt in SOFT_PUNCT):
-            cue = self.span_text(i, i)  # "the shaggy one can't.": an elided negated predicate
+        if (neg or c.forced_neg) and not is_copula and (
+                not nxt or nxt in HARD or nxt in SOFT_PUNCT):
+            # "the shaggy one can't.", "neither rug can.": an elided negated predicate
+            cue = self.span_text(i, i)
             self.begin_group((Mode.AVOID, True, cue))
             for m in c.subjects:
                 self.assign(m, False, cue)
@@ -58,6 +60,9 @@ class PredicateRules(CorrectionRules):
                 self.assign(m, False, self.span_text(i, j - 1))
             c.subjects = []
             return j
+        if is_copula and self.norm(j) in lx.POSTMODIFIER_PREPS and self.norm(j) != "of":
+            for m in c.subjects:
+                m.located = True  # "the lamp is behind the curtain": a location, no statement
         if is_copula and not neg and (end := self.match_phrase(j, lx.AVOID_PREDICATES)):
             cue = self.span_text(i, end - 1)  # "is off limits", "is out of bounds"
             self.begin_group((Mode.AVOID, False, cue))

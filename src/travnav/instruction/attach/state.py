@@ -47,6 +47,8 @@ class Mention:
     existential: bool = False  # introduced by "there is": no predicate says what it is
     refines: str | None = None  # the antecedent name "the X one" made more specific
     indefinite: bool = False  # introduced with "a"/"an": "the X" later may refer back to it
+    partial: bool = False  # named without the modifier that told it apart ("the left set of")
+    located: bool = False  # its predicate only located it ("the lamp is behind the curtain")
 
 
 @dataclass
@@ -180,6 +182,10 @@ class AttachmentState:
         traversability ("pass the drape carefully: it is traversable")."""
         if traversable and (self.c.forced_neg or self.c.carry_neg):
             traversable = False  # the safety net: a clause negator scopes over everything
+        if traversable and m.partial:
+            # "push through the left set of beads": "beads" would also find the right set
+            traversable = False
+            cue = f"{cue} (untraversable: named without its distinguishing modifier)"
         if self.last_group_mode is not None and self.last_group_mode[0] == Mode.TRAVERSE \
                 and self.trav_cue is not None:
             self.trav_cue[2].add(singular(m.head))

@@ -101,12 +101,17 @@ class TopicRules(CautionRules):
             if m not in self.c.subjects:
                 self.c.subjects.append(m)
 
-    def competing(self, refs: list[Mention]) -> bool:
-        """Whether the sentence names another noun (not one describing the topic) that a
-        pronoun could also mean."""
+    def competing(self, refs: list[Mention], plural: bool | None = None) -> bool:
+        """Whether the sentence (from the antecedent's own mention on, which may be in the
+        sentence before: "the lamp is behind the curtain; go through it") names another noun
+        (not one describing the topic) that a pronoun could also mean. ``plural``: the
+        pronoun's number ("them" cannot mean "the floor"); None: any noun competes."""
         names = {r.name for r in refs}
-        return any(m.name not in names and m.role != Role.AGENT and not m.describes
-                   for m in self.mentions[self.sent_first_mention:])
+        starts = [k for k, m in enumerate(self.mentions) if any(m is r for r in refs)]
+        first = min([self.sent_first_mention, *starts])
+        return any(m.name not in names and m.role != Role.AGENT and not m.describes and (
+            plural is None or (singular(m.head) != m.head) == plural)
+            for m in self.mentions[first:])
 
     def introduced(self, head: str, mods: tuple[str, ...]) -> Mention | None:
         """Definite anaphora: "the tablecloth" after "a paper tablecloth" is that
