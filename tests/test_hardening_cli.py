@@ -369,3 +369,17 @@ def test_write_atomic_keeps_the_old_file_on_a_full_disk(tmp_path, monkeypatch) -
         _outdir.write_atomic(target, "new", "--out")
     monkeypatch.undo()
     assert target.read_text() == "old" and os.listdir(tmp_path) == ["report.json"]
+
+
+def test_bag_errors_are_one_line_without_a_progress_residue(tmp_path) -> None:
+    """`travnav bag` with a bad --map: exactly one stderr line (the transient progress bar
+    left a blank line before it when stderr is not a terminal)."""
+    from test_io_bag import robot_log, write
+
+    log = write(tmp_path, "mcap", robot_log(2, n_beams=90, size=(16, 12)))
+    bad = tmp_path / "bad.yaml"
+    bad.write_bytes(b"image: m.pgm\nresolution: 0.05\n# caf\xe9\n")
+    r = CliRunner().invoke(app, ["bag", str(log), "--map", str(bad)])
+    assert r.exit_code == 1
+    assert r.stderr.splitlines() == [f"travnav bag: error: {bad}: map YAML is not UTF-8 text: "
+                                     "byte 0xe9 at offset 35 (line 3)"]

@@ -157,7 +157,8 @@ def bag_command(
             det = open_vocabulary_detector(detector, detector_model, detector_device,
                                            detector_threshold)
         with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                      TimeElapsedColumn(), console=console, transient=True) as progress:
+                      TimeElapsedColumn(), console=console, transient=True,
+                      disable=not console.is_terminal) as progress:  # no blank line in a log
             task = progress.add_task(f"replaying {bag.name}", total=None)
 
             def on_frame(i: int, n: int) -> None:
