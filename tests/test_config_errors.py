@@ -325,6 +325,10 @@ def test_eval_and_bag_errors_are_one_line_on_stderr(tmp_path: Path) -> None:
     assert r.stderr.strip() == ("travnav eval: error: EvalOptions: field 'noise.miss': "
                                 "detector noise 'miss=3': must be a probability in [0, 1] "
                                 "(got 3.0)")
+    r = runner.invoke(app, ["eval", "--out", str(tmp_path / "e"), "--episodes", "1",
+                            "--workers", "1000000"])
+    assert r.exit_code == 1 and r.stderr.startswith("travnav eval: error: --workers 1000000: ")
+    assert not (tmp_path / "e").exists()  # refused before any work
     bag = tmp_path / "x.mcap"
     bag.write_bytes(b"")
     r = runner.invoke(app, ["bag", str(bag), "--robot-radius", "-1"])

@@ -10,6 +10,10 @@ import typer
 from travnav.cli._app import app
 from travnav.cli._output import fail
 
+#: Local workers (a process pool or a local Ray) per CPU core at most: ``--workers 1000``
+#: would start a thousand interpreters of a few hundred MB each.
+MAX_WORKERS_PER_CORE = 4
+
 
 @app.command("eval")
 def eval_(
@@ -60,6 +64,11 @@ def eval_(
         # a file, inside a file or read-only: refused before any work (eval writes into it)
         if check_folder_path(out).is_dir() and not os.access(out, os.W_OK | os.X_OK):
             raise TravnavError(f"--out: {str(out)!r} is not writable")
+        cores = os.cpu_count() or 1
+        if ray_address is None and workers > MAX_WORKERS_PER_CORE * cores:
+            raise TravnavError(f"--workers {workers}: at most {MAX_WORKERS_PER_CORE * cores} "
+                               f"on this machine ({cores} cores; each worker is a process "
+                               "of a few hundred MB); more only with --ray-address")
         if executor not in ("auto", "ray", "pool", "serial"):
             raise TravnavError(f"--executor must be auto, ray, pool or serial, got {executor!r}")
         options = EvalOptions(episodes=episodes, seed=seed, noise=tuple(noise or ["none"]),
