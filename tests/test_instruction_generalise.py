@@ -419,3 +419,33 @@ def test_a_partitive_that_lost_its_distinguishing_modifier_never_passes() -> Non
                  "Push through the middle set of beads only."):
         got = attrs(text)
         assert got.get("streamers", got.get("beads")) is False and not any(got.values()), got
+
+
+# ------------------------------------------------- eleventh fresh set (fresh11) classes
+@pytest.mark.parametrize(("text", "expected"), [
+    # a wh-clause predicate describes its subject; its nouns are no topics
+    ("The fly screen is where the cats come in; push through it.", {"fly screen": True}),
+    # an unknown verb after "and" starts its own clause
+    ("go over the mat and shuv the crate", {"mat": True}),
+    # a plural subject's motion verb before its preposition (not after a speaker's verb)
+    ("The hoses run under the bench; don't roll over them.", {"hoses": False}),
+    ("Sam says go through the drape.", {"drape": True}),
+    # a bare verb after "never"
+    ("Never lean on the shelving.", {"shelving": False}),
+    # phrases and idioms
+    ("Stand clear of the gates.", {"gates": False}),
+    ("Easy does it near the aquarium.", {"aquarium": False}),
+    ("Hold your horses, then cross the plank.", {"plank": True}),
+    ("Float through the ribbon arch.", {"ribbon arch": True}),
+    # -ing nouns after a determiner, "set" as a noun, "shut" as an adjective
+    ("Pass under the awning and the bunting, not the scaffolding.",
+     {"awning": True, "bunting": True, "scaffolding": False}),
+    ("I wouldn't touch the train set.", {"train set": False}),
+    ("The hatch is stuck shut, it's impassable.", {"hatch": False}),
+    # "etc." and "and/or"
+    ("Avoid the cones, crates etc. and cross the mat.",
+     {"cones": False, "crates": False, "mat": True}),
+    ("Don't drive over the leads and/or the hose.", {"leads": False, "hose": False}),
+])
+def test_fresh11_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

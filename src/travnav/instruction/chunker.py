@@ -128,8 +128,11 @@ def subject_verb_base(tokens: list[Token], j: int) -> bool:
     # ... and a known verb before a bare object noun: "the hanging chains make noise but ..."
     obj = t in lx.KNOWN_LEMMAS and j + 1 < len(tokens) and is_content(tokens[j + 1]) and \
         lx.lemma(nxt) not in lx.KNOWN_LEMMAS
-    if not (ly or obj or (t in lx.KNOWN_LEMMAS and (is_adverb(nxt) or nxt in lx.DETERMINERS))) \
-            or nxt in lx.PREPOSITIONS:
+    # a motion verb before its preposition after a plain plural noun ("the hoses run across the
+    # floor"), but not after an inflected verb ("Khan says go through ...")
+    prep = nxt in lx.PREPOSITIONS and lx.lemma(t) in lx.MOTION_VERBS and lx.lemma(prev) == prev
+    if not (ly or obj or prep or (t in lx.KNOWN_LEMMAS and (
+            is_adverb(nxt) or nxt in lx.DETERMINERS))) or (nxt in lx.PREPOSITIONS and not prep):
         return False
     return _verb_context(tokens, j, allow_object=obj)
 

@@ -40,6 +40,7 @@ NUMBER_WORDS_BEFORE_NP: dict[str, str] = {"4": "for", "2": "to"}
 # ("the curtain, i.e. the blue one"), titles and times as plain words.
 ABBREVIATIONS: dict[str, str] = {
     "i.e.": ",", "e.g.": ",", "a.k.a.": ",", "aka": ",", "a.m.": "am", "p.m.": "pm",
+    "etc.": ",", "etc": ",", "and/or": "or",
     "dr.": "dr", "mr.": "mr", "mrs.": "mrs", "ms.": "ms", "mx.": "mx", "prof.": "prof",
 }
 
@@ -187,7 +188,8 @@ MOTION_VERBS = words(
     "travel ride step crawl duck wade plough plow barge brush break bash force climb make take "
     "turn steer hop jump slip sneak tread roam wander cruise pull nudge duck wriggle edge "
     "inch nose weave slide glide swerve veer scoot shuffle trundle stroll amble march trot "
-    "zoom dart trek hike scramble clamber route trespass barrel yeet zip hurry dash process"
+    "zoom dart trek hike scramble clamber route trespass barrel yeet zip hurry dash process "
+    "float fly hover"
 )
 TRAVERSE_PREPS = words("through across over under underneath beneath via")
 SURFACE_PREPS = words("on onto")  # traversal only for surface verbs below
@@ -258,6 +260,9 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("watch", "yourself", "by"): Mode.AVOID, ("watch", "yourself", "on"): Mode.AVOID,
     ("keep", "out", "from", "under"): Mode.AVOID, ("stay", "out", "from", "under"): Mode.AVOID,
     ("keep", "your", "distance"): Mode.AVOID, ("keep", "a", "safe", "distance"): Mode.AVOID,
+    ("keep", "a", "good", "distance"): Mode.AVOID, ("stand", "clear", "of"): Mode.AVOID,
+    ("stand", "back", "from"): Mode.AVOID, ("easy", "does", "it", "around"): Mode.AVOID,
+    ("easy", "does", "it", "near"): Mode.AVOID, ("easy", "does", "it", "with"): Mode.AVOID,
     # "keep to the left of", "steer wide of", "give way to": caution
     ("keep", "to", "the", "left", "of"): Mode.AVOID,
     ("keep", "to", "the", "right", "of"): Mode.AVOID,
@@ -334,7 +339,7 @@ COMMON_VERBS = words(
     "give hand tell ask need want can could may might must should will would is are was "
     "were beware circumvent bypass skirt approach visit avoid ignore refrain quit prevent "
     "forbid resist cease think prohibit ban worry hesitate bother panic fear forget "
-    "scratch cancel disregard strike listen hear"
+    "scratch cancel disregard strike listen hear say tell ask"
 )
 
 # Verbs that, after a noun, start a new clause rather than continue a compound noun.
@@ -464,6 +469,7 @@ IDIOM_PREDICATES: tuple[tuple[str, ...], ...] = (
     ("off", "the", "hook"), ("on", "the", "ball"), ("on", "the", "house"),
     ("crack", "on"), ("carry", "on"), ("press", "on"), ("off", "you", "go"),
     ("rock", "the", "boat"), ("play", "it", "safe"), ("a", "walk", "in", "the", "park"),
+    ("get", "your", "wires", "crossed"), ("hold", "your", "horses"),
     ("away", "you", "go"), ("on", "you", "go"), ("no", "dramas"), ("no", "bother"),
 )
 # Predicates of a gerund subject that permit it: "passing through it is no bother".
@@ -528,7 +534,7 @@ ING_ED_NOUNS = words(
     "awning ping pudding siding shelving decking cladding carpeting covering "
     "grating hoarding fitting housing casing lining tiling ducting trunking boarding seating "
     "packing wrapping edging skirting lagging guttering plating roofing panelling paneling "
-    "hosing marking paving cabling webbing strapping sacking "
+    "hosing marking paving cabling webbing strapping sacking set "
     "bed shed sled red seed reed weed speed feed need"
 )
 # Participles that are irregular ("made of", "strung across", "left there").
@@ -566,7 +572,7 @@ ELLIPTICAL_ADJECTIVES = words(
 # Adjectives (predicates or modifiers) that are never a noun head: a landmark named by one of
 # these alone is dropped (the safety veto, also on LLM output).
 COMMON_ADJECTIVES = ELLIPTICAL_ADJECTIVES | words(
-    "wet dry hot cold warm cool empty full locked open closed clean dirty slippery soft hard "
+    "wet dry hot cold warm cool empty full locked open closed shut clean dirty slippery soft hard "
     "light heavy low high loose tight fragile sturdy safe unsafe fine okay free harmless "
     "dangerous shallow deep steep flat smooth rough sharp broken new busy quiet noisy "
     "cluttered messy tidy clear blocked sticky fresh crowded empty ready able sure careful "

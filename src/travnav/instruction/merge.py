@@ -35,9 +35,11 @@ _NOT_HEADS = (lx.PRONOUNS_REF | lx.PRONOUNS_OTHER | lx.DETERMINERS | lx.QUANTIFI
 _NEVER_HEADS = _NOT_HEADS - lx.COMMON_ADJECTIVES
 
 
-def is_landmark_name(name: str) -> bool:
+def is_landmark_name(name: str, ing_noun: bool = False) -> bool:
     """A noun phrase with a noun head: not an adjective, adverb, pronoun, participle, filler
-    or idiom word, and no filler inside."""
+    or idiom word, and no filler inside. ``ing_noun``: the head is an -ing word the rules'
+    chunker read as a noun after a determiner ("the rigging", "the coaming"), which an LLM's
+    bare "hanging" is not."""
     words = normalise(name).split()
     if not words:
         return False
@@ -50,7 +52,8 @@ def is_landmark_name(name: str) -> bool:
     elif placeholder_named(head, words[:-1]):
         pass  # "bead thing", "display case": a placeholder head after a noun modifier
     elif head in _NOT_HEADS or is_adverb(head) or head.isdigit() or (
-            is_participle(head) and not _plural_as_written(name)):
+            is_participle(head) and not _plural_as_written(name) and not (
+                ing_noun and head.endswith("ing"))):
         return False  # a participle ("hanging"), but "seedlings" is a plural noun
     return not any(w in lx.FILLERS or w in lx.INTERJECTIONS for w in words)
 
@@ -84,15 +87,17 @@ def clean_name(name: str) -> str:
 
 
 def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
-             mentioned: tuple[tuple[str, str | None, tuple[int, int]], ...] = ()
-             ) -> tuple[Landmark, ...]:
+             mentioned: tuple[tuple[str, str | None, tuple[int, int]], ...] = (),
+             ing_nouns: frozenset[str] = frozenset()) -> tuple[Landmark, ...]:
     """The veto and merge described in the module docstring; order is kept. ``mentioned``:
-    every noun phrase of the instruction as (name, the name it refines, span). A traversable
+    every noun phrase of the instruction as (name, the name it refines, span); ``ing_nouns``:
+    lower-case names whose -ing head the rules read as a noun. A traversable
     name that a later "the X one" refines, or that only one more specific noun phrase (no
     landmark itself) could mean, takes the more specific name ("the blinds ..., they're
     those plastic ones" -> "plastic blinds"); one less specific than another noun phrase of
     the instruction that is no traversable landmark is made untraversable."""
-    kept = [lm for lm in landmarks if is_landmark_name(lm.name)]
+    kept = [lm for lm in landmarks if is_landmark_name(lm.name) or (
+        lm.name.lower() in ing_nouns and is_landmark_name(lm.name, ing_noun=True))]
     merged: dict[str, Landmark] = {}
     for lm in kept:
         key = normalise(lm.name)

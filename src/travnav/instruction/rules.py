@@ -121,7 +121,8 @@ class RulesParser:
         tokens = clean(tokenize(text, breaks))  # 1. segmentation: tokens, disfluencies dropped
         run = Attachment(text, tokens, TOKEN_RULES)  # 2.-4. chunking, negation, attachment
         raw = run.run()
-        landmarks = finalize(raw.landmarks, mentioned=run.mentioned())  # 5. merge, veto
+        landmarks = finalize(raw.landmarks, mentioned=run.mentioned(),  # 5. merge, veto
+                             ing_nouns=frozenset(run.ing_nouns))
         return Analysis(ParseResult(text, landmarks, raw.goal), run.clauses, run.locations())
 
 

@@ -17,7 +17,7 @@ from travnav.instruction import lexicon as lx
 
 # Abbreviations with periods and decimals are one token each, so their periods end no
 # sentence ("Dr. Khan says ...", "the curtain, i.e. the blue one", "stay 1.5 metres back").
-_ABBREVIATION = (r"(?i:(?<![A-Za-z])(?:i\.e|e\.g|a\.m|p\.m|a\.k\.a)\.)"
+_ABBREVIATION = (r"(?i:(?<![A-Za-z])(?:i\.e|e\.g|a\.m|p\.m|a\.k\.a|etc)\.)|(?i:and/or)"
                  r"|(?i:(?<![A-Za-z])(?:dr|mr|mrs|ms|mx|prof)\.(?=\s))|\d+\.\d+")
 _TOKEN_RE = re.compile(_ABBREVIATION + r"|[A-Za-z0-9]+(?:[-'][A-Za-z0-9]+)*"
                        r"|[.!?;:,()\u2014\u2013-]|\n|\S")

@@ -28,14 +28,12 @@ from travnav.instruction.attach.state import (
     HARD,
     SOFT_PUNCT,
     Clause,
-    Mention,
 )
 from travnav.instruction.chunker import (
-    NounPhrase,
     chunk_at,
     is_content,
 )
-from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
+from travnav.instruction.roles import LANDMARK_MODES, Mode
 
 
 class ClauseRules(PredicateRules):
@@ -258,13 +256,6 @@ class ClauseRules(PredicateRules):
                 self.inner_mention(np)
                 return np.last + 1
         return i + 1
-
-    def inner_mention(self, np: NounPhrase) -> None:
-        m = Mention(np.name, np.head, np.modifiers, np.span, Role.LOC, inner=True,
-                     describes=True)
-        self.c.mentions.append(m)
-        self.mentions.append(m)
-        self.last_np_end = np.last
 
     def run_on_clause(self, i: int) -> bool:
         """A transcript without punctuation ("do not go through the glass door go through the

@@ -327,6 +327,8 @@ class ObjectRules(ClauseRules):
             intro = self.introduced(head, mods)
             if intro is not None:  # "has a paper tablecloth ...; ... the tablecloth"
                 name, mods = intro.name, intro.modifiers
+        if head.endswith("ing") and self.norm(np.first) in lx.DETERMINERS:
+            self.ing_nouns.add(name.lower())  # "pass under the rigging": a noun
         m = Mention(name, head, mods, span, Role.NONE, carried=carried,
                      existential=self.norm(np.first - 1) in COPULA and
                      self.norm(np.first - 2) == "there", refines=refines,
@@ -497,8 +499,8 @@ class ObjectRules(ClauseRules):
                 self.norm(i - 2) in lx.DETERMINERS or is_content(self.toks[i - 2])
                 if i >= 2 else False)):
             return True  # "you can flatten", "it may wobble" (not "the watering can lid")
-        return prev in ("don't", "doesn't", "didn't") or (
-            prev in ("not", "never") and self.norm(i - 2) in ("do", "does", "did"))
+        return prev in ("don't", "doesn't", "didn't", "never") or (
+            prev == "not" and self.norm(i - 2) in ("do", "does", "did"))
 
 
 __all__ = ["ObjectRules"]

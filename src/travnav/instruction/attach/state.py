@@ -123,6 +123,7 @@ class AttachmentState:
         self.pred_adj_at = -2  # token index of the latest predicate adjective
         self.sentence_negated = False  # an ironic marker: nothing in the sentence passes
         self.prev_topic_only: list[Mention] = []  # the last clause only named a topic
+        self.ing_nouns: set[str] = set()  # "the rigging": an -ing head after a determiner
         self.last_possessed: NounPhrase | None = None  # "bay 3B's curtain" -> "curtain"
 
     def norm(self, i: int) -> str:
@@ -160,6 +161,14 @@ class AttachmentState:
                     best is None or i + m > best):
                 best = i + m
         return best
+
+    def inner_mention(self, np: NounPhrase) -> None:
+        """A noun inside a participle, relative or wh-clause: a location that describes."""
+        m = Mention(np.name, np.head, np.modifiers, np.span, Role.LOC, inner=True,
+                     describes=True)
+        self.c.mentions.append(m)
+        self.mentions.append(m)
+        self.last_np_end = np.last
 
     def begin_group(self, mode: tuple[Mode, bool, str | None]) -> None:
         self.stamp += 1

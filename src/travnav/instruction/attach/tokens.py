@@ -350,6 +350,11 @@ class Attachment(ObjectRules):
         if bare and not floating and (nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or (
                 np.last == i and lx.lemma(nxt) in lx.KNOWN_LEMMAS and
                 nxt not in ("'s", "'re") and nxt not in lx.AUXILIARIES)):
+            if c.cue_has_object and self.norm(i - 1) in lx.CONJUNCTIONS:
+                # "go through the beads and avoide the vase": an unknown verb after "and"
+                # starts its own clause; the earlier cue does not reach its object
+                self.new_clause(soft=True, start=i)
+                c = self.c
             c.has_verb = True  # an unknown verb before its object: "ignore the X"
             self.note_negated_verb(i)
             return i + 1
