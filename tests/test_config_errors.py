@@ -297,6 +297,21 @@ def test_a_usage_error_is_bad_input_in_one_line(args: list[str], line: str) -> N
     assert r.stderr.rstrip().endswith("--help')") and r.stdout == ""
 
 
+@pytest.mark.parametrize(("args", "line"), [
+    (["ros", "--duration", "nan"], "travnav ros: error: --duration must be a number of seconds"),
+    (["sim-ros", "lab_curtain_1", "--step-timeout", "nan"],
+     "travnav sim-ros: error: --step-timeout must be a number of seconds"),
+    (["sim-ros", "lab_curtain_1", "--wait-node", "-1"],
+     "travnav sim-ros: error: --wait-node must be a number of seconds"),
+    (["sim-ros", "lab_curtain_1", "--max-steps", "0"],
+     "travnav sim-ros: error: --max-steps must be in [1, 100000]"),
+])
+def test_ros_time_options_are_checked_before_ros(args: list[str], line: str) -> None:
+    """A NaN timeout would never fire: refused before rclpy is imported or a node waited for."""
+    r = runner.invoke(app, args)
+    assert r.exit_code == 1 and r.stderr.startswith(line), r.output
+
+
 def _noisy_scenario(tmp_path: Path) -> Path:
     import yaml
 

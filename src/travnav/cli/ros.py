@@ -29,6 +29,16 @@ def _ros_args(ctx: typer.Context) -> list[str]:
     return args
 
 
+def _seconds_for(command: str, value: float | None, option: str,
+                 upper: float = 7 * 24 * 3600.0) -> None:
+    """A seconds option is finite and in (0, upper] (a NaN would never time out)."""
+    import math
+
+    if value is not None and not (math.isfinite(value) and 0 < value <= upper):
+        raise fail(command, f"{option} must be a number of seconds in (0, {upper:g}], got "
+                            f"{value}")
+
+
 def _need_rclpy() -> None:
     try:
         import rclpy  # noqa: F401
@@ -78,6 +88,7 @@ def ros_command(
         typer.echo(what)
         return
     ros_args = _ros_args(ctx)
+    _seconds_for("ros", duration, "--duration")
     if params is not None:
         from travnav.ros.params import from_flat, read_params_yaml
 
@@ -135,6 +146,10 @@ def sim_ros_command(
     if params_out is not None:
         typer.echo(f"wrote {params_out}")
         return
+    _seconds_for("sim-ros", step_timeout, "--step-timeout", 3600.0)
+    _seconds_for("sim-ros", wait_node, "--wait-node", 3600.0)
+    if max_steps is not None and not 1 <= max_steps <= 100_000:
+        raise fail("sim-ros", f"--max-steps must be in [1, 100000], got {max_steps}")
     if drive not in ("plan", "cmd_vel"):
         raise fail("sim-ros", f"--drive must be plan or cmd_vel, got {drive!r}")
     ros_args = _ros_args(ctx)
