@@ -46,9 +46,12 @@ docs/scenarios.md, "Bounds")."""
 MAX_GENERATED_RESOLUTION = 1.0
 """Largest cell size (metres) of a generated static map: a cell larger than the robot makes
 the map meaningless (every object fills cells far beyond it)."""
-LIDAR_NOISE_WARN_STD = 0.02
+LIDAR_NOISE_WARN_STD = 0.015
 """LiDAR range noise (metres, std) above which a warning says it can clear wall cells: a beam
-that returns past a soft object's surface marks the wall behind as traversable evidence."""
+that returns past a soft object's surface marks the wall behind as traversable evidence.
+Measured with ``benchmarks/lidar_noise.py --all --seeds 10 0 0.01 0.015 0.02`` (12 shipped
+scenarios x 10 seeds): up to 0.015 m no run had more collisions or cleared solid cells than
+its noise-free run; at 0.02 m five did."""
 
 
 FieldError = FieldValueError
