@@ -449,3 +449,31 @@ def test_a_partitive_that_lost_its_distinguishing_modifier_never_passes() -> Non
 ])
 def test_fresh11_classes(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ------------------------------------------------- twelfth fresh set (fresh12) classes
+@pytest.mark.parametrize(("text", "expected"), [
+    # exclusions after a quantified noun phrase: "but", "bar", "save for"
+    ("Push through any drape but the velvet one.", {"drape": False, "velvet drape": False}),
+    ("Roll over all the rugs bar the shaggy one.", {"rugs": False, "shaggy rug": False}),
+    ("Keep away from everything on the desk save for the mouse mat, which you can cross.",
+     {"mouse mat": True}),
+    # a subject's verb before a conjunction, before an adjective, in the past
+    ("The reed blind rolls as you push through it.", {}),
+    ("The ribbons hang low, so just drive through.", {"ribbons": True}),
+    ("The pillows fell off the bed; roll over them.", {"pillows": True}),
+    # an object relative clause without "that"
+    ("The streamers the children made are fine to push through.", {"streamers": True}),
+    # a misheard verb between two noun phrases is no coordinated object
+    ("go under the arch and a void the bin", {"arch": True}),
+    # hazards, passive cautions, "not allowed near"
+    ("The hose is a trip hazard.", {"hose": False}),
+    ("The spill is to be avoided by the robot.", {"spill": False}),
+    ("The robot is not allowed near the heater.", {"heater": False}),
+    # adverbs of place and idioms are no landmarks
+    ("Toys everywhere, so steer round them.", {"toys": False}),
+    ("Not on my watch: keep away from the gas rings.", {"gas rings": False}),
+    ("Maintain 50 cm clearance from the shelving unit.", {"shelving unit": False}),
+])
+def test_fresh12_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

@@ -105,6 +105,20 @@ def subject_verb_s(tokens: list[Token], j: int) -> bool:
     lem = lx.lemma(t)
     if lem == t or lem not in lx.KNOWN_LEMMAS:
         return False
+    if nxt in ("as", "when", "if", "so", "once"):
+        return True  # "the bead screen parts as you go through it"
+    return _verb_context(tokens, j)
+
+
+def subject_verb_past(tokens: list[Token], j: int) -> bool:
+    """Whether token ``j`` is a subject's past-tense verb ("the cushions fell off the sofa"):
+    an irregular past of a known verb before a preposition, adverb or determiner, with no
+    auxiliary before the clause ends."""
+    if j >= len(tokens) or j == 0:
+        return False
+    t = tokens[j].norm
+    if t not in lx.IRREGULAR_PAST:
+        return False
     return _verb_context(tokens, j)
 
 
@@ -124,7 +138,8 @@ def subject_verb_base(tokens: list[Token], j: int) -> bool:
         return False
     # a known verb before any adverb; an unknown word only before an -ly adverb ("sway
     # gently"): no noun compound's head is followed by one
-    ly = nxt.endswith("ly") and is_adverb(nxt)
+    ly = (nxt.endswith("ly") and is_adverb(nxt)) or (
+        t in lx.KNOWN_LEMMAS and nxt in lx.COMMON_ADJECTIVES)  # "the streamers hang loose"
     # ... and a known verb before a bare object noun: "the hanging chains make noise but ..."
     obj = t in lx.KNOWN_LEMMAS and j + 1 < len(tokens) and is_content(tokens[j + 1]) and \
         lx.lemma(nxt) not in lx.KNOWN_LEMMAS
@@ -161,7 +176,8 @@ def starts_modifier_clause(tokens: list[Token], j: int, subject: bool = False) -
     third-person verb, "runs across the threshold": :func:`subject_verb_s`)."""
     if j >= len(tokens):
         return False
-    if subject and (subject_verb_s(tokens, j) or subject_verb_base(tokens, j)):
+    if subject and (subject_verb_s(tokens, j) or subject_verb_base(tokens, j) or
+                    subject_verb_past(tokens, j)):
         return True
     t = tokens[j].norm
     nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
@@ -229,6 +245,9 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
             break  # "the bed number three", "bay four": the noun, not the number
         if not is_content(t):
             break
+        if words and t.norm in ("bar", "barring", "save") and j + 1 < n and \
+                tokens[j + 1].norm in ("the", "for", "a", "an"):
+            break  # "all the mats bar the wet one": an exclusion, not a compound
         if words and _starts_clause(t.norm) and not (
                 j + 1 < n and tokens[j + 1].norm in lx.AUXILIARIES):
             break  # a verb after the phrase: "the curtain turn left", "the bush avoiding"

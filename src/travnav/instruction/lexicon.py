@@ -189,7 +189,7 @@ MOTION_VERBS = words(
     "turn steer hop jump slip sneak tread roam wander cruise pull nudge duck wriggle edge "
     "inch nose weave slide glide swerve veer scoot shuffle trundle stroll amble march trot "
     "zoom dart trek hike scramble clamber route trespass barrel yeet zip hurry dash process "
-    "float fly hover"
+    "float fly hover hang fall exit"
 )
 TRAVERSE_PREPS = words("through across over under underneath beneath via")
 SURFACE_PREPS = words("on onto")  # traversal only for surface verbs below
@@ -261,6 +261,8 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("keep", "out", "from", "under"): Mode.AVOID, ("stay", "out", "from", "under"): Mode.AVOID,
     ("keep", "your", "distance"): Mode.AVOID, ("keep", "a", "safe", "distance"): Mode.AVOID,
     ("keep", "a", "good", "distance"): Mode.AVOID, ("stand", "clear", "of"): Mode.AVOID,
+    ("maintain", "clearance", "from"): Mode.AVOID,
+    ("maintain", "a", "distance", "from"): Mode.AVOID,
     ("stand", "back", "from"): Mode.AVOID, ("easy", "does", "it", "around"): Mode.AVOID,
     ("easy", "does", "it", "near"): Mode.AVOID, ("easy", "does", "it", "with"): Mode.AVOID,
     # "keep to the left of", "steer wide of", "give way to": caution
@@ -328,7 +330,10 @@ RETRACTING_VERBS = words("scratch forget cancel disregard strike")
 EXCLUSION_PHRASES: tuple[tuple[str, ...], ...] = (
     ("not",), ("but", "not"), ("and", "not"), ("rather", "than"), ("instead", "of"),
     ("except", "for"), ("except",), ("other", "than"), ("apart", "from"), ("never",),
+    ("save", "for"), ("with", "the", "exception", "of"), ("bar",), ("barring",),
 )
+# "but" is an exclusion only after a quantified noun phrase: "any curtain but the red one".
+QUANTIFIED_DETERMINERS = words("any all every each everything anything")
 
 # Common verbs (lemma) that end a noun phrase when they follow its words: "the curtain turn".
 COMMON_VERBS = words(
@@ -349,6 +354,10 @@ CLAUSE_VERBS = words(
     "beware"
 )
 
+# Irregular past tenses a subject's verb may take ("the cushions fell off the sofa").
+IRREGULAR_PAST = words(
+    "fell went came ran drove rode fell hung sat lay stood blew broke froze slid swung spun "
+    "sank shook stuck tore wore")
 IRREGULAR_LEMMAS: dict[str, str] = {
     "went": "go", "gone": "go", "goes": "go", "going": "go", "ran": "run", "running": "run",
     "drove": "drive", "driven": "drive", "rode": "ride", "ridden": "ride", "took": "take",
@@ -437,6 +446,7 @@ INTERJECTIONS = words(
     "oh ah aha ahh ooh wow gosh hey hmm oops whoa yikes ugh huh eh well alright honestly oi "
     "yo psst ahem hiya dear love mate darling sweetheart hun buddy pal lol omg "
     "basically literally anyway anyhow tbh imo imho btw idk fr ngl smh lmao lmfao rofl brb "
+    "everywhere somewhere anywhere avast "
     "fyi bro dude shh negative affirmative roger wilco"
 )
 # Idioms around cues: skipped whole, so none of their words becomes a landmark or a cue
@@ -470,6 +480,7 @@ IDIOM_PREDICATES: tuple[tuple[str, ...], ...] = (
     ("crack", "on"), ("carry", "on"), ("press", "on"), ("off", "you", "go"),
     ("rock", "the", "boat"), ("play", "it", "safe"), ("a", "walk", "in", "the", "park"),
     ("get", "your", "wires", "crossed"), ("hold", "your", "horses"),
+    ("not", "on", "my", "watch"), ("break", "the", "ice"),
     ("away", "you", "go"), ("on", "you", "go"), ("no", "dramas"), ("no", "bother"),
 )
 # Predicates of a gerund subject that permit it: "passing through it is no bother".
@@ -573,6 +584,7 @@ ELLIPTICAL_ADJECTIVES = words(
 # these alone is dropped (the safety veto, also on LLM output).
 COMMON_ADJECTIVES = ELLIPTICAL_ADJECTIVES | words(
     "wet dry hot cold warm cool empty full locked open closed shut clean dirty slippery soft hard "
+    "asleep awake "
     "light heavy low high loose tight fragile sturdy safe unsafe fine okay free harmless "
     "dangerous shallow deep steep flat smooth rough sharp broken new busy quiet noisy "
     "cluttered messy tidy clear blocked sticky fresh crowded empty ready able sure careful "

@@ -107,6 +107,8 @@ class ClauseRules(PredicateRules):
             coordinating = False  # "not the glass door, the plastic one": the alternative
         if coordinating and self.new_subject_ahead(j):
             coordinating = False  # "..., and the balloons by the window you can nudge through"
+        if coordinating and self.np_then_np(j):
+            coordinating = False  # "... and a void the box": two noun phrases, no object
         if coordinating and self.c.coord_ok and self.starts_np(j) and \
                 self.match_correction(j) is None:
             self.c.coord_ok = False
@@ -154,6 +156,15 @@ class ClauseRules(PredicateRules):
             return False
         np = chunk_at(self.toks, j, text=self.text)
         return np is not None and np.last == k - 1 and self.resumptive_ahead(k + 1)
+
+    def np_then_np(self, j: int) -> bool:
+        """Whether a noun phrase at ``j`` is followed at once by another one with a
+        determiner ("and a void the box", a transcript's "avoid"): a misheard verb, so the
+        phrase is no coordinated object of the earlier cue."""
+        if not self.starts_np(j) or self.norm(j) in lx.PRONOUNS_REF:
+            return False
+        np = chunk_at(self.toks, j, text=self.text)
+        return np is not None and self.norm(np.last + 1) in ("the", "a", "an", "this", "that")
 
     def resumptive_ahead(self, m: int) -> bool:
         """Whether the clause from ``m`` (after a parenthetical such as "honestly,") is a cue

@@ -74,7 +74,10 @@ class CorrectionRules(TopicRules):
         j = i
         while self.norm(j) in SOFT_PUNCT:
             j += 1
-        for phrase in lx.EXCLUSION_PHRASES:
+        phrases = lx.EXCLUSION_PHRASES
+        if self.norm(j) == "but" and self.last_np_end == j - 1 and self.quantified_np:
+            phrases = (*phrases, ("but",))  # "any curtain but the red one"
+        for phrase in phrases:
             m = len(phrase)
             if tuple(self.norm(j + k) for k in range(m)) == phrase:
                 nxt = self.norm(j + m)

@@ -209,6 +209,8 @@ class ObjectRules(ClauseRules):
             c.postmod_of = c.postmod_of or c.mentions[-1]
         elif p == "to" and self.norm(i - 1) in lx.NEXT_TO_WORDS:
             pass  # "the curtain next to it": a location, not a new goal
+        elif p in lx.NEAR_PREPS and self.norm(i - 1) in lx.PERMISSION_ADJECTIVES:
+            mode = Mode.GOAL  # "not allowed near the pond": negated, an obstacle
         elif p in lx.TRAVERSE_PREPS and self.norm(i - 1) in lx.PERMISSION_ADJECTIVES:
             mode = Mode.TRAVERSE  # "the robot is allowed through them", "free to pass"
         elif c.motion is not None:
@@ -327,6 +329,8 @@ class ObjectRules(ClauseRules):
             intro = self.introduced(head, mods)
             if intro is not None:  # "has a paper tablecloth ...; ... the tablecloth"
                 name, mods = intro.name, intro.modifiers
+        self.quantified_np = self.norm(np.first) in lx.QUANTIFIED_DETERMINERS or \
+            self.norm(np.first - 1) in lx.QUANTIFIED_DETERMINERS  # "all the mats bar ..."
         if head.endswith("ing") and self.norm(np.first) in lx.DETERMINERS:
             self.ing_nouns.add(name.lower())  # "pass under the rigging": a noun
         m = Mention(name, head, mods, span, Role.NONE, carried=carried,
@@ -374,7 +378,8 @@ class ObjectRules(ClauseRules):
             self.assign(m, False, c.neg_verb)
         elif self.exclude_cue is not None and self.last_group_mode is not None and \
                 self.last_group_mode[0] == Mode.AVOID and not self.last_group_mode[1] and \
-                self.exclude_cue.lower().split()[0] in ("except", "apart", "other", "bar"):
+                self.exclude_cue.lower().split()[0] in ("except", "apart", "other", "bar",
+                                                         "barring", "save", "but"):
             # "steer clear of anything on the floor, except the rug": the caution does not
             # reach it; what follows ("which is fine to go over") decides
             self.exclude_cue = None

@@ -98,7 +98,9 @@ class PredicateRules(CorrectionRules):
                 mode = Mode.TRAVERSE
             elif word in lx.AVOID_ADJECTIVES or word in lx.UNTRAVERSABLE_ADJECTIVES:
                 mode = Mode.AVOID
-            elif word in lx.OBSTACLE_NOUNS:
+            elif word in lx.OBSTACLE_NOUNS or (
+                    self.norm(k + 1) in lx.OBSTACLE_NOUNS and word not in lx.PREDICATE_SKIP):
+                k += 0 if word in lx.OBSTACLE_NOUNS else 1  # "a trip hazard", "a fire risk"
                 mode = Mode.TRAVERSE if neg else Mode.AVOID
                 neg = False
             elif word in lx.BARE_PERMISSION and not neg and (

@@ -124,6 +124,7 @@ class AttachmentState:
         self.sentence_negated = False  # an ironic marker: nothing in the sentence passes
         self.prev_topic_only: list[Mention] = []  # the last clause only named a topic
         self.ing_nouns: set[str] = set()  # "the rigging": an -ing head after a determiner
+        self.quantified_np = False  # the latest noun phrase began "any/all/every"
         self.last_possessed: NounPhrase | None = None  # "bay 3B's curtain" -> "curtain"
 
     def norm(self, i: int) -> str:

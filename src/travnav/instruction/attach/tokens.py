@@ -267,7 +267,23 @@ class Attachment(ObjectRules):
                 not nxt or nxt in HARD or nxt in SOFT_PUNCT) and self.negated_before(i):
             self.set_cue(Mode.TRAVERSE, True, self._cue_text(i, i))
             return i + 1
+        lem = lx.lemma(n)
+        if n != lem and lx.TRANSITIVE_CUES.get(lem) == Mode.AVOID and \
+                self.norm(i - 1) in ("be", "been", "being") and (
+                    not nxt or nxt in HARD or nxt in SOFT_PUNCT or nxt == "by"):
+            # "the wet area is to be avoided (by the robot)": a caution about the topic
+            self.set_cue(Mode.AVOID, False, self._cue_text(i, i))
+            if nxt == "by":
+                self.skip = (i + 1, self.agent_end(i + 1))
+            return i + 1
         return None
+
+    def agent_end(self, k: int) -> int:
+        """End of a passive's agent phrase "by the robot" at ``k`` (the robot is no object)."""
+        j = k + 1
+        while j < len(self.toks) and not self.is_punct(j):
+            j += 1
+        return j
 
     def cue(self, i: int) -> int | None:
         """A cue phrase: sets the clause's cue."""
@@ -307,6 +323,14 @@ class Attachment(ObjectRules):
             return None
         c = self.c
         n = self.norm(i)
+        if n in ("the", "a", "an", "my", "your", "our", "their", "his", "her") and \
+                c.mode is None and not c.has_verb and c.mentions and \
+                c.mentions[-1].role == Role.SUBJECT and not c.mentions[-1].inner and \
+                self.last_np_end == i - 1:
+            # "the drapes the decorators hung yesterday are fine": an object relative clause
+            # without "that"; its noun phrases describe the subject before it
+            c.modifier_of = c.mentions[-1]
+            return self.inside_modifier(i)
         bare = n not in lx.DETERMINERS and n not in lx.QUANTIFIERS
         b = i  # skip degree adverbs back to the copula: "is way too dense"
         while self.norm(b - 1) in lx.DEGREE_ADVERBS or \

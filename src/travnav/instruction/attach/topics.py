@@ -52,8 +52,18 @@ class TopicRules(CautionRules):
 
     def reduced_relative_head(self) -> Mention | None:
         """'it is next to the curtain you can go through': after a subject and its predicate,
-        "NOUN you can CUE" is a relative clause on that noun, which is the cue's object."""
+        "NOUN you can CUE" is a relative clause on that noun, which is the cue's object; so is
+        "NOUN, which you can CUE"."""
         c = self.c
+        if self.norm(c.start) in ("which", "who") and self.norm(c.start - 1) == "," and \
+                c.start >= 2:
+            # "..., save for the mouse mat, which you can cross": the relative pronoun's
+            # antecedent is the noun phrase before the comma
+            end = self.toks[c.start - 2].end
+            head = next((m for m in reversed(self.mentions) if m.span[1] == end and
+                         not m.inner and m.role != Role.AGENT), None)
+            if head is not None:
+                return head
         if not c.predicated or c.cue_at < 1:
             return None
         k = c.cue_at - 1
