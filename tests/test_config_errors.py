@@ -148,6 +148,11 @@ def test_replace_validates_too(cls: type) -> None:
         dataclasses.replace(obj, **{name: object()})
 
 
+def test_a_model_takes_keywords_only() -> None:
+    with pytest.raises(ConfigError, match=r"^NodeParams: takes keyword arguments only"):
+        NodeParams("map")  # type: ignore[misc]
+
+
 def test_model_validate_is_converted_as_well() -> None:
     with pytest.raises(ConfigError, match=r"^NodeParams: field 'slop_s'"):
         NodeParams.model_validate({"slop_s": -1})

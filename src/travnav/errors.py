@@ -166,6 +166,9 @@ def raise_config_errors(cls: _T) -> _T:
         if args and len(args) <= len(names):
             kwargs = {**dict(zip(names, args, strict=False)), **kwargs}
             args = ()
+        elif args and not names:  # a model takes keywords only (Python would say TypeError)
+            raise ConfigError(f"takes keyword arguments only, got {len(args)} positional",
+                              source=type(self).__name__, value=args[0])
         try:
             init(self, *args, **kwargs)
         except ValidationError as exc:  # named by the class built (a subclass too)
