@@ -9,6 +9,7 @@ import dataclasses
 import importlib
 import inspect
 import math
+import os
 import pkgutil
 import warnings
 from pathlib import Path
@@ -205,7 +206,11 @@ CLASS_FIELD = st.sampled_from(list(CONFIGS)).flatmap(
     lambda c: st.tuples(st.just(c), st.sampled_from(_fields(c))))
 
 
-@settings(max_examples=400, deadline=2000, derandomize=True)
+#: Cases of the any-value property (``TRAVNAV_FUZZ_CONFIG=5000`` for a longer run).
+CONFIG_CASES = int(os.environ.get("TRAVNAV_FUZZ_CONFIG", "400"))
+
+
+@settings(max_examples=CONFIG_CASES, deadline=2000, derandomize=True)
 @given(CLASS_FIELD, ANY_VALUE)
 def test_any_value_for_any_field_is_an_object_or_a_config_error(class_field, value) -> None:
     cls, name = class_field
