@@ -477,3 +477,25 @@ def test_fresh11_classes(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_fresh12_classes(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ------------------------------------------------- thirteenth fresh set (fresh13) classes
+@pytest.mark.parametrize(("text", "expected"), [
+    # an object complement never heads the noun phrase
+    ("Keep the fire exit clear and avoid the bins.", {"bins": False}),
+    ("Leave the hatch open, then go through the strip curtain.", {"strip curtain": True}),
+    # clefts: the focused noun phrase is the cue's object
+    ("It's the mesh screen that you roll through.", {"mesh screen": True}),
+    ("It is the heater that you must keep away from.", {"heater": False}),
+    ("It's not the glass door that you go through.", {"glass door": False}),
+    # "give both a wide berth"
+    ("There's a ladder and a paint tray by the door; give both a wide berth.",
+     {"ladder": False, "paint tray": False}),
+    # a numbered possessor is no landmark
+    ("Cot three's drip stand, keep away.", {"drip stand": False}),
+    # caution phrases, idioms
+    ("Mind your wheels on the drain cover.", {"drain cover": False}),
+    ("Don't cut corners, go round the pillar.", {"pillar": False}),
+])
+def test_fresh13_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

@@ -52,6 +52,9 @@ QUANTIFIERS = words(
     "one two three four five six seven eight nine ten few several many much more most "
     "lots lot couple pair bunch"
 )
+# Adjectives that, after a noun at the end of its phrase, are an object complement ("keep the
+# ramp clear", "leave the door open"), never the phrase's head.
+OBJECT_COMPLEMENTS = words("clear open shut closed free tidy clean dry locked unlocked empty")
 # Quantifiers before "of the X": the landmark is X ("go through either of the curtains").
 QUANTIFIER_PARTITIVES = words("either any all each both some most none neither several few")
 # Nouns before the noun "can" ("the trash can"); after any other noun "can" is the modal
@@ -258,6 +261,10 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("watch", "it", "with"): Mode.AVOID, ("watch", "it", "by"): Mode.AVOID,
     ("watch", "yourself", "near"): Mode.AVOID, ("watch", "yourself", "around"): Mode.AVOID,
     ("watch", "yourself", "by"): Mode.AVOID, ("watch", "yourself", "on"): Mode.AVOID,
+    ("mind", "your", "wheels", "on"): Mode.AVOID, ("mind", "your", "wheels", "around"): Mode.AVOID,
+    ("watch", "your", "wheels", "round"): Mode.AVOID,
+    ("watch", "your", "wheels", "around"): Mode.AVOID,
+    ("watch", "your", "wheels", "on"): Mode.AVOID,
     ("keep", "out", "from", "under"): Mode.AVOID, ("stay", "out", "from", "under"): Mode.AVOID,
     ("keep", "your", "distance"): Mode.AVOID, ("keep", "a", "safe", "distance"): Mode.AVOID,
     ("keep", "a", "good", "distance"): Mode.AVOID, ("stand", "clear", "of"): Mode.AVOID,
@@ -480,7 +487,8 @@ IDIOM_PREDICATES: tuple[tuple[str, ...], ...] = (
     ("crack", "on"), ("carry", "on"), ("press", "on"), ("off", "you", "go"),
     ("rock", "the", "boat"), ("play", "it", "safe"), ("a", "walk", "in", "the", "park"),
     ("get", "your", "wires", "crossed"), ("hold", "your", "horses"),
-    ("not", "on", "my", "watch"), ("break", "the", "ice"),
+    ("not", "on", "my", "watch"), ("break", "the", "ice"), ("cut", "corners"),
+    ("give", "it", "some", "welly"),
     ("away", "you", "go"), ("on", "you", "go"), ("no", "dramas"), ("no", "bother"),
 )
 # Predicates of a gerund subject that permit it: "passing through it is no bother".

@@ -45,8 +45,14 @@ from collections.abc import Callable, Sequence
 from travnav.instruction import lexicon as lx
 from travnav.instruction import negation as neg
 from travnav.instruction.attach.objects import ObjectRules
-from travnav.instruction.attach.state import COPULA, HARD, NEG_COPULA, SOFT_PUNCT
-from travnav.instruction.chunker import chunk_at, is_adverb, is_content, is_participle
+from travnav.instruction.attach.state import COPULA, HARD, NEG_COPULA, SOFT_PUNCT, Mention
+from travnav.instruction.chunker import (
+    NounPhrase,
+    chunk_at,
+    is_adverb,
+    is_content,
+    is_participle,
+)
 from travnav.instruction.roles import Mode, Role
 from travnav.instruction.segment import Token
 from travnav.instruction.types import Landmark, ParseResult
@@ -168,6 +174,9 @@ class Attachment(ObjectRules):
     def quantified_pronoun(self, i: int) -> int | None:
         """"go around all of that", "avoid all three": a plural reference."""
         n = self.norm(i)
+        if n in ("both", "all") and self.norm(i + 1) in ("a", "an", "plenty", "lots", "room",
+                                                         "space"):
+            return self.pronoun(i, plural=True)  # "give both a wide berth"
         if n in ("all", "each", "both", "any") and self.norm(i + 1) == "of" and \
                 self.norm(i + 2) in lx.PRONOUNS_REF:
             return self.pronoun(i + 2, plural=True)
@@ -303,6 +312,16 @@ class Attachment(ObjectRules):
                                           self.norm(i + 1).isdigit()))):
             k = i + 1 if n in lx.NUMBER_WORDS or n.isdigit() else i + 2
             self.last_np_end = k - 1
+            if self.norm(k) == "'s" and self.starts_np(k + 1) and self.c.mentions and \
+                    self.c.mentions[-1].role == Role.SUBJECT:
+                # "bed seven's suction unit": the numbered noun is the possessor, no landmark
+                m = self.c.mentions.pop()
+                for lst in (self.c.subjects, self.sent_subjects, self.mentions):
+                    if lst and lst[-1] is m:
+                        lst.pop()
+                inner = chunk_at(self.toks, k + 1, text=self.text)
+                if inner is not None:
+                    return self.noun_phrase(inner)
             return k
         return None
 
@@ -358,6 +377,10 @@ class Attachment(ObjectRules):
             return i + 1
         if after_copula and n not in lx.PRONOUNS_REF:
             pred = chunk_at(self.toks, i, text=self.text)
+            if pred is not None and self.norm(b - 2 if self.norm(b - 1) != "not" else b - 3) \
+                    == "it" and self.norm(pred.last + 1) in ("that", "which") and \
+                    self.norm(pred.last + 2) in lx.SUBJECT_PRONOUNS:
+                return self.cleft(pred, negated=self.norm(b - 1) == "not")
             if pred is not None:  # a predicate noun: "it's only paper", "it's Mr Bear"
                 c.coord_ok = False
                 return pred.last + 1
@@ -383,6 +406,22 @@ class Attachment(ObjectRules):
             self.note_negated_verb(i)
             return i + 1
         return self.noun_phrase(np)
+
+    def cleft(self, np: NounPhrase, negated: bool) -> int:
+        """"It's the pink drape that you go through", "It is the glass that you must avoid":
+        the focused noun phrase is the object of the cue in the relative clause after it
+        (read as the clause's subject, so the object-less cue takes it); "It's not the X
+        that ..." states nothing traversable."""
+        c = self.c
+        m = Mention(np.name, np.head, np.modifiers, np.span, Role.SUBJECT)
+        c.subjects.append(m)
+        c.mentions.append(m)
+        self.mentions.append(m)
+        self.sent_subjects.append(m)
+        if negated:
+            c.forced_neg = True
+        self.last_np_end = np.last
+        return np.last + 2  # past "that": "you go through" follows
 
     def other_word(self, i: int) -> int:
         """Anything else: a verb (noted, with its negation), a locative adverb that keeps
