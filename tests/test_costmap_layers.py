@@ -24,7 +24,7 @@ from travnav.costmap.layers import Bounds
 from travnav.costmap.layers.inflation_layer import compute_cost, inflation_kernel
 from travnav.costmap.layers.obstacle_layer import raytrace_line
 from travnav.costmap.render import COLOURS, costmap_to_rgb, save_costmap_png
-from travnav.errors import InputError
+from travnav.errors import ConfigError, InputError
 
 RES = 0.05
 
@@ -779,3 +779,20 @@ def test_an_unmapped_curtain_before_a_wall_end_clears_none_of_the_wall() -> None
         lc.update(np.array([1.0, 2.0, 0.3]), pts, np.ones(len(pts), bool), groups=groups)
     assert not lc.cleared[1:30, 60:63].any()
     assert lc.costmap.data[45, 60] < LETHAL_OBSTACLE  # the curtain itself is no obstacle
+
+
+def test_footprint_padding_pads_the_inscribed_radius_not_the_footprint_clearing() -> None:
+    """nav2's footprint_padding: the robot's centre keeps radius + padding from a lethal cell
+    centre; the disc the robot stands on (footprint clearing) stays its true size."""
+    static = Costmap2D(np.zeros((41, 41), np.uint8), RES)
+    static.data[20, 20] = LETHAL_OBSTACLE
+    plain = LayeredCostmap(static, CostmapConfig(robot_radius=0.2, inflation_radius=0.5))
+    padded = LayeredCostmap(static, CostmapConfig(robot_radius=0.2, footprint_padding=0.05,
+                                                  inflation_radius=0.5))
+    for lc in (plain, padded):
+        lc.update(np.array([0.1, 0.1, 0.3]), np.zeros((0, 3)), np.zeros(0, bool))
+    assert plain.costmap.data[20, 25] < INSCRIBED_INFLATED_OBSTACLE  # 0.25 m away
+    assert padded.costmap.data[20, 25] == INSCRIBED_INFLATED_OBSTACLE
+    assert padded.costmap.data[20, 26] < INSCRIBED_INFLATED_OBSTACLE  # 0.30 m
+    with pytest.raises(ConfigError):
+        CostmapConfig(footprint_padding=-0.01)

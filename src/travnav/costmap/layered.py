@@ -53,6 +53,10 @@ class CostmapConfig(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
     robot_radius: float = Field(0.22, ge=0.0)
+    # nav2's name; pads the inscribed radius the inflation layer keeps the robot's centre from
+    # lethal cells (a cell is marked by its centre: a wall's face may lie up to half a cell's
+    # diagonal nearer). The footprint clearing keeps the unpadded radius: that disc is free.
+    footprint_padding: float = Field(0.0, ge=0.0, allow_inf_nan=False)
     inflation_radius: float = Field(0.55, ge=0.0)
     cost_scaling_factor: float = Field(10.0, ge=0.0)
     inflate_unknown: bool = False
@@ -198,7 +202,7 @@ def _contact_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
 
 
 def _inflation_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
-    return InflationLayer(m.resolution, c.robot_radius, c.inflation_radius,
+    return InflationLayer(m.resolution, c.robot_radius + c.footprint_padding, c.inflation_radius,
                           c.cost_scaling_factor, c.inflate_unknown)
 
 

@@ -131,10 +131,14 @@ class Recorder(Protocol):
 
 
 def costmap_config(sc: Scenario, action_aware: bool) -> CostmapConfig:
-    """The scenario's costmap settings; obstacle heights admit the 2D LiDAR's plane."""
+    """The scenario's costmap settings; obstacle heights admit the 2D LiDAR's plane; the
+    footprint is padded by half a map cell's diagonal (the centre of a lethal cell may lie
+    that much farther than the face that made it lethal)."""
     cm = sc.costmap
     lid = sc.sensors.lidar
-    return CostmapConfig(robot_radius=sc.robot.radius, inflation_radius=cm.inflation_radius,
+    return CostmapConfig(robot_radius=sc.robot.radius,
+                         footprint_padding=0.5 * math.sqrt(2.0) * sc.map.resolution,
+                         inflation_radius=cm.inflation_radius,
                          cost_scaling_factor=cm.cost_scaling_factor,
                          obstacle_min_range=lid.min_range,
                          obstacle_max_range=cm.obstacle_max_range,
