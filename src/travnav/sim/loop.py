@@ -30,7 +30,7 @@ from typing import Protocol
 import numpy as np
 
 from travnav.costmap import Costmap2D, CostmapConfig, LayeredCostmap
-from travnav.costmap.cost_values import INSCRIBED_INFLATED_OBSTACLE
+from travnav.costmap.cost_values import INSCRIBED_INFLATED_OBSTACLE, LETHAL_OBSTACLE
 from travnav.errors import InputError
 from travnav.instruction import parse_instruction
 from travnav.instruction.types import ParseResult
@@ -152,8 +152,10 @@ def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-BACK_OFF_M = 0.1
-"""How far the robot reverses after a bump before it replans."""
+BACK_OFF_M = 0.2
+"""How far the robot reverses after a bump before it replans: far enough that the contact
+arc it marked (half a cell beyond its rim) leaves the padded inscribed radius
+(``costmap_config``) also beside it."""
 BUMPER_HALF_ANGLE = math.radians(90)
 """The bumper arc that reports a contact: the front half of the robot's rim (a side graze
 is reported too)."""
@@ -362,8 +364,10 @@ def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, 
 def _back_up(pose: tuple[float, float, float], mon: _Monitor, costmap: Costmap2D,
              heading: float | None = None) -> tuple[tuple[float, float, float], np.ndarray]:
     """Reverse up to BACK_OFF_M against ``heading`` (default: the pose's yaw) through cells
-    that are free now and touch nothing; returns the new pose (yaw kept) and the samples
-    passed, the start first."""
+    that are not lethal or unknown now and touch nothing; returns the new pose (yaw kept)
+    and the samples passed, the start first. Inscribed cells are allowed: right after a bump
+    the robot stands inside the padded inscribed radius of the contact it just marked, and
+    backing away from it is how it gets out."""
     x, y, yaw = pose
     start = np.array([x, y])
     h = yaw if heading is None else heading
@@ -372,7 +376,7 @@ def _back_up(pose: tuple[float, float, float], mon: _Monitor, costmap: Costmap2D
     for s in np.linspace(0.02, BACK_OFF_M, 5):
         q = start + s * back
         if (mon.first_contact(q[None, :]) is not None
-                or costmap.cost_at(float(q[0]), float(q[1])) >= INSCRIBED_INFLATED_OBSTACLE):
+                or costmap.cost_at(float(q[0]), float(q[1])) >= LETHAL_OBSTACLE):
             break
         samples.append(q)
     end = samples[-1]
