@@ -53,7 +53,8 @@ def test_replay_of_a_recorded_run_gives_the_live_costmap_and_path(name, tmp_path
     assert res.summary["frames"]["used"] == run.steps > 0
     assert res.summary["frames"]["skipped"] == {}
     np.testing.assert_array_equal(res.costmap.data, run.final_costmap.data)
-    assert res.start == run.final_pose
+    # the pose went through tf's quaternion: equal to the last bits of its yaw
+    assert res.start == pytest.approx(run.final_pose, abs=1e-12)
     assert res.goal == (sc.goal.x, sc.goal.y)
     assert res.plan is not None and run.final_plan is not None
     assert res.plan.found == run.final_plan.found
