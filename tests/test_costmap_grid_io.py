@@ -209,3 +209,34 @@ def test_not_yaml_and_not_an_image(tmp_path) -> None:
     (tmp_path / "m.yaml").write_text("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\n" + REQ)
     with pytest.raises(ConfigError, match="cannot read map image"):
         load_map(tmp_path / "m.yaml")
+
+
+def test_library_sizes_are_checked_before_any_allocation() -> None:
+    """Issue 14's contracts below the CLI: a cell size from 1e-4 to 1e3 m, a far or
+    non-finite point is off the map (not an OverflowError), radii beyond the map's diagonal
+    are clipped to it (the same costs; 1e9 m would ask for an exabyte kernel), a NaN radius is
+    an InputError; CostmapConfig refuses positional arguments as a ConfigError."""
+    from travnav.costmap import CostmapConfig, LayeredCostmap, inflate
+    from travnav.planning import plan
+
+    free = np.zeros((10, 10), np.uint8)
+    for res in (1e-300, 1e-5, 1e4, float("nan")):
+        with pytest.raises(InputError, match="resolution"):
+            Costmap2D(free, res)
+    cm = Costmap2D(free.copy(), 0.1)
+    assert cm.world_to_map(1e308, 0.0) is None and cm.world_to_map(float("inf"), 0.0) is None
+    assert plan(cm, (1e308, 0.0), (0.5, 0.5)).reason == "start_outside_map"
+    cm.data[5, 5] = 254
+    huge = inflate(cm, 1e9)  # every cell within the robot's radius of the obstacle
+    assert (huge.data >= INSCRIBED_INFLATED_OBSTACLE).all()
+    np.testing.assert_array_equal(huge.data, inflate(cm, 1.5).data)  # the diagonal: 1.41 m
+    wide = inflate(cm, 0.2, inflation_radius=1e9)  # clipped: the whole map inflated
+    assert (wide.data > 0).all() and wide.data[5, 5] == 254
+    np.testing.assert_array_equal(wide.data, inflate(cm, 0.2, inflation_radius=1.5).data)
+    with pytest.raises(InputError, match="robot_radius"):
+        inflate(cm, float("nan"))
+    lc = LayeredCostmap(cm, CostmapConfig(robot_radius=1e9, inflation_radius=1e9))
+    lc.update(np.array([0.5, 0.5, 0.3]), np.zeros((0, 3)), np.zeros(0, bool))
+    assert (lc.costmap.data >= INSCRIBED_INFLATED_OBSTACLE).all()
+    with pytest.raises(ConfigError, match="keyword"):
+        CostmapConfig(1)  # type: ignore[misc]

@@ -167,3 +167,15 @@ def test_given_extrinsic_must_be_rigid(tmp_path):
     with pytest.raises(ConfigError) as ei:
         load_scenario(p)
     assert ei.value.field == "sensors.T_cam_lidar"
+
+
+def test_a_scenario_built_directly_raises_config_errors_too():
+    """Scenario(**data) (not only parse_scenario) names the class and the field."""
+    from travnav.sim.scenario import Scenario, parse_scenario
+
+    data = yaml.safe_load(scenario_path("lab_curtain_1").read_text())
+    data["robot"]["radius"] = -1
+    with pytest.raises(ConfigError, match=r"^Scenario: field 'robot.radius'"):
+        Scenario(**data)
+    with pytest.raises(ConfigError, match=r"^mine.yaml: field 'robot.radius'.*\(got -1\)"):
+        parse_scenario(data, "mine.yaml")

@@ -15,6 +15,12 @@ import numpy as np
 from travnav.costmap.cost_values import COST_DTYPE, NO_INFORMATION
 from travnav.errors import InputError
 
+MIN_RESOLUTION = 1e-4
+"""Smallest cell size (metres) a costmap takes: below it every radius becomes a kernel of
+millions of cells (map files are held to map_server's 0.001 m by their reader)."""
+MAX_RESOLUTION = 1e3
+"""Largest cell size (metres)."""
+
 
 @dataclass
 class Costmap2D:
@@ -27,9 +33,11 @@ class Costmap2D:
     frame_id: str = field(default="map")
 
     def __post_init__(self) -> None:
-        if not (np.isfinite(self.resolution) and self.resolution > 0):
-            raise InputError("Costmap2D: resolution must be a finite number > 0, "
-                             f"got {self.resolution!r}")
+        if not (np.isfinite(self.resolution) and MIN_RESOLUTION <= self.resolution
+                <= MAX_RESOLUTION):
+            raise InputError(f"Costmap2D: resolution must be a finite number in "
+                             f"[{MIN_RESOLUTION:g}, {MAX_RESOLUTION:g}] m, got "
+                             f"{self.resolution!r}")
         if not (np.isfinite(self.origin_x) and np.isfinite(self.origin_y)):
             raise InputError("Costmap2D: origin must be finite, "
                              f"got ({self.origin_x}, {self.origin_y})")
@@ -70,9 +78,13 @@ class Costmap2D:
                          self.frame_id)
 
     def world_to_map(self, wx: float, wy: float) -> tuple[int, int] | None:
-        """Cell (mx, my) holding world point (wx, wy), or None when it lies outside the map."""
-        mx = int(np.floor((wx - self.origin_x) / self.resolution))
-        my = int(np.floor((wy - self.origin_y) / self.resolution))
+        """Cell (mx, my) holding world point (wx, wy), or None when it lies outside the map
+        (a non-finite or astronomically far point included)."""
+        fx = np.floor((wx - self.origin_x) / self.resolution)
+        fy = np.floor((wy - self.origin_y) / self.resolution)
+        if not (np.isfinite(fx) and np.isfinite(fy)):
+            return None
+        mx, my = int(fx), int(fy)
         if 0 <= mx < self.size_x and 0 <= my < self.size_y:
             return mx, my
         return None

@@ -23,10 +23,10 @@ import math
 import time
 from collections.abc import Callable, Collection
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, ClassVar, TypeVar
+from typing import ClassVar, TypeVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from travnav.costmap.cost_values import FREE_SPACE, LETHAL_OBSTACLE, NO_INFORMATION
 from travnav.costmap.grid import Costmap2D
@@ -40,13 +40,15 @@ from travnav.costmap.layers import (
     ObstacleLayer,
     StaticLayer,
 )
-from travnav.errors import ConfigError, FieldValueError, InputError, config_error_from_validation
+from travnav.costmap.layers.inflation_layer import bounded_radii
+from travnav.errors import ConfigError, FieldValueError, InputError, raise_config_errors
 
 #: nav2's default plugin names, in update order.
 DEFAULT_PLUGINS: tuple[str, ...] = ("static_layer", "obstacle_layer", "action_aware_layer",
                                     "contact_layer", "inflation_layer")
 
 
+@raise_config_errors
 class CostmapConfig(BaseModel):
     """Parameters, named and defaulted as nav2's (robot_radius as nav2's tutorials' 0.22 m)."""
 
@@ -82,22 +84,6 @@ class CostmapConfig(BaseModel):
     static_map_agreement: bool = True
     plugins: tuple[str, ...] = DEFAULT_PLUGINS
 
-    if not TYPE_CHECKING:  # mypy keeps the plugin's typed __init__
-        def __init__(self, **data: Any) -> None:
-            """Validate; a bad field is a :class:`ConfigError` naming it and its value (one
-            error type for every configuration, not pydantic's ValidationError)."""
-            try:
-                super().__init__(**data)
-            except ValidationError as exc:
-                raise config_error_from_validation(exc, source="CostmapConfig") from None
-
-    @classmethod
-    def model_validate(cls, obj: Any, *args: Any, **kwargs: Any) -> CostmapConfig:
-        """As :meth:`pydantic.BaseModel.model_validate`, errors as :class:`ConfigError`."""
-        try:
-            return super().model_validate(obj, *args, **kwargs)
-        except ValidationError as exc:
-            raise config_error_from_validation(exc, source="CostmapConfig") from None
 
     @field_validator("robot_radius", "inflation_radius", "cost_scaling_factor",
                      "obstacle_min_range", "raytrace_min_range", "min_obstacle_height",
@@ -202,8 +188,10 @@ def _contact_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
 
 
 def _inflation_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
-    return InflationLayer(m.resolution, c.robot_radius + c.footprint_padding, c.inflation_radius,
-                          c.cost_scaling_factor, c.inflate_unknown)
+    inscribed, radius = bounded_radii(m.size_x, m.size_y, m.resolution,
+                                      c.robot_radius + c.footprint_padding, c.inflation_radius)
+    return InflationLayer(m.resolution, inscribed, radius, c.cost_scaling_factor,
+                          c.inflate_unknown)
 
 
 #: Plugin name -> factory(static_map, config), as nav2 resolves ``plugin`` types by name.

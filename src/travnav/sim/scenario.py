@@ -20,9 +20,9 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from travnav.errors import ConfigError, FieldValueError, config_error_from_validation
+from travnav.errors import ConfigError, FieldValueError, raise_config_errors
 from travnav.geometry import camera_extrinsic, compose, invert_transform, transform_from_xyz_rpy
 
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
@@ -318,6 +318,7 @@ class SimSettings(_Model):
     max_explore_steps: Annotated[int, Field(ge=0)] = 30
 
 
+@raise_config_errors  # built directly (Scenario(**data)) a bad value is a ConfigError too
 class Scenario(_Model):
     """One scenario file."""
 
@@ -550,8 +551,9 @@ def parse_scenario(data: object, source: str = "<scenario>") -> Scenario:
                           value=type(data).__name__)
     try:
         sc = Scenario.model_validate({**data, "source": source})
-    except ValidationError as exc:  # the one conversion travnav uses (file, field, value)
-        raise config_error_from_validation(exc, source=source) from None
+    except ConfigError as exc:  # named by the class: name the file instead
+        raise ConfigError(exc.message, source=source, field=exc.field,
+                          value=exc.value) from None
     return sc
 
 

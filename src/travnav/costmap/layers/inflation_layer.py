@@ -145,12 +145,31 @@ class InflationLayer(Layer):
                                    self.inflate_unknown)
 
 
+def bounded_radii(size_x: int, size_y: int, resolution: float, robot_radius: float,
+                  inflation_radius: float) -> tuple[float, float]:
+    """The radii checked against a map of ``size_x`` x ``size_y`` cells before any kernel is
+    allocated, and clipped at its diagonal: no cell lies farther than that from a lethal one,
+    so a radius beyond it inflates exactly as the diagonal does (every cell within the robot's
+    radius is inscribed either way), and 1e9 m would otherwise ask for an exabyte kernel."""
+    diagonal = math.hypot(size_x, size_y) * resolution
+    for name, value in (("robot_radius", robot_radius), ("inflation_radius", inflation_radius)):
+        if isinstance(value, bool) or not isinstance(value, int | float) or not (
+                math.isfinite(value) and value >= 0):
+            raise InputError(f"inflation: {name} must be a finite number >= 0 (metres), "
+                             f"got {value!r}")
+    return float(min(robot_radius, diagonal)), float(min(inflation_radius, diagonal))
+
+
 def inflate(costmap: Costmap2D, robot_radius: float, inflation_radius: float = 0.55,
             cost_scaling_factor: float = 10.0, inflate_unknown: bool = False) -> Costmap2D:
     """A new costmap: ``costmap`` with nav2 inflation around its LETHAL cells.
 
-    The inscribed radius of a circular footprint is its ``robot_radius``.
+    The inscribed radius of a circular footprint is its ``robot_radius``; both radii are
+    checked and clipped to the map first (:func:`bounded_radii`).
     """
+    robot_radius, inflation_radius = bounded_radii(costmap.size_x, costmap.size_y,
+                                                   costmap.resolution, robot_radius,
+                                                   inflation_radius)
     layer = InflationLayer(costmap.resolution, robot_radius, inflation_radius,
                            cost_scaling_factor, inflate_unknown)
     out = costmap.copy()
