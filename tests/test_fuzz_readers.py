@@ -1,7 +1,8 @@
 """Fuzz every reader issue 14 hardened (map YAML + PGM/PNG, scenario, camera_info, bounded
-YAML/JSON, the ROS 2 params file) with hypothesis: random bytes, truncations and mutated valid files. The only
-outcomes allowed are a result or a TravnavError with a message, each case within hypothesis's
-deadline (the time bound). CASES below is the number of cases run (the README quotes it)."""
+YAML/JSON, the ROS 2 params file) with hypothesis: random bytes, truncations and mutated
+valid files. The only outcomes allowed are a result or a TravnavError with a message, each
+case within hypothesis's deadline (the time bound). CASES below is the number of cases run
+(the README quotes it)."""
 
 from __future__ import annotations
 
