@@ -796,3 +796,22 @@ def test_footprint_padding_pads_the_inscribed_radius_not_the_footprint_clearing(
     assert padded.costmap.data[20, 26] < INSCRIBED_INFLATED_OBSTACLE  # 0.30 m
     with pytest.raises(ConfigError):
         CostmapConfig(footprint_padding=-0.01)
+
+
+def test_group_ids_are_checked_and_any_valid_ids_give_the_same_result() -> None:
+    """Detection indices >= -1 (-1: none); the layer compacts them, so ids 0 and 10**12 are
+    the same detection to it, and an id below -1 is refused before the kernel sees it."""
+    static = room(curtain_x=None)
+    static.data[10:70, 60] = LETHAL_OBSTACLE
+    pts = np.array([[60 * RES + 0.001, (y + 0.5) * RES, 0.3] for y in range(20, 60)])
+    out = []
+    for gid in (0, 10**12):
+        lc = LayeredCostmap(static, CostmapConfig(**CostmapConfig.PAPER_EVIDENCE))
+        lc.update(np.array([1.0, 2.0, 0.3]), pts, np.ones(len(pts), bool),
+                  groups=np.full(len(pts), gid, dtype=np.int64))
+        out.append(lc.cleared.copy())
+    np.testing.assert_array_equal(out[0], out[1])
+    assert out[0][21:59, 60].all()
+    with pytest.raises(InputError, match="groups"):
+        lc.update(np.array([1.0, 2.0, 0.3]), pts, np.ones(len(pts), bool),
+                  groups=np.full(len(pts), -2, dtype=np.int64))

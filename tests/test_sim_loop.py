@@ -28,6 +28,7 @@ from travnav.sim.loop import (
     _follow,
     _Monitor,
     costmap_config,
+    explore_target,
     look_turns,
     parse_instruction_text,
     run_scenario,
@@ -248,3 +249,17 @@ def test_explore_heads_for_the_traversable_landmark_it_saw_then_for_the_goal():
     for soft in (None, np.array([[0.8 + 0.9 * APPROACH_M, 2.9]])):
         moved, new, _ = _explore(nav, layered, pose, (6.2, 2.5), sc, soft)
         assert moved and new[0] > pose[0] and abs(new[1] - 2.5) < 0.1
+
+
+def test_each_landmark_is_explored_towards_once():
+    """Within reach of a landmark it is recorded and never a target again, even seen anew from
+    farther away (the approach and the optimistic plan would pull the robot to and fro)."""
+    seen = np.array([[3.0, 2.0], [3.0, 2.2]])
+    approached: list = []
+    assert explore_target((0.0, 2.1, 0.0), seen, approached) is seen  # far: approach it
+    assert explore_target((2.2, 2.1, 0.0), seen, approached) is None  # within reach: done
+    assert len(approached) == 1
+    assert explore_target((0.0, 2.1, 0.0), seen + 0.1, approached) is None  # the same one
+    other = np.array([[6.0, 4.0]])
+    assert explore_target((0.0, 2.1, 0.0), other, approached) is other  # another landmark
+    assert explore_target((0.0, 0.0, 0.0), None, approached) is None

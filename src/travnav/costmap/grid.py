@@ -15,10 +15,10 @@ import numpy as np
 from travnav.costmap.cost_values import COST_DTYPE, NO_INFORMATION
 from travnav.errors import InputError
 
-MIN_RESOLUTION = 1e-4
+GRID_MIN_RESOLUTION = 1e-4
 """Smallest cell size (metres) a costmap takes: below it every radius becomes a kernel of
 millions of cells (map files are held to map_server's 0.001 m by their reader)."""
-MAX_RESOLUTION = 1e3
+GRID_MAX_RESOLUTION = 1e3
 """Largest cell size (metres)."""
 
 
@@ -33,10 +33,10 @@ class Costmap2D:
     frame_id: str = field(default="map")
 
     def __post_init__(self) -> None:
-        if not (np.isfinite(self.resolution) and MIN_RESOLUTION <= self.resolution
-                <= MAX_RESOLUTION):
+        if not (np.isfinite(self.resolution) and GRID_MIN_RESOLUTION <= self.resolution
+                <= GRID_MAX_RESOLUTION):
             raise InputError(f"Costmap2D: resolution must be a finite number in "
-                             f"[{MIN_RESOLUTION:g}, {MAX_RESOLUTION:g}] m, got "
+                             f"[{GRID_MIN_RESOLUTION:g}, {GRID_MAX_RESOLUTION:g}] m, got "
                              f"{self.resolution!r}")
         if not (np.isfinite(self.origin_x) and np.isfinite(self.origin_y)):
             raise InputError("Costmap2D: origin must be finite, "

@@ -341,6 +341,9 @@ class LayeredCostmap:
             if grp.shape != (n,) or grp.dtype.kind not in "iu":
                 raise InputError(f"costmap update: groups must be ({n},) integers, got "
                                  f"{grp.shape} {grp.dtype}")
+            if grp.size and (grp.min() < -1 or grp.max() > np.iinfo(np.int64).max // 2):
+                raise InputError(f"costmap update: groups must be detection indices >= -1 "
+                                 f"(-1: none), got {grp.min()}..{grp.max()}")
             grp = grp.astype(np.int64)
         finite = np.isfinite(pts).all(axis=1)
         c = self.config

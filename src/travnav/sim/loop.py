@@ -329,6 +329,23 @@ class _Recovery:
             self._i += 1
 
 
+def explore_target(pose: tuple[float, float, float], soft_seen: np.ndarray | None,
+                   approached: list[np.ndarray]) -> np.ndarray | None:
+    """The traversable landmark to explore towards (its hits), or None. Each landmark is
+    approached once: when the robot is within APPROACH_M (+ 0.1 m) of one it is recorded in
+    ``approached`` and never a target again, so the approach and the optimistic plan cannot
+    take turns pulling the robot back and forth."""
+    if soft_seen is None or not len(soft_seen):
+        return None
+    centre = np.median(soft_seen, axis=0)
+    if math.dist(pose[:2], centre) <= APPROACH_M + 0.1:
+        approached.append(centre)
+        return None
+    if any(math.dist(centre, c) < 0.5 for c in approached):
+        return None
+    return soft_seen
+
+
 def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, float],
              goal: tuple[float, float], sc: Scenario, soft_seen: np.ndarray | None = None
              ) -> tuple[bool, tuple[float, float, float], np.ndarray]:
@@ -440,6 +457,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     _, look_step = look_turns(sc)
     recovery = _Recovery(sc)
     soft_seen: np.ndarray | None = None  # where a traversable landmark was last seen
+    approached: list[np.ndarray] = []  # landmarks explored up to (not approached again)
     stage_ms: dict[str, float] = {}
     dt_ns = round(sc.sim.dt * 1e9)
     with SimWorld(sc) as world:
@@ -498,7 +516,8 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                     res.gave_up = getattr(result, "reason", "no_path")
                     break
                 if action == "explore":
-                    moved, pose, passed = _explore(nav, layered, pose, goal, sc, soft_seen)
+                    target = explore_target(pose, soft_seen, approached)
+                    moved, pose, passed = _explore(nav, layered, pose, goal, sc, target)
                     if not moved:
                         recovery.stop_exploring()
                         action = recovery.next()

@@ -7,10 +7,12 @@ occupied, like the curtain Cartographer saw as a wall.
 
 **Evidence over time.** Each cell keeps a traversability score ``L`` (log-odds style, as
 occupancy mapping accumulates hits and misses): an update with a traversable hit in the cell
-adds ``evidence_traversable_hit``, an update with an untraversable hit subtracts
-``evidence_untraversable_hit`` (a cell gets one vote per update; untraversable evidence wins
-within an update), and ``L`` is clamped to ``[evidence_min, evidence_max]``. A cell becomes
-cleared when ``L >= evidence_clear`` and stays cleared while ``L > evidence_keep``
+adds ``evidence_traversable_hit`` (a hit on a cell the SLAM map marks occupied only once its
+depth walk shows the object's far side, see "Thick objects"), an update with an
+untraversable hit subtracts ``evidence_untraversable_hit`` (a cell gets one vote per update;
+untraversable evidence wins within an update), and ``L`` is clamped to
+``[evidence_min, evidence_max]``. A cell becomes cleared when ``L >= evidence_clear`` and
+stays cleared while ``L > evidence_keep``
 (hysteresis). With the defaults one jittered box reaching over a solid edge clears nothing
 (it needs two net votes), an edge covered in only some frames drifts down (an untraversable
 vote weighs twice a traversable one), and one missed detection of a curtain the robot is
@@ -360,9 +362,11 @@ class ActionAwareLayer(Layer):
             clear = clear & ~self._before_mapped(observation.origin, observation.points, clear)
         self._update += 1
         gain, loss, lo, hi, on, keep = self.evidence
-        groups = (np.full(observation.points.shape[0], -1, dtype=np.int64)
-                  if observation.groups is None
-                  else np.asarray(observation.groups, dtype=np.int64))
+        if observation.groups is None:
+            groups = np.full(observation.points.shape[0], -1, dtype=np.int64)
+        else:  # compact ids, -1 kept as "none": the kernel sizes a table by the largest
+            ids, inverse = np.unique(np.asarray(observation.groups), return_inverse=True)
+            groups = inverse.astype(np.int64) - (1 if ids.size and ids[0] == -1 else 0)
         self.last_cleared, self.last_uncleared = _apply_evidence(
             self.cleared, self.score, self.depth_only, self.no_depth, self.static,
             observation.origin, observation.points,
