@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from travnav.costmap import Costmap2D, save_map
@@ -255,6 +255,8 @@ def test_occupancy_grid_reads_back_what_costmap_to_occupancy_grid_wrote():
 @settings(max_examples=60, deadline=None)
 @given(w=st.integers(-2, 6), h=st.integers(-2, 6), n=st.integers(0, 40),
        res=st.floats(allow_nan=True, allow_infinity=True), qz=st.floats(-1, 1))
+@example(w=1, h=1, n=1, res=1001.0, qz=0.0)  # beyond Costmap2D's cell sizes: a MessageError
+@example(w=1, h=1, n=1, res=1e-5, qz=0.0)
 def test_occupancy_grid_reader_refuses_malformed_maps_with_a_message_error(w, h, n, res, qz):
     cm = Costmap2D(np.zeros((2, 2), np.uint8), 0.05)
     msg = msgs.costmap_to_occupancy_grid(cm, 1, "map")

@@ -39,6 +39,7 @@ import numpy as np
 
 from travnav.costmap import Costmap2D, LayeredCostmap, load_map
 from travnav.costmap.cost_values import COST_DTYPE, LETHAL_OBSTACLE, NO_INFORMATION
+from travnav.costmap.grid import GRID_MAX_RESOLUTION, GRID_MIN_RESOLUTION
 from travnav.errors import MessageError, TransformError, TravnavError
 from travnav.frames import Frame
 from travnav.instruction.types import InstructionParser
@@ -91,8 +92,9 @@ def occupancy_grid_to_costmap(msg: Any) -> Costmap2D:
     if width <= 0 or height <= 0:
         raise MessageError(f"{typ}: field 'info.width/height': the map is {width}x{height} "
                            f"(size 0)")
-    if not (math.isfinite(res) and res > 0):
-        raise MessageError(f"{typ}: field 'info.resolution': {res} is not positive")
+    if not (math.isfinite(res) and GRID_MIN_RESOLUTION <= res <= GRID_MAX_RESOLUTION):
+        raise MessageError(f"{typ}: field 'info.resolution': {res} m is outside "
+                           f"[{GRID_MIN_RESOLUTION:g}, {GRID_MAX_RESOLUTION:g}] m")
     if not (math.isfinite(ox) and math.isfinite(oy)):
         raise MessageError(f"{typ}: field 'info.origin': ({ox}, {oy}) is not finite")
     if abs(qx) > 1e-6 or abs(qy) > 1e-6 or abs(qz) > 1e-6 or not abs(abs(qw) - 1) < 1e-6:
