@@ -51,7 +51,7 @@ LIDAR_NOISE_WARN_STD = 0.015
 that returns past a soft object's surface marks the wall behind as traversable evidence.
 Measured with ``benchmarks/lidar_noise.py --all --seeds 10 0 0.01 0.015 0.02`` (12 shipped
 scenarios x 10 seeds): up to 0.015 m no run had more collisions or cleared solid cells than
-its noise-free run; at 0.02 m five did."""
+its noise-free run; at 0.02 m one (five on the costmap before the session's last changes)."""
 
 
 FieldError = FieldValueError
