@@ -204,16 +204,7 @@ class ClauseRules(PredicateRules):
         relative clause between commas describes the noun before it; its nouns are inner
         locations (never landmarks, topics or antecedents) and the clause around it goes on
         after the closing comma as if the relative clause were not there."""
-        k = j + 1
-        while k < len(self.toks) and self.norm(k) not in HARD and \
-                self.norm(k) not in SOFT_PUNCT:
-            if self.starts_np(k) and self.norm(k) not in lx.PRONOUNS_REF:
-                np = chunk_at(self.toks, k, text=self.text)
-                if np is not None:
-                    self.inner_mention(np)
-                    k = np.last + 1
-                    continue
-            k += 1
+        k = self.inner_until_break(j + 1)
         self.last_np_end = -2
         if self.norm(k) in SOFT_PUNCT:
             return k + 1  # the closing comma: the main clause goes on

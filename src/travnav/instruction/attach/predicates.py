@@ -22,7 +22,6 @@ from travnav.instruction.attach.state import (
     SOFT_PUNCT,
     Mention,
 )
-from travnav.instruction.chunker import chunk_at
 from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
 
 
@@ -63,17 +62,7 @@ class PredicateRules(CorrectionRules):
             return j
         if is_copula and self.norm(j) in ("how", "where", "what", "why", "when") and c.subjects:
             # "the tunnel curtain is how the players come out": the clause describes it
-            k = j + 1
-            while k < len(self.toks) and self.norm(k) not in HARD and \
-                    self.norm(k) not in SOFT_PUNCT:
-                if self.starts_np(k) and self.norm(k) not in lx.PRONOUNS_REF:
-                    np = chunk_at(self.toks, k, text=self.text)
-                    if np is not None:
-                        self.inner_mention(np)
-                        k = np.last + 1
-                        continue
-                k += 1
-            return k
+            return self.inner_until_break(j + 1)
         if is_copula and self.norm(j) in lx.POSTMODIFIER_PREPS and self.norm(j) != "of":
             for m in c.subjects:
                 m.located = True  # "the lamp is behind the curtain": a location, no statement

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 from travnav.instruction import lexicon as lx
 from travnav.instruction import negation as neg
-from travnav.instruction.chunker import NounPhrase, is_content
+from travnav.instruction.chunker import NounPhrase, chunk_at, is_content
 from travnav.instruction.matching import singular
 from travnav.instruction.roles import Mode, Role
 from travnav.instruction.segment import Token
@@ -170,6 +170,21 @@ class AttachmentState:
         self.c.mentions.append(m)
         self.mentions.append(m)
         self.last_np_end = np.last
+
+    def inner_until_break(self, k: int) -> int:
+        """From token ``k`` to the next punctuation: every noun phrase is an inner mention
+        (a clause that describes the noun before it: a relative between commas, "the tunnel
+        curtain is how the players come out"). Returns the index of the token that ends it."""
+        while k < len(self.toks) and self.norm(k) not in HARD and \
+                self.norm(k) not in SOFT_PUNCT:
+            if self.starts_np(k) and self.norm(k) not in lx.PRONOUNS_REF:
+                np = chunk_at(self.toks, k, text=self.text)
+                if np is not None:
+                    self.inner_mention(np)
+                    k = np.last + 1
+                    continue
+            k += 1
+        return k
 
     def begin_group(self, mode: tuple[Mode, bool, str | None]) -> None:
         self.stamp += 1
