@@ -33,7 +33,7 @@ import time
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -70,6 +70,8 @@ OUTPUTS: dict[str, str] = {
 
 Publish = Callable[[str, Any], None]
 Log = Callable[[str, str], None]
+
+_R = TypeVar("_R")
 
 
 def occupancy_grid_to_costmap(msg: Any) -> Costmap2D:
@@ -550,22 +552,32 @@ class NodeCore:
         except TravnavError as exc:
             self.bad_input(p.camera_info_topic, exc)
             return None
+        try:
+            return self._with_tf(deadline, lambda: self.assembler.frame(job.scan, job.image,
+                                                                        detections))
+        except TransformError as exc:
+            self.bad_input(p.scan_topic, exc)
+            return None
+        except TravnavError as exc:
+            self.bad_input(p.image_topic if "Image" in str(exc) else p.scan_topic, exc)
+            return None
+
+    def _with_tf(self, deadline: float, fn: Callable[[], _R]) -> _R:
+        """``fn()`` under the tf lock; while it fails for a transform that may still arrive
+        (tf2's MessageFilter: in the future, an unknown or unconnected frame) and the
+        monotonic ``deadline`` is ahead, wait for the next tf message and try again. Raises
+        its last TransformError."""
         while True:
             try:
                 with self._tf_lock:
-                    return self.assembler.frame(job.scan, job.image, detections)
+                    return fn()
             except TransformError as exc:
-                # tf2's MessageFilter: wait for the transform at the scan's stamp to arrive
                 if exc.reason in ("in_future", "unknown_frame", "not_connected") and \
                         time.monotonic() < deadline and not self._closed:
                     with self._arrived:
                         self._arrived.wait(0.02)
                     continue
-                self.bad_input(p.scan_topic, exc)
-                return None
-            except TravnavError as exc:
-                self.bad_input(p.image_topic if "Image" in str(exc) else p.scan_topic, exc)
-                return None
+                raise
 
     def _contact_job(self, job: _ContactJob) -> None:
         """Mark a contact lethal (:meth:`Navigator.contact`), log it, replan."""
@@ -611,22 +623,15 @@ class NodeCore:
         if job.frame_id == p.world_frame:
             return np.ascontiguousarray(job.points[:, :2], dtype=np.float64)
         deadline = job.t_arrival + p.tf_timeout_s
-        while True:
-            try:
-                with self._tf_lock:
-                    T = self.tf.lookup(p.world_frame, job.frame_id, job.stamp_ns)
-                break
-            except TransformError as exc:
-                if exc.reason in ("in_future", "unknown_frame", "not_connected") and \
-                        time.monotonic() < deadline and not self._closed:
-                    with self._arrived:
-                        self._arrived.wait(0.02)
-                    continue
-                self.bad_input(p.contact_topic, exc)
-                self.log("error", f"{p.contact_topic}: bumper contact ({len(job.points)} "
-                                  f"points in {job.frame_id!r}) not marked: no transform "
-                                  f"{p.world_frame} <- {job.frame_id}: {exc}")
-                return None
+        try:
+            T = self._with_tf(deadline, lambda: self.tf.lookup(p.world_frame, job.frame_id,
+                                                               job.stamp_ns))
+        except TransformError as exc:
+            self.bad_input(p.contact_topic, exc)
+            self.log("error", f"{p.contact_topic}: bumper contact ({len(job.points)} "
+                              f"points in {job.frame_id!r}) not marked: no transform "
+                              f"{p.world_frame} <- {job.frame_id}: {exc}")
+            return None
         world = job.points @ T[:3, :3].T + T[:3, 3]
         return np.ascontiguousarray(world[:, :2], dtype=np.float64)
 
