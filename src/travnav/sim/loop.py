@@ -367,15 +367,18 @@ def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, 
                          replace(nav.planner, goal_tolerance=0.3))
             if found.found:
                 new_pose, passed = _follow(pose, found, sc, layered.costmap, sc.sim.dt)
-                if math.dist(new_pose[:2], pose[:2]) >= 0.01 or abs(
-                        _wrap(new_pose[2] - pose[2])) > 1e-3:
+                if _moved(pose, new_pose):
                     return True, new_pose, passed
     result = plan(layered.optimistic(), pose[:2], goal, nav.planner)
     if not result.found:
         return False, pose, np.array([pose[:2]])
     new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
-    moved = math.dist(new_pose[:2], pose[:2]) >= 0.01 or abs(_wrap(new_pose[2] - pose[2])) > 1e-3
-    return moved, new_pose, passed
+    return _moved(pose, new_pose), new_pose, passed
+
+
+def _moved(a: tuple[float, float, float], b: tuple[float, float, float]) -> bool:
+    """Did a step from pose ``a`` to ``b`` move the robot at least 1 cm or turn it?"""
+    return math.dist(a[:2], b[:2]) >= 0.01 or abs(_wrap(b[2] - a[2])) > 1e-3
 
 
 def _back_up(pose: tuple[float, float, float], mon: _Monitor, costmap: Costmap2D,
