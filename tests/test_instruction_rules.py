@@ -48,8 +48,9 @@ def _rows(path: Path) -> list[dict]:
 # (benchmarks/results/instructions_fresh9_first_run.txt), instructions_heldout_fresh10.jsonl
 # (benchmarks/results/instructions_fresh10_first_run.txt), instructions_heldout_fresh11.jsonl
 # (benchmarks/results/instructions_fresh11_first_run.txt), instructions_heldout_fresh12.jsonl
-# (benchmarks/results/instructions_fresh12_first_run.txt) and instructions_heldout_fresh13.jsonl
-# (benchmarks/results/instructions_fresh13_first_run.txt).
+# (benchmarks/results/instructions_fresh12_first_run.txt), instructions_heldout_fresh13.jsonl
+# (benchmarks/results/instructions_fresh13_first_run.txt) and instructions_heldout_fresh14.jsonl
+# (benchmarks/results/instructions_fresh14_first_run.txt).
 UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_review.jsonl", "instructions_heldout_new.jsonl",
            "instructions_heldout_fresh.jsonl", "instructions_heldout_fresh2.jsonl",
@@ -58,7 +59,7 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_heldout_fresh7.jsonl", "instructions_heldout_fresh8.jsonl",
            "instructions_heldout_fresh9.jsonl", "instructions_heldout_fresh10.jsonl",
            "instructions_heldout_fresh11.jsonl", "instructions_heldout_fresh12.jsonl",
-           "instructions_heldout_fresh13.jsonl"}
+           "instructions_heldout_fresh13.jsonl", "instructions_heldout_fresh14.jsonl"}
 
 
 def _labelled_files(untuned: bool = False) -> list[Path]:

@@ -190,6 +190,11 @@ def starts_modifier_clause(tokens: list[Token], j: int, subject: bool = False) -
         return nxt in lx.PREPOSITIONS or nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF \
             or nxt in lx.ADVERBS or nxt in ("down", "up", "off", "out", "aside")
     # "covering the hole", "lining the wall": an -ing noun used as a participle with an object
+    # ("the sheeting that's hanging there": "that" before a verb is a relative pronoun)
+    after = tokens[j + 2].norm if j + 2 < len(tokens) else ""
+    if nxt == "that" and (after in lx.AUXILIARIES or after in lx.COPULA or
+                          lx.lemma(after) in lx.KNOWN_LEMMAS or is_participle(after)):
+        return False
     return t.endswith("ing") and t in lx.ING_ED_NOUNS and (
         nxt in ("the", "a", "an", "this", "that", "it", "them", "its", "their"))
 

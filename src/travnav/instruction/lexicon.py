@@ -171,7 +171,7 @@ PSEUDO_COORD_VERBS = words("try go come")
 # After a negator these cancel it: "don't forget to go through", "don't hesitate to cross".
 NEGATION_CANCELLERS = words(
     "forget hesitate afraid worry fear bother panic harm problem problems worries dramas "
-    "only")
+    "only fret stress fuss")
 # Tokens that may sit between a negator and the cue it negates: "do not ever go",
 # "you are not allowed to cross", "it is not safe to go".
 NEGATION_GAP = words(
@@ -242,6 +242,10 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("stay", "clear", "of"): Mode.AVOID, ("keep", "clear", "of"): Mode.AVOID,
     ("steer", "clear", "of"): Mode.AVOID, ("stay", "off"): Mode.AVOID, ("keep", "off"): Mode.AVOID,
     ("stay", "out", "of"): Mode.AVOID, ("keep", "out", "of"): Mode.AVOID,
+    ("keep", "outside"): Mode.AVOID, ("stay", "outside"): Mode.AVOID,
+    ("keep", "outside", "of"): Mode.AVOID, ("stay", "outside", "of"): Mode.AVOID,
+    # "the tool chest, hands off": without an object the topic is the object
+    ("hand", "off"): Mode.AVOID, ("wheels", "off"): Mode.AVOID,
     ("keep", "your", "distance", "from"): Mode.AVOID, ("keep", "distance", "from"): Mode.AVOID,
     ("keep", "a", "distance", "from"): Mode.AVOID,
     ("keep", "a", "safe", "distance", "from"): Mode.AVOID,
@@ -350,7 +354,7 @@ COMMON_VERBS = words(
     "open close pick drop put hit touch bump use try feel let park slow speed hurry check see "
     "give hand tell ask need want can could may might must should will would is are was "
     "were beware circumvent bypass skirt approach visit avoid ignore refrain quit prevent "
-    "forbid resist cease think prohibit ban worry hesitate bother panic fear forget "
+    "forbid resist cease think prohibit ban worry hesitate bother panic fear forget fret "
     "scratch cancel disregard strike listen hear say tell ask"
 )
 
@@ -358,7 +362,7 @@ COMMON_VERBS = words(
 CLAUSE_VERBS = words(
     "go walk pass move push squeeze drive cross traverse avoid mind dodge stay keep proceed "
     "continue navigate be come enter reach bring deliver carry take turn stop wait watch look "
-    "beware"
+    "beware touch"
 )
 
 # Irregular past tenses a subject's verb may take ("the cushions fell off the sofa").
@@ -447,7 +451,15 @@ NEXT_TO_WORDS = words("next close adjacent")
 FILLERS = words("um umm uh uhh uhm er erm ehm hmm mm mhm")
 # Fillers only between commas: "could you, like, go", "the curtain, you know, the red one".
 COMMA_FILLERS: tuple[tuple[str, ...], ...] = (("like",), ("you", "know"), ("i", "guess"),
-                                              ("kind", "of"), ("sort", "of"))
+                                              ("kind", "of"), ("sort", "of"),
+                                              ("what", "'s", "it", "called"),
+                                              ("what", "is", "it", "called"),
+                                              ("what", "do", "you", "call", "it"),
+                                              ("what", "'s", "the", "word"))
+# A speaker's restart after a bare determiner: "the, I mean the screen", "the, what's it
+# called, the ramp" -> "the screen", "the ramp" (nothing was said that "I mean" corrects).
+RESTART_PHRASES: tuple[tuple[str, ...], ...] = (("i", "mean"), ("sorry",),
+                                                *COMMA_FILLERS)
 # Interjections: never part of a noun phrase ("Oh, and the plant ...").
 INTERJECTIONS = words(
     "oh ah aha ahh ooh wow gosh hey hmm oops whoa yikes ugh huh eh well alright honestly oi "
@@ -536,6 +548,9 @@ BARE_MEASURE_UNITS = words("miles metres meters yards feet inches")
 ONE_HOMOPHONES = words("won wun")
 # The robot itself: the subject of "the robot can go through it", never a landmark.
 AGENT_NOUNS = words("robot bot robots")
+# The robot's own parts, bare ("don't let the wheels touch the mat"): the robot itself, never
+# a landmark ("the trolley wheels" stays one).
+AGENT_PART_NOUNS = words("wheels wheel")
 # Nouns that measure or sort what follows "of": "a bit of bunting", "a pile of boxes" ->
 # the landmark is the noun after "of".
 PARTITIVE_HEADS = words(
@@ -613,7 +628,7 @@ MODIFIABLE_NON_LANDMARK_HEADS = words("case cases")
 NEVER_LANDMARK = (FILLERS | INTERJECTIONS | words(
     "free worries worry problem problems ages reason time speed favour favor way thing stuff "
     "something anything everything nothing lot bit please thanks sorry okay plan idea "
-    "hand eye attention care distance"
+    "hand eye attention care distance alone"
 ) | NON_LANDMARK_HEADS | PLACEHOLDER_NOUNS)
 # Punctuation read out by a speech recogniser or a speaker ("... the bead curtain comma then
 # ..."): the mark it names, unless a determiner makes it a noun ("a full stop").
@@ -627,6 +642,10 @@ SPOKEN_PUNCTUATION: dict[tuple[str, ...], str] = {
 DIRECTION_WORDS = words("left right straight ahead back around")
 # "give X a wide berth", "give them plenty of room": an avoid cue around its object.
 BERTH_NOUNS = words("berth room space margin clearance miss")
+# "leave the spill kit alone", "leave it be", "leave them where they are": an avoid cue whose
+# object stands between the verb and these words (word -> how many words the tail has).
+LEAVE_TAILS: dict[str, int] = {"alone": 1, "be": 1, "untouched": 1, "undisturbed": 1,
+                               "where": 3, "as": 3}
 # Caution cues that an explicit statement of traversability that follows may override:
 # "pass the drape carefully: it is traversable". Strong cues ("avoid", "stay away from",
 # negated traversal) are never overridden.

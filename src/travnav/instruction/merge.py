@@ -88,10 +88,13 @@ def clean_name(name: str) -> str:
 
 def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
              mentioned: tuple[tuple[str, str | None, tuple[int, int]], ...] = (),
-             ing_nouns: frozenset[str] = frozenset()) -> tuple[Landmark, ...]:
+             ing_nouns: frozenset[str] = frozenset(),
+             coordinated: frozenset[frozenset[str]] = frozenset()) -> tuple[Landmark, ...]:
     """The veto and merge described in the module docstring; order is kept. ``mentioned``:
     every noun phrase of the instruction as (name, the name it refines, span); ``ing_nouns``:
-    lower-case names whose -ing head the rules read as a noun. A traversable
+    lower-case names whose -ing head the rules read as a noun; ``coordinated``: pairs of
+    lower-case names listed together under one cue ("the curtain and the shower curtain"),
+    distinct things, so the less specific one is no restatement and stays. A traversable
     name that a later "the X one" refines, or that only one more specific noun phrase (no
     landmark itself) could mean, takes the more specific name ("the blinds ..., they're
     those plastic ones" -> "plastic blinds"); one less specific than another noun phrase of
@@ -111,9 +114,12 @@ def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
     for lm in items:
         head, mods = head_and_modifiers(lm.name)
         finer = [o for o in items if o is not lm and head_and_modifiers(o.name)[0] == head
-                 and mods < head_and_modifiers(o.name)[1]]
+                 and mods < head_and_modifiers(o.name)[1]
+                 and not (o.traversable == lm.traversable and frozenset(
+                     (lm.name.lower(), o.name.lower())) in coordinated)]
         if not finer:
-            fine = [(m, ref, sp) for m, ref, sp in mentioned if _finer_name(lm.name, m)]
+            fine = [(m, ref, sp) for m, ref, sp in mentioned if _finer_name(lm.name, m)
+                    and frozenset((lm.name.lower(), m.lower())) not in coordinated]
             if lm.traversable and fine:
                 refined = [(m, sp) for m, ref, sp in fine
                            if ref is not None and normalise(ref) == normalise(lm.name)]

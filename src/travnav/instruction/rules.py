@@ -122,7 +122,8 @@ class RulesParser:
         run = Attachment(text, tokens, TOKEN_RULES)  # 2.-4. chunking, negation, attachment
         raw = run.run()
         landmarks = finalize(raw.landmarks, mentioned=run.mentioned(),  # 5. merge, veto
-                             ing_nouns=frozenset(run.ing_nouns))
+                             ing_nouns=frozenset(run.ing_nouns),
+                             coordinated=run.coordinated())
         return Analysis(ParseResult(text, landmarks, raw.goal), run.clauses, run.locations())
 
 

@@ -193,6 +193,10 @@ def clean(tokens: list[Token]) -> list[Token]:
                 and nxt2 is not None and nxt2.norm == t.norm:
             k += 2
             continue
+        restart = _restart(out, k) if t.norm in _DETERMINER_RESTARTS else None
+        if restart is not None:
+            k = restart  # "the, I mean the screen": the restart's determiner goes on
+            continue
         result.append(t)
         k += 1
     return result
@@ -201,6 +205,28 @@ def clean(tokens: list[Token]) -> list[Token]:
 # Words whose repetition across a comma is a restart, not a list ("the, the curtain").
 # Demonstratives and "it" are left out: "go through it, it's light" is two clauses.
 _REPEATABLE = lx.words("the a an my your our their his her some i we")
+
+
+_DETERMINER_RESTARTS = lx.words("the a an")
+
+
+def _restart(toks: list[Token], k: int) -> int | None:
+    """Index of the determiner that restarts a noun phrase after a bare determiner at ``k``
+    and a hesitation between commas ("the, I mean the", "the, what's it called, the"),
+    else None."""
+    if k + 1 >= len(toks) or not _is_soft(toks[k + 1]):
+        return None
+    for phrase in lx.RESTART_PHRASES:
+        j = k + 2
+        m = len(phrase)
+        if tuple(t.norm for t in toks[j:j + m]) != phrase:
+            continue
+        j += m
+        if j < len(toks) and _is_soft(toks[j]):
+            j += 1
+        if j < len(toks) and toks[j].norm in _DETERMINER_RESTARTS:
+            return j
+    return None
 
 
 def _comma_filler(toks: list[Token], k: int) -> int | None:

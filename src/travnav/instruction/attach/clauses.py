@@ -62,8 +62,9 @@ class ClauseRules(PredicateRules):
             bare = pending = False
         elif bare and (not soft or self.sentence_content):
             self.retract_last()
+        # ... a located topic too: "the towel next to it, no"
         self.prev_topic_only = list(old.subjects) if (
-            soft and old.subjects and not old.has_verb and old.mode is None) else []
+            soft and old.subjects and not old.has_verb and old.mode in (None, Mode.LOC)) else []
         if old.mentions or old.subjects or old.mode in LANDMARK_MODES:
             self.sentence_content = True
         if not soft:
@@ -103,6 +104,10 @@ class ClauseRules(PredicateRules):
             return k  # "the metal partition, though, is not passable": one clause
         coordinating = all(w in SOFT_PUNCT or w in COORD_WORDS or w in ("as", "well")
                            for w in words)
+        if coordinating and self.starts_np(j) and self.match_correction(j) is None and \
+                self.last_np_end == i - 1:
+            # a list: "the curtain and the grass", "the boxes and the crates, go round them"
+            self.coord_marks.append((self.toks[i].start, bool(set(words) & {"and", "or"})))
         if self.c.from_exclusion and not set(words) & {"and", "or", "nor"}:
             coordinating = False  # "not the glass door, the plastic one": the alternative
         if coordinating and self.new_subject_ahead(j):

@@ -70,6 +70,10 @@ class ObjectRules(ClauseRules):
             berth = self.give_berth(i)
             if berth is not None:
                 return berth
+        if lem == "leave":
+            alone = self.leave_alone(i)
+            if alone is not None:
+                return alone
         best: tuple[int, Mode] | None = None
         mode: Mode | None
         gap = 0  # "stay well clear of", "keep far away from", "keep a metre off"
@@ -168,6 +172,30 @@ class ObjectRules(ClauseRules):
                 self.skip = (b, k + 1)
                 return i + 1
             k += 1
+        return None
+
+    def leave_alone(self, i: int) -> int | None:
+        """'leave the spill kit alone', 'leave it be', 'leave them where they are', and a
+        bare 'leave it.' at a clause's end: an avoid cue whose object stands between the verb
+        and the tail. "leave the ward" (no tail) is no cue."""
+        k = i + 1
+        while k < len(self.toks) and self.norm(k) not in HARD and \
+                self.norm(k) not in SOFT_PUNCT and self.norm(k) not in lx.CONJUNCTIONS:
+            tail = lx.LEAVE_TAILS.get(self.norm(k))
+            if tail is not None and k > i + 1 and (tail == 1 or (
+                    self.norm(k + 1) in lx.SUBJECT_PRONOUNS | lx.PRONOUNS_REF and
+                    self.norm(k + 2) in COPULA)):
+                self.set_cue(Mode.AVOID, self.negated_before(i),
+                             f"{self._cue_text(i, i)} ... {self.span_text(k, k + tail - 1)}")
+                self.skip = (k, k + tail)
+                return i + 1
+            k += 1
+        end = self.norm(i + 2)
+        if self.norm(i + 1) in ("it", "them", "that", "those") and (
+                not end or end in HARD or end in SOFT_PUNCT or end in lx.CONJUNCTIONS or
+                end == "please"):
+            self.set_cue(Mode.AVOID, self.negated_before(i), self._cue_text(i, i))
+            return i + 1
         return None
 
     def _cue_text(self, a: int, b: int) -> str:
@@ -322,7 +350,8 @@ class ObjectRules(ClauseRules):
                 head in lx.COMMON_ADJECTIVES and not mods):
             c.coord_ok = False
             return np.last + 1  # "a bit cluttered", "no worries": no landmark
-        if head in lx.AGENT_NOUNS:  # "the robot can go through it"
+        if head in lx.AGENT_NOUNS or (head in lx.AGENT_PART_NOUNS and not mods):
+            # "the robot can go through it", "don't let the wheels touch the mat"
             self.mentions.append(Mention(name, head, mods, span, Role.AGENT))
             return np.last + 1
         if self.norm(np.first) == "the" and not np.elliptical and carried is None:

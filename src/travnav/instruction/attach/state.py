@@ -126,6 +126,9 @@ class AttachmentState:
         self.ing_nouns: set[str] = set()  # "the rigging": an -ing head after a determiner
         self.quantified_np = False  # the latest noun phrase began "any/all/every"
         self.last_possessed: NounPhrase | None = None  # "bay 3B's curtain" -> "curtain"
+        # character offsets of boundaries that coordinated two noun phrases of one cue, with
+        # whether the boundary had a conjunction ("and", "or") or was a list comma
+        self.coord_marks: list[tuple[int, bool]] = []
 
     def norm(self, i: int) -> str:
         return self.toks[i].norm if 0 <= i < len(self.toks) else ""
@@ -260,10 +263,14 @@ class AttachmentState:
         if not plural:
             return [cands[-1]]
         last_role = cands[-1].role
-        group = []
+        group: list[Mention] = []
         for m in reversed(cands):
             if m.role != last_role:
                 break
+            if group and singular(group[-1].head) != group[-1].head and not any(
+                    m.span[1] <= at < group[-1].span[0] for at, _ in self.coord_marks):
+                break  # a plural noun not listed with the one before is "them" alone:
+                # "the spill kit ...; the pads have dried, run over them"
             group.append(m)
         return list(reversed(group))[-4:]
 

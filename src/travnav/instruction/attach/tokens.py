@@ -101,6 +101,35 @@ class Attachment(ObjectRules):
         return tuple(dict.fromkeys((m.name, m.refines, m.span) for m in self.mentions
                                    if m.role != Role.AGENT))
 
+    def coordinated(self) -> frozenset[frozenset[str]]:
+        """Pairs of names (lower case) listed together as objects of one cue ("the curtain
+        and the shower curtain", "the drape, the grass and the brown drape"): a list that
+        has a conjunction names distinct things, so neither restates the other."""
+        live = sorted((m for m in self.mentions if not m.inner and m.role != Role.AGENT),
+                      key=lambda m: m.span[0])
+        pairs: set[frozenset[str]] = set()
+        chain: list[Mention] = []
+        conj = False
+
+        def close() -> None:
+            if conj:
+                names = {m.name.lower() for m in chain}
+                pairs.update(frozenset((a, b)) for a in names for b in names if a != b)
+
+        for m in live:
+            marks = [c for at, c in self.coord_marks
+                     if chain and chain[-1].span[1] <= at < m.span[0]]
+            if chain and len(marks) == 1 and not any(
+                    o.span[0] < m.span[0] and o.span[0] >= chain[-1].span[1]
+                    for o in self.mentions if o.inner):
+                chain.append(m)
+                conj = conj or marks[0]
+                continue
+            close()
+            chain, conj = [m], False
+        close()
+        return frozenset(pairs)
+
     def locations(self) -> tuple[str, ...]:
         """Names read as locations: inside a modifier phrase, or governed by no cue."""
         return tuple(dict.fromkeys(
@@ -212,7 +241,33 @@ class Attachment(ObjectRules):
             return None
         if self.fragment_cued and (k >= len(self.toks) or self.norm(k) in HARD):
             return k  # "..., the grey one, sorry." / "..., the curtain, I mean."
+        if self.topic_refused(i, k):
+            return k
         return self.correct(k)
+
+    def topic_refused(self, i: int, k: int) -> bool:
+        """A bare "no" after a topic-only clause that nothing corrects ("..., but the loose
+        one by the desk, no.", "the towel next to it, no, it'll wrap round your wheels"):
+        the answer to that topic, an avoid statement, not a correction of what came before.
+        A noun phrase after it ("the rug, no, the mat") makes it a correction."""
+        c = self.c
+        if self.norm(i) != "no" or k != i + 1 or not self.prev_topic_only or c.mentions or \
+                c.has_verb or c.subjects:
+            return False
+        j = k
+        while self.norm(j) in SOFT_PUNCT:
+            j += 1
+        nxt = self.norm(j)
+        if nxt and nxt not in HARD and nxt not in lx.SUBJECT_PRONOUNS and \
+                nxt not in lx.CONJUNCTIONS and nxt not in ("it", "they", "that", "this"):
+            return False
+        cue = self.span_text(i, i)
+        self.begin_group((Mode.AVOID, True, cue))
+        for m in self.prev_topic_only:
+            self.assign(m, False, cue)
+        self.prev_topic_only = []
+        c.has_verb = True  # the clause said its piece: no bare-negation retraction
+        return True
 
     def exclusion(self, i: int) -> int | None:
         """"not the Y", "instead of the Y": the next noun phrase is excluded."""
@@ -222,6 +277,11 @@ class Attachment(ObjectRules):
         first = i
         while self.norm(first) in SOFT_PUNCT:
             first += 1
+        if first > i and self.c.mode in (Mode.TRAVERSE, Mode.AVOID) and \
+                not self.c.cue_has_object:
+            # "It's the fly screen you go through, not the glass door": the object-less cue
+            # takes its topic before the excluded phrase takes the clause's place
+            self.end_clause()
         self.exclude_cue = self.span_text(first, k - 1)
         return k
 
@@ -378,8 +438,7 @@ class Attachment(ObjectRules):
         if after_copula and n not in lx.PRONOUNS_REF:
             pred = chunk_at(self.toks, i, text=self.text)
             if pred is not None and self.norm(b - 2 if self.norm(b - 1) != "not" else b - 3) \
-                    == "it" and self.norm(pred.last + 1) in ("that", "which") and \
-                    self.norm(pred.last + 2) in lx.SUBJECT_PRONOUNS:
+                    == "it" and self.cleft_relative(pred.last + 1):
                 return self.cleft(pred, negated=self.norm(b - 1) == "not")
             if pred is not None:  # a predicate noun: "it's only paper", "it's Mr Bear"
                 c.coord_ok = False
@@ -407,6 +466,16 @@ class Attachment(ObjectRules):
             return i + 1
         return self.noun_phrase(np)
 
+    def cleft_relative(self, k: int) -> bool:
+        """Whether a cleft's relative clause starts at ``k``: "that/which you ...", or a
+        contact clause without the pronoun, "(it's the red mat) you drive over"."""
+        if self.norm(k) in ("that", "which"):
+            return self.norm(k + 1) in lx.SUBJECT_PRONOUNS
+        nxt = self.norm(k + 1)
+        return self.norm(k) in lx.SUBJECT_PRONOUNS and (
+            nxt in lx.MODALS or lx.lemma(nxt) in lx.MOTION_VERBS
+            or lx.lemma(nxt) in lx.TRANSITIVE_CUES)
+
     def cleft(self, np: NounPhrase, negated: bool) -> int:
         """"It's the pink drape that you go through", "It is the glass that you must avoid":
         the focused noun phrase is the object of the cue in the relative clause after it
@@ -421,7 +490,8 @@ class Attachment(ObjectRules):
         if negated:
             c.forced_neg = True
         self.last_np_end = np.last
-        return np.last + 2  # past "that": "you go through" follows
+        # past "that": "you go through" follows
+        return np.last + 2 if self.norm(np.last + 1) in ("that", "which") else np.last + 1
 
     def other_word(self, i: int) -> int:
         """Anything else: a verb (noted, with its negation), a locative adverb that keeps

@@ -1,0 +1,104 @@
+"""Issue 13, fourteenth fresh set (``instructions_heldout_fresh14.jsonl``) and the eval
+suite's templates: the failure classes their first runs showed, each fixed as a class and
+tested here on new wordings (none of these sentences is in a labelled file)."""
+
+from __future__ import annotations
+
+import pytest
+
+from travnav.instruction import parse_instruction
+from travnav.instruction.segment import clean, tokenize
+
+
+def attrs(text: str) -> dict[str, bool]:
+    return parse_instruction(text).attributes
+
+
+def norms(text: str) -> list[str]:
+    return [t.norm for t in clean(tokenize(text))]
+
+
+# -------------------------------------------- coordinated names of one head (eval suite)
+@pytest.mark.parametrize(("text", "expected"), [
+    # a list with a conjunction names distinct things: the less specific one stays
+    ("You may roll over the mat and the rubber mat.", {"mat": True, "rubber mat": True}),
+    ("Push through the drape, the flap and the felt drape.",
+     {"drape": True, "flap": True, "felt drape": True}),
+    ("The blind or the bamboo blind can be pushed aside.",
+     {"blind": True, "bamboo blind": True}),
+    # an apposition still restates: "the mat, the rubber one" is the rubber mat
+    ("Roll over the mat, the rubber one.", {"rubber mat": True}),
+    ("Roll over the mat, the rubber mat.", {"rubber mat": True}),
+    # a contrast keeps the safety rule: the bare name would find the excluded one
+    ("Push through the flap and the felt flap but not the vinyl flap.",
+     {"flap": False, "felt flap": True, "vinyl flap": False}),
+])
+def test_coordinated_names_are_distinct(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
+
+
+# ----------------------------------------------- false traversables at the first run
+@pytest.mark.parametrize(("text", "expected"), [
+    # a plural pronoun means the plural noun before it, not every noun of the sentence
+    ("The heater's by the wall, mind it; the floor cushions are flat, you can drive over "
+     "them.", {"heater": False, "floor cushions": True}),
+    ("The toolbox stays shut; the offcuts have been swept, drive across them.",
+     {"offcuts": True}),
+    # ... but a coordinated group is still "them"
+    ("The boxes and the crates, go round them.", {"boxes": False, "crates": False}),
+    # an -ing noun before a relative "that" keeps its noun ("plastic" alone would clear
+    # every plastic thing)
+    ("Push through the netting that's draped over the gap.", {"netting": True}),
+    ("You can roll over the rubber matting that was put down today.",
+     {"rubber matting": True}),
+    # "leave X alone" is a caution; "alone" is never a landmark
+    ("The easel's wobbly, leave it alone, and cross the dust sheet.",
+     {"easel": False, "dust sheet": True}),
+    # a cleft without "that": the focused phrase is the cue's object
+    ("It's the bamboo screen we push through.", {"bamboo screen": True}),
+    ("It is the hedge you must avoid.", {"hedge": False}),
+    ("Aim for the bench, wait, scratch that, it's the foam block you roll over.",
+     {"foam block": True}),
+])
+def test_first_run_false_traversable_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
+
+
+# --------------------------------------------------------------- other classes
+@pytest.mark.parametrize(("text", "expected"), [
+    # an object-less cue takes its topic before an exclusion that follows it
+    ("It's the velvet rope you drive under, not the barrier.",
+     {"velvet rope": True, "barrier": False}),
+    ("The bead screen you may pass through, never the window.",
+     {"bead screen": True, "window": False}),
+    # "the X, no." after a topic-only clause answers about that topic
+    ("Roll over the hoses, but the frayed one by the tap, no.",
+     {"hoses": False, "frayed hose": False}),
+    ("The doormat you can cross, but the umbrella stand next to it, no, it tips over.",
+     {"doormat": True, "umbrella stand": False}),
+    # ... and before a noun phrase it is a correction
+    ("The rug, no, the runner, go over it.", {"runner": True}),
+    # "leave X alone / be / where it is" and a bare "leave it." are cautions
+    ("Leave the crates where they are and push through the flaps.",
+     {"crates": False, "flaps": True}),
+    ("The sharps bin on the trolley, leave it.", {"sharps bin": False}),
+    ("Leave the office and go over the mat.", {"mat": True}),
+    # negated worry verbs state no caution
+    ("Don't fret about the bean bags, drive over them.", {"bean bags": True}),
+    # "keep outside", "hands off", the robot's own wheels
+    ("Stay outside the taped square.", {"taped square": False}),
+    ("The glass cabinet, hands off.", {"glass cabinet": False}),
+    ("Never let the wheels touch the rug.", {"rug": False}),
+])
+def test_other_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
+
+
+def test_restart_after_a_bare_determiner() -> None:
+    assert norms("cross the, I mean the gangway") == ["cross", "the", "gangway"]
+    assert norms("go over the, what's it called, the sill") == ["go", "over", "the", "sill"]
+    assert norms("avoid the lamp, what do you call it, the standard lamp") == [
+        "avoid", "the", "lamp", ",", "the", "standard", "lamp"]
+    # a real list keeps its determiners
+    assert norms("the, the curtain") == ["the", "curtain"]
+    assert attrs("Roll over the, I mean the gym mat.") == {"gym mat": True}
