@@ -102,3 +102,40 @@ def test_restart_after_a_bare_determiner() -> None:
     # a real list keeps its determiners
     assert norms("the, the curtain") == ["the", "curtain"]
     assert attrs("Roll over the, I mean the gym mat.") == {"gym mat": True}
+
+
+# ------------------------------- nouns that locate another noun never take its statement
+@pytest.mark.parametrize(("text", "expected"), [
+    # a location after the subject, whatever the preposition ("outside", "past", "up
+    # against", a number for a room, "at the end of", "close to", an adverb before it)
+    ("Go around the bin, and the rug outside 14 is fine to roll across.",
+     {"bin": False, "rug": True}),
+    ("Watch the crate, and the tarp outside the shed is fine to drive over.",
+     {"crate": False, "tarp": True}),
+    ("The runner past the fire door is fine to cross.", {"runner": True}),
+    ("The matting up against the lockers can be driven over.", {"matting": True}),
+    ("The foam pad at the end of the ward is fine to roll onto.", {"foam pad": True}),
+    ("The pallet close to the racking is fine to drive over.", {"pallet": True}),
+    ("The doormat just inside the porch is fine to cross.", {"doormat": True}),
+    ("The cushion to the left of the armchair is fine to roll over.", {"cushion": True}),
+    ("The blanket alongside the cot is fine to drive over.", {"blanket": True}),
+    # after a traversal cue's object, "under"/"beneath" locate it: no second path
+    ("Roll over the cable cover under the desk.", {"cable cover": True}),
+    ("Drive over the tarp beneath the scaffold and stop.", {"tarp": True}),
+    # an object relative without "that" ending in its preposition describes the object
+    ("Roll over the rug the puppy naps on, then stop.", {"rug": True}),
+    ("Cross the mat the kids play on.", {"mat": True}),
+])
+def test_locating_nouns_never_take_the_statement(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # "wait" as the verb is no correction
+    ("Cross the rug then wait.", {"rug": True}),
+    ("Push through the flaps and wait for me by the till.", {"flaps": True}),
+    # ... as a marker it still is
+    ("Cross the rug, wait, no, go round it.", {"rug": False}),
+])
+def test_wait_verb_or_correction(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

@@ -250,6 +250,8 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
             break  # "the bed number three", "bay four": the noun, not the number
         if not is_content(t):
             break
+        if words and t.norm in lx.NEXT_TO_WORDS and j + 1 < n and tokens[j + 1].norm == "to":
+            break  # "the mat close to the oven": a location after the noun
         if words and t.norm in lx.OBJECT_COMPLEMENTS and (
                 j + 1 >= n or tokens[j + 1].is_punct or tokens[j + 1].norm in lx.CONJUNCTIONS):
             break  # "keep the wheelchair ramp clear": a complement, not the head

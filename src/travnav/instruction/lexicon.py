@@ -98,7 +98,8 @@ SUBJECT_PRONOUNS = words("i we they he she you") | CONTRACTED_PRONOUNS
 PREPOSITIONS = words(
     "to for of in on at by with from into onto through across over under underneath beneath "
     "below above behind near beside besides next past around round towards toward between "
-    "along beyond inside outside off up down out than like without after before until via "
+    "along alongside beyond inside outside off up down out than like without after before "
+    "until via "
     "against among amid upon within throughout except about nearest closest furthest "
     "farthest opposite"
 )
@@ -195,6 +196,9 @@ MOTION_VERBS = words(
     "float fly hover hang fall exit"
 )
 TRAVERSE_PREPS = words("through across over under underneath beneath via")
+# After the object of a traversal cue, these locate it rather than add a path: "go over the
+# mat under the table" (the table is not passed under).
+UNDER_PREPS = words("under underneath beneath")
 SURFACE_PREPS = words("on onto")  # traversal only for surface verbs below
 SURFACE_VERBS = words("walk step drive roll ride tread run go move")
 GOAL_PREPS = words("to towards toward into")
@@ -325,6 +329,10 @@ AVOID_PREDICATES: tuple[tuple[str, ...], ...] = (
 
 # Words that start a correction of what was just said.
 CORRECTION_STARTS = words("actually sorry correction wait oops")
+# "wait" is the verb, not a correction, after these ("then wait", "and wait", "please wait")
+# or before these ("wait for me", "wait there", "wait until ...").
+WAIT_VERB_BEFORE = words("then and to please can could should must will 'll just")
+WAIT_VERB_AFTER = words("for there here until till at by outside in beside next while")
 CORRECTION_PHRASES: tuple[tuple[str, ...], ...] = (
     ("i", "mean"), ("scratch", "that"), ("make", "that"), ("on", "second", "thought"),
     ("no", "wait"), ("just", "kidding"), ("just", "joking"), ("i'm", "kidding"),
@@ -590,9 +598,14 @@ VERB_OBJECT_STARTS = words("no a an the some any its their nothing every")
 RELATIVE_PRONOUNS = words("that which who whose where")
 # Prepositions that, right after a noun phrase, locate it rather than start a new path:
 # "the blanket on the floor", "the curtain by bed four", "the floor near the lifts".
+# Prepositions that, right after a noun in a clause with no motion verb yet, locate it ("the
+# mat past the gate is fine", "the rug up against the wall"); after a motion verb they are a
+# path ("go round the cart past the door").
+LOCATING_PREPS = words("past after before round up alongside toward towards facing")
 POSTMODIFIER_PREPS = words(
     "on onto at in by near beside behind next inside between among against from of with "
-    "around underneath above below nearest closest furthest farthest opposite along"
+    "around underneath above below nearest closest furthest farthest opposite along outside "
+    "beyond within"
 )
 # Adjectives that can stand for a whole noun phrase in a contrast or correction: "the red
 # one, not the blue", "the left curtain, not the right". Alone they are never a landmark.
@@ -677,3 +690,5 @@ MATERIAL_WORDS = words(
 )
 # Adverbs that may follow a noun before its appositive: "the curtain there, the green one".
 LOCATIVE_ADVERBS = words("there here ahead yonder")
+# Adverbs between a noun and the preposition that locates it: "the mat just inside the door".
+PREP_DEGREE_ADVERBS = words("just right directly immediately slightly further well")

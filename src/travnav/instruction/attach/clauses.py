@@ -152,7 +152,8 @@ class ClauseRules(PredicateRules):
                     self.norm(k) in lx.AUXILIARIES and self.norm(k) not in lx.NEGATORS \
                     and self.norm(k) not in ("do", "does", "did") and self.norm(k - 1) not in \
                     lx.RELATIVE_PRONOUNS and self.norm(k - 1) not in lx.PRONOUNS_OTHER and \
-                    is_content(self.toks[k - 1]) and self.norm(k + 1) not in HARD and \
+                    (is_content(self.toks[k - 1]) or self.norm(k - 1).isdigit()) and \
+                    self.norm(k + 1) not in HARD and \
                     self.norm(k + 1) not in SOFT_PUNCT and self.norm(k + 1) not in \
                     lx.CONJUNCTIONS:
                 return True  # "the Y (on the floor) is ...", not "the watering can."

@@ -36,6 +36,9 @@ class CorrectionRules(TopicRules):
         for phrase in lx.CORRECTION_PHRASES:
             if tuple(self.norm(i + k) for k in range(len(phrase))) == phrase:
                 return i + len(phrase)
+        if n == "wait" and (self.norm(i - 1) in lx.WAIT_VERB_BEFORE or
+                            self.norm(i + 1) in lx.WAIT_VERB_AFTER):
+            return None  # "cross the mat then wait", "wait for me": the verb
         if n in lx.CORRECTION_STARTS:
             return i + 1
         if n == "no" and (self.norm(i + 1) in SOFT_PUNCT or self.norm(i + 1) in HARD

@@ -227,10 +227,13 @@ class ObjectRules(ClauseRules):
             mode = Mode.TRAVERSE  # "the shortcut through the tarp", "a route over the mat"
             c.mentions[-1].role = Role.LOC
         elif self.last_np_end == i - 1 and c.mentions and (
-                p not in lx.TRAVERSE_PREPS or c.motion is None) and (
+                p not in lx.TRAVERSE_PREPS or c.motion is None or (
+                    p in lx.UNDER_PREPS and c.mode == Mode.TRAVERSE and c.cue_has_object
+                    and not c.mentions[-1].inner)) and (
                 p in lx.TRAVERSE_PREPS or
                 p in lx.POSTMODIFIER_PREPS or (p in ("to", "into") and c.motion is None
-                                               and c.mode != Mode.CARGO)):
+                                               and c.mode != Mode.CARGO) or (
+                    p in lx.LOCATING_PREPS and c.motion is None)):
             # "the curtain under the bed" (no verb yet) is a location too
             # "the blanket on the floor", "the IV stand next to the window": a location of
             # the noun before, not a new path or goal
@@ -323,6 +326,9 @@ class ObjectRules(ClauseRules):
             return poss
         if self.material_ellipsis(np):  # "the red curtain, no wait, the glass."
             np = replace(np, elliptical=True)
+        if np.elliptical and np.head in ("left", "right") and \
+                self.norm(np.last + 1) == "of" and self.norm(np.first - 1) in ("to", "on", "at"):
+            return np.last + 1  # "(the mat) to the left of the sofa": a side, no landmark
         if head in ("one", "ones") or np.elliptical:
             refs = self.antecedent(plural=False)
             if np.elliptical:  # "not the blue" -> "blue <antecedent's head>"

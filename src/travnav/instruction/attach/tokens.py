@@ -162,6 +162,8 @@ class Attachment(ObjectRules):
         whole so none of their words is a landmark or a cue."""
         c = self.c
         k = self.match_phrase(i, lx.IDIOMS)
+        if k is not None and self.norm(k) == "of" and self.norm(k - 1) not in lx.PREPOSITIONS:
+            k = None  # "(the mat) at the end of the corridor": a location, no idiom
         if k is not None:
             c.has_verb = c.has_verb or any(lx.lemma(self.norm(j)) in lx.KNOWN_LEMMAS
                                            for j in range(i, k))
@@ -410,6 +412,13 @@ class Attachment(ObjectRules):
             # without "that"; its noun phrases describe the subject before it
             c.modifier_of = c.mentions[-1]
             return self.inside_modifier(i)
+        if n in ("the", "a", "an", "my", "your", "our", "their", "his", "her") and \
+                c.cue_has_object and c.mentions and not c.mentions[-1].inner and \
+                self.last_np_end == i - 1 and self.stranded_relative(i):
+            # "go over the mat the cat sleeps on": an object relative clause without "that"
+            # after a cue's object; its noun phrases describe that object
+            c.modifier_of = c.mentions[-1]
+            return self.inside_modifier(i)
         bare = n not in lx.DETERMINERS and n not in lx.QUANTIFIERS
         b = i  # skip degree adverbs back to the copula: "is way too dense"
         while self.norm(b - 1) in lx.DEGREE_ADVERBS or \
@@ -466,6 +475,25 @@ class Attachment(ObjectRules):
             return i + 1
         return self.noun_phrase(np)
 
+    def stranded_relative(self, i: int) -> bool:
+        """Whether the noun phrase at ``i`` starts a relative clause that ends in a stranded
+        preposition ("the cat sleeps on,", "the kids play under."): the clause's verb may be
+        read into the phrase ("cat sleeps"); an apposition ("the red one") is no clause."""
+        np = chunk_at(self.toks, i, text=self.text)
+        if np is None or np.elliptical or np.head in ("one", "ones"):
+            return False
+        k = np.last + 1
+        while k < len(self.toks) and not self.is_punct(k) and \
+                self.norm(k) not in lx.CONJUNCTIONS and k - np.last <= 4:
+            if self.norm(k) in lx.PREPOSITIONS and (
+                    k + 1 >= len(self.toks) or self.is_punct(k + 1) or
+                    self.norm(k + 1) in lx.CONJUNCTIONS or self.norm(k + 1) in lx.COORD_WORDS):
+                return True
+            if self.norm(k) in lx.DETERMINERS:
+                return False
+            k += 1
+        return False
+
     def cleft_relative(self, k: int) -> bool:
         """Whether a cleft's relative clause starts at ``k``: "that/which you ...", or a
         contact clause without the pronoun, "(it's the red mat) you drive over"."""
@@ -499,11 +527,18 @@ class Attachment(ObjectRules):
         a coordination."""
         c = self.c
         n = self.norm(i)
+        if n in lx.NEXT_TO_WORDS and self.last_np_end == i - 1 and self.norm(i + 1) == "to":
+            self.last_np_end = i  # "the mat close to the oven": its location follows
+            return i + 1
         if lx.lemma(n) in lx.KNOWN_LEMMAS:
             c.has_verb = True
             self.note_negated_verb(i)
         if n in lx.LOCATIVE_ADVERBS and self.last_np_end == i - 1:
             self.last_np_end = i
+            return i + 1
+        if n in lx.PREP_DEGREE_ADVERBS and self.last_np_end == i - 1 and \
+                self.norm(i + 1) in lx.PREPOSITIONS:
+            self.last_np_end = i  # "the mat just inside the door": still its location
             return i + 1
         c.coord_ok = False
         return i + 1
