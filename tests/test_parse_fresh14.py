@@ -139,3 +139,33 @@ def test_locating_nouns_never_take_the_statement(text: str, expected: dict[str, 
 ])
 def test_wait_verb_or_correction(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ------------------------------------------------- retractions, found probing the classes
+@pytest.mark.parametrize(("text", "expected"), [
+    # a clause that only takes back: "better not", "I don't think so", "said no one ever"
+    ("Roll over the hose? Best not.", {"hose": False}),
+    ("Cross the lawn, I don't think so.", {"lawn": False}),
+    ("Push through the hedge, said no one ever.", {"hedge": False}),
+    ("go through the flaps no better not", {"flaps": False}),
+    ("Drive over the mat - no, scrap that.", {"mat": False}),
+    ("Cross the decking. Belay that.", {"decking": False}),
+    # "unless it's the X" excludes X (the bare name then finds it too: untraversable)
+    ("Push through the curtain, unless it's the velvet curtain.",
+     {"curtain": False, "velvet curtain": False}),
+    # a contrast's object-less caution is about what the sentence let through
+    ("Usually you'd cross the gravel, but this time go around.", {"gravel": False}),
+    # ... not when it has its own object
+    ("Cross the gravel but go round the planter.", {"gravel": True, "planter": False}),
+    # a transcript's "no the Y" corrects
+    ("roll over the mat no the rug", {"mat": False, "rug": True}),
+    # an object after a traversal object locates it ("through the curtain across the door")
+    ("Push through the drape across the alcove.", {"drape": True}),
+    # "the X no." after a topic answers it
+    ("Of the two mats, the rubber one you can cross, the coir one no.",
+     {"rubber mat": True, "coir mat": False}),
+    # indefinite pronouns are no landmark and a word after one is its verb
+    ("Whoever parked the trolley there, go round it.", {"trolley": False}),
+])
+def test_retractions_and_contrasts(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

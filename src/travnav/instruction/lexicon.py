@@ -86,7 +86,7 @@ CONTRACTED_PRONOUNS = words(
 PRONOUNS_OTHER = words(
     "i me you we us he him she her they myself yourself ourselves itself themselves "
     "someone somebody something anyone anything everyone everything nothing nobody "
-    "there here what who whom whose where when why how"
+    "there here what who whom whose where when why how whoever whatever whichever"
 ) | CONTRACTED_PRONOUNS
 # Modals: a bare word right after one is a verb ("you can flatten it").
 MODALS = words(
@@ -94,7 +94,9 @@ MODALS = words(
     "couldn't shouldn't mustn't mightn't shan't needn't")
 # Subject pronouns: a bare word right after one is a verb, not a noun ("I misspoke", "we
 # reckon"), whatever the lexicon knows of it.
-SUBJECT_PRONOUNS = words("i we they he she you") | CONTRACTED_PRONOUNS
+SUBJECT_PRONOUNS = words(
+    "i we they he she you whoever someone somebody anyone anybody everyone everybody nobody"
+) | CONTRACTED_PRONOUNS
 PREPOSITIONS = words(
     "to for of in on at by with from into onto through across over under underneath beneath "
     "below above behind near beside besides next past around round towards toward between "
@@ -197,8 +199,9 @@ MOTION_VERBS = words(
 )
 TRAVERSE_PREPS = words("through across over under underneath beneath via")
 # After the object of a traversal cue, these locate it rather than add a path: "go over the
-# mat under the table" (the table is not passed under).
-UNDER_PREPS = words("under underneath beneath")
+# mat under the table" (the table is not passed under), "through the curtain across the
+# doorway"; a second path needs a boundary ("through the curtain and over the mat").
+LOCATING_TRAVERSE_PREPS = words("under underneath beneath across over through")
 SURFACE_PREPS = words("on onto")  # traversal only for surface verbs below
 SURFACE_VERBS = words("walk step drive roll ride tread run go move")
 GOAL_PREPS = words("to towards toward into")
@@ -341,15 +344,29 @@ CORRECTION_PHRASES: tuple[tuple[str, ...], ...] = (
     ("ignore", "that"), ("strike", "that"), ("or", "not"), ("or", "rather"), ("hang", "on"),
     ("hold", "on"), ("my", "mistake"), ("my", "bad"), ("my", "error"), ("i", "misspoke"),
     ("i", "was", "wrong"), ("let", "me", "rephrase"), ("i", "got", "that", "wrong"),
+    ("scrap", "that"), ("belay", "that"), ("scratch", "it"), ("scrap", "it"),
 )
 # Verbs that, at the start of a clause, take back what was said about their object:
 # "Scratch the hedge.", "Forget the curtain.", "Cancel the hedge."
-RETRACTING_VERBS = words("scratch forget cancel disregard strike")
+RETRACTING_VERBS = words("scratch forget cancel disregard strike scrap")
+# A clause that is only one of these takes back the latest statement: "Go through the
+# curtain? Better not.", "..., I don't think so.", "..., said no one ever."
+RETRACTION_PHRASES: tuple[tuple[str, ...], ...] = (
+    ("better", "not"), ("best", "not"), ("best", "not", "to"), ("better", "not", "to"),
+    ("maybe", "best", "not"), ("maybe", "best", "not", "to"), ("maybe", "not"),
+    ("perhaps", "not"), ("probably", "not"), ("i", "don't", "think", "so"),
+    ("i", "do", "not", "think", "so"), ("said", "no", "one", "ever"),
+    ("said", "nobody", "ever"), ("not", "likely"), ("no", "chance"), ("no", "way"),
+    ("not", "a", "chance"), ("not", "today"), ("not", "now"), ("not", "any", "more"),
+    ("not", "anymore"), ("hardly",),
+)
 # "X, not the Y", "X instead of Y", "all but the Y": the next noun phrase is excluded.
 EXCLUSION_PHRASES: tuple[tuple[str, ...], ...] = (
     ("not",), ("but", "not"), ("and", "not"), ("rather", "than"), ("instead", "of"),
     ("except", "for"), ("except",), ("other", "than"), ("apart", "from"), ("never",),
     ("save", "for"), ("with", "the", "exception", "of"), ("bar",), ("barring",),
+    ("unless", "it", "'s"), ("unless", "it", "is"), ("unless", "they", "'re"),
+    ("unless", "they", "are"), ("unless", "that", "'s"),
 )
 # "but" is an exclusion only after a quantified noun phrase: "any curtain but the red one".
 QUANTIFIED_DETERMINERS = words("any all every each everything anything")
@@ -641,7 +658,7 @@ MODIFIABLE_NON_LANDMARK_HEADS = words("case cases")
 NEVER_LANDMARK = (FILLERS | INTERJECTIONS | words(
     "free worries worry problem problems ages reason time speed favour favor way thing stuff "
     "something anything everything nothing lot bit please thanks sorry okay plan idea "
-    "hand eye attention care distance alone"
+    "hand eye attention care distance alone better whoever whatever whichever"
 ) | NON_LANDMARK_HEADS | PLACEHOLDER_NOUNS)
 # Punctuation read out by a speech recogniser or a speaker ("... the bead curtain comma then
 # ..."): the mark it names, unless a determiner makes it a noun ("a full stop").

@@ -103,7 +103,8 @@ class ClauseRules(PredicateRules):
                 self.norm(k) in lx.AUXILIARIES:
             return k  # "the metal partition, though, is not passable": one clause
         coordinating = all(w in SOFT_PUNCT or w in COORD_WORDS or w in ("as", "well")
-                           for w in words)
+                           for w in words) and self.match_phrase(j, lx.RETRACTION_PHRASES) is None
+        # ("..., said no one ever": a retraction, no coordinated object)
         if coordinating and self.starts_np(j) and self.match_correction(j) is None and \
                 self.last_np_end == i - 1:
             # a list: "the curtain and the grass", "the boxes and the crates, go round them"

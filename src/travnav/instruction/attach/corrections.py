@@ -44,6 +44,10 @@ class CorrectionRules(TopicRules):
         if n == "no" and (self.norm(i + 1) in SOFT_PUNCT or self.norm(i + 1) in HARD
                           or self.norm(i + 1) in lx.CORRECTION_STARTS or i + 1 >= len(self.toks)):
             return i + 1
+        if n == "no" and self.match_phrase(i + 1, lx.RETRACTION_PHRASES) is not None:
+            return i + 1  # "go through the curtain no better not"
+        if n == "no" and self.last_np_end == i - 1 and self.norm(i + 1) in ("the", "a", "an"):
+            return i + 1  # a transcript's "through the red curtain no the blue curtain"
         return None
 
     def correct(self, k: int) -> int:

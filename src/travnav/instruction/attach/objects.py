@@ -228,7 +228,7 @@ class ObjectRules(ClauseRules):
             c.mentions[-1].role = Role.LOC
         elif self.last_np_end == i - 1 and c.mentions and (
                 p not in lx.TRAVERSE_PREPS or c.motion is None or (
-                    p in lx.UNDER_PREPS and c.mode == Mode.TRAVERSE and c.cue_has_object
+                    p in lx.LOCATING_TRAVERSE_PREPS and c.mode == Mode.TRAVERSE and c.cue_has_object
                     and not c.mentions[-1].inner)) and (
                 p in lx.TRAVERSE_PREPS or
                 p in lx.POSTMODIFIER_PREPS or (p in ("to", "into") and c.motion is None

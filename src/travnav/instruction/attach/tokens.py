@@ -253,8 +253,15 @@ class Attachment(ObjectRules):
         the answer to that topic, an avoid statement, not a correction of what came before.
         A noun phrase after it ("the rug, no, the mat") makes it a correction."""
         c = self.c
-        if self.norm(i) != "no" or k != i + 1 or not self.prev_topic_only or c.mentions or \
-                c.has_verb or c.subjects:
+        if self.norm(i) != "no" or k != i + 1:
+            return False
+        topics = self.prev_topic_only
+        if c.subjects and c.mode is None and not c.has_verb and self.last_np_end == i - 1 and \
+                all(m in c.subjects for m in c.mentions):
+            topics = list(c.subjects)  # "..., the silk one no."
+        elif c.mentions or c.has_verb or c.subjects:
+            return False
+        if not topics:
             return False
         j = k
         while self.norm(j) in SOFT_PUNCT:
@@ -265,9 +272,10 @@ class Attachment(ObjectRules):
             return False
         cue = self.span_text(i, i)
         self.begin_group((Mode.AVOID, True, cue))
-        for m in self.prev_topic_only:
+        for m in topics:
             self.assign(m, False, cue)
         self.prev_topic_only = []
+        c.subjects = []
         c.has_verb = True  # the clause said its piece: no bare-negation retraction
         return True
 
@@ -313,6 +321,12 @@ class Attachment(ObjectRules):
     def retraction(self, i: int) -> int | None:
         """"Scratch the hedge.": a retracting verb at a clause's start."""
         c = self.c
+        k = self.match_phrase(i, lx.RETRACTION_PHRASES)
+        if k is not None and not c.has_verb and not c.mentions and not c.subjects and (
+                k >= len(self.toks) or self.is_punct(k) or self.norm(k) in lx.CONJUNCTIONS):
+            self.retract_last()  # "Go through the curtain? Better not."
+            c.has_verb = True
+            return k
         if lx.lemma(self.norm(i)) in lx.RETRACTING_VERBS and not c.has_verb and \
                 not c.mentions and not c.neg_signal and self.starts_np(i + 1):
             self.set_cue(Mode.AVOID, False, self.span_text(i, i))
@@ -427,7 +441,8 @@ class Attachment(ObjectRules):
             b -= 1  # ... and -ly adverbs: "is freshly seeded"
         after_copula = (self.norm(b - 1) in COPULA or self.norm(b - 1) in NEG_COPULA or (
             self.norm(b - 1) == "not" and self.norm(b - 2) in COPULA)) and \
-            self.norm(b - 2) != "there" and self.norm(b - 1) != "be"
+            self.norm(b - 2) != "there" and self.norm(b - 1) != "be" and \
+            self.exclude_cue is None  # "unless it's the fire hose": the excluded phrase
         one_word = i + 1 >= len(self.toks) or not is_content(self.toks[i + 1])
         if bare and one_word and self.norm(i - 1) in ("and", "or", "but") and \
                 self.pred_adj_at == i - 2:

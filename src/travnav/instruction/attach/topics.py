@@ -39,6 +39,15 @@ class TopicRules(CautionRules):
             return
         head = self.reduced_relative_head()
         topics = [head] if head is not None else self.topics()
+        passed = [m for m in self.mentions[self.sent_first_mention:]
+                  if m.role == Role.TRAVERSE and not m.inner]
+        if not topics and c.mode == Mode.AVOID and c.contrast and not c.neg and passed:
+            # "Normally you'd go through the curtain, but today go round": the contrast's
+            # caution is about what the sentence's traversal named
+            self.begin_group((Mode.AVOID, False, c.cue))
+            for m in passed:
+                self.assign(m, False, f"{c.cue} (contrast)")
+            return
         if not topics:
             return
         # "X is soft enough to drive through" yes; "X is too thick / impossible to ..." no
