@@ -24,9 +24,14 @@ from travnav.perception.sim_detector import DetectorNoise
 from travnav.planning.types import Path, PlannerConfig
 from travnav.sim.loop import (
     APPROACH_M,
+    EXPLORE_PATIENCE_STEPS,
+    PROGRESS_M,
     _explore,
     _follow,
     _Monitor,
+    _Progress,
+    approach_points,
+    boxed_hits,
     costmap_config,
     explore_target,
     look_turns,
@@ -242,13 +247,16 @@ def test_explore_heads_for_the_traversable_landmark_it_saw_then_for_the_goal():
                     planner=PlannerConfig(goal_tolerance=sc.goal.tolerance))
     pose = (0.8, 2.5, 0.0)  # facing the goal (6.2, 2.5) through the curtain
     seen = np.array([[2.0, 4.0], [2.1, 4.1]])  # up and to the left, 1.6 m away
-    moved, new, _ = _explore(nav, layered, pose, (6.2, 2.5), sc, seen)
+    step = _explore(nav, layered, pose, (6.2, 2.5), sc, seen)
+    moved, new = step.moved, step.pose
+    assert step.kind == "landmark"
     bearing = math.atan2(4.05 - 2.5, 2.05 - 0.8)
     assert moved and abs(new[2] - bearing) < abs(pose[2] - bearing)  # turning towards it
     # with nothing seen, or already within APPROACH_M of it, it heads for the goal
     for soft in (None, np.array([[0.8 + 0.9 * APPROACH_M, 2.9]])):
-        moved, new, _ = _explore(nav, layered, pose, (6.2, 2.5), sc, soft)
-        assert moved and new[0] > pose[0] and abs(new[1] - 2.5) < 0.1
+        step = _explore(nav, layered, pose, (6.2, 2.5), sc, soft)
+        assert step.moved and step.pose[0] > pose[0] and abs(step.pose[1] - 2.5) < 0.1
+        assert step.kind == "goal" and step.remaining_m > 5.0
 
 
 def test_each_landmark_is_explored_towards_once():
@@ -262,4 +270,80 @@ def test_each_landmark_is_explored_towards_once():
     assert explore_target((0.0, 2.1, 0.0), seen + 0.1, approached) is None  # the same one
     other = np.array([[6.0, 4.0]])
     assert explore_target((0.0, 2.1, 0.0), other, approached) is other  # another landmark
+    # another stretch of the same long curtain, its centre 1.2 m away, is the same landmark
+    stretch = np.array([[3.0, 2.6], [3.0, 3.4]])
+    assert explore_target((0.0, 2.1, 0.0), stretch, approached) is None
     assert explore_target((0.0, 0.0, 0.0), None, approached) is None
+
+
+def test_a_landmark_whose_hits_line_up_is_looked_at_head_on_from_the_robots_side():
+    """A curtain's hits along y = 4 seen from (0.5, 1.0): first the point APPROACH_M in front
+    of it on its normal (head-on), then the one on the line from the robot."""
+    seen = np.stack([np.linspace(2.0, 3.0, 11), np.full(11, 4.0)], axis=1)
+    first, second = approach_points((0.5, 1.0, 0.0), seen)
+    assert np.allclose(first, [2.5, 4.0 - APPROACH_M])
+    centre = np.array([2.5, 4.0])
+    line = centre - (centre - [0.5, 1.0]) / np.hypot(2.0, 3.0) * APPROACH_M
+    assert np.allclose(second, line)
+    # from the other side the normal points the other way
+    assert np.allclose(approach_points((2.5, 7.0, 0.0), seen)[0], [2.5, 4.0 + APPROACH_M])
+    # a blob (no axis) has only the line point; within reach there is nothing to approach
+    blob = np.array([[2.0, 4.0], [2.1, 4.0], [2.0, 4.1], [2.1, 4.1], [2.05, 4.05]])
+    assert len(approach_points((0.5, 1.0, 0.0), blob)) == 1
+    assert approach_points((2.5, 4.0 - 0.5 * APPROACH_M, 0.0), seen) == []
+
+
+def test_exploration_progress_is_a_shorter_plan_or_a_longer_one_seen():
+    """nav2's progress checker on the plan's remaining length: steps that shorten it by
+    PROGRESS_M are progress, so is a plan lengthened by what was seen (more than one step
+    could explain); EXPLORE_PATIENCE_STEPS steps of neither end it, whatever the robot did."""
+    p = _Progress(step_m=0.25)
+    assert all(p.update("goal", 8.0 - 0.2 * k) for k in range(20))  # closing in
+    assert p.update("goal", 9.5)  # a hidden wall seen: a longer route, the best restarts
+    # back and forth between two routes: never shorter than the best, never much longer
+    results = [p.update("goal", 9.5 + (0.1 if k % 2 else 0.0))
+               for k in range(EXPLORE_PATIENCE_STEPS)]
+    assert all(results[:-1]) and not results[-1]
+    q = _Progress(step_m=0.25)
+    assert q.update("landmark", 3.0) and q.update("goal", 6.0)  # each kind has its own best
+    assert q.update("landmark", 3.0 - 1.01 * PROGRESS_M)
+
+
+def test_boxed_hits_are_the_points_inside_a_traversable_landmarks_box():
+    """The explore target when the gates left no traversable point: hits projecting into a
+    box labelled with a passable name, any case or number of the name."""
+    from types import SimpleNamespace
+
+    from travnav.geometry.projection import Projection
+    from travnav.perception.types import Detection
+    pw = np.array([[1.0, 0.0, 0.2], [2.0, 0.0, 0.2], [3.0, 0.0, 0.2], [4.0, 0.0, 0.2]])
+    valid = np.array([True, True, False, True])
+    pr = Projection(u=np.array([10.0, 50.0, 52.0, 200.0]), v=np.full(4, 30.0),
+                    depth=np.ones(4), valid=valid, finite=np.ones(4, bool), n_nonfinite=0,
+                    pixel=np.where(valid, 0, -1), width=640, height=480)
+    fr = SimpleNamespace(projection=pr, points_world=pw, hit=np.ones(4, bool),
+                         detections=[Detection("Curtains", 50.0, 30.0, 20.0, 20.0),
+                                     Detection("chair", 200.0, 30.0, 20.0, 20.0)])
+    got = boxed_hits(fr, {"curtain"})
+    assert np.allclose(got, [[2.0, 0.0]])  # inside the curtain's box and valid
+    assert len(boxed_hits(fr, {"drape"})) == 0
+
+
+def test_the_recovery_back_up_stops_before_inscribed_cells_the_bump_back_off_does_not():
+    """Backing up as a recovery never enters the inscribed radius of something behind (it
+    would strand the robot: start blocked); backing off after a bump may, out of the
+    contact's own inscribed radius, but never into a lethal cell."""
+    from travnav.sim.loop import BACK_OFF_M, _back_up
+
+    sc = _scenario()
+    mon = _Monitor(sc, [])
+    cm = Costmap2D.filled(140, 100, 0.05, 0.0, 0.0, int(FREE_SPACE))
+    cm.data[:, 20:22] = INSCRIBED_INFLATED_OBSTACLE  # x in [1.0, 1.1): inscribed
+    cm.data[:, 15] = LETHAL_OBSTACLE  # x in [0.75, 0.8): lethal
+    pose = (1.25, 2.5, 0.0)  # facing +x: backing up goes towards -x
+    end, passed = _back_up(pose, mon, cm)
+    assert end[0] >= 1.1 and all(cm.cost_at(*q) < INSCRIBED_INFLATED_OBSTACLE for q in passed)
+    end, passed = _back_up(pose, mon, cm, after_bump=True)
+    assert math.isclose(end[0], pose[0] - BACK_OFF_M) and end[2] == pose[2]
+    end, _ = _back_up((0.95, 2.5, 0.0), mon, cm, after_bump=True)
+    assert end[0] >= 0.8  # the lethal cell stops it

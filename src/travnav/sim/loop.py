@@ -35,7 +35,8 @@ from travnav.errors import InputError
 from travnav.instruction import parse_instruction
 from travnav.instruction.types import ParseResult
 from travnav.io.assemble import FrameAssembler
-from travnav.navigator import Navigator
+from travnav.names import normalise
+from travnav.navigator import FrameResult, Navigator
 from travnav.perception import get_detector
 from travnav.perception.sim_detector import CatalogueEntry, DetectorNoise
 from travnav.perception.types import Detection, Detector
@@ -161,6 +162,10 @@ BUMPER_HALF_ANGLE = math.radians(90)
 is reported too)."""
 APPROACH_M = 1.0
 """Exploring towards a traversable landmark seen, the robot stops this far before it."""
+EXPLORE_PATIENCE_STEPS = 10
+"""Exploring stops after this many steps in a row without progress (:class:`_Progress`)."""
+PROGRESS_M = 0.05
+"""Progress while exploring: the plan followed got this much shorter than its best so far."""
 
 
 class _Monitor:
@@ -292,7 +297,8 @@ def _bump(nav: Navigator, res: RunResult, mon: _Monitor, sc: Scenario, parse: Pa
     res.contacts.append({"x": round(float(stop[0]), 3), "y": round(float(stop[1]), 3),
                          "object": name, "declared_traversable": bool(declared),
                          "cleared_before": bool(contradicted)})
-    pose, back = _back_up((float(stop[0]), float(stop[1]), yaw), mon, costmap, heading)
+    pose, back = _back_up((float(stop[0]), float(stop[1]), yaw), mon, costmap, heading,
+                          after_bump=True)
     return pose, np.vstack([passed[:hit], back[1:]])
 
 
@@ -329,51 +335,128 @@ class _Recovery:
             self._i += 1
 
 
+class _Progress:
+    """nav2's progress checker for exploration, on the remaining length of the plan followed
+    instead of a movement radius (driving back and forth between two routes moves the robot
+    but is no progress). A step makes progress when that plan is PROGRESS_M shorter than the
+    best so far of its kind (towards a landmark, or the optimistic plan to the goal), or
+    when it is longer than that best by more than a step could explain: what the robot saw
+    lengthened it (information; the best restarts there). Exploring stops after
+    EXPLORE_PATIENCE_STEPS steps in a row without progress."""
+
+    def __init__(self, step_m: float) -> None:
+        self._step_m = step_m
+        self._best: dict[str, float] = {}
+        self._stalled = 0
+
+    def update(self, kind: str, remaining: float) -> bool:
+        """Record one exploration step; False once patience has run out."""
+        best = self._best.get(kind)
+        if best is None or remaining < best - PROGRESS_M or remaining > best + self._step_m:
+            self._best[kind] = remaining
+            self._stalled = 0
+        else:
+            self._stalled += 1
+        return self._stalled < EXPLORE_PATIENCE_STEPS
+
+
+def boxed_hits(fr: FrameResult, names: set[str]) -> np.ndarray:
+    """World xy of the frame's LiDAR hits that project into a box of a detection labelled
+    with one of ``names`` (normalised landmark names) and into no other box, judged or not:
+    where the camera saw a
+    traversable landmark even when the safety gates left none of its points traversable (a
+    curtain seen at a glancing angle, a person standing before it)."""
+    pr = fr.projection
+    inside = np.zeros(len(pr.u), dtype=bool)
+    other = np.zeros(len(pr.u), dtype=bool)
+    for d in fr.detections:
+        box = pr.valid & (np.abs(pr.u - d.cx) <= d.w / 2) & (np.abs(pr.v - d.cy) <= d.h / 2)
+        if normalise(d.label) in names:
+            inside |= box
+        else:
+            other |= box  # a chair before the curtain is not the curtain
+    return fr.points_world[inside & ~other & fr.hit][:, :2]
+
+
 def explore_target(pose: tuple[float, float, float], soft_seen: np.ndarray | None,
                    approached: list[np.ndarray]) -> np.ndarray | None:
     """The traversable landmark to explore towards (its hits), or None. Each landmark is
     approached once: when the robot is within APPROACH_M (+ 0.1 m) of one it is recorded in
-    ``approached`` and never a target again, so the approach and the optimistic plan cannot
-    take turns pulling the robot back and forth."""
+    ``approached`` and never a target again, nor are hits within 0.5 m of its hits (another
+    stretch of the same long curtain, seen from elsewhere), so the approach and the
+    optimistic plan cannot take turns pulling the robot back and forth."""
     if soft_seen is None or not len(soft_seen):
         return None
     centre = np.median(soft_seen, axis=0)
     if math.dist(pose[:2], centre) <= APPROACH_M + 0.1:
-        approached.append(centre)
+        approached.append(soft_seen)
         return None
-    if any(math.dist(centre, c) < 0.5 for c in approached):
-        return None
+    for done in approached:
+        gap = np.hypot(*(soft_seen[:, None, :] - done[None, :, :]).transpose(2, 0, 1))
+        if float(gap.min()) < 0.5:
+            return None
     return soft_seen
+
+
+@dataclass
+class ExploreStep:
+    """One exploration step: whether the robot moved (1 cm or a turn), the new pose, the
+    samples passed, and the plan it followed (``kind``: "landmark" or "goal", its length in
+    metres; None when no plan was found)."""
+
+    moved: bool
+    pose: tuple[float, float, float]
+    passed: np.ndarray
+    kind: str | None = None
+    remaining_m: float = math.inf
+
+
+def approach_points(pose: tuple[float, float, float], seen: np.ndarray) -> list[np.ndarray]:
+    """Where to look at a landmark from (its hits ``seen``, world xy), best first; empty when
+    the robot is within APPROACH_M (+ 0.1 m) of it. First APPROACH_M in front of it along its
+    normal, on the robot's side, when its hits line up (a curtain, a strip door: their
+    principal axes differ by a factor of 2 or more): seen head-on a strip door shows its
+    strips, not their edges. Then APPROACH_M before it on the line from the robot."""
+    xy = np.asarray(pose[:2], dtype=float)
+    centre = np.median(seen, axis=0)
+    away = centre - xy
+    dist = float(np.hypot(*away))
+    if dist <= APPROACH_M + 0.1:
+        return []
+    points = []
+    if len(seen) >= 5:
+        evals, evecs = np.linalg.eigh(np.cov((seen - seen.mean(axis=0)).T))
+        if evals[1] > 4.0 * max(evals[0], 1e-12):
+            normal = evecs[:, 0] if float(evecs[:, 0] @ (xy - centre)) >= 0 else -evecs[:, 0]
+            points.append(centre + normal * APPROACH_M)
+    points.append(centre - away / dist * APPROACH_M)
+    return points
 
 
 def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, float],
              goal: tuple[float, float], sc: Scenario, soft_seen: np.ndarray | None = None
-             ) -> tuple[bool, tuple[float, float, float], np.ndarray]:
+             ) -> ExploreStep:
     """One exploration step. When a traversable landmark has been seen (``soft_seen``: the
     world xy of its latest traversable hits) and the robot is farther than APPROACH_M from
-    it, drive towards a point APPROACH_M before it on the real costmap: a closer look sees
+    it, drive towards a point APPROACH_M from it on the real costmap: a closer look sees
     more of it (a strip door seen edge-on, a curtain at the end of the sensor's range).
     Otherwise plan on the optimistic map (the SLAM map's unseen obstacles free,
     :meth:`LayeredCostmap.optimistic`). Either way the robot follows one step through the
-    real costmap, which stops it short of anything lethal, inscribed or unknown now.
-    Returns whether the robot moved at least 1 cm, the new pose and the samples passed."""
+    real costmap, which stops it short of anything lethal, inscribed or unknown now. The
+    approach heads for the first point of :func:`approach_points` the planner reaches."""
     if soft_seen is not None and len(soft_seen):
-        target = np.median(soft_seen, axis=0)
-        away = target - np.asarray(pose[:2])
-        dist = float(np.hypot(*away))
-        if dist > APPROACH_M + 0.1:
-            near = target - away / dist * APPROACH_M
+        for near in approach_points(pose, soft_seen):
             found = plan(layered.costmap, pose[:2], (float(near[0]), float(near[1])),
                          replace(nav.planner, goal_tolerance=0.3))
             if found.found:
                 new_pose, passed = _follow(pose, found, sc, layered.costmap, sc.sim.dt)
                 if _moved(pose, new_pose):
-                    return True, new_pose, passed
+                    return ExploreStep(True, new_pose, passed, "landmark", found.length_m)
     result = plan(layered.optimistic(), pose[:2], goal, nav.planner)
     if not result.found:
-        return False, pose, np.array([pose[:2]])
+        return ExploreStep(False, pose, np.array([pose[:2]]))
     new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
-    return _moved(pose, new_pose), new_pose, passed
+    return ExploreStep(_moved(pose, new_pose), new_pose, passed, "goal", result.length_m)
 
 
 def _moved(a: tuple[float, float, float], b: tuple[float, float, float]) -> bool:
@@ -382,21 +465,25 @@ def _moved(a: tuple[float, float, float], b: tuple[float, float, float]) -> bool
 
 
 def _back_up(pose: tuple[float, float, float], mon: _Monitor, costmap: Costmap2D,
-             heading: float | None = None) -> tuple[tuple[float, float, float], np.ndarray]:
+             heading: float | None = None, after_bump: bool = False
+             ) -> tuple[tuple[float, float, float], np.ndarray]:
     """Reverse up to BACK_OFF_M against ``heading`` (default: the pose's yaw) through cells
-    that are not lethal or unknown now and touch nothing; returns the new pose (yaw kept)
-    and the samples passed, the start first. Inscribed cells are allowed: right after a bump
-    the robot stands inside the padded inscribed radius of the contact it just marked, and
-    backing away from it is how it gets out."""
+    the robot may enter and touching nothing; returns the new pose (yaw kept) and the
+    samples passed, the start first. The recovery back-up enters only cells below
+    INSCRIBED, as the follower does (backing into the inscribed radius of a wall behind
+    would leave the start blocked). ``after_bump`` allows inscribed cells (never lethal or
+    unknown ones): right after a bump the robot stands inside the padded inscribed radius
+    of the contact it just marked, and backing away from it is how it gets out."""
     x, y, yaw = pose
     start = np.array([x, y])
     h = yaw if heading is None else heading
     back = -np.array([math.cos(h), math.sin(h)])
+    limit = LETHAL_OBSTACLE if after_bump else INSCRIBED_INFLATED_OBSTACLE
     samples = [start]
     for s in np.linspace(0.02, BACK_OFF_M, 5):
         q = start + s * back
         if (mon.first_contact(q[None, :]) is not None
-                or costmap.cost_at(float(q[0]), float(q[1])) >= LETHAL_OBSTACLE):
+                or costmap.cost_at(float(q[0]), float(q[1])) >= limit):
             break
         samples.append(q)
     end = samples[-1]
@@ -450,6 +537,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
              if any(CatalogueEntry(o.name, o.aliases).matches(lm.name)
                     for lm in parse.landmarks if not lm.traversable)]
     mon = _Monitor(sc, avoid)
+    passable = {normalise(lm.name) for lm in parse.landmarks if lm.traversable}
     nav = Navigator(layered, detector, parse=parse, segmentation=segmentation_options,
                     planner=PlannerConfig(goal_tolerance=sc.goal.tolerance))
     pose = (sc.robot.start.x, sc.robot.start.y, sc.robot.start.yaw)
@@ -459,6 +547,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     driven = 0.0
     _, look_step = look_turns(sc)
     recovery = _Recovery(sc)
+    progress = _Progress(sc.robot.max_speed * sc.sim.dt)
     soft_seen: np.ndarray | None = None  # where a traversable landmark was last seen
     approached: list[np.ndarray] = []  # landmarks explored up to (not approached again)
     stage_ms: dict[str, float] = {}
@@ -488,9 +577,11 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
             if recorder is not None:
                 recorder.step(m, fr.detections)
             ever_cleared |= layered.cleared
-            seen = fr.points_world[fr.hit & fr.traversable]
+            seen = fr.points_world[fr.hit & fr.traversable][:, :2]
+            if not len(seen):
+                seen = boxed_hits(fr, passable)
             if len(seen):
-                soft_seen = seen[:, :2]
+                soft_seen = seen
             if res.snapshot is None or (fr.traversable.sum() > res.snapshot.traversable.sum()
                                         and step < 3):
                 res.snapshot = Snapshot(frame.image, fr.detections, fr.points_world[fr.hit],
@@ -506,6 +597,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                     res.first_plan = result.waypoints.copy()
                 res.last_plan = result.waypoints.copy()
                 recovery = _Recovery(sc)
+                progress = _Progress(sc.robot.max_speed * sc.sim.dt)
                 new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
                 new_pose, passed = _bumper(nav, res, mon, sc, parse, pose, new_pose, passed,
                                            layered.costmap)
@@ -520,8 +612,12 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                     break
                 if action == "explore":
                     target = explore_target(pose, soft_seen, approached)
-                    moved, pose, passed = _explore(nav, layered, pose, goal, sc, target)
-                    if not moved:
+                    ex = _explore(nav, layered, pose, goal, sc, target)
+                    pose, passed = ex.pose, ex.passed
+                    if ex.moved and ex.kind is not None and not progress.update(ex.kind,
+                                                                                ex.remaining_m):
+                        recovery.stop_exploring()  # moving, but getting nowhere
+                    if not ex.moved:
                         recovery.stop_exploring()
                         action = recovery.next()
                         if action is None:

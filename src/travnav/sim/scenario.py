@@ -314,8 +314,9 @@ class SimSettings(_Model):
     # up after the first look-around.
     recovery_wait_steps: Annotated[int, Field(ge=0)] = 4
     # Exploration within reason: after the first look-around, at most this many steps
-    # towards what the SLAM map shows beyond the sensors' reach (0 = never explore).
-    max_explore_steps: Annotated[int, Field(ge=0)] = 30
+    # towards what the SLAM map shows beyond the sensors' reach (0 = never explore); it
+    # stops sooner when 10 steps in a row make no progress (sim.loop._Progress).
+    max_explore_steps: Annotated[int, Field(ge=0)] = 120
 
 
 @raise_config_errors  # built directly (Scenario(**data)) a bad value is a ConfigError too
