@@ -169,3 +169,23 @@ def test_wait_verb_or_correction(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_retractions_and_contrasts(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ----------------------------------------------- topics, refinements and shared heads
+@pytest.mark.parametrize(("text", "expected"), [
+    # a caution about a topic clause with two nouns takes both (the safe side)
+    ("The blue tub is empty, but the grey tub has paint in it, keep well away.",
+     {"grey tub": False, "paint": False}),
+    # an apposition refining the topic does not compete with it for an implicit object
+    ("This mat, the ribbed one, you can drive on.", {"ribbed mat": True}),
+    # "I mean" right after a refinement confirms it
+    ("Push through the drape, the velvet one I mean, not the white.",
+     {"velvet drape": True, "white drape": False}),
+    # coordinated colour adjectives share the head noun that follows them
+    ("The lilac and the teal flaps are fine to push through.",
+     {"lilac flaps": True, "teal flaps": True}),
+    ("Roll across the grey, the white and the brown mats.",
+     {"grey mats": True, "white mats": True, "brown mats": True}),
+])
+def test_topics_refinements_shared_heads(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

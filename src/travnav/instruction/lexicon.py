@@ -631,7 +631,8 @@ ELLIPTICAL_ADJECTIVES = words(
     "beige violet turquoise cream dark pale bright left right big small large little tall "
     "short wide narrow thick thin striped plain spotted dotted checked patterned floral "
     "first second third last other new old near far upper lower inner outer front rear "
-    "middle"
+    "middle lilac teal navy maroon magenta mauve khaki olive tan ochre amber crimson scarlet "
+    "indigo lavender burgundy charcoal ivory tartan chequered polka-dot"
 )
 # Adjectives (predicates or modifiers) that are never a noun head: a landmark named by one of
 # these alone is dropped (the safety veto, also on LLM output).

@@ -329,6 +329,13 @@ class ObjectRules(ClauseRules):
         if np.elliptical and np.head in ("left", "right") and \
                 self.norm(np.last + 1) == "of" and self.norm(np.first - 1) in ("to", "on", "at"):
             return np.last + 1  # "(the mat) to the left of the sofa": a side, no landmark
+        # (for a caution the coordinated phrase alone is enough: "avoid the big and the
+        # small boxes" stays one landmark)
+        shared = self.shared_head(np) if np.elliptical and c.mode != Mode.AVOID else None
+        if shared is not None:  # "the pink and the purple drapes" -> "pink drapes"
+            np = replace(np, name=f"{np.name} {shared}", head=shared, modifiers=(np.head,),
+                         elliptical=False)
+            name, head, mods = np.name, np.head, np.modifiers
         if head in ("one", "ones") or np.elliptical:
             refs = self.antecedent(plural=False)
             if np.elliptical:  # "not the blue" -> "blue <antecedent's head>"
@@ -397,6 +404,26 @@ class ObjectRules(ClauseRules):
         if np.clause_after and not self.cue_follows(np.last + 1):
             c.modifier_of = m  # "the ribbons hanging from ...", "the curtain that ..."
         return np.last + 1
+
+    def shared_head(self, np: NounPhrase) -> str | None:
+        """The head noun an elliptical adjective shares with the coordinated noun phrase
+        after it ("the pink and the purple drapes", "the red or blue curtain"), else None."""
+        k = np.last + 1
+        other: NounPhrase | None = None
+        for _ in range(6):  # "the red, the blue and the green curtains"
+            if self.norm(k) not in ("and", "or", ","):
+                return None
+            k += 1
+            if self.norm(k) in ("and", "or"):
+                k += 1
+            other = chunk_at(self.toks, k, text=self.text)
+            if other is None or not other.elliptical:
+                break
+            k = other.last + 1
+        if other is None or other.elliptical or not other.modifiers or \
+                other.head in ("one", "ones") or not contrastable(other.modifiers[0]):
+            return None
+        return self.toks[other.last].text.lower()
 
     def governed(self, m: Mention, record: bool = True) -> None:
         """Give a noun phrase the role the current cue gives it."""

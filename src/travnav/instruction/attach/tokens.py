@@ -243,6 +243,11 @@ class Attachment(ObjectRules):
             return None
         if self.fragment_cued and (k >= len(self.toks) or self.norm(k) in HARD):
             return k  # "..., the grey one, sorry." / "..., the curtain, I mean."
+        last = self.mentions[-1] if self.mentions else None
+        if self.norm(i) == "i" and last is not None and last.refines is not None and \
+                self.last_np_end == i - 1 and not last.inner and (
+                    k >= len(self.toks) or self.is_punct(k)):
+            return k  # "the curtain, the green one I mean, ...": it confirms the refinement
         if self.topic_refused(i, k):
             return k
         return self.correct(k)

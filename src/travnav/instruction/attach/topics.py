@@ -91,6 +91,10 @@ class TopicRules(CautionRules):
         if c.subjects and outer and outer[-1] in c.subjects:
             return list(c.subjects)
         if not c.mentions or all(m.inner for m in c.mentions):
+            if c.mode == Mode.AVOID and len(self.prev_topic_only) > 1:
+                # "the red pallet has glass on it, stay clear": a caution about a topic
+                # clause takes all its nouns (the safe side)
+                return list(self.prev_topic_only)
             topic = [m for m in self.sent_subjects if m.role == Role.SUBJECT][-1:]
             if topic and c.mode == Mode.TRAVERSE and not c.neg and \
                     not self.clear_topic(topic[0]):
@@ -109,7 +113,9 @@ class TopicRules(CautionRules):
         if e is not None and e.traversable:
             return True
         others = [m for m in self.mentions[self.sent_first_mention:]
-                  if m.name != topic.name and m.role != Role.AGENT and not m.describes]
+                  if m.name != topic.name and m.role != Role.AGENT and not m.describes
+                  and not (topic.refines is not None and m.name == topic.refines)]
+        # ("that rug, the striped one, you can cross": the noun it refines is the same one)
         return not others
 
     def make_subject(self, m: Mention) -> None:
