@@ -83,6 +83,8 @@ def is_participle(norm: str) -> bool:
         return False
     if norm in lx.IRREGULAR_PARTICIPLES:
         return True
+    if norm in lx.ED_NOUNS:
+        return False  # "the flowerbed", "the bike shed"
     return len(norm) > 4 and (norm.endswith("ing") or (norm.endswith("ed")
                                                         and not norm.endswith("eed")))
 
@@ -250,6 +252,8 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
             break  # "the bed number three", "bay four": the noun, not the number
         if not is_content(t):
             break
+        if words and t.norm in lx.PREDICATIVE_ADJECTIVES:
+            break  # "a cat asleep under it": an adjective after its noun is no part of it
         if words and t.norm in lx.NEXT_TO_WORDS and j + 1 < n and tokens[j + 1].norm == "to":
             break  # "the mat close to the oven": a location after the noun
         if words and t.norm in lx.OBJECT_COMPLEMENTS and (

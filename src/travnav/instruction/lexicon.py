@@ -66,7 +66,7 @@ CAN_MODIFIERS = words(
 NUMBER_WORDS = words("one two three four five six seven eight nine ten eleven twelve")
 # Non-visual words that do not help a detector ("the damn chair" -> "chair").
 NON_DISTINGUISHING = words(
-    "very really quite so too damn stupid nice lovely little poor big-ass same whole entire "
+    "very really quite so too damn stupid nice lovely poor big-ass same whole entire "
     "particular certain usual"
 )
 # Relational nouns that name no object a detector could find ("the other way round").
@@ -195,7 +195,7 @@ MOTION_VERBS = words(
     "turn steer hop jump slip sneak tread roam wander cruise pull nudge duck wriggle edge "
     "inch nose weave slide glide swerve veer scoot shuffle trundle stroll amble march trot "
     "zoom dart trek hike scramble clamber route trespass barrel yeet zip hurry dash process "
-    "float fly hover hang fall exit"
+    "float fly hover hang fall exit bump bounce jolt zigzag slalom meander"
 )
 TRAVERSE_PREPS = words("through across over under underneath beneath via")
 # After the object of a traversal cue, these locate it rather than add a path: "go over the
@@ -205,7 +205,7 @@ LOCATING_TRAVERSE_PREPS = words("under underneath beneath across over through")
 SURFACE_PREPS = words("on onto")  # traversal only for surface verbs below
 SURFACE_VERBS = words("walk step drive roll ride tread run go move")
 GOAL_PREPS = words("to towards toward into")
-AROUND_PREPS = words("around round past by")
+AROUND_PREPS = words("around round past by between")
 # "go near the oven", "drive close to the wall": a destination, or when negated an obstacle.
 NEAR_PREPS = words("near beside")
 
@@ -260,6 +260,8 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("collide", "with"): Mode.AVOID, ("knock", "over"): Mode.AVOID, ("knock", "into"): Mode.AVOID,
     ("drive", "into"): Mode.AVOID, ("walk", "into"): Mode.AVOID, ("hit",): Mode.AVOID,
     ("step", "on"): Mode.TRAVERSE, ("push", "aside"): Mode.TRAVERSE, ("part",): Mode.TRAVERSE,
+    ("nudge", "aside"): Mode.TRAVERSE, ("move", "aside"): Mode.TRAVERSE,
+    ("slide", "aside"): Mode.TRAVERSE, ("shove", "aside"): Mode.TRAVERSE,
     ("make", "your", "way", "through"): Mode.TRAVERSE, ("make", "way", "through"): Mode.TRAVERSE,
     # without an object: the topic is the object ("the autoclave, keep out")
     ("keep", "out"): Mode.AVOID, ("stay", "out"): Mode.AVOID, ("keep", "clear"): Mode.AVOID,
@@ -366,7 +368,7 @@ EXCLUSION_PHRASES: tuple[tuple[str, ...], ...] = (
     ("except", "for"), ("except",), ("other", "than"), ("apart", "from"), ("never",),
     ("save", "for"), ("with", "the", "exception", "of"), ("bar",), ("barring",),
     ("unless", "it", "'s"), ("unless", "it", "is"), ("unless", "they", "'re"),
-    ("unless", "they", "are"), ("unless", "that", "'s"),
+    ("unless", "they", "are"), ("unless", "that", "'s"), ("than",),
 )
 # "but" is an exclusion only after a quantified noun phrase: "any curtain but the red one".
 QUANTIFIED_DETERMINERS = words("any all every each everything anything")
@@ -471,6 +473,11 @@ GERUND_PREDICATE_SKIP = words(
 # What "no"/commas after a correction marker swallow: "actually no, wait, ...".
 CORRECTION_TAIL = words("no , - \u2014 wait sorry actually")
 NEXT_TO_WORDS = words("next close adjacent")
+# A contrast stated after its clause: "The doormat's fine though."
+TRAILING_CONTRAST = words("though tho however")
+# Adjectives used only after a noun or a copula ("a cat asleep under it"): never in a noun
+# phrase after its head.
+PREDICATIVE_ADJECTIVES = words("asleep awake alive ajar ablaze afloat aglow alone unattended")
 
 # Spoken disfluencies, dropped before anything else reads the text.
 FILLERS = words("um umm uh uhh uhm er erm ehm hmm mm mhm")
@@ -480,7 +487,11 @@ COMMA_FILLERS: tuple[tuple[str, ...], ...] = (("like",), ("you", "know"), ("i", 
                                               ("what", "'s", "it", "called"),
                                               ("what", "is", "it", "called"),
                                               ("what", "do", "you", "call", "it"),
-                                              ("what", "'s", "the", "word"))
+                                              ("what", "'s", "the", "word"),
+                                              # vocatives: "mind the commode, love, and ..."
+                                              ("love",), ("dear",), ("mate",), ("darling",),
+                                              ("sweetheart",), ("hun",), ("petal",),
+                                              ("pet",), ("duck",), ("buddy",), ("pal",))
 # A speaker's restart after a bare determiner: "the, I mean the screen", "the, what's it
 # called, the ramp" -> "the screen", "the ramp" (nothing was said that "I mean" corrects).
 RESTART_PHRASES: tuple[tuple[str, ...], ...] = (("i", "mean"), ("sorry",),
@@ -573,6 +584,21 @@ BARE_MEASURE_UNITS = words("miles metres meters yards feet inches")
 ONE_HOMOPHONES = words("won wun")
 # The robot itself: the subject of "the robot can go through it", never a landmark.
 AGENT_NOUNS = words("robot bot robots")
+# People and animals: never traversable, whatever the instruction seems to say, and no
+# antecedent of a traversal's pronoun while the sentence names something else ("the cushions,
+# the kids threw them there, you can go over them").
+LIVING_NOUNS = words(
+    "person people man men woman women child children kid kids baby babies toddler toddlers "
+    "patient patients nurse nurses doctor doctors visitor visitors porter porters cleaner "
+    "cleaners staff resident residents guest guests customer customers worker workers "
+    "gardener builder builders electrician boy boys girl girls lady ladies gentleman "
+    "twins twin son sons daughter daughters husband wife mum mom dad grandma grandad nan "
+    "family friend friends colleague colleagues team students student pupils pupil "
+    "crowd audience surgeon surgeons carer carers parent parents owner neighbour "
+    "officer chef waiter waitress housekeeper receptionist technician "
+    "technicians engineer driver passenger passengers public infant infants adult adults "
+    "dog dogs cat cats puppy kitten horse horses pet pets animal animals bird birds"
+)
 # The robot's own parts, bare ("don't let the wheels touch the mat"): the robot itself, never
 # a landmark ("the trolley wheels" stays one).
 AGENT_PART_NOUNS = words("wheels wheel")
@@ -586,6 +612,10 @@ PARTITIVE_HEADS = words(
 # Partitives that name a shape of a material: "a sheet of plastic" is a plastic sheet.
 SHAPE_PARTITIVES = words("sheet sheets strip strips piece pieces panel panels length lengths")
 # Words ending in -ing/-ed that are nouns ("bunting", "tubing", "flower bed"), not participles.
+# -ed words that are nouns, never participles: "the flowerbed", "the bike shed".
+ED_NOUNS = words(
+    "flowerbed flowerbeds seabed riverbed hotbed sickbed daybed sunbed sunbeds waterbed "
+    "roadbed seedbed shed woodshed cowshed sled")
 ING_ED_NOUNS = words(
     "bunting tubing ceiling building railing sheeting netting ring string wing clothing "
     "flooring packaging wiring padding bedding matting scaffolding fencing piping plumbing "
@@ -704,7 +734,8 @@ COMPARISON_WORDS = words("as than like")
 # ("the red curtain, no wait, the glass" -> "glass curtain").
 MATERIAL_WORDS = words(
     "glass plastic wooden wood metal steel paper cloth fabric vinyl rubber foam cardboard "
-    "mesh canvas silk cotton bamboo rope felt"
+    "mesh canvas silk cotton bamboo rope felt coir wool woollen leather lace linen velvet "
+    "jute sisal nylon"
 )
 # Adverbs that may follow a noun before its appositive: "the curtain there, the green one".
 LOCATIVE_ADVERBS = words("there here ahead yonder")

@@ -7,6 +7,7 @@
   "worries") is dropped (issue 13, class 1), and LLM names are cut at a participle or verb
   that follows the noun ("ribbons hanging" -> "ribbons", "metal door stays closed" ->
   "metal door": class 2);
+- a person or an animal ("the kids", "the dog") is never traversable;
 - the same name stated twice (case, articles, plurals folded) is traversable only if every
   statement says so;
 - names sharing a head noun (class 5): a traversable (or corrected) name less specific than
@@ -101,6 +102,9 @@ def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
     the instruction that is no traversable landmark is made untraversable."""
     kept = [lm for lm in landmarks if is_landmark_name(lm.name) or (
         lm.name.lower() in ing_nouns and is_landmark_name(lm.name, ing_noun=True))]
+    kept = [replace(lm, traversable=False, cue=f"{lm.cue} (untraversable: a person or animal)")
+            if lm.traversable and head_and_modifiers(lm.name)[0] in lx.LIVING_NOUNS else lm
+            for lm in kept]
     merged: dict[str, Landmark] = {}
     for lm in kept:
         key = normalise(lm.name)
@@ -139,6 +143,11 @@ def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
                 lm.cue or "")):
             continue  # restated more specifically: "the curtain, the green one", "the
             # curtain, I mean the red one"; an explicit "avoid the curtains" stays
+        restated = {normalise(m) for m, ref, _ in mentioned
+                    if ref is not None and normalise(ref) == normalise(lm.name)}
+        if not lm.traversable and not any(o.traversable for o in finer) and any(
+                normalise(o.name) in restated for o in finer):
+            continue  # one untraversable thing restated: "the laundry bags, those blue ones"
         if lm.traversable:
             cue = f"{lm.cue} (untraversable: less specific than {finer[0].name!r})" \
                 if lm.cue else f"less specific than {finer[0].name!r}"

@@ -193,6 +193,11 @@ def clean(tokens: list[Token]) -> list[Token]:
                 and nxt2 is not None and nxt2.norm == t.norm:
             k += 2
             continue
+        if not t.is_punct and k + 4 < len(out) and out[k + 1].norm in _DETERMINER_RESTARTS \
+                and _is_soft(out[k + 2]) and out[k + 3].norm == t.norm and \
+                out[k + 4].norm == out[k + 1].norm:
+            k += 3  # "not the, um, not the coir one": a restart of two words
+            continue
         restart = _restart(out, k) if t.norm in _DETERMINER_RESTARTS else None
         if restart is not None:
             k = restart  # "the, I mean the screen": the restart's determiner goes on

@@ -149,11 +149,14 @@ class ClauseRules(PredicateRules):
                     self.norm(k + 1) in lx.AUXILIARIES and self.norm(k - 1) not in \
                     lx.PREPOSITIONS:
                 return True
-            if k > j and self.c.cue_has_object and self.c.mode is not None and \
+            if k > j and ((self.c.cue_has_object and self.c.mode is not None) or
+                          self.c.neg_verb is not None) and \
                     self.norm(k) in lx.AUXILIARIES and self.norm(k) not in lx.NEGATORS \
                     and self.norm(k) not in ("do", "does", "did") and self.norm(k - 1) not in \
                     lx.RELATIVE_PRONOUNS and self.norm(k - 1) not in lx.PRONOUNS_OTHER and \
-                    (is_content(self.toks[k - 1]) or self.norm(k - 1).isdigit()) and \
+                    (is_content(self.toks[k - 1]) or self.norm(k - 1).isdigit() or (
+                        self.norm(k - 1) in ("it", "them") and
+                        self.norm(k - 2) in lx.PREPOSITIONS)) and \
                     self.norm(k + 1) not in HARD and \
                     self.norm(k + 1) not in SOFT_PUNCT and self.norm(k + 1) not in \
                     lx.CONJUNCTIONS:

@@ -53,7 +53,11 @@ class CorrectionRules(TopicRules):
     def correct(self, k: int) -> int:
         """Retract the latest statement; the next bare noun phrase takes over its cue."""
         self.end_clause()
-        for key in self.last_group:
+        # the latest statement; when the latest cue set nothing (a destination: "go through
+        # the curtain into the back room, oh, hang on, ..."), the one before it
+        keys = self.last_group or (self.prev_group if self.last_group_mode is not None and
+                                   self.last_group_mode[0] == Mode.GOAL else [])
+        for key in keys:
             e = self.entries[key]
             if e.traversable:
                 e.traversable = False
@@ -88,9 +92,14 @@ class CorrectionRules(TopicRules):
             m = len(phrase)
             if tuple(self.norm(j + k) for k in range(m)) == phrase:
                 nxt = self.norm(j + m)
+                manner = (("rather", "than"), ("instead", "of"), ("not",), ("than",))
                 if nxt in lx.AROUND_PREPS and self.norm(j + m + 1) in ("it", "them") and \
-                        phrase in (("rather", "than"), ("instead", "of"), ("not",)):
+                        phrase in manner:
                     return j + m + 2  # "through the curtain rather than round it": a manner
+                if lx.lemma(nxt) in lx.MOTION_VERBS and phrase in manner and \
+                        self.norm(j + m + 1) in lx.AROUND_PREPS and \
+                        self.norm(j + m + 2) in ("it", "them"):
+                    return j + m + 3  # "... than go round it"
                 bare_name = False
                 if nxt in lx.PREPOSITIONS and self.norm(j + m + 1) in lx.DETERMINERS:
                     m += 1  # "but not over the hose"
@@ -123,7 +132,9 @@ class CorrectionRules(TopicRules):
         if self.trav_cue is not None and c.subjects:
             cue, neg, heads = self.trav_cue
             same_head = any(singular(m.head) in heads for m in c.subjects)
-            if neg and (same_head or c.contrast):
+            # a contrast word before or right after: "The doormat's fine though."
+            contrast = c.contrast or self.norm(k + 1) in lx.TRAILING_CONTRAST
+            if neg and (same_head or contrast):
                 text = f"{cue} ... {self.span_text(i, k)}" if cue else self.span_text(i, k)
                 self.begin_group((Mode.TRAVERSE, False, text))
                 for m in c.subjects:

@@ -98,7 +98,8 @@ class ObjectRules(ClauseRules):
                 k += 1
             p = self.norm(k)
             mode = None
-            if p in ("it", "them") and self.norm(k + 1) in lx.TRAVERSE_PREPS and (
+            if p in ("it", "them") and (self.norm(k + 1) in lx.TRAVERSE_PREPS or
+                                        self.norm(k + 1) == "aside") and (
                     k + 2 >= len(self.toks) or self.is_punct(k + 2)
                     or self.norm(k + 2) in lx.CONJUNCTIONS):
                 # a particle after its pronoun: "push it through", "roll them over"
@@ -280,7 +281,9 @@ class ObjectRules(ClauseRules):
             if np is not None and np.last > i:
                 return self.noun_phrase(np)
         self.last_np_end = i
-        refs = self.antecedent(plural=plural or n in ("them", "those", "these", "ones"))
+        refs = self.antecedent(plural=plural or n in ("them", "those", "these", "ones"),
+                               living=c.mode != Mode.TRAVERSE,
+                               agree=n in ("them", "those", "these"))
         nxt = self.norm(i + 1)
         if c.postmod_of is not None and c.mode == Mode.LOC:
             return i + 1  # "the grass mat around it": a location
@@ -331,6 +334,12 @@ class ObjectRules(ClauseRules):
             return np.last + 1  # "(the mat) to the left of the sofa": a side, no landmark
         # (for a caution the coordinated phrase alone is enough: "avoid the big and the
         # small boxes" stays one landmark)
+        if np.head in lx.PARTITIVE_HEADS and self.norm(np.last + 1) != "of":
+            part = next((m for m in reversed(self.mentions) if m.partial and not m.inner), None)
+            if part is not None:  # "the left set of beads ... the right set": the beads
+                np = replace(np, name=part.name, head=part.head, modifiers=part.modifiers,
+                             partial=True)
+                name, head, mods = np.name, np.head, np.modifiers
         shared = self.shared_head(np) if np.elliptical and c.mode != Mode.AVOID else None
         if shared is not None:  # "the pink and the purple drapes" -> "pink drapes"
             np = replace(np, name=f"{np.name} {shared}", head=shared, modifiers=(np.head,),
@@ -348,7 +357,11 @@ class ObjectRules(ClauseRules):
                 # the antecedent's noun modifiers stay ("the clear one" after "the shower
                 # curtain" -> "clear shower curtain"); its contrastable attributes do not
                 base = ref.carried if ref.carried is not None else tuple(ref.name.split()[:-1])
-                keep = [w for w in base if not contrastable(w) and w.lower() not in mods]
+                # ... nor its material when "the X one" names another ("the rubber mat, not
+                # the coir one" -> "coir mat")
+                other_material = any(w in lx.MATERIAL_WORDS for w in mods)
+                keep = [w for w in base if not contrastable(w) and w.lower() not in mods
+                        and not (other_material and w.lower() in lx.MATERIAL_WORDS)]
                 carried = tuple(keep)
                 refines = ref.name
                 if np.elliptical:

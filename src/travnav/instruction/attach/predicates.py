@@ -94,7 +94,7 @@ class PredicateRules(CorrectionRules):
                 neg = False
             elif word in lx.BARE_PERMISSION and not neg and (
                     not self.norm(k + 1) or self.norm(k + 1) in HARD
-                    or self.norm(k + 1) in SOFT_PUNCT):
+                    or self.norm(k + 1) in SOFT_PUNCT or self.norm(k + 1) in lx.TRAILING_CONTRAST):
                 return self.bare_permission(i, k)
             elif word in lx.PERMISSION_ADJECTIVES and neg and (
                     not self.norm(k + 1) or self.norm(k + 1) in HARD

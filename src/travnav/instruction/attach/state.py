@@ -106,6 +106,7 @@ class AttachmentState:
         self.stamp = 0
         self.last_correction = -1
         self.last_group: list[str] = []  # entry keys set by the latest cue
+        self.prev_group: list[str] = []  # ... by the latest cue that set any
         self.last_group_mode: tuple[Mode, bool, str | None] | None = None
         self.inherit: tuple[Mode, bool, str | None] | None = None
         self.exclude_cue: str | None = None
@@ -191,6 +192,8 @@ class AttachmentState:
 
     def begin_group(self, mode: tuple[Mode, bool, str | None]) -> None:
         self.stamp += 1
+        if self.last_group:
+            self.prev_group = self.last_group
         self.last_group = []
         self.last_group_mode = mode
 
@@ -250,12 +253,23 @@ class AttachmentState:
             return ""
         return self.span_text(a, max(a, min(b, len(self.toks) - 1)))
 
-    def antecedent(self, plural: bool) -> list[Mention]:
+    def antecedent(self, plural: bool, living: bool = True,
+                   agree: bool = False) -> list[Mention]:
         """Mentions a pronoun refers to: the latest (plural: its coordinated group). Nouns
         inside a participle/relative/location phrase ("the ribbons near the ceiling lamp")
-        and the robot itself are never antecedents."""
+        and the robot itself are never antecedents; with ``living`` False (a traversal's
+        pronoun) nor are people and animals while another noun is there. ``agree``: a plural
+        pronoun ("them", not "both") after a singular noun means a plural one named later."""
         live = [m for m in self.mentions if not m.inner and m.role != Role.AGENT]
+        if not living and any(m.head not in lx.LIVING_NOUNS for m in live):
+            live = [m for m in live if m.head not in lx.LIVING_NOUNS]
         cands = [m for m in live if m.role not in (Role.LOC, Role.CARGO)]
+        if agree and plural and cands and singular(cands[-1].head) == cands[-1].head:
+            # number agreement: "the hallway's full of shoes! Don't drive over them"
+            later = [m for m in live if m.role == Role.LOC and m.span[0] > cands[-1].span[0]
+                     and singular(m.head) != m.head]
+            if later:
+                return [later[-1]]
         if not cands:  # "Don't worry about the curtain, just go through it."
             cands = [m for m in live if m.role == Role.LOC]
         if not cands:

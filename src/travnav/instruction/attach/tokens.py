@@ -208,6 +208,10 @@ class Attachment(ObjectRules):
         if n in ("both", "all") and self.norm(i + 1) in ("a", "an", "plenty", "lots", "room",
                                                          "space"):
             return self.pronoun(i, plural=True)  # "give both a wide berth"
+        nxt = self.norm(i + 1)
+        if n in ("both", "either") and (not nxt or nxt in HARD or nxt in SOFT_PUNCT) and \
+                self.c.mode in (Mode.TRAVERSE, Mode.AVOID) and not self.c.cue_has_object:
+            return self.pronoun(i, plural=True)  # "keep clear of both", "go through either"
         if n in ("all", "each", "both", "any") and self.norm(i + 1) == "of" and \
                 self.norm(i + 2) in lx.PRONOUNS_REF:
             return self.pronoun(i + 2, plural=True)

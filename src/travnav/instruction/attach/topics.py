@@ -37,6 +37,9 @@ class TopicRules(CautionRules):
             c.mode = Mode.AVOID  # "the pallet is not to be driven into": an obstacle
         if c.mode not in LANDMARK_MODES or c.cue_has_object or c.mode is None:
             return
+        if c.mode == Mode.AVOID and not c.neg and c.cue is not None and \
+                lx.lemma(c.cue.lower()) == "pass":
+            return  # an intransitive "pass" ("nudge it aside and pass") goes by or through
         head = self.reduced_relative_head()
         topics = [head] if head is not None else self.topics()
         passed = [m for m in self.mentions[self.sent_first_mention:]
