@@ -30,7 +30,6 @@ from travnav.sim.loop import (
     _follow,
     _Monitor,
     _Progress,
-    approach_points,
     boxed_hits,
     costmap_config,
     explore_target,
@@ -274,23 +273,6 @@ def test_each_landmark_is_explored_towards_once():
     stretch = np.array([[3.0, 2.6], [3.0, 3.4]])
     assert explore_target((0.0, 2.1, 0.0), stretch, approached) is None
     assert explore_target((0.0, 0.0, 0.0), None, approached) is None
-
-
-def test_a_landmark_whose_hits_line_up_is_looked_at_head_on_from_the_robots_side():
-    """A curtain's hits along y = 4 seen from (0.5, 1.0): first the point APPROACH_M in front
-    of it on its normal (head-on), then the one on the line from the robot."""
-    seen = np.stack([np.linspace(2.0, 3.0, 11), np.full(11, 4.0)], axis=1)
-    first, second = approach_points((0.5, 1.0, 0.0), seen)
-    assert np.allclose(first, [2.5, 4.0 - APPROACH_M])
-    centre = np.array([2.5, 4.0])
-    line = centre - (centre - [0.5, 1.0]) / np.hypot(2.0, 3.0) * APPROACH_M
-    assert np.allclose(second, line)
-    # from the other side the normal points the other way
-    assert np.allclose(approach_points((2.5, 7.0, 0.0), seen)[0], [2.5, 4.0 + APPROACH_M])
-    # a blob (no axis) has only the line point; within reach there is nothing to approach
-    blob = np.array([[2.0, 4.0], [2.1, 4.0], [2.0, 4.1], [2.1, 4.1], [2.05, 4.05]])
-    assert len(approach_points((0.5, 1.0, 0.0), blob)) == 1
-    assert approach_points((2.5, 4.0 - 0.5 * APPROACH_M, 0.0), seen) == []
 
 
 def test_exploration_progress_is_a_shorter_plan_or_a_longer_one_seen():

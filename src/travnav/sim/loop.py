@@ -411,41 +411,24 @@ class ExploreStep:
     remaining_m: float = math.inf
 
 
-def approach_points(pose: tuple[float, float, float], seen: np.ndarray) -> list[np.ndarray]:
-    """Where to look at a landmark from (its hits ``seen``, world xy), best first; empty when
-    the robot is within APPROACH_M (+ 0.1 m) of it. First APPROACH_M in front of it along its
-    normal, on the robot's side, when its hits line up (a curtain, a strip door: their
-    principal axes differ by a factor of 2 or more): seen head-on a strip door shows its
-    strips, not their edges. Then APPROACH_M before it on the line from the robot."""
-    xy = np.asarray(pose[:2], dtype=float)
-    centre = np.median(seen, axis=0)
-    away = centre - xy
-    dist = float(np.hypot(*away))
-    if dist <= APPROACH_M + 0.1:
-        return []
-    points = []
-    if len(seen) >= 5:
-        evals, evecs = np.linalg.eigh(np.cov((seen - seen.mean(axis=0)).T))
-        if evals[1] > 4.0 * max(evals[0], 1e-12):
-            normal = evecs[:, 0] if float(evecs[:, 0] @ (xy - centre)) >= 0 else -evecs[:, 0]
-            points.append(centre + normal * APPROACH_M)
-    points.append(centre - away / dist * APPROACH_M)
-    return points
-
-
 def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, float],
              goal: tuple[float, float], sc: Scenario, soft_seen: np.ndarray | None = None
              ) -> ExploreStep:
     """One exploration step. When a traversable landmark has been seen (``soft_seen``: the
     world xy of its latest traversable hits) and the robot is farther than APPROACH_M from
-    it, drive towards a point APPROACH_M from it on the real costmap: a closer look sees
+    it, drive towards a point APPROACH_M before it on the real costmap: a closer look sees
     more of it (a strip door seen edge-on, a curtain at the end of the sensor's range).
     Otherwise plan on the optimistic map (the SLAM map's unseen obstacles free,
     :meth:`LayeredCostmap.optimistic`). Either way the robot follows one step through the
-    real costmap, which stops it short of anything lethal, inscribed or unknown now. The
-    approach heads for the first point of :func:`approach_points` the planner reaches."""
+    real costmap, which stops it short of anything lethal, inscribed or unknown now.
+    (Approaching head-on, along the normal of the landmark's hits, was tried and measured
+    worse on the eval suite: those hits include whatever else the box holds.)"""
     if soft_seen is not None and len(soft_seen):
-        for near in approach_points(pose, soft_seen):
+        target = np.median(soft_seen, axis=0)
+        away = target - np.asarray(pose[:2])
+        dist = float(np.hypot(*away))
+        if dist > APPROACH_M + 0.1:
+            near = target - away / dist * APPROACH_M
             found = plan(layered.costmap, pose[:2], (float(near[0]), float(near[1])),
                          replace(nav.planner, goal_tolerance=0.3))
             if found.found:
