@@ -138,6 +138,8 @@ def subject_verb_base(tokens: list[Token], j: int) -> bool:
     if not (prev.endswith("s") and not prev.endswith("ss")) or lx.lemma(t) != t or \
             t in lx.AUXILIARIES or t.endswith("s"):
         return False
+    if t in lx.KNOWN_LEMMAS and nxt in lx.SUBORDINATORS:
+        return True  # "the baubles break if you look at them": the subject's verb
     # a known verb before any adverb; an unknown word only before an -ly adverb ("sway
     # gently"): no noun compound's head is followed by one
     ly = (nxt.endswith("ly") and is_adverb(nxt)) or (
@@ -252,6 +254,10 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
             break  # "the bed number three", "bay four": the noun, not the number
         if not is_content(t):
             break
+        if words and not t.norm.endswith("s") and lx.lemma(t.norm) == t.norm and \
+                j + 1 < n and tokens[j + 1].norm in lx.SUBORDINATORS and \
+                tokens[j - 1].norm.endswith("s") and not tokens[j - 1].norm.endswith("ss"):
+            break  # "the baubles break if you look at them": the subject's verb
         if words and t.norm in lx.PREDICATIVE_ADJECTIVES:
             break  # "a cat asleep under it": an adjective after its noun is no part of it
         if words and t.norm in lx.NEXT_TO_WORDS and j + 1 < n and tokens[j + 1].norm == "to":

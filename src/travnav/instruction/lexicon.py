@@ -195,7 +195,7 @@ MOTION_VERBS = words(
     "turn steer hop jump slip sneak tread roam wander cruise pull nudge duck wriggle edge "
     "inch nose weave slide glide swerve veer scoot shuffle trundle stroll amble march trot "
     "zoom dart trek hike scramble clamber route trespass barrel yeet zip hurry dash process "
-    "float fly hover hang fall exit bump bounce jolt zigzag slalom meander"
+    "float fly hover hang fall exit bump bounce jolt zigzag slalom meander pop nip"
 )
 TRAVERSE_PREPS = words("through across over under underneath beneath via")
 # After the object of a traversal cue, these locate it rather than add a path: "go over the
@@ -473,6 +473,14 @@ GERUND_PREDICATE_SKIP = words(
 # What "no"/commas after a correction marker swallow: "actually no, wait, ...".
 CORRECTION_TAIL = words("no , - \u2014 wait sorry actually")
 NEXT_TO_WORDS = words("next close adjacent")
+# "there's a X", "that's the X hanging there", "here's the X": the phrase after the copula
+# is introduced (a topic), no predicate noun.
+PRESENTATIVES = words("there here")
+# Subordinators after a verb: "the baubles break if ...", "the strips part when ...".
+SUBORDINATORS = words("if when whenever as because once unless so")
+# Adverbs after a noun phrase that keep a list open: "bumping into the easel again, and the
+# paint pots".
+TRANSPARENT_ADVERBS = words("again too also anyway")
 # A contrast stated after its clause: "The doormat's fine though."
 TRAILING_CONTRAST = words("though tho however")
 # Adjectives used only after a noun or a copula ("a cat asleep under it"): never in a noun
@@ -607,7 +615,7 @@ AGENT_PART_NOUNS = words("wheels wheel")
 PARTITIVE_HEADS = words(
     "bit bits piece pieces lot lots pile piles heap heaps bunch bunches load loads kind kinds "
     "sort sorts type types couple pair pairs set sets bundle bundles stack stacks row rows "
-    "length lengths sheet strip"
+    "length lengths sheet strip tangle tangles jumble coil coils mass"
 )
 # Partitives that name a shape of a material: "a sheet of plastic" is a plastic sheet.
 SHAPE_PARTITIVES = words("sheet sheets strip strips piece pieces panel panels length lengths")
@@ -689,7 +697,8 @@ MODIFIABLE_NON_LANDMARK_HEADS = words("case cases")
 NEVER_LANDMARK = (FILLERS | INTERJECTIONS | words(
     "free worries worry problem problems ages reason time speed favour favor way thing stuff "
     "something anything everything nothing lot bit please thanks sorry okay plan idea "
-    "hand eye attention care distance alone better whoever whatever whichever"
+    "hand eye attention care distance alone better whoever whatever whichever hazard "
+    "hazards obstacle obstacles earlier"
 ) | NON_LANDMARK_HEADS | PLACEHOLDER_NOUNS)
 # Punctuation read out by a speech recogniser or a speaker ("... the bead curtain comma then
 # ..."): the mark it names, unless a determiner makes it a noun ("a full stop").
@@ -735,7 +744,7 @@ COMPARISON_WORDS = words("as than like")
 MATERIAL_WORDS = words(
     "glass plastic wooden wood metal steel paper cloth fabric vinyl rubber foam cardboard "
     "mesh canvas silk cotton bamboo rope felt coir wool woollen leather lace linen velvet "
-    "jute sisal nylon"
+    "jute sisal nylon perspex acrylic plywood"
 )
 # Adverbs that may follow a noun before its appositive: "the curtain there, the green one".
 LOCATIVE_ADVERBS = words("there here ahead yonder")

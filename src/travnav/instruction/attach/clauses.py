@@ -60,8 +60,9 @@ class ClauseRules(PredicateRules):
             for m in self.prev_topic_only:
                 self.assign(m, False, cue)
             bare = pending = False
-        elif bare and (not soft or self.sentence_content):
-            self.retract_last()
+        elif bare and (not soft or self.sentence_content or self.answers_question(old)):
+            self.retract_last()  # ... also "Through the hatch? Absolutely not, ..."
+
         # ... a located topic too: "the towel next to it, no"
         self.prev_topic_only = list(old.subjects) if (
             soft and old.subjects and not old.has_verb and old.mode in (None, Mode.LOC)) else []
@@ -78,6 +79,11 @@ class ClauseRules(PredicateRules):
             self.sentence_negated = False
         elif self.sentence_negated:
             self.c.forced_neg = True
+
+    def answers_question(self, old: Clause) -> bool:
+        """Whether the clause ``old`` opens the sentence right after a question: a bare
+        negation there answers it ("Through the hatch? Absolutely not, the hatch is ...")."""
+        return old.start > 0 and self.norm(old.start - 1) == "?"
 
     def soft_boundary(self, i: int) -> int:
         """Comma/conjunction: coordination when a noun phrase follows, else a new clause."""
@@ -190,6 +196,9 @@ class ClauseRules(PredicateRules):
                 self.norm(m) not in SOFT_PUNCT:
             if self.cue_word(m):
                 seen_cue = True
+            elif seen_cue and self.norm(m) in ("it", "them", "that", "those") and (
+                    self.is_punct(m + 1) or m + 1 >= len(self.toks)):
+                return True  # ("..., and the dog bed, you can drive over that")
             elif seen_cue and self.norm(m) in ("it", "them"):
                 return True
             m += 1

@@ -109,6 +109,15 @@ class ObjectRules(ClauseRules):
                 self.set_cue(Mode.TRAVERSE, neg, self._cue_text(i, k + 1))
                 self.skip = (k + 1, k + 2)
                 return self.pronoun(k)
+            if n != lem and n.endswith("s") and not n.endswith("ss") and c.mentions and \
+                    self.last_np_end == i - 1 and c.mode in (None, Mode.LOC) and \
+                    self.norm(i - 1) not in lx.PRONOUNS_OTHER and \
+                    self.norm(i - 1) not in lx.SUBJECT_PRONOUNS and p in lx.PREPOSITIONS:
+                # a subject's own motion ("the tubing from it goes across the floor"): a
+                # description, no cue; what follows locates the subject
+                c.has_verb = True
+                c.mode = Mode.LOC
+                return k + 1
             if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and lem in lx.SURFACE_VERBS):
                 mode = Mode.TRAVERSE
             elif p in lx.GOAL_PREPS or p in lx.NEAR_PREPS or (p == "for" and lem == "head"):

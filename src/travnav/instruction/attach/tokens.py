@@ -41,6 +41,7 @@ belongs to), add its name to ``TOKEN_RULES`` at the place it must be tried, and 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 
 from travnav.instruction import lexicon as lx
 from travnav.instruction import negation as neg
@@ -418,6 +419,14 @@ class Attachment(ObjectRules):
             and is_content(self.toks[i + 1])
         if n in lx.PRONOUNS_REF and not demonstrative_det:
             return self.pronoun(i)
+        if n in ("her", "him") and (i + 1 >= len(self.toks) or self.is_punct(i + 1) or
+                                    self.norm(i + 1) in lx.CONJUNCTIONS):
+            # "the dog, she's friendly, just go around her": a person or an animal only
+            living = [m for m in self.mentions if m.head in lx.LIVING_NOUNS and not m.inner]
+            if living and self.c.mode == Mode.AVOID and not self.c.cue_has_object:
+                self.last_np_end = i
+                self.governed(replace(living[-1], via=self.toks[i].text), record=False)
+            return i + 1
         return None
 
     def content_word(self, i: int) -> int | None:
@@ -450,8 +459,10 @@ class Attachment(ObjectRules):
             b -= 1  # ... and -ly adverbs: "is freshly seeded"
         after_copula = (self.norm(b - 1) in COPULA or self.norm(b - 1) in NEG_COPULA or (
             self.norm(b - 1) == "not" and self.norm(b - 2) in COPULA)) and \
-            self.norm(b - 2) != "there" and self.norm(b - 1) != "be" and \
-            self.exclude_cue is None  # "unless it's the fire hose": the excluded phrase
+            self.norm(b - 2) not in lx.PRESENTATIVES and self.norm(b - 1) != "be" and \
+            self.exclude_cue is None and not (  # "unless it's the fire hose": excluded
+                b - 1 == c.start and self.norm(b - 1) in COPULA)
+        # ("is the mat by the door okay to go over?": a question's subject, no predicate)
         one_word = i + 1 >= len(self.toks) or not is_content(self.toks[i + 1])
         if bare and one_word and self.norm(i - 1) in ("and", "or", "but") and \
                 self.pred_adj_at == i - 2:
@@ -473,9 +484,17 @@ class Attachment(ObjectRules):
             if pred is not None and self.norm(b - 2 if self.norm(b - 1) != "not" else b - 3) \
                     == "it" and self.cleft_relative(pred.last + 1):
                 return self.cleft(pred, negated=self.norm(b - 1) == "not")
-            if pred is not None:  # a predicate noun: "it's only paper", "it's Mr Bear"
+            shown = pred is not None and self.norm(b - 2) in ("that", "this") and \
+                n in lx.DETERMINERS and pred.head not in ("one", "ones") and pred.clause_after
+            # ("that's the fire blanket hanging there, leave it": a phrase introduced)
+            if pred is not None and not shown:
+                # a predicate noun: "it's only paper", "it's Mr Bear"
                 c.coord_ok = False
                 return pred.last + 1
+        if bare and self.last_np_end == i - 1 and self.norm(i + 1) in lx.SUBORDINATORS and \
+                not n.endswith("s"):
+            c.has_verb = True  # "the lids rattle when you pass them": the subject's verb
+            return i + 1
         if bare and self.verb_position(i):
             c.has_verb = True  # "I misspoke", "do not attempt to": a verb, not a noun
             self.note_negated_verb(i)
@@ -559,6 +578,10 @@ class Attachment(ObjectRules):
             self.note_negated_verb(i)
         if n in lx.LOCATIVE_ADVERBS and self.last_np_end == i - 1:
             self.last_np_end = i
+            return i + 1
+        if n in lx.TRANSPARENT_ADVERBS and self.last_np_end == i - 1 and (
+                self.is_punct(i + 1) or i + 1 >= len(self.toks)):
+            self.last_np_end = i  # "into the easel again, and the paint pots": a list
             return i + 1
         if n in lx.PREP_DEGREE_ADVERBS and self.last_np_end == i - 1 and \
                 self.norm(i + 1) in lx.PREPOSITIONS:

@@ -116,8 +116,10 @@ class TopicRules(CautionRules):
         if e is not None and e.traversable:
             return True
         others = [m for m in self.mentions[self.sent_first_mention:]
-                  if m.name != topic.name and m.role != Role.AGENT and not m.describes
+                  if m.name != topic.name and m.role not in (Role.AGENT, Role.AVOID)
+                  and not m.describes
                   and not (topic.refines is not None and m.name == topic.refines)]
+        # (a noun the sentence already said to avoid is not what "go through" means)
         # ("that rug, the striped one, you can cross": the noun it refines is the same one)
         return not others
 
