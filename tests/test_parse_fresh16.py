@@ -55,3 +55,26 @@ def test_first_run_false_traversable_classes(text: str, expected: dict[str, bool
 ])
 def test_other_classes(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # "skirt round"; -ly adjectives are adjectives, not adverbs
+    ("Skirt around the umbrella stand.", {"umbrella stand": False}),
+    ("That frilly lamp shade, keep clear.", {"frilly lamp shade": False}),
+    ("The step's wobbly, don't use it; the side ramp is safe to cross.",
+     {"step": False, "side ramp": True}),
+    # the floor competes with no topic for an implicit object or a pronoun
+    ("The throw's on the floor again; roll over it.", {"throw": True}),
+    ("The jigsaw pieces on the floor, drive across, no bother.", {"jigsaw pieces": True}),
+    # a leading location ends at its comma
+    ("In the lab, the anti-static mat by the bench is fine to drive on.",
+     {"anti-static mat": True}),
+    # "take/use the <path>" traverses it; a carried object is no path
+    ("There are stairs and a ramp; take the ramp.", {"ramp": True}),
+    ("Use the walkway, not the lawn.", {"walkway": True, "lawn": False}),
+    ("Take the parcel to reception.", {}),
+    # an object-less negated "go in" is about the topic
+    ("The store room door is ajar, don't go in.", {"store room door": False}),
+])
+def test_more_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

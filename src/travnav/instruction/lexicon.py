@@ -133,6 +133,15 @@ LY_NOUNS = words(
     "family assembly supply belly jelly lily bully rally ally fly butterfly holly gully dolly "
     "trolly reply anomaly monopoly melancholy"
 )
+# -ly adjectives, no adverbs: "that wobbly step stool", "the gangplank's wobbly".
+LY_ADJECTIVES = words(
+    "wobbly wiggly curly frilly woolly wooly prickly bubbly crinkly squiggly sparkly "
+    "chilly hilly lonely friendly smelly oily"
+)
+LY_NOUNS = LY_NOUNS | LY_ADJECTIVES
+# Ground nouns: never what an implicit object or a pronoun means instead of the topic ("the
+# foam letters on the floor, roll across").
+GROUND_NOUNS = words("floor floors ground")
 # Negated modals ("wouldn't", "couldn't", "ain't") and negative-polarity adverbs ("hardly a
 # good idea", "scarcely safe") negate like "not" (issue 13, fresh4: "I wouldn't drive across
 # X" and "Hardly a good idea to go through X" passed).
@@ -249,6 +258,8 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("stay", "clear", "of"): Mode.AVOID, ("keep", "clear", "of"): Mode.AVOID,
     ("steer", "clear", "of"): Mode.AVOID, ("stay", "off"): Mode.AVOID, ("keep", "off"): Mode.AVOID,
     ("stay", "out", "of"): Mode.AVOID, ("keep", "out", "of"): Mode.AVOID,
+    ("skirt", "round"): Mode.AVOID, ("skirt", "around"): Mode.AVOID,
+    ("skirt", "past"): Mode.AVOID,
     ("keep", "outside"): Mode.AVOID, ("stay", "outside"): Mode.AVOID,
     ("keep", "outside", "of"): Mode.AVOID, ("stay", "outside", "of"): Mode.AVOID,
     # "the tool chest, hands off": without an object the topic is the object
@@ -564,6 +575,11 @@ IRONY_MARKERS: tuple[tuple[str, ...], ...] = (
 # Subjects that name a path, not an object: "the route is via the flaps", "the strip curtain
 # is the way through".
 PATH_NOUNS = words("route way path shortcut passage")
+# What "take the X" / "use the X" traverses: "take the gentle ramp", "use the walkway" (a
+# path noun, "take the route through ...", is read by the path rule).
+TAKE_PATH_NOUNS = words(
+    "ramp ramps walkway corridor lane footpath pathway boardwalk bridge footbridge gangway "
+    "underpass subway tunnel")
 # Adjectives between "the" and a path noun: "the only way across", "the best route through".
 PATH_ADJECTIVES = words("only best quickest safest shortest easiest usual right")
 # Reflexives between a motion verb and its preposition: "get yourself through".
@@ -680,7 +696,8 @@ COMMON_ADJECTIVES = ELLIPTICAL_ADJECTIVES | words(
     "light heavy low high loose tight fragile sturdy safe unsafe fine okay free harmless "
     "dangerous shallow deep steep flat smooth rough sharp broken new busy quiet noisy "
     "cluttered messy tidy clear blocked sticky fresh crowded empty ready able sure careful "
-    "good bad great nice lovely"
+    "good bad great nice lovely wobbly wiggly curly frilly woolly wooly prickly bubbly "
+    "crinkly squiggly sparkly chilly hilly lonely friendly smelly oily"
 )
 # Placeholder nouns a speaker uses for a name they cannot recall ("the thingy", "the
 # whatsit"): never a landmark alone. "thing"/"stuff" after a noun modifier ("the bead

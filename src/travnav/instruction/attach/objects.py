@@ -120,8 +120,9 @@ class ObjectRules(ClauseRules):
                 return k + 1
             if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and lem in lx.SURFACE_VERBS):
                 mode = Mode.TRAVERSE
-            elif p in lx.GOAL_PREPS or p in lx.NEAR_PREPS or (p == "for" and lem == "head"):
-                mode = Mode.GOAL
+            elif p in lx.GOAL_PREPS or p in lx.NEAR_PREPS or (p == "for" and lem == "head") or (
+                    p == "in" and (self.is_punct(k + 1) or k + 1 >= len(self.toks))):
+                mode = Mode.GOAL  # ... and an object-less "don't go in," (its topic)
             elif p in lx.AROUND_PREPS:
                 mode = Mode.AVOID
             if mode is not None and (best is None or k + 1 - i >= best[0]):
@@ -136,6 +137,13 @@ class ObjectRules(ClauseRules):
             m, phrase_mode = best
             self.set_cue(phrase_mode, self.negated_before(i), self._cue_text(i, i + m - 1))
             return i + m
+        if lem in ("take", "use") and self.norm(i + 1) in lx.DETERMINERS:
+            np = chunk_at(self.toks, i + 1, text=self.text)
+            if np is not None and np.head in lx.TAKE_PATH_NOUNS and not np.elliptical:
+                # "take the gentle ramp", "use the walkway": the path is traversed
+                neg = self.negated_before(i)
+                self.set_cue(Mode.TRAVERSE, neg, self._cue_text(i, i))
+                return i + 1
         if lem in lx.PLACEMENT_VERBS and (self.norm(i - 1) in lx.SUBJECT_PRONOUNS or
                                           self.norm(i - 1) in lx.AUXILIARIES):
             return None  # "I've put the boxes there": not the robot's cargo
@@ -491,6 +499,14 @@ class ObjectRules(ClauseRules):
             m.role = Role.CARGO
         elif c.mode == Mode.LOC:
             m.role = Role.LOC
+            if not c.has_verb and not c.subjects:
+                # "In the kitchen, the mat by the hob is fine": a leading location ends at
+                # its comma, no list
+                c.mentions.append(m)
+                if record:
+                    self.mentions.append(m)
+                c.coord_ok = False
+                return
         elif self.inherit is not None and self.is_fragment(m):
             mode, neg, cue = self.inherit
             c.mode, c.neg, c.cue, c.cue_has_object = mode, neg, cue, True

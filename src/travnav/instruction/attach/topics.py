@@ -34,7 +34,9 @@ class TopicRules(CautionRules):
         the sentence's ("X can be pushed aside, so just go through")."""
         c = self.c
         if c.mode == Mode.GOAL and c.neg and not c.cue_has_object:
-            c.mode = Mode.AVOID  # "the pallet is not to be driven into": an obstacle
+            # "the pallet is not to be driven into", "the door is open, don't go in": an
+            # obstacle (a positive caution, not a lifted one)
+            c.mode, c.neg = Mode.AVOID, False
         if c.mode not in LANDMARK_MODES or c.cue_has_object or c.mode is None:
             return
         if c.mode == Mode.AVOID and not c.neg and c.cue is not None and \
@@ -117,7 +119,7 @@ class TopicRules(CautionRules):
             return True
         others = [m for m in self.mentions[self.sent_first_mention:]
                   if m.name != topic.name and m.role not in (Role.AGENT, Role.AVOID)
-                  and not m.describes
+                  and not m.describes and m.head not in lx.GROUND_NOUNS
                   and not (topic.refines is not None and m.name == topic.refines)]
         # (a noun the sentence already said to avoid is not what "go through" means)
         # ("that rug, the striped one, you can cross": the noun it refines is the same one)
@@ -139,7 +141,8 @@ class TopicRules(CautionRules):
         names = {r.name for r in refs}
         starts = [k for k, m in enumerate(self.mentions) if any(m is r for r in refs)]
         first = min([self.sent_first_mention, *starts])
-        return any(m.name not in names and m.role != Role.AGENT and not m.describes and (
+        return any(m.name not in names and m.role != Role.AGENT and not m.describes and
+                   m.head not in lx.GROUND_NOUNS and (
             plural is None or (singular(m.head) != m.head) == plural)
             for m in self.mentions[first:])
 
