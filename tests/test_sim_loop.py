@@ -25,11 +25,14 @@ from travnav.planning.types import Path, PlannerConfig
 from travnav.sim.loop import (
     APPROACH_M,
     EXPLORE_PATIENCE_STEPS,
+    MAX_RESETS,
     PROGRESS_M,
     _explore,
     _follow,
+    _mark_tried,
     _Monitor,
     _Progress,
+    _Recovery,
     boxed_hits,
     costmap_config,
     explore_target,
@@ -286,6 +289,11 @@ def test_exploration_progress_is_a_shorter_plan_or_a_longer_one_seen():
     results = [p.update("goal", 9.5 + (0.1 if k % 2 else 0.0))
                for k in range(EXPLORE_PATIENCE_STEPS)]
     assert all(results[:-1]) and not results[-1]
+    # two plans taking turns, one much longer: a few turns count as something seen, then
+    # patience runs out (a reviewer's case)
+    alt = _Progress(step_m=0.25)
+    turns = [alt.update("goal", 3.0 if k % 2 else 1.5) for k in range(60)]
+    assert not all(turns) and turns.index(False) <= 2 * (MAX_RESETS + EXPLORE_PATIENCE_STEPS)
     q = _Progress(step_m=0.25)
     assert q.update("landmark", 3.0) and q.update("goal", 6.0)  # each kind has its own best
     assert q.update("landmark", 3.0 - 1.01 * PROGRESS_M)
@@ -309,6 +317,12 @@ def test_boxed_hits_are_the_points_inside_a_traversable_landmarks_box():
     got = boxed_hits(fr, {"curtain"})
     assert np.allclose(got, [[2.0, 0.0]])  # inside the curtain's box and valid
     assert len(boxed_hits(fr, {"drape"})) == 0
+    assert len(boxed_hits(fr, {"curtain"}, min_score=1.01)) == 0  # under the score gate
+    fr.hit = np.array([True, False, True, True])
+    assert len(boxed_hits(fr, {"curtain"})) == 0  # no return there: not a hit
+    fr.hit = np.ones(4, bool)
+    fr.detections.append(Detection("chair", 45.0, 30.0, 20.0, 20.0))  # a chair's box over it
+    assert len(boxed_hits(fr, {"curtain"})) == 0
 
 
 def test_the_recovery_back_up_stops_before_inscribed_cells_the_bump_back_off_does_not():
@@ -329,3 +343,65 @@ def test_the_recovery_back_up_stops_before_inscribed_cells_the_bump_back_off_doe
     assert math.isclose(end[0], pose[0] - BACK_OFF_M) and end[2] == pose[2]
     end, _ = _back_up((0.95, 2.5, 0.0), mon, cm, after_bump=True)
     assert end[0] >= 0.8  # the lethal cell stops it
+
+
+def test_the_recovery_back_up_gets_out_of_an_inscribed_band_it_stands_in():
+    """Standing in an inscribed band already (a reviewer's case), the recovery back-up may
+    cross it, but not into a lethal cell."""
+    from travnav.sim.loop import BACK_OFF_M, _back_up
+
+    mon = _Monitor(_scenario(), [])
+    cm = Costmap2D.filled(140, 100, 0.05, 0.0, 0.0, int(FREE_SPACE))
+    cm.data[:, 20:30] = INSCRIBED_INFLATED_OBSTACLE  # x in [1.0, 1.5)
+    end, _ = _back_up((1.3, 2.5, 0.0), mon, cm)
+    assert math.isclose(end[0], 1.3 - BACK_OFF_M)
+    cm.data[:, 24] = LETHAL_OBSTACLE  # x in [1.2, 1.25)
+    end, _ = _back_up((1.3, 2.5, 0.0), mon, cm)
+    assert end[0] >= 1.25
+
+
+def test_exploring_gives_up_before_the_step_budget_ends():
+    """An explore step is taken only while the rest of the recovery (back up, wait, look)
+    still fits in the steps left: a run with no path gives up, it does not run out."""
+    sc = _scenario()
+    rec = _Recovery(sc)
+    looks, _ = look_turns(sc)
+    rest = 1 + sc.sim.recovery_wait_steps + looks  # back up, waits, looks after exploring
+    actions = [rec.next(1000) for _ in range(looks)]
+    assert actions == ["look"] * looks
+    assert rec.next(1000) == "explore"
+    assert rec.next(rest + 1) == "back_up"  # no room for another explore step
+    left = [rec.next(1000) for _ in range(rest - 1)]
+    assert left[-1] == "look" and rec.next(1000) is None
+
+
+def test_a_blocked_optimistic_plan_marks_what_stopped_it_and_replans_around():
+    """A wall the SLAM map has but no scan has seen (hidden behind a shelf) is free in the
+    optimistic map; when the robot cannot take a step along that plan, the map's cells
+    around the point that stopped it are marked tried and the next optimistic plan avoids
+    them (explore_lite's blacklist)."""
+    from travnav.planning import plan as astar
+
+    static = Costmap2D.filled(80, 60, 0.05, 0.0, 0.0, int(FREE_SPACE))
+    static.data[0, :] = static.data[-1, :] = LETHAL_OBSTACLE
+    static.data[:, 0] = static.data[:, -1] = LETHAL_OBSTACLE
+    static.data[:45, 40] = LETHAL_OBSTACLE  # a wall x = 2.0-2.05, open above y = 2.25
+    layered = LayeredCostmap(static, costmap_config(_scenario(), True).model_copy(
+        update={"robot_radius": 0.2, "footprint_padding": 0.0}))
+    start, goal = (1.0, 1.0), (3.0, 1.0)
+    first = astar(layered.optimistic(), start, goal, PlannerConfig(goal_tolerance=0.1))
+    assert first.found and first.length_m < 2.2  # straight through the unseen wall
+    tried = np.zeros(static.data.shape, dtype=bool)
+    assert _mark_tried(tried, layered, first)
+    assert tried[:, 40].any() and not tried[:, 60].any()
+    marks = 1
+    while True:  # each blocked plan marks a stretch more, until the plan goes round
+        again = astar(layered.optimistic(tried), start, goal, PlannerConfig(goal_tolerance=0.1))
+        assert again.found
+        if again.waypoints[:, 1].max() > 2.25:
+            break
+        assert _mark_tried(tried, layered, again) and marks < 30
+        marks += 1
+    assert again.length_m > first.length_m + 1.0  # round the wall's end, above y = 2.25
+    assert not tried[50:, :].any()  # only what stood in the way was marked
+    assert not _mark_tried(np.ones_like(tried), layered, first)  # nothing new to mark

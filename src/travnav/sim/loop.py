@@ -28,9 +28,14 @@ from dataclasses import dataclass, field, replace
 from typing import Protocol
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from travnav.costmap import Costmap2D, CostmapConfig, LayeredCostmap
-from travnav.costmap.cost_values import INSCRIBED_INFLATED_OBSTACLE, LETHAL_OBSTACLE
+from travnav.costmap.cost_values import (
+    INSCRIBED_INFLATED_OBSTACLE,
+    LETHAL_OBSTACLE,
+    NO_INFORMATION,
+)
 from travnav.errors import InputError
 from travnav.instruction import parse_instruction
 from travnav.instruction.types import ParseResult
@@ -166,6 +171,11 @@ EXPLORE_PATIENCE_STEPS = 10
 """Exploring stops after this many steps in a row without progress (:class:`_Progress`)."""
 PROGRESS_M = 0.05
 """Progress while exploring: the plan followed got this much shorter than its best so far."""
+MAX_RESETS = 3
+"""How many times per exploration a plan lengthened by what was seen counts as progress."""
+MAX_TRIED_PER_STEP = 3
+"""How many blocked optimistic plans one exploration step marks and replans around."""
+"""How many times per exploration a plan lengthened by what was seen counts as progress."""
 
 
 class _Monitor:
@@ -323,11 +333,22 @@ class _Recovery:
         self._actions = recovery_actions(sc)
         self._i = 0
 
-    def next(self) -> str | None:
+    def next(self, steps_left: int | None = None) -> str | None:
+        """The next action; an ``explore`` step only while more than the rest of the
+        sequence fits in ``steps_left`` (the run's remaining step budget), so a run with no
+        path still gives up before its budget ends."""
+        if (steps_left is not None and self._i < len(self._actions)
+                and self._actions[self._i] == "explore"
+                and steps_left <= self._after_explore() + 1):
+            self.stop_exploring()
         if self._i >= len(self._actions):
             return None
         self._i += 1
         return self._actions[self._i - 1]
+
+    def _after_explore(self) -> int:
+        rest = self._actions[self._i:]
+        return sum(1 for a in rest if a != "explore")
 
     def stop_exploring(self) -> None:
         """Exploring made no progress: skip the rest of its steps."""
@@ -341,38 +362,47 @@ class _Progress:
     but is no progress). A step makes progress when that plan is PROGRESS_M shorter than the
     best so far of its kind (towards a landmark, or the optimistic plan to the goal), or
     when it is longer than that best by more than a step could explain: what the robot saw
-    lengthened it (information; the best restarts there). Exploring stops after
+    lengthened it (information; the best restarts there), at most MAX_RESETS times per
+    exploration, so two plans taking turns cannot keep it going. Exploring stops after
     EXPLORE_PATIENCE_STEPS steps in a row without progress."""
 
     def __init__(self, step_m: float) -> None:
         self._step_m = step_m
         self._best: dict[str, float] = {}
         self._stalled = 0
+        self._resets = 0
 
     def update(self, kind: str, remaining: float) -> bool:
         """Record one exploration step; False once patience has run out."""
         best = self._best.get(kind)
-        if best is None or remaining < best - PROGRESS_M or remaining > best + self._step_m:
+        if best is None or remaining < best - PROGRESS_M:
             self._best[kind] = remaining
+            self._stalled = 0
+        elif remaining > best + self._step_m and self._resets < MAX_RESETS:
+            self._best[kind] = remaining
+            self._resets += 1
             self._stalled = 0
         else:
             self._stalled += 1
         return self._stalled < EXPLORE_PATIENCE_STEPS
 
 
-def boxed_hits(fr: FrameResult, names: set[str]) -> np.ndarray:
+def boxed_hits(fr: FrameResult, names: set[str], min_score: float = 0.0) -> np.ndarray:
     """World xy of the frame's LiDAR hits that project into a box of a detection labelled
     with one of ``names`` (normalised landmark names) and into no other box, judged or not:
     where the camera saw a
     traversable landmark even when the safety gates left none of its points traversable (a
-    curtain seen at a glancing angle, a person standing before it)."""
+    curtain seen at a glancing angle, a person standing before it). A box of a passable name
+    scoring below ``min_score`` (the segmentation's score gate) is ignored. Only an explore
+    target: the robot approaches it on the real costmap, nothing is cleared."""
     pr = fr.projection
     inside = np.zeros(len(pr.u), dtype=bool)
     other = np.zeros(len(pr.u), dtype=bool)
     for d in fr.detections:
         box = pr.valid & (np.abs(pr.u - d.cx) <= d.w / 2) & (np.abs(pr.v - d.cy) <= d.h / 2)
         if normalise(d.label) in names:
-            inside |= box
+            if d.score >= min_score:
+                inside |= box
         else:
             other |= box  # a chair before the curtain is not the curtain
     return fr.points_world[inside & ~other & fr.hit][:, :2]
@@ -387,15 +417,14 @@ def explore_target(pose: tuple[float, float, float], soft_seen: np.ndarray | Non
     optimistic plan cannot take turns pulling the robot back and forth."""
     if soft_seen is None or not len(soft_seen):
         return None
+    sample = soft_seen[::max(1, len(soft_seen) // 64)]  # bounded: dense scans stay cheap
+    same = any(float(cKDTree(done).query(sample)[0].min()) < 0.5 for done in approached)
     centre = np.median(soft_seen, axis=0)
     if math.dist(pose[:2], centre) <= APPROACH_M + 0.1:
-        approached.append(soft_seen)
+        if not same:
+            approached.append(sample)
         return None
-    for done in approached:
-        gap = np.hypot(*(soft_seen[:, None, :] - done[None, :, :]).transpose(2, 0, 1))
-        if float(gap.min()) < 0.5:
-            return None
-    return soft_seen
+    return None if same else soft_seen
 
 
 @dataclass
@@ -412,16 +441,18 @@ class ExploreStep:
 
 
 def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, float],
-             goal: tuple[float, float], sc: Scenario, soft_seen: np.ndarray | None = None
-             ) -> ExploreStep:
+             goal: tuple[float, float], sc: Scenario, soft_seen: np.ndarray | None = None,
+             tried: np.ndarray | None = None) -> ExploreStep:
     """One exploration step. When a traversable landmark has been seen (``soft_seen``: the
     world xy of its latest traversable hits) and the robot is farther than APPROACH_M from
     it, drive towards a point APPROACH_M before it on the real costmap: a closer look sees
     more of it (a strip door seen edge-on, a curtain at the end of the sensor's range).
     Otherwise plan on the optimistic map (the SLAM map's unseen obstacles free,
     :meth:`LayeredCostmap.optimistic`). Either way the robot follows one step through the
-    real costmap, which stops it short of anything lethal, inscribed or unknown now.
-    (Approaching head-on, along the normal of the landmark's hits, was tried and measured
+    real costmap, which stops it short of anything lethal, inscribed or unknown now. When it
+    cannot take a step along the optimistic plan, what stopped it is marked in ``tried``
+    (:func:`_mark_tried`) and the optimistic plan is made again, up to MAX_TRIED_PER_STEP
+    times. (Approaching head-on, along the normal of the landmark's hits, was tried and measured
     worse on the eval suite: those hits include whatever else the box holds.)"""
     if soft_seen is not None and len(soft_seen):
         target = np.median(soft_seen, axis=0)
@@ -435,11 +466,48 @@ def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, 
                 new_pose, passed = _follow(pose, found, sc, layered.costmap, sc.sim.dt)
                 if _moved(pose, new_pose):
                     return ExploreStep(True, new_pose, passed, "landmark", found.length_m)
-    result = plan(layered.optimistic(), pose[:2], goal, nav.planner)
-    if not result.found:
-        return ExploreStep(False, pose, np.array([pose[:2]]))
-    new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
-    return ExploreStep(_moved(pose, new_pose), new_pose, passed, "goal", result.length_m)
+    length = math.inf
+    for _ in range(MAX_TRIED_PER_STEP + 1):
+        result = plan(layered.optimistic(tried), pose[:2], goal, nav.planner)
+        if not result.found:
+            return ExploreStep(False, pose, np.array([pose[:2]]))
+        length = result.length_m
+        new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
+        moved = _moved(pose, new_pose)
+        if moved or tried is None or not _mark_tried(tried, layered, result):
+            return ExploreStep(moved, new_pose, passed, "goal", length)
+    return ExploreStep(False, pose, np.array([pose[:2]]), "goal", length)
+
+
+def _mark_tried(tried: np.ndarray, layered: LayeredCostmap, result: Path) -> bool:
+    """The optimistic plan ``result`` could not be followed a step: mark, in ``tried``, the
+    SLAM map's occupied and the unknown cells within the inscribed radius (+ one cell) of
+    the first point along it the real costmap does not let the robot enter (a wall behind
+    a shelf, a corner no scan has reached yet), so the next optimistic plan goes another way
+    (explore_lite's blacklisted frontiers). Returns whether it marked a new cell."""
+    cm = layered.costmap
+    wp = result.waypoints
+    seg = np.diff(wp, axis=0)
+    n = np.maximum(1, np.ceil(np.hypot(seg[:, 0], seg[:, 1]) / (0.5 * cm.resolution))).astype(int)
+    pts = np.vstack([wp[:1]] + [wp[i] + seg[i] * (np.arange(1, n[i] + 1)[:, None] / n[i])
+                                for i in range(len(seg))])
+    costs = np.array([cm.cost_at(float(x), float(y)) for x, y in pts])
+    blocked = np.flatnonzero(costs >= INSCRIBED_INFLATED_OBSTACLE)
+    if not blocked.size:
+        return False
+    bx, by = pts[blocked[0]]
+    cfg = layered.config
+    r = cfg.robot_radius + cfg.footprint_padding + cm.resolution
+    xs = cm.origin_x + (np.arange(cm.size_x) + 0.5) * cm.resolution
+    ys = cm.origin_y + (np.arange(cm.size_y) + 0.5) * cm.resolution
+    near = (xs[None, :] - bx) ** 2 + (ys[:, None] - by) ** 2 <= r * r
+    static = layered.static_layer
+    if static is None:
+        return False
+    mapped = (static.map.data == LETHAL_OBSTACLE) | (cm.data == NO_INFORMATION)
+    new = near & mapped & ~tried
+    tried |= new
+    return bool(new.any())
 
 
 def _moved(a: tuple[float, float, float], b: tuple[float, float, float]) -> bool:
@@ -454,14 +522,16 @@ def _back_up(pose: tuple[float, float, float], mon: _Monitor, costmap: Costmap2D
     the robot may enter and touching nothing; returns the new pose (yaw kept) and the
     samples passed, the start first. The recovery back-up enters only cells below
     INSCRIBED, as the follower does (backing into the inscribed radius of a wall behind
-    would leave the start blocked). ``after_bump`` allows inscribed cells (never lethal or
-    unknown ones): right after a bump the robot stands inside the padded inscribed radius
-    of the contact it just marked, and backing away from it is how it gets out."""
+    would leave the start blocked), unless the robot already stands in such a cell.
+    ``after_bump`` allows inscribed cells too (never lethal or unknown ones): right after a
+    bump the robot stands inside the padded inscribed radius of the contact it just marked,
+    and backing away from it is how it gets out."""
     x, y, yaw = pose
     start = np.array([x, y])
     h = yaw if heading is None else heading
     back = -np.array([math.cos(h), math.sin(h)])
-    limit = LETHAL_OBSTACLE if after_bump else INSCRIBED_INFLATED_OBSTACLE
+    inside = costmap.cost_at(x, y) >= INSCRIBED_INFLATED_OBSTACLE  # already in a band
+    limit = LETHAL_OBSTACLE if after_bump or inside else INSCRIBED_INFLATED_OBSTACLE
     samples = [start]
     for s in np.linspace(0.02, BACK_OFF_M, 5):
         q = start + s * back
@@ -533,6 +603,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     progress = _Progress(sc.robot.max_speed * sc.sim.dt)
     soft_seen: np.ndarray | None = None  # where a traversable landmark was last seen
     approached: list[np.ndarray] = []  # landmarks explored up to (not approached again)
+    tried = np.zeros(static.data.shape, dtype=bool)  # map cells exploring could not pass
     stage_ms: dict[str, float] = {}
     dt_ns = round(sc.sim.dt * 1e9)
     with SimWorld(sc) as world:
@@ -562,7 +633,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
             ever_cleared |= layered.cleared
             seen = fr.points_world[fr.hit & fr.traversable][:, :2]
             if not len(seen):
-                seen = boxed_hits(fr, passable)
+                seen = boxed_hits(fr, passable, segmentation_options.min_traversable_score)
             if len(seen):
                 soft_seen = seen
             if res.snapshot is None or (fr.traversable.sum() > res.snapshot.traversable.sum()
@@ -589,20 +660,21 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                     else 0.0
                 pose = new_pose
             else:
-                action = recovery.next()  # no path: look, back up, wait, look, give up
+                # no path: look, explore, back up, wait, look, give up
+                action = recovery.next(budget - step)
                 if action is None:
                     res.gave_up = getattr(result, "reason", "no_path")
                     break
                 if action == "explore":
                     target = explore_target(pose, soft_seen, approached)
-                    ex = _explore(nav, layered, pose, goal, sc, target)
+                    ex = _explore(nav, layered, pose, goal, sc, target, tried)
                     pose, passed = ex.pose, ex.passed
                     if ex.moved and ex.kind is not None and not progress.update(ex.kind,
                                                                                 ex.remaining_m):
                         recovery.stop_exploring()  # moving, but getting nowhere
                     if not ex.moved:
                         recovery.stop_exploring()
-                        action = recovery.next()
+                        action = recovery.next(budget - step)
                         if action is None:
                             res.gave_up = getattr(result, "reason", "no_path")
                             break
