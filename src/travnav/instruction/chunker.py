@@ -191,8 +191,10 @@ def starts_modifier_clause(tokens: list[Token], j: int, subject: bool = False) -
             not tokens[j - 1].norm.endswith("s") and nxt in lx.VERB_OBJECT_STARTS:
         return True  # a third-person verb with its object: "the bead screen offers no ..."
     if is_participle(t):
+        # ... or an adjective complement: "a rope ladder lying flat on the floor"
         return nxt in lx.PREPOSITIONS or nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF \
-            or nxt in lx.ADVERBS or nxt in ("down", "up", "off", "out", "aside")
+            or nxt in lx.ADVERBS or nxt in ("down", "up", "off", "out", "aside") or (
+                nxt in lx.COMMON_ADJECTIVES and t in lx.POSTURE_PARTICIPLES)
     # "covering the hole", "lining the wall": an -ing noun used as a participle with an object
     # ("the sheeting that's hanging there": "that" before a verb is a relative pronoun)
     after = tokens[j + 2].norm if j + 2 < len(tokens) else ""

@@ -258,6 +258,15 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("stay", "clear", "of"): Mode.AVOID, ("keep", "clear", "of"): Mode.AVOID,
     ("steer", "clear", "of"): Mode.AVOID, ("stay", "off"): Mode.AVOID, ("keep", "off"): Mode.AVOID,
     ("stay", "out", "of"): Mode.AVOID, ("keep", "out", "of"): Mode.AVOID,
+    ("go", "slow", "near"): Mode.AVOID, ("go", "slow", "around"): Mode.AVOID,
+    ("go", "slow", "by"): Mode.AVOID, ("slow", "down", "near"): Mode.AVOID,
+    ("slow", "down", "around"): Mode.AVOID,
+    ("keep", "your", "wheels", "off"): Mode.AVOID, ("keep", "the", "wheels", "off"): Mode.AVOID,
+    ("pick", "a", "way", "round"): Mode.AVOID, ("pick", "a", "way", "around"): Mode.AVOID,
+    ("find", "a", "way", "round"): Mode.AVOID, ("find", "a", "way", "around"): Mode.AVOID,
+    ("stay", "this", "side", "of"): Mode.AVOID, ("keep", "this", "side", "of"): Mode.AVOID,
+    ("stay", "on", "this", "side", "of"): Mode.AVOID,
+    ("keep", "on", "this", "side", "of"): Mode.AVOID,
     ("skirt", "round"): Mode.AVOID, ("skirt", "around"): Mode.AVOID,
     ("skirt", "past"): Mode.AVOID,
     ("keep", "outside"): Mode.AVOID, ("stay", "outside"): Mode.AVOID,
@@ -484,6 +493,10 @@ GERUND_PREDICATE_SKIP = words(
 # What "no"/commas after a correction marker swallow: "actually no, wait, ...".
 CORRECTION_TAIL = words("no , - \u2014 wait sorry actually")
 NEXT_TO_WORDS = words("next close adjacent")
+# Participles that take an adjective complement after a noun: "a rope ladder lying flat".
+POSTURE_PARTICIPLES = words(
+    "lying standing sitting hanging leaning left kept propped laid lain pushed pulled "
+    "spread rolled folded")
 # "there's a X", "that's the X hanging there", "here's the X": the phrase after the copula
 # is introduced (a topic), no predicate noun.
 PRESENTATIVES = words("there here")
@@ -660,7 +673,7 @@ IRREGULAR_PARTICIPLES = words(
 # such as "stands" or "leads" are left out on purpose.
 STATE_VERBS_S = words(
     "stays remains seems sits hangs lies belongs separates becomes goes gets keeps leans "
-    "rests"
+    "rests looks feels appears sounds"
 )
 # Words that, after an -s word following a singular noun, show the -s word is a verb with
 # its object ("the bead screen offers no resistance", "the fire door blocks the way").
@@ -680,6 +693,20 @@ POSTMODIFIER_PREPS = words(
 )
 # Adjectives that can stand for a whole noun phrase in a contrast or correction: "the red
 # one, not the blue", "the left curtain, not the right". Alone they are never a landmark.
+# Attribute kinds: "the X one" replaces an antecedent's attribute of the same kind only ("the
+# little bridge ..., the wooden one" -> "little wooden bridge"; "the red curtain, the blue
+# one" -> "blue curtain").
+COLOUR_WORDS = words(
+    "red blue green yellow orange purple pink brown black white grey gray silver golden gold "
+    "beige violet turquoise cream dark pale bright lilac teal navy maroon magenta mauve khaki "
+    "olive tan ochre amber crimson scarlet indigo lavender burgundy charcoal ivory clear")
+SIZE_WORDS = words("big small large little tall short wide narrow thick thin huge tiny long")
+SIDE_WORDS = words(
+    "left right first second third last near far upper lower inner outer front rear middle "
+    "left-hand right-hand")
+PATTERN_WORDS = words("striped plain spotted dotted checked patterned floral tartan chequered")
+ATTRIBUTE_KINDS: tuple[frozenset[str], ...] = (COLOUR_WORDS, SIZE_WORDS, SIDE_WORDS,
+                                               PATTERN_WORDS)
 ELLIPTICAL_ADJECTIVES = words(
     "red blue green yellow orange purple pink brown black white grey gray silver golden gold "
     "beige violet turquoise cream dark pale bright left right big small large little tall "

@@ -33,7 +33,7 @@ from travnav.instruction.chunker import (
     chunk_at,
     is_content,
 )
-from travnav.instruction.roles import LANDMARK_MODES, Mode
+from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
 
 
 class ClauseRules(PredicateRules):
@@ -257,6 +257,11 @@ class ClauseRules(PredicateRules):
         n = self.norm(i)
         if n in SOFT_PUNCT or (n in lx.CONJUNCTIONS and n not in lx.COMPARISON_WORDS) or \
                 n in HARD:
+            if n == "and" and c.postmod_of is not None and c.mode == Mode.LOC and \
+                    c.cue is not None and c.postmod_of.role == Role.AVOID and not c.neg:
+                # "avoid the pigeons on the platform and the yellow line": the caution's
+                # list goes on after its object's location (the safe reading)
+                c.mode, c.coord_ok = Mode.AVOID, True
             c.modifier_of = c.postmod_of = None
             return None
         if n in lx.AUXILIARIES and self.norm(i - 1) not in lx.RELATIVE_PRONOUNS:

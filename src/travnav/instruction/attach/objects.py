@@ -46,6 +46,44 @@ def contrastable(word: str) -> bool:
 
 
 
+def _kind(word: str) -> int | None:
+    """Index of the attribute kind of ``word`` (colour, size, side, pattern; materials
+    last), else None."""
+    w = word.lower()
+    kinds = (*lx.ATTRIBUTE_KINDS, lx.MATERIAL_WORDS)
+    for k, kind in enumerate(kinds):
+        if w in kind or any(b in kind for b in lx.adjective_bases(w)):
+            return k
+    return None
+
+
+def _ordered(modifiers: list[str]) -> list[str]:
+    """Modifiers in English order: side, size, pattern, colour, material, then noun
+    modifiers ("small rubber ramp", "clear shower curtain"); stable otherwise."""
+    rank = {0: 2, 1: 0, 2: 3, 3: 1, 4: 4}  # _kind index -> position (side, size first)
+
+    def position(word: str) -> int:
+        kind = _kind(word)
+        return 5 if kind is None else rank[kind]
+
+    return sorted(modifiers, key=position)
+
+
+def replaced(word: str, new_mods: tuple[str, ...], other: bool = False) -> bool:
+    """Whether "the X one" (modifiers ``new_mods``) replaces the antecedent's ``word``: a
+    contrastable attribute, unless it is of a known kind and every new modifier is of other
+    known kinds ("the little bridge ..., the wooden one" keeps "little"). ``other``: "the X
+    one" names another object (a correction or an exclusion: "the green rug, or rather the
+    striped one"), so every contrastable attribute goes."""
+    if not contrastable(word):
+        return False
+    if other:
+        return True
+    kind = _kind(word)
+    new_kinds = [_kind(m) for m in new_mods]
+    return kind is None or not new_kinds or None in new_kinds or kind in new_kinds
+
+
 class ObjectRules(ClauseRules):
     """Layer: cues and their explicit objects (see the module docstring)."""
 
@@ -147,6 +185,15 @@ class ObjectRules(ClauseRules):
         if lem in lx.PLACEMENT_VERBS and (self.norm(i - 1) in lx.SUBJECT_PRONOUNS or
                                           self.norm(i - 1) in lx.AUXILIARIES):
             return None  # "I've put the boxes there": not the robot's cargo
+        if lem in lx.TRANSITIVE_CUES and lx.TRANSITIVE_CUES[lem] == Mode.AVOID and \
+                c.subjects and not c.has_verb and self.last_np_end == i - 1 and \
+                c.mode in (None, Mode.LOC) and not self.negated_before(i) and \
+                self.norm(i + 1) in ("the", "a", "an", "its", "their"):
+            # "the tablecloths in the function room touch the floor": the subject's own verb
+            # (a description), not a caution; its object is a location
+            c.has_verb = True
+            c.mode = Mode.LOC
+            return i + 1
         if lem in lx.TRANSITIVE_CUES:
             mode = lx.TRANSITIVE_CUES[lem]
             neg = self.negated_before(i)
@@ -363,7 +410,8 @@ class ObjectRules(ClauseRules):
                          elliptical=False)
             name, head, mods = np.name, np.head, np.modifiers
         if head in ("one", "ones") or np.elliptical:
-            refs = self.antecedent(plural=False)
+            # "the blue one" means a thing, not the porter named last
+            refs = self.antecedent(plural=False, living=False)
             if np.elliptical:  # "not the blue" -> "blue <antecedent's head>"
                 mods, name = (head,), name
             if refs:
@@ -377,15 +425,16 @@ class ObjectRules(ClauseRules):
                 # ... nor its material when "the X one" names another ("the rubber mat, not
                 # the coir one" -> "coir mat")
                 other_material = any(w in lx.MATERIAL_WORDS for w in mods)
-                keep = [w for w in base if not contrastable(w) and w.lower() not in mods
+                other = self.inherit is not None or self.exclude_cue is not None
+                keep = [w for w in base if not replaced(w, mods, other) and w.lower() not in mods
                         and not (other_material and w.lower() in lx.MATERIAL_WORDS)]
                 carried = tuple(keep)
                 refines = ref.name
                 if np.elliptical:
-                    name = " ".join((name, *keep, ref_head))
+                    name = " ".join([*_ordered([name, *keep]), ref_head])
                 else:
-                    name = " ".join((*name.split()[:-1], *keep, ref_head)) if mods \
-                        else ref.name
+                    name = " ".join([*_ordered([*name.split()[:-1], *keep]), ref_head]) \
+                        if mods else ref.name
                 head = ref_head
             elif not mods or np.elliptical:
                 return np.last + 1

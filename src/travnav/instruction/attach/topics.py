@@ -100,6 +100,12 @@ class TopicRules(CautionRules):
                 # "the red pallet has glass on it, stay clear": a caution about a topic
                 # clause takes all its nouns (the safe side)
                 return list(self.prev_topic_only)
+            if c.mode == Mode.TRAVERSE and c.neg:
+                # "the net curtain is see-through, but there's glass behind it, so don't go
+                # through": a negated traversal is about every topic (the safe side)
+                every = [m for m in self.sent_subjects if m.role == Role.SUBJECT]
+                if every:
+                    return every
             topic = [m for m in self.sent_subjects if m.role == Role.SUBJECT][-1:]
             if topic and c.mode == Mode.TRAVERSE and not c.neg and \
                     not self.clear_topic(topic[0]):
