@@ -493,6 +493,11 @@ GERUND_PREDICATE_SKIP = words(
 # What "no"/commas after a correction marker swallow: "actually no, wait, ...".
 CORRECTION_TAIL = words("no , - \u2014 wait sorry actually")
 NEXT_TO_WORDS = words("next close adjacent")
+# Temporal subordinators: a clause they start is a condition ("before you cross it").
+TEMPORAL_SUBORDINATORS = words("before until till")
+# Be-forms before a passive participle, and particles after it ("has been pulled out across").
+PASSIVE_BE = words("be been being is are was were 's 're")
+PARTICLES = words("out up down off back away aside")
 # Participles that take an adjective complement after a noun: "a rope ladder lying flat".
 POSTURE_PARTICIPLES = words(
     "lying standing sitting hanging leaning left kept propped laid lain pushed pulled "
@@ -592,7 +597,7 @@ PATH_NOUNS = words("route way path shortcut passage")
 # path noun, "take the route through ...", is read by the path rule).
 TAKE_PATH_NOUNS = words(
     "ramp ramps walkway corridor lane footpath pathway boardwalk bridge footbridge gangway "
-    "underpass subway tunnel")
+    "underpass subway tunnel door doors gate exit entrance doorway archway")
 # Adjectives between "the" and a path noun: "the only way across", "the best route through".
 PATH_ADJECTIVES = words("only best quickest safest shortest easiest usual right")
 # Reflexives between a motion verb and its preposition: "get yourself through".

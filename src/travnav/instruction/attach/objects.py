@@ -129,6 +129,12 @@ class ObjectRules(ClauseRules):
                                             for k in range(1, m)) and (
                         best is None or m + g > best[0]) and (m > 1 or g == 0):
                     best = (m + g, mode)
+        if lem in lx.MOTION_VERBS and n != lem and not n.endswith("ing") and \
+                self.norm(i - 1) in lx.PASSIVE_BE and self.passive_with_object(i):
+            # "the hose has been pulled out across the corridor": a passive motion with its
+            # own object describes the subject; the object is a location, no path
+            c.has_verb = True
+            return i + 1
         if lem in lx.MOTION_VERBS:
             k = i + 1
             while (self.norm(k) in PREP_SKIP_ADVERBS or self.norm(k) in lx.REFLEXIVES) and \
@@ -212,6 +218,15 @@ class ObjectRules(ClauseRules):
             self.note_negated_verb(i)  # "don't push it", "don't climb it": its object
             return i + 1
         return None
+
+    def passive_with_object(self, i: int) -> bool:
+        """Whether the participle at ``i`` is followed (after particles) by a preposition with
+        its own noun phrase ("pulled out across the corridor"), not a stranded one ("can be
+        pushed through")."""
+        k = i + 1
+        while self.norm(k) in lx.PARTICLES:
+            k += 1
+        return self.norm(k) in lx.PREPOSITIONS and self.norm(k + 1) in lx.DETERMINERS
 
     def give_berth(self, i: int) -> int | None:
         """'give the oxygen cylinder a wide berth', 'give them plenty of room': an avoid cue
@@ -512,6 +527,13 @@ class ObjectRules(ClauseRules):
             m.role = Role.LOC
             c.coord_ok = False
             return
+        if c.conditional and c.mode in LANDMARK_MODES:
+            m.role = Role.LOC  # "before you cross it": a condition states nothing
+            c.cue_has_object = True
+            c.mentions.append(m)
+            if record:
+                self.mentions.append(m)
+            return
         if c.neg_verb is not None and c.mode in (None, Mode.LOC) and \
                 0 < self.pos - c.neg_verb_at <= 3 and m.head not in lx.PATH_NOUNS:
             m.role = Role.AVOID  # "do not ram the glass door", "don't think about the hedge"
@@ -649,6 +671,10 @@ class ObjectRules(ClauseRules):
         prev = self.norm(i - 1)
         if prev in lx.SUBJECT_PRONOUNS:
             return True
+        n = self.norm(i)
+        if prev in ("it", "that", "this") and n.endswith("s") and not n.endswith("ss") and \
+                len(n) > 3 and self.last_np_end == i - 1:
+            return True  # "wait till it dries", "it tips": a verb after "it", no noun
         if prev in lx.MODALS and not (prev == "can" and (
                 self.norm(i - 2) in lx.DETERMINERS or is_content(self.toks[i - 2])
                 if i >= 2 else False)):

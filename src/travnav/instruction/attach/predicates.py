@@ -145,10 +145,11 @@ class PredicateRules(CorrectionRules):
         j = k + 1 if self.norm(k) in ("the", "a", "your", "our", "one") else k
         while self.norm(j) in lx.PATH_ADJECTIVES and self.norm(j + 1) not in lx.TRAVERSE_PREPS:
             j += 1  # "the only way across"
+        located = self.norm(j + 2) in ("the", "a", "an", "those", "these")
         if self.norm(j) in lx.PATH_NOUNS and self.norm(j + 1) in ("through", "across", "over",
                                                                  "under") and (
                 not self.norm(j + 2) or self.norm(j + 2) in HARD or
-                self.norm(j + 2) in SOFT_PUNCT):
+                self.norm(j + 2) in SOFT_PUNCT or located):
             cue = self.span_text(k, j + 1)
             neg_ = self.negated_before(k)
             self.begin_group((Mode.TRAVERSE, neg_, cue))
@@ -156,6 +157,8 @@ class PredicateRules(CorrectionRules):
                 if m.head not in lx.PATH_NOUNS:
                     self.assign(m, not neg_ and not c.forced_neg, cue, explicit=True)
             c.subjects = []
+            if located:  # "the cable ramp is the way over the leads": the leads locate it
+                c.mode, c.cue_has_object, c.coord_ok = Mode.LOC, True, False
             return j + 2
         return None
 

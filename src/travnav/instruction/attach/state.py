@@ -91,6 +91,7 @@ class Clause:
     optional: bool = False  # "no need to", "don't have to": an avoid cue states nothing
     from_exclusion: bool = False  # the cue is an exclusion ("not the Y")
     contrast: bool = False  # the clause starts with "but", "though"
+    conditional: bool = False  # a temporal clause ("before you cross it"): states nothing
 
 
 class AttachmentState:

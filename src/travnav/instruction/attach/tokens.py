@@ -313,6 +313,13 @@ class Attachment(ObjectRules):
             return i + 1
         if self.norm(i) in SOFT_PUNCT or self.norm(i) in lx.CONJUNCTIONS:
             return self.soft_boundary(i)
+        if self.norm(i) in lx.TEMPORAL_SUBORDINATORS and (
+                self.norm(i + 1) in lx.SUBJECT_PRONOUNS or self.norm(i + 1) == "it"):
+            # "wait till it dries before you cross it", "before you go through the curtain,
+            # check ...": a cue in a temporal clause is a condition; it states nothing
+            self.new_clause(soft=True, start=i + 1)
+            self.c.conditional = True
+            return i + 1
         return None
 
     def subject_predicate(self, i: int) -> int | None:
@@ -485,7 +492,8 @@ class Attachment(ObjectRules):
                     == "it" and self.cleft_relative(pred.last + 1):
                 return self.cleft(pred, negated=self.norm(b - 1) == "not")
             shown = pred is not None and self.norm(b - 2) in ("that", "this") and \
-                n in lx.DETERMINERS and pred.head not in ("one", "ones") and pred.clause_after
+                n in lx.DETERMINERS and pred.head not in ("one", "ones") and (
+                    pred.clause_after or n in ("a", "an"))  # "that's a glass floor panel"
             # ("that's the fire blanket hanging there, leave it": a phrase introduced)
             if pred is not None and not shown:
                 # a predicate noun: "it's only paper", "it's Mr Bear"

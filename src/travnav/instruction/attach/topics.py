@@ -37,7 +37,8 @@ class TopicRules(CautionRules):
             # "the pallet is not to be driven into", "the door is open, don't go in": an
             # obstacle (a positive caution, not a lifted one)
             c.mode, c.neg = Mode.AVOID, False
-        if c.mode not in LANDMARK_MODES or c.cue_has_object or c.mode is None:
+        if c.mode not in LANDMARK_MODES or c.cue_has_object or c.mode is None or \
+                c.conditional:
             return
         if c.mode == Mode.AVOID and not c.neg and c.cue is not None and \
                 lx.lemma(c.cue.lower()) == "pass":

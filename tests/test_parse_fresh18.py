@@ -1,0 +1,45 @@
+"""Issue 13, eighteenth fresh set (``instructions_heldout_fresh18.jsonl``): the failure
+classes its first run showed (benchmarks/results/instructions_fresh18_first_run.txt), each
+fixed as a class and tested here on new wordings (none of these sentences is in a labelled
+file)."""
+
+from __future__ import annotations
+
+import pytest
+
+from travnav.instruction import parse_instruction
+
+
+def attrs(text: str) -> dict[str, bool]:
+    return parse_instruction(text).attributes
+
+
+# ----------------------------------------------- false traversables at the first run
+@pytest.mark.parametrize(("text", "expected"), [
+    # a passive motion verb with its own object describes the subject: no path
+    ("The tarp has been dragged across the yard; don't drive over the tarp.",
+     {"tarp": False}),
+    # ... a stranded one is still the subject's traversal
+    ("The drape can be pushed through.", {"drape": True}),
+    ("You can't be driving over the hose.", {"hose": False}),
+    # a word ending in -s after "it" is its verb, never a noun
+    ("Leave the mat alone until it dries.", {"mat": False}),
+    # a cue in a temporal clause ("before/until/till you ...") states nothing
+    ("The varnish is tacky; wait before you roll over the floorboards.", {}),
+    ("Before you push through the drape, check nobody is behind it.", {}),
+])
+def test_first_run_false_traversable_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
+
+
+# --------------------------------------------------------------- other classes
+@pytest.mark.parametrize(("text", "expected"), [
+    # "X is the way over the Y": X traversed, Y a location
+    ("The wooden boardwalk is the way across the marsh.", {"wooden boardwalk": True}),
+    # "use the side door", "take the back exit"
+    ("The main door is locked, use the fire exit.", {"fire exit": True}),
+    # "that's a X, ... it" introduces X
+    ("Careful, that's a glass lid, don't roll onto it.", {"glass lid": False}),
+])
+def test_other_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
