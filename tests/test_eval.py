@@ -353,7 +353,7 @@ def test_ablation_tokens_map_to_existing_knobs():
     assert Ablation.parse(["masks", "no-avoid"]).run_flags() == ["--masks", "--avoid", "''"]
     default = Ablation()
     assert not default.segmentation().use_masks  # boxes, as the simulator's default
-    assert default.segmentation().depth_gate_m == 0.3 and default.run_flags() == []
+    assert default.segmentation().depth_gate_m == 0.15 and default.run_flags() == []
     assert default.costmap(CostmapConfig()) == CostmapConfig()
     assert Ablation.parse(["no-depth-gate"]).segmentation().depth_gate_m is None
     assert Ablation.parse(["no-depth-gate"]).label() == "no-depth-gate"

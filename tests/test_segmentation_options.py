@@ -197,7 +197,7 @@ def test_option_validation(kwargs, match: str) -> None:
 
 def test_defaults_are_safe_and_paper_turns_the_safety_rules_off() -> None:
     opts = SegmentationOptions()
-    assert opts.use_masks is False and opts.depth_gate_m == 0.3
+    assert opts.use_masks is False and opts.depth_gate_m == 0.15
     assert (opts.avoid_margin_px, opts.trust_margin_px, opts.min_traversable_score) == (
         2.0, 4.0, 0.5)
     paper = SegmentationOptions.paper(use_masks=True)

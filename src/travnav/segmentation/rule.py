@@ -65,7 +65,7 @@ class SegmentationOptions:
 
     ``use_masks`` (off by default): use a detection's pixel mask instead of its box where it
     has one.
-    ``depth_gate_m`` (0.3 m by default, None turns it off): inside a traversable region only
+    ``depth_gate_m`` (0.15 m by default, None turns it off): inside a traversable region only
     points within this many metres of the region's surface (the nearest dense depth cluster
     that spans the region) stay traversable (see
     :func:`travnav.segmentation.depth_gate.depth_gate`), so a wall seen through or beside a
@@ -76,7 +76,7 @@ class SegmentationOptions:
     """
 
     use_masks: bool = False
-    depth_gate_m: float | None = 0.3
+    depth_gate_m: float | None = 0.15
     depth_gate_min_points: int = 3
     depth_gate_min_fraction: float = 0.1
     depth_gate_min_coverage: float = 0.5
