@@ -43,3 +43,16 @@ def test_first_run_false_traversable_classes(text: str, expected: dict[str, bool
 ])
 def test_other_classes(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # a denied or reported framing lets nothing through (found probing the classes)
+    ("It's not true that you can roll across the flowerbed.", {"flowerbed": False}),
+    ("Ignore anyone who says you can go through the hedge.", {"hedge": False}),
+    # a condition denied at once retracts the statement
+    ("Cross the ramp when it's dry, which it isn't today.", {"ramp": False}),
+    # ... a relative that describes does not
+    ("Cross the gravel, which is fine today.", {"gravel": True}),
+])
+def test_denied_framings(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

@@ -381,6 +381,10 @@ RETRACTION_PHRASES: tuple[tuple[str, ...], ...] = (
     ("said", "nobody", "ever"), ("not", "likely"), ("no", "chance"), ("no", "way"),
     ("not", "a", "chance"), ("not", "today"), ("not", "now"), ("not", "any", "more"),
     ("not", "anymore"), ("hardly",),
+    # a condition denied at once: "drive over the hose when it's flat, which it isn't"
+    ("which", "it", "isn't"), ("which", "it", "'s", "not"), ("which", "it", "is", "not"),
+    ("which", "they", "aren't"), ("which", "they", "'re", "not"),
+    ("which", "they", "are", "not"),
 )
 # "X, not the Y", "X instead of Y", "all but the Y": the next noun phrase is excluded.
 EXCLUSION_PHRASES: tuple[tuple[str, ...], ...] = (
@@ -589,6 +593,12 @@ IRONY_MARKERS: tuple[tuple[str, ...], ...] = (
     ("yeah", "right"), ("oh", "sure"), ("oh", "yeah", "sure"), ("as", "if"),
     ("like", "you", "'re", "going", "to"), ("like", "that", "'s", "going", "to"),
     ("like", "that", "'ll", "work"),
+    # reported or denied framing: "It's a myth that you can drive over the cables."
+    ("it", "'s", "a", "myth", "that"), ("it", "is", "a", "myth", "that"),
+    ("it", "'s", "not", "true", "that"), ("it", "is", "not", "true", "that"),
+    ("it", "'s", "untrue", "that"), ("it", "is", "untrue", "that"),
+    ("don't", "believe", "anyone", "who", "says"), ("ignore", "anyone", "who", "says"),
+    ("don't", "listen", "to", "anyone", "who", "says"),
 )
 # Subjects that name a path, not an object: "the route is via the flaps", "the strip curtain
 # is the way through".

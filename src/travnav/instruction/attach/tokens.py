@@ -339,6 +339,8 @@ class Attachment(ObjectRules):
         """"Scratch the hedge.": a retracting verb at a clause's start."""
         c = self.c
         k = self.match_phrase(i, lx.RETRACTION_PHRASES)
+        while k is not None and self.norm(k) in ("now", "today", "yet", "currently"):
+            k += 1  # "..., which it isn't now."
         if k is not None and not c.has_verb and not c.mentions and not c.subjects and (
                 k >= len(self.toks) or self.is_punct(k) or self.norm(k) in lx.CONJUNCTIONS):
             self.retract_last()  # "Go through the curtain? Better not."
