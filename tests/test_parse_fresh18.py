@@ -56,3 +56,20 @@ def test_other_classes(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_denied_framings(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # an abstract or ambient noun is never a landmark, even as a contrast's permission
+    ("Don't roll over the cable, but the temperature is fine.", {"cable": False}),
+    ("Don't go through the hedge, but the weather is fine for the lawn.", {"hedge": False}),
+])
+def test_abstract_nouns_are_no_landmarks(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
+
+
+def test_veto_drops_abstract_names_from_any_backend() -> None:
+    from travnav.instruction.merge import is_landmark_name
+
+    assert not is_landmark_name("weather")
+    assert not is_landmark_name("noise")
+    assert is_landmark_name("noise barrier")

@@ -73,7 +73,10 @@ NON_DISTINGUISHING = words(
 NON_LANDMARK_HEADS = words(
     "way side direction time moment meantime circumstance circumstances condition conditions "
     "account case cases means option options idea ideas mistake reason chance risk "
-    "resistance threat danger"
+    "resistance threat danger "
+    # abstract or ambient nouns a detector cannot find: "..., but the weather is fine"
+    "weather noise timing temperature view smell sound air atmosphere mood music schedule "
+    "signal wifi forecast"
 )
 PRONOUNS_REF = words("it them those these that this one ones")
 # Pronouns with a contracted auxiliary ("they've", "I'd", "it'll"): pronouns, never nouns
