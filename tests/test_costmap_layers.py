@@ -663,12 +663,6 @@ def test_optimistic_map_frees_only_what_no_sensor_marked() -> None:
     lc2 = LayeredCostmap(room(), CostmapConfig().paper())
     lc2.add_contact(np.array([[CURTAIN_HIT_X, y] for y in np.arange(0.05, 4.0, 0.05)]))
     assert not plan(lc2.optimistic(), START, GOAL).found  # bumped: stays
-    # cells an explorer tried and could not pass stay as the SLAM map has them
-    keep = lc.static_layer.map.data == LETHAL_OBSTACLE
-    assert not plan(LayeredCostmap(room(), CostmapConfig().paper()).optimistic(keep),
-                    START, GOAL).found
-    with pytest.raises(InputError, match="keep has shape"):
-        lc.optimistic(np.zeros((2, 2), dtype=bool))
 
 
 def test_static_map_agreement_clears_only_the_detections_main_mapped_blob() -> None:

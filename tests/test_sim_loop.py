@@ -29,7 +29,6 @@ from travnav.sim.loop import (
     PROGRESS_M,
     _explore,
     _follow,
-    _mark_tried,
     _Monitor,
     _Progress,
     _Recovery,
@@ -373,35 +372,3 @@ def test_exploring_gives_up_before_the_step_budget_ends():
     assert rec.next(rest + 1) == "back_up"  # no room for another explore step
     left = [rec.next(1000) for _ in range(rest - 1)]
     assert left[-1] == "look" and rec.next(1000) is None
-
-
-def test_a_blocked_optimistic_plan_marks_what_stopped_it_and_replans_around():
-    """A wall the SLAM map has but no scan has seen (hidden behind a shelf) is free in the
-    optimistic map; when the robot cannot take a step along that plan, the map's cells
-    around the point that stopped it are marked tried and the next optimistic plan avoids
-    them (explore_lite's blacklist)."""
-    from travnav.planning import plan as astar
-
-    static = Costmap2D.filled(80, 60, 0.05, 0.0, 0.0, int(FREE_SPACE))
-    static.data[0, :] = static.data[-1, :] = LETHAL_OBSTACLE
-    static.data[:, 0] = static.data[:, -1] = LETHAL_OBSTACLE
-    static.data[:45, 40] = LETHAL_OBSTACLE  # a wall x = 2.0-2.05, open above y = 2.25
-    layered = LayeredCostmap(static, costmap_config(_scenario(), True).model_copy(
-        update={"robot_radius": 0.2, "footprint_padding": 0.0}))
-    start, goal = (1.0, 1.0), (3.0, 1.0)
-    first = astar(layered.optimistic(), start, goal, PlannerConfig(goal_tolerance=0.1))
-    assert first.found and first.length_m < 2.2  # straight through the unseen wall
-    tried = np.zeros(static.data.shape, dtype=bool)
-    assert _mark_tried(tried, layered, first)
-    assert tried[:, 40].any() and not tried[:, 60].any()
-    marks = 1
-    while True:  # each blocked plan marks a stretch more, until the plan goes round
-        again = astar(layered.optimistic(tried), start, goal, PlannerConfig(goal_tolerance=0.1))
-        assert again.found
-        if again.waypoints[:, 1].max() > 2.25:
-            break
-        assert _mark_tried(tried, layered, again) and marks < 30
-        marks += 1
-    assert again.length_m > first.length_m + 1.0  # round the wall's end, above y = 2.25
-    assert not tried[50:, :].any()  # only what stood in the way was marked
-    assert not _mark_tried(np.ones_like(tried), layered, first)  # nothing new to mark

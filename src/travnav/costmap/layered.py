@@ -433,14 +433,12 @@ class LayeredCostmap:
         self._rewrite(bounds)
         return int(inside.sum())
 
-    def optimistic(self, keep: np.ndarray | None = None) -> Costmap2D:
+    def optimistic(self) -> Costmap2D:
         """A what-if map for exploration: this costmap as it would be if every cell the SLAM
         map marks occupied that no scan has marked as an obstacle (beyond the obstacle range,
         or not seen yet) were free: a door the map shows beyond sensor range may turn out
-        passable. Sensor marks, the action-aware layer's verdicts and contacts stay, and so
-        do the SLAM map's cells where ``keep`` (a bool grid of the map's shape) is True:
-        those an explorer already tried and could not pass. Never for driving: the robot
-        follows such a plan through the real costmap."""
+        passable. Sensor marks, the action-aware layer's verdicts and contacts stay. Never
+        for driving: the robot follows such a plan through the real costmap."""
         static = self.static_layer
         obstacle = self.obstacle_layer
         m = self._master
@@ -451,13 +449,7 @@ class LayeredCostmap:
             if layer is static and static is not None:
                 opt = static.map.data.copy()
                 if obstacle is not None:
-                    unseen = (opt == LETHAL_OBSTACLE) & (obstacle.grid != LETHAL_OBSTACLE)
-                    if keep is not None:
-                        if keep.shape != opt.shape:
-                            raise InputError(f"optimistic: keep has shape {keep.shape}, the "
-                                             f"map {opt.shape}")
-                        unseen &= ~keep
-                    opt[unseen] = FREE_SPACE
+                    opt[(opt == LETHAL_OBSTACLE) & (obstacle.grid != LETHAL_OBSTACLE)] = FREE_SPACE
                 out.data[...] = opt
             else:
                 layer.update_costs(out.data, full)

@@ -31,11 +31,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from travnav.costmap import Costmap2D, CostmapConfig, LayeredCostmap
-from travnav.costmap.cost_values import (
-    INSCRIBED_INFLATED_OBSTACLE,
-    LETHAL_OBSTACLE,
-    NO_INFORMATION,
-)
+from travnav.costmap.cost_values import INSCRIBED_INFLATED_OBSTACLE, LETHAL_OBSTACLE
 from travnav.errors import InputError
 from travnav.instruction import parse_instruction
 from travnav.instruction.types import ParseResult
@@ -173,8 +169,6 @@ PROGRESS_M = 0.05
 """Progress while exploring: the plan followed got this much shorter than its best so far."""
 MAX_RESETS = 3
 """How many times per exploration a plan lengthened by what was seen counts as progress."""
-MAX_TRIED_PER_STEP = 3
-"""How many blocked optimistic plans one exploration step marks and replans around."""
 """How many times per exploration a plan lengthened by what was seen counts as progress."""
 
 
@@ -441,19 +435,19 @@ class ExploreStep:
 
 
 def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, float],
-             goal: tuple[float, float], sc: Scenario, soft_seen: np.ndarray | None = None,
-             tried: np.ndarray | None = None) -> ExploreStep:
+             goal: tuple[float, float], sc: Scenario, soft_seen: np.ndarray | None = None
+             ) -> ExploreStep:
     """One exploration step. When a traversable landmark has been seen (``soft_seen``: the
     world xy of its latest traversable hits) and the robot is farther than APPROACH_M from
     it, drive towards a point APPROACH_M before it on the real costmap: a closer look sees
     more of it (a strip door seen edge-on, a curtain at the end of the sensor's range).
     Otherwise plan on the optimistic map (the SLAM map's unseen obstacles free,
     :meth:`LayeredCostmap.optimistic`). Either way the robot follows one step through the
-    real costmap, which stops it short of anything lethal, inscribed or unknown now. When it
-    cannot take a step along the optimistic plan, what stopped it is marked in ``tried``
-    (:func:`_mark_tried`) and the optimistic plan is made again, up to MAX_TRIED_PER_STEP
-    times. (Approaching head-on, along the normal of the landmark's hits, was tried and measured
-    worse on the eval suite: those hits include whatever else the box holds.)"""
+    real costmap, which stops it short of anything lethal, inscribed or unknown now.
+    Tried and not kept (measured on the eval suite): approaching head-on, along the normal
+    of the landmark's hits (worse: those hits include whatever else the box holds), and
+    marking the map cells that stopped a step along the optimistic plan so the next one goes
+    another way, as explore_lite blacklists frontiers (no run changed)."""
     if soft_seen is not None and len(soft_seen):
         target = np.median(soft_seen, axis=0)
         away = target - np.asarray(pose[:2])
@@ -466,48 +460,11 @@ def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, 
                 new_pose, passed = _follow(pose, found, sc, layered.costmap, sc.sim.dt)
                 if _moved(pose, new_pose):
                     return ExploreStep(True, new_pose, passed, "landmark", found.length_m)
-    length = math.inf
-    for _ in range(MAX_TRIED_PER_STEP + 1):
-        result = plan(layered.optimistic(tried), pose[:2], goal, nav.planner)
-        if not result.found:
-            return ExploreStep(False, pose, np.array([pose[:2]]))
-        length = result.length_m
-        new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
-        moved = _moved(pose, new_pose)
-        if moved or tried is None or not _mark_tried(tried, layered, result):
-            return ExploreStep(moved, new_pose, passed, "goal", length)
-    return ExploreStep(False, pose, np.array([pose[:2]]), "goal", length)
-
-
-def _mark_tried(tried: np.ndarray, layered: LayeredCostmap, result: Path) -> bool:
-    """The optimistic plan ``result`` could not be followed a step: mark, in ``tried``, the
-    SLAM map's occupied and the unknown cells within the inscribed radius (+ one cell) of
-    the first point along it the real costmap does not let the robot enter (a wall behind
-    a shelf, a corner no scan has reached yet), so the next optimistic plan goes another way
-    (explore_lite's blacklisted frontiers). Returns whether it marked a new cell."""
-    cm = layered.costmap
-    wp = result.waypoints
-    seg = np.diff(wp, axis=0)
-    n = np.maximum(1, np.ceil(np.hypot(seg[:, 0], seg[:, 1]) / (0.5 * cm.resolution))).astype(int)
-    pts = np.vstack([wp[:1]] + [wp[i] + seg[i] * (np.arange(1, n[i] + 1)[:, None] / n[i])
-                                for i in range(len(seg))])
-    costs = np.array([cm.cost_at(float(x), float(y)) for x, y in pts])
-    blocked = np.flatnonzero(costs >= INSCRIBED_INFLATED_OBSTACLE)
-    if not blocked.size:
-        return False
-    bx, by = pts[blocked[0]]
-    cfg = layered.config
-    r = cfg.robot_radius + cfg.footprint_padding + cm.resolution
-    xs = cm.origin_x + (np.arange(cm.size_x) + 0.5) * cm.resolution
-    ys = cm.origin_y + (np.arange(cm.size_y) + 0.5) * cm.resolution
-    near = (xs[None, :] - bx) ** 2 + (ys[:, None] - by) ** 2 <= r * r
-    static = layered.static_layer
-    if static is None:
-        return False
-    mapped = (static.map.data == LETHAL_OBSTACLE) | (cm.data == NO_INFORMATION)
-    new = near & mapped & ~tried
-    tried |= new
-    return bool(new.any())
+    result = plan(layered.optimistic(), pose[:2], goal, nav.planner)
+    if not result.found:
+        return ExploreStep(False, pose, np.array([pose[:2]]))
+    new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
+    return ExploreStep(_moved(pose, new_pose), new_pose, passed, "goal", result.length_m)
 
 
 def _moved(a: tuple[float, float, float], b: tuple[float, float, float]) -> bool:
@@ -603,7 +560,6 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     progress = _Progress(sc.robot.max_speed * sc.sim.dt)
     soft_seen: np.ndarray | None = None  # where a traversable landmark was last seen
     approached: list[np.ndarray] = []  # landmarks explored up to (not approached again)
-    tried = np.zeros(static.data.shape, dtype=bool)  # map cells exploring could not pass
     stage_ms: dict[str, float] = {}
     dt_ns = round(sc.sim.dt * 1e9)
     with SimWorld(sc) as world:
@@ -667,7 +623,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                     break
                 if action == "explore":
                     target = explore_target(pose, soft_seen, approached)
-                    ex = _explore(nav, layered, pose, goal, sc, target, tried)
+                    ex = _explore(nav, layered, pose, goal, sc, target)
                     pose, passed = ex.pose, ex.passed
                     if ex.moved and ex.kind is not None and not progress.update(ex.kind,
                                                                                 ex.remaining_m):
