@@ -73,3 +73,10 @@ def test_veto_drops_abstract_names_from_any_backend() -> None:
     assert not is_landmark_name("weather")
     assert not is_landmark_name("noise")
     assert is_landmark_name("noise barrier")
+
+
+@pytest.mark.parametrize("text", ["TOº", "TO×º", "go to º"])
+def test_goal_is_a_name_words_can_hold(text: str) -> None:
+    # found by hypothesis (test_any_text_parses_without_inventing): a goal with no letter or
+    # digit word names nothing
+    assert parse_instruction(text).goal is None

@@ -55,6 +55,7 @@ from travnav.instruction.merge import finalize
 from travnav.instruction.segment import clean, tokenize
 from travnav.instruction.types import Landmark, ParseResult
 from travnav.instruction.validate import check_text
+from travnav.names import name_words
 
 
 @dataclass(frozen=True)
@@ -124,7 +125,9 @@ class RulesParser:
         landmarks = finalize(raw.landmarks, mentioned=run.mentioned(),  # 5. merge, veto
                              ing_nouns=frozenset(run.ing_nouns),
                              coordinated=run.coordinated())
-        return Analysis(ParseResult(text, landmarks, raw.goal), run.clauses, run.locations())
+        # a goal with no word a name can have ("º") names nothing a detector can look for
+        goal = raw.goal if raw.goal is not None and name_words(raw.goal) else None
+        return Analysis(ParseResult(text, landmarks, goal), run.clauses, run.locations())
 
 
 __all__ = ["TOKEN_RULES", "Analysis", "RulesParser"]
