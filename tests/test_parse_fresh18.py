@@ -80,3 +80,16 @@ def test_goal_is_a_name_words_can_hold(text: str) -> None:
     # found by hypothesis (test_any_text_parses_without_inventing): a goal with no letter or
     # digit word names nothing
     assert parse_instruction(text).goal is None
+
+
+@pytest.mark.parametrize("text", [
+    "Roll over the beanbag? Not on your life.",
+    "Push through the hedge? Over my dead body.",
+    "Cross the flowerbed? In your dreams.",
+    "Drive across the decking? Fat chance.",
+])
+def test_refusal_idioms_answer_the_question(text: str) -> None:
+    # found probing 33 negation forms x 4 cues x 3 objects (all now leave nothing traversable)
+    assert not any(lm.traversable for lm in parse_instruction(text).landmarks)
+    assert all(lm.name not in ("life", "dead body", "dreams", "chance")
+               for lm in parse_instruction(text).landmarks)

@@ -384,6 +384,10 @@ RETRACTION_PHRASES: tuple[tuple[str, ...], ...] = (
     ("said", "nobody", "ever"), ("not", "likely"), ("no", "chance"), ("no", "way"),
     ("not", "a", "chance"), ("not", "today"), ("not", "now"), ("not", "any", "more"),
     ("not", "anymore"), ("hardly",),
+    # idioms of refusal: "Cross the hedge? Over my dead body."
+    ("not", "on", "your", "life"), ("over", "my", "dead", "body"), ("in", "your", "dreams"),
+    ("not", "in", "a", "million", "years"), ("fat", "chance"), ("dream", "on"),
+    ("no", "way", "jose"), ("not", "a", "hope"), ("no", "chance", "at", "all"),
     # a condition denied at once: "drive over the hose when it's flat, which it isn't"
     ("which", "it", "isn't"), ("which", "it", "'s", "not"), ("which", "it", "is", "not"),
     ("which", "they", "aren't"), ("which", "they", "'re", "not"),

@@ -85,6 +85,8 @@ class CorrectionRules(TopicRules):
         j = i
         while self.norm(j) in SOFT_PUNCT:
             j += 1
+        if self.match_phrase(j, lx.RETRACTION_PHRASES) is not None:
+            return None  # "Not on your life.": a refusal, read by the retraction rule
         phrases = lx.EXCLUSION_PHRASES
         if self.norm(j) == "but" and self.last_np_end == j - 1 and self.quantified_np:
             phrases = (*phrases, ("but",))  # "any curtain but the red one"
