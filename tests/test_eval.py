@@ -357,6 +357,9 @@ def test_ablation_tokens_map_to_existing_knobs():
     assert default.costmap(CostmapConfig()) == CostmapConfig()
     assert Ablation.parse(["no-depth-gate"]).segmentation().depth_gate_m is None
     assert Ablation.parse(["no-depth-gate"]).label() == "no-depth-gate"
+    rim = Ablation.parse(["rim-abstain"])
+    assert rim.segmentation().rim_abstains and not default.segmentation().rim_abstains
+    assert rim.label() == "rim-abstain" and rim.run_flags() is None
     for bad in (["sideways"], ["min-updates=2"], ["depth-gate=x"], ["depth-gate=-1"]):
         with pytest.raises(InputError):
             Ablation.parse(bad)

@@ -10,10 +10,12 @@ from hypothesis import strategies as st
 from travnav.geometry import Projection
 from travnav.perception.types import Detection
 from travnav.segmentation import SegmentationOptions, segment
+from travnav.segmentation.rule import _regions
 
 W, H = 64, 48
 ATTR = {"curtain": True, "chair": False}
 SAFE = SegmentationOptions(depth_gate_m=None)  # trust 4 px, avoid 2 px, score gate 0.5
+RIM = SegmentationOptions(depth_gate_m=None, rim_abstains=True)
 
 
 def _proj(u, v) -> Projection:
@@ -50,6 +52,22 @@ def test_with_a_surviving_curtain_only_its_trust_band_abstains() -> None:
     np.testing.assert_array_equal(seg.uncertain, [False, True, False, False])
 
 
+def test_with_rim_abstains_the_trust_margin_just_outside_a_box_abstains_too() -> None:
+    """``rim_abstains``: a jittered box that ends a pixel or two short of the curtain's
+    edge is no evidence that the edge is solid: within the trust margin (4 px) outside the
+    box a point abstains; farther out it is condemned as before."""
+    dets = [Detection("curtain", 30, 24, 20, 40, score=0.9)]  # u in [20, 40)
+    proj = _proj([41.5, 43.2, 45.0, 17.0, 15.0], [24.0] * 5)
+    seg = segment(proj, dets, ATTR, RIM)
+    assert not seg.traversable.any()
+    np.testing.assert_array_equal(seg.uncertain, [True, True, False, True, False])
+    # a chair's box there still condemns its points
+    seg = segment(proj, [*dets, Detection("chair", 42, 24, 3, 4)], ATTR, RIM)
+    assert not seg.uncertain[0] and not seg.uncertain[1]
+    # off by default: the rim outside the box is condemned
+    assert not segment(proj, dets, ATTR, SAFE).uncertain.any()
+
+
 def test_depth_gated_points_are_condemned() -> None:
     # A person 1 m in front of a curtain 3 m away, inside the curtain's box: gated.
     u = np.concatenate([np.linspace(21, 39, 30), [30.0, 30.5, 31.0]])
@@ -68,42 +86,45 @@ detection = st.builds(Detection, label=st.sampled_from(["curtain", "chair", "str
                       score=st.sampled_from([0.3, 0.6, 0.9]))
 
 
-def _in_box(det: Detection, u: float, v: float) -> bool:
+def _in_box(det: Detection, u: float, v: float, grow: int = 0) -> bool:
+    """Is the point's pixel in the box's raster (whole pixels inside it), grown by ``grow``
+    pixels on each side and clipped to the image?"""
     x0, y0, x1, y1 = det.xyxy
+    cx0, cy0 = max(np.ceil(x0), 0), max(np.ceil(y0), 0)  # the raster, clipped to the image
+    cx1, cy1 = min(np.floor(x1), W), min(np.floor(y1), H)
+    if not (cx1 > cx0 and cy1 > cy0):
+        return False  # an empty raster stays empty
+    rx0, ry0 = max(cx0 - grow, 0), max(cy0 - grow, 0)
+    rx1, ry1 = min(cx1 + grow, W), min(cy1 + grow, H)
     px, py = np.floor(u), np.floor(v)
-    return bool(x0 <= px and px + 1 <= x1 and y0 <= py and py + 1 <= y1)
+    return bool(rx0 <= px and px + 1 <= rx1 and ry0 <= py and py + 1 <= ry1)
 
 
 @settings(max_examples=80, deadline=None)
-@given(st.lists(detection, max_size=4), st.integers(0, 2**32 - 1))
-def test_uncertain_matches_its_definition(dets, seed) -> None:
+@given(st.lists(detection, max_size=4), st.integers(0, 2**32 - 1), st.sampled_from([SAFE, RIM]))
+def test_uncertain_matches_its_definition(dets, seed, opts) -> None:
     """A direct reading of the rule: uncertain = untraversable, not condemned (in no
     untraversable region, not gated), and either no traversable detection survived the
-    safety rules, or the point lies in a traversable detection's unshrunk box."""
+    safety rules, or the point lies in a traversable detection's unshrunk box (grown by the
+    trust margin with ``rim_abstains``: a box's rim is uncertain both ways)."""
     rng = np.random.default_rng(seed)
     u, v = rng.uniform(0, W, 40), rng.uniform(0, H, 40)
     proj = _proj(u, v)
-    seg = segment(proj, dets, ATTR, SAFE)
+    seg = segment(proj, dets, ATTR, opts)
     paper = segment(proj, dets, ATTR, SegmentationOptions.paper())
     trav_dets = [d for d in dets if ATTR.get(d.label) is True]
-    survived = any(d.score >= SAFE.min_traversable_score
-                   and d.w > 2 * SAFE.trust_margin_px and d.h > 2 * SAFE.trust_margin_px
-                   and _nonempty_after_trust(d) for d in trav_dets)
+    # Whether a traversable region survived the safety rules is the segmentation's own
+    # reading (touching boxes of one landmark are joined first: tests/test_segmentation_seams
+    # checks that rule); this test checks what follows from it.
+    regions, _ = _regions(dets, ATTR, W, H, opts)
+    survived = bool((regions.traversable & (
+        (regions.x1 > regions.x0) & (regions.y1 > regions.y0)
+        | (regions.is_mask & (np.diff(regions.mask_off) > 0)))).any())
     for i in range(len(u)):
         condemned = seg.decided_by[i] >= 0 and ATTR.get(dets[seg.decided_by[i]].label) is not True
-        in_raw = any(_in_box(d, u[i], v[i]) for d in trav_dets)
+        grow = int(np.ceil(opts.trust_margin_px)) if opts.rim_abstains else 0
+        in_raw = any(_in_box(d, u[i], v[i], grow) for d in trav_dets)
         expect = bool(seg.untraversable[i]) and not condemned and (not survived or in_raw)
         assert bool(seg.uncertain[i]) is expect, (i, u[i], v[i])
     assert not (seg.uncertain & seg.traversable).any()
     assert paper.uncertain is not None
-
-
-def _nonempty_after_trust(d: Detection) -> bool:
-    """Whether the shrunk box, clipped to the image and rasterised to whole pixels, keeps a
-    pixel (the segmentation's own raster rule)."""
-    m = SAFE.trust_margin_px
-    x0, x1 = np.ceil(d.cx - d.w / 2 + m), np.floor(d.cx + d.w / 2 - m)
-    y0, y1 = np.ceil(d.cy - d.h / 2 + m), np.floor(d.cy + d.h / 2 - m)
-    x0, x1 = np.clip([x0, x1], 0, W)
-    y0, y1 = np.clip([y0, y1], 0, H)
-    return bool(x1 > x0 and y1 > y0)

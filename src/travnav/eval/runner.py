@@ -48,7 +48,8 @@ class Ablation:
     rule as given), ``avoid`` (the always-avoid prompts, person and chair), ``depth_gate_m``
     (the segmentation's depth gate: None = its default, 0 = off), ``paper_evidence`` (the
     action-aware layer's one-frame rule instead of evidence over time), ``thickness`` (False:
-    ``traversable_depth_m`` 0, only the hit cells are cleared)."""
+    ``traversable_depth_m`` 0, only the hit cells are cleared), ``rim_abstains`` (the
+    segmentation's ``rim_abstains``: the trust margin outside a traversable box abstains)."""
 
     masks: bool = False
     gates: bool = True
@@ -56,6 +57,7 @@ class Ablation:
     depth_gate_m: float | None = None
     paper_evidence: bool = False
     thickness: bool = True
+    rim_abstains: bool = False
 
     @field_validator("depth_gate_m")
     @classmethod
@@ -65,11 +67,11 @@ class Ablation:
         return v
 
     TOKENS = ("default", "masks", "no-gates", "no-avoid", "depth-gate=M", "no-depth-gate",
-              "paper-evidence", "no-thickness")
+              "paper-evidence", "no-thickness", "rim-abstain")
     _FLAGS: ClassVar[dict[str, tuple[str, Any]]] = {
         "masks": ("masks", True), "no-gates": ("gates", False), "no-avoid": ("avoid", False),
         "no-depth-gate": ("depth_gate_m", 0.0), "paper-evidence": ("paper_evidence", True),
-        "no-thickness": ("thickness", False)}
+        "no-thickness": ("thickness", False), "rim-abstain": ("rim_abstains", True)}
 
     @classmethod
     def parse(cls, tokens: Sequence[str]) -> Ablation:
@@ -106,12 +108,13 @@ class Ablation:
             parts.append(f"depth-gate={self.depth_gate_m!r}")
         parts += ["paper-evidence"] if self.paper_evidence else []
         parts += [] if self.thickness else ["no-thickness"]
+        parts += ["rim-abstain"] if self.rim_abstains else []
         return ",".join(parts) or "default"
 
     def segmentation(self):  # -> SegmentationOptions (imported lazily: workers import late)
         from travnav.segmentation import SegmentationOptions
 
-        kw: dict[str, Any] = {"use_masks": self.masks}
+        kw: dict[str, Any] = {"use_masks": self.masks, "rim_abstains": self.rim_abstains}
         if self.depth_gate_m is not None:
             kw["depth_gate_m"] = self.depth_gate_m or None
         if self.gates:
@@ -130,7 +133,7 @@ class Ablation:
     def run_flags(self) -> list[str] | None:
         """``travnav run`` flags that reproduce this ablation, or None if it has none."""
         if (not self.gates or self.depth_gate_m is not None or self.paper_evidence
-                or not self.thickness):
+                or not self.thickness or self.rim_abstains):
             return None
         return (["--masks"] if self.masks else []) + ([] if self.avoid else ["--avoid", "''"])
 

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -59,7 +59,10 @@ class SegmentationOptions:
     neighbouring traversable box. ``trust_margin_px`` shrinks the box (and erodes the mask) of
     every *traversable* detection by that many pixels on each side: a region's rim is where a
     detector is least sure, so a point there stays untraversable (a region shrunk to nothing
-    clears nothing). ``min_traversable_score``: a traversable detection scoring below it
+    clears nothing). ``rim_abstains`` (off by default): the trust margin *outside* a
+    traversable box abstains too (:attr:`Segmentation.uncertain`): under 2 px box jitter it
+    lets a narrow doorway's curtain open, at a measured safety cost (docs/eval.md).
+    ``min_traversable_score``: a traversable detection scoring below it
     clears nothing (its points stay untraversable), while a detection to avoid counts at any
     score (0.5 by default, above Grounding DINO's usual 0.35 box threshold).
 
@@ -82,6 +85,7 @@ class SegmentationOptions:
     depth_gate_min_coverage: float = 0.5
     avoid_margin_px: float = 2.0
     trust_margin_px: float = 4.0
+    rim_abstains: bool = False
     min_traversable_score: float = 0.5
 
     @classmethod
@@ -145,7 +149,10 @@ class Segmentation:
     ``traversable`` and ``untraversable`` are disjoint; their union is the finite points.
     ``uncertain`` (a subset of ``untraversable``) marks the points the detections neither
     clear nor condemn: inside a traversable detection that the safety rules set aside (its
-    trust-margin band, a score under the gate), or anywhere in a frame in which no
+    trust-margin band, a score under the gate), with ``rim_abstains`` also within the trust
+    margin outside its box (a box's rim is uncertain both ways: a jittered box that ends 2 px
+    short of a curtain's edge in one frame is no evidence that the edge is solid), or
+    anywhere in a frame in which no
     traversable detection survived the rules (a missed detection). They stay untraversable
     (the obstacle layer marks them) but carry no evidence against traversability over time
     (the action-aware layer abstains on them), so a missed frame does not undo what earlier
@@ -468,6 +475,14 @@ def _uncertain(projection: Projection, detections: Sequence[Detection],
     raw_opts = SegmentationOptions.paper(use_masks=opts.use_masks)
     raw, raw_order = _regions(trav_dets, attributes, projection.width, projection.height,
                               raw_opts)
+    band = int(math.ceil(opts.trust_margin_px)) if opts.rim_abstains else 0
+    if band > 0:  # a box's rim is uncertain both ways: grow the boxes (not masks) by it
+        box = ~raw.is_mask & (raw.x1 > raw.x0) & (raw.y1 > raw.y0)  # an empty box stays so
+        grow = np.where(box, band, 0)
+        raw = replace(raw, x0=np.maximum(raw.x0 - grow, 0),
+                      x1=np.where(box, np.minimum(raw.x1 + grow, projection.width), raw.x1),
+                      y0=np.maximum(raw.y0 - grow, 0),
+                      y1=np.where(box, np.minimum(raw.y1 + grow, projection.height), raw.y1))
     in_raw, _, _ = _run(projection, raw, raw_order)
     return candidates & in_raw
 
