@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import shortest_path as cs_shortest_path
@@ -141,6 +141,8 @@ def test_generator_is_a_pure_function_of_seed_and_index():
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(seed=st.integers(0, 10_000), index=st.integers(0, 500),
        size=st.sampled_from(["small", "default"]))
+@example(seed=459, index=185, size="default")  # "white curtain" also named the allowed one
+@example(seed=0, index=147, size="default")  # the same in the README's suite
 def test_generated_episodes_have_the_issues_ingredients(seed, index, size):
     ep = generate_episode(seed, index, size)
     sc = ep.scenario

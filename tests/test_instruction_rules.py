@@ -155,6 +155,9 @@ def test_labelled_sets_exact(path: Path) -> None:
         # caution phrases
         ("Keep a safe distance from the stove.", {"stove": False}),
         ("Be careful around the wet floor sign.", {"wet floor sign": False}),
+        # "careful on" (Whisper heard "of" as "on" in the speech test): a caution, not nothing
+        ("Push through the drape and be careful on the loose rug.", {"drape": True,
+                                                                    "loose rug": False}),
         ("Pass the wheelchair.", {"wheelchair": False}),
         ("Go around the sofa.", {"sofa": False}),
         ("Don't bump into the shelf.", {"shelf": False}),

@@ -79,9 +79,11 @@ def allowed_indices(plan: InstructionPlan, objects: list[dict[str, Any]]) -> set
 
 
 def _phrase(rng: np.random.Generator, g: SoftGroup, objects: list[dict[str, Any]],
-            others: list[dict[str, Any]]) -> str:
+            others: list[dict[str, Any]]) -> str | None:
     """The kind alone when it names none of ``others``, else colour + kind (unique per
-    episode); the kind alone is used half the time it is allowed."""
+    episode); the kind alone is used half the time it is allowed. None when even colour +
+    kind names one of ``others`` ("white curtain" names a white shower curtain too): such
+    a group cannot be named apart from them and is left unmentioned."""
     full = g.name.split()
     candidates = [" ".join(full)]
     short = g.kind
@@ -90,7 +92,7 @@ def _phrase(rng: np.random.Generator, g: SoftGroup, objects: list[dict[str, Any]
     for c in candidates:
         if not any(phrase_covers(c, o) for o in others):
             return c
-    return " ".join(full)
+    return None
 
 
 def _join(items: list[str]) -> str:
@@ -114,8 +116,11 @@ def plan_instruction(rng: np.random.Generator, soft: list[SoftGroup],
             continue
         other = [objects[i] for h in soft if (status[h.name] == "allowed") != (st == "allowed")
                  for i in h.indices]
-        (plan.allowed if st == "allowed" else plan.forbidden).append(
-            _phrase(rng, g, objects, other))
+        phrase = _phrase(rng, g, objects, other)
+        if phrase is None:
+            status[g.name] = "unmentioned"  # not allowed either way: forbidden by default
+            continue
+        (plan.allowed if st == "allowed" else plan.forbidden).append(phrase)
     solid_names = sorted({o["name"] for o in objects if o.get("solid", True)})
     if solid_names and rng.random() < 0.6:
         k = int(rng.integers(1, min(2, len(solid_names)) + 1))

@@ -329,7 +329,7 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
 }
 # Adjectives/phrases that start a caution cue: "be careful of", "careful with", "cautious around".
 CAREFUL_WORDS = words("careful cautious wary mindful attentive")
-CAREFUL_PREPS = words("of with around near about by")
+CAREFUL_PREPS = words("of with around near about by on")
 
 # Predicates after a subject: "the curtain can be crossed", "the fence is fragile".
 PASSIVE_TRAVERSE = words(
