@@ -169,7 +169,6 @@ PROGRESS_M = 0.05
 """Progress while exploring: the plan followed got this much shorter than its best so far."""
 MAX_RESETS = 3
 """How many times per exploration a plan lengthened by what was seen counts as progress."""
-"""How many times per exploration a plan lengthened by what was seen counts as progress."""
 
 
 class _Monitor:
@@ -326,6 +325,13 @@ class _Recovery:
     def __init__(self, sc: Scenario) -> None:
         self._actions = recovery_actions(sc)
         self._i = 0
+        self._progress = _Progress(sc.robot.max_speed * sc.sim.dt)
+
+    def explored(self, kind: str, remaining_m: float) -> None:
+        """An exploration step that moved along a plan of ``kind`` with ``remaining_m`` left:
+        exploring ends when it is getting nowhere (:class:`_Progress`)."""
+        if not self._progress.update(kind, remaining_m):
+            self.stop_exploring()
 
     def next(self, steps_left: int | None = None) -> str | None:
         """The next action; an ``explore`` step only while more than the rest of the
@@ -384,9 +390,9 @@ class _Progress:
 def boxed_hits(fr: FrameResult, names: set[str], min_score: float = 0.0) -> np.ndarray:
     """World xy of the frame's LiDAR hits that project into a box of a detection labelled
     with one of ``names`` (normalised landmark names) and into no other box, judged or not:
-    where the camera saw a
-    traversable landmark even when the safety gates left none of its points traversable (a
-    curtain seen at a glancing angle, a person standing before it). A box of a passable name
+    where the camera saw a traversable landmark even when the safety gates left none of its
+    points traversable (a curtain seen at a glancing angle, a person standing before it).
+    A box of a passable name
     scoring below ``min_score`` (the segmentation's score gate) is ignored. Only an explore
     target: the robot approaches it on the real costmap, nothing is cleared."""
     pr = fr.projection
@@ -557,7 +563,6 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     driven = 0.0
     _, look_step = look_turns(sc)
     recovery = _Recovery(sc)
-    progress = _Progress(sc.robot.max_speed * sc.sim.dt)
     soft_seen: np.ndarray | None = None  # where a traversable landmark was last seen
     approached: list[np.ndarray] = []  # landmarks explored up to (not approached again)
     stage_ms: dict[str, float] = {}
@@ -607,7 +612,6 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                     res.first_plan = result.waypoints.copy()
                 res.last_plan = result.waypoints.copy()
                 recovery = _Recovery(sc)
-                progress = _Progress(sc.robot.max_speed * sc.sim.dt)
                 new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
                 new_pose, passed = _bumper(nav, res, mon, sc, parse, pose, new_pose, passed,
                                            layered.costmap)
@@ -625,9 +629,8 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                     target = explore_target(pose, soft_seen, approached)
                     ex = _explore(nav, layered, pose, goal, sc, target)
                     pose, passed = ex.pose, ex.passed
-                    if ex.moved and ex.kind is not None and not progress.update(ex.kind,
-                                                                                ex.remaining_m):
-                        recovery.stop_exploring()  # moving, but getting nowhere
+                    if ex.moved and ex.kind is not None:
+                        recovery.explored(ex.kind, ex.remaining_m)
                     if not ex.moved:
                         recovery.stop_exploring()
                         action = recovery.next(budget - step)
