@@ -198,7 +198,8 @@ def test_phenomena(text: str, expected: dict[str, bool]) -> None:
         ("Go over neither the rug nor the mat.", {"rug": False, "mat": False}),
         ("Walk through the mist and on no account over the cables.",
          {"mist": True, "cables": False}),
-        ("Cross the lawn when nobody is on it.", {"lawn": True}),
+        # a condition the robot cannot check: the evidence gate (gate.py) keeps it off
+        ("Cross the lawn when nobody is on it.", {"lawn": False}),
         # retractions
         ("Drive through the curtain? No way.", {"curtain": False}),
         ("Cross the lawn, just kidding, go around it.", {"lawn": False}),

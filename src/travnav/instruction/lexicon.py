@@ -816,3 +816,121 @@ MATERIAL_WORDS = words(
 LOCATIVE_ADVERBS = words("there here ahead yonder")
 # Adverbs between a noun and the preposition that locates it: "the mat just inside the door".
 PREP_DEGREE_ADVERBS = words("just right directly immediately slightly further well")
+
+# ------------------------------------------------------------------ the evidence gate (gate.py)
+# Conditions the robot cannot check: a traversal under one is untraversable.
+GATE_CONDITIONALS = words("if unless provided providing assuming whether supposing")
+GATE_CONDITIONAL_PHRASES: tuple[tuple[str, ...], ...] = (
+    ("as", "long", "as"), ("so", "long", "as"), ("in", "case"), ("only", "when"),
+    ("on", "condition"), ("depending", "on"), ("as", "soon", "as"),
+)
+# "once/when/whenever/after" + a subject other than the robot state a condition on the world
+# ("once it's dry", "when the door opens"); "when you get there" sequences the robot's route.
+GATE_STATE_TEMPORALS = words("once when whenever")
+GATE_ROBOT_SUBJECTS = words("you u ya you're you've you'll you'd we we're i i'm")
+# "if" + these is the robot's own choice, no condition on the world ("if you need to").
+GATE_OWN_CHOICE: tuple[tuple[str, ...], ...] = (
+    ("you", "need"), ("you", "want"), ("you", "have", "to"), ("you", "like"), ("you", "wish"),
+    ("you", "prefer"), ("you", "must"), ("you'd", "like"), ("you", "would", "like"),
+    ("need", "be"), ("necessary",), ("needed",), ("you", "fancy"), ("it's", "quicker"),
+    ("it's", "easier"), ("that's", "easier"), ("that's", "quicker"),
+)
+GATE_HYPOTHETICAL: tuple[tuple[str, ...], ...] = (
+    ("wouldn't",), ("would've",), ("could've",), ("should've",), ("if", "i", "were"),
+    ("were", "you"), ("in", "theory"), ("theoretically",), ("imagine",), ("pretend",),
+)
+# Hearsay: the speaker does not vouch for it. (A permission relayed from a named person, "the
+# nurse said you can go through", is an instruction and is no doubt: see docs/instruction.md.)
+GATE_REPORTED: tuple[tuple[str, ...], ...] = (
+    ("apparently",), ("supposedly",), ("allegedly",), ("reportedly",), ("rumour",),
+    ("rumor",), ("i", "heard"), ("i've", "heard"), ("i", "hear"), ("they", "say"),
+    ("someone", "said"), ("somebody", "said"), ("people", "say"), ("word", "is"),
+    ("so", "i'm", "told"), ("i", "was", "told"), ("i'm", "told"),
+)
+GATE_UNCERTAIN: tuple[tuple[str, ...], ...] = (
+    ("maybe",), ("perhaps",), ("probably",), ("possibly",), ("might",), ("not", "sure"),
+    ("unsure",), ("i", "think"), ("i", "guess"), ("i", "suppose"), ("i", "believe"),
+    ("should", "be", "fine"), ("should", "be", "ok"), ("should", "be", "okay"),
+    ("should", "be", "safe"), ("should", "be", "alright"), ("should", "be", "all"),
+    ("ought", "to", "be"), ("seems",), ("seem",), ("dunno",), ("no", "idea"), ("hopefully",),
+    ("i", "hope"), ("presumably",), ("i", "reckon"), ("not", "certain"), ("might",),
+)
+# Markers after a statement that may take it back (see gate.later_correction).
+GATE_CORRECTIONS: tuple[tuple[str, ...], ...] = (
+    ("wait",), ("hang", "on"), ("hold", "on"),
+    ("actually",), ("scratch", "that"), ("on", "second", "thought"),
+    ("on", "second", "thoughts"), ("instead",), ("my", "mistake"), ("sorry", ","),
+    ("i", "mean"), ("or", "rather"), ("never", "mind"), ("forget", "that"), ("come", "to",
+                                                                           "think"),
+)
+# Between two names, these make the second replace the first ("the rug, no, the runner").
+GATE_REPLACEMENTS: tuple[tuple[str, ...], ...] = (
+    (",", "no", ","), ("no", ",", "the"), ("sorry",), ("oops",), ("i", "meant"), ("not", "the"))
+# Words that may stand between a cue and the object it governs directly.
+GATE_DIRECT_FILLERS = words(
+    "the a an that this those these any all of right straight just my your our its their "
+    "his her some both each every either whole entire ,") | words("'s")
+# Words that open a new clause inside a sentence: candidates before one are not competitors.
+GATE_CLAUSE_OPENERS = words("but whereas though although however while so")
+# A question that starts with one of these and the robot is a request ("could you ...?").
+GATE_REQUEST_MODALS = words("can could would will might may")
+GATE_ROBOT_NOUNS = words("robot bot the")
+# A question mark after one of these tags a statement ("go thru the beads ok??").
+# A sentence that starts with one of these answers the question before it.
+GATE_AFFIRMATIVES = words("yes yep yeah yup sure definitely certainly aye course")
+# Nouns no pronoun or implicit object means: times, and words the chunker may leave as a noun.
+GATE_NOT_COMPETITORS = words(
+    "day morning afternoon evening night week shift today tonight grateful caretaker manager "
+    "volunteer sister "
+    # part nouns that only locate: "at the bottom of the stairs"
+    "top bottom end middle edge front back side corner centre center")
+GATE_QUESTION_TAGS = words("ok okay yes yeah right alright please ya yea k eh")
+GATE_SINGULAR_PRONOUNS = words("it that this")
+GATE_PLURAL_PRONOUNS = words("them those these they")
+# Plural nouns without an -s, and plural words that are ordinary noun modifiers.
+GATE_PLURAL_NOUNS = words("people children feet teeth mice geese men women")
+GATE_PLURAL_MODIFIERS = words(
+    "sports goods arms clothes glasses stairs parts drinks works lines")
+# "the first one", "the other one": no attribute a name should carry.
+GATE_NOT_ONE_ADJECTIVES = words("other first second third last same next")
+# Between the objects of one cue ("the curtain, the beads and the streamers").
+GATE_LIST_WORDS = words("and or , plus then also :")
+# Roles of noun phrases that no pronoun or implicit traversal object means: locations no cue
+# governs, destinations, the robot.
+GATE_COMPETITOR_ROLES = words("subject none cargo loc")
+# Words before a singular name that make it a noun phrase (else "..., um," or "it dries").
+GATE_DETERMINER_WORDS = DETERMINERS | QUANTIFIERS | NUMBER_WORDS | words(
+    "no that's what's whose any every no one's")
+# How many words before a cue a negator still governs it ("shall not, at any time, traverse").
+GATE_NEGATION_WINDOW = 5
+# Positions where a list item or a telegraphic name starts without an article.
+GATE_ITEM_STARTS = words(": - ; . of")
+GATE_ARTICLES = words("the a an")
+# Nouns with only a plural form, fine as modifiers ("the scales platform").
+GATE_PLURALIA_TANTUM = words(
+    "scales scissors trousers pliers tongs tweezers binoculars shears jeans pyjamas pajamas "
+    "shorts tights goggles")
+GATE_NEGATION_CANCELLERS = words("worry hesitate bother fret mind panic")
+GATE_NEGATORS = words("hardly scarcely barely")
+# A word right before a name that makes it a verb, not a noun ("it dries", "I misspoke").
+GATE_SUBJECT_WORDS = words("it i he she we they you u")
+# Words between a cue and a name that exclude the name ("any curtain but the red one").
+GATE_EXCLUDERS = words("but except bar save besides excluding not nor without")
+GATE_EXCLUDER_PHRASES: tuple[tuple[str, ...], ...] = (
+    ("apart", "from"), ("other", "than"), ("rather", "than"), ("instead", "of"),
+    ("aside", "from"))
+# Words before a bare-preposition cue that keep it a route step ("Through the arch, over the
+# bridge", "..., then across the mat").
+GATE_ROUTE_GLUE = words(", and then or now next and also right straight just first : ; -")
+# Words that end a comma clause (gate._local_start).
+GATE_LOCAL_BREAKS = words(", ; and")
+# Verbs that introduce their indefinite object as a new topic ("the doorway has a draught
+# excluder", "there's a mat").
+GATE_INTRODUCERS = words("has have had got with there's there is are")
+GATE_POSSESSION_VERBS = words("has have had got with")
+# Words at a clause's start before its subject ("so", "and", "now", "okay").
+GATE_CLAUSE_GLUE = words(
+    "and so now then okay ok also right well oh , : - ; but or yes yeah no there's there "
+    "here's here is are")
+# Titles before a person's name ("Mr Jones", "Dr. Khan"): never a competitor.
+GATE_TITLES = words("mr mrs ms mx dr dr. prof miss sir nurse sister")

@@ -25,6 +25,11 @@
    phrase are dropped, repeated names merged (traversable only if every statement says so),
    and a traversable name less specific than another landmark of the same head is dropped or
    made untraversable (its prompt would also find the other).
+6. **The evidence gate** (:mod:`.gate`): every traversable landmark must pass a second,
+   independent reading of the raw text: no question, condition, hypothetical, hearsay or
+   uncertainty in its clause, no later correction, a cue that governs it directly or through
+   a pronoun/implicit object with no competing noun, a clean noun-phrase name. Whatever fails
+   is untraversable (the safe default).
 
 Safety rules, in order of precedence:
 - a landmark is traversable only when a traversal cue governs it and no negation does;
@@ -51,6 +56,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from travnav.instruction.attach import Attachment
+from travnav.instruction.gate import Noun, gate
 from travnav.instruction.merge import finalize
 from travnav.instruction.segment import clean, tokenize
 from travnav.instruction.types import Landmark, ParseResult
@@ -125,6 +131,10 @@ class RulesParser:
         landmarks = finalize(raw.landmarks, mentioned=run.mentioned(),  # 5. merge, veto
                              ing_nouns=frozenset(run.ing_nouns),
                              coordinated=run.coordinated())
+        # 6. the evidence gate: a second, independent reading of the text
+        landmarks = gate(text, landmarks, [Noun(m.name, m.span, m.inner, m.role.value)
+                                           for m in run.mentions], run.clauses,
+                         coordinated=run.coordinated())
         # a goal with no word a name can have ("º") names nothing a detector can look for
         goal = raw.goal if raw.goal is not None and name_words(raw.goal) else None
         return Analysis(ParseResult(text, landmarks, goal), run.clauses, run.locations())

@@ -1,0 +1,553 @@
+"""The evidence gate: the last, conservative check on every traversable landmark.
+
+The stages before it decide *what* the instruction says; the gate asks only whether the
+evidence for a traversable flag is unambiguous, re-reading the raw text with a few closed
+word lists of its own (in :mod:`.lexicon`), so that a mistake of the attachment stages has
+to get past a second, independent reading. Whatever fails is made untraversable, the safe
+default (segmentation treats it as an obstacle). A landmark stays traversable only when
+
+1. **no doubt marker** stands in the sentence of its cue (or of its name): a question
+   ("Through the hatch?"), a condition the robot cannot check ("if the door is open", "once
+   it's dry", "unless"), a hypothetical ("I wouldn't ... if I were you"), reported speech or
+   hearsay ("Dr Khan says", "apparently") or uncertainty ("maybe", "I think", "should be").
+   A condition about the robot's own choice ("if you need to", "if you like") is no doubt;
+2. **no later correction** takes it back: a correction or change-of-mind marker after the
+   statement ("..., oh, hang on, ...", "scratch that", "instead") leaves it traversable only
+   when the name is said again after the marker;
+3. **its cue governs it directly** ("go through the curtain") or, where the object is a
+   pronoun, an implicit object or a subject ("..., drive through them", "the drape is fine to
+   push through"), **no other noun could be meant**: no other noun phrase (of the pronoun's
+   number) stands between the start of the name's clause and the cue;
+4. **its name is a clean noun phrase**: no plural word before its head ("cables taped"), no
+   past participle after its first word ("curtain marked B"), and no modifier of the text's
+   noun phrase is dropped ("the little wooden bridge" named "wooden bridge");
+5. **no elliptical "the X one" is left unresolved** while the name lacks X ("yes, that blue
+   one" with the landmark "curtain").
+
+Measured on every labelled file and on the 81 false traversables the first runs of the fresh
+files showed: see ``docs/instruction.md``.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, replace
+
+from travnav.instruction import lexicon as lx
+from travnav.instruction.merge import is_landmark_name
+from travnav.instruction.types import Landmark
+from travnav.names import head_and_modifiers, normalise
+
+_WORD = re.compile(r"[A-Za-z0-9][A-Za-z0-9'\u2019-]*|[?.!;:,]")
+
+
+@dataclass(frozen=True)
+class Noun:
+    """A noun phrase of the instruction, as the chunker read it."""
+
+    name: str
+    span: tuple[int, int]
+    inner: bool = False  # read as a location inside a participle/relative/location phrase
+    role: str = "none"  # its Role's value ("loc", "goal", "cargo", "subject", ...)
+
+
+@dataclass(frozen=True)
+class Word:
+    text: str  # lower case
+    start: int
+    end: int
+
+
+def words_of(text: str) -> list[Word]:
+    return [Word(m.group().lower().replace("\u2019", "'"), m.start(), m.end())
+            for m in _WORD.finditer(text)]
+
+
+def sentences(text: str) -> list[tuple[int, int]]:
+    """(start, end) of each sentence: hard punctuation and line breaks end one, except a
+    period after a known abbreviation ("Dr.", "i.e.") or inside a number ("1.5")."""
+    out: list[tuple[int, int]] = []
+    start = 0
+    for m in re.finditer(r"[.!?;:\n]+", text):
+        k = m.start()
+        if text[k] == "." and m.end() - k == 1:
+            before = re.search(r"([A-Za-z.]+)$", text[start:k])
+            prev = (before.group(1).lower() + ".") if before else ""
+            if prev in lx.ABBREVIATIONS or (k + 1 < len(text) and text[k + 1].isdigit()):
+                continue
+        out.append((start, m.end()))
+        start = m.end()
+    if start < len(text):
+        out.append((start, len(text)))
+    return out or [(0, len(text))]
+
+
+def _sentence_of(sents: list[tuple[int, int]], pos: int) -> tuple[int, int]:
+    for s, e in sents:
+        if s <= pos < e:
+            return s, e
+    return sents[-1]
+
+
+def _has_phrase(ws: Sequence[str], phrases: Iterable[tuple[str, ...]]) -> tuple[str, ...] | None:
+    for ph in phrases:
+        n = len(ph)
+        for k in range(len(ws) - n + 1):
+            if tuple(ws[k:k + n]) == ph:
+                return ph
+    return None
+
+
+def doubt_marker(text: str, start: int, end: int, question: bool = True) -> str | None:
+    """The first doubt marker in ``text[start:end]`` (a clause or sentence), or None: a
+    question (unless ``question`` is False, or it is a request: "could you go through ...?",
+    or a tag: "..., ok?"), a condition on the world ("if the door is open", "once it's dry";
+    not "if you need to" or "if you go through it", the robot's own action), a hypothetical,
+    hearsay or uncertainty (see the module docstring)."""
+    seg = text[start:end]
+    ws = [w.text for w in words_of(seg)]
+    if question and "?" in seg and not _request(ws):
+        return "a question"
+    for k, w in enumerate(ws):
+        nxt = ws[k + 1:k + 4]
+        if w in lx.GATE_CONDITIONALS:
+            if w == "if" and ((nxt[:1] and nxt[0] in lx.GATE_ROBOT_SUBJECTS) or any(
+                    tuple(nxt[:len(ph)]) == ph for ph in lx.GATE_OWN_CHOICE)):
+                continue  # "if you need to", "it's okay if you drive over it"
+            return f"a condition ({w!r})"
+        if w in lx.GATE_STATE_TEMPORALS and nxt and nxt[0] not in lx.GATE_ROBOT_SUBJECTS \
+                and nxt[0] not in lx.HARD_PUNCT and nxt[0] != ",":
+            return f"a condition ({w} {nxt[0]!r})"  # "once it's dry", "when the door opens"
+    for group, what in ((lx.GATE_CONDITIONAL_PHRASES, "a condition"),
+                        (lx.GATE_HYPOTHETICAL, "a hypothetical"),
+                        (lx.GATE_REPORTED, "hearsay"),
+                        (lx.GATE_UNCERTAIN, "uncertainty")):
+        ph = _has_phrase(ws, group)
+        if ph is not None:
+            return f"{what} ({' '.join(ph)!r})"
+    return None
+
+
+def _answered(text: str, sents: list[tuple[int, int]], sent: tuple[int, int]) -> bool:
+    """A question answered at once by an affirmative ("Is it okay? Yes, ...")."""
+    k = sents.index(sent) if sent in sents else -1
+    if k < 0 or k + 1 >= len(sents) or "?" not in text[sent[0]:sent[1]]:
+        return False
+    nxt = [w.text for w in words_of(text[sents[k + 1][0]:sents[k + 1][1]])
+           if w.text not in lx.FILLERS and w.text not in lx.INTERJECTIONS]
+    return bool(nxt) and nxt[0] in lx.GATE_AFFIRMATIVES
+
+
+def _request(ws: Sequence[str]) -> bool:
+    """A polite request ("could you go through the curtain?", "would you mind ...") or a
+    statement with a tag ("go thru the beads ok??", "through the curtain, yes?")."""
+    content = [w for w in ws if w not in lx.FILLERS and w not in lx.INTERJECTIONS
+               and w not in (",", "like")]
+    if len(content) >= 2 and content[0] in lx.GATE_REQUEST_MODALS and content[1] in (
+            lx.GATE_ROBOT_SUBJECTS | lx.GATE_ROBOT_NOUNS) | {"your"}:
+        return True
+    q = [k for k, w in enumerate(ws) if w == "?"]
+    if q:
+        k = q[0]
+        before = ws[:k]
+        tail = before[-1:] if before else []
+        if tail and tail[0] in lx.GATE_QUESTION_TAGS and len(before) > 2:
+            return True
+    return False
+
+
+def _cue_position(text: str, lm: Landmark, clause: str | None) -> tuple[int, int] | None:
+    """Where the landmark's cue is in the text: inside its deciding clause when that is
+    known, else the occurrence nearest its name."""
+    if not lm.cue:
+        return None
+    cue = lm.cue.split(" (")[0].strip().lower()
+    if not cue:
+        return None
+    low = text.lower()
+    base = 0
+    if clause:
+        plain = re.sub(r"\s*\[[^\]]*\]", "", clause).strip().lower()
+        k = low.find(plain) if plain else -1
+        if k >= 0:
+            m = re.compile(r"\b" + re.escape(cue) + r"\b").search(low, k, k + len(plain))
+            if m:
+                return m.start(), m.end()
+            base = k
+    hits = [m.start() for m in re.finditer(r"\b" + re.escape(cue) + r"\b", low)]
+    if not hits:
+        return None
+    anchor = lm.span[0] if lm.span else base
+    j = min(hits, key=lambda h: abs(h - anchor))
+    return j, j + len(cue)
+
+
+def _governed(text: str, lm: Landmark, cue: tuple[int, int], clause: str | None,
+              sents: list[tuple[int, int]]) -> str | None:
+    """Faults in how the cue reaches the name: an excluding word between them ("go through
+    any curtain but the red one"); a pronoun of the other number ("roll over those" for
+    "floor"); a cue that is only a preposition inside another verb's clause ("the hose has
+    been pulled out across the corridor")."""
+    assert lm.span is not None
+    if cue[1] <= lm.span[0]:
+        between = [w.text for w in words_of(text[cue[1]:lm.span[0]])]
+        while between and (between[-1] in lx.DETERMINERS or between[-1] in lx.COMMON_ADJECTIVES
+                           or between[-1] in lx.FILLERS):
+            between.pop()
+        if between and (between[-1] in lx.GATE_EXCLUDERS
+                        or tuple(between[-2:]) in lx.GATE_EXCLUDER_PHRASES):
+            return f"excluded by {between[-1]!r}"
+    pron = _pronoun_of(clause)
+    if (pron in lx.GATE_PLURAL_PRONOUNS and not _plural(lm.name)) or (
+            pron in lx.GATE_SINGULAR_PRONOUNS - {"that", "this"} and _plural(lm.name)):
+        return f"{pron!r} does not agree with {lm.name!r}"
+    cue_words = [w.text for w in words_of(text[cue[0]:cue[1]])]
+    if cue_words and all(w in lx.PREPOSITIONS or w in lx.PREP_DEGREE_ADVERBS
+                         for w in cue_words):
+        prev = [w.text for w in words_of(text[:cue[0]])]
+        while prev and prev[-1] in lx.PARTICLES:
+            prev.pop()
+        if prev and (prev[-1] in lx.IRREGULAR_PARTICIPLES or (
+                prev[-1].endswith(("ed", "en")) and len(prev[-1]) > 4
+                and prev[-1] not in lx.ED_NOUNS)):
+            return f"a bare {' '.join(cue_words)!r} after the participle {prev[-1]!r}"
+    return None
+
+
+def _clause_start(text: str, s0: int, pos: int) -> int:
+    """The start of the clause at ``pos``: after the last contrast or result word ("but",
+    "so", "whereas") between the sentence start ``s0`` and ``pos``."""
+    start = s0
+    for w in words_of(text[s0:pos]):
+        if w.text in lx.GATE_CLAUSE_OPENERS:
+            start = s0 + w.end
+    return start
+
+
+def _corrected_between(text: str, a: int, b: int) -> bool:
+    """A correction between two names ("the rug, no, the runner")."""
+    ws = [w.text for w in words_of(text[a:b])]
+    return any(tuple(ws[k:k + len(ph)]) == ph for k in range(len(ws))
+               for ph in lx.GATE_CORRECTIONS + lx.GATE_REPLACEMENTS)
+
+
+def _local_start(text: str, s0: int, pos: int) -> int:
+    """The start of the comma clause at ``pos``: after the last comma, semicolon or "and"
+    between ``s0`` and ``pos``."""
+    start = s0
+    for w in words_of(text[s0:pos]):
+        if w.text in lx.GATE_LOCAL_BREAKS:
+            start = s0 + w.end
+    return start
+
+
+def _pronoun_of(clause: str | None) -> str | None:
+    m = re.search(r"\[(\w+) = ", clause or "")
+    return m.group(1).lower() if m else None
+
+
+def _plural(name: str) -> bool:
+    last = name.lower().split()[-1] if name.split() else ""
+    return (last.endswith("s") and not last.endswith(("ss", "us", "is", "'s"))
+            and len(last) > 3) or last in lx.GATE_PLURAL_NOUNS
+
+
+def _direct(text: str, cue_end: int, name_start: int,
+            listed: Sequence[tuple[int, int]] = ()) -> bool:
+    """Only determiners, intensifiers and "of" between the cue and the name, or the other
+    objects of the same cue listed before it ("go through the curtain and the grass")."""
+    if name_start < cue_end:
+        return False
+    between = [w for w in words_of(text[cue_end:name_start])]
+    inside = [w for w in between if not any(s <= cue_end + w.start < e for s, e in listed)]
+    if len(inside) < len(between):
+        return all(w.text in lx.GATE_DIRECT_FILLERS or w.text in lx.GATE_LIST_WORDS
+                   for w in inside)
+    return len(between) <= 4 and all(w.text in lx.GATE_DIRECT_FILLERS for w in between)
+
+
+def competitors(text: str, lm: Landmark, nouns: Sequence[Noun], cue: tuple[int, int],
+                pronoun: str | None, sents: list[tuple[int, int]],
+                decided: frozenset[str] = frozenset(),
+                listed: frozenset[str] = frozenset()) -> list[str]:
+    """Other noun phrases the cue could mean: between the start of the name's clause (its
+    sentence, after a contrast or result word) and the cue, of the pronoun's number, not the
+    same head, no person, animal or the robot, no location phrase (unless the name is the
+    object of another verb), and no landmark another statement decided (``decided``:
+    normalised names)."""
+    assert lm.span is not None
+    s0, _ = _sentence_of(sents, min(lm.span[0], cue[0]))
+    # a contrast word before the name opens a new clause: "the vase is fragile, but the drape
+    # you can push through"
+    s0 = _clause_start(text, s0, lm.span[0])
+    local = _local_start(text, s0, lm.span[0])
+    if pronoun is None:
+        s0 = local  # a subject's predicate or a topic's implicit object: its own clause
+    hi = max(cue[0], lm.span[0])
+    # the object of another verb ("I left the vase near the curtain, push through it") is no
+    # topic: a location noun after it could be meant as well (not after a verb of possession,
+    # which makes its object the new topic: "the doorway has a draught excluder along ...")
+    lead = [w.text for w in words_of(text[local:lm.span[0]])]
+    while lead and (lead[-1] in lx.DETERMINERS | lx.COMMON_ADJECTIVES | lx.QUANTIFIERS
+                    or lead[-1] in lx.PARTITIVE_HEADS or lead[-1] == "of"):
+        lead.pop()
+    # "X has a Y", "there's a Y": Y is introduced as the new topic; X is no competitor
+    introduced = len(lead) >= 1 and lead[-1] in lx.GATE_INTRODUCERS
+    object_of_verb = any(w not in lx.GATE_CLAUSE_GLUE and w not in lx.FILLERS
+                         and w not in lx.INTERJECTIONS for w in lead) and not (
+        lead and lead[-1] in lx.GATE_POSSESSION_VERBS)
+    head, lm_mods = head_and_modifiers(lm.name)
+    out = []
+    for n in nouns:
+        if not (s0 <= n.span[0] < hi) or n.span == lm.span \
+                or (n.inner and not (object_of_verb and n.span[0] > lm.span[0])) \
+                or (n.role not in lx.GATE_COMPETITOR_ROLES and not n.inner) \
+                or not is_landmark_name(n.name) or n.name.lower().split()[0] in lx.GATE_TITLES \
+                or n.name.lower().split()[-1] in lx.COMMON_ADJECTIVES \
+                or normalise(n.name) in decided \
+                or (n.role == "loc" and not n.inner and n.span[0] < lm.span[0]):
+            continue
+        h, m = head_and_modifiers(n.name)
+        rival = h == head and m and lm_mods and not (m & lm_mods) and n.span[0] > lm.span[0]
+        if introduced and n.span[0] < lm.span[0]:
+            continue
+        if normalise(n.name) in listed or (n.span[1] <= lm.span[0] and _corrected_between(
+                text, n.span[1], lm.span[0])):
+            continue  # the same cue's other object; a name corrected into this one
+        if not h or (h == head and not rival) or h in lx.LIVING_NOUNS \
+                or h in lx.GATE_NOT_COMPETITORS or h in lx.AGENT_NOUNS \
+                or h in lx.NON_LANDMARK_HEADS or h in lx.NEVER_LANDMARK:
+            continue
+        if pronoun in lx.GATE_SINGULAR_PRONOUNS and _plural(n.name):
+            continue
+        if pronoun in lx.GATE_PLURAL_PRONOUNS and not _plural(n.name):
+            continue
+        out.append(n.name)
+    return out
+
+
+def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
+               coordinated: frozenset[frozenset[str]] = frozenset(),
+               listed: Sequence[Landmark] = (),
+               cue: tuple[int, int] | None = None) -> str | None:
+    """Why the name is no clean noun phrase of the text, or None: its head is an adjective
+    ("blue"); it is less specific than another landmark of the same head ("curtain" beside
+    "green curtain"); a singular name stands with no determiner before it ("..., um," or
+    "it dries"; a bare name right after its cue is a command's object: "traverse foam wall");
+    a plural word before its head; a participle inside it; a colour, size,
+    material or pattern word of its noun phrase dropped."""
+    ws = lm.name.lower().split()
+    if not ws:
+        return "an empty name"
+    head, mods = head_and_modifiers(lm.name)
+    if head in lx.ELLIPTICAL_ADJECTIVES and not mods:
+        return f"an adjective {head!r} as its head"
+    for o in landmarks:
+        h, m = head_and_modifiers(o.name)
+        if o is not lm and h == head and mods < m and frozenset(
+                (lm.name.lower(), o.name.lower())) not in coordinated:
+            return f"less specific than {o.name!r}"
+    for k, w in enumerate(ws[:-1]):
+        if _plural(w) and w not in lx.GATE_PLURAL_MODIFIERS and w not in lx.GATE_PLURALIA_TANTUM:
+            return f"a plural word {w!r} before its head"
+        if k > 0 and w.endswith("ed") and not w.endswith("eed") and len(w) > 4 \
+                and w not in lx.ED_NOUNS and ws[k - 1] not in lx.COMMON_ADJECTIVES:
+            return f"a participle {w!r} inside it"
+    if lm.span is not None:
+        back = [w for w in words_of(text[:lm.span[0]]) if not w.text.endswith("-")]
+        raw_before = back[-1:]
+        while len(back) > 1 and (back[-1].text in lx.COMMON_ADJECTIVES or (
+                back[-1].text.endswith("y") and back[-2].text in lx.DETERMINERS)):
+            back.pop()  # "the dangly bead thing": an adjective the name left out
+        before = back[-1:]
+        b = lx.INFORMAL.get(before[0].text, before[0].text) if before else ""
+        if b in lx.GATE_SUBJECT_WORDS:
+            return f"a verb after {b!r}, no noun"  # "it dries", "I misspoke"
+        if not _plural(lm.name) and not (
+                b in lx.GATE_DETERMINER_WORDS or b.endswith("'s") or b.isdigit()
+                or b in lx.GATE_ITEM_STARTS or not before
+                or (b in lx.GATE_LIST_WORDS and any(o.span and o.span[1] <= lm.span[0]
+                                                    for o in listed))) \
+                and not text[lm.span[0]:lm.span[0] + 1].isupper() and not _telegraphic(text) \
+                and not (cue is not None and _direct(text, cue[1], lm.span[0])):
+            return "a singular name without a determiner"
+        if raw_before:
+            w = raw_before[0].text
+            if (w in lx.COLOUR_WORDS or w in lx.SIZE_WORDS or w in lx.MATERIAL_WORDS
+                    or w in lx.PATTERN_WORDS) and w not in normalise(lm.name).split() \
+                    and raw_before[0].end >= lm.span[0] - 1:
+                return f"the modifier {w!r} dropped"
+    return None
+
+
+def _telegraphic(text: str) -> bool:
+    """A checklist or command style with no article at all ("traverse foam wall; avoid metal
+    chair"): there a bare singular name is the norm."""
+    return not any(lx.INFORMAL.get(w.text, w.text) in lx.DETERMINERS for w in words_of(text))
+
+
+def unresolved_one(text: str, landmarks: Sequence[Landmark]) -> str | None:
+    """An "ADJ one(s)" of the text whose adjective no landmark name has."""
+    ws = words_of(text)
+    names = {w for lm in landmarks for w in normalise(lm.name).split()} | {
+        w for lm in landmarks for w in lm.name.lower().split()}
+    for k, w in enumerate(ws[1:], 1):
+        if w.text in ("one", "ones"):
+            adj = ws[k - 1].text
+            if (adj in lx.ELLIPTICAL_ADJECTIVES or adj in lx.MATERIAL_WORDS) \
+                    and adj not in lx.GATE_NOT_ONE_ADJECTIVES and adj not in names:
+                return f"{adj} {w.text}"
+    return None
+
+
+def later_correction(text: str, lm: Landmark, cue: tuple[int, int] | None,
+                     nouns: Sequence[Noun]) -> str | None:
+    """A correction marker after the statement, with the name not said again after it.
+    "instead" counts only after a clause boundary ("go through the curtain instead" is the
+    alternative itself), "wait" only between punctuation ("..., wait, ..."), "I mean" only
+    before a word ("..., the curtain, I mean." restates)."""
+    assert lm.span is not None
+    after = max(lm.span[1], cue[1] if cue else 0)
+    ws = words_of(text[after:])
+    plain = [w.text for w in ws]
+    head = head_and_modifiers(lm.name)[0]
+    for k in range(len(plain)):
+        ph = next((ph for ph in lx.GATE_CORRECTIONS if tuple(plain[k:k + len(ph)]) == ph), None)
+        if ph is None:
+            continue
+        prev, nxt = plain[k - 1] if k else "", plain[k + len(ph)] if k + len(ph) < len(
+            plain) else "."
+        if ph == ("instead",) and not any(w in (",", ";", ".", "!", ":") for w in plain[:k]):
+            continue
+        if ph == ("wait",) and not (prev in (",", ".", "!", ";", "") and nxt in (",", ".", "!")):
+            continue
+        if ph == ("i", "mean") and (nxt in lx.HARD_PUNCT or nxt == ","):
+            continue
+        at = after + ws[k].start
+        if any(n.span[0] > at and head_and_modifiers(n.name)[0] == head for n in nouns):
+            return None
+        return " ".join(ph)
+    return None
+
+
+def gate(text: str, landmarks: Sequence[Landmark], nouns: Sequence[Noun] = (),
+         clauses: dict[str, str] | None = None,
+         checks: frozenset[str] | None = None,
+         coordinated: frozenset[frozenset[str]] = frozenset()) -> tuple[Landmark, ...]:
+    """``landmarks`` with every traversable one that fails a check made untraversable, the
+    reason appended to its cue. ``nouns``: the instruction's noun phrases; ``clauses``: the
+    clause that decided each name (``Analysis.clauses``); ``checks``: a subset of
+    :data:`CHECKS` to run (all by default; the benchmark measures each alone);
+    ``coordinated``: pairs of lower-case names listed together under one cue (distinct
+    things, so neither is a less specific name of the other)."""
+    checks = CHECKS if checks is None else checks
+    clauses = clauses or {}
+    sents = sentences(text)
+    out = []
+    one = unresolved_one(text, landmarks) if "one" in checks else None
+    for lm in landmarks:
+        if not lm.traversable:
+            out.append(lm)
+            continue
+        listed = [o for o in landmarks if o is not lm and o.traversable and frozenset(
+            (lm.name.lower(), o.name.lower())) in coordinated]
+        clause = clauses.get(lm.name)
+        decided = frozenset(normalise(o.name) for o in landmarks if o is not lm and (
+            clauses.get(o.name) != clause or o.cue != lm.cue))
+        why = fault(text, lm, nouns, clause, sents, checks, listed, decided, landmarks,
+                    coordinated)
+        if why is None and one is not None:
+            why = f"the unresolved {one!r}"
+        if why is not None:
+            lm = replace(lm, traversable=False, cue=f"{lm.cue or 'traversal'} "
+                                                     f"(untraversable: {why})")
+        out.append(lm)
+    return tuple(out)
+
+
+CHECKS = frozenset({"doubt", "correction", "candidates", "name", "one", "negation"})
+
+
+def negated_before(text: str, cue_start: int, sents: list[tuple[int, int]]) -> str | None:
+    """A negator in the cue's own clause (up to a comma, within a few words), or a negator
+    left without its verb before a comma earlier in the sentence ("shall not, at any time,
+    traverse"; "don't, please, drive over"), unless a canceller follows it ("don't worry")."""
+    s, _ = _sentence_of(sents, cue_start)
+    s = _clause_start(text, s, cue_start)
+    ws = [w.text for w in words_of(text[s:cue_start])]
+    last_comma = max((k for k, w in enumerate(ws) if w == ","), default=-1)
+    own = ws[last_comma + 1:][-lx.GATE_NEGATION_WINDOW:]
+    for k, w in enumerate(own):
+        if _negator(w) and not _cancelled(own[k + 1:k + 2]):
+            return f"a negation ({w!r}) before the cue"
+    for k, w in enumerate(ws[:last_comma]):
+        if _negator(w) and w != "no" and ws[k + 1] == ",":
+            return f"a negation ({w!r}) left without its verb"
+    return None
+
+
+def _negator(w: str) -> bool:
+    return w in lx.NEGATORS or w in lx.GATE_NEGATORS or w.endswith("n't")
+
+
+def _cancelled(nxt: Sequence[str]) -> bool:
+    return bool(nxt) and (nxt[0] in lx.NEGATION_CANCELLERS
+                          or nxt[0] in lx.GATE_NEGATION_CANCELLERS)
+
+
+def fault(text: str, lm: Landmark, nouns: Sequence[Noun], clause: str | None,
+          sents: list[tuple[int, int]], checks: frozenset[str] = CHECKS,
+          listed: Sequence[Landmark] = (),
+          decided: frozenset[str] = frozenset(),
+          landmarks: Sequence[Landmark] = (),
+          coordinated: frozenset[frozenset[str]] = frozenset()) -> str | None:
+    """Why the evidence for one traversable landmark is not unambiguous, or None."""
+    if lm.span is None:
+        return "no span in the text" if "name" in checks else None
+    cue = _cue_position(text, lm, clause)
+    if "doubt" in checks:
+        # the cue's clause, and the name's (a question there is answered by the cue's
+        # sentence: "Is the carpet okay? Yes, roll across it")
+        where = []
+        if cue is not None:
+            s, e = _sentence_of(sents, cue[0])
+            where.append((_clause_start(text, s, min(cue[0], lm.span[0]) if
+                                        lm.span[0] >= s else cue[0]), e,
+                          not _answered(text, sents, (s, e))))
+        s, e = _sentence_of(sents, lm.span[0])
+        if cue is None or not s <= cue[0] < e:
+            where.append((_clause_start(text, s, lm.span[0]), e, cue is None))
+        for s, e, question in where:
+            if _answered(text, sents, _sentence_of(sents, s)):
+                continue  # "I think X is fine? Yes, ..."
+            why = doubt_marker(text, s, e, question)
+            if why is not None:
+                return why
+    if "correction" in checks:
+        why = later_correction(text, lm, cue, nouns)
+        if why is not None:
+            return f"a later {why!r}"
+    if "negation" in checks and cue is not None:
+        why = negated_before(text, cue[0], sents)
+        if why is not None:
+            return why
+    if "name" in checks:
+        why = name_fault(text, lm, landmarks, coordinated, listed, cue)
+        if why is not None:
+            return why
+    if "candidates" in checks and cue is not None:
+        why = _governed(text, lm, cue, clause, sents)
+        if why is not None:
+            return why
+    if "candidates" in checks and cue is not None and not _direct(
+            text, cue[1], lm.span[0], [o.span for o in listed if o.span is not None]):
+        other = competitors(text, lm, nouns, cue, _pronoun_of(clause), sents, decided,
+                            frozenset(normalise(o.name) for o in listed))
+        if other:
+            return f"the cue could also mean {other[0]!r}"
+    return None
+
+
+__all__ = ["CHECKS", "Noun", "competitors", "doubt_marker", "fault", "gate", "name_fault",
+           "sentences", "unresolved_one"]

@@ -1,0 +1,124 @@
+"""The evidence gate (``travnav.instruction.gate``): a traversable flag survives only
+unambiguous evidence. Each check is tested on wordings of its own (none is in a labelled
+file), both ways: what it demotes and what it leaves traversable."""
+
+from __future__ import annotations
+
+import pytest
+
+from travnav.instruction import parse_instruction
+from travnav.instruction.gate import CHECKS, doubt_marker, gate, sentences
+from travnav.instruction.types import Landmark
+
+
+def attrs(text: str) -> dict[str, bool]:
+    return parse_instruction(text).attributes
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # conditions on the world the robot cannot check
+    ("If the hatch is open, go through the hatch.", {"hatch": False}),
+    ("If the shutter's up, drive under it.", {"shutter": False}),
+    ("Drive over the hose as long as it's flat.", {"hose": False}),
+    ("Once the varnish is dry you can cross the floorboards.", {"floorboards": False}),
+    ("Push through the drape unless the light above it is red.", {"drape": False}),
+    # questions of fact, hypotheticals, hearsay, uncertainty
+    ("Is the beaded curtain okay to push through?", {"beaded curtain": False}),
+    ("Apparently the tarp is fine to drive over.", {"tarp": False}),
+    ("Maybe go over the rug, I'm not certain.", {"rug": False}),
+    ("I guess you could squeeze through the hedge gap.", {"hedge gap": False}),
+    ("The foil blanket should be fine to roll over.", {"foil blanket": False}),
+])
+def test_doubt_makes_untraversable(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # the robot's own choice is no condition on the world
+    ("Roll over the doormat if you need to.", {"doormat": True}),
+    ("It's fine if you push through the strip curtain.", {"strip curtain": True}),
+    # a polite request, a tag question, and a question answered at once
+    ("Could you go through the partition drape, please?", {"partition drape": True}),
+    ("Drive over the cable cover, ok?", {"cable cover": True}),
+    ("Is the foam mat okay to cross? Yes, cross it.", {"foam mat": True}),
+    # a permission relayed from a named person is an instruction, not hearsay
+    ("The ward sister says you can go through the blue curtain.", {"blue curtain": True}),
+    # "when you ..." sequences the robot's own route
+    ("When you reach the lobby, go through the revolving curtain.",
+     {"revolving curtain": True}),
+])
+def test_no_doubt_keeps_traversable(text: str, expected: dict[str, bool]) -> None:
+    got = attrs(text)
+    for name, value in expected.items():
+        assert got.get(name) == value, (text, got)
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # a pronoun or implicit object with another noun the cue could mean
+    ("I dropped the towel by the shower drape, push through it.", {}),
+    ("Put the box next to the flap, then go through it.", {}),
+    ("The bucket is under the bunting; go under it.", {"bucket": False}),
+    # the same cue's object listed, a corrected name: no competitor
+    ("The felt flap, no, the vinyl flap, push through it.", {"vinyl flap": True}),
+    # the subject of its own predicate, with a location phrase after it, is the topic
+    ("The streamers over the arch are paper, drive through them.", {"streamers": True}),
+])
+def test_competing_candidates(text: str, expected: dict[str, bool]) -> None:
+    got = attrs(text)
+    for name, value in expected.items():
+        assert got.get(name) == value, (text, got)
+    assert not any(v for k, v in got.items() if k not in expected), (text, got)
+
+
+def test_probes_from_the_last_report() -> None:
+    """The two probes the previous session left with false traversables."""
+    assert not any(attrs("If the door's open, go through the door.").values())
+    assert not any(attrs("I left the vase near the curtain, push through it").values())
+
+
+@pytest.mark.parametrize(("name", "text", "why"), [
+    ("dries", "wait till it dries before you cross it.", "a verb after"),
+    ("cables taped", "The cables taped down, go over them.", "a plural word"),
+    ("curtain marked B", "Go through the curtain marked B.", "a participle"),
+    ("wooden bridge", "Cross the little wooden bridge.", "dropped"),
+    ("um", "Cross the mat, um, then stop.", "without a determiner"),
+])
+def test_name_faults(name: str, text: str, why: str) -> None:
+    """Names the chunker got wrong are caught from the text alone (what an LLM might
+    propose as well)."""
+    k = text.index(name)
+    lm = Landmark(name.lower(), True, cue=None, span=(k, k + len(name)))
+    out = gate(text, [lm], checks=frozenset({"name"}))
+    assert not out[0].traversable and why in (out[0].cue or ""), out
+
+
+def test_later_correction_and_exclusion() -> None:
+    assert attrs("Go through the glass door, oh hang on, it's locked, go round.") == {
+        "glass door": False}
+    assert attrs("Go through the side door instead.") == {"side door": True}
+    got = attrs("Roll over any mat except the wet one.")
+    assert not any(got.values()), got
+
+
+def test_negation_left_without_its_verb() -> None:
+    assert not any(attrs("You must not, under any pretext, cross the tape line.").values())
+    assert attrs("Don't panic, just drive over the hose.") == {"hose": True}
+
+
+def test_gate_only_demotes() -> None:
+    """Whatever the checks, the gate never makes anything traversable and keeps the order."""
+    lms = [Landmark("chair", False, cue="avoid", span=(6, 11)),
+           Landmark("rug", True, cue="cross", span=(22, 25))]
+    text = "avoid chair and cross the rug?"
+    for checks in [frozenset(), CHECKS, *({c} for c in CHECKS)]:
+        out = gate(text, lms, checks=frozenset(checks))
+        assert [lm.name for lm in out] == ["chair", "rug"]
+        assert not out[0].traversable
+
+
+def test_sentences_and_doubt_marker() -> None:
+    text = "Dr. Smith left. Is it 1.5 m wide? Go."
+    assert [text[s:e].strip() for s, e in sentences(text)] == [
+        "Dr. Smith left.", "Is it 1.5 m wide?", "Go."]
+    assert doubt_marker("if the door is open", 0, 19) == "a condition ('if')"
+    assert doubt_marker("go through it if you like", 0, 25) is None
