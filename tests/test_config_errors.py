@@ -175,8 +175,8 @@ def test_defaults_are_unchanged() -> None:
     assert PlannerConfig() == PlannerConfig(2.0, False, 252, 0.0, 1.0, False, "nav2")
     s = SegmentationOptions()
     assert (s.use_masks, s.depth_gate_m, s.depth_gate_min_points, s.avoid_margin_px,
-            s.trust_margin_px, s.min_traversable_score, s.rim_abstains) == (
-        False, 0.15, 3, 2.0, 4.0, 0.5, False)  # the depth gate 0.3 -> 0.15 m: docs/eval.md
+            s.trust_margin_px, s.min_traversable_score, s.rim_abstains, s.seam_gap_px) == (
+        False, 0.15, 3, 2.0, 4.0, 0.5, False, 4)  # depth gate 0.3 -> 0.15 m: docs/eval.md
     p = SegmentationOptions.paper()
     assert (p.avoid_margin_px, p.trust_margin_px, p.min_traversable_score,
             p.depth_gate_m) == (0.0, 0.0, 0.0, None)

@@ -614,6 +614,63 @@ def test_evidence_matches_a_plain_python_reference(votes, gain, loss, clear) -> 
         assert bool(lc.cleared[cell[1], cell[0]]) is state
 
 
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.sampled_from(["t", "d", "n", "tn", "dn", "td"]), max_size=25),
+       st.floats(0.1, 3.0))
+def test_undetected_hits_weigh_their_own_evidence(votes, weak) -> None:
+    """An untraversable hit flagged undetected ("n": the environment, or a landmark the
+    detector missed in this frame) subtracts ``evidence_undetected_hit``; one a detection
+    condemned ("d") subtracts ``evidence_untraversable_hit``; within an update the stronger
+    verdict against wins, and any verdict against beats a traversable hit ("t"). Checked
+    against a plain transcription of that rule."""
+    gain, loss, lo, hi, clear, keep = 1.0, 2.0, -4.0, 4.0, 2.0, 0.0
+    static = Costmap2D.filled(20, 20, 0.05, -0.5, -0.5, value=int(FREE_SPACE))
+    cfg = CostmapConfig(robot_radius=0.05, inflation_radius=0.1, min_obstacle_height=-1.0,
+                        evidence_undetected_hit=weak)
+    lc = LayeredCostmap(static, cfg)
+    cell = lc.costmap.world_to_map(0.1, 0.0)
+    score, state = 0.0, False
+    for v in votes:
+        flags = np.array([c == "t" for c in v])
+        missed = np.array([c == "n" for c in v])
+        lc.update(np.zeros(3), np.tile([0.1, 0.0, 0.0], (len(v), 1)), flags, undetected=missed)
+        if "d" in v:
+            score = max(score - loss, lo)
+        elif "n" in v:
+            score = max(score - weak, lo)
+        else:
+            score = min(score + gain, hi)
+        state = score >= clear or (state and score > keep)
+        assert bool(lc.cleared[cell[1], cell[0]]) is state
+    # without the flags every untraversable hit counts as condemned (the safe reading)
+    lc = LayeredCostmap(static, cfg)
+    for _ in range(4):
+        lc.update(np.zeros(3), np.array([[0.1, 0.0, 0.0]]), np.array([True]))
+    lc.update(np.zeros(3), np.array([[0.1, 0.0, 0.0]]), np.array([False]))
+    lc.update(np.zeros(3), np.array([[0.1, 0.0, 0.0]]), np.array([False]))
+    assert not lc.cleared[cell[1], cell[0]]
+
+
+def test_a_box_reaching_over_a_solid_edge_in_one_frame_of_three_never_clears_it() -> None:
+    """With the default evidence a solid edge that a jittered traversable box covers in one
+    frame of three, and that is undetected environment in the other two, never clears; a
+    curtain the detector misses in one frame of three clears and stays cleared."""
+    static = Costmap2D.filled(20, 20, 0.05, -0.5, -0.5, value=int(FREE_SPACE))
+    cfg = CostmapConfig(robot_radius=0.05, inflation_radius=0.1, min_obstacle_height=-1.0)
+    assert cfg.evidence_traversable_hit == 2 * cfg.evidence_undetected_hit
+    pt = np.array([[0.1, 0.0, 0.0]])
+    for seen_traversable, clears in (((True, False, False), False),
+                                     ((True, True, False), True)):
+        lc = LayeredCostmap(static, cfg)
+        cell = lc.costmap.world_to_map(0.1, 0.0)
+        states = []
+        for _ in range(10):
+            for trav in seen_traversable:
+                lc.update(np.zeros(3), pt, np.array([trav]), undetected=np.array([not trav]))
+                states.append(bool(lc.cleared[cell[1], cell[0]]))
+        assert any(states[3:]) is clears and all(states[3:]) is clears
+
+
 def test_footprint_clearing_frees_where_the_robot_stands_but_keeps_contacts() -> None:
     """nav2's footprint_clearing_enabled: only cells wholly inside the disc are freed (a cell
     the rim crosses may hold a wall the robot passes close to); a large enough disc frees a

@@ -362,6 +362,14 @@ def test_ablation_tokens_map_to_existing_knobs():
     rim = Ablation.parse(["rim-abstain"])
     assert rim.segmentation().rim_abstains and not default.segmentation().rim_abstains
     assert rim.label() == "rim-abstain" and rim.run_flags() is None
+    assert default.segmentation().seam_gap_px == 4
+    old = Ablation.parse(["no-seam-gap,condemn-undetected"])
+    assert old.segmentation().seam_gap_px == 0
+    assert old.costmap(CostmapConfig()).evidence_undetected_hit == 2.0
+    assert default.costmap(CostmapConfig()).evidence_undetected_hit == 0.5
+    assert old.label() == "no-seam-gap,condemn-undetected" and old.run_flags() is None
+    paper = Ablation.parse(["paper-evidence", "condemn-undetected"]).costmap(CostmapConfig())
+    assert paper.evidence_undetected_hit == paper.evidence_untraversable_hit == 1.0
     for bad in (["sideways"], ["min-updates=2"], ["depth-gate=x"], ["depth-gate=-1"]):
         with pytest.raises(InputError):
             Ablation.parse(bad)

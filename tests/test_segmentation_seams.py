@@ -4,9 +4,11 @@ by strip); checked against a brute-force pixel reference."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from travnav.errors import ConfigError
 from travnav.geometry import Projection
 from travnav.perception.types import Detection
 from travnav.segmentation import SegmentationOptions, segment
@@ -21,17 +23,31 @@ def _every_pixel() -> Projection:
     return Projection.from_uv(u, v, np.ones_like(u), W, H)
 
 
-def _reference(dets: list[Detection], margin: int) -> np.ndarray:
+def _reference(dets: list[Detection], margin: int, gap: int = 0) -> np.ndarray:
     """Pixels whose (2r+1)^2 window lies wholly in the union of the boxes' whole pixels
     (beyond the image as far as the boxes reach), by brute force on a padded canvas; the
     union taken per connected group of touching boxes, and one box alone is the box shrunk
-    (the same thing for a lone box)."""
-    pad = 2 * margin + 2
+    (the same thing for a lone box). With ``gap``, first every background pixel between two
+    boxes at most ``gap`` pixels apart along a row or a column (a seam's gap) is filled."""
+    pad = 2 * margin + 2 * gap + 2
     canvas = np.zeros((H + 2 * pad, W + 2 * pad), bool)
+    rects = []
     for d in dets:
         x0, x1 = int(np.ceil(d.cx - d.w / 2)), int(np.floor(d.cx + d.w / 2))
         y0, y1 = int(np.ceil(d.cy - d.h / 2)), int(np.floor(d.cy + d.h / 2))
-        canvas[max(y0 + pad, 0):max(y1 + pad, 0), max(x0 + pad, 0):max(x1 + pad, 0)] = True
+        x0, x1, y0, y1 = (max(v + pad, 0) for v in (x0, x1, y0, y1))
+        canvas[y0:y1, x0:x1] = True
+        if x1 > x0 and y1 > y0:  # a box holding no whole pixel joins nothing
+            rects.append((x0, x1, y0, y1))
+    if gap:
+        fill = canvas.copy()
+        for a in rects:
+            for b in rects:  # b to the right of a / below a, rows / columns shared
+                if 0 < b[0] - a[1] <= gap and min(a[3], b[3]) > max(a[2], b[2]):
+                    fill[max(a[2], b[2]):min(a[3], b[3]), a[1]:b[0]] = True
+                if 0 < b[2] - a[3] <= gap and min(a[1], b[1]) > max(a[0], b[0]):
+                    fill[a[3]:b[2], max(a[0], b[0]):min(a[1], b[1])] = True
+        canvas = fill
     out = np.zeros((H, W), bool)
     for y in range(H):
         for x in range(W):
@@ -76,10 +92,24 @@ boxes = st.lists(st.tuples(st.floats(-8, W + 8), st.floats(-8, H + 8), st.floats
                            st.floats(1, 30)), min_size=1, max_size=5)
 
 
-@settings(max_examples=60, deadline=None)
-@given(boxes, st.integers(1, 4))
-def test_joined_boxes_match_the_brute_force_erosion(spec, margin) -> None:
+@settings(max_examples=80, deadline=None)
+@given(boxes, st.integers(1, 4), st.integers(0, 5))
+def test_joined_boxes_match_the_brute_force_erosion(spec, margin, gap) -> None:
     dets = [Detection("curtain", cx, cy, w, h, score=0.9) for cx, cy, w, h in spec]
-    opts = SegmentationOptions(depth_gate_m=None, trust_margin_px=float(margin))
+    opts = SegmentationOptions(depth_gate_m=None, trust_margin_px=float(margin),
+                               seam_gap_px=gap)
     seg = segment(_every_pixel(), dets, {"curtain": True}, opts)
-    np.testing.assert_array_equal(seg.traversable, _reference(dets, margin))
+    np.testing.assert_array_equal(seg.traversable, _reference(dets, margin, gap))
+
+
+def test_jittered_strips_a_few_pixels_apart_still_join() -> None:
+    """Box jitter opens gaps of a few pixels between strips that touch: within
+    ``seam_gap_px`` they are still one door (the gap cleared with it), beyond it not."""
+    proj = _every_pixel()
+    strips = [Detection("strip door", 10 + 11 * k, 24, 8, 30, score=0.7) for k in range(4)]
+    for gap, across in ((0, False), (2, False), (3, True), (4, True)):
+        opts = SegmentationOptions(depth_gate_m=None, seam_gap_px=gap)
+        trav = segment(proj, strips, {"strip door": True}, opts).traversable.reshape(H, W)
+        assert bool(trav[24, 14:40].all()) is across, gap
+    with pytest.raises(ConfigError, match="seam_gap_px"):
+        SegmentationOptions(seam_gap_px=-1)

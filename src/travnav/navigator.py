@@ -269,7 +269,8 @@ class Navigator:
         t2 = time.perf_counter()
         pts_w = apply_transform(frame.T_world_lidar, pts)
         stats = self.costmap.update(frame.T_world_lidar[:3, 3], pts_w, trav, hit=hits,
-                                    uncertain=seg.uncertain, groups=seg.decided_by)
+                                    uncertain=seg.uncertain, groups=seg.decided_by,
+                                    undetected=seg.undetected)
         t3 = time.perf_counter()
         self._last_judged_ns = int(frame.stamp_ns)
         return FrameResult(stamp_ns=int(frame.stamp_ns), detections=dets, projection=proj,
@@ -356,7 +357,8 @@ class Navigator:
         t1 = time.perf_counter()
         stats = self.costmap.update(frame.T_world_lidar[:3, 3], entry.points_world, trav,
                                     hit=hits, observed_by=self._judged_layers,
-                                    uncertain=seg.uncertain, groups=seg.decided_by)
+                                    uncertain=seg.uncertain, groups=seg.decided_by,
+                                    undetected=seg.undetected)
         t2 = time.perf_counter()
         self._last_judged_ns = int(frame.stamp_ns)
         self._applied += 1

@@ -26,7 +26,8 @@ def eval_(
                         "jitter=2,miss=0.2,split=0.5); each episode runs at each")] = None,
     ablation: Annotated[list[str] | None, typer.Option(
         "--ablation", help="masks, no-gates, no-avoid, depth-gate=M, no-depth-gate, "
-                           "paper-evidence, no-thickness, rim-abstain (repeatable or "
+                           "paper-evidence, no-thickness, rim-abstain, no-seam-gap, "
+                           "condemn-undetected (repeatable or "
                            "comma-separated)")] = None,
     parser: Annotated[str, typer.Option("--parser", help="instruction parser backend")] = "rules",
     workers: Annotated[int, typer.Option("--workers", min=1, help="parallel workers")] = 1,

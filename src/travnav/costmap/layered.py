@@ -70,10 +70,12 @@ class CostmapConfig(BaseModel):
     max_obstacle_height: float = 2.0
     action_aware: bool = True
     traversable_depth_m: float = Field(0.3, ge=0.0, allow_inf_nan=False)
-    # Evidence over time (see travnav.costmap.layers.action_aware_layer): votes per update,
+    # Evidence over time (see travnav.costmap.layers.action_aware_layer): votes per update
+    # (a hit no detection holds weighs evidence_undetected_hit, chosen on the eval suite),
     # clamp, and the hysteresis thresholds. ``paper()`` gives the paper's one-frame rule.
     evidence_traversable_hit: float = Field(1.0, gt=0.0, allow_inf_nan=False)
     evidence_untraversable_hit: float = Field(2.0, gt=0.0, allow_inf_nan=False)
+    evidence_undetected_hit: float = Field(0.5, gt=0.0, allow_inf_nan=False)
     evidence_clear: float = Field(2.0, allow_inf_nan=False)
     evidence_keep: float = Field(0.0, allow_inf_nan=False)
     evidence_min: float = Field(-4.0, le=0.0, allow_inf_nan=False)
@@ -121,6 +123,7 @@ class CostmapConfig(BaseModel):
     #: The paper's one-frame rule: a traversable hit clears, an untraversable one re-marks.
     PAPER_EVIDENCE: ClassVar[dict[str, float]] = {
         "evidence_traversable_hit": 1.0, "evidence_untraversable_hit": 1.0,
+        "evidence_undetected_hit": 1.0,
         "evidence_clear": 1.0, "evidence_keep": 0.0, "evidence_min": 0.0, "evidence_max": 1.0}
 
     def paper(self) -> CostmapConfig:
@@ -176,6 +179,7 @@ def _action_aware_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
         traversable_depth_m=c.traversable_depth_m,
         evidence_traversable_hit=c.evidence_traversable_hit,
         evidence_untraversable_hit=c.evidence_untraversable_hit,
+        evidence_undetected_hit=c.evidence_undetected_hit,
         evidence_clear=c.evidence_clear, evidence_keep=c.evidence_keep,
         evidence_min=c.evidence_min, evidence_max=c.evidence_max,
         static_map_agreement=c.static_map_agreement)
@@ -286,7 +290,8 @@ class LayeredCostmap:
                hit: np.ndarray | None = None, *,
                observed_by: Collection[str] | None = None,
                uncertain: np.ndarray | None = None,
-               groups: np.ndarray | None = None) -> UpdateStats:
+               groups: np.ndarray | None = None,
+               undetected: np.ndarray | None = None) -> UpdateStats:
         """Fold one segmented sensor frame (map-frame points) into the costmap.
 
         ``points`` (N, 3) in metres in the map frame; ``traversable`` (N,) from segmentation;
@@ -302,7 +307,10 @@ class LayeredCostmap:
         are marked as obstacles but the action-aware layer abstains on them. ``groups`` (N,)
         ints, default none: the detection each traversable point is in (segmentation's
         ``decided_by``), so the action-aware layer clears a detection's points only in the
-        mapped object most of them fall in.
+        mapped object most of them fall in. ``undetected`` (N,) flags, default none:
+        untraversable points in no detection region, away from every traversable one
+        (:attr:`travnav.segmentation.Segmentation.undetected`); the action-aware layer weighs
+        them with ``evidence_undetected_hit`` instead of ``evidence_untraversable_hit``.
         """
         t0 = time.perf_counter()
         if observed_by is not None:
@@ -335,6 +343,15 @@ class LayeredCostmap:
                 raise InputError(f"costmap update: uncertain must have shape ({n},), got "
                                  f"{unsure.shape}")
             unsure = _as_flags(unsure, "uncertain") & ~trav
+        missed = None
+        if undetected is not None:
+            missed = np.asarray(undetected)
+            if missed.shape != (n,):
+                raise InputError(f"costmap update: undetected must have shape ({n},), got "
+                                 f"{missed.shape}")
+            missed = _as_flags(missed, "undetected") & ~trav
+            if unsure is not None:
+                missed &= ~unsure
         grp = None
         if groups is not None:
             grp = np.asarray(groups)
@@ -352,12 +369,13 @@ class LayeredCostmap:
         if not keep.all():
             pts, trav, hits = pts[keep], trav[keep], hits[keep]
             unsure = None if unsure is None else unsure[keep]
+            missed = None if missed is None else missed[keep]
             grp = None if grp is None else grp[keep]
         if not self.action_aware:
             trav = np.zeros(pts.shape[0], dtype=np.bool_)
         pts = np.ascontiguousarray(pts)
         obs = Observation(origin=origin, points=pts, traversable=trav, hit=hits,
-                          uncertain=unsure, groups=grp)
+                          uncertain=unsure, groups=grp, undetected=missed)
         bounds = self._update(obs, observed_by)
         ol, al = self.obstacle_layer, self.action_aware_layer
         stats = UpdateStats(

@@ -49,7 +49,10 @@ class Ablation:
     (the segmentation's depth gate: None = its default, 0 = off), ``paper_evidence`` (the
     action-aware layer's one-frame rule instead of evidence over time), ``thickness`` (False:
     ``traversable_depth_m`` 0, only the hit cells are cleared), ``rim_abstains`` (the
-    segmentation's ``rim_abstains``: the trust margin outside a traversable box abstains)."""
+    segmentation's ``rim_abstains``: the trust margin outside a traversable box abstains),
+    ``seam_gap`` (False: ``seam_gap_px`` 0, only touching boxes of a landmark are joined),
+    ``weak_undetected`` (False: an undetected hit weighs as a condemnation,
+    ``evidence_undetected_hit = evidence_untraversable_hit``)."""
 
     masks: bool = False
     gates: bool = True
@@ -58,6 +61,8 @@ class Ablation:
     paper_evidence: bool = False
     thickness: bool = True
     rim_abstains: bool = False
+    seam_gap: bool = True
+    weak_undetected: bool = True
 
     @field_validator("depth_gate_m")
     @classmethod
@@ -67,11 +72,13 @@ class Ablation:
         return v
 
     TOKENS = ("default", "masks", "no-gates", "no-avoid", "depth-gate=M", "no-depth-gate",
-              "paper-evidence", "no-thickness", "rim-abstain")
+              "paper-evidence", "no-thickness", "rim-abstain", "no-seam-gap",
+              "condemn-undetected")
     _FLAGS: ClassVar[dict[str, tuple[str, Any]]] = {
         "masks": ("masks", True), "no-gates": ("gates", False), "no-avoid": ("avoid", False),
         "no-depth-gate": ("depth_gate_m", 0.0), "paper-evidence": ("paper_evidence", True),
-        "no-thickness": ("thickness", False), "rim-abstain": ("rim_abstains", True)}
+        "no-thickness": ("thickness", False), "rim-abstain": ("rim_abstains", True),
+        "no-seam-gap": ("seam_gap", False), "condemn-undetected": ("weak_undetected", False)}
 
     @classmethod
     def parse(cls, tokens: Sequence[str]) -> Ablation:
@@ -109,12 +116,16 @@ class Ablation:
         parts += ["paper-evidence"] if self.paper_evidence else []
         parts += [] if self.thickness else ["no-thickness"]
         parts += ["rim-abstain"] if self.rim_abstains else []
+        parts += [] if self.seam_gap else ["no-seam-gap"]
+        parts += [] if self.weak_undetected else ["condemn-undetected"]
         return ",".join(parts) or "default"
 
     def segmentation(self):  # -> SegmentationOptions (imported lazily: workers import late)
         from travnav.segmentation import SegmentationOptions
 
         kw: dict[str, Any] = {"use_masks": self.masks, "rim_abstains": self.rim_abstains}
+        if not self.seam_gap:
+            kw["seam_gap_px"] = 0
         if self.depth_gate_m is not None:
             kw["depth_gate_m"] = self.depth_gate_m or None
         if self.gates:
@@ -128,12 +139,16 @@ class Ablation:
             update.update(config.PAPER_EVIDENCE)
         if not self.thickness:
             update["traversable_depth_m"] = 0.0
+        if not self.weak_undetected:
+            update["evidence_undetected_hit"] = update.get(
+                "evidence_untraversable_hit", config.evidence_untraversable_hit)
         return config.model_copy(update=update) if update else config
 
     def run_flags(self) -> list[str] | None:
         """``travnav run`` flags that reproduce this ablation, or None if it has none."""
         if (not self.gates or self.depth_gate_m is not None or self.paper_evidence
-                or not self.thickness or self.rim_abstains):
+                or not self.thickness or self.rim_abstains or not self.seam_gap
+                or not self.weak_undetected):
             return None
         return (["--masks"] if self.masks else []) + ([] if self.avoid else ["--avoid", "''"])
 

@@ -17,17 +17,21 @@ import math
 from collections.abc import Hashable, Sequence
 
 import numpy as np
-from scipy.ndimage import binary_erosion
+from scipy.ndimage import binary_dilation, binary_erosion
 
 
-def _touch(a: np.ndarray, b: np.ndarray) -> bool:
-    """Do two [x0, x1, y0, y1) rectangles overlap or share an edge?"""
-    return bool(a[0] <= b[1] and b[0] <= a[1] and a[2] <= b[3] and b[2] <= a[3])
+def _touch(a: np.ndarray, b: np.ndarray, gap: int = 0) -> bool:
+    """Do two [x0, x1, y0, y1) rectangles overlap, share an edge, or lie at most ``gap``
+    pixels apart?"""
+    return bool(a[0] <= b[1] + gap and b[0] <= a[1] + gap and a[2] <= b[3] + gap
+                and b[2] <= a[3] + gap)
 
 
-def touching_groups(keys: Sequence[Hashable | None], rects: np.ndarray) -> list[list[int]]:
+def touching_groups(keys: Sequence[Hashable | None], rects: np.ndarray,
+                    gap: int = 0) -> list[list[int]]:
     """Groups (two or more) of indices whose ``keys`` are equal (None: never joined) and
-    whose rectangles (M, 4: x0, x1, y0, y1) touch, directly or through others."""
+    whose rectangles (M, 4: x0, x1, y0, y1) touch or lie at most ``gap`` pixels apart,
+    directly or through others."""
     parent = list(range(len(keys)))
 
     def root(i: int) -> int:
@@ -40,7 +44,7 @@ def touching_groups(keys: Sequence[Hashable | None], rects: np.ndarray) -> list[
         if keys[i] is None:
             continue
         for j in range(i + 1, len(keys)):
-            if keys[j] == keys[i] and _touch(rects[i], rects[j]):
+            if keys[j] == keys[i] and _touch(rects[i], rects[j], gap):
                 parent[root(j)] = root(i)
     groups: dict[int, list[int]] = {}
     for i in range(len(keys)):
@@ -51,12 +55,13 @@ def touching_groups(keys: Sequence[Hashable | None], rects: np.ndarray) -> list[
 
 def joined_pixels(members: Sequence[int], rects: np.ndarray,
                   masks: dict[int, np.ndarray], margin: float, width: int,
-                  height: int) -> np.ndarray:
+                  height: int, gap: int = 0) -> np.ndarray:
     """Sorted flat pixel indices of the union of the members' raw regions (a rectangle of
-    the pixels wholly inside the box, or a mask's flat pixels in ``masks``) eroded by
-    ``margin`` pixels (square element), clipped to the image. Beyond the image the regions
-    count as they are (a box running off the image is not shrunk at the image's edge)."""
-    r = int(math.ceil(margin))
+    the pixels wholly inside the box, or a mask's flat pixels in ``masks``), its gaps of at
+    most ``gap`` pixels between members closed, eroded by ``margin`` pixels (square
+    element), clipped to the image. Beyond the image the regions count as they are (a box
+    running off the image is not shrunk at the image's edge)."""
+    r = int(math.ceil(margin)) + gap
     lo_x = min(max(int(min(rects[i, 0] for i in members)), -r), width + r) - r
     hi_x = max(min(int(max(rects[i, 1] for i in members)), width + r), -r) + r
     lo_y = min(max(int(min(rects[i, 2] for i in members)), -r), height + r) - r
@@ -73,8 +78,14 @@ def joined_pixels(members: Sequence[int], rects: np.ndarray,
                           zip(rects[i], (lo_x, lo_x, lo_y, lo_y), (hi_x, hi_x, hi_y, hi_y),
                               strict=True))
         canvas[y0 - lo_y:y1 - lo_y, x0 - lo_x:x1 - lo_x] = True
-    if r > 0:
-        canvas = binary_erosion(canvas, structure=np.ones((2 * r + 1, 2 * r + 1), bool))
+    if gap > 0:  # closing: dilate by half the gap, then erode by it (below, with the margin)
+        half = (gap + 1) // 2
+        canvas = binary_dilation(canvas, structure=np.ones((2 * half + 1, 2 * half + 1), bool))
+        m = int(math.ceil(margin)) + half
+    else:
+        m = int(math.ceil(margin))
+    if m > 0:
+        canvas = binary_erosion(canvas, structure=np.ones((2 * m + 1, 2 * m + 1), bool))
     ys, xs = np.nonzero(canvas)
     ys, xs = ys + lo_y, xs + lo_x
     keep = (xs >= 0) & (xs < width) & (ys >= 0) & (ys < height)

@@ -66,6 +66,10 @@ class SegmentationOptions:
     clears nothing (its points stay untraversable), while a detection to avoid counts at any
     score (0.5 by default, above Grounding DINO's usual 0.35 box threshold).
 
+    ``seam_gap_px``: regions of one traversable landmark at most this many pixels apart are
+    joined as if they touched (box jitter opens gaps of a few pixels between strips of a
+    strip door, or between the halves of a split curtain; see :mod:`._seams`).
+
     ``use_masks`` (off by default): use a detection's pixel mask instead of its box where it
     has one.
     ``depth_gate_m`` (0.15 m by default, None turns it off): inside a traversable region only
@@ -86,6 +90,7 @@ class SegmentationOptions:
     avoid_margin_px: float = 2.0
     trust_margin_px: float = 4.0
     rim_abstains: bool = False
+    seam_gap_px: int = 4
     min_traversable_score: float = 0.5
 
     @classmethod
@@ -118,6 +123,13 @@ class SegmentationOptions:
         if gate is not None and not (math.isfinite(gate) and gate > 0):
             raise ValueError("must be None or a finite number > 0 (metres)")
         return gate
+
+    @field_validator("seam_gap_px")
+    @classmethod
+    def _gap(cls, n: int) -> int:
+        if n < 0:
+            raise ValueError("must be an integer >= 0 (pixels)")
+        return n
 
     @field_validator("depth_gate_min_points")
     @classmethod
@@ -158,6 +170,12 @@ class Segmentation:
     (the action-aware layer abstains on them), so a missed frame does not undo what earlier
     frames saw. Points in an untraversable detection and depth-gated points are never
     uncertain.
+    ``undetected`` (a subset of ``untraversable``, disjoint from ``uncertain``) marks the
+    points in no detection region (the environment, a landmark the detector missed in this
+    frame, the rim of a box that ended short of its object, a point outside the image): a
+    detector misses a landmark in some frames and jitters its box by a few pixels, so no
+    detection is weaker evidence than a detection that condemns a point, and the
+    action-aware layer weighs it with ``evidence_undetected_hit``.
     ``decided_by`` (int32) is the deciding detection's index into the ``detections`` given
     to :func:`segment`, -1 for none. ``gated`` marks points of a traversable region that the
     depth gate turned untraversable (their ``decided_by`` is that region);
@@ -174,6 +192,7 @@ class Segmentation:
     n_gated: int
     gate_depths: dict[int, float] = field(default_factory=dict)
     uncertain: np.ndarray | None = None
+    undetected: np.ndarray | None = None
     _pixel: np.ndarray | None = field(default=None, repr=False, compare=False)
     _regions: _Regions | None = field(default=None, repr=False, compare=False)
 
@@ -352,7 +371,7 @@ def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool] | S
         bounds[:, i] = edges.astype(np.int64)
     if any(k is not None for k in keys):
         _join_seams(keys, raw_rects, raw_masks, scores, opts.trust_margin_px, width, height,
-                    bounds, is_mask, masks, offsets)
+                    bounds, is_mask, masks, offsets, opts.seam_gap_px)
     mask_pix = np.concatenate(masks) if masks else np.zeros(0, dtype=np.int32)
     order = np.argsort(-scores, kind="stable").astype(np.int64)
     regions = _Regions(trav, bounds[0], bounds[1], bounds[2], bounds[3], is_mask, mask_pix,
@@ -363,10 +382,10 @@ def _regions(detections: Sequence[Detection], attributes: Mapping[str, bool] | S
 def _join_seams(keys: list[object | None], raw_rects: np.ndarray,
                 raw_masks: dict[int, np.ndarray], scores: np.ndarray, margin: float,
                 width: int, height: int, bounds: np.ndarray, is_mask: np.ndarray,
-                masks: list[np.ndarray], offsets: np.ndarray) -> None:
+                masks: list[np.ndarray], offsets: np.ndarray, gap: int = 0) -> None:
     """Join touching traversable regions of one landmark (see :mod:`._seams`), in place: the
     best-scoring member becomes a mask region of the eroded union, the others empty."""
-    groups = touching_groups(keys, raw_rects)
+    groups = touching_groups(keys, raw_rects, gap)
     if not groups:
         return
     m = len(keys)
@@ -374,7 +393,7 @@ def _join_seams(keys: list[object | None], raw_rects: np.ndarray,
     per = [every[offsets[i]:offsets[i + 1]] for i in range(m)]  # one entry per detection
     for g in groups:
         best = max(g, key=lambda i: (scores[i], -i))
-        pix = joined_pixels(g, raw_rects, raw_masks, margin, width, height)
+        pix = joined_pixels(g, raw_rects, raw_masks, margin, width, height, gap)
         for i in g:
             per[i] = np.zeros(0, dtype=np.int32)
             is_mask[i] = i == best
@@ -449,9 +468,11 @@ def segment(projection: Projection, detections: Sequence[Detection],
     n_trav = int(np.count_nonzero(trav))
     uncertain = _uncertain(projection, detections, attributes, opts, regions, untrav, decided,
                            gated)
+    # in no region, and not an abstention: the environment, or a landmark missed this frame
+    undetected = untrav & (decided < 0) & ~uncertain
     return Segmentation(trav, untrav, decided, gated, n_trav, int(n - n_nonfinite - n_trav),
                         n_nonfinite, int(np.count_nonzero(gated)), gate_depths, uncertain,
-                        projection.pixel, regions)
+                        undetected, projection.pixel, regions)
 
 
 def _uncertain(projection: Projection, detections: Sequence[Detection],

@@ -9,15 +9,20 @@ occupied, like the curtain Cartographer saw as a wall.
 occupancy mapping accumulates hits and misses): an update with a traversable hit in the cell
 adds ``evidence_traversable_hit`` (a hit on a cell the SLAM map marks occupied only once its
 depth walk shows the object's far side, see "Thick objects"), an update with an
-untraversable hit subtracts ``evidence_untraversable_hit`` (a cell gets one vote per update;
-untraversable evidence wins within an update), and ``L`` is clamped to
-``[evidence_min, evidence_max]``. A cell becomes cleared when ``L >= evidence_clear`` and
-stays cleared while ``L > evidence_keep``
-(hysteresis). With the defaults one jittered box reaching over a solid edge clears nothing
-(it needs two net votes), an edge covered in only some frames drifts down (an untraversable
-vote weighs twice a traversable one), and one missed detection of a curtain the robot is
-passing does not re-block it (a well-seen curtain sits at ``evidence_max`` and one miss only
-takes it to the keep level's safe side). :meth:`ActionAwareLayer.paper` is the paper's rule:
+untraversable hit subtracts ``evidence_untraversable_hit`` when a detection condemned it (a
+box to avoid, the depth gate) and ``evidence_undetected_hit`` when no detection holds it
+(:attr:`travnav.segmentation.Segmentation.undetected`: the environment, a landmark the
+detector missed in this frame, the rim of a box that ended short), a cell gets one vote per
+update (untraversable evidence wins within an update, a condemnation over an undetected
+hit), and ``L`` is clamped to ``[evidence_min, evidence_max]``. A cell becomes cleared when
+``L >= evidence_clear`` and stays cleared while ``L > evidence_keep`` (hysteresis). With the
+defaults one jittered box reaching over a solid edge clears nothing (it needs two net votes),
+an edge a box covers in one frame of three and no box in the others never clears (+1, -0.5,
+-0.5), a condemned cell needs two traversable frames per condemnation, and a curtain the
+detector misses, or boxes short of its edge, in one frame of three still clears (+1, +1,
+-0.5): an undetected hit weighs half a traversable one (chosen on ``travnav eval``'s suite,
+docs/eval.md: at 2.0, as a condemnation, box jitter and misses stranded the robot before
+half of the doorway curtains). :meth:`ActionAwareLayer.paper` is the paper's rule:
 a cell is cleared by one traversable hit and un-cleared by one untraversable hit.
 
 **Agreement with the static map.** A detection's box also holds whatever stands beside the
@@ -89,11 +94,13 @@ def _vote(flags: np.ndarray, stamp: np.ndarray, touched: np.ndarray, n: int, x: 
 @njit(cache=True)
 def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarray,
                     no_depth: np.ndarray, static: np.ndarray, origin: np.ndarray,
-                    points: np.ndarray, clear: np.ndarray, mark: np.ndarray, map_ox: float,
+                    points: np.ndarray, clear: np.ndarray, mark: np.ndarray,
+                    undetected: np.ndarray, map_ox: float,
                     map_oy: float, res: float, min_range: float, max_range: float,
                     depth: float, bb: np.ndarray, flags: np.ndarray, stamp: np.ndarray,
-                    update: int, gain: float, loss: float, lo: float, hi: float, on: float,
-                    keep: float, groups: np.ndarray, slack: int) -> tuple[int, int]:
+                    update: int, gain: float, loss: float, weak_loss: float, lo: float,
+                    hi: float, on: float, keep: float, groups: np.ndarray,
+                    slack: int) -> tuple[int, int]:
     size_y, size_x = cleared.shape
     max_sq = max_range * max_range
     min_sq = min_range * min_range
@@ -116,7 +123,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
         if not ok:
             continue
         if mark[i]:
-            n = _vote(flags, stamp, touched, n, mx, my, update, 2)
+            n = _vote(flags, stamp, touched, n, mx, my, update, 8 if undetected[i] else 2)
             continue
         if cells == 0 or no_depth[my, mx] or static[my, mx] != LETHAL_OBSTACLE:
             # only a mapped surface has a mapped depth (a free front cell could belong to an
@@ -216,6 +223,8 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
         f = flags[y, x]
         if f & 2:
             score[y, x] = max(score[y, x] - loss, lo)
+        elif f & 8:  # only undetected untraversable hits (and maybe traversable ones)
+            score[y, x] = max(score[y, x] - weak_loss, lo)
         else:
             score[y, x] = min(score[y, x] + gain, hi)
             depth_only[y, x] = False  # seen directly: a surface cell
@@ -261,7 +270,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
             for j in range(start, end):
                 x = walks[j, 0]
                 y = walks[j, 1]
-                if (stamp[y, x] == update and flags[y, x] & 3) or score[y, x] < 0.0:
+                if (stamp[y, x] == update and flags[y, x] & 11) or score[y, x] < 0.0:
                     continue  # its own evidence this update, or untraversable before
                 if score[y, x] < score[fy, fx]:
                     score[y, x] = score[fy, fx]
@@ -285,20 +294,22 @@ class ActionAwareLayer(Layer):
     def __init__(self, static: np.ndarray, resolution: float, origin_x: float, origin_y: float,
                  *, obstacle_min_range: float = 0.0, obstacle_max_range: float = 2.5,
                  traversable_depth_m: float = 0.0, evidence_traversable_hit: float = 1.0,
-                 evidence_untraversable_hit: float = 2.0, evidence_clear: float = 2.0,
+                 evidence_untraversable_hit: float = 2.0,
+                 evidence_undetected_hit: float = 0.5, evidence_clear: float = 2.0,
                  evidence_keep: float = 0.0, evidence_min: float = -4.0,
                  evidence_max: float = 4.0, static_map_agreement: bool = True) -> None:
         values = {"evidence_traversable_hit": evidence_traversable_hit,
                   "evidence_untraversable_hit": evidence_untraversable_hit,
+                  "evidence_undetected_hit": evidence_undetected_hit,
                   "evidence_clear": evidence_clear, "evidence_keep": evidence_keep,
                   "evidence_min": evidence_min, "evidence_max": evidence_max}
         for key, v in values.items():
             if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
                 raise InputError(f"action-aware layer: {key} must be a finite number, got {v!r}")
-        if evidence_traversable_hit <= 0 or evidence_untraversable_hit <= 0:
-            raise InputError("action-aware layer: evidence_traversable_hit and "
-                             "evidence_untraversable_hit must be > 0, got "
-                             f"{evidence_traversable_hit!r} and {evidence_untraversable_hit!r}")
+        for key in ("evidence_traversable_hit", "evidence_untraversable_hit",
+                    "evidence_undetected_hit"):
+            if values[key] <= 0:
+                raise InputError(f"action-aware layer: {key} must be > 0, got {values[key]!r}")
         if not evidence_min <= evidence_keep < evidence_clear <= evidence_max:
             raise InputError(
                 "action-aware layer: need evidence_min <= evidence_keep < evidence_clear <= "
@@ -331,6 +342,7 @@ class ActionAwareLayer(Layer):
         self.evidence = (float(evidence_traversable_hit), float(evidence_untraversable_hit),
                          float(evidence_min), float(evidence_max), float(evidence_clear),
                          float(evidence_keep))
+        self.evidence_undetected_hit = float(evidence_undetected_hit)
         self.depth_slack_cells = 1
         self.last_cleared = 0
         self.last_uncleared = 0
@@ -341,7 +353,8 @@ class ActionAwareLayer(Layer):
         """The paper's rule: one traversable hit clears a cell, one untraversable hit
         re-marks it (no memory beyond the last verdict)."""
         return cls(static, resolution, origin_x, origin_y, evidence_traversable_hit=1.0,
-                   evidence_untraversable_hit=1.0, evidence_clear=1.0, evidence_keep=0.0,
+                   evidence_untraversable_hit=1.0, evidence_undetected_hit=1.0,
+                   evidence_clear=1.0, evidence_keep=0.0,
                    evidence_min=0.0, evidence_max=1.0, static_map_agreement=False, **kwargs)
 
     def update_bounds(self, observation: Observation | None, bounds: Bounds) -> Bounds:
@@ -367,12 +380,15 @@ class ActionAwareLayer(Layer):
         else:  # compact ids, -1 kept as "none": the kernel sizes a table by the largest
             ids, inverse = np.unique(np.asarray(observation.groups), return_inverse=True)
             groups = inverse.astype(np.int64) - (1 if ids.size and ids[0] == -1 else 0)
+        undetected = (mark & observation.undetected if observation.undetected is not None
+                      else np.zeros(observation.points.shape[0], dtype=np.bool_))
         self.last_cleared, self.last_uncleared = _apply_evidence(
             self.cleared, self.score, self.depth_only, self.no_depth, self.static,
             observation.origin, observation.points,
-            clear, mark, self.origin_x, self.origin_y, self.resolution, self.obstacle_min_range,
-            self.obstacle_max_range, self.traversable_depth_m, bb, self._flags, self._stamp,
-            self._update, gain, loss, lo, hi, on, keep, groups, self.depth_slack_cells)
+            clear, mark, undetected, self.origin_x, self.origin_y, self.resolution,
+            self.obstacle_min_range, self.obstacle_max_range, self.traversable_depth_m, bb,
+            self._flags, self._stamp, self._update, gain, loss, self.evidence_undetected_hit,
+            lo, hi, on, keep, groups, self.depth_slack_cells)
         return bounds.union(Bounds(int(bb[0]), int(bb[1]), int(bb[2]), int(bb[3])))
 
     def update_costs(self, master: np.ndarray, bounds: Bounds) -> None:
