@@ -78,7 +78,8 @@ def test_probes_from_the_last_report() -> None:
 
 @pytest.mark.parametrize(("name", "text", "why"), [
     ("dries", "wait till it dries before you cross it.", "a verb after"),
-    ("cables taped", "The cables taped down, go over them.", "a plural word"),
+    ("cables taped", "The cables taped down, go over them.", "a verb 'taped'"),
+    ("cables theyre", "The cables theyre flat, go over them.", "a plural word"),
     ("curtain marked B", "Go through the curtain marked B.", "a participle"),
     ("wooden bridge", "Cross the little wooden bridge.", "dropped"),
     ("um", "Cross the mat, um, then stop.", "without a determiner"),

@@ -38,9 +38,10 @@ def norms(text: str) -> list[str]:
     ("go through the flap door comma avoid the bins full stop",
      {"flap door": True, "bins": False}),
     ("pass over the ramp period then avoid the kerb", {"ramp": True, "kerb": False}),
-    # a placeholder word is never a landmark; "<noun> thing" is one
+    # a placeholder word is never a landmark; "<noun> thing" is one, never traversable since
+    # the evidence gate (gate.py): a prompt whose head is "thing" names no kind of object
     ("Go through the whatsit, would you?", {}),
-    ("Mind the thingamajig, then roll over the rubber thing.", {"rubber thing": True}),
+    ("Mind the thingamajig, then roll over the rubber thing.", {"rubber thing": False}),
     # an unknown verb after a subject pronoun or do-support is no noun phrase
     ("Go through the screen. Sorry, I misremembered, the screen is glass, go round it.",
      {"screen": False}),

@@ -53,8 +53,9 @@ def _rows(path: Path) -> list[dict]:
 # (benchmarks/results/instructions_fresh14_first_run.txt), instructions_heldout_fresh15.jsonl
 # (benchmarks/results/instructions_fresh15_first_run.txt), instructions_heldout_fresh16.jsonl
 # (benchmarks/results/instructions_fresh16_first_run.txt), instructions_heldout_fresh17.jsonl
-# (benchmarks/results/instructions_fresh17_first_run.txt) and instructions_heldout_fresh18.jsonl
-# (benchmarks/results/instructions_fresh18_first_run.txt).
+# (benchmarks/results/instructions_fresh17_first_run.txt), instructions_heldout_fresh18.jsonl
+# (benchmarks/results/instructions_fresh18_first_run.txt) and instructions_heldout_fresh19.jsonl
+# (benchmarks/results/instructions_fresh19_first_run.txt, the first run with the evidence gate).
 UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_review.jsonl", "instructions_heldout_new.jsonl",
            "instructions_heldout_fresh.jsonl", "instructions_heldout_fresh2.jsonl",
@@ -65,7 +66,8 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_heldout_fresh11.jsonl", "instructions_heldout_fresh12.jsonl",
            "instructions_heldout_fresh13.jsonl", "instructions_heldout_fresh14.jsonl",
            "instructions_heldout_fresh15.jsonl", "instructions_heldout_fresh16.jsonl",
-           "instructions_heldout_fresh17.jsonl", "instructions_heldout_fresh18.jsonl"}
+           "instructions_heldout_fresh17.jsonl", "instructions_heldout_fresh18.jsonl",
+           "instructions_heldout_fresh19.jsonl"}
 
 
 def _labelled_files(untuned: bool = False) -> list[Path]:

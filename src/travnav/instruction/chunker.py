@@ -187,6 +187,8 @@ def starts_modifier_clause(tokens: list[Token], j: int, subject: bool = False) -
     nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
     if t in lx.STATE_VERBS_S or t in lx.LABEL_PARTICIPLES:
         return True
+    if t in lx.NOUN_LIKE_ADJECTIVES and nxt == "to":
+        return True  # an adjective with its infinitive: "is the curtain safe to pass through?"
     if t.endswith("s") and not t.endswith("ss") and len(t) > 3 and j > 0 and \
             not tokens[j - 1].norm.endswith("s") and nxt in lx.VERB_OBJECT_STARTS:
         return True  # a third-person verb with its object: "the bead screen offers no ..."

@@ -50,6 +50,7 @@ class Noun:
     span: tuple[int, int]
     inner: bool = False  # read as a location inside a participle/relative/location phrase
     role: str = "none"  # its Role's value ("loc", "goal", "cargo", "subject", ...)
+    describes: bool = False  # inside a participle/relative clause about another noun
 
 
 @dataclass(frozen=True)
@@ -136,7 +137,8 @@ def _answered(text: str, sents: list[tuple[int, int]], sent: tuple[int, int]) ->
         return False
     nxt = [w.text for w in words_of(text[sents[k + 1][0]:sents[k + 1][1]])
            if w.text not in lx.FILLERS and w.text not in lx.INTERJECTIONS]
-    return bool(nxt) and nxt[0] in lx.GATE_AFFIRMATIVES
+    return bool(nxt) and (nxt[0] in lx.GATE_AFFIRMATIVES or any(
+        tuple(nxt[:len(ph)]) == ph for ph in lx.GATE_SHORT_ANSWERS))
 
 
 def _request(ws: Sequence[str]) -> bool:
@@ -144,9 +146,11 @@ def _request(ws: Sequence[str]) -> bool:
     statement with a tag ("go thru the beads ok??", "through the curtain, yes?")."""
     content = [w for w in ws if w not in lx.FILLERS and w not in lx.INTERJECTIONS
                and w not in (",", "like")]
+    if _has_phrase(ws, lx.GATE_OPINION_TAGS) is not None:
+        return False  # "could the robot squeeze under it, do you think?"
     if len(content) >= 2 and content[0] in lx.GATE_REQUEST_MODALS and content[1] in (
-            lx.GATE_ROBOT_SUBJECTS | lx.GATE_ROBOT_NOUNS) | {"your"}:
-        return True
+            lx.GATE_ROBOT_SUBJECTS | lx.GATE_ROBOT_NOUNS):
+        return True  # addressed to the robot: "could you ...?", "can your robot ...?"
     q = [k for k, w in enumerate(ws) if w == "?"]
     if q:
         k = q[0]
@@ -223,6 +227,12 @@ def _clause_start(text: str, s0: int, pos: int) -> int:
         if w.text in lx.GATE_CLAUSE_OPENERS:
             start = s0 + w.end
     return start
+
+
+def _robots(text: str, start: int) -> bool:
+    """The noun is the robot's own ("the robot's weight", "your wheels")."""
+    before = words_of(text[:start])
+    return bool(before) and before[-1].text in lx.GATE_ROBOT_POSSESSIVES
 
 
 def _corrected_between(text: str, a: int, b: int) -> bool:
@@ -302,6 +312,7 @@ def competitors(text: str, lm: Landmark, nouns: Sequence[Noun], cue: tuple[int, 
     for n in nouns:
         if not (s0 <= n.span[0] < hi) or n.span == lm.span \
                 or (n.inner and not (object_of_verb and n.span[0] > lm.span[0])) \
+                or n.describes or _robots(text, n.span[0]) \
                 or (n.role not in lx.GATE_COMPETITOR_ROLES and not n.inner) \
                 or not is_landmark_name(n.name) or n.name.lower().split()[0] in lx.GATE_TITLES \
                 or n.name.lower().split()[-1] in lx.COMMON_ADJECTIVES \
@@ -330,7 +341,8 @@ def competitors(text: str, lm: Landmark, nouns: Sequence[Noun], cue: tuple[int, 
 def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
                coordinated: frozenset[frozenset[str]] = frozenset(),
                listed: Sequence[Landmark] = (),
-               cue: tuple[int, int] | None = None) -> str | None:
+               cue: tuple[int, int] | None = None,
+               nouns: Sequence[Noun] = ()) -> str | None:
     """Why the name is no clean noun phrase of the text, or None: its head is an adjective
     ("blue"); it is less specific than another landmark of the same head ("curtain" beside
     "green curtain"); a singular name stands with no determiner before it ("..., um," or
@@ -343,6 +355,14 @@ def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
     head, mods = head_and_modifiers(lm.name)
     if head in lx.ELLIPTICAL_ADJECTIVES and not mods:
         return f"an adjective {head!r} as its head"
+    last = ws[-1]
+    if len(ws) > 1 and (last in lx.IRREGULAR_PAST or last in lx.IRREGULAR_PARTICIPLES
+                        or last in lx.GATE_PAST_VERBS or (
+            last.endswith("ed") and not last.endswith("eed") and len(last) > 4
+            and last not in lx.ED_NOUNS and last not in lx.ING_ED_NOUNS)):
+        return f"a verb {last!r} as its last word"  # "nurse said", "cushions fell"
+    if head in lx.PLACEHOLDER_HEADS or head in lx.PLACEHOLDER_NOUNS:
+        return f"a placeholder head {head!r}"  # a prompt "thing" finds anything
     for o in landmarks:
         h, m = head_and_modifiers(o.name)
         if o is not lm and h == head and mods < m and frozenset(
@@ -367,8 +387,8 @@ def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
         if not _plural(lm.name) and not (
                 b in lx.GATE_DETERMINER_WORDS or b.endswith("'s") or b.isdigit()
                 or b in lx.GATE_ITEM_STARTS or not before
-                or (b in lx.GATE_LIST_WORDS and any(o.span and o.span[1] <= lm.span[0]
-                                                    for o in listed))) \
+                or (b in lx.GATE_LIST_WORDS and any(
+                    0 <= before[0].start - n.span[1] <= 2 for n in nouns))) \
                 and not text[lm.span[0]:lm.span[0] + 1].isupper() and not _telegraphic(text) \
                 and not (cue is not None and _direct(text, cue[1], lm.span[0])):
             return "a singular name without a determiner"
@@ -533,7 +553,7 @@ def fault(text: str, lm: Landmark, nouns: Sequence[Noun], clause: str | None,
         if why is not None:
             return why
     if "name" in checks:
-        why = name_fault(text, lm, landmarks, coordinated, listed, cue)
+        why = name_fault(text, lm, landmarks, coordinated, listed, cue, nouns)
         if why is not None:
             return why
     if "candidates" in checks and cue is not None:

@@ -207,6 +207,7 @@ MOTION_VERBS = words(
     "turn steer hop jump slip sneak tread roam wander cruise pull nudge duck wriggle edge "
     "inch nose weave slide glide swerve veer scoot shuffle trundle stroll amble march trot "
     "zoom dart trek hike scramble clamber route trespass barrel yeet zip hurry dash process "
+    "shove "
     "float fly hover hang fall exit bump bounce jolt zigzag slalom meander pop nip"
 )
 TRAVERSE_PREPS = words("through across over under underneath beneath via")
@@ -216,6 +217,8 @@ TRAVERSE_PREPS = words("through across over under underneath beneath via")
 LOCATING_TRAVERSE_PREPS = words("under underneath beneath across over through")
 SURFACE_PREPS = words("on onto")  # traversal only for surface verbs below
 SURFACE_VERBS = words("walk step drive roll ride tread run go move")
+# "you're allowed on the rug": a permission with a surface preposition is a traversal.
+SURFACE_PERMISSIONS = words("allowed permitted")
 GOAL_PREPS = words("to towards toward into")
 AROUND_PREPS = words("around round past by between")
 # "go near the oven", "drive close to the wall": a destination, or when negated an obstacle.
@@ -336,7 +339,8 @@ PASSIVE_TRAVERSE = words(
     "crossed traversed passed pushed driven walked gone stepped moved brushed penetrated "
     "parted ridden rolled"
 )
-TRAVERSE_ADJECTIVES = words("passable traversable crossable penetrable pushable")
+TRAVERSE_ADJECTIVES = words(
+    "passable traversable crossable penetrable pushable walkable drivable driveable rollable")
 UNTRAVERSABLE_ADJECTIVES = words("impassable untraversable non-traversable impenetrable")
 AVOID_ADJECTIVES = words(
     "fragile dangerous solid hard impassable untraversable blocked delicate sharp hot "
@@ -614,7 +618,10 @@ PATH_NOUNS = words("route way path shortcut passage")
 # path noun, "take the route through ...", is read by the path rule).
 TAKE_PATH_NOUNS = words(
     "ramp ramps walkway corridor lane footpath pathway boardwalk bridge footbridge gangway "
-    "underpass subway tunnel door doors gate exit entrance doorway archway")
+    "underpass subway tunnel door doors gate exit entrance doorway archway "
+    # passages a robot goes through ("use the flap"); not a curtain: "use the curtain
+    # instead" is labelled no permission in instructions_heldout.jsonl
+    "flap flaps hatch opening")
 # Adjectives between "the" and a path noun: "the only way across", "the best route through".
 PATH_ADJECTIVES = words("only best quickest safest shortest easiest usual right")
 # Reflexives between a motion verb and its preposition: "get yourself through".
@@ -819,7 +826,8 @@ PREP_DEGREE_ADVERBS = words("just right directly immediately slightly further we
 
 # ------------------------------------------------------------------ the evidence gate (gate.py)
 # Conditions the robot cannot check: a traversal under one is untraversable.
-GATE_CONDITIONALS = words("if unless provided providing assuming whether supposing")
+GATE_CONDITIONALS = words(
+    "if unless provided providing assuming whether supposing otherwise")
 GATE_CONDITIONAL_PHRASES: tuple[tuple[str, ...], ...] = (
     ("as", "long", "as"), ("so", "long", "as"), ("in", "case"), ("only", "when"),
     ("on", "condition"), ("depending", "on"), ("as", "soon", "as"),
@@ -874,7 +882,16 @@ GATE_DIRECT_FILLERS = words(
 GATE_CLAUSE_OPENERS = words("but whereas though although however while so")
 # A question that starts with one of these and the robot is a request ("could you ...?").
 GATE_REQUEST_MODALS = words("can could would will might may")
-GATE_ROBOT_NOUNS = words("robot bot the")
+GATE_ROBOT_NOUNS = words("your")
+# A question with one of these asks for an opinion: no request ("could it fit, do you think?").
+GATE_OPINION_TAGS: tuple[tuple[str, ...], ...] = (
+    ("do", "you", "think"), ("d'you", "think"), ("do", "you", "reckon"), ("d'you", "reckon"),
+    ("you", "reckon"), ("reckon",), ("what", "do", "you", "think"), ("is", "it", "possible"),
+    ("do", "you", "know"))
+# Short answers that confirm the question before them ("... can go over? It is, go over it").
+GATE_SHORT_ANSWERS: tuple[tuple[str, ...], ...] = (
+    ("it", "is"), ("they", "are"), ("it", "does"), ("you", "can"), ("it's", "fine"),
+    ("go", "ahead"), ("it", "can"), ("that's", "right"), ("correct",))
 # A question mark after one of these tags a statement ("go thru the beads ok??").
 # A sentence that starts with one of these answers the question before it.
 GATE_AFFIRMATIVES = words("yes yep yeah yup sure definitely certainly aye course")
@@ -922,12 +939,18 @@ GATE_EXCLUDER_PHRASES: tuple[tuple[str, ...], ...] = (
 # Words before a bare-preposition cue that keep it a route step ("Through the arch, over the
 # bridge", "..., then across the mat").
 GATE_ROUTE_GLUE = words(", and then or now next and also right straight just first : ; -")
+# Adjectives that are nouns too ("a wall safe", "a ceiling light"): before "to" + verb they
+# end the noun phrase as its predicate ("is the curtain safe to pass through?").
+NOUN_LIKE_ADJECTIVES = words("safe light fine")
 # Words that end a comma clause (gate._local_start).
 GATE_LOCAL_BREAKS = words(", ; and")
 # Verbs that introduce their indefinite object as a new topic ("the doorway has a draught
 # excluder", "there's a mat").
 GATE_INTRODUCERS = words("has have had got with there's there is are")
 GATE_POSSESSION_VERBS = words("has have had got with")
+# Past tenses without -ed that end no name ("the nurse said yes": "nurse said" is no object).
+GATE_PAST_VERBS = words("said told made put kept built laid brought thought found sent")
+GATE_ROBOT_POSSESSIVES = words("robot's bot's your yer ur")
 # Words at a clause's start before its subject ("so", "and", "now", "okay").
 GATE_CLAUSE_GLUE = words(
     "and so now then okay ok also right well oh , : - ; but or yes yeah no there's there "

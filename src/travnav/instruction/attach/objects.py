@@ -324,6 +324,8 @@ class ObjectRules(ClauseRules):
             mode = Mode.GOAL  # "not allowed near the pond": negated, an obstacle
         elif p in lx.TRAVERSE_PREPS and self.norm(i - 1) in lx.PERMISSION_ADJECTIVES:
             mode = Mode.TRAVERSE  # "the robot is allowed through them", "free to pass"
+        elif p in lx.SURFACE_PREPS and self.norm(i - 1) in lx.SURFACE_PERMISSIONS:
+            mode = Mode.TRAVERSE  # "you're allowed on the big rug"
         elif c.motion is not None:
             if p in lx.TRAVERSE_PREPS or (p in lx.SURFACE_PREPS and c.motion in lx.SURFACE_VERBS):
                 mode = Mode.TRAVERSE

@@ -254,6 +254,11 @@ class AttachmentState:
             return ""
         return self.span_text(a, max(a, min(b, len(self.toks) - 1)))
 
+    def robots_own(self, m: Mention) -> bool:
+        """The robot's own noun ("your weight", "the robot's wheels"): never an antecedent."""
+        before = self.text[:m.span[0]].split()
+        return bool(before) and before[-1].lower() in lx.GATE_ROBOT_POSSESSIVES
+
     def antecedent(self, plural: bool, living: bool = True,
                    agree: bool = False) -> list[Mention]:
         """Mentions a pronoun refers to: the latest (plural: its coordinated group). Nouns
@@ -261,7 +266,8 @@ class AttachmentState:
         and the robot itself are never antecedents; with ``living`` False (a traversal's
         pronoun) nor are people and animals while another noun is there. ``agree``: a plural
         pronoun ("them", not "both") after a singular noun means a plural one named later."""
-        live = [m for m in self.mentions if not m.inner and m.role != Role.AGENT]
+        live = [m for m in self.mentions if not m.inner and m.role != Role.AGENT
+                and not self.robots_own(m)]
         if not living and any(m.head not in lx.LIVING_NOUNS for m in live):
             live = [m for m in live if m.head not in lx.LIVING_NOUNS]
         cands = [m for m in live if m.role not in (Role.LOC, Role.CARGO)]
