@@ -1,7 +1,16 @@
 """Score an instruction backend on a labelled JSONL file.
 
     python benchmarks/instructions.py FILE.jsonl [--backend rules|openai] [--model M]
-                                       [--base-url URL] [--no-reference]
+                                       [--base-url URL] [--no-reference] [--no-gate]
+    python benchmarks/instructions.py --gate-report
+
+``--no-gate`` runs the rules without their evidence gate (stage 6, ``gate.py``), to measure
+it. ``--gate-report`` measures the gate: each check alone and all together on every labelled
+file (exact matches, strict false traversables), and how many of the strict false
+traversables that the fresh files' first runs recorded (``benchmarks/results/
+instructions_*first_run.txt``) it would have demoted: it replays each recorded landmark
+through the gate, with the noun phrases today's chunker reads in that text and the nearest
+traversal word as its cue (an approximation: the recorded runs kept no cues).
 
 Each line is {"text": ..., "expect": [[name, 1|0, "optional"?], ...]}. Landmarks match when
 their head nouns agree (plural-insensitive) and their modifiers do not contradict. Figures:
@@ -29,7 +38,9 @@ from rich.console import Console
 from rich.table import Table
 
 from travnav.instruction import Landmark, ParseResult, get_parser
+from travnav.instruction import gate as gt
 from travnav.instruction.matching import names_match
+from travnav.instruction.rules import RulesParser
 from travnav.names import covers
 
 
@@ -117,19 +128,140 @@ def keyword_baseline(text: str) -> ParseResult:
     return ParseResult(text, tuple(lms), None)
 
 
+ROOT = Path(__file__).resolve().parent.parent
+_CUE_WORDS = re.compile(r"\b(thr\w*|over|across|under|cross\w*|travers\w*|pushed|passable|"
+                        r"fine to|use|take)\b")
+
+
+def recorded_false_traversables() -> list[tuple[str, str, str, str]]:
+    """(file, text, got, name) for each strict false traversable a first-run file recorded
+    (rich wraps long lines: a line that does not start with two spaces continues one)."""
+    out = []
+    for f in sorted((ROOT / "benchmarks" / "results").glob("instructions_*first_run.txt")):
+        lines = f.read_text().splitlines()
+        start = next((i for i, ln in enumerate(lines) if ln.startswith("rules: per-")), None)
+        if start is None:
+            continue
+        joined: list[str] = []
+        for ln in lines[start + 1:]:
+            if ln.startswith("  ") or not joined:
+                joined.append(ln)
+            elif ln.strip() and not re.match(r"^\s*[\u2500-\u257f]", ln):
+                joined[-1] += " " + ln
+        entries: list[dict[str, str]] = []
+        for ln in joined:
+            if ln.startswith("    got [") and entries:
+                entries[-1]["got"] = ln.strip()[5:-1]
+            elif ln.startswith("    ") and entries:
+                entries[-1]["prob"] = entries[-1].get("prob", "") + ln.strip() + " "
+            elif ln.startswith("  ") and not ln.startswith("   "):
+                entries.append({"text": ln.strip()})
+        for e in entries:
+            for name in re.findall(r"FALSE\s+TRAVERSABLE ['\"](.*?)['\"](?:;|$|\s)",
+                                   e.get("prob", "")):
+                out.append((f.name, e["text"], e.get("got", ""), name))
+    return out
+
+
+def _replay(text: str, got: str, name: str, checks: frozenset[str]) -> bool:
+    """Whether the gate demotes a recorded traversable ``name`` (see ``--gate-report``)."""
+    a = RulesParser(evidence_gate=False).analyse(text)
+    low = text.lower()
+    k = low.find(name.lower())
+    if k < 0:
+        k = low.find(name.lower().split()[-1])
+    span = (k, k + len(name)) if k >= 0 else None
+    cue_m = None
+    if span:
+        sents = gt.sentences(text)
+        s0, _ = gt._sentence_of(sents, span[0])
+        cues = list(_CUE_WORDS.finditer(low))
+        after = [m for m in cues if m.start() >= span[1]]
+        before = [m for m in cues if m.end() <= span[0] and m.start() >= s0]
+        pron = [m for m in after if re.match(r"\s+(it|them|those|that|these)\b",
+                                             low[m.end():])]
+        cue_m = pron[0] if pron else (before[-1] if before else (after[0] if after else None))
+    cue = clause = None
+    if cue_m:
+        cue = cue_m.group()
+        pv = re.search(r"([a-z']+)\s+$", low[:cue_m.start()])
+        if pv and pv.group(1) not in ("the", "a", "and", "is", "are", "it's", "to"):
+            cue = pv.group(1) + " " + cue
+        pron_m = re.match(r"\s+(it|them|those|that|this|these)\b", low[cue_m.end():])
+        s, e = gt._sentence_of(gt.sentences(text), cue_m.start())
+        clause = text[s:e].strip() + (f" [{pron_m.group(1)} = {name}]" if pron_m else "")
+    recorded = [x.rsplit("=", 1) for x in re.split(r", (?=[^,]*=)", got) if "=" in x]
+    zero = {n.lower() for n, v in recorded if v == "0"}
+    others = []
+    for n, v in recorded:
+        if n == name:
+            continue
+        j = low.find(n.lower())
+        others.append(Landmark(n, v == "1", cue=cue if v == "1" else None,
+                               span=(j, j + len(n)) if j >= 0 else None))
+    # the roles of the recorded run are unknown: every noun phrase is free, except those the
+    # run made untraversable
+    nouns = [gt.Noun(n.name, n.span, n.inner, "avoid" if n.name.lower() in zero else "subject",
+                     n.describes) for n in a.nouns]
+    if span:
+        nouns.append(gt.Noun(name, span))
+    clauses = {o.name: clause for o in others if o.traversable and clause}
+    if clause:
+        clauses[name] = clause
+    out = gt.gate(text, [Landmark(name, True, cue=cue, span=span), *others], nouns, clauses,
+                  checks)
+    return not out[0].traversable
+
+
+def gate_report() -> None:
+    files = sorted((ROOT / "tests" / "data").glob("instructions_*.jsonl"))
+    rows = [json.loads(ln) for f in files for ln in f.read_text().splitlines() if ln.strip()]
+    rules = RulesParser(evidence_gate=False)
+    cache = []
+    for row in rows:
+        a = rules.analyse(row["text"])
+        cache.append((row, a))
+    recorded = recorded_false_traversables()
+    base = sum(not score_one(r["expect"], a.result.landmarks)[0] for r, a in cache)
+    base_ft = sum(score_one(r["expect"], a.result.landmarks)[4] for r, a in cache)
+    table = Table(title=f"evidence gate: {len(rows)} labelled instructions, {len(recorded)} "
+                        f"recorded first-run false traversables")
+    for col in ("checks", "exact", "strict FT", "recorded FT demoted"):
+        table.add_column(col, justify="right" if col != "checks" else "left")
+    table.add_row("none (rules alone)", f"{base}/{len(rows)}", str(base_ft), "0")
+    for label, checks in [("all", gt.CHECKS), *((c, frozenset({c})) for c in sorted(gt.CHECKS))]:
+        ex = ft = 0
+        for r, a in cache:
+            got = gt.gate(a.result.text, a.result.landmarks, a.nouns, a.clauses, checks)
+            p = score_one(r["expect"], got)
+            ex += not p[0]
+            ft += p[4]
+        caught = sum(_replay(t, g, n, checks) for _, t, g, n in recorded)
+        table.add_row(label, f"{ex}/{len(rows)}", str(ft), f"{caught}/{len(recorded)}")
+    Console().print(table)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("file", type=Path)
+    ap.add_argument("file", type=Path, nargs="?")
+    ap.add_argument("--no-gate", action="store_true")
+    ap.add_argument("--gate-report", action="store_true")
     ap.add_argument("--backend", default="rules", choices=["rules", "openai"])
     ap.add_argument("--model", default=None)
     ap.add_argument("--base-url", default=None)
     ap.add_argument("--no-reference", action="store_true")
     args = ap.parse_args(argv)
+    if args.gate_report:
+        gate_report()
+        return 0
+    if args.file is None:
+        ap.error("a FILE is needed (or --gate-report)")
     rows = [json.loads(line) for line in args.file.read_text().splitlines() if line.strip()]
     options = {}
     if args.backend == "openai":
         options = {k: v for k, v in (("model", args.model), ("base_url", args.base_url)) if v}
-    parser = get_parser(args.backend, **options)
+    parser = RulesParser(evidence_gate=False) if args.no_gate and args.backend == "rules" \
+        else get_parser(args.backend, **options)
     runs = [(args.backend, evaluate(rows, parser.parse))]
     if not args.no_reference:
         runs.append(("keyword baseline (reference)", evaluate(rows, keyword_baseline)))

@@ -14,7 +14,10 @@ the rules' veto of :mod:`travnav.instruction.merge` applies (issue 13): names cu
 participle or verb ("ribbons hanging" -> "ribbons"), names that are no noun phrase ("free",
 "red", "um") dropped, a name the rules read as a location inside a modifier phrase ("the exit
 sign" in "the ribbons near the exit sign ...") never traversable, and a traversable name less
-specific than another landmark of the same head dropped or made untraversable. The
+specific than another landmark of the same head dropped or made untraversable; last, the
+rules' evidence gate (:mod:`travnav.instruction.gate`) re-reads the text for every traversable
+flag (a question, condition, hearsay or uncertainty in its sentence, a name that is no clean
+noun phrase: untraversable). The
 API key is stripped and validated (no control characters), sent only in the Authorization
 header, and redacted from every log line and error before anything is truncated.
 
@@ -37,6 +40,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError, field_validator
 
 from travnav.errors import BackendError, ConfigError
 from travnav.instruction import lexicon as lx
+from travnav.instruction.gate import gate
 from travnav.instruction.matching import head_and_modifiers, names_match, occurs_in, singular
 from travnav.instruction.merge import clean_name, finalize, is_landmark_name
 from travnav.instruction.rules import RulesParser
@@ -316,7 +320,9 @@ class OpenAIParser:
             if not goal or not occurs_in(goal, text):
                 log.warning("openai backend: dropped goal %r: not in the instruction", goal)
                 goal = None
-        return ParseResult(text, finalize(tuple(entries.values())), goal)
+        # the rules' evidence gate (gate.py) re-reads the text for every traversable flag
+        return ParseResult(text, gate(text, finalize(tuple(entries.values())), analysis.nouns),
+                           goal)
 
 
 def _inner_location(name: str, locations: tuple[str, ...], rules: tuple[Landmark, ...]) -> bool:

@@ -73,6 +73,7 @@ class Analysis:
     result: ParseResult
     clauses: dict[str, str]
     locations: tuple[str, ...]
+    nouns: tuple[Noun, ...] = ()  # every noun phrase read, for the evidence gate
 
     def explain(self) -> list[tuple[Landmark, str]]:
         """(landmark, clause) for each landmark, in order."""
@@ -112,9 +113,14 @@ TOKEN_RULES: tuple[str, ...] = (
 
 
 class RulesParser:
-    """Lexicon + grammar parser; see the module docstring. Stateless and thread-safe."""
+    """Lexicon + grammar parser; see the module docstring. Stateless and thread-safe.
+    ``evidence_gate=False`` leaves out stage 6 (only to measure what it does: the benchmark's
+    ``--no-gate``)."""
 
     name = "rules"
+
+    def __init__(self, evidence_gate: bool = True) -> None:
+        self.evidence_gate = evidence_gate
 
     def parse(self, text: str) -> ParseResult:
         return self.analyse(text).result
@@ -132,12 +138,13 @@ class RulesParser:
                              ing_nouns=frozenset(run.ing_nouns),
                              coordinated=run.coordinated())
         # 6. the evidence gate: a second, independent reading of the text
-        landmarks = gate(text, landmarks, [Noun(m.name, m.span, m.inner, m.role.value)
-                                           for m in run.mentions], run.clauses,
-                         coordinated=run.coordinated())
+        nouns = tuple(Noun(m.name, m.span, m.inner, m.role.value, m.describes)
+                      for m in run.mentions)
+        if self.evidence_gate:
+            landmarks = gate(text, landmarks, nouns, run.clauses, coordinated=run.coordinated())
         # a goal with no word a name can have ("º") names nothing a detector can look for
         goal = raw.goal if raw.goal is not None and name_words(raw.goal) else None
-        return Analysis(ParseResult(text, landmarks, goal), run.clauses, run.locations())
+        return Analysis(ParseResult(text, landmarks, goal), run.clauses, run.locations(), nouns)
 
 
 __all__ = ["TOKEN_RULES", "Analysis", "RulesParser"]
