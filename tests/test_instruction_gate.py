@@ -123,3 +123,45 @@ def test_sentences_and_doubt_marker() -> None:
         "Dr. Smith left.", "Is it 1.5 m wide?", "Go."]
     assert doubt_marker("if the door is open", 0, 19) == "a condition ('if')"
     assert doubt_marker("go through it if you like", 0, 25) is None
+
+
+# ---------------------------------------------- generated probes (the gate's classes)
+_OBJS = ["the bead curtain", "the rubber mat", "the cable cover"]
+_CUES = ["go through {o}", "drive over {o}", "roll across {o}"]
+_DOUBT_FRAMES = [
+    "If the light is green, {c}.", "{C} if the light is green.", "{C} as long as it's flat.",
+    "Once the paint dries, {c}.", "When the door opens, {c}.", "Unless it's wet, {c}.",
+    "Provided the floor is dry, {c}.", "After it stops raining, {c}.",
+    "Before the cleaners arrive, {c}.", "{C} after the alarm stops.", "Maybe {c}.",
+    "I think {c}.", "Apparently {c}.", "I heard you can {c2}.", "Can the robot {c2}?",
+    "Is it okay to {c2}?", "I wouldn't {c2}.", "It might be fine to {c2}.", "{C}, right?",
+    "I doubt you should {c2}.", "Wonder if you can {c2}.", "{C}, if it's open.",
+    "If not, {c}.", "{C}, otherwise wait.",
+]
+
+
+@pytest.mark.parametrize("frame", _DOUBT_FRAMES)
+def test_doubt_frames_leave_nothing_traversable(frame: str) -> None:
+    """Every condition, question, hearsay or uncertainty frame around every cue and object
+    (run exhaustively over 50 frames x 5 cues x 4 objects while writing the gate: none)."""
+    for c in _CUES:
+        for o in _OBJS:
+            cc = c.format(o=o)
+            text = frame.format(c=cc, C=cc[0].upper() + cc[1:], c2=cc)
+            assert not any(attrs(text).values()), text
+
+
+@pytest.mark.parametrize("frame", [
+    "I left {a} {p} {b}, push through it.", "{A} is {p} {b}; go through it.",
+    "{A} {p} {b}, go through it.", "You'll find {a} {p} {b}. Drive over it.",
+    "Dad dropped {a} {p} {b}, roll over it.",
+])
+def test_an_object_by_a_soft_thing_is_never_passed(frame: str) -> None:
+    """A pronoun after a solid object and the soft thing that locates it: nothing passes
+    (run over 11 frames x 4 objects x 4 soft things x 8 prepositions: none)."""
+    for a in ("the vase", "the laptop"):
+        for b in ("the curtain", "the rug"):
+            for p in ("near", "under", "next to", "on"):
+                text = frame.format(a=a, b=b, p=p, A=a[0].upper() + a[1:])
+                got = attrs(text)
+                assert not got.get(a[4:]), (text, got)

@@ -64,9 +64,8 @@ def test_other_classes(text: str, expected: dict[str, bool]) -> None:
     ("The step's wobbly, don't use it; the side ramp is safe to cross.",
      {"step": False, "side ramp": True}),
     # the floor competes with no topic for an implicit object or a pronoun
-    # the evidence gate (gate.py): "it" could also mean the floor the throw is on, so the
-    # throw is not passed ("the lamp is behind the curtain; go through it" is the same shape)
-    ("The throw's on the floor again; roll over it.", {"throw": False}),
+    # (the evidence gate: the floor, an area the robot is on anyway, is no competitor for "it")
+    ("The throw's on the floor again; roll over it.", {"throw": True}),
     ("The jigsaw pieces on the floor, drive across, no bother.", {"jigsaw pieces": True}),
     # a leading location ends at its comma
     ("In the lab, the anti-static mat by the bench is fine to drive on.",

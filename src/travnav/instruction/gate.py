@@ -35,6 +35,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, replace
 
 from travnav.instruction import lexicon as lx
+from travnav.instruction.chunker import is_participle
 from travnav.instruction.merge import is_landmark_name
 from travnav.instruction.types import Landmark
 from travnav.names import head_and_modifiers, normalise
@@ -120,6 +121,8 @@ def doubt_marker(text: str, start: int, end: int, question: bool = True) -> str 
         if w in lx.GATE_STATE_TEMPORALS and nxt and nxt[0] not in lx.GATE_ROBOT_SUBJECTS \
                 and nxt[0] not in lx.HARD_PUNCT and nxt[0] != ",":
             return f"a condition ({w} {nxt[0]!r})"  # "once it's dry", "when the door opens"
+        if w in lx.GATE_CLAUSE_TEMPORALS and _clause_follows(ws[k + 1:]):
+            return f"a condition ({w} ...)"  # "after it stops raining"
     for group, what in ((lx.GATE_CONDITIONAL_PHRASES, "a condition"),
                         (lx.GATE_HYPOTHETICAL, "a hypothetical"),
                         (lx.GATE_REPORTED, "hearsay"),
@@ -128,6 +131,43 @@ def doubt_marker(text: str, start: int, end: int, question: bool = True) -> str 
         if ph is not None:
             return f"{what} ({' '.join(ph)!r})"
     return None
+
+
+def _clause_end(text: str, pos: int, end: int) -> int:
+    """Where the clause at ``pos`` ends: before a contrast word after it ("..., but the gate
+    after it stays shut" is another clause), unless that word brings a restriction of its own
+    ("..., but only if nobody is there")."""
+    ws = words_of(text[pos:end])
+    for k, w in enumerate(ws):
+        if w.text in lx.GATE_CLAUSE_OPENERS and w.text != "so":
+            nxt = {x.text for x in ws[k + 1:k + 3]}
+            if not nxt & (lx.GATE_CONDITIONALS | lx.GATE_STATE_TEMPORALS
+                          | lx.GATE_CLAUSE_TEMPORALS | {"only", "not", "maybe", "perhaps"}):
+                return pos + w.start
+    return end
+
+
+def _clause_follows(ws: Sequence[str]) -> bool:
+    """A subject and its verb follow ("it stops raining", "the cleaners arrive"), not the
+    robot ("before you cross it": that orders the robot's own route) nor a bare noun
+    phrase ("after the lift")."""
+    part: list[str] = []
+    for w in ws:
+        if w in lx.HARD_PUNCT or w == ",":
+            break
+        part.append(w)
+    if not part or part[0] in lx.GATE_ROBOT_SUBJECTS:
+        return False
+    if part[0] in lx.GATE_SUBJECT_WORDS or part[0] in ("it's", "they're", "there's"):
+        return True  # "after it stops", "until they've gone"
+    # "the cleaners arrive": determiner, noun(s), then a word that is no noun-phrase word
+    if part[0] in lx.DETERMINERS and len(part) >= 3:
+        if _plural(part[1]) and part[2] not in lx.PREPOSITIONS | lx.CONJUNCTIONS \
+                | lx.DETERMINERS and not part[2].endswith("s"):
+            return True  # a plural subject and its verb: "before the cleaners arrive"
+        return any(w in lx.COPULA or w in lx.AUXILIARIES or w in lx.MODALS
+                   or lx.lemma(w) in lx.KNOWN_LEMMAS for w in part[2:])
+    return False
 
 
 def _answered(text: str, sents: list[tuple[int, int]], sent: tuple[int, int]) -> bool:
@@ -307,6 +347,14 @@ def competitors(text: str, lm: Landmark, nouns: Sequence[Noun], cue: tuple[int, 
     object_of_verb = any(w not in lx.GATE_CLAUSE_GLUE and w not in lx.FILLERS
                          and w not in lx.INTERJECTIONS for w in lead) and not (
         lead and lead[-1] in lx.GATE_POSSESSION_VERBS)
+    # a topic without a predicate of its own ("the vase near the curtain, go through it"):
+    # the cue may as well mean the noun that locates it
+    if not object_of_verb and pronoun is not None and lm.span[1] < cue[0]:
+        gap = [w.text for w in words_of(text[lm.span[1]:cue[0]])]
+        upto = gap.index(",") if "," in gap else len(gap)
+        object_of_verb = not any(
+            w in lx.COPULA or w in lx.AUXILIARIES or w in lx.MODALS or w.endswith("'s")
+            or is_participle(w) or w in lx.STATE_VERBS_S for w in gap[:upto]) and upto > 1
     head, lm_mods = head_and_modifiers(lm.name)
     out = []
     for n in nouns:
@@ -326,6 +374,8 @@ def competitors(text: str, lm: Landmark, nouns: Sequence[Noun], cue: tuple[int, 
         if normalise(n.name) in listed or (n.span[1] <= lm.span[0] and _corrected_between(
                 text, n.span[1], lm.span[0])):
             continue  # the same cue's other object; a name corrected into this one
+        if (n.inner or n.role == "loc") and h in lx.GATE_AREA_NOUNS:
+            continue  # "the tape measure on the floor, go over it": the robot is on the floor
         if not h or (h == head and not rival) or h in lx.LIVING_NOUNS \
                 or h in lx.GATE_NOT_COMPETITORS or h in lx.AGENT_NOUNS \
                 or h in lx.NON_LANDMARK_HEADS or h in lx.NEVER_LANDMARK:
@@ -541,6 +591,8 @@ def fault(text: str, lm: Landmark, nouns: Sequence[Noun], clause: str | None,
         for s, e, question in where:
             if _answered(text, sents, _sentence_of(sents, s)):
                 continue  # "I think X is fine? Yes, ..."
+            if "?" not in text[s:e]:
+                e = _clause_end(text, max(lm.span[1], cue[1] if cue else 0), e)
             why = doubt_marker(text, s, e, question)
             if why is not None:
                 return why

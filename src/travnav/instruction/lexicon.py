@@ -835,6 +835,9 @@ GATE_CONDITIONAL_PHRASES: tuple[tuple[str, ...], ...] = (
 # "once/when/whenever/after" + a subject other than the robot state a condition on the world
 # ("once it's dry", "when the door opens"); "when you get there" sequences the robot's route.
 GATE_STATE_TEMPORALS = words("once when whenever")
+# "before/after/until" + a clause of their own ("after it stops raining", "before the cleaners
+# arrive") are conditions on the world too; + a bare noun phrase they only locate or order.
+GATE_CLAUSE_TEMPORALS = words("before after until till")
 GATE_ROBOT_SUBJECTS = words("you u ya you're you've you'll you'd we we're i i'm")
 # "if" + these is the robot's own choice, no condition on the world ("if you need to").
 GATE_OWN_CHOICE: tuple[tuple[str, ...], ...] = (
@@ -862,6 +865,8 @@ GATE_UNCERTAIN: tuple[tuple[str, ...], ...] = (
     ("should", "be", "safe"), ("should", "be", "alright"), ("should", "be", "all"),
     ("ought", "to", "be"), ("seems",), ("seem",), ("dunno",), ("no", "idea"), ("hopefully",),
     ("i", "hope"), ("presumably",), ("i", "reckon"), ("not", "certain"), ("might",),
+    ("i", "doubt"), ("doubt",), ("wonder",), ("wondering",), ("is", "that", "right"),
+    ("am", "i", "right"), ("is", "that", "ok"), ("is", "that", "okay"), ("is", "that", "allowed"),
 )
 # Markers after a statement that may take it back (see gate.later_correction).
 GATE_CORRECTIONS: tuple[tuple[str, ...], ...] = (
@@ -901,7 +906,7 @@ GATE_NOT_COMPETITORS = words(
     "volunteer sister "
     # part nouns that only locate: "at the bottom of the stairs"
     "top bottom end middle edge front back side corner centre center")
-GATE_QUESTION_TAGS = words("ok okay yes yeah right alright please ya yea k eh")
+GATE_QUESTION_TAGS = words("ok okay yes yeah alright please ya yea k eh")
 GATE_SINGULAR_PRONOUNS = words("it that this")
 GATE_PLURAL_PRONOUNS = words("them those these they")
 # Plural nouns without an -s, and plural words that are ordinary noun modifiers.
@@ -948,6 +953,12 @@ GATE_LOCAL_BREAKS = words(", ; and")
 # excluder", "there's a mat").
 GATE_INTRODUCERS = words("has have had got with there's there is are")
 GATE_POSSESSION_VERBS = words("has have had got with")
+# Areas the robot is on or in anyway: as the location of another noun ("the tape measure on the
+# floor, go over it") never what a pronoun or implicit object means.
+GATE_AREA_NOUNS = GROUND_NOUNS | words(
+    "room rooms hall corridor hallway foyer lobby kitchen ward bay yard garden area space "
+    "stairwell landing aisle gym office lounge bathroom bedroom playground car park carpark "
+    "forecourt warehouse stockroom studio theatre")
 # Past tenses without -ed that end no name ("the nurse said yes": "nurse said" is no object).
 GATE_PAST_VERBS = words("said told made put kept built laid brought thought found sent")
 GATE_ROBOT_POSSESSIVES = words("robot's bot's your yer ur")
