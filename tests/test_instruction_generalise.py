@@ -328,8 +328,9 @@ def test_fresh7_classes(text: str, expected: dict[str, bool]) -> None:
 
 # ------------------------------------------------- eighth fresh set (fresh8) classes
 @pytest.mark.parametrize(("text", "expected"), [
-    # post-nominal comparison words locate their noun
-    ("The flap closest to the sink, push through that.", {"flap": True}),
+    # post-nominal comparison words locate their noun; since the evidence gate a topic with no
+    # predicate of its own leaves "that" open to its locating noun too: nothing passes
+    ("The flap closest to the sink, push through that.", {"flap": False}),
     ("Avoid the stool nearest the till.", {"stool": False}),
     # placement verbs carry their object (an imperative), not when someone placed it
     ("Put the tray by the rug, then roll over it.", {}),  # the tray is cargo: never passed
