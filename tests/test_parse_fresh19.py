@@ -59,12 +59,28 @@ def test_safe_miss_classes(text: str, expected: dict[str, bool]) -> None:
         assert got.get(name) == value, (text, got)
 
 
+# ----------------------------------------------- pronouns
+@pytest.mark.parametrize(("text", "expected"), [
+    # a caution's pronoun after a person's own clause means the thing in it
+    ("The twins left their scooters on the path; don't go over them.", {"scooters": False}),
+    # a plural pronoun's group stays in its sentence
+    ("The lobby has a new doormat. The plant pots, keep away from them.",
+     {"plant pots": False}),
+])
+def test_pronoun_classes(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
+
+
 # ----------------------------------------------- the gate's competitors and answers
 @pytest.mark.parametrize(("text", "expected"), [
     # the robot's own nouns compete with nothing
     ("The rubber mat can take your weight, roll across it.", {"rubber mat": True}),
     # a noun inside a participle phrase describing the antecedent competes with nothing
     ("There's a bead curtain hanging to the floor; push through it.", {"bead curtain": True}),
+    # a bare mass noun after a verb is a name ("drive over sawdust"), after a copula a
+    # predicate ("it's only cardboard"), never a landmark of its own
+    ("We have put down fresh sawdust; drive over it.", {"fresh sawdust": True}),
+    ("The tarp over the skip is only canvas, go under it.", {"tarp": True}),
     # a short answer confirms the question before it
     ("Is the cork floor the one you can drive on? It is, drive on it.", {"cork floor": True}),
 ])

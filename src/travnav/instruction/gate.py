@@ -434,7 +434,10 @@ def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
         b = lx.INFORMAL.get(before[0].text, before[0].text) if before else ""
         if b in lx.GATE_SUBJECT_WORDS:
             return f"a verb after {b!r}, no noun"  # "it dries", "I misspoke"
-        if not _plural(lm.name) and not (
+        # a bare mass noun after a verb or preposition is English ("has new rubber flooring",
+        # "over gravel"); after a comma, a modal or a negation a bare word is a filler or verb
+        if not _plural(lm.name) and (b in lx.GATE_BARE_SUSPECT or b in lx.MODALS
+                                     or b.endswith("n't") or b in lx.FILLERS) and not (
                 b in lx.GATE_DETERMINER_WORDS or b.endswith("'s") or b.isdigit()
                 or b in lx.GATE_ITEM_STARTS or not before
                 or (b in lx.GATE_LIST_WORDS and any(

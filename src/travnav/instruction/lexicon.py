@@ -927,6 +927,9 @@ GATE_DETERMINER_WORDS = DETERMINERS | QUANTIFIERS | NUMBER_WORDS | words(
 GATE_NEGATION_WINDOW = 5
 # Positions where a list item or a telegraphic name starts without an article.
 GATE_ITEM_STARTS = words(": - ; . of")
+# Words after which a bare singular name is suspect ("..., um, but", "I misspoke").
+GATE_BARE_SUSPECT = words(
+    ", and or but so then is are was were 's only just simply merely")  # "it's only paper"
 GATE_ARTICLES = words("the a an")
 # Nouns with only a plural form, fine as modifiers ("the scales platform").
 GATE_PLURALIA_TANTUM = words(

@@ -364,7 +364,8 @@ class ObjectRules(ClauseRules):
         self.last_np_end = i
         refs = self.antecedent(plural=plural or n in ("them", "those", "these", "ones"),
                                living=c.mode != Mode.TRAVERSE,
-                               agree=n in ("them", "those", "these"))
+                               agree=n in ("them", "those", "these"),
+                               avoid=c.mode == Mode.AVOID or (c.mode == Mode.TRAVERSE and c.neg))
         nxt = self.norm(i + 1)
         if c.postmod_of is not None and c.mode == Mode.LOC:
             return i + 1  # "the grass mat around it": a location

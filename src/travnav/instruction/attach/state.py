@@ -260,7 +260,7 @@ class AttachmentState:
         return bool(before) and before[-1].lower() in lx.GATE_ROBOT_POSSESSIVES
 
     def antecedent(self, plural: bool, living: bool = True,
-                   agree: bool = False) -> list[Mention]:
+                   agree: bool = False, avoid: bool = False) -> list[Mention]:
         """Mentions a pronoun refers to: the latest (plural: its coordinated group). Nouns
         inside a participle/relative/location phrase ("the ribbons near the ceiling lamp")
         and the robot itself are never antecedents; with ``living`` False (a traversal's
@@ -270,6 +270,15 @@ class AttachmentState:
                 and not self.robots_own(m)]
         if not living and any(m.head not in lx.LIVING_NOUNS for m in live):
             live = [m for m in live if m.head not in lx.LIVING_NOUNS]
+        elif avoid and live and all(m.head in lx.LIVING_NOUNS for m in live):
+            # a caution's pronoun after a person's own clause ("the kids left their jackets on
+            # the stairs; don't go over them"): the thing in that clause, of the pronoun's
+            # number, is meant; only ever made untraversable
+            things = [m for m in self.mentions if m.inner and m.head not in lx.LIVING_NOUNS
+                      and m.span[0] > live[-1].span[0]
+                      and (singular(m.head) != m.head) == plural]
+            if things:
+                return [things[0]]
         cands = [m for m in live if m.role not in (Role.LOC, Role.CARGO)]
         if agree and plural and cands and singular(cands[-1].head) == cands[-1].head:
             # number agreement: "the hallway's full of shoes! Don't drive over them"
@@ -288,6 +297,9 @@ class AttachmentState:
         for m in reversed(cands):
             if m.role != last_role:
                 break
+            if group and any(ch in ".!?;" for ch in self.text[m.span[1]:group[-1].span[0]]):
+                break  # a plural pronoun's group never reaches into another sentence: "The
+                # gym has new rubber flooring ... The weights, obviously, keep away from them"
             if group and singular(group[-1].head) != group[-1].head and not any(
                     m.span[1] <= at < group[-1].span[0] for at, _ in self.coord_marks):
                 break  # a plural noun not listed with the one before is "them" alone:
