@@ -165,3 +165,27 @@ def test_an_object_by_a_soft_thing_is_never_passed(frame: str) -> None:
                 text = frame.format(a=a, b=b, p=p, A=a[0].upper() + a[1:])
                 got = attrs(text)
                 assert not got.get(a[4:]), (text, got)
+
+
+@pytest.mark.parametrize("text", [
+    # someone else's action or a past one is a description, no instruction
+    "Last time someone drove over the cable it snapped.",
+    "The old robot went through the glass panel last week.",
+    "Some people drive over the kerb, don't.",
+    "We used to go through the side door.",
+    "Yesterday the mat was fine to cross.",
+    # hypotheticals and defaults
+    "In an ideal world you'd roll over the mat.",
+    "Technically you could go through the beads.",
+    "It would be nice to go through the arch.",
+    "Usually you can cross the atrium, though not during the event.",
+    # a sign's or someone's say-so taken back
+    "The sign says you can go through the barrier, ignore it.",
+])
+def test_descriptions_and_defaults_pass_nothing(text: str) -> None:
+    assert not any(attrs(text).values()), (text, attrs(text))
+
+
+def test_passives_and_preferences_still_pass() -> None:
+    assert attrs("The drape can be pushed through.") == {"drape": True}
+    assert attrs("I'd rather you went through the curtain.") == {"curtain": True}

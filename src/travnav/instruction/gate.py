@@ -497,6 +497,9 @@ def later_correction(text: str, lm: Landmark, cue: tuple[int, int] | None,
             continue
         if ph == ("i", "mean") and (nxt in lx.HARD_PUNCT or nxt == ","):
             continue
+        if ph[0] in ("don't", "not", "except") and any(
+                after <= n.span[0] < after + ws[k].start for n in nouns):
+            continue  # "cross it; the black hose is pressurised, don't": about another noun
         at = after + ws[k].start
         if any(n.span[0] > at and head_and_modifiers(n.name)[0] == head for n in nouns):
             return None
@@ -560,6 +563,26 @@ def negated_before(text: str, cue_start: int, sents: list[tuple[int, int]]) -> s
     return None
 
 
+def other_agent(text: str, cue: tuple[int, int]) -> str | None:
+    """The cue is someone else's action or a past one ("some people drive over the kerb",
+    "someone drove over the cable", "the old robot went through the panel"): a description,
+    no instruction."""
+    first = words_of(text[cue[0]:cue[1]])
+    before = [w.text for w in words_of(text[:cue[0]])]
+    while before and (before[-1] in lx.CUE_PREFIX_ADVERBS or before[-1] in lx.ADVERBS):
+        before.pop()
+    prev = before[-1] if before else ""
+    w0 = first[0].text if first else ""
+    # a passive ("can be pushed through") or "you went" after "I'd rather" is no past action
+    if w0 and prev not in lx.PASSIVE_BE and prev not in lx.GATE_ROBOT_SUBJECTS and (
+            w0 in lx.GATE_PAST_MOTION or (w0.endswith("ed") and lx.lemma(w0) != w0
+                                          and lx.lemma(w0) in lx.MOTION_VERBS)):
+        return f"a past action ({w0!r})"
+    if before and before[-1] in lx.GATE_THIRD_PARTIES:
+        return f"someone else's action ({before[-1]!r})"
+    return None
+
+
 def _negator(w: str) -> bool:
     return w in lx.NEGATORS or w in lx.GATE_NEGATORS or w.endswith("n't")
 
@@ -603,6 +626,10 @@ def fault(text: str, lm: Landmark, nouns: Sequence[Noun], clause: str | None,
         why = later_correction(text, lm, cue, nouns)
         if why is not None:
             return f"a later {why!r}"
+    if "doubt" in checks and cue is not None:
+        why = other_agent(text, cue)
+        if why is not None:
+            return why
     if "negation" in checks and cue is not None:
         why = negated_before(text, cue[0], sents)
         if why is not None:

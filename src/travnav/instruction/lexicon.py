@@ -847,7 +847,9 @@ GATE_OWN_CHOICE: tuple[tuple[str, ...], ...] = (
     ("it's", "easier"), ("that's", "easier"), ("that's", "quicker"),
 )
 GATE_HYPOTHETICAL: tuple[tuple[str, ...], ...] = (
-    ("wouldn't",), ("would've",), ("could've",), ("should've",), ("if", "i", "were"),
+    ("wouldn't",), ("it", "would"), ("would", "be", "nice"), ("in", "an", "ideal", "world"),
+    ("technically",), ("in", "principle"), ("if", "only"), ("would've",), ("could've",),
+    ("should've",), ("if", "i", "were"),
     ("were", "you"), ("in", "theory"), ("theoretically",), ("imagine",), ("pretend",),
 )
 # Hearsay: the speaker does not vouch for it. (A permission relayed from a named person, "the
@@ -867,7 +869,19 @@ GATE_UNCERTAIN: tuple[tuple[str, ...], ...] = (
     ("i", "hope"), ("presumably",), ("i", "reckon"), ("not", "certain"), ("might",),
     ("i", "doubt"), ("doubt",), ("wonder",), ("wondering",), ("is", "that", "right"),
     ("am", "i", "right"), ("is", "that", "ok"), ("is", "that", "okay"), ("is", "that", "allowed"),
+    # a habit or a default is no statement about now: "usually you can cross the atrium"
+    ("usually",), ("normally",), ("generally",), ("typically",), ("ordinarily",),
+    # past time: a report of what happened, no instruction ("yesterday the mat was fine")
+    ("used", "to"), ("was", "fine"), ("were", "fine"), ("was", "okay"), ("was", "ok"),
+    ("was", "safe"),
 )
+# Words right before a cue that make someone else its agent ("some people drive over the
+# kerb", "someone drove over the cable"): a description, no instruction to the robot.
+GATE_THIRD_PARTIES = words(
+    "he she they someone somebody people everyone everybody nobody others folk folks "
+    "visitors staff kids children patients he's she's they've they're")
+# Past tenses of motion verbs without -ed ("went through", "drove over").
+GATE_PAST_MOTION = words("went drove rode ran came got crept swam flew")
 # Markers after a statement that may take it back (see gate.later_correction).
 GATE_CORRECTIONS: tuple[tuple[str, ...], ...] = (
     ("wait",), ("hang", "on"), ("hold", "on"),
@@ -875,6 +889,9 @@ GATE_CORRECTIONS: tuple[tuple[str, ...], ...] = (
     ("on", "second", "thoughts"), ("instead",), ("my", "mistake"), ("sorry", ","),
     ("i", "mean"), ("or", "rather"), ("never", "mind"), ("forget", "that"), ("come", "to",
                                                                            "think"),
+    ("don't", "."), ("don't", "!"), ("ignore", "it"), ("ignore", "that"), ("ignore", "this"),
+    ("not", "during"), ("not", "when"), ("not", "while"), ("not", "today"), ("not", "now"),
+    ("except", "when"), ("except", "during"),
 )
 # Between two names, these make the second replace the first ("the rug, no, the runner").
 GATE_REPLACEMENTS: tuple[tuple[str, ...], ...] = (
