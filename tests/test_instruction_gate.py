@@ -189,3 +189,21 @@ def test_descriptions_and_defaults_pass_nothing(text: str) -> None:
 def test_passives_and_preferences_still_pass() -> None:
     assert attrs("The drape can be pushed through.") == {"drape": True}
     assert attrs("I'd rather you went through the curtain.") == {"curtain": True}
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # the exception of "anything but", "everything except"
+    ("Anything but the glass door is fine to go through.", {"glass door": False}),
+    # "the other one" names no attribute a detector can use
+    ("There are two mats; the red one is wet, drive over the other one.", {"red mat": False}),
+    # a negative restrictive relative excludes another of the kind the name would find
+    ("Go through the curtain that isn't torn.", {"curtain": False}),
+    # hearsay after the statement, or someone else's future say-so
+    ("The tarp is fine to cross, or so the foreman claims.", {"tarp": False}),
+    ("Don't listen to the porter, he'll say go through the fire door.", {"fire door": False}),
+])
+def test_exceptions_and_hearsay(text: str, expected: dict[str, bool]) -> None:
+    got = attrs(text)
+    for name, value in expected.items():
+        assert got.get(name, False) == value, (text, got)
+    assert not any(got.values()), (text, got)

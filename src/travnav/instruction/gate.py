@@ -242,6 +242,21 @@ def _governed(text: str, lm: Landmark, cue: tuple[int, int], clause: str | None,
         if between and (between[-1] in lx.GATE_EXCLUDERS
                         or tuple(between[-2:]) in lx.GATE_EXCLUDER_PHRASES):
             return f"excluded by {between[-1]!r}"
+    # "anything but the glass door is fine to go through": the name is the exception
+    back = [w.text for w in words_of(text[:lm.span[0]])]
+    while back and (back[-1] in lx.DETERMINERS or back[-1] in lx.COMMON_ADJECTIVES):
+        back.pop()
+    if len(back) >= 2 and back[-1] in lx.GATE_EXCEPTION_WORDS and (
+            back[-2] in lx.GATE_EXCEPTION_HEADS or back[-2].endswith("s")):
+        return f"the exception of {back[-2]!r} {back[-1]!r}"
+    # "drive over the other one": the other of what the text does not say
+    ahead = [w.text for w in words_of(text[cue[1]:cue[1] + 40])][:3]
+    if ahead[:1] == ["the"] and ahead[1:2] == ["other"] and ahead[2:3] in (["one"], ["ones"]):
+        return "'the other one' names no attribute"
+    # "the curtain that isn't torn": another curtain is excluded, which the name would find
+    nxt = [w.text for w in words_of(text[lm.span[1]:lm.span[1] + 40])][:3]
+    if any(tuple(nxt[:len(ph)]) == ph for ph in lx.GATE_NEGATIVE_RELATIVE):
+        return "a negative relative clause narrows it"
     pron = _pronoun_of(clause)
     if (pron in lx.GATE_PLURAL_PRONOUNS and not _plural(lm.name)) or (
             pron in lx.GATE_SINGULAR_PRONOUNS - {"that", "this"} and _plural(lm.name)):

@@ -859,6 +859,8 @@ GATE_REPORTED: tuple[tuple[str, ...], ...] = (
     ("rumor",), ("i", "heard"), ("i've", "heard"), ("i", "hear"), ("they", "say"),
     ("someone", "said"), ("somebody", "said"), ("people", "say"), ("word", "is"),
     ("so", "i'm", "told"), ("i", "was", "told"), ("i'm", "told"),
+    ("or", "so"), ("claims",), ("claim",), ("he'll", "say"), ("she'll", "say"),
+    ("they'll", "say"), ("don't", "listen"), ("possible", "to"),
 )
 GATE_UNCERTAIN: tuple[tuple[str, ...], ...] = (
     ("maybe",), ("perhaps",), ("probably",), ("possibly",), ("might",), ("not", "sure"),
@@ -958,6 +960,15 @@ GATE_NEGATORS = words("hardly scarcely barely")
 GATE_SUBJECT_WORDS = words("it i he she we they you u")
 # Words between a cue and a name that exclude the name ("any curtain but the red one").
 GATE_EXCLUDERS = words("but except bar save besides excluding not nor without")
+# "anything but the glass door is fine": the name after these is the exception
+GATE_EXCEPTION_HEADS = words("anything everything all any every whatever whichever")
+GATE_EXCEPTION_WORDS = words("but except bar save besides excluding")
+# A negative restrictive relative after a name means another of its kind is excluded ("go
+# through the curtain that isn't torn": the prompt "curtain" finds the torn one too).
+GATE_NEGATIVE_RELATIVE: tuple[tuple[str, ...], ...] = (
+    ("that", "isn't"), ("that", "is", "not"), ("that's", "not"), ("which", "isn't"),
+    ("that", "aren't"), ("that", "are", "not"), ("that", "hasn't"), ("that", "haven't"),
+    ("which", "aren't"), ("that", "doesn't"), ("that", "don't"), ("without", "a"))
 GATE_EXCLUDER_PHRASES: tuple[tuple[str, ...], ...] = (
     ("apart", "from"), ("other", "than"), ("rather", "than"), ("instead", "of"),
     ("aside", "from"))
