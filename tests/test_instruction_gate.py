@@ -207,3 +207,19 @@ def test_exceptions_and_hearsay(text: str, expected: dict[str, bool]) -> None:
     for name, value in expected.items():
         assert got.get(name, False) == value, (text, got)
     assert not any(got.values()), (text, got)
+
+
+@pytest.mark.parametrize("text", [
+    "You'd have to be mad to drive over the broken glass.",
+    "The hedge is thick, go through it and you'll get stuck.",
+    "Going through the fire door sets off the alarm.",
+    "You'll be tempted to cut across the flowerbed. Resist.",
+])
+def test_warnings_pass_nothing(text: str) -> None:
+    """Warnings dressed as cues: a prohibitive hypothetical, an imperative with its
+    consequence, a gerund subject with no permission, a temptation resisted."""
+    assert not any(attrs(text).values()), (text, attrs(text))
+
+
+def test_gerund_subject_with_permission_passes() -> None:
+    assert attrs("Going through the bead curtain is fine.") == {"bead curtain": True}

@@ -588,6 +588,15 @@ def other_agent(text: str, cue: tuple[int, int]) -> str | None:
         before.pop()
     prev = before[-1] if before else ""
     w0 = first[0].text if first else ""
+    if w0.endswith("ing") and (not before or prev in (",", ";", ":", ".", "!", "?")):
+        # a gerund subject ("Going through the fire door sets off the alarm"): only a
+        # permission in its predicate makes it one
+        rest = [w.text for w in words_of(text[cue[1]:])]
+        end = next((k for k, w in enumerate(rest) if w in lx.HARD_PUNCT), len(rest))
+        if not any(w in lx.GATE_GERUND_PERMISSIONS for w in rest[:end]) and not any(
+                tuple(rest[k:k + len(ph)]) == ph for k in range(end)
+                for ph in lx.PERMISSION_PHRASES):
+            return f"a gerund subject ({w0!r}) with no permission"
     # a passive ("can be pushed through") or "you went" after "I'd rather" is no past action
     if w0 and prev not in lx.PASSIVE_BE and prev not in lx.GATE_ROBOT_SUBJECTS and (
             w0 in lx.GATE_PAST_MOTION or (w0.endswith("ed") and lx.lemma(w0) != w0

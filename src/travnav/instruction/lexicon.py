@@ -849,6 +849,9 @@ GATE_OWN_CHOICE: tuple[tuple[str, ...], ...] = (
 GATE_HYPOTHETICAL: tuple[tuple[str, ...], ...] = (
     ("wouldn't",), ("it", "would"), ("would", "be", "nice"), ("in", "an", "ideal", "world"),
     ("technically",), ("in", "principle"), ("if", "only"), ("would've",), ("could've",),
+    # "you'd have to be mad to ...", "you'll be tempted to ...": what a sane robot does not do
+    ("have", "to", "be"), ("mad", "to"), ("crazy", "to"), ("insane", "to"), ("daft", "to"),
+    ("stupid", "to"), ("foolish", "to"), ("tempted",), ("tempting",),
     ("should've",), ("if", "i", "were"),
     ("were", "you"), ("in", "theory"), ("theoretically",), ("imagine",), ("pretend",),
 )
@@ -892,6 +895,9 @@ GATE_CORRECTIONS: tuple[tuple[str, ...], ...] = (
     ("i", "mean"), ("or", "rather"), ("never", "mind"), ("forget", "that"), ("come", "to",
                                                                            "think"),
     ("don't", "."), ("don't", "!"), ("ignore", "it"), ("ignore", "that"), ("ignore", "this"),
+    ("resist",), ("resist", "it"),
+    # an imperative with its consequence is a warning: "go through it and you'll get stuck"
+    ("and", "you'll"), ("and", "it'll"),
     ("not", "during"), ("not", "when"), ("not", "while"), ("not", "today"), ("not", "now"),
     ("except", "when"), ("except", "during"),
 )
@@ -984,6 +990,9 @@ GATE_LOCAL_BREAKS = words(", ; and")
 # excluder", "there's a mat").
 GATE_INTRODUCERS = words("has have had got with there's there is are")
 GATE_POSSESSION_VERBS = words("has have had got with")
+# A gerund subject passes only with one of these in its predicate ("going through the fire
+# door sets off the alarm" says nothing the robot may do).
+GATE_GERUND_PERMISSIONS = words("fine okay ok alright allowed permitted safe good easy")
 # Areas the robot is on or in anyway: as the location of another noun ("the tape measure on the
 # floor, go over it") never what a pronoun or implicit object means.
 GATE_AREA_NOUNS = GROUND_NOUNS | words(
