@@ -616,7 +616,7 @@ def test_evidence_matches_a_plain_python_reference(votes, gain, loss, clear) -> 
 
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.sampled_from(["t", "d", "n", "tn", "dn", "td"]), max_size=25),
-       st.floats(0.1, 3.0))
+       st.floats(0.1, 2.0))
 def test_undetected_hits_weigh_their_own_evidence(votes, weak) -> None:
     """An untraversable hit flagged undetected ("n": the environment, or a landmark the
     detector missed in this frame) subtracts ``evidence_undetected_hit``; one a detection
@@ -642,6 +642,8 @@ def test_undetected_hits_weigh_their_own_evidence(votes, weak) -> None:
             score = min(score + gain, hi)
         state = score >= clear or (state and score > keep)
         assert bool(lc.cleared[cell[1], cell[0]]) is state
+    with pytest.raises(ConfigError, match="evidence_undetected_hit"):
+        CostmapConfig(evidence_undetected_hit=3.0)  # never above a condemnation (2.0)
     # without the flags every untraversable hit counts as condemned (the safe reading)
     lc = LayeredCostmap(static, cfg)
     for _ in range(4):

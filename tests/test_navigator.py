@@ -102,6 +102,33 @@ def test_traversable_box_clears_the_static_map_and_baseline_does_not():
         assert det.seen == [(id(img), ["curtain", "chair"])]
 
 
+def test_points_no_box_holds_reach_the_costmap_as_undetected() -> None:
+    """The navigator hands segmentation's ``undetected`` points to the costmap: outside the
+    curtain's box they weigh ``evidence_undetected_hit`` (a cell the box cleared survives one
+    frame the box ends short of it, by hysteresis and the weak vote), inside a chair's box in
+    full (the cell is re-marked at once)."""
+    pts = _scan()
+    cfg = CostmapConfig(robot_radius=0.1, min_obstacle_height=-1.0)  # evidence over time
+    img = [np.zeros((100, 100, 3), np.uint8) for _ in range(4)]
+    det = ScriptedDetector()
+    lc = LayeredCostmap(_static(), cfg)
+    nav = Navigator(lc, det, parse=PARSE, segmentation=SegmentationOptions(
+        avoid_margin_px=0.0, trust_margin_px=0.0, depth_gate_m=None))
+    pipe = _Pipe(nav)
+    for k in (0, 1):  # two frames: the whole scan cleared
+        det.script[id(img[k])] = [Detection("curtain", 50, 50, 98, 98)]
+        pipe.process(img[k], pts, np.eye(4))
+    edge = lc.costmap.world_to_map(*pts[0, :2])
+    assert lc.cleared[edge[1], edge[0]]
+    det.script[id(img[2])] = [Detection("curtain", 50, 50, 60, 60)]  # ends short of the edge
+    pipe.process(img[2], pts, np.eye(4))
+    assert lc.cleared[edge[1], edge[0]]  # 2 - 0.5: still cleared
+    det.script[id(img[3])] = [Detection("curtain", 50, 50, 60, 60),  # chairs at both ends
+                              Detection("chair", 5, 50, 20, 98), Detection("chair", 95, 50, 20, 98)]
+    pipe.process(img[3], pts, np.eye(4))
+    assert not lc.cleared[edge[1], edge[0]]  # 1.5 - 2: condemned
+
+
 def test_detections_apply_only_to_the_scan_of_their_image():
     det, lc, pipe = _pipe()
     img_a, img_b = np.zeros((100, 100, 3), np.uint8), np.zeros((100, 100, 3), np.uint8)

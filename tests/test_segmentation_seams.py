@@ -111,5 +111,32 @@ def test_jittered_strips_a_few_pixels_apart_still_join() -> None:
         opts = SegmentationOptions(depth_gate_m=None, seam_gap_px=gap)
         trav = segment(proj, strips, {"strip door": True}, opts).traversable.reshape(H, W)
         assert bool(trav[24, 14:40].all()) is across, gap
-    with pytest.raises(ConfigError, match="seam_gap_px"):
-        SegmentationOptions(seam_gap_px=-1)
+    for bad in (-1, 17, 10**6):
+        with pytest.raises(ConfigError, match="seam_gap_px"):
+            SegmentationOptions(seam_gap_px=bad)
+
+
+def test_the_gap_fill_bridges_only_between_different_members() -> None:
+    """A slot inside one member's mask (a pole before the curtain) stays uncleared even when
+    another mask of the landmark lies within the gap; boxes 5 px apart stay apart at gap 4
+    even when both are within 4 px of a third box."""
+    proj = _every_pixel()
+    left = np.zeros((H, W), bool)
+    left[4:44, 4:34] = True
+    left[4:44, 18:22] = False  # a 4 px slot
+    right = np.zeros((H, W), bool)
+    right[4:44, 37:60] = True  # 3 px to the right of the left mask
+    dets = [Detection("curtain", 19, 24, 30, 40, score=0.9, mask=left),
+            Detection("curtain", 48.5, 24, 23, 40, score=0.9, mask=right)]
+    opts = SegmentationOptions(depth_gate_m=None, use_masks=True, seam_gap_px=4)
+    trav = segment(proj, dets, {"curtain": True}, opts).traversable.reshape(H, W)
+    assert not trav[:, 18:22].any()  # the slot is never bridged
+    assert trav[24, 34:37].all()  # the 3 px seam between the masks is
+    # a [0, 10), c [14, 18) in the rows below, b [19, 29): a-b 9 px apart, each 4 or 1 from c
+    boxes = [Detection("curtain", 5, 20, 10, 30, score=0.9),
+             Detection("curtain", 16, 40, 4, 10, score=0.9),
+             Detection("curtain", 24, 20, 10, 30, score=0.9)]
+    trav = segment(proj, boxes, {"curtain": True},
+                   SegmentationOptions(depth_gate_m=None, trust_margin_px=1.0, seam_gap_px=4)
+                   ).traversable.reshape(H, W)
+    assert not trav[20, 10:19].any()  # rows without c: a and b are not bridged

@@ -56,14 +56,14 @@ def test_points_in_no_region_are_undetected_the_rest_is_not() -> None:
     """``undetected``: the untraversable points no region holds (weighed as weak evidence
     over time); a point a chair's box condemns, a depth-gated one, a traversable one and an
     abstention are not undetected. Points are: in the curtain, in its trust band, outside
-    every box, in the chair, outside the image."""
+    every box, in the chair, outside the image (never judged: it counts in full)."""
     dets = [Detection("curtain", 30, 24, 20, 40, score=0.9), Detection("chair", 50, 24, 4, 4)]
     u = np.array([30.0, 21.5, 10.0, 50.0, 80.0])
     v = np.array([30.0, 24.0, 24.0, 24.0, 24.0])
     seg = segment(_proj(u, v), dets, ATTR, SAFE)
     np.testing.assert_array_equal(seg.traversable, [True, False, False, False, False])
     np.testing.assert_array_equal(seg.uncertain, [False, True, False, False, False])
-    np.testing.assert_array_equal(seg.undetected, [False, False, True, False, True])
+    np.testing.assert_array_equal(seg.undetected, [False, False, True, False, False])
     # depth-gated points are condemned by their region, not undetected
     depth = np.array([1.0] * 6 + [3.0])
     uu, vv = np.array([26.0, 28, 30, 32, 34, 30, 30.5]), np.full(7, 24.0)
@@ -72,7 +72,7 @@ def test_points_in_no_region_are_undetected_the_rest_is_not() -> None:
     assert gated.gated[-1] and not gated.undetected[-1]
     # a frame without a surviving traversable detection: everything abstains instead
     none = segment(_proj(u, v), dets[1:], ATTR, SAFE)
-    assert not none.undetected[[0, 1, 2, 4]].any() and none.uncertain[[0, 1, 2, 4]].all()
+    assert not none.undetected.any() and none.uncertain[[0, 1, 2, 4]].all()
 
 
 def test_with_rim_abstains_the_trust_margin_just_outside_a_box_abstains_too() -> None:

@@ -112,6 +112,11 @@ class CostmapConfig(BaseModel):
             if getattr(self, lo) > getattr(self, hi):
                 raise FieldValueError(f"must be >= {lo} ({getattr(self, lo)})", field=hi,
                                       value=getattr(self, hi))
+        if self.evidence_undetected_hit > self.evidence_untraversable_hit:
+            raise FieldValueError(
+                f"must be <= evidence_untraversable_hit ({self.evidence_untraversable_hit}): "
+                "no detection is never stronger evidence than a condemnation",
+                field="evidence_undetected_hit", value=self.evidence_undetected_hit)
         if not (self.evidence_min <= self.evidence_keep < self.evidence_clear
                 <= self.evidence_max):
             raise FieldValueError(
@@ -308,7 +313,7 @@ class LayeredCostmap:
         ints, default none: the detection each traversable point is in (segmentation's
         ``decided_by``), so the action-aware layer clears a detection's points only in the
         mapped object most of them fall in. ``undetected`` (N,) flags, default none:
-        untraversable points in no detection region, away from every traversable one
+        untraversable points in the image that no detection region holds
         (:attr:`travnav.segmentation.Segmentation.undetected`); the action-aware layer weighs
         them with ``evidence_undetected_hit`` instead of ``evidence_untraversable_hit``.
         """

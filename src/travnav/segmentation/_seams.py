@@ -5,8 +5,11 @@ trust margin shrinks a traversable region because its rim is where a detector is
 where two regions of the same landmark meet, the seam lies inside the object, not on its rim,
 and shrinking both sides leaves a band of uncleared cells across the doorway (the robot sees
 the door, clears every strip, and still finds no path). So regions of one landmark that
-touch or overlap are joined: their union, eroded by the margin, becomes one mask region (a
-lone box eroded is the box shrunk, so a region that touches nothing is left as it was).
+touch, overlap or lie at most ``gap`` pixels apart (box jitter opens gaps of a few pixels
+between strips that touch) are joined: their union, each row's and column's background run
+of at most ``gap`` pixels between two *different* members filled, eroded by the margin,
+becomes one mask region (a lone box eroded is the box shrunk, so a region that touches
+nothing is left as it was; a hole or notch inside one member's mask is never filled).
 
 Hand-written because it is a few lines over scipy's erosion; no library joins detections so.
 """
@@ -17,7 +20,7 @@ import math
 from collections.abc import Hashable, Sequence
 
 import numpy as np
-from scipy.ndimage import binary_dilation, binary_erosion
+from scipy.ndimage import binary_erosion
 
 
 def _touch(a: np.ndarray, b: np.ndarray, gap: int = 0) -> bool:
@@ -53,14 +56,32 @@ def touching_groups(keys: Sequence[Hashable | None], rects: np.ndarray,
     return [g for g in groups.values() if len(g) > 1]
 
 
+def _bridges(label: np.ndarray, gap: int) -> np.ndarray:
+    """Background pixels on runs of at most ``gap`` along each row of ``label`` whose two ends
+    are pixels of different members (labels > 0)."""
+    flat = label.ravel()
+    fg = np.flatnonzero(flat)
+    out = np.zeros(flat.shape[0], dtype=np.bool_)
+    if fg.size < 2:
+        return out.reshape(label.shape)
+    p, q = fg[:-1], fg[1:]
+    w = label.shape[1]
+    run = q - p - 1
+    sel = (p // w == q // w) & (run >= 1) & (run <= gap) & (flat[p] != flat[q])
+    for a, b in zip(p[sel].tolist(), q[sel].tolist(), strict=True):
+        out[a + 1:b] = True
+    return out.reshape(label.shape)
+
+
 def joined_pixels(members: Sequence[int], rects: np.ndarray,
                   masks: dict[int, np.ndarray], margin: float, width: int,
                   height: int, gap: int = 0) -> np.ndarray:
     """Sorted flat pixel indices of the union of the members' raw regions (a rectangle of
-    the pixels wholly inside the box, or a mask's flat pixels in ``masks``), its gaps of at
-    most ``gap`` pixels between members closed, eroded by ``margin`` pixels (square
-    element), clipped to the image. Beyond the image the regions count as they are (a box
-    running off the image is not shrunk at the image's edge)."""
+    the pixels wholly inside the box, or a mask's flat pixels in ``masks``), every row's and
+    column's background run of at most ``gap`` pixels whose two ends belong to different
+    members filled, eroded by ``margin`` pixels (square element), clipped to the image.
+    Beyond the image the regions count as they are (a box running off the image is not
+    shrunk at the image's edge)."""
     r = int(math.ceil(margin)) + gap
     lo_x = min(max(int(min(rects[i, 0] for i in members)), -r), width + r) - r
     hi_x = max(min(int(max(rects[i, 1] for i in members)), width + r), -r) + r
@@ -68,22 +89,20 @@ def joined_pixels(members: Sequence[int], rects: np.ndarray,
     hi_y = max(min(int(max(rects[i, 3] for i in members)), height + r), -r) + r
     if hi_x <= lo_x or hi_y <= lo_y:
         return np.zeros(0, dtype=np.int32)
-    canvas = np.zeros((hi_y - lo_y, hi_x - lo_x), dtype=np.bool_)
-    for i in members:
+    label = np.zeros((hi_y - lo_y, hi_x - lo_x), dtype=np.int32)  # 1 + member, 0 none
+    for k, i in enumerate(members, start=1):
         if i in masks:
             pix = masks[i]
-            canvas[pix // width - lo_y, pix % width - lo_x] = True
+            label[pix // width - lo_y, pix % width - lo_x] = k
             continue
         x0, x1, y0, y1 = (int(np.clip(v, lo, hi)) for v, lo, hi in
                           zip(rects[i], (lo_x, lo_x, lo_y, lo_y), (hi_x, hi_x, hi_y, hi_y),
                               strict=True))
-        canvas[y0 - lo_y:y1 - lo_y, x0 - lo_x:x1 - lo_x] = True
-    if gap > 0:  # closing: dilate by half the gap, then erode by it (below, with the margin)
-        half = (gap + 1) // 2
-        canvas = binary_dilation(canvas, structure=np.ones((2 * half + 1, 2 * half + 1), bool))
-        m = int(math.ceil(margin)) + half
-    else:
-        m = int(math.ceil(margin))
+        label[y0 - lo_y:y1 - lo_y, x0 - lo_x:x1 - lo_x] = k
+    canvas = label > 0
+    if gap > 0:
+        canvas = canvas | _bridges(label, gap) | _bridges(label.T, gap).T
+    m = int(math.ceil(margin))
     if m > 0:
         canvas = binary_erosion(canvas, structure=np.ones((2 * m + 1, 2 * m + 1), bool))
     ys, xs = np.nonzero(canvas)

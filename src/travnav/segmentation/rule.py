@@ -127,8 +127,8 @@ class SegmentationOptions:
     @field_validator("seam_gap_px")
     @classmethod
     def _gap(cls, n: int) -> int:
-        if n < 0:
-            raise ValueError("must be an integer >= 0 (pixels)")
+        if not 0 <= n <= 16:  # a wide gap would join separate objects of one name
+            raise ValueError("must be an integer in [0, 16] (pixels)")
         return n
 
     @field_validator("depth_gate_min_points")
@@ -171,11 +171,12 @@ class Segmentation:
     frames saw. Points in an untraversable detection and depth-gated points are never
     uncertain.
     ``undetected`` (a subset of ``untraversable``, disjoint from ``uncertain``) marks the
-    points in no detection region (the environment, a landmark the detector missed in this
-    frame, the rim of a box that ended short of its object, a point outside the image): a
+    points in the image that no detection region holds (the environment, a landmark the
+    detector missed in this frame, the rim of a box that ended short of its object): a
     detector misses a landmark in some frames and jitters its box by a few pixels, so no
     detection is weaker evidence than a detection that condemns a point, and the
-    action-aware layer weighs it with ``evidence_undetected_hit``.
+    action-aware layer weighs it with ``evidence_undetected_hit``. A point outside the image
+    or behind the camera was never judged and still counts in full (safety).
     ``decided_by`` (int32) is the deciding detection's index into the ``detections`` given
     to :func:`segment`, -1 for none. ``gated`` marks points of a traversable region that the
     depth gate turned untraversable (their ``decided_by`` is that region);
@@ -468,8 +469,8 @@ def segment(projection: Projection, detections: Sequence[Detection],
     n_trav = int(np.count_nonzero(trav))
     uncertain = _uncertain(projection, detections, attributes, opts, regions, untrav, decided,
                            gated)
-    # in no region, and not an abstention: the environment, or a landmark missed this frame
-    undetected = untrav & (decided < 0) & ~uncertain
+    # in the image, in no region, not an abstention: the environment, or a landmark missed
+    undetected = untrav & (decided < 0) & ~uncertain & projection.valid
     return Segmentation(trav, untrav, decided, gated, n_trav, int(n - n_nonfinite - n_trav),
                         n_nonfinite, int(np.count_nonzero(gated)), gate_depths, uncertain,
                         undetected, projection.pixel, regions)

@@ -17,13 +17,17 @@ update (untraversable evidence wins within an update, a condemnation over an und
 hit), and ``L`` is clamped to ``[evidence_min, evidence_max]``. A cell becomes cleared when
 ``L >= evidence_clear`` and stays cleared while ``L > evidence_keep`` (hysteresis). With the
 defaults one jittered box reaching over a solid edge clears nothing (it needs two net votes),
-an edge a box covers in one frame of three and no box in the others never clears (+1, -0.5,
--0.5), a condemned cell needs two traversable frames per condemnation, and a curtain the
-detector misses, or boxes short of its edge, in one frame of three still clears (+1, +1,
--0.5): an undetected hit weighs half a traversable one (chosen on ``travnav eval``'s suite,
-docs/eval.md: at 2.0, as a condemnation, box jitter and misses stranded the robot before
-half of the doorway curtains). :meth:`ActionAwareLayer.paper` is the paper's rule:
-a cell is cleared by one traversable hit and un-cleared by one untraversable hit.
+and a condemned cell needs two traversable frames per condemnation. An undetected hit weighs
+a quarter of a condemnation (chosen on ``travnav eval``'s suite, docs/eval.md: weighed as a
+condemnation, box jitter and misses stranded the robot before half of the curtains under
+detector noise), so a curtain the detector misses, or boxes short of its edge, in one frame
+of three still clears (+1, +1, -0.5; a frame in which no traversable detection survives
+abstains, 0). The price is safety margin: an unmapped solid edge that boxes cover in more
+than a third of the frames (before: two thirds) drifts towards clearing, in a run of
+covering frames it clears, and a wrongly cleared cell at ``evidence_max`` takes 8 uncovered
+frames (before: 2) to re-block; the suite's figures in docs/eval.md count what that costs.
+:meth:`ActionAwareLayer.paper` is the paper's rule: a cell is cleared by one traversable hit
+and un-cleared by one untraversable hit.
 
 **Agreement with the static map.** A detection's box also holds whatever stands beside the
 soft object at its depth (a trolley just behind a shower curtain, a cabinet beside it). The
@@ -79,8 +83,8 @@ OCCLUSION_CHECK_M = 1.0  # how far past a traversable hit another mapped blob ma
 @njit(cache=True, inline="always")
 def _vote(flags: np.ndarray, stamp: np.ndarray, touched: np.ndarray, n: int, x: int, y: int,
           update: int, bit: int) -> int:
-    """Record that cell (x, y) got evidence ``bit`` (1 traversable, 2 untraversable) in this
-    update; returns the new length of the ``touched`` list."""
+    """Record that cell (x, y) got evidence ``bit`` (1 traversable, 2 condemned, 8 undetected;
+    4 marks the depth walks' cells) in this update; returns the new length of ``touched``."""
     if stamp[y, x] != update:
         stamp[y, x] = update
         flags[y, x] = 0
@@ -315,6 +319,10 @@ class ActionAwareLayer(Layer):
                 "action-aware layer: need evidence_min <= evidence_keep < evidence_clear <= "
                 f"evidence_max, got {evidence_min!r} <= {evidence_keep!r} < "
                 f"{evidence_clear!r} <= {evidence_max!r}")
+        if evidence_undetected_hit > evidence_untraversable_hit:
+            raise InputError(f"action-aware layer: evidence_undetected_hit "
+                             f"({evidence_undetected_hit!r}) must be <= "
+                             f"evidence_untraversable_hit ({evidence_untraversable_hit!r})")
         if evidence_min > 0:
             raise InputError(f"action-aware layer: evidence_min must be <= 0 (a cell starts "
                              f"at 0), got {evidence_min!r}")

@@ -72,9 +72,9 @@ class Observation:
     detection condemned (segmentation's abstentions): layers that mark obstacles mark them,
     the action-aware layer takes no evidence from them. ``groups`` (N,) int or None: for
     each traversable point, the detection that cleared it (-1 none), so a layer can judge a
-    detection's points together. ``undetected`` (N,) or None: untraversable points in no
-    detection region, away from every traversable one: weaker evidence against
-    traversability (a detector misses a landmark in some frames).
+    detection's points together. ``undetected`` (N,) or None: untraversable points in the
+    image that no detection region holds: weaker evidence against traversability (a
+    detector misses a landmark in some frames, and its box may end short).
     """
 
     origin: np.ndarray
