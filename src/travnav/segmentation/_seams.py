@@ -82,7 +82,7 @@ def joined_pixels(members: Sequence[int], rects: np.ndarray,
     members filled, eroded by ``margin`` pixels (square element), clipped to the image.
     Beyond the image the regions count as they are (a box running off the image is not
     shrunk at the image's edge)."""
-    r = int(math.ceil(margin)) + gap
+    r = int(math.ceil(margin))
     lo_x = min(max(int(min(rects[i, 0] for i in members)), -r), width + r) - r
     hi_x = max(min(int(max(rects[i, 1] for i in members)), width + r), -r) + r
     lo_y = min(max(int(min(rects[i, 2] for i in members)), -r), height + r) - r
@@ -102,9 +102,8 @@ def joined_pixels(members: Sequence[int], rects: np.ndarray,
     canvas = label > 0
     if gap > 0:
         canvas = canvas | _bridges(label, gap) | _bridges(label.T, gap).T
-    m = int(math.ceil(margin))
-    if m > 0:
-        canvas = binary_erosion(canvas, structure=np.ones((2 * m + 1, 2 * m + 1), bool))
+    if r > 0:
+        canvas = binary_erosion(canvas, structure=np.ones((2 * r + 1, 2 * r + 1), bool))
     ys, xs = np.nonzero(canvas)
     ys, xs = ys + lo_y, xs + lo_x
     keep = (xs >= 0) & (xs < width) & (ys >= 0) & (ys < height)
