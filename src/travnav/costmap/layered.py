@@ -166,6 +166,14 @@ def _as_flags(values: np.ndarray, name: str) -> np.ndarray:
                      f"{values.dtype}")
 
 
+def _point_flags(values: np.ndarray, name: str, n: int) -> np.ndarray:
+    """One flag per point (see :func:`_as_flags`), or an InputError naming ``name``."""
+    arr = np.asarray(values)
+    if arr.shape != (n,):
+        raise InputError(f"costmap update: {name} must have shape ({n},), got {arr.shape}")
+    return _as_flags(arr, name)
+
+
 def _static_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
     return StaticLayer(m)
 
@@ -337,24 +345,11 @@ class LayeredCostmap:
             raise InputError(f"costmap update: traversable must have shape ({n},) to match "
                              f"the points, got {trav.shape}")
         trav = _as_flags(trav, "traversable")
-        hits = np.ones(n, dtype=np.bool_) if hit is None else np.asarray(hit)
-        if hits.shape != (n,):
-            raise InputError(f"costmap update: hit must have shape ({n},), got {hits.shape}")
-        hits = _as_flags(hits, "hit")
-        unsure = None
-        if uncertain is not None:
-            unsure = np.asarray(uncertain)
-            if unsure.shape != (n,):
-                raise InputError(f"costmap update: uncertain must have shape ({n},), got "
-                                 f"{unsure.shape}")
-            unsure = _as_flags(unsure, "uncertain") & ~trav
+        hits = np.ones(n, dtype=np.bool_) if hit is None else _point_flags(hit, "hit", n)
+        unsure = None if uncertain is None else _point_flags(uncertain, "uncertain", n) & ~trav
         missed = None
         if undetected is not None:
-            missed = np.asarray(undetected)
-            if missed.shape != (n,):
-                raise InputError(f"costmap update: undetected must have shape ({n},), got "
-                                 f"{missed.shape}")
-            missed = _as_flags(missed, "undetected") & ~trav
+            missed = _point_flags(undetected, "undetected", n) & ~trav
             if unsure is not None:
                 missed &= ~unsure
         grp = None
