@@ -590,6 +590,12 @@ IDIOM_PREDICATES: tuple[tuple[str, ...], ...] = (
     ("not", "on", "my", "watch"), ("break", "the", "ice"), ("cut", "corners"),
     ("give", "it", "some", "welly"),
     ("away", "you", "go"), ("on", "you", "go"), ("no", "dramas"), ("no", "bother"),
+    # oaths and idioms whose noun is no place ("cross my heart, the streamers are harmless")
+    ("cross", "my", "heart"), ("cross", "my", "fingers"), ("cross", "your", "fingers"),
+    ("fingers", "crossed"), ("over", "my", "head"), ("over", "your", "head"),
+    ("under", "my", "skin"), ("through", "the", "grapevine"),
+    ("through", "thick", "and", "thin"), ("under", "the", "radar"), ("over", "the", "odds"),
+    ("through", "the", "motions"), ("cross", "that", "bridge", "when"),
 )
 # Predicates of a gerund subject that permit it: "passing through it is no bother".
 PERMISSION_PHRASES: tuple[tuple[str, ...], ...] = (

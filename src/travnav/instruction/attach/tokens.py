@@ -170,6 +170,9 @@ class Attachment(ObjectRules):
                                            for j in range(i, k))
             return k
         k = self.match_phrase(i, lx.IDIOM_PREDICATES)
+        if k is None and lx.lemma(self.norm(i)) in lx.MOTION_VERBS and \
+                self.norm(i + 1) in lx.PREPOSITIONS:
+            k = self.match_phrase(i + 1, lx.IDIOM_PREDICATES)  # "don't go over the top"
         if k is not None:
             c.has_verb = True
             return k

@@ -1,0 +1,39 @@
+"""Issue 13, twentieth fresh set (``instructions_heldout_fresh20.jsonl``): the failure classes
+its first run showed (benchmarks/results/instructions_fresh20_first_run.txt: 39/71 exact, 9
+strict false traversables), each fixed as a class and tested here on new wordings (none of
+these sentences is in a labelled file)."""
+
+from __future__ import annotations
+
+import pytest
+
+from travnav.instruction import parse_instruction
+
+
+def attrs(text: str) -> dict[str, bool]:
+    return parse_instruction(text).attributes
+
+
+def check(text: str, expected: dict[str, bool]) -> None:
+    """Every expected name has its value and nothing else is traversable."""
+    got = attrs(text)
+    for name, value in expected.items():
+        assert got.get(name, False) == value, (text, got)
+    assert not any(v for k, v in got.items() if k not in expected), (text, got)
+
+
+# ----------------------------------------------- idioms around a cue
+@pytest.mark.parametrize(("text", "expected"), [
+    # an oath or idiom whose noun is no place is no landmark
+    ("Cross my heart, the felt flaps are soft, push through them.", {"felt flaps": True}),
+    ("Fingers crossed the lift works; roll over the threshold ramp.",
+     {"threshold ramp": True}),
+    ("I heard it through the grapevine, but roll over the cork mat anyway.",
+     {"cork mat": True}),
+    # an idiom predicate after a motion verb ("go over the top") is read whole
+    ("Don't go over the top, just nudge through the ribbon curtain.",
+     {"ribbon curtain": True}),
+])
+def test_idioms_near_cues(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert not {"heart", "fingers", "grapevine", "top"} & set(attrs(text)), attrs(text)
