@@ -37,3 +37,14 @@ def check(text: str, expected: dict[str, bool]) -> None:
 def test_idioms_near_cues(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
     assert not {"heart", "fingers", "grapevine", "top"} & set(attrs(text)), attrs(text)
+
+
+# ----------------------------------------------- comparatives are no names
+@pytest.mark.parametrize(("text", "expected"), [
+    ("My scarf fell off, drive over it, it's seen worse.", {"scarf": True}),
+    ("Best not go over the hose pipe today.", {"hose pipe": False}),
+    ("The bath mat is the worst, avoid it.", {"bath mat": False}),
+])
+def test_comparatives_are_no_landmarks(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert not {"worse", "best", "worst"} & set(attrs(text)), attrs(text)

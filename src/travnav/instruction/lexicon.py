@@ -777,7 +777,9 @@ NEVER_LANDMARK = (FILLERS | INTERJECTIONS | words(
     "free worries worry problem problems ages reason time speed favour favor way thing stuff "
     "something anything everything nothing lot bit please thanks sorry okay plan idea "
     "hand eye attention care distance alone better whoever whatever whichever hazard "
-    "hazards obstacle obstacles earlier"
+    "hazards obstacle obstacles earlier "
+    # comparatives and superlatives ("it's had worse", "best not drive on it")
+    "worse worst best"
 ) | NON_LANDMARK_HEADS | PLACEHOLDER_NOUNS)
 # Punctuation read out by a speech recogniser or a speaker ("... the bead curtain comma then
 # ..."): the mark it names, unless a determiner makes it a noun ("a full stop").
