@@ -170,6 +170,64 @@ def test_generated_episodes_have_the_issues_ingredients(seed, index, size):
         assert phrase.split()[-1] in sc.instruction
 
 
+def _inside_any(footprints, xy):
+    return bool(footprints) and bool(
+        (np.min([f.signed_distance(xy) for f in footprints], axis=0) < 0).any())
+
+
+def _fill(f, step=0.005):
+    """Points every ``step`` over a rectangle footprint (its own sampling, not the
+    generator's)."""
+    u, v = np.meshgrid(np.arange(-f.hx, f.hx + 1e-9, step), np.arange(-f.hy, f.hy + 1e-9, step))
+    c, s = math.cos(f.yaw), math.sin(f.yaw)
+    return np.c_[(f.cx + c * u - s * v).ravel(), (f.cy + s * u + c * v).ravel()]
+
+
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 10_000), index=st.integers(0, 500),
+       size=st.sampled_from(["small", "default"]))
+@example(seed=0, index=16, size="default")  # a grass panel drawn through a wall's end
+@example(seed=0, index=121, size="default")
+@example(seed=0, index=60, size="default")  # a chair drawn inside a shower curtain
+def test_soft_objects_never_reach_into_walls_or_furniture_yet_close_their_doorway(
+        seed, index, size):
+    from scipy import ndimage
+
+    from travnav.eval.ground_truth import free_grid, grid_centres
+    from travnav.sim.shapes import object_footprint, wall_footprints
+
+    ep = generate_episode(seed, index, size)
+    sc = ep.scenario
+    walls = wall_footprints(sc)
+    fps = [object_footprint(o, i) for i, o in enumerate(sc.objects)]
+    solid = walls + [f for f in fps if f.solid]
+    for f in fps:
+        if not f.solid:
+            assert not _inside_any(solid, _fill(f)), f"{f.name} reaches into a solid body"
+    # each closed doorway stays closed: in a window around it, the robot's disc (free_grid:
+    # clearance >= radius from walls and all soft bodies) cannot get from one side to the other
+    res = 0.025
+    free = free_grid(sc, walls + [f for f in fps if not f.solid], res)
+    xs, ys = grid_centres(sc, res)
+    for g in ep.soft:
+        d = ep.doorways[g.doorway]
+        win_n, win_a = 0.8, d.width / 2 + 0.3
+        sides = []
+        for side in (-1, 1):
+            px, py = d.point(side * (win_n - 0.15), 0.0)
+            sides.append((int(py / res), int(px / res)))
+        lo_n, hi_n = d.coord - win_n, d.coord + win_n
+        lo_a, hi_a = d.centre - win_a, d.centre + win_a
+        if d.axis == "x":
+            box = (ys >= lo_a)[:, None] & (ys <= hi_a)[:, None] & (xs >= lo_n) & (xs <= hi_n)
+        else:
+            box = (ys >= lo_n)[:, None] & (ys <= hi_n)[:, None] & (xs >= lo_a) & (xs <= hi_a)
+        local, _ = ndimage.label(free & box)
+        a, b = (local[i, j] for i, j in sides)
+        assert a and b, "both sides of the doorway are free (else the check says nothing)"
+        assert a != b, f"doorway of {g.name} open past its soft object"
+
+
 def test_generator_covers_the_variety_over_a_suite():
     eps = [generate_episode(3, i, "default") for i in range(40)]
     kinds = {g.kind for e in eps for g in e.soft}

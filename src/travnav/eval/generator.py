@@ -3,8 +3,11 @@
 Each episode is a floor of two or three rooms, or rooms along a corridor, split by interior
 walls with doorways (gaps in the walls). Some doorways are closed by a soft object (curtains of
 several shapes and colours, plastic strip doors, artificial grass, hanging drapes) 2-30 cm deep,
-at an arbitrary offset from the wall and angle to it; solid furniture and people stand around as
-distractors, some right in front of or beside a soft object; some objects were added after the
+at an arbitrary offset from the wall and angle to it, but never through the wall (a body drawn
+reaching into one is cut back to end just short of it, as a real curtain hangs in the frame or
+in front of the wall; before 2026-12-25 most episodes had soft bodies inside walls); solid
+furniture and people stand around as distractors, some right in front of or beside a soft
+object but never inside it; some objects were added after the
 SLAM map was made (``in_map: false``); some episodes have unknown patches in the static map
 (written as a map_server file the scenario points to). Start and goal lie in different rooms.
 
@@ -27,7 +30,8 @@ import yaml
 
 from travnav.errors import ConfigError, InputError
 from travnav.eval.instructions import InstructionPlan, plan_instruction
-from travnav.sim.scenario import Scenario, parse_scenario
+from travnav.sim.scenario import Scenario, World, parse_scenario
+from travnav.sim.shapes import Footprint, wall_footprints
 
 Size = Literal["small", "default"]
 
@@ -258,10 +262,54 @@ def _rgb(rng: np.random.Generator) -> tuple[float, float, float]:
     return r, g, b
 
 
+WALL_CLEARANCE = 0.01  # a trimmed soft body ends this far short of the wall it reached into
+_STEP = 0.005  # sampling step along and across a body when trimming it
+
+
+def _samples(x: float, y: float, yaw: float, length: float,
+             depth: float) -> tuple[np.ndarray, np.ndarray]:
+    """Points every ``_STEP`` over a rectangle: (their coordinate along ``yaw``, (N, 2) xy)."""
+    u = np.linspace(-length / 2, length / 2, int(math.ceil(length / _STEP)) + 1)
+    v = np.linspace(-depth / 2, depth / 2, max(3, int(math.ceil(depth / _STEP)) + 1))
+    uu, vv = np.meshgrid(u, v)
+    c, s = math.cos(yaw), math.sin(yaw)
+    return uu.ravel(), np.c_[(x + c * uu - s * vv).ravel(), (y + s * uu + c * vv).ravel()]
+
+
+def _overlaps(obj: dict[str, Any], others: list[Footprint]) -> bool:
+    """Whether scenario object ``obj`` (a mapping, a cylinder by its bounding square) reaches
+    into any of ``others``."""
+    size, pose = obj["size"], obj["pose"]
+    _, xy = _samples(pose["x"], pose["y"], pose["yaw"], size["l"], size.get("w", size["l"]))
+    return bool(others) and bool((np.min([f.signed_distance(xy) for f in others], axis=0)
+                                  < 0.0).any())
+
+
+def _out_of_walls(walls: list[Footprint], x: float, y: float, yaw: float, length: float,
+                  depth: float) -> tuple[float, float, float] | None:
+    """A soft body (centre, yaw, length along yaw, depth across) cut back along its length so
+    that no part of it is inside a wall: (centre x, centre y, length), or None when nothing of
+    it is left. A curtain or strip door hangs in a doorway's frame or in front of the wall,
+    never through the masonry; a body drawn reaching into a wall ends just short of it, so it
+    still closes the doorway."""
+    uu, xy = _samples(x, y, yaw, length, depth)
+    inside = np.min([w.signed_distance(xy) for w in walls], axis=0) < 0.0
+    if not inside.any():
+        return x, y, length
+    hit = uu[inside]
+    hi = float(hit[hit > 0].min()) - WALL_CLEARANCE if (hit > 0).any() else length / 2
+    lo = float(hit[hit <= 0].max()) + WALL_CLEARANCE if (hit <= 0).any() else -length / 2
+    if hi - lo < 2 * _STEP:
+        return None
+    mid = (lo + hi) / 2
+    return x + math.cos(yaw) * mid, y + math.sin(yaw) * mid, hi - lo
+
+
 def _soft_bodies(rng: np.random.Generator, d: Doorway, kind: str, colour: str,
-                 in_map: bool) -> tuple[list[dict[str, Any]], str, float]:
+                 in_map: bool, walls: list[Footprint]) -> tuple[list[dict[str, Any]], str, float]:
     """The bodies of a soft object closing doorway ``d``: offset from the wall plane and
-    turned against it, long enough to reach past the gap's ends."""
+    turned against it, long enough to reach past the gap's ends, and cut back where they
+    would reach into a wall (:func:`_out_of_walls`)."""
     spec = SOFT_KINDS[kind]
     name = spec["name"].format(c=colour)
     aliases = spec["aliases"]
@@ -280,8 +328,10 @@ def _soft_bodies(rng: np.random.Generator, d: Doorway, kind: str, colour: str,
 
     def body(u: float, n: float, ln: float, dp: float, yw: float) -> None:
         # u along the object's length, n across it, from the object's centre
-        x = cx + c * u - s * n
-        y = cy + s * u + c * n
+        kept = _out_of_walls(walls, cx + c * u - s * n, cy + s * u + c * n, yw, ln, dp)
+        if kept is None:
+            return
+        x, y, ln = kept
         bodies.append(_box(name, aliases, x, y, yw, ln, dp, h, colour, texture, solid=False,
                            in_map=in_map))
 
@@ -339,6 +389,8 @@ def generate_episode(seed: int, index: int, size: Size = "default",
 def _draw(rng: np.random.Generator, seed: int, index: int, size: Size,
           map_dir: Path | None) -> Episode:
     kind, sx, sy, rooms, doors, walls = _layout(rng, size)
+    wall_fps = wall_footprints(World.model_validate(
+        {"size": [sx, sy], "wall_thickness": WALL_T, "walls": walls}))
     objects: list[dict[str, Any]] = []
     soft: list[SoftGroup] = []
     used_names: set[tuple[str, str]] = set()
@@ -356,7 +408,10 @@ def _draw(rng: np.random.Generator, seed: int, index: int, size: Size,
                 break
         used_names.add((k, colour))
         in_map = rng.random() >= 0.15  # some hung after the map was made
-        bodies, shape, depth = _soft_bodies(rng, d, k, colour, in_map)
+        bodies, shape, depth = _soft_bodies(rng, d, k, colour, in_map, wall_fps)
+        if not bodies:
+            raise ConfigError(f"soft object {k!r} has no body left outside the walls",
+                              field="objects")
         g = SoftGroup(bodies[0]["name"], k, colour, di, shape=shape, depth=depth)
         for b in bodies:
             g.indices.append(len(objects))
@@ -369,6 +424,8 @@ def _draw(rng: np.random.Generator, seed: int, index: int, size: Size,
     if not (_clear_of(start, doors, 0.9) and _clear_of(goal, doors, 0.9)):
         raise ConfigError("start or goal too near a doorway", field="robot.start")
     # solid distractors: some right in front of or beside a soft object, the rest anywhere
+    soft_fps = [Footprint(o["pose"]["x"], o["pose"]["y"], o["pose"]["yaw"], o["size"]["l"] / 2,
+                          o["size"]["w"] / 2, None, -1, False, o["name"]) for o in objects]
     n_solid = int(rng.integers(2, 6 if size == "small" else 8))
     for j in range(n_solid):
         near = bool(soft) and j < 2 and rng.random() < 0.5
@@ -388,9 +445,11 @@ def _draw(rng: np.random.Generator, seed: int, index: int, size: Size,
         keep = max(ln, w) / 2 + ROBOT_RADIUS + 0.15
         if math.dist((x, y), start) < keep or math.dist((x, y), goal) < keep:
             continue
-        objects.append(_box(name, aliases, x, y, _u(rng, -math.pi, math.pi), ln, w, h,
-                            _rgb(rng),
-                            in_map=rng.random() >= 0.25, shape=shape))
+        obj = _box(name, aliases, x, y, _u(rng, -math.pi, math.pi), ln, w, h, _rgb(rng),
+                   in_map=rng.random() >= 0.25, shape=shape)
+        if near and _overlaps(obj, soft_fps):
+            continue  # a chair is never inside a curtain: the draws are spent, the stream goes on
+        objects.append(obj)
     plan = plan_instruction(rng, soft, objects)
     lidar_range = _u(rng, 4.0, 8.0)
     data: dict[str, Any] = {

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from travnav.sim.scenario import Scenario, WorldObject
+from travnav.sim.scenario import Scenario, World, WorldObject
 
 
 @dataclass(frozen=True)
@@ -66,18 +66,20 @@ def object_footprint(obj: WorldObject, index: int) -> Footprint:
                      index, obj.solid, obj.name, obj.z, obj.top)
 
 
-def wall_footprints(sc: Scenario) -> list[Footprint]:
-    """The four perimeter walls (outside the room rectangle) and the interior walls."""
-    sx, sy = sc.world.size
-    t = sc.world.wall_thickness
-    h = sc.world.wall_height
+def wall_footprints(sc: Scenario | World) -> list[Footprint]:
+    """The four perimeter walls (outside the room rectangle) and the interior walls, of a
+    scenario or of a world alone (the eval generator's, before the scenario exists)."""
+    world = sc.world if isinstance(sc, Scenario) else sc
+    sx, sy = world.size
+    t = world.wall_thickness
+    h = world.wall_height
     out = [
         Footprint(sx / 2, -t / 2, 0.0, sx / 2 + t, t / 2, None, -1, True, "wall", 0.0, h),
         Footprint(sx / 2, sy + t / 2, 0.0, sx / 2 + t, t / 2, None, -1, True, "wall", 0.0, h),
         Footprint(-t / 2, sy / 2, 0.0, t / 2, sy / 2 + t, None, -1, True, "wall", 0.0, h),
         Footprint(sx + t / 2, sy / 2, 0.0, t / 2, sy / 2 + t, None, -1, True, "wall", 0.0, h),
     ]
-    for w in sc.world.walls:
+    for w in world.walls:
         (x0, y0), (x1, y1) = w.start, w.end
         out.append(Footprint((x0 + x1) / 2, (y0 + y1) / 2, math.atan2(y1 - y0, x1 - x0),
                              math.dist(w.start, w.end) / 2, w.thickness / 2, None, -1, True,
