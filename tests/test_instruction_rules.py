@@ -67,7 +67,7 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_heldout_fresh13.jsonl", "instructions_heldout_fresh14.jsonl",
            "instructions_heldout_fresh15.jsonl", "instructions_heldout_fresh16.jsonl",
            "instructions_heldout_fresh17.jsonl", "instructions_heldout_fresh18.jsonl",
-           "instructions_heldout_fresh19.jsonl"}
+           "instructions_heldout_fresh19.jsonl", "instructions_heldout_fresh20.jsonl"}
 
 
 def _labelled_files(untuned: bool = False) -> list[Path]:

@@ -48,3 +48,38 @@ def test_idioms_near_cues(text: str, expected: dict[str, bool]) -> None:
 def test_comparatives_are_no_landmarks(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
     assert not {"worse", "best", "worst"} & set(attrs(text)), attrs(text)
+
+
+# ----------------------------------------------- reports of earlier events and of others
+@pytest.mark.parametrize(("text", "expected"), [
+    # a directive given before, or to someone else, is a report ("I told the last robot to
+    # go through the glass door and it broke")
+    ("I asked the previous robot to roll over the lino strip and it got stuck.",
+     {"lino strip": False}),
+    ("Last month I told the cleaning bot to go through the bead curtain.",
+     {"bead curtain": False}),
+    ("I'll ask the porter to push through the swing door.", {"swing door": False}),
+    # ... while one addressed to this robot is an instruction
+    ("Tell the robot to go through the fly screen.", {"fly screen": True}),
+    ("I want you to roll across the gym mat.", {"gym mat": True}),
+    # the robot's own past actions are reports, unless an imperative takes them up again
+    ("Yesterday you drove over the doormat fine.", {"doormat": False}),
+    ("You've been through the tinsel curtain before.", {"tinsel curtain": False}),
+    ("Last night you went over the hose, so go over it again.", {"hose": True}),
+    ("I'd rather you went over the rug.", {"rug": True}),
+    # other robots, or a plural subject, doing it is a description; so is a habit
+    ("Delivery robots roll over the cable guard every day.", {"cable guard": False}),
+    ("The porters push through the plastic curtain all the time.",
+     {"plastic curtain": False}),
+])
+def test_reports_are_no_instructions(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+# ----------------------------------------------- "once": a clause or a count
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Cross the drawbridge once the chain is down.", {"drawbridge": False}),
+    ("Go over the doormat once more.", {"doormat": True}),
+])
+def test_once(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

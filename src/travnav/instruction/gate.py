@@ -119,7 +119,8 @@ def doubt_marker(text: str, start: int, end: int, question: bool = True) -> str 
                 continue  # "if you need to", "it's okay if you drive over it"
             return f"a condition ({w!r})"
         if w in lx.GATE_STATE_TEMPORALS and nxt and nxt[0] not in lx.GATE_ROBOT_SUBJECTS \
-                and nxt[0] not in lx.HARD_PUNCT and nxt[0] != ",":
+                and nxt[0] not in lx.HARD_PUNCT and nxt[0] != "," and not (
+                    w == "once" and nxt[0] in lx.GATE_FREQUENCY_AFTER_ONCE):
             return f"a condition ({w} {nxt[0]!r})"  # "once it's dry", "when the door opens"
         if w in lx.GATE_CLAUSE_TEMPORALS and _clause_follows(ws[k + 1:]):
             return f"a condition ({w} ...)"  # "after it stops raining"
@@ -598,13 +599,66 @@ def other_agent(text: str, cue: tuple[int, int]) -> str | None:
                 for ph in lx.PERMISSION_PHRASES):
             return f"a gerund subject ({w0!r}) with no permission"
     # a passive ("can be pushed through") or "you went" after "I'd rather" is no past action
-    if w0 and prev not in lx.PASSIVE_BE and prev not in lx.GATE_ROBOT_SUBJECTS and (
+    # ("yesterday you went through the flap" is one: a report, no instruction)
+    subjunctive = prev in lx.GATE_ROBOT_SUBJECTS and len(before) >= 2 and (
+        before[-2] in lx.GATE_SUBJUNCTIVE_WORDS)
+    if w0 and prev not in lx.PASSIVE_BE and not subjunctive and (
             w0 in lx.GATE_PAST_MOTION or (w0.endswith("ed") and lx.lemma(w0) != w0
                                           and lx.lemma(w0) in lx.MOTION_VERBS)):
         return f"a past action ({w0!r})"
+    if w0 in lx.GATE_PERFECT_MOTION and prev in lx.GATE_PERFECT_AUXILIARIES:
+        return f"a past action ({prev!r} {w0!r})"  # "you've been through it once today"
     if before and before[-1] in lx.GATE_THIRD_PARTIES:
         return f"someone else's action ({before[-1]!r})"
+    # a plural noun or other robots as the cue's subject ("robots go through the doors all the
+    # time", "the porters push through"): a description of what others do
+    if w0 and prev and not w0.endswith("ing") and lx.lemma(w0) in lx.MOTION_VERBS and (
+            prev in lx.GATE_OTHER_ROBOTS or (_plural(prev) and lx.lemma(prev) == prev
+                                             and prev not in lx.GATE_PLURAL_PRONOUNS)):
+        return f"someone else's action ({prev!r} {w0!r})"
+    # a directive given to someone, or one given in the past ("I told the last robot to go
+    # through the glass door", "I'll ask the porter to push through"): no instruction now;
+    # "tell the robot to ...", "I want you to ..." are
+    if prev == "to":
+        back = before[:-1][-6:]
+        for k in range(len(back) - 1, -1, -1):
+            verb = back[k]
+            if verb in lx.GATE_DIRECTIVE_VERBS or verb in lx.GATE_PAST_DIRECTIVES:
+                told = back[k + 1:]
+                robot = any(w in lx.GATE_ROBOT_SUBJECTS or w in lx.GATE_THIS_ROBOT
+                            for w in told) and not any(w in lx.GATE_OTHER_ROBOT_MODIFIERS
+                                                       for w in told)
+                if verb in lx.GATE_PAST_DIRECTIVES:
+                    return f"a past directive ({verb!r} ... 'to')"
+                if told and not robot:
+                    return f"a directive to someone else ({verb!r} {' '.join(told)!r})"
+                break
+            if verb in lx.HARD_PUNCT or verb == ",":
+                break
     return None
+
+
+def taken_up(text: str, lm: Landmark, cue: tuple[int, int], nouns: Sequence[Noun]) -> bool:
+    """A report of a past or someone else's action taken up as an instruction: a later
+    clause starts with a traversal imperative on a pronoun of the name's number, and no other
+    noun phrase stands between ("yesterday you went over the hose, so go over it again")."""
+    assert lm.span is not None
+    after = max(cue[1], lm.span[1])
+    ws = words_of(text[after:])
+    plural = _plural(lm.name)
+    for k in range(1, len(ws) - 2):
+        prev = ws[k - 1].text
+        if prev not in lx.GATE_TAKE_UP_STARTS:
+            continue
+        verb, prep, pron = ws[k].text, ws[k + 1].text, ws[k + 2].text
+        if verb not in lx.MOTION_VERBS or prep not in lx.TRAVERSE_PREPS:
+            continue
+        if pron not in (lx.GATE_PLURAL_PRONOUNS if plural else lx.GATE_SINGULAR_PRONOUNS):
+            continue
+        at = after + ws[k].start
+        return not any(lm.span[1] <= n.span[0] < at and n.span != lm.span and not n.inner
+                       for n in nouns)
+    return False
 
 
 def _negator(w: str) -> bool:
@@ -652,7 +706,7 @@ def fault(text: str, lm: Landmark, nouns: Sequence[Noun], clause: str | None,
             return f"a later {why!r}"
     if "doubt" in checks and cue is not None:
         why = other_agent(text, cue)
-        if why is not None:
+        if why is not None and not taken_up(text, lm, cue, nouns):
             return why
     if "negation" in checks and cue is not None:
         why = negated_before(text, cue[0], sents)

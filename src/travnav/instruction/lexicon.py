@@ -76,7 +76,7 @@ NON_LANDMARK_HEADS = words(
     "resistance threat danger "
     # abstract or ambient nouns a detector cannot find: "..., but the weather is fine"
     "weather noise timing temperature view smell sound air atmosphere mood music schedule "
-    "signal wifi forecast"
+    "signal wifi forecast rules rule policy"
 )
 PRONOUNS_REF = words("it them those these that this one ones")
 # Pronouns with a contracted auxiliary ("they've", "I'd", "it'll"): pronouns, never nouns
@@ -124,7 +124,7 @@ ADVERBS = words(
     "definitely really very simply kindly thanks thank okay yes no not never carefully rather "
     "though either both too otherwise else anyway however meanwhile afterwards finally next "
     "yes yeah yep hello hi hey sure alright fine whichever whatever wherever enough aside "
-    "today tonight tomorrow yesterday nowadays meanwhile later am pm"
+    "today tonight tomorrow yesterday nowadays meanwhile later am pm once twice"
 )
 # Degree words between a copula and its adjective: "is way too dense", "is really soft".
 DEGREE_ADVERBS = words(
@@ -843,6 +843,9 @@ GATE_CONDITIONAL_PHRASES: tuple[tuple[str, ...], ...] = (
 # "once/when/whenever/after" + a subject other than the robot state a condition on the world
 # ("once it's dry", "when the door opens"); "when you get there" sequences the robot's route.
 GATE_STATE_TEMPORALS = words("once when whenever")
+# "once" before these counts, no condition ("been through it once today", "once more").
+GATE_FREQUENCY_AFTER_ONCE = words(
+    "today tonight more again already before yesterday this per every or twice")
 # "before/after/until" + a clause of their own ("after it stops raining", "before the cleaners
 # arrive") are conditions on the world too; + a bare noun phrase they only locate or order.
 GATE_CLAUSE_TEMPORALS = words("before after until till")
@@ -886,7 +889,7 @@ GATE_UNCERTAIN: tuple[tuple[str, ...], ...] = (
     ("usually",), ("normally",), ("generally",), ("typically",), ("ordinarily",),
     # past time: a report of what happened, no instruction ("yesterday the mat was fine")
     ("used", "to"), ("was", "fine"), ("were", "fine"), ("was", "okay"), ("was", "ok"),
-    ("was", "safe"),
+    ("was", "safe"), ("all", "the", "time"), ("most", "of", "the", "time"),
 )
 # Words right before a cue that make someone else its agent ("some people drive over the
 # kerb", "someone drove over the cable"): a description, no instruction to the robot.
@@ -895,6 +898,23 @@ GATE_THIRD_PARTIES = words(
     "visitors staff kids children patients he's she's they've they're")
 # Past tenses of motion verbs without -ed ("went through", "drove over").
 GATE_PAST_MOTION = words("went drove rode ran came got crept swam flew")
+# Words before "you went" that make it a wish, no report ("I'd rather you went round").
+GATE_SUBJUNCTIVE_WORDS = words("rather sooner prefer time wish if")
+# Perfect tenses of motion ("you've been through it", "we've gone over it"): a report.
+GATE_PERFECT_MOTION = words("been gone driven ridden crawled rolled pushed squeezed walked")
+GATE_PERFECT_AUXILIARIES = words("you've we've i've they've has have had 've he's she's")
+# Words before an imperative that takes a report up again ("..., so go over it again").
+GATE_TAKE_UP_STARTS = words("so , ; . ! then now and just please")
+# Other robots as a cue's subject ("robots go through the doors all the time").
+GATE_OTHER_ROBOTS = words("robots bots")
+# Verbs that give a directive to their object ("ask the porter to push through"), and their
+# past tenses: a directive given before ("I told the last robot to go through") is a report.
+GATE_DIRECTIVE_VERBS = words("tell ask instruct order get warn want need")
+GATE_PAST_DIRECTIVES = words("told asked instructed ordered warned wanted begged urged")
+# The robot itself as a directive's object ("tell the robot to go round", "I want you to").
+GATE_THIS_ROBOT = words("robot bot it yourself me us")
+# ... unless another robot is meant ("the last robot", "the old robot").
+GATE_OTHER_ROBOT_MODIFIERS = words("last old other previous first new another that those")
 # Markers after a statement that may take it back (see gate.later_correction).
 GATE_CORRECTIONS: tuple[tuple[str, ...], ...] = (
     ("wait",), ("hang", "on"), ("hold", "on"),

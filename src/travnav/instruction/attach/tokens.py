@@ -323,6 +323,12 @@ class Attachment(ObjectRules):
             self.new_clause(soft=True, start=i + 1)
             self.c.conditional = True
             return i + 1
+        if self.norm(i) == "once" and (self.norm(i + 1) in lx.SUBJECT_PRONOUNS or self.norm(
+                i + 1) in lx.DETERMINERS or self.norm(i + 1) in ("it", "it's", "they're")):
+            # "cross the strip once the attendant waves you on": a clause of its own (the
+            # adverb "once today" is no boundary); the gate reads it as a condition
+            self.new_clause(soft=True, start=i + 1)
+            return i + 1
         return None
 
     def subject_predicate(self, i: int) -> int | None:
