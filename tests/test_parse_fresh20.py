@@ -83,3 +83,17 @@ def test_reports_are_no_instructions(text: str, expected: dict[str, bool]) -> No
 ])
 def test_once(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ----------------------------------------------- the speaker's own question
+@pytest.mark.parametrize(("text", "expected"), [
+    # a question whose subject is the speaker asks, requests nothing
+    ("Can I just check, is the rubber ramp okay to drive over?", {"rubber ramp": False}),
+    ("May I ask whether you can cross the wet lino?", {"wet lino": False}),
+    ("Could we go through the tinsel curtain?", {"tinsel curtain": False}),
+    # ... unless it asks the robot to act
+    ("Can I get you to roll over the cable guard, please?", {"cable guard": True}),
+    ("Could you roll over the cable guard?", {"cable guard": True}),
+])
+def test_speaker_questions(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

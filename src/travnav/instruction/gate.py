@@ -190,8 +190,11 @@ def _request(ws: Sequence[str]) -> bool:
     if _has_phrase(ws, lx.GATE_OPINION_TAGS) is not None:
         return False  # "could the robot squeeze under it, do you think?"
     if len(content) >= 2 and content[0] in lx.GATE_REQUEST_MODALS and content[1] in (
-            lx.GATE_ROBOT_SUBJECTS | lx.GATE_ROBOT_NOUNS):
+            lx.GATE_ROBOT_SUBJECTS | lx.GATE_ROBOT_NOUNS) - lx.GATE_SPEAKER_SUBJECTS:
         return True  # addressed to the robot: "could you ...?", "can your robot ...?"
+    if len(content) >= 3 and content[0] in lx.GATE_REQUEST_MODALS and content[1] in \
+            lx.GATE_SPEAKER_SUBJECTS and any(w in ("you", "u", "ya") for w in content[2:5]):
+        return True  # "can I get you to go through ...?", "could we have you ...?"
     q = [k for k, w in enumerate(ws) if w == "?"]
     if q:
         k = q[0]

@@ -941,6 +941,9 @@ GATE_CLAUSE_OPENERS = words("but whereas though although however while so")
 # A question that starts with one of these and the robot is a request ("could you ...?").
 GATE_REQUEST_MODALS = words("can could would will might may")
 GATE_ROBOT_NOUNS = words("your")
+# The speaker as a question's subject: "can I ask, is the mat okay ...?" asks, requests nothing
+# (unless the robot is asked to act: "can I get you to go through ...?").
+GATE_SPEAKER_SUBJECTS = words("i i'm we we're")
 # A question with one of these asks for an opinion: no request ("could it fit, do you think?").
 GATE_OPINION_TAGS: tuple[tuple[str, ...], ...] = (
     ("do", "you", "think"), ("d'you", "think"), ("do", "you", "reckon"), ("d'you", "reckon"),
