@@ -97,3 +97,26 @@ def test_once(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_speaker_questions(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- a subject's progressive is where it is
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The extension lead's running across the hall, you'll be fine going over it.",
+     {"extension lead": True}),
+    ("The garden hoses are lying over the patio; roll over them.", {"garden hoses": True}),
+    ("The fairy lights are hanging across the doorway.", {}),
+    # the robot's own progressive is its plan
+    ("The robot is going through the bead curtain.", {"bead curtain": True}),
+])
+def test_subject_progressive(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+def test_gate_reads_a_progressive_as_a_description() -> None:
+    from travnav.instruction.gate import other_agent
+    text = "The cable's running across the landing."
+    k = text.index("running across")
+    assert other_agent(text, (k, k + len("running across"))) is not None
+    text = "You're going through the curtain."
+    k = text.index("going through")
+    assert other_agent(text, (k, k + len("going through"))) is None

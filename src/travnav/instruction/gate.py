@@ -613,6 +613,13 @@ def other_agent(text: str, cue: tuple[int, int]) -> str | None:
         return f"a past action ({prev!r} {w0!r})"  # "you've been through it once today"
     if before and before[-1] in lx.GATE_THIRD_PARTIES:
         return f"someone else's action ({before[-1]!r})"
+    # a progressive after a subject other than the robot ("the hoover cable's running across
+    # the landing", "the hoses are lying over the path"): where the subject is, no cue
+    if w0.endswith("ing") and before and (
+            (prev.endswith("'s") and prev not in lx.GATE_ROBOT_SUBJECTS and prev != "let's")
+            or (prev in lx.COPULA and len(before) >= 2 and before[-2] not in
+                lx.GATE_ROBOT_SUBJECTS and before[-2] not in lx.AGENT_NOUNS)):
+        return f"the subject's progressive ({prev!r} {w0!r})"
     # a plural noun or other robots as the cue's subject ("robots go through the doors all the
     # time", "the porters push through"): a description of what others do
     if w0 and prev and not w0.endswith("ing") and lx.lemma(w0) in lx.MOTION_VERBS and (

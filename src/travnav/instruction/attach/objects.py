@@ -153,6 +153,14 @@ class ObjectRules(ClauseRules):
                 self.set_cue(Mode.TRAVERSE, neg, self._cue_text(i, k + 1))
                 self.skip = (k + 1, k + 2)
                 return self.pronoun(k)
+            if n != lem and n.endswith("ing") and c.mentions and self.last_np_end == i - 2 \
+                    and self.norm(i - 1) in lx.COPULA and c.mode in (None, Mode.LOC) and \
+                    p in lx.PREPOSITIONS and c.mentions[-1].role != Role.AGENT:
+                # a subject's progressive ("the hoover cable's running across the landing",
+                # "the hoses are lying over the path"): where it is, no cue
+                c.has_verb = True
+                c.mode = Mode.LOC
+                return k + 1
             if n != lem and n.endswith("s") and not n.endswith("ss") and c.mentions and \
                     self.last_np_end == i - 1 and c.mode in (None, Mode.LOC) and \
                     self.norm(i - 1) not in lx.PRONOUNS_OTHER and \
