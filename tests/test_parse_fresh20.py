@@ -120,3 +120,27 @@ def test_gate_reads_a_progressive_as_a_description() -> None:
     text = "You're going through the curtain."
     k = text.index("going through")
     assert other_agent(text, (k, k + len("going through"))) is None
+
+
+# ----------------------------------------------- an adjective-like head after a noun
+@pytest.mark.parametrize(("text", "expected"), [
+    # "tidy" is the head of "cable tidy" after a cue; a complement only after "keep/leave"
+    ("Roll over the cable tidy, the grey one.", {"grey cable tidy": True}),
+    ("Roll over the desk tidy.", {"desk tidy": True}),
+    ("Keep the fire exit clear and go through the strip curtain.",
+     {"strip curtain": True}),
+])
+def test_adjective_like_heads(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert "fire exit clear" not in attrs(text)
+
+
+def test_gate_built_name_needs_its_head() -> None:
+    """A name built from an ellipsis whose head is a modifier in the text never passes."""
+    from travnav.instruction.gate import name_fault
+    from travnav.instruction.types import Landmark
+    text = "Go over the cable tidy, the black one."
+    k = text.index("black one")
+    assert name_fault(text, Landmark("black cable", True, cue="Go over", span=(k, k + 9)))
+    assert name_fault(text, Landmark("black cable tidy", True, cue="Go over",
+                                     span=(k, k + 9))) is None

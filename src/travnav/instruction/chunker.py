@@ -267,7 +267,8 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
         if words and t.norm in lx.NEXT_TO_WORDS and j + 1 < n and tokens[j + 1].norm == "to":
             break  # "the mat close to the oven": a location after the noun
         if words and t.norm in lx.OBJECT_COMPLEMENTS and (
-                j + 1 >= n or tokens[j + 1].is_punct or tokens[j + 1].norm in lx.CONJUNCTIONS):
+                j + 1 >= n or tokens[j + 1].is_punct or tokens[j + 1].norm in lx.CONJUNCTIONS) \
+                and _complement_verb_before(tokens, i):
             break  # "keep the wheelchair ramp clear": a complement, not the head
         if words and t.norm in ("bar", "barring", "save") and j + 1 < n and \
                 tokens[j + 1].norm in ("the", "for", "a", "an"):
@@ -307,6 +308,20 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
                       clause_after=starts_modifier_clause(tokens, words[-1] + 1, subject) or (
                           words[-1] + 1 < n and tokens[words[-1] + 1].norm in
                           lx.RELATIVE_PRONOUNS))
+
+
+def _complement_verb_before(tokens: list[Token], i: int) -> bool:
+    """A verb that takes an object complement ("keep", "leave", "make", a copula, "with")
+    before the phrase at ``i`` in its clause: "keep the ramp clear", "is the door open?". After
+    any other verb the adjective-like word is the phrase's head ("go over the cable tidy")."""
+    for k in range(i - 1, max(i - 7, -1), -1):
+        w = tokens[k].norm
+        if tokens[k].is_punct or w in lx.CONJUNCTIONS:
+            return False
+        if lx.lemma(w) in lx.COMPLEMENT_VERBS or w in lx.COPULA or w in lx.NEG_COPULA \
+                or w == "with":
+            return True
+    return False
 
 
 def _starts_clause(norm: str) -> bool:

@@ -432,6 +432,14 @@ def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
         return f"a verb {last!r} as its last word"  # "nurse said", "cushions fell"
     if head in lx.PLACEHOLDER_HEADS or head in lx.PLACEHOLDER_NOUNS:
         return f"a placeholder head {head!r}"  # a prompt "thing" finds anything
+    if lm.name.lower() not in text.lower():
+        # a name built from an ellipsis ("the cable tidy, the black one" named "black
+        # cable"): its head must end its noun phrase wherever the text says it
+        tw = words_of(text)
+        for k, w in enumerate(tw[:-1]):
+            nxt = tw[k + 1].text
+            if w.text == ws[-1] and _compound_head(nxt):
+                return f"{ws[-1]!r} is a modifier in the text ({ws[-1]} {nxt})"
     for o in landmarks:
         h, m = head_and_modifiers(o.name)
         if o is not lm and h == head and mods < m and frozenset(
@@ -471,6 +479,19 @@ def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
                     and raw_before[0].end >= lm.span[0] - 1:
                 return f"the modifier {w!r} dropped"
     return None
+
+
+def _compound_head(w: str) -> bool:
+    """A word after a noun that may be the noun phrase's own head ("tidy" in "cable tidy"):
+    a content word, no verb, participle, function word, adverb or number."""
+    return w[:1].isalpha() and not (
+        w in lx.DETERMINERS or w in lx.PREPOSITIONS or w in lx.CONJUNCTIONS
+        or w in lx.PRONOUNS_REF or w in lx.PRONOUNS_OTHER or w in lx.SUBJECT_PRONOUNS
+        or w in lx.AUXILIARIES or w in lx.MODALS or w in lx.COPULA or w in lx.NEGATORS
+        or w in lx.ADVERBS or w in lx.FILLERS or w in lx.INTERJECTIONS or w in lx.NUMBER_WORDS
+        or w in lx.RELATIVE_PRONOUNS or w in lx.PARTICLES or w in lx.PREDICATIVE_ADJECTIVES
+        or w in lx.NEVER_LANDMARK or is_participle(w) or "'" in w or w.endswith("ly")
+        or w.endswith("s") or lx.lemma(w) in lx.KNOWN_LEMMAS or w in ("one", "ones"))
 
 
 def _telegraphic(text: str) -> bool:

@@ -55,6 +55,9 @@ QUANTIFIERS = words(
 # Adjectives that, after a noun at the end of its phrase, are an object complement ("keep the
 # ramp clear", "leave the door open"), never the phrase's head.
 OBJECT_COMPLEMENTS = words("clear open shut closed free tidy clean dry locked unlocked empty")
+# Verbs that take an object and its complement ("keep the ramp clear"); after other verbs such
+# a word ends no phrase ("go over the cable tidy").
+COMPLEMENT_VERBS = words("keep leave make get have find want need like prefer hold")
 # Quantifiers before "of the X": the landmark is X ("go through either of the curtains").
 QUANTIFIER_PARTITIVES = words("either any all each both some most none neither several few")
 # Nouns before the noun "can" ("the trash can"); after any other noun "can" is the modal
