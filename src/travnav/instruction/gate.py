@@ -435,11 +435,10 @@ def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
     if lm.name.lower() not in text.lower():
         # a name built from an ellipsis ("the cable tidy, the black one" named "black
         # cable"): its head must end its noun phrase wherever the text says it
-        tw = words_of(text)
-        for k, w in enumerate(tw[:-1]):
-            nxt = tw[k + 1].text
-            if w.text == ws[-1] and _compound_head(nxt):
-                return f"{ws[-1]!r} is a modifier in the text ({ws[-1]} {nxt})"
+        tw = [x.text for x in words_of(text)]
+        for k in range(len(tw) - 1):
+            if tw[k] == ws[-1] and _compound_head(tw[k + 1]):
+                return f"{ws[-1]!r} is a modifier in the text ({ws[-1]} {tw[k + 1]})"
     for o in landmarks:
         h, m = head_and_modifiers(o.name)
         if o is not lm and h == head and mods < m and frozenset(
