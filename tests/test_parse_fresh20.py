@@ -144,3 +144,15 @@ def test_gate_built_name_needs_its_head() -> None:
     assert name_fault(text, Landmark("black cable", True, cue="Go over", span=(k, k + 9)))
     assert name_fault(text, Landmark("black cable tidy", True, cue="Go over",
                                      span=(k, k + 9))) is None
+
+
+# ----------------------------------------------- a later negation on the name's pronoun
+@pytest.mark.parametrize(("text", "expected"), [
+    ("go over the mat then the hatch at the end dont lift it just stop",
+     {"mat": True, "hatch": False}),
+    ("Roll across the rug, don't worry about it.", {"rug": True}),
+    ("Go through the curtain; the vase is fragile, don't touch it.",
+     {"curtain": True, "vase": False}),
+])
+def test_later_negation_on_a_pronoun(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -602,6 +602,31 @@ def negated_before(text: str, cue_start: int, sents: list[tuple[int, int]]) -> s
     return None
 
 
+def negated_after(text: str, lm: Landmark, cue: tuple[int, int], nouns: Sequence[Noun],
+                  sents: list[tuple[int, int]]) -> str | None:
+    """A later negated verb on a pronoun that can only mean the name, in its sentence ("...
+    then the door at the end dont open it"; not "don't worry about it", and not when another
+    noun phrase stands between: "go over the mat, the vase is fragile, don't touch it")."""
+    assert lm.span is not None
+    after = max(cue[1], lm.span[1])
+    _, e = _sentence_of(sents, after - 1)
+    ws = words_of(text[after:e])
+    pron = lx.GATE_PLURAL_PRONOUNS if _plural(lm.name) else lx.GATE_SINGULAR_PRONOUNS - {"this"}
+    for k, w in enumerate(ws[:-1]):
+        if not _negator(lx.INFORMAL.get(w.text, w.text)) or _cancelled([ws[k + 1].text]):
+            continue
+        rest = [x.text for x in ws[k + 1:k + 4]]
+        j = next((m for m, x in enumerate(rest) if x in pron), None)
+        if j is None or j == 0 or any(x in lx.AROUND_PREPS or x in lx.DETERMINERS
+                                      or x in lx.HARD_PUNCT or x == "," for x in rest[:j]):
+            continue
+        at = after + w.start
+        if any(after <= n.span[0] < at and n.span != lm.span for n in nouns):
+            return None
+        return f"a later negation ({w.text} {' '.join(rest[:j + 1])!r})"
+    return None
+
+
 def other_agent(text: str, cue: tuple[int, int]) -> str | None:
     """The cue is someone else's action or a past one ("some people drive over the kerb",
     "someone drove over the cable", "the old robot went through the panel"): a description,
@@ -740,6 +765,8 @@ def fault(text: str, lm: Landmark, nouns: Sequence[Noun], clause: str | None,
             return why
     if "negation" in checks and cue is not None:
         why = negated_before(text, cue[0], sents)
+        if why is None:
+            why = negated_after(text, lm, cue, nouns, sents)
         if why is not None:
             return why
     if "name" in checks:
