@@ -156,3 +156,29 @@ def test_gate_built_name_needs_its_head() -> None:
 ])
 def test_later_negation_on_a_pronoun(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- verbs read as nouns
+@pytest.mark.parametrize(("text", "expected"), [
+    # a participle after a perfect auxiliary is a verb ("has fallen"), no noun phrase
+    ("The crate has fallen off the trolley; don't try to climb it.", {"crate": False}),
+    ("The bin bags have blown over the path, steer round them.", {"bin bags": False}),
+    # a plural person noun before what people do: their clause, no list item or name
+    ("Keep away from the bench, the kids sit on it.", {"bench": False}),
+    ("Avoid the low wall, people lean on it, and go over the grass verge.",
+     {"low wall": False, "grass verge": True}),
+])
+def test_verbs_are_no_nouns(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected
+
+
+# ----------------------------------------------- "past that": a step of the route
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Go round the plant pot. Past that, there's a bead curtain; drive through it.",
+     {"plant pot": False, "bead curtain": True}),
+    ("Past that you'll see a cable mat, roll over it.", {"cable mat": True}),
+    # "past" with an object is still a caution
+    ("Drive past the fire bucket.", {"fire bucket": False}),
+])
+def test_past_that(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

@@ -187,6 +187,9 @@ def starts_modifier_clause(tokens: list[Token], j: int, subject: bool = False) -
     nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
     if t in lx.STATE_VERBS_S or t in lx.LABEL_PARTICIPLES:
         return True
+    if j > 0 and tokens[j - 1].norm in lx.LIVING_NOUNS and _plural_word(tokens[j - 1].norm) \
+            and t in lx.ACTIVITY_VERBS and nxt in lx.PREPOSITIONS:
+        return True  # "people lean on it", "the kids sit under it": the people's verb
     if t in lx.NOUN_LIKE_ADJECTIVES and nxt == "to":
         return True  # an adjective with its infinitive: "is the curtain safe to pass through?"
     if t.endswith("s") and not t.endswith("ss") and len(t) > 3 and j > 0 and \
@@ -322,6 +325,11 @@ def _complement_verb_before(tokens: list[Token], i: int) -> bool:
                 or w == "with":
             return True
     return False
+
+
+def _plural_word(norm: str) -> bool:
+    return norm in lx.GATE_PLURAL_NOUNS or (norm.endswith("s") and not norm.endswith("ss")) \
+        or norm in ("staff", "public", "crowd", "team", "family", "audience")
 
 
 def _starts_clause(norm: str) -> bool:

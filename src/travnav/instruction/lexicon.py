@@ -705,8 +705,16 @@ ING_ED_NOUNS = words(
 IRREGULAR_PARTICIPLES = words(
     "made strung hung left drawn put set laid built held kept worn spread stuck thrown meant "
     "hidden fallen broken frozen stolen written given taken forgotten beaten shaken tucked "
-    "lying sitting"
+    "lying sitting blown grown torn spun swung shown sunk shrunk slid bent burnt dug gone "
+    "done seen ridden driven bitten"
 )
+# What people do somewhere: after a plural person noun, a verb, never a compound's head
+# ("people lean on it", "the kids play under it").
+ACTIVITY_VERBS = words(
+    "lean sit stand rest sleep play wait queue work eat lie climb hide gather meet stop hang "
+    "leave put pile stack park trip fall slip step tread walk run")
+# Auxiliaries of a perfect: a participle after one is a verb ("has fallen off the shelf").
+PERFECT_AUXILIARIES = words("has have had 've hasn't haven't hadn't")
 # Third-person verbs that end a noun phrase ("the metal door stays closed"); plural nouns
 # such as "stands" or "leads" are left out on purpose.
 STATE_VERBS_S = words(
@@ -794,6 +802,9 @@ SPOKEN_PUNCTUATION: dict[tuple[str, ...], str] = {
 }
 # Direction words that may sit between a coordinator and a preposition: "then left past".
 DIRECTION_WORDS = words("left right straight ahead back around")
+# "past that, ...", "after this there's ...": a step of the route, no object of the preposition.
+SEQUENCE_PREPS = words("past after beyond")
+SEQUENCE_DEICTICS = words("that this there here")
 # "give X a wide berth", "give them plenty of room": an avoid cue around its object.
 BERTH_NOUNS = words("berth room space margin clearance miss")
 # "leave the spill kit alone", "leave it be", "leave them where they are": an avoid cue whose

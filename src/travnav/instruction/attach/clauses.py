@@ -148,6 +148,11 @@ class ClauseRules(PredicateRules):
         ("the balloons floating by the window you can nudge through") or its own predicate
         ("..., and the cable protector on the floor is fine to drive over"): a new clause,
         not a coordinated object."""
+        np0 = chunk_at(self.toks, j, text=self.text)
+        if np0 is not None and np0.head in lx.LIVING_NOUNS and \
+                self.norm(np0.last + 1) in lx.ACTIVITY_VERBS and \
+                self.norm(np0.last + 2) in lx.PREPOSITIONS:
+            return True  # "don't go near the desk, people lean on it": their own clause
         k = j
         while k + 1 < len(self.toks) and self.norm(k) not in HARD and \
                 self.norm(k) not in SOFT_PUNCT:

@@ -204,6 +204,11 @@ class Attachment(ObjectRules):
         if self.norm(i) in lx.DIRECTION_WORDS and self.norm(i + 1) in lx.PREPOSITIONS and \
                 self.norm(i + 1) not in ("of", "to") and (c.motion is not None or not c.has_verb):
             return i + 1
+        if self.norm(i) in lx.SEQUENCE_PREPS and self.norm(i + 1) in lx.SEQUENCE_DEICTICS and (
+                self.is_punct(i + 2) or self.norm(i + 2) in lx.PRESENTATIVES
+                or self.norm(i + 2) in lx.SUBJECT_PRONOUNS
+                or self.norm(i + 2) in lx.CONTRACTED_PRONOUNS) and c.mode is None:
+            return i + 2  # "Past that there's a set of curtains": after that, no caution
         return None
 
     def quantified_pronoun(self, i: int) -> int | None:
@@ -489,6 +494,9 @@ class Attachment(ObjectRules):
             return i + 1
         if after_copula and bare and is_participle(n):
             c.coord_ok = False  # "are meant to be pushed through": a passive, no adjective
+            return i + 1
+        if bare and is_participle(n) and self.norm(b - 1) in lx.PERFECT_AUXILIARIES:
+            c.has_verb = True  # "the roll has fallen off the shelf": a perfect, no noun
             return i + 1
         if after_copula and bare and one_word:
             c.coord_ok = False  # predicate adjective: "the vines are harmless"
