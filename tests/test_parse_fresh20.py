@@ -182,3 +182,17 @@ def test_verbs_are_no_nouns(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_past_that(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ----------------------------------------------- areas the robot is on anyway
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Bubble wrap on the deck, roll over it.", {"bubble wrap": True}),
+    ("The doormat on the patio, drive across it.", {"doormat": True}),
+    # a solid thing as the location still competes
+    ("The tarp on the crate, drive over it.", {"tarp": False}),
+])
+def test_area_nouns(text: str, expected: dict[str, bool]) -> None:
+    got = attrs(text)
+    for name, value in expected.items():
+        assert got.get(name, False) == value, (text, got)
+    assert not any(v for k, v in got.items() if k not in expected), (text, got)

@@ -1043,7 +1043,8 @@ GATE_GERUND_PERMISSIONS = words("fine okay ok alright allowed permitted safe goo
 GATE_AREA_NOUNS = GROUND_NOUNS | words(
     "room rooms hall corridor hallway foyer lobby kitchen ward bay yard garden area space "
     "stairwell landing aisle gym office lounge bathroom bedroom playground car park carpark "
-    "forecourt warehouse stockroom studio theatre")
+    "forecourt warehouse stockroom studio theatre deck decks patio terrace porch veranda "
+    "concourse atrium platform site premises shopfloor")
 # Past tenses without -ed that end no name ("the nurse said yes": "nurse said" is no object).
 GATE_PAST_VERBS = words("said told made put kept built laid brought thought found sent")
 GATE_ROBOT_POSSESSIVES = words("robot's bot's your yer ur")
