@@ -196,3 +196,13 @@ def test_area_nouns(text: str, expected: dict[str, bool]) -> None:
     for name, value in expected.items():
         assert got.get(name, False) == value, (text, got)
     assert not any(v for k, v in got.items() if k not in expected), (text, got)
+
+
+# ----------------------------------------------- a subject's verb with a bare plural object
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The steel plate holds lorries, so you can drive over it.", {"steel plate": True}),
+    ("The rubber ramp takes wheelchairs, roll over it.", {"rubber ramp": True}),
+    ("The old pallet breaks boards, avoid it.", {"old pallet": False}),
+])
+def test_subject_verb_with_plural_object(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

@@ -721,6 +721,9 @@ STATE_VERBS_S = words(
     "stays remains seems sits hangs lies belongs separates becomes goes gets keeps leans "
     "rests looks feels appears sounds"
 )
+# What a surface bears, in the third person ("the plate holds lorries"): a verb before a bare
+# plural object, never a plural noun of the name.
+LOAD_VERBS_S = words("takes holds carries bears supports withstands handles survives")
 # Words that, after an -s word following a singular noun, show the -s word is a verb with
 # its object ("the bead screen offers no resistance", "the fire door blocks the way").
 VERB_OBJECT_STARTS = words("no a an the some any its their nothing every")
