@@ -195,13 +195,13 @@ def starts_modifier_clause(tokens: list[Token], j: int, subject: bool = False) -
     if t.endswith("s") and not t.endswith("ss") and len(t) > 3 and j > 0 and \
             not tokens[j - 1].norm.endswith("s") and nxt in lx.VERB_OBJECT_STARTS:
         return True  # a third-person verb with its object: "the bead screen offers no ..."
-    after = tokens[j + 2] if j + 2 < len(tokens) else None
+    tok2 = tokens[j + 2] if j + 2 < len(tokens) else None
     if t.endswith("s") and not t.endswith("ss") and len(t) > 3 and j > 0 and \
             not tokens[j - 1].norm.endswith("s") and ((
                 lx.lemma(t) != t and lx.lemma(t) in lx.KNOWN_LEMMAS) or t in lx.LOAD_VERBS_S) \
             and nxt.endswith("s") and not nxt.endswith("ss") \
             and j + 1 < len(tokens) and is_content(tokens[j + 1]) and (
-                after is None or after.is_punct or after.norm in lx.CONJUNCTIONS):
+                tok2 is None or tok2.is_punct or tok2.norm in lx.CONJUNCTIONS):
         return True  # ... and a bare plural object: "the trench cover plate takes forklifts,"
     if is_participle(t):
         # ... or an adjective complement: "a rope ladder lying flat on the floor"
