@@ -206,3 +206,17 @@ def test_area_nouns(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_subject_verb_with_plural_object(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ----------------------------------------------- a predicate nominal describes its subject
+@pytest.mark.parametrize(("text", "expected"), [
+    # a noun inside the subject's own predicate nominal is no competitor for the pronoun
+    ("The screen by the sink is only canvas on a frame, so push through it.",
+     {"screen": True}),
+    ("The partition is just cloth on a rail, go through it.", {"partition": True}),
+    # a noun that locates the subject still competes
+    ("The curtain is behind the filing cabinet, push through it.", {"curtain": False}),
+    ("The drape is next to the mirror, go through it.", {"drape": False}),
+])
+def test_predicate_nominal_describes(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -395,6 +395,8 @@ def competitors(text: str, lm: Landmark, nouns: Sequence[Noun], cue: tuple[int, 
             continue  # the same cue's other object; a name corrected into this one
         if (n.inner or n.role == "loc") and h in lx.GATE_AREA_NOUNS:
             continue  # "the tape measure on the floor, go over it": the robot is on the floor
+        if n.span[0] > lm.span[1] and _in_predicate_nominal(text, lm.span[1], n.span[0]):
+            continue  # "the screen is just fabric on a frame, so nudge through it"
         if not h or (h == head and not rival) or h in lx.LIVING_NOUNS \
                 or h in lx.GATE_NOT_COMPETITORS or h in lx.AGENT_NOUNS \
                 or h in lx.NON_LANDMARK_HEADS or h in lx.NEVER_LANDMARK:
@@ -405,6 +407,28 @@ def competitors(text: str, lm: Landmark, nouns: Sequence[Noun], cue: tuple[int, 
             continue
         out.append(n.name)
     return out
+
+
+def _in_predicate_nominal(text: str, name_end: int, noun_start: int) -> bool:
+    """The noun at ``noun_start`` is inside the name's own predicate nominal: a copula right
+    after the name (its clause), then a noun ("is just fabric on a frame"), not a
+    preposition ("is behind the curtain": that noun locates it, and competes), with no clause
+    break between."""
+    ws = [w.text for w in words_of(text[name_end:noun_start])]
+    if not ws or any(w in lx.HARD_PUNCT or w == "," or w in lx.GATE_CLAUSE_OPENERS
+                     for w in ws):
+        return False
+    # the copula right after the name, or after the name's own location ("the screen round
+    # bed six is ...")
+    c = next((k for k, w in enumerate(ws) if w in lx.COPULA), None)
+    if c is None or (c > 0 and ws[0] not in lx.PREPOSITIONS and ws[0] not in lx.AROUND_PREPS):
+        return False
+    k = c + 1
+    while k < len(ws) and (ws[k] in lx.PREDICATE_NOMINAL_SKIP or ws[k] in ("a", "an")):
+        k += 1
+    return k < len(ws) and ws[k] not in lx.PREPOSITIONS and ws[k] not in lx.DETERMINERS \
+        and ws[k] not in lx.NEXT_TO_WORDS and not ws[k].endswith("ly") \
+        and ws[k] not in lx.COMMON_ADJECTIVES and any(w in lx.PREPOSITIONS for w in ws[k:])
 
 
 def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
