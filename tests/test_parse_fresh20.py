@@ -220,3 +220,17 @@ def test_subject_verb_with_plural_object(text: str, expected: dict[str, bool]) -
 ])
 def test_predicate_nominal_describes(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- a speaker's verb ends the speaker's phrase
+@pytest.mark.parametrize(("text", "expected"), [
+    # what the speaker said is a clause of its own; the speaker is no landmark
+    ("The caretaker said the cable ramp is fine to roll over.", {"cable ramp": True}),
+    ("My manager said never to drive over the floor grille.", {"floor grille": False}),
+    ("The night porter said the trolley slipped going over the drain cover, so go round it.",
+     {}),
+    ("The sign says no robots past the rope.", {}),
+])
+def test_speaker_verb(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert not any("said" in k or "says" in k for k in attrs(text)), attrs(text)

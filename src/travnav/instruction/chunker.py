@@ -187,6 +187,8 @@ def starts_modifier_clause(tokens: list[Token], j: int, subject: bool = False) -
     nxt = tokens[j + 1].norm if j + 1 < len(tokens) else ""
     if t in lx.STATE_VERBS_S or t in lx.LABEL_PARTICIPLES:
         return True
+    if t in lx.SPEECH_VERBS and j > 0 and speech_clause_at(tokens, j + 1):
+        return True  # "the day staff said the robot ...": the speaker's verb ends the phrase
     if j > 0 and tokens[j - 1].norm in lx.LIVING_NOUNS and _plural_word(tokens[j - 1].norm) \
             and t in lx.ACTIVITY_VERBS and nxt in lx.PREPOSITIONS:
         return True  # "people lean on it", "the kids sit under it": the people's verb
@@ -207,6 +209,7 @@ def starts_modifier_clause(tokens: list[Token], j: int, subject: bool = False) -
         # ... or an adjective complement: "a rope ladder lying flat on the floor"
         return nxt in lx.PREPOSITIONS or nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF \
             or nxt in lx.ADVERBS or nxt in ("down", "up", "off", "out", "aside") or (
+                t.endswith("ed") and nxt.endswith("ing") and is_participle(nxt)) or (
                 nxt in lx.COMMON_ADJECTIVES and t in lx.POSTURE_PARTICIPLES)
     # "covering the hole", "lining the wall": an -ing noun used as a participle with an object
     # ("the sheeting that's hanging there": "that" before a verb is a relative pronoun)
@@ -333,6 +336,16 @@ def _complement_verb_before(tokens: list[Token], i: int) -> bool:
                 or w == "with":
             return True
     return False
+
+
+def speech_clause_at(tokens: list[Token], j: int) -> bool:
+    """What a speaker said starts at ``j``: a determiner, a subject pronoun, a negator or
+    "to" ("said the ramp is fine", "said you can", "said never to")."""
+    if j >= len(tokens):
+        return False
+    w = tokens[j].norm
+    return w in lx.DETERMINERS or w in lx.SUBJECT_PRONOUNS or w in lx.NEGATORS or \
+        w in ("to", "it", "it's", "that", "there's", "you're", "yes", "no")
 
 
 def _plural_word(norm: str) -> bool:

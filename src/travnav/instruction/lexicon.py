@@ -713,6 +713,10 @@ IRREGULAR_PARTICIPLES = words(
 ACTIVITY_VERBS = words(
     "lean sit stand rest sleep play wait queue work eat lie climb hide gather meet stop hang "
     "leave put pile stack park trip fall slip step tread walk run")
+# Verbs of saying after a subject ("the porter said the hose is fine", "my supervisor said
+# never to ..."): the speaker is no landmark, and what they said is a clause of its own.
+SPEECH_VERBS = words(
+    "said says told tells reckons reckoned thinks thought mentioned reckon think say")
 # Auxiliaries of a perfect: a participle after one is a verb ("has fallen off the shelf").
 PERFECT_AUXILIARIES = words("has have had 've hasn't haven't hadn't")
 # Third-person verbs that end a noun phrase ("the metal door stays closed"); plural nouns

@@ -30,6 +30,7 @@ from travnav.instruction.chunker import (
     is_content,
     is_participle,
     placeholder_named,
+    speech_clause_at,
 )
 from travnav.instruction.matching import singular
 from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
@@ -505,6 +506,12 @@ class ObjectRules(ClauseRules):
             self.mentions.append(m)
             self.sent_subjects.append(m)
             return np.last + 1
+        if self.norm(np.last + 1) in lx.SPEECH_VERBS and c.mode is None and \
+                not c.has_verb and speech_clause_at(self.toks, np.last + 2):
+            # "the day staff said the robot tipped ...", "my supervisor said never to ...": the
+            # speaker is no landmark; what they said is a clause of its own
+            self.new_clause(soft=True, start=np.last + 2)
+            return np.last + 2
         self.governed(m)
         if np.clause_after and not self.cue_follows(np.last + 1):
             c.modifier_of = m  # "the ribbons hanging from ...", "the curtain that ..."
