@@ -234,3 +234,16 @@ def test_predicate_nominal_describes(text: str, expected: dict[str, bool]) -> No
 def test_speaker_verb(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
     assert not any("said" in k or "says" in k for k in attrs(text)), attrs(text)
+
+
+# ----------------------------------------------- "but only the X one" narrows the object
+@pytest.mark.parametrize(("text", "expected"), [
+    ("You can go through the curtains, but only the beaded ones.", {"beaded curtains": True}),
+    ("Roll over the rugs, just the flat one, not the shaggy one.",
+     {"flat rug": True, "shaggy rug": False}),
+    ("Don't push through the flaps, but only the heavy ones.", {"heavy flaps": False}),
+])
+def test_only_the_x_one(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    got = attrs(text)
+    assert not {"curtains", "rugs", "flaps"} & {k for k, v in got.items() if v}, got

@@ -102,6 +102,13 @@ class ClauseRules(PredicateRules):
         if "but" in words and self.norm(j) == "also":
             words = [w for w in words if w != "but"] + ["and"]  # "not only X, but also Y"
             j += 1
+        if set(words) <= SOFT_PUNCT | {"but"} and self.norm(j) in ("only", "just") and \
+                self.c.mode == Mode.TRAVERSE and self.c.cue_has_object and \
+                self.last_np_end == i - 1 and self.restricting_one(j + 1):
+            # "allowed on the play mat but only the alphabet one": the cue's object narrowed
+            # to the "one" phrase, which restates it (the less specific name then goes)
+            self.c.coord_ok = True
+            return j + 1
         k = j
         while self.norm(k) in lx.PARENTHETICAL or self.norm(k) in SOFT_PUNCT:
             k += 1
@@ -142,6 +149,16 @@ class ClauseRules(PredicateRules):
         if dangling_caution:
             self.pending_caution = old.cue  # "Careful, there are toys on the floor."
         return j
+
+    def restricting_one(self, j: int) -> bool:
+        """An elliptical "the X one(s)" at ``j`` with nothing after it in its clause."""
+        np = chunk_at(self.toks, j, text=self.text)
+        if np is None or not (np.head in ("one", "ones") or np.elliptical) or \
+                (not np.modifiers and not np.elliptical):
+            return False
+        k = np.last + 1
+        return k >= len(self.toks) or self.norm(k) in HARD or self.norm(k) in SOFT_PUNCT or \
+            self.norm(k) in lx.CONJUNCTIONS or self.norm(k) in ("not", "never")
 
     def new_subject_ahead(self, j: int) -> bool:
         """Whether the phrase from ``j`` to the next comma has its own subject and modal
