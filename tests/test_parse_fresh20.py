@@ -247,3 +247,19 @@ def test_only_the_x_one(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
     got = attrs(text)
     assert not {"curtains", "rugs", "flaps"} & {k for k, v in got.items() if v}, got
+
+
+# ----------------------------------------------- a caution's "both" means the last two
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Don't go over the cable, and the hose is pressurised too; steer round both.",
+     {"cable": False, "hose": False}),
+    ("Instead of avoiding the crate, push through the tarp? No, give both a miss, avoid both.",
+     {"crate": False, "tarp": False}),
+    ("The ladder is up by the wall and the bucket is at the foot of it, keep away from both.",
+     {"ladder": False, "bucket": False}),
+])
+def test_both(text: str, expected: dict[str, bool]) -> None:
+    got = attrs(text)
+    for name, value in expected.items():
+        assert got.get(name) == value, (text, got)
+    assert not any(got.values()), got

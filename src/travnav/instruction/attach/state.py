@@ -259,6 +259,21 @@ class AttachmentState:
         before = self.text[:m.span[0]].split()
         return bool(before) and before[-1].lower() in lx.GATE_ROBOT_POSSESSIVES
 
+    def last_two(self) -> list[Mention]:
+        """The two things named last (a caution's "both"), whatever their roles: no inner
+        location, person, animal or the robot; none if fewer than two."""
+        live = [m for m in self.mentions if not m.inner and m.role not in (
+                    Role.AGENT, Role.LOC, Role.CARGO, Role.GOAL)
+                and not self.robots_own(m) and m.head not in lx.LIVING_NOUNS
+                and m.head not in lx.GATE_NOT_COMPETITORS]
+        out: list[Mention] = []
+        for m in reversed(live):
+            if all(o.name.lower() != m.name.lower() for o in out):
+                out.append(m)
+            if len(out) == 2:
+                return out[::-1]
+        return []
+
     def antecedent(self, plural: bool, living: bool = True,
                    agree: bool = False, avoid: bool = False) -> list[Mention]:
         """Mentions a pronoun refers to: the latest (plural: its coordinated group). Nouns

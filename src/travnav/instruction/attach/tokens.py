@@ -218,6 +218,15 @@ class Attachment(ObjectRules):
                                                          "space"):
             return self.pronoun(i, plural=True)  # "give both a wide berth"
         nxt = self.norm(i + 1)
+        if n == "both" and (not nxt or nxt in HARD or nxt in SOFT_PUNCT) and \
+                self.c.mode == Mode.AVOID and not self.c.cue_has_object:
+            pair = self.last_two()
+            if pair:  # "... the mop bucket, ... the ribbon? No, go round both": the two
+                self.last_np_end = i
+                for m in pair:
+                    self.governed(replace(m, via=self.toks[i].text), record=False)
+                self.c.coord_ok = True
+                return i + 1
         if n in ("both", "either") and (not nxt or nxt in HARD or nxt in SOFT_PUNCT) and \
                 self.c.mode in (Mode.TRAVERSE, Mode.AVOID) and not self.c.cue_has_object:
             return self.pronoun(i, plural=True)  # "keep clear of both", "go through either"
