@@ -263,3 +263,22 @@ def test_both(text: str, expected: dict[str, bool]) -> None:
     for name, value in expected.items():
         assert got.get(name) == value, (text, got)
     assert not any(got.values()), got
+
+
+# ----------------------------------------------- a past report inside a topic; "use that"
+@pytest.mark.parametrize(("text", "expected"), [
+    # someone else's past verb after a topic describes it ("the runner I didn't touch")
+    ("The hall runner I haven't vacuumed yet, you can drive over that.",
+     {"hall runner": True}),
+    ("The mat she didn't move, roll over it.", {"mat": True}),
+    # ... while the speaker's advice is still a cue
+    ("I'd steer round the wet patch.", {"wet patch": False}),
+    # "use that" after a passage or runner goes through it; after anything else, nothing
+    ("The side gate's unlocked, use that.", {"side gate": True}),
+    ("The back door is open, use it.", {"back door": True}),
+    ("The vase is by the door, use that.", {}),
+    # a position adjective after a locating preposition is a part, no "middle one"
+    ("The carpet runner down the middle, roll over it.", {"carpet runner": True}),
+])
+def test_reports_and_use_that(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

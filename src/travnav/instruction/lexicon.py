@@ -630,7 +630,7 @@ TAKE_PATH_NOUNS = words(
     "underpass subway tunnel door doors gate exit entrance doorway archway "
     # passages a robot goes through ("use the flap"); not a curtain: "use the curtain
     # instead" is labelled no permission in instructions_heldout.jsonl
-    "flap flaps hatch opening")
+    "flap flaps hatch opening runner runners gates")
 # Adjectives between "the" and a path noun: "the only way across", "the best route through".
 PATH_ADJECTIVES = words("only best quickest safest shortest easiest usual right")
 # Reflexives between a motion verb and its preposition: "get yourself through".
@@ -717,6 +717,12 @@ ACTIVITY_VERBS = words(
 # never to ..."): the speaker is no landmark, and what they said is a clause of its own.
 SPEECH_VERBS = words(
     "said says told tells reckons reckoned thinks thought mentioned reckon think say")
+# Position adjectives that, after a locating preposition, name a part ("down the middle", "at
+# the back"), no elliptical "middle one".
+PART_ADJECTIVES = words("middle front back rear upper lower inner outer near far")
+# A past report's subject and auxiliaries ("the runner I didn't touch"): no cue for the robot.
+REPORT_SUBJECTS = words("i he she they someone somebody")
+REPORT_AUXILIARIES = words("didn't did have 've had hadn't haven't has hasn't")
 # Auxiliaries of a perfect: a participle after one is a verb ("has fallen off the shelf").
 PERFECT_AUXILIARIES = words("has have had 've hasn't haven't hadn't")
 # Third-person verbs that end a noun phrase ("the metal door stays closed"); plural nouns

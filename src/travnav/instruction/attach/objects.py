@@ -88,6 +88,19 @@ def replaced(word: str, new_mods: tuple[str, ...], other: bool = False) -> bool:
 class ObjectRules(ClauseRules):
     """Layer: cues and their explicit objects (see the module docstring)."""
 
+    def reported_subject(self, i: int) -> bool:
+        """The verb at ``i`` has a subject other than the robot and a past auxiliary or tense
+        ("I didn't touch", "she's already crossed", "they never went"): a report."""
+        w = self.norm(i)
+        past = w in lx.IRREGULAR_PAST or w in lx.GATE_PAST_MOTION or (
+            w.endswith("ed") and lx.lemma(w) != w)
+        k = i - 1
+        while k >= 0 and (self.norm(k) in lx.REPORT_AUXILIARIES or self.norm(k) == "'s" or
+                          self.norm(k) in lx.CUE_PREFIX_ADVERBS or self.norm(k) == "never"):
+            past = past or self.norm(k) in lx.REPORT_AUXILIARIES
+            k -= 1
+        return past and k >= 0 and self.norm(k) in lx.REPORT_SUBJECTS
+
     def match_cue(self, i: int) -> int | None:
         """Cue phrases at token i: sets the clause's cue and returns the next index."""
         n = self.norm(i)
@@ -105,6 +118,11 @@ class ObjectRules(ClauseRules):
                 k += 1
             self.set_cue(Mode.AVOID, False, self.span_text(start, k - 1))
             return k
+        if lem in lx.KNOWN_LEMMAS and self.reported_subject(i):
+            # "the runner I didn't touch", "the mat she already crossed": someone else's
+            # action in the past, no cue for the robot
+            c.has_verb = True
+            return i + 1
         if lem == "give":
             berth = self.give_berth(i)
             if berth is not None:
@@ -190,6 +208,17 @@ class ObjectRules(ClauseRules):
             m, phrase_mode = best
             self.set_cue(phrase_mode, self.negated_before(i), self._cue_text(i, i + m - 1))
             return i + m
+        if lem in ("take", "use") and self.norm(i + 1) in ("it", "that", "this", "them",
+                                                           "those", "these") and (
+                self.is_punct(i + 2) or i + 2 >= len(self.toks)
+                or self.norm(i + 2) in lx.CONJUNCTIONS or self.norm(i + 2) in lx.ADVERBS):
+            refs = self.antecedent(plural=self.norm(i + 1) in ("them", "those", "these"),
+                                   living=False)
+            if refs and all(singular(r.head) in lx.TAKE_PATH_NOUNS or r.head in
+                            lx.TAKE_PATH_NOUNS for r in refs):
+                # "the dog gate's open, use that", "the runner ..., you can use that"
+                self.set_cue(Mode.TRAVERSE, self.negated_before(i), self._cue_text(i, i))
+                return i + 1
         if lem in ("take", "use") and self.norm(i + 1) in lx.DETERMINERS:
             np = chunk_at(self.toks, i + 1, text=self.text)
             if np is not None and np.head in lx.TAKE_PATH_NOUNS and not np.elliptical:
@@ -423,6 +452,10 @@ class ObjectRules(ClauseRules):
         if np.elliptical and np.head in ("left", "right") and \
                 self.norm(np.last + 1) == "of" and self.norm(np.first - 1) in ("to", "on", "at"):
             return np.last + 1  # "(the mat) to the left of the sofa": a side, no landmark
+        if np.elliptical and np.head in lx.PART_ADJECTIVES and \
+                self.norm(np.first - 1) in lx.PREPOSITIONS and \
+                self.norm(np.first - 1) not in lx.TRAVERSE_PREPS:
+            return np.last + 1  # "the runner down the middle", "at the back": a part
         # (for a caution the coordinated phrase alone is enough: "avoid the big and the
         # small boxes" stays one landmark)
         if np.head in lx.PARTITIVE_HEADS and self.norm(np.last + 1) != "of":
