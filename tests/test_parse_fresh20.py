@@ -282,3 +282,16 @@ def test_both(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_reports_and_use_that(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ----------------------------------------------- a contrasted "X one" of a traversable name
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The front flap is fine to push through, whereas the back one has a crate behind it.",
+     {"front flap": True, "back flap": False}),
+    ("Roll over the grey mat, but the black one curls up.",
+     {"grey mat": True, "black mat": False}),
+    ("You can cross the wooden bridge, while the rope one wobbles.",
+     {"wooden bridge": True, "rope bridge": False}),
+])
+def test_contrasted_one(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

@@ -33,6 +33,20 @@ class TopicRules(CautionRules):
         clause's subject ("X can be crossed", "the tinsel curtain you can drive through"), else
         the sentence's ("X can be pushed aside, so just go through")."""
         c = self.c
+        contrast = c.contrast or any(self.norm(k) in lx.CONTRAST_WORDS or self.norm(k) == "while"
+                                     for k in (c.start - 1, c.start))
+        permits = any(self.norm(k) in lx.BARE_PERMISSION for k in range(c.start, self.pos + 1))
+        if c.mode in (None, Mode.LOC) and contrast and c.subjects and not c.neg and \
+                not permits:
+            # "the left-hand curtain is fine to push through, whereas the right-hand one has a
+            # pallet behind it": the contrasted "X one" of a traversable landmark is not
+            for m in c.subjects:
+                e = self.entries.get(m.refines.lower()) if m.refines else None
+                if e is not None and e.traversable and m.name.lower() != e.name.lower() \
+                        and m.name.lower() not in self.entries:
+                    self.begin_group((Mode.AVOID, False, "contrast"))
+                    self.assign(m, False, f"contrast with {e.name!r}")
+            return
         if c.mode == Mode.GOAL and c.neg and not c.cue_has_object:
             # "the pallet is not to be driven into", "the door is open, don't go in": an
             # obstacle (a positive caution, not a lifted one)
