@@ -44,11 +44,14 @@ def test_baseline_finds_no_path_and_action_aware_reaches_the_goal(name):
     assert base.path_found is sc.expected.baseline_path_found is False
     assert not base.reached_goal and base.collisions == 0
     assert base.gave_up == "disconnected"  # it tried to recover (bounded) before giving up
-    # look around, explore while that makes progress, back up, wait, look again, give up
-    actions = [a for a in recovery_actions(sc) if a != "explore"]
-    assert [a for a in base.recoveries if a != "explore"] == actions
+    # look around, explore while that makes progress (observing a landmark it explored up
+    # to takes explore steps), back up, wait, look again, give up
+    exploring = ("explore", "observe")
+    actions = [a for a in recovery_actions(sc) if a not in exploring]
+    assert [a for a in base.recoveries if a not in exploring] == actions
     assert base.steps == len(base.recoveries) + 1
-    assert base.recoveries.count("explore") <= sc.sim.max_explore_steps
+    assert sum(base.recoveries.count(a) for a in exploring) <= sc.sim.max_explore_steps
+    assert base.recoveries.count("observe") <= sc.sim.observe_steps * len(sc.objects)
     assert actions.count("look") == 2 * look_turns(sc)[0] and "back_up" in actions
     # each step within the yaw-rate limit (looks turn through two full circles in all)
     yaws = np.unwrap([p[2] for p in base.trajectory])

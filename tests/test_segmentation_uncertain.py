@@ -16,6 +16,7 @@ W, H = 64, 48
 ATTR = {"curtain": True, "chair": False}
 SAFE = SegmentationOptions(depth_gate_m=None)  # trust 4 px, avoid 2 px, score gate 0.5
 RIM = SegmentationOptions(depth_gate_m=None, rim_abstains=True)
+NOGAP = SegmentationOptions(depth_gate_m=None, gap_abstains=False)
 
 
 def _proj(u, v) -> Projection:
@@ -102,6 +103,45 @@ def test_depth_gated_points_are_condemned() -> None:
     assert not seg.uncertain[-3:].any()
 
 
+def test_a_missed_strip_between_two_found_abstains_a_wider_gap_does_not() -> None:
+    """Two strips of a strip door boxed at u [8, 20) and [28, 40): the 8 px between them
+    (no wider than either strip) is a strip the detector missed, so its points abstain
+    instead of counting as undetected; a gap wider than the narrower box (a wall between
+    two doorways), a gap on other rows, or ``gap_abstains=False`` leaves them undetected."""
+    attr = {"strip door": True}
+    strips = [Detection("strip door", 14, 24, 12, 30, score=0.9),
+              Detection("strip door", 34, 24, 12, 30, score=0.9)]
+    proj = _proj([24.0, 24.0, 60.0], [24.0, 45.0, 24.0])  # in the gap, below it, far right
+    seg = segment(proj, strips, attr, SAFE)
+    np.testing.assert_array_equal(seg.uncertain, [True, False, False])
+    np.testing.assert_array_equal(seg.undetected, [False, True, True])
+    off = segment(proj, strips, attr, NOGAP)
+    np.testing.assert_array_equal(off.undetected, [True, True, True])
+    wide = [strips[0], Detection("strip door", 48, 24, 12, 30, score=0.9)]  # 22 px apart
+    assert segment(proj, wide, attr, SAFE).undetected[0]
+    # boxes of two different landmarks are no gap of one
+    other = [strips[0], Detection("curtain", 34, 24, 12, 30, score=0.9)]
+    assert segment(proj, other, {"strip door": True, "curtain": True}, SAFE).undetected[0]
+    # never in the paper's rule
+    assert not SegmentationOptions.paper().gap_abstains
+
+
+def _in_gap(dets: list[Detection], u: float, v: float) -> bool:
+    """A plain transcription of the gap rule: between two boxes of one label on shared rows,
+    the gap no wider than the narrower box."""
+    for a in dets:
+        for b in dets:
+            if a.label != b.label:
+                continue
+            ax0, ay0, ax1, ay1 = a.xyxy
+            bx0, by0, bx1, by1 = b.xyxy
+            gap = bx0 - ax1
+            if 0 < gap <= min(ax1 - ax0, bx1 - bx0) and ax1 <= u < bx0 \
+                    and max(ay0, by0) <= v < min(ay1, by1):
+                return True
+    return False
+
+
 coord = st.integers(0, 2 * W).map(lambda k: k / 2)
 size = st.integers(2, 80).map(lambda k: k / 2)
 detection = st.builds(Detection, label=st.sampled_from(["curtain", "chair", "stranger"]),
@@ -124,12 +164,14 @@ def _in_box(det: Detection, u: float, v: float, grow: int = 0) -> bool:
 
 
 @settings(max_examples=80, deadline=None)
-@given(st.lists(detection, max_size=4), st.integers(0, 2**32 - 1), st.sampled_from([SAFE, RIM]))
+@given(st.lists(detection, max_size=4), st.integers(0, 2**32 - 1),
+       st.sampled_from([SAFE, RIM, NOGAP]))
 def test_uncertain_matches_its_definition(dets, seed, opts) -> None:
     """A direct reading of the rule: uncertain = untraversable, not condemned (in no
     untraversable region, not gated), and either no traversable detection survived the
     safety rules, or the point lies in a traversable detection's unshrunk box (grown by the
-    trust margin with ``rim_abstains``: a box's rim is uncertain both ways)."""
+    trust margin with ``rim_abstains``: a box's rim is uncertain both ways), or, with
+    ``gap_abstains``, in the gap between two of its boxes (:func:`_in_gap`)."""
     rng = np.random.default_rng(seed)
     u, v = rng.uniform(0, W, 40), rng.uniform(0, H, 40)
     proj = _proj(u, v)
@@ -146,7 +188,8 @@ def test_uncertain_matches_its_definition(dets, seed, opts) -> None:
     for i in range(len(u)):
         condemned = seg.decided_by[i] >= 0 and ATTR.get(dets[seg.decided_by[i]].label) is not True
         grow = int(np.ceil(opts.trust_margin_px)) if opts.rim_abstains else 0
-        in_raw = any(_in_box(d, u[i], v[i], grow) for d in trav_dets)
+        in_raw = any(_in_box(d, u[i], v[i], grow) for d in trav_dets) or (
+            opts.gap_abstains and _in_gap(trav_dets, u[i], v[i]))
         expect = bool(seg.untraversable[i]) and not condemned and (not survived or in_raw)
         assert bool(seg.uncertain[i]) is expect, (i, u[i], v[i])
     assert not (seg.uncertain & seg.traversable).any()

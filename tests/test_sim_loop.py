@@ -28,6 +28,7 @@ from travnav.sim.loop import (
     MAX_RESETS,
     PROGRESS_M,
     _explore,
+    _face,
     _follow,
     _Monitor,
     _Progress,
@@ -258,6 +259,42 @@ def test_explore_heads_for_the_traversable_landmark_it_saw_then_for_the_goal():
         step = _explore(nav, layered, pose, (6.2, 2.5), sc, soft)
         assert step.moved and step.pose[0] > pose[0] and abs(step.pose[1] - 2.5) < 0.1
         assert step.kind == "goal" and step.remaining_m > 5.0
+
+
+def test_face_turns_towards_a_target_within_one_yaw_allowance():
+    sc = _scenario()
+    turn = sc.robot.max_yaw_rate * sc.sim.dt
+    pose = (1.0, 1.0, math.pi / 2)
+    x, y, yaw = _face(pose, np.array([3.0, 1.0]), sc)  # the target lies at yaw 0
+    assert (x, y) == (1.0, 1.0) and yaw == pytest.approx(math.pi / 2 - turn)
+    near = (1.0, 1.0, turn / 2)
+    assert _face(near, np.array([3.0, 1.0]), sc)[2] == pytest.approx(0.0)  # within reach
+    behind = (1.0, 1.0, 0.1)  # the short way round: through +pi, not back through 0
+    assert _face(behind, np.array([1.0, 3.0]), sc)[2] == pytest.approx(0.1 + turn)
+
+
+def test_arrived_before_a_landmark_with_no_path_the_robot_observes_it():
+    """lab_far_curtain with a wall behind the curtain: exploring approaches the curtain,
+    and within APPROACH_M of it, with still no path, the robot stands facing it for
+    ``sim.observe_steps`` cycles before it explores on; 0 turns that off."""
+    d = yaml.safe_load(scenario_path("lab_far_curtain").read_text())
+    d["world"]["walls"] = [{"start": [9.0, 0.0], "end": [9.0, 4.0]}]
+    for n in (4, 0):
+        d["sim"]["observe_steps"] = n
+        sc = parse_scenario(d, "test")
+        res = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                           detector=sim_detector(sc))
+        assert not res.reached_goal and res.gave_up is not None
+        acts = res.recoveries
+        assert acts.count("observe") == n
+        if n:
+            k = acts.index("observe")
+            assert acts[k - 1] == "explore" and acts[k:k + n] == ["observe"] * n
+            # recoveries[i] is the action of the step that produced trajectory[i + 1]
+            poses = res.trajectory[k:k + n + 1]
+            assert len({(round(p[0], 6), round(p[1], 6)) for p in poses}) == 1  # in place
+            assert 8.025 - poses[0][0] <= APPROACH_M + 0.1
+            assert all(abs(p[2]) < 0.2 for p in poses[1:])  # facing the curtain (+x)
 
 
 def test_each_landmark_is_explored_towards_once():

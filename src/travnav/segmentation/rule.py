@@ -70,6 +70,11 @@ class SegmentationOptions:
     joined as if they touched (box jitter opens gaps of a few pixels between strips of a
     strip door, or between the halves of a split curtain; see :mod:`._seams`).
 
+    ``gap_abstains`` (on by default): points in the horizontal gap between two boxes of one
+    traversable landmark on the same rows, no wider than the narrower box, abstain (the
+    strip or panel the detector missed in this frame between two it found); wider gaps stay
+    undetected.
+
     ``use_masks`` (off by default): use a detection's pixel mask instead of its box where it
     has one.
     ``depth_gate_m`` (0.15 m by default, None turns it off): inside a traversable region only
@@ -91,6 +96,7 @@ class SegmentationOptions:
     trust_margin_px: float = 4.0
     rim_abstains: bool = False
     seam_gap_px: int = 4
+    gap_abstains: bool = True
     min_traversable_score: float = 0.5
 
     @classmethod
@@ -98,7 +104,8 @@ class SegmentationOptions:
         """The paper's rule: eq. 3 on the detections as given, no margins, no score gate, no
         depth gate."""
         base: dict[str, Any] = {"avoid_margin_px": 0.0, "trust_margin_px": 0.0,
-                                "min_traversable_score": 0.0, "depth_gate_m": None}
+                                "min_traversable_score": 0.0, "depth_gate_m": None,
+                                "gap_abstains": False}
         base.update(changes)  # values are validated by the constructor
         return cls(**base)
 
@@ -506,7 +513,33 @@ def _uncertain(projection: Projection, detections: Sequence[Detection],
                       y0=np.maximum(raw.y0 - grow, 0),
                       y1=np.where(box, np.minimum(raw.y1 + grow, projection.height), raw.y1))
     in_raw, _, _ = _run(projection, raw, raw_order)
+    if opts.gap_abstains:
+        in_raw |= _between(projection, trav_dets, _Attributes(attributes))
     return candidates & in_raw
+
+
+def _between(projection: Projection, detections: Sequence[Detection],
+             lookup: _Attributes) -> np.ndarray:
+    """Points in the horizontal gap between two boxes of one landmark on the same rows, where
+    the gap is no wider than the narrower box: a strip or a panel the detector missed in this
+    frame between two it found (a missing strip's width). Wider gaps (a wall between two
+    doorways) stay undetected."""
+    out = np.zeros(projection.pixel.shape[0], dtype=np.bool_)
+    boxes: dict[object, list[tuple[float, float, float, float]]] = {}
+    for d in detections:
+        boxes.setdefault(lookup.key(d), []).append(
+            (d.cx - d.w / 2, d.cx + d.w / 2, d.cy - d.h / 2, d.cy + d.h / 2))
+    u, v = projection.u, projection.v
+    for group in boxes.values():
+        for a in group:
+            for b in group:
+                gap = b[0] - a[1]
+                if not 0 < gap <= min(a[1] - a[0], b[1] - b[0]):
+                    continue
+                y0, y1 = max(a[2], b[2]), min(a[3], b[3])
+                if y1 > y0:
+                    out |= (u >= a[1]) & (u < b[0]) & (v >= y0) & (v < y1)
+    return out & projection.valid
 
 
 #: Use the direct point x box test instead of the lookup table when points x boxes is at

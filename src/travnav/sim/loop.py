@@ -318,9 +318,10 @@ def recovery_actions(sc: Scenario) -> list[str]:
 class _Recovery:
     """nav2-style recovery while no path exists: look around (spin through one full circle),
     explore (drive towards what the SLAM map shows beyond what the sensors have seen, while
-    that makes progress), then, when ``sim.recovery_wait_steps`` > 0, back up once, wait that
-    many cycles sensing in place and look around once more; then give up. A found path
-    starts it over (the loop builds a new one)."""
+    that makes progress; arrived before a traversable landmark, first face it and sense for
+    ``sim.observe_steps`` of those steps), then, when ``sim.recovery_wait_steps`` > 0, back up
+    once, wait that many cycles sensing in place and look around once more; then give up. A
+    found path starts it over (the loop builds a new one)."""
 
     def __init__(self, sc: Scenario) -> None:
         self._actions = recovery_actions(sc)
@@ -473,6 +474,14 @@ def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, 
     return ExploreStep(_moved(pose, new_pose), new_pose, passed, "goal", result.length_m)
 
 
+def _face(pose: tuple[float, float, float], target: np.ndarray,
+          sc: Scenario) -> tuple[float, float, float]:
+    """Turn in place towards ``target`` by at most one cycle's ``max_yaw_rate``."""
+    want = math.atan2(float(target[1]) - pose[1], float(target[0]) - pose[0])
+    turn = sc.robot.max_yaw_rate * sc.sim.dt
+    return pose[0], pose[1], _wrap(pose[2] + max(-turn, min(turn, _wrap(want - pose[2]))))
+
+
 def _moved(a: tuple[float, float, float], b: tuple[float, float, float]) -> bool:
     """Did a step from pose ``a`` to ``b`` move the robot at least 1 cm or turn it?"""
     return math.dist(a[:2], b[:2]) >= 0.01 or abs(_wrap(b[2] - a[2])) > 1e-3
@@ -565,6 +574,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     recovery = _Recovery(sc)
     soft_seen: np.ndarray | None = None  # where a traversable landmark was last seen
     approached: list[np.ndarray] = []  # landmarks explored up to (not approached again)
+    observing, observe_at = 0, np.zeros(2)  # cycles left facing the landmark just approached
     stage_ms: dict[str, float] = {}
     dt_ns = round(sc.sim.dt * 1e9)
     with SimWorld(sc) as world:
@@ -612,6 +622,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                     res.first_plan = result.waypoints.copy()
                 res.last_plan = result.waypoints.copy()
                 recovery = _Recovery(sc)
+                observing = 0
                 new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
                 new_pose, passed = _bumper(nav, res, mon, sc, parse, pose, new_pose, passed,
                                            layered.costmap)
@@ -626,7 +637,16 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                     res.gave_up = getattr(result, "reason", "no_path")
                     break
                 if action == "explore":
+                    n_approached = len(approached)
                     target = explore_target(pose, soft_seen, approached)
+                    if len(approached) > n_approached and soft_seen is not None:
+                        observing = sc.sim.observe_steps  # arrived before it: look at it first
+                        observe_at = np.median(soft_seen, axis=0)
+                if action == "explore" and observing > 0:
+                    observing -= 1
+                    pose = _face(pose, observe_at, sc)
+                    action = "observe"
+                elif action == "explore":
                     ex = _explore(nav, layered, pose, goal, sc, target)
                     pose, passed = ex.pose, ex.passed
                     if ex.moved and ex.kind is not None:

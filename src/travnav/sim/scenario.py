@@ -317,6 +317,10 @@ class SimSettings(_Model):
     # towards what the SLAM map shows beyond the sensors' reach (0 = never explore); it
     # stops sooner when 10 steps in a row make no progress (sim.loop._Progress).
     max_explore_steps: Annotated[int, Field(ge=0)] = 120
+    # Having explored up to a traversable landmark with still no path, the robot turns to
+    # face it and senses this many cycles before exploring on (0 = never): one or two frames
+    # with a missed or jittered box cannot build the evidence that clears it, a few more can.
+    observe_steps: Annotated[int, Field(ge=0)] = 4
 
 
 @raise_config_errors  # built directly (Scenario(**data)) a bad value is a ConfigError too
