@@ -295,3 +295,45 @@ def test_reports_and_use_that(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_contrasted_one(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ----------------------------------------------- hearsay about earlier events: probes
+_EARLIER = [
+    "I told the last robot to {cue} the {obj} and it broke.",
+    "I asked the old robot to {cue} the {obj} yesterday.",
+    "Last week the cleaner told the bot to {cue} the {obj}, and it got stuck.",
+    "Yesterday you {past} the {obj} and it tore.",
+    "We {past} the {obj} last week, it was awful.",
+    "The porter once {past} the {obj} with a trolley and it snapped.",
+    "Someone told me a robot {past} the {obj} and got stuck.",
+    "The day staff said the robot {past} the {obj} and it jammed.",
+    "I had the previous robot {cue} the {obj} and it cracked.",
+    "I got the other robot to {cue} the {obj}, big mistake.",
+    "The robots {cue} the {obj} all the time, apparently.",
+    "You've {pp} the {obj} before and it didn't end well.",
+]
+_CUES = [("go through", "went through", "been through"),
+         ("drive over", "drove over", "driven over"),
+         ("squeeze under", "squeezed under", "squeezed under")]
+
+
+@pytest.mark.parametrize("frame", _EARLIER)
+def test_earlier_events_pass_nothing(frame: str) -> None:
+    """A report of an earlier event or of others' actions is no instruction, whatever the
+    cue ("I told the last robot to go through the glass door and it broke")."""
+    for cue, past, pp in _CUES:
+        for obj in ("glass door", "bead curtain"):
+            text = frame.format(cue=cue, past=past, pp=pp, obj=obj)
+            assert not any(attrs(text).values()), (text, attrs(text))
+
+
+@pytest.mark.parametrize("text", [
+    "Tell the robot to go through the bead curtain.",
+    "Get the robot to roll across the foam mat.",
+    "Have the robot go through the strip curtain.",
+    "You've got permission to cross the zebra mat.",
+    "Yesterday the porter asked me to tell you to go through the curtain.",
+    "Go through the bead curtain as you did before.",
+])
+def test_present_directives_still_pass(text: str) -> None:
+    assert any(attrs(text).values()), (text, attrs(text))

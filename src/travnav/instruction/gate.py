@@ -695,6 +695,16 @@ def other_agent(text: str, cue: tuple[int, int]) -> str | None:
             prev in lx.GATE_OTHER_ROBOTS or (_plural(prev) and lx.lemma(prev) == prev
                                              and prev not in lx.GATE_PLURAL_PRONOUNS)):
         return f"someone else's action ({prev!r} {w0!r})"
+    # a past causative ("I had the previous robot drive over it", "we made it go through"):
+    # a report of what was done
+    back = before[-6:]
+    for k in range(len(back) - 1, -1, -1):
+        if back[k] in lx.HARD_PUNCT or back[k] == ",":
+            break
+        if back[k] in lx.GATE_PAST_CAUSATIVES and k + 1 < len(back) and (
+                back[k + 1] in lx.DETERMINERS or back[k + 1] in lx.GATE_SUBJECT_WORDS
+                or back[k + 1] in ("him", "her", "them", "me", "us")):
+            return f"a past causative ({back[k]!r} ...)"
     # a directive given to someone, or one given in the past ("I told the last robot to go
     # through the glass door", "I'll ask the porter to push through"): no instruction now;
     # "tell the robot to ...", "I want you to ..." are
@@ -702,6 +712,8 @@ def other_agent(text: str, cue: tuple[int, int]) -> str | None:
         back = before[:-1][-6:]
         for k in range(len(back) - 1, -1, -1):
             verb = back[k]
+            if verb == "got" and k > 0 and back[k - 1] in lx.GATE_PERFECT_AUXILIARIES:
+                break  # "you've got the green light to cross": possession, no directive
             if verb in lx.GATE_DIRECTIVE_VERBS or verb in lx.GATE_PAST_DIRECTIVES:
                 told = back[k + 1:]
                 robot = any(w in lx.GATE_ROBOT_SUBJECTS or w in lx.GATE_THIS_ROBOT

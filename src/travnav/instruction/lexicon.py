@@ -937,7 +937,10 @@ GATE_OTHER_ROBOTS = words("robots bots")
 # Verbs that give a directive to their object ("ask the porter to push through"), and their
 # past tenses: a directive given before ("I told the last robot to go through") is a report.
 GATE_DIRECTIVE_VERBS = words("tell ask instruct order get warn want need")
-GATE_PAST_DIRECTIVES = words("told asked instructed ordered warned wanted begged urged")
+GATE_PAST_DIRECTIVES = words(
+    "told asked instructed ordered warned wanted begged urged got persuaded")
+# Past causatives before their object and a bare verb ("I had the old robot drive over it").
+GATE_PAST_CAUSATIVES = words("had made")
 # The robot itself as a directive's object ("tell the robot to go round", "I want you to").
 GATE_THIS_ROBOT = words("robot bot it yourself me us")
 # ... unless another robot is meant ("the last robot", "the old robot").
