@@ -337,3 +337,16 @@ def test_earlier_events_pass_nothing(frame: str) -> None:
 ])
 def test_present_directives_still_pass(text: str) -> None:
     assert any(attrs(text).values()), (text, attrs(text))
+
+
+# ----------------------------------------------- an implicit object named by "it's a X"
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Just push through, it's only a fly screen.", {"fly screen": True}),
+    ("Drive straight over, it's just a rubber mat, the one by the sink.",
+     {"rubber mat": True}),
+    # not after an explicit object, nor for a caution or a negated cue
+    ("Go through the curtain, it's only a sheet.", {"curtain": True}),
+    ("Don't go through, it's a glass door.", {}),
+])
+def test_implicit_object_named_by_predicate(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

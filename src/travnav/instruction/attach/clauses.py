@@ -70,6 +70,7 @@ class ClauseRules(PredicateRules):
             self.sentence_content = True
         if not soft:
             self.sentence_content = False
+            self.implicit_pending = None
             if self.norm(start - 1) != ":":  # "Curtains: go through." keeps its topic
                 self.sent_subjects = []
                 self.sent_first_mention = len(self.mentions)

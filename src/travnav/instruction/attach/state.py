@@ -112,6 +112,9 @@ class AttachmentState:
         self.inherit: tuple[Mode, bool, str | None] | None = None
         self.exclude_cue: str | None = None
         self.pending_caution: str | None = None
+        # an object-less traversal with no topic ("Go straight through, it's only a bead
+        # curtain"): a predicate noun of "it" later in the sentence names its object
+        self.implicit_pending: tuple[Mode, bool, str | None] | None = None
         self.sentence_content = False  # an earlier clause of this sentence said something
         self.pos = 0  # token being processed
         self.c = Clause()

@@ -523,6 +523,13 @@ class Attachment(ObjectRules):
                 n in lx.DETERMINERS and pred.head not in ("one", "ones") and (
                     pred.clause_after or n in ("a", "an"))  # "that's a glass floor panel"
             # ("that's the fire blanket hanging there, leave it": a phrase introduced)
+            if pred is not None and not shown and self.implicit_pending is not None and \
+                    self.norm(b - 2) == "it" and not pred.elliptical and \
+                    pred.head not in ("one", "ones") and not pred.clause_after:
+                # "Go straight through, it's only a bead curtain": the predicate names the
+                # traversal's implicit object
+                self.inherit, self.implicit_pending = self.implicit_pending, None
+                return self.noun_phrase(pred)
             if pred is not None and not shown:
                 # a predicate noun: "it's only paper", "it's Mr Bear"
                 c.coord_ok = False

@@ -69,6 +69,8 @@ class TopicRules(CautionRules):
                 self.assign(m, False, f"{c.cue} (contrast)")
             return
         if not topics:
+            if c.mode == Mode.TRAVERSE and not c.neg and not c.optional and c.cue is not None:
+                self.implicit_pending = (c.mode, c.neg, c.cue)
             return
         # "X is soft enough to drive through" yes; "X is too thick / impossible to ..." no
         ok = c.pred_adj is None or (c.pred_adj in lx.EASE_ADJECTIVES and not c.pred_too)
