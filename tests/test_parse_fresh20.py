@@ -344,9 +344,9 @@ def test_present_directives_still_pass(text: str) -> None:
     ("Just push through, it's only a fly screen.", {"fly screen": True}),
     ("Drive straight over, it's just a rubber mat, the one by the sink.",
      {"rubber mat": True}),
-    # not after an explicit object, nor for a caution or a negated cue
+    # not after an explicit object; a negated cue's implicit object is untraversable
     ("Go through the curtain, it's only a sheet.", {"curtain": True}),
-    ("Don't go through, it's a glass door.", {}),
+    ("Don't go through, it's a glass door.", {"glass door": False}),
 ])
 def test_implicit_object_named_by_predicate(text: str, expected: dict[str, bool]) -> None:
-    check(text, expected)
+    assert attrs(text) == expected

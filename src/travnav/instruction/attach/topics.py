@@ -69,7 +69,7 @@ class TopicRules(CautionRules):
                 self.assign(m, False, f"{c.cue} (contrast)")
             return
         if not topics:
-            if c.mode == Mode.TRAVERSE and not c.neg and not c.optional and c.cue is not None:
+            if c.mode == Mode.TRAVERSE and not c.optional and c.cue is not None:
                 self.implicit_pending = (c.mode, c.neg, c.cue)
             return
         # "X is soft enough to drive through" yes; "X is too thick / impossible to ..." no
