@@ -350,3 +350,14 @@ def test_present_directives_still_pass(text: str) -> None:
 ])
 def test_implicit_object_named_by_predicate(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ----------------------------------------------- an answer of permission
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Is the rubber mat okay to cross? Absolutely fine, go over it.", {"rubber mat": True}),
+    ("Is the tinsel curtain alright to go through? No problem, go through it.",
+     {"tinsel curtain": True}),
+    ("Is the rubber mat okay to cross? Absolutely not.", {"rubber mat": False}),
+])
+def test_permission_answers(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

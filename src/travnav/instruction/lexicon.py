@@ -982,7 +982,10 @@ GATE_OPINION_TAGS: tuple[tuple[str, ...], ...] = (
 # Short answers that confirm the question before them ("... can go over? It is, go over it").
 GATE_SHORT_ANSWERS: tuple[tuple[str, ...], ...] = (
     ("it", "is"), ("they", "are"), ("it", "does"), ("you", "can"), ("it's", "fine"),
-    ("go", "ahead"), ("it", "can"), ("that's", "right"), ("correct",))
+    ("go", "ahead"), ("it", "can"), ("that's", "right"), ("correct",),
+    # an answer of permission ("The tarpaulin over the pothole? Absolutely fine, drive ...")
+    ("absolutely", "fine"), ("perfectly", "fine"), ("totally", "fine"), ("fine", ","),
+    ("that's", "fine"), ("it's", "okay"), ("it's", "ok"), ("no", "problem"), ("all", "good"))
 # A question mark after one of these tags a statement ("go thru the beads ok??").
 # A sentence that starts with one of these answers the question before it.
 GATE_AFFIRMATIVES = words("yes yep yeah yup sure definitely certainly aye course")
