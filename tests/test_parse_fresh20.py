@@ -361,3 +361,19 @@ def test_implicit_object_named_by_predicate(text: str, expected: dict[str, bool]
 ])
 def test_permission_answers(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+def test_gate_vetoes_names_that_are_no_noun_phrase() -> None:
+    """The gate's own name check reads merge's noun-phrase veto too, so a name that is an
+    adjective, comparative or idiom word never passes whatever backend proposed it."""
+    from travnav.instruction.gate import name_fault
+    from travnav.instruction.types import Landmark
+    text = "Just go over it, it's had worse."
+    k = text.index("worse")
+    assert name_fault(text, Landmark("worse", True, cue="go over", span=(k, k + 5)))
+    text = "Feel free to go through the curtain."
+    k = text.index("free")
+    assert name_fault(text, Landmark("free", True, cue="go through", span=(k, k + 4)))
+    k = text.index("curtain")
+    assert name_fault(text, Landmark("curtain", True, cue="go through",
+                                     span=(k, k + 7))) is None
