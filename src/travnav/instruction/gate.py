@@ -448,8 +448,6 @@ def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
     head, mods = head_and_modifiers(lm.name)
     if head in lx.ELLIPTICAL_ADJECTIVES and not mods:
         return f"an adjective {head!r} as its head"
-    if not is_landmark_name(lm.name, ing_noun=True):
-        return "no noun phrase (an adjective, adverb, pronoun, filler or idiom word)"
     last = ws[-1]
     if len(ws) > 1 and (last in lx.IRREGULAR_PAST or last in lx.IRREGULAR_PARTICIPLES
                         or last in lx.GATE_PAST_VERBS or (
@@ -503,6 +501,8 @@ def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
                     or w in lx.PATTERN_WORDS) and w not in normalise(lm.name).split() \
                     and raw_before[0].end >= lm.span[0] - 1:
                 return f"the modifier {w!r} dropped"
+    if not is_landmark_name(lm.name, ing_noun=True):
+        return "no noun phrase (an adjective, adverb, pronoun, filler or idiom word)"
     return None
 
 
