@@ -54,8 +54,9 @@ def _rows(path: Path) -> list[dict]:
 # (benchmarks/results/instructions_fresh15_first_run.txt), instructions_heldout_fresh16.jsonl
 # (benchmarks/results/instructions_fresh16_first_run.txt), instructions_heldout_fresh17.jsonl
 # (benchmarks/results/instructions_fresh17_first_run.txt), instructions_heldout_fresh18.jsonl
-# (benchmarks/results/instructions_fresh18_first_run.txt) and instructions_heldout_fresh19.jsonl
-# (benchmarks/results/instructions_fresh19_first_run.txt, the first run with the evidence gate).
+# (benchmarks/results/instructions_fresh18_first_run.txt), instructions_heldout_fresh19.jsonl
+# (benchmarks/results/instructions_fresh19_first_run.txt, the first run with the evidence gate)
+# and instructions_heldout_fresh20.jsonl (benchmarks/results/instructions_fresh20_first_run.txt).
 UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_review.jsonl", "instructions_heldout_new.jsonl",
            "instructions_heldout_fresh.jsonl", "instructions_heldout_fresh2.jsonl",
