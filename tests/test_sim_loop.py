@@ -39,6 +39,7 @@ from travnav.sim.loop import (
     look_turns,
     parse_instruction_text,
     run_scenario,
+    seen_cleared,
     sim_detector,
 )
 from travnav.sim.scenario import list_scenarios, load_scenario, parse_scenario, scenario_path
@@ -273,12 +274,21 @@ def test_face_turns_towards_a_target_within_one_yaw_allowance():
     assert _face(behind, np.array([1.0, 3.0]), sc)[2] == pytest.approx(0.1 + turn)
 
 
-def test_arrived_before_a_landmark_with_no_path_the_robot_observes_it():
+def test_arrived_before_a_landmark_with_no_path_the_robot_observes_it(monkeypatch):
     """lab_far_curtain with a wall behind the curtain: exploring approaches the curtain,
     and within APPROACH_M of it, with still no path, the robot stands facing it for
-    ``sim.observe_steps`` cycles before it explores on; 0 turns that off."""
+    ``sim.observe_steps`` cycles before it explores on, unless what it shows of the curtain
+    is cleared already (``seen_cleared``: here it is, since the approach saw it for many
+    frames; the rule is forced off to watch the observing itself); 0 turns that off."""
+    import travnav.sim.loop as loop_module
+
     d = yaml.safe_load(scenario_path("lab_far_curtain").read_text())
     d["world"]["walls"] = [{"start": [9.0, 0.0], "end": [9.0, 4.0]}]
+    sc = parse_scenario(d, "test")
+    res = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                       detector=sim_detector(sc))
+    assert "observe" not in res.recoveries and res.gave_up is not None  # nothing to wait for
+    monkeypatch.setattr(loop_module, "seen_cleared", lambda layered, seen: False)
     for n in (4, 0):
         d["sim"]["observe_steps"] = n
         sc = parse_scenario(d, "test")
@@ -295,6 +305,23 @@ def test_arrived_before_a_landmark_with_no_path_the_robot_observes_it():
             assert len({(round(p[0], 6), round(p[1], 6)) for p in poses}) == 1  # in place
             assert 8.025 - poses[0][0] <= APPROACH_M + 0.1
             assert all(abs(p[2]) < 0.2 for p in poses[1:])  # facing the curtain (+x)
+
+
+def test_seen_cleared_is_the_fraction_of_the_hits_cells_held_free():
+    sc = _scenario()
+    layered = LayeredCostmap(generate_static_map(sc), costmap_config(sc, True))
+    m = layered.costmap
+    seen = np.array([[m.origin_x + (10 + k + 0.5) * m.resolution,
+                      m.origin_y + 20.5 * m.resolution] for k in range(10)])
+    assert not seen_cleared(layered, seen)
+    layer = layered.action_aware_layer
+    layer.cleared[20, 10:17] = True  # 7 of 10
+    assert not seen_cleared(layered, seen)
+    layer.cleared[20, 17] = True  # 8 of 10: OBSERVED
+    assert seen_cleared(layered, seen)
+    assert seen_cleared(layered, np.array([[-100.0, -100.0]]))  # off the map: nothing to see
+    plain = LayeredCostmap(generate_static_map(sc), costmap_config(sc, False))
+    assert seen_cleared(plain, seen)  # no action-aware layer: looking longer gains nothing
 
 
 def test_each_landmark_is_explored_towards_once():

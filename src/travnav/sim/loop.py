@@ -32,6 +32,7 @@ from scipy.spatial import cKDTree
 
 from travnav.costmap import Costmap2D, CostmapConfig, LayeredCostmap
 from travnav.costmap.cost_values import INSCRIBED_INFLATED_OBSTACLE, LETHAL_OBSTACLE
+from travnav.costmap.grid import world_to_cells
 from travnav.errors import InputError
 from travnav.instruction import parse_instruction
 from travnav.instruction.types import ParseResult
@@ -474,6 +475,25 @@ def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, 
     return ExploreStep(_moved(pose, new_pose), new_pose, passed, "goal", result.length_m)
 
 
+OBSERVED = 0.8
+"""Observing a landmark ends once this fraction of the cells of its latest traversable hits
+is cleared (:func:`seen_cleared`)."""
+
+
+def seen_cleared(layered: LayeredCostmap, seen: np.ndarray) -> bool:
+    """Whether the cells of a landmark's latest hits ``seen`` (world xy) are, all but a
+    fifth, held free by the action-aware layer: then looking at it longer gains nothing (and
+    without the layer, as the baseline runs, nothing ever does)."""
+    if not layered.action_aware:
+        return True
+    m = layered.costmap
+    mx, my, inside = world_to_cells(seen, m.origin_x, m.origin_y, m.resolution, m.size_x,
+                                    m.size_y)
+    if not inside.any():
+        return True
+    return float(layered.cleared[my[inside], mx[inside]].mean()) >= OBSERVED
+
+
 def _face(pose: tuple[float, float, float], target: np.ndarray,
           sc: Scenario) -> tuple[float, float, float]:
     """Turn in place towards ``target`` by at most one cycle's ``max_yaw_rate``."""
@@ -639,9 +659,13 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                 if action == "explore":
                     n_approached = len(approached)
                     target = explore_target(pose, soft_seen, approached)
-                    if len(approached) > n_approached and soft_seen is not None:
+                    if (len(approached) > n_approached and soft_seen is not None
+                            and not seen_cleared(layered, soft_seen)):
                         observing = sc.sim.observe_steps  # arrived before it: look at it first
                         observe_at = np.median(soft_seen, axis=0)
+                if action == "explore" and observing > 0 and soft_seen is not None \
+                        and seen_cleared(layered, soft_seen):
+                    observing = 0  # what it shows of the landmark is open: nothing to wait for
                 if action == "explore" and observing > 0:
                     observing -= 1
                     pose = _face(pose, observe_at, sc)
