@@ -3,8 +3,11 @@
     python benchmarks/instructions.py FILE.jsonl [--backend rules|openai] [--model M]
                                        [--base-url URL] [--no-reference] [--no-gate]
     python benchmarks/instructions.py --gate-report
+    python benchmarks/instructions.py --all [--no-gate]
 
-``--no-gate`` runs the rules without their evidence gate (stage 6, ``gate.py``), to measure
+``--all`` scores the rules on every labelled file (one row each, and the total); neither it
+nor ``--gate-report`` reads a file named in :data:`SEALED` (held-out files to be run once by
+someone else). ``--no-gate`` runs the rules without their evidence gate (stage 6, ``gate.py``), to measure
 it. ``--gate-report`` measures the gate: each check alone and all together on every labelled
 file (exact matches, strict false traversables), and how many of the strict false
 traversables that the fresh files' first runs recorded (``benchmarks/results/
@@ -213,8 +216,19 @@ def _replay(text: str, got: str, name: str, checks: frozenset[str]) -> bool:
     return not out[0].traversable
 
 
+#: Held-out files written to be run once, later, by someone else: never read by any mode
+#: of this script until they are unsealed (listed here by name, so a glob never reaches them).
+SEALED = frozenset({"instructions_heldout_fresh21.jsonl"})
+
+
+def labelled_files() -> list[Path]:
+    """Every labelled file of ``tests/data``, without the sealed ones."""
+    return [f for f in sorted((ROOT / "tests" / "data").glob("instructions_*.jsonl"))
+            if f.name not in SEALED]
+
+
 def gate_report() -> None:
-    files = sorted((ROOT / "tests" / "data").glob("instructions_*.jsonl"))
+    files = labelled_files()
     rows = [json.loads(ln) for f in files for ln in f.read_text().splitlines() if ln.strip()]
     rules = RulesParser(evidence_gate=False)
     cache = []
@@ -241,11 +255,28 @@ def gate_report() -> None:
     Console().print(table)
 
 
+def all_files(gated: bool = True) -> None:
+    """Exact matches and strict false traversables of the rules on every labelled file."""
+    parser = RulesParser(evidence_gate=gated)
+    table = Table(title=f"rules{'' if gated else ' without the gate'}: every labelled file")
+    for col in ("file", "exact", "strict FT"):
+        table.add_column(col, justify="right" if col != "file" else "left")
+    n = ex = ft = 0
+    for f in labelled_files():
+        rows = [json.loads(ln) for ln in f.read_text().splitlines() if ln.strip()]
+        s = evaluate(rows, parser.parse)
+        table.add_row(f.name, f"{s.exact}/{s.n}", str(s.false_traversable))
+        n, ex, ft = n + s.n, ex + s.exact, ft + s.false_traversable
+    table.add_row("all", f"{ex}/{n}", str(ft))
+    Console().print(table)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("file", type=Path, nargs="?")
     ap.add_argument("--no-gate", action="store_true")
     ap.add_argument("--gate-report", action="store_true")
+    ap.add_argument("--all", action="store_true", help="every labelled file, one row each")
     ap.add_argument("--backend", default="rules", choices=["rules", "openai"])
     ap.add_argument("--model", default=None)
     ap.add_argument("--base-url", default=None)
@@ -254,8 +285,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.gate_report:
         gate_report()
         return 0
+    if args.all:
+        all_files(not args.no_gate)
+        return 0
     if args.file is None:
-        ap.error("a FILE is needed (or --gate-report)")
+        ap.error("a FILE is needed (or --gate-report, --all)")
     rows = [json.loads(line) for line in args.file.read_text().splitlines() if line.strip()]
     options = {}
     if args.backend == "openai":
