@@ -7,10 +7,10 @@
 
 ``--all`` scores the rules on every labelled file (one row each, and the total); neither it
 nor ``--gate-report`` reads a file named in :data:`SEALED` (held-out files to be run once by
-someone else). ``--no-gate`` runs the rules without their evidence gate (stage 6, ``gate.py``), to measure
-it. ``--gate-report`` measures the gate: each check alone and all together on every labelled
-file (exact matches, strict false traversables), and how many of the strict false
-traversables that the fresh files' first runs recorded (``benchmarks/results/
+someone else). ``--no-gate`` runs the rules without their evidence gate (stage 6,
+``gate.py``), to measure it. ``--gate-report`` measures the gate: each check alone and all
+together on every labelled file (exact matches, strict false traversables), and how many of
+the strict false traversables that the fresh files' first runs recorded (``benchmarks/results/
 instructions_*first_run.txt``) it would have demoted: it replays each recorded landmark
 through the gate, with the noun phrases today's chunker reads in that text and the nearest
 traversal word as its cue (an approximation: the recorded runs kept no cues).
