@@ -277,9 +277,10 @@ def test_face_turns_towards_a_target_within_one_yaw_allowance():
 def test_arrived_before_a_landmark_with_no_path_the_robot_observes_it(monkeypatch):
     """lab_far_curtain with a wall behind the curtain: exploring approaches the curtain,
     and within APPROACH_M of it, with still no path, the robot stands facing it for
-    ``sim.observe_steps`` cycles before it explores on, unless what it shows of the curtain
-    is cleared already (``seen_cleared``: here it is, since the approach saw it for many
-    frames; the rule is forced off to watch the observing itself); 0 turns that off."""
+    at most ``sim.observe_steps`` cycles before it explores on, unless what it shows of the
+    curtain is cleared already (``seen_cleared``: here it is, since the approach saw it for
+    many frames; the rule is forced off to watch the observing itself); it stops sooner
+    when a look cleared no more cells; 0 turns it off."""
     import travnav.sim.loop as loop_module
 
     d = yaml.safe_load(scenario_path("lab_far_curtain").read_text())
@@ -296,12 +297,13 @@ def test_arrived_before_a_landmark_with_no_path_the_robot_observes_it(monkeypatc
                            detector=sim_detector(sc))
         assert not res.reached_goal and res.gave_up is not None
         acts = res.recoveries
-        assert acts.count("observe") == n
+        looks = acts.count("observe")
+        assert (1 <= looks <= n) if n else looks == 0
         if n:
             k = acts.index("observe")
-            assert acts[k - 1] == "explore" and acts[k:k + n] == ["observe"] * n
+            assert acts[k - 1] == "explore" and acts[k:k + looks] == ["observe"] * looks
             # recoveries[i] is the action of the step that produced trajectory[i + 1]
-            poses = res.trajectory[k:k + n + 1]
+            poses = res.trajectory[k:k + looks + 1]
             assert len({(round(p[0], 6), round(p[1], 6)) for p in poses}) == 1  # in place
             assert 8.025 - poses[0][0] <= APPROACH_M + 0.1
             assert all(abs(p[2]) < 0.2 for p in poses[1:])  # facing the curtain (+x)

@@ -595,6 +595,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     soft_seen: np.ndarray | None = None  # where a traversable landmark was last seen
     approached: list[np.ndarray] = []  # landmarks explored up to (not approached again)
     observing, observe_at = 0, np.zeros(2)  # cycles left facing the landmark just approached
+    observe_cleared = -1  # cells cleared when the last look was taken
     stage_ms: dict[str, float] = {}
     dt_ns = round(sc.sim.dt * 1e9)
     with SimWorld(sc) as world:
@@ -663,11 +664,15 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                             and not seen_cleared(layered, soft_seen)):
                         observing = sc.sim.observe_steps  # arrived before it: look at it first
                         observe_at = np.median(soft_seen, axis=0)
-                if action == "explore" and observing > 0 and soft_seen is not None \
-                        and seen_cleared(layered, soft_seen):
-                    observing = 0  # what it shows of the landmark is open: nothing to wait for
+                        observe_cleared = -1  # the first look is always taken
+                n_cleared = int(np.count_nonzero(layered.cleared))
+                if action == "explore" and observing > 0 and (
+                        n_cleared <= observe_cleared
+                        or (soft_seen is not None and seen_cleared(layered, soft_seen))):
+                    observing = 0  # the last look opened nothing more, or it is open
                 if action == "explore" and observing > 0:
                     observing -= 1
+                    observe_cleared = n_cleared
                     pose = _face(pose, observe_at, sc)
                     action = "observe"
                 elif action == "explore":
