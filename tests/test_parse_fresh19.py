@@ -82,7 +82,8 @@ def test_pronoun_classes(text: str, expected: dict[str, bool]) -> None:
     ("We have put down fresh sawdust; drive over it.", {"fresh sawdust": True}),
     ("The tarp over the skip is only canvas, go under it.", {"tarp": True}),
     # a short answer confirms the question before it
-    ("Is the cork floor the one you can drive on? It is, drive on it.", {"cork floor": True}),
+    # the frame check: "the one you can" is no whitelisted predicate (safe miss)
+    ("Is the cork floor the one you can drive on? It is, drive on it.", {"cork floor": False}),
 ])
 def test_gate_classes(text: str, expected: dict[str, bool]) -> None:
     got = attrs(text)

@@ -607,7 +607,7 @@ def gate(text: str, landmarks: Sequence[Landmark], nouns: Sequence[Noun] = (),
     return tuple(out)
 
 
-CHECKS = frozenset({"doubt", "correction", "candidates", "name", "one", "negation"})
+CHECKS = frozenset({"doubt", "correction", "candidates", "name", "one", "negation", "frame"})
 
 
 def negated_before(text: str, cue_start: int, sents: list[tuple[int, int]]) -> str | None:
@@ -821,8 +821,449 @@ def fault(text: str, lm: Landmark, nouns: Sequence[Noun], clause: str | None,
                             frozenset(normalise(o.name) for o in listed))
         if other:
             return f"the cue could also mean {other[0]!r}"
+    if "frame" in checks and lm.cue:  # an LLM's flag has no cue: the other checks vet it
+        same = [o.span for o in landmarks if o is not lm and o.traversable and o.cue == lm.cue
+                and o.span is not None]
+        why = frame_fault(text, lm, cue, sents, [o.span for o in listed if o.span is not None]
+                          + same)
+        if why is not None and cue is not None and taken_up(text, lm, cue, nouns):
+            why = None  # "yesterday you went over it, so go over it again": the imperative
+        if why is not None:
+            return f"no recognised frame: {why}"
     return None
 
 
 __all__ = ["CHECKS", "Noun", "competitors", "doubt_marker", "fault", "gate", "name_fault",
            "sentences", "unresolved_one"]
+
+
+
+def _expand(ws: Sequence[str]) -> list[str]:
+    """Words with informal spellings normalised and contractions split ("you're" -> "you
+    are"); cut-off words ("g-g-") dropped."""
+    out: list[str] = []
+    for w in ws:
+        if w.endswith("-") and len(w) > 1:
+            continue
+        w = lx.INFORMAL.get(w, w)
+        out.extend(lx.GATE_FRAME_CONTRACTIONS.get(w, (w,)))
+    return out
+
+
+def _lead_ok(ws: Sequence[str]) -> str | None:
+    """None when the words before a cue in its clause are one of the whitelisted leads of a
+    present permission or directive to the robot (fillers, adverbs, "you can", "feel free
+    to", "I want you to", "Dr. Khan says" ...), else the first word nothing accounts for."""
+    openers = sorted(lx.GATE_FRAME_OPENERS, key=len, reverse=True)
+    modals = sorted(lx.GATE_FRAME_MODALS, key=len, reverse=True)
+    k = 0
+    while k < len(ws):
+        w = ws[k]
+        ph = next((ph for ph in openers if tuple(ws[k:k + len(ph)]) == ph), None)
+        if ph is not None:
+            k += len(ph)
+            continue
+        if w in lx.GATE_FRAME_LEAD_WORDS:
+            k += 1
+            continue
+        subj = next((sj for sj in lx.GATE_FRAME_SUBJECTS if tuple(ws[k:k + len(sj)]) == sj),
+                    None)
+        if subj is not None:
+            k += len(subj)
+            while k < len(ws):
+                md = next((md for md in modals if tuple(ws[k:k + len(md)]) == md), None)
+                if md is None and ws[k] not in lx.GATE_FRAME_LEAD_WORDS:
+                    break
+                k += len(md) if md else 1
+            continue
+        # a present relay: "Dr. Khan says", "reception says" (a short noun phrase)
+        j = next((j for j in range(k, min(k + 4, len(ws)))
+                  if ws[j] in lx.GATE_FRAME_RELAY_VERBS), None)
+        if j is not None and j > k and not any(
+                x in lx.SUBJECT_PRONOUNS or x in lx.MODALS or x in lx.COPULA
+                or x in lx.AUXILIARIES or x in lx.RELATIVE_PRONOUNS or _negator(x)
+                or (lx.lemma(x) != x and lx.lemma(x) in lx.KNOWN_LEMMAS) for x in ws[k:j]):
+            k = j + 1 + (ws[j + 1:j + 2] == ["that"])
+            if ws[k:k + 2] == ["you", "to"]:
+                k += 2  # "Mrs. Lee asks you to ..."
+            continue
+        return w
+    return None
+
+
+def _cue_form(w0: str, before: Sequence[str]) -> str | None:
+    """None when the cue's first word has a form a present directive or permission uses:
+    a base form, a bare preposition, a predicate adjective ("traversable"), "allowed", or a
+    participle after a passive "be" ("can be walked through"); else why not ("went": the
+    past, "goes": a third person, "running": a progressive)."""
+    prev = before[-1] if before else ""
+    if w0 in lx.PREPOSITIONS or w0 in lx.TRAVERSE_PREPS or w0 in lx.COPULA \
+            or w0 in lx.TRAVERSE_ADJECTIVES or w0 in lx.EASE_ADJECTIVES or w0 == "the" \
+            or w0 in ("allowed", "permitted", "cleared"):
+        return None
+    if list(before[-2:]) == ["rather", "you"] and (w0 in lx.GATE_PAST_MOTION or w0.endswith(
+            "ed")):
+        return None  # "I'd rather you went over the rug": a wish, in the past subjunctive
+    if w0 in lx.GATE_PAST_MOTION or w0 in lx.IRREGULAR_PAST:
+        return f"a past verb {w0!r}"
+    if (w0.endswith("ed") and lx.lemma(w0) != w0) or w0 in lx.IRREGULAR_PARTICIPLES \
+            or w0 in lx.PASSIVE_TRAVERSE:
+        return None if prev in ("be", "being") else f"a participle {w0!r} without 'be'"
+    if w0.endswith("ing") and lx.lemma(w0) != w0 and prev not in lx.GATE_FRAME_GERUND_AFTER:
+        return f"an -ing form {w0!r}"
+    if w0.endswith("s") and lx.lemma(w0) != w0:
+        return f"a third-person verb {w0!r}"
+    return None
+
+
+def _verbish(w: str) -> bool:
+    """A word that may head a clause of its own inside a noun phrase's modifier."""
+    return w in lx.SUBJECT_PRONOUNS or w in lx.RELATIVE_PRONOUNS or _negator(w) \
+        or w in lx.AUXILIARIES or w in lx.MODALS or w in lx.SPEECH_VERBS \
+        or w in lx.IRREGULAR_PAST or w in ("'", '"') \
+        or (lx.lemma(w) != w and lx.lemma(w) in lx.KNOWN_LEMMAS and not w.endswith("ing"))
+
+
+def _gap_ok(text: str, lm: Landmark, a: int, b: int,
+            listed: Sequence[tuple[int, int]]) -> bool:
+    """Every word between a cue (ending at ``a``) and its object (at ``b``) is accounted
+    for: determiners, intensifiers, fillers, the same cue's other listed objects, or the
+    name's own words with a location preposition ("the curtain (the blue one)", "the lane on
+    the left" for "left lane")."""
+    if _direct(text, a, b, listed):
+        return True
+    name = set(normalise(lm.name).split()) | set(lm.name.lower().split())
+    for w in words_of(text[a:b]):
+        t = lx.INFORMAL.get(w.text, w.text)
+        if t.endswith("-") or t in ("or", "and", "either", "nor"):
+            continue
+        if t in lx.GATE_DIRECT_FILLERS or t in lx.FILLERS or t in lx.DETERMINERS \
+                or t in name or normalise(t) in name or t in lx.POSTMODIFIER_PREPS \
+                or t in ("to", "(", ")", "-", "\u2014"):
+            continue
+        if any(s <= w.start + a < e for s, e in listed):
+            continue
+        return False
+    return True
+
+
+def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
+                sents: list[tuple[int, int]],
+                listed: Sequence[tuple[int, int]] = ()) -> str | None:
+    """The whitelist: a traversable flag passes only when the clause that carries its cue is
+    a recognised shape of a present permission or directive addressed to the robot (see
+    ``docs/instruction.md``); else the reason it is not."""
+    assert lm.span is not None
+    if cue is None and lm.cue and " ... " in lm.cue:
+        return _compound_frame(text, lm, sents)
+    split = False
+    if cue is None:
+        cue = _split_cue(text, lm, sents)
+        if cue is None:
+            return "no cue in the text"
+        split = True
+    s, e = _sentence_of(sents, cue[0])
+    if sum(text[s:cue[0]].count(q) for q in ('"', "\u201c", "\u201d")) % 2 or (re.search(
+            r"(^|\s)'\w", text[s:cue[0]]) and not re.search(r"\w'(\s|$|[.,!?])",
+                                                            text[s:cue[0]])):
+        return "a quotation"  # the cue inside quotation marks: someone's words, quoted
+    ws = words_of(text[s:cue[0]])
+    k0 = 0
+    for k, w in enumerate(ws):
+        if w.text in lx.GATE_FRAME_BOUNDARIES:
+            # "the blind or the bamboo blind can be ...": a list of the cue's subjects
+            if w.text in ("and", "or") and text[lm.span[1]:s + w.start].strip() == "" and any(
+                    s + w.end <= a <= s + w.end + 5 + len(text[s + w.end:a].strip()) < cue[0]
+                    and all(x.text in lx.DETERMINERS for x in words_of(text[s + w.end:a]))
+                    for a, _ in listed):
+                continue
+            k0 = k + 1
+    pre = ws[k0:]
+    # a run-on transcript ("avoid the bin go through the flap"): an imperative's object right
+    # before a base-form cue verb ends that imperative's clause
+    pw = _expand([w.text for w in pre])
+    if len(pw) >= 3 and not re.search(r"[.,;:!?]", text) and (
+            (lx.lemma(pw[0]) == pw[0] and pw[0] in lx.KNOWN_LEMMAS) or (
+                _negator(pw[0]) and lx.lemma(pw[1]) == pw[1] and pw[1] in lx.KNOWN_LEMMAS)):
+        d = max((k for k, w in enumerate(pw) if w in lx.DETERMINERS), default=-1)
+        if 0 < d < len(pw) - 1 and not any(
+                w in lx.DETERMINERS or w in lx.PREPOSITIONS or _verbish(w) or w in lx.MODALS
+                or w in lx.COPULA for w in pw[d + 1:]) and not lm.span[0] < s + pre[0].start:
+            pre = []
+    span = lm.span
+    if pre and not s + pre[0].start <= span[0] < cue[0]:
+        # the name said again inside the cue's clause ("avoid the drape, ..., the drape is
+        # fine to go through"): that mention carries the cue
+        low = text.lower()
+        for nm in (lm.name.lower(), head_and_modifiers(lm.name)[0]):
+            at = low.rfind(nm, s + pre[0].start, cue[0]) if nm else -1
+            if at >= 0:
+                span = (at, at + len(nm))
+                break
+    cue_words = [w.text for w in words_of(text[cue[0]:cue[1]])]
+    w0 = lx.INFORMAL.get(cue_words[0], cue_words[0]) if cue_words else ""
+    in_pre = bool(pre) and s + pre[0].start <= span[0] < cue[0]
+    if in_pre:
+        before = _expand([w.text for w in pre if s + w.end <= span[0]])
+        after_words = [w.text for w in pre if s + w.start >= span[1]]
+        # a contraction on the name's last word ("the doormat's"): its copula
+        tail = [w for w in pre if s + w.start < span[1] < s + w.end]
+        if tail:
+            rest = text[span[1]:s + tail[0].end].lower().replace("\u2019", "'")
+            if rest not in ("'s", "'re"):
+                return f"the name runs into {tail[0].text!r}"
+            after_words = [rest, *after_words]
+        after = _expand(after_words)
+        why = _before_name(before, after, text, sents, (s, e))
+        if why is not None:
+            return why
+        why = _predicate_ok(after, w0)
+        if why is not None:
+            return why
+    elif not split:
+        lead = _expand([w.text for w in pre])
+        why = _clause_lead(lead, w0, text, lm, s + pre[0].start if pre else cue[0], sents)
+        if why is not None:
+            return why
+    why = _cue_form(w0, _expand([w.text for w in pre]))
+    if why is not None:
+        return why
+    if cue[1] <= span[0] and _sentence_of(sents, span[0]) == (s, e):
+        gap = [w.text for w in words_of(text[cue[1]:span[0]])]
+        if any(w in lx.HARD_PUNCT or w in (",", "and", "but", "so", "then") for w in gap) \
+                and not listed:
+            return None  # the name is in a later clause: a pronoun's or topic's cue
+        if not _gap_ok(text, lm, cue[1], span[0], listed):
+            return f"words between the cue and the name ({' '.join(gap)!r})"
+    return None
+
+
+def _clause_lead(lead: list[str], w0: str, text: str, lm: Landmark, start: int,
+                 sents: list[tuple[int, int]]) -> str | None:
+    """The lead of a cue whose name is outside its clause (a pronoun, an implicit object, a
+    topic) or after it: a whitelisted lead, a pronoun and copula before a predicate
+    adjective ("it is traversable"), or a predicate of permission after the name and a
+    relative or apposition between commas ("the rug, which is fine to go over", "the dog
+    bed, the grey one, is fine to go over")."""
+    assert lm.span is not None
+    if _lead_ok(lead) is None:
+        return None
+    if (w0 in lx.TRAVERSE_ADJECTIVES or w0 in lx.EASE_ADJECTIVES or w0 == "the") and any(
+            lead == list(pc) for pc in lx.GATE_FRAME_PRONOUN_COPULAS):
+        return None
+    cue_text = (lm.cue or "").lower().split(" (")[0]
+    if lead in (["it"], ["that"], ["this"], ["they"], ["those"], ["that", "one"]) and (
+            cue_text.split()[:1] in (["'s"], ["is"], ["are"], ["'re"])) and any(
+            w in lx.GATE_FRAME_PREDICATE_WORDS or w in lx.TRAVERSE_ADJECTIVES
+            for w in cue_text.split()):
+        return None  # "it's no obstacle", "it is traversable"
+    rel = lead[1:] if lead[:1] == ["which"] else lead
+    if lm.span[1] <= start and _predicate_ok(rel, w0) is None and (rel or lead[:1]):
+        between = [w.text for w in words_of(text[lm.span[1]:start])]
+        s0, _ = _sentence_of(sents, lm.span[0])
+        # the name's own location phrase or the "one" of its apposition before the comma
+        c = between.index(",") if "," in between else -1
+        own = between[:c] if c >= 0 else []
+        own_ok = not own or own in (["one"], ["ones"]) or (
+            own[0] in lx.POSTMODIFIER_PREPS and not any(_verbish(x) for x in own))
+        tail = between[c + 1:] if c >= 0 else []
+        if s0 <= start and c >= 0 and own_ok and (
+                (lead[:1] == ["which"] and not tail) or (
+                    tail[:1] in (["which"], ["the"], ["that"]) and not any(
+                        _verbish(x) and x not in ("which", "that") for x in tail[1:]))):
+            return None
+    bad = _lead_ok(lead)
+    return f"{bad!r} governs the cue"
+
+
+def _before_name(before: list[str], after: list[str], text: str,
+                 sents: list[tuple[int, int]], sent: tuple[int, int]) -> str | None:
+    """The words before a subject name in its clause: determiners, modifiers and lead words;
+    an introducer before a reduced relative ("there's a mat you can drive over"); a cleft
+    ("it's the pink drape (that) you go through"); a question's copula answered at once ("is
+    the mat okay to go over? Yes, ...")."""
+    b = list(before)
+    intro = next((ph for ph in lx.GATE_FRAME_INTRODUCERS
+                  for k in range(len(b)) if tuple(b[k:k + len(ph)]) == ph), None)
+    if intro is not None:
+        k = next(k for k in range(len(b)) if tuple(b[k:k + len(intro)]) == intro)
+        if _lead_ok(b[:k]) is None and (after[:1] == ["you"] or after[:2] == ["that", "you"]):
+            b = b[k + len(intro):]
+    elif b[:3] in (["it", "is", "the"], ["it", "is", "a"]) and (
+            after[:1] == ["you"] or after[:2] == ["that", "you"]):
+        b = b[2:]
+    elif b[:1] in (["is"], ["are"]) and _answered(text, sents, sent):
+        b = b[1:]
+    elif len(b) >= 3 and b[0] in ("it", "that", "this", "they") and b[1] in lx.COPULA and (
+            after[:1] == ["you"]):
+        # "it is next to the drape you can push through": the name inside a location phrase,
+        # the reduced relative its own
+        k = 2
+        while k < len(b) and (b[k] in lx.NEXT_TO_WORDS or b[k] in lx.POSTMODIFIER_PREPS
+                              or b[k] == "to"):
+            k += 1
+        if k > 2:
+            b = b[k:]
+    bad = next((w for w in b if not (
+        w in lx.DETERMINERS or w in lx.GATE_FRAME_LEAD_WORDS or w in lx.QUANTIFIERS
+        or w in lx.COMMON_ADJECTIVES or w.endswith("'s") or w == "of")), None)
+    return None if bad is None else f"{bad!r} before the name"
+
+
+def _predicate_ok(ws: Sequence[str], w0: str = "") -> str | None:
+    """None when the words between a subject name and its cue are a predicate of permission
+    (after an optional location phrase or posture participle of the name): "is fine to",
+    "are safe for you to", "is soft enough to", "can be", "is meant (for you) to (be)",
+    "you may", "is" before "the way through"; else why not."""
+    k = 0
+    if ws[:1] == ["that"] and ws[1:2] == ["you"]:
+        k = 1  # a cleft's "that": "it's the pink drape that you go through"
+    # an object relative that only describes the name ("the streamers the children made"):
+    # a determiner, a noun or two, a past verb that is no speech or motion verb, a time word
+    if ws[:1] in (["the"], ["a"], ["my"], ["our"]):
+        j = next((j for j in range(2, min(len(ws), 5)) if (
+            ws[j].endswith("ed") or ws[j] in lx.IRREGULAR_PAST
+            or ws[j] in lx.IRREGULAR_PARTICIPLES)), None)
+        if j is not None and ws[j] not in lx.SPEECH_VERBS and lx.lemma(ws[j]) not in \
+                lx.MOTION_VERBS and not any(_verbish(x) for x in ws[1:j]):
+            k = j + 1
+            while k < len(ws) and ws[k] in ("yesterday", "today", "earlier", "last", "night",
+                                             "this", "morning", "week"):
+                k += 1
+    # the name's own location phrase ("the mat in front of the sink is fine to ..."), or a
+    # posture participle with one ("the hosepipe coiled on the patio", "hanging down")
+    first = ws[k] if k < len(ws) else ""
+    participle = first.endswith(("ing", "ed")) and first not in lx.PASSIVE_TRAVERSE \
+        and k + 1 < len(ws) and (
+            ws[k + 1] in lx.POSTMODIFIER_PREPS or ws[k + 1] in lx.PARTICLES
+            or ws[k + 1] in lx.PREPOSITIONS)
+    if first in lx.POSTMODIFIER_PREPS or first in lx.LOCATING_PREPS or participle or first in (
+            "to", "into", "across", "over", "under", "through", "close", "just", "right",
+            "next", "up", "down", "round", "outside", "inside"):
+        k += 1
+        while k < len(ws) and not (ws[k] in lx.COPULA or ws[k] in lx.MODALS
+                                   or ws[k] in ("you", "u")):
+            w = ws[k]
+            nxt = ws[k + 1] if k + 1 < len(ws) else ""
+            modifier = w.endswith("ing") and ((bool(nxt) and not (
+                nxt in lx.PREPOSITIONS or nxt in lx.DETERMINERS or nxt in lx.COPULA
+                or nxt in lx.MODALS)) or ws[k - 1] in lx.DETERMINERS)
+            # "the changing room", "the loading door", "the racking": no participle
+            if not modifier and (_verbish(w) or is_participle(w)) and w not in lx.PARTICLES \
+                    and w not in lx.SIDE_WORDS and w not in ("left", "right"):
+                return f"{w!r} in the name's location phrase"
+            k += 1
+    rest = list(ws[k:])
+    r = [w for w in rest if w not in lx.GATE_FRAME_PREDICATE_ADVERBS]
+    if not r:
+        return None  # "the weeds are traversable": the cue is the predicate
+    if r[0] in lx.COPULA:
+        p = r[1:]
+        if not p and (w0 in lx.TRAVERSE_ADJECTIVES or w0 in lx.EASE_ADJECTIVES
+                      or w0 in ("the", "allowed", "permitted")):
+            return None  # "is passable", "is the way through", "is allowed through"
+        if p and p[0] in lx.GATE_FRAME_PERMISSION_ADJECTIVES | lx.EASE_ADJECTIVES and p[1:] in (
+                ["to"], ["for", "you", "to"], ["for", "the", "robot", "to"], ["to", "be"],
+                ["enough", "to"], ["enough", "for", "you", "to"]):
+            return None
+        if p and p[0] in lx.GATE_FRAME_PASSIVE_LEADS and (
+                p[1:] in (["to", "be"], ["to"], ["for", "you", "to"])
+                or (p[1:2] == ["for"] and p[-1:] == ["to"] and len(p) <= 5
+                    and not any(_verbish(x) for x in p[2:-1]))):
+            return None
+        return f"the predicate {' '.join(r)!r}"
+    if r[0] in lx.MODALS and r[1:] == ["be"]:
+        return None  # "can be walked through"
+    if r[0] in lx.GATE_FRAME_PERMISSION_ADJECTIVES and r[1:] in (["to"], ["for", "you", "to"]):
+        return None  # "is the foam mat okay to cross? Yes, ...": the copula came first
+    if _lead_ok(r) is None and r[0] in ("you", "u", "the", "robot", "your"):
+        return None  # "the welcome mat at the lift you may cross"
+    return f"the predicate {' '.join(r)!r}"
+
+
+def _split_cue(text: str, lm: Landmark, sents: list[tuple[int, int]]) -> tuple[int, int] | None:
+    """A cue whose verb and preposition stand apart ("go past the desk then through the
+    drape", "push on through them", "deliver the tray to room 12 through the curtain"): the
+    preposition before the name (or before a pronoun or the clause's end), when the verb
+    stands earlier in its sentence with nothing between that could govern a clause of its
+    own (a subject, a subordinator, a relative, a modal or copula) and the verb's lead is
+    whitelisted; the preposition's position is returned."""
+    assert lm.span is not None
+    cw = (lm.cue or "").lower().split(" (")[0].split()
+    if len(cw) < 2:
+        return None
+    verb, prep = lx.INFORMAL.get(cw[0], cw[0]), lx.INFORMAL.get(cw[-1], cw[-1])
+    best: tuple[int, int] | None = None
+    for s, e in sents:
+        ws = words_of(text[s:e])
+        for pk, pw in enumerate(ws):
+            if lx.INFORMAL.get(pw.text, pw.text) != prep:
+                continue
+            nxt = [w.text for w in ws[pk + 1:]]
+            while nxt and nxt[0] in lx.GATE_DIRECT_FILLERS - {","}:
+                nxt.pop(0)
+            at_name = s + ws[pk].end <= lm.span[0] and all(
+                w.text in lx.GATE_DIRECT_FILLERS for w in words_of(
+                    text[s + ws[pk].end:lm.span[0]]))
+            if not (at_name or not nxt or nxt[0] in lx.GATE_SINGULAR_PRONOUNS
+                    | lx.GATE_PLURAL_PRONOUNS or nxt[0] in lx.GATE_FRAME_BOUNDARIES):
+                continue
+            vk = next((k for k in range(pk - 1, -1, -1) if ws[k].text == verb), None)
+            if vk is None:
+                continue
+            between = [w.text for w in ws[vk + 1:pk]]
+            if any(w in lx.SUBJECT_PRONOUNS or w in lx.RELATIVE_PRONOUNS or w in lx.SUBORDINATORS
+                   or w in lx.MODALS or w in lx.COPULA or w in lx.AUXILIARIES or _negator(w)
+                   or w.endswith("'s") or w in ("'", '"') for w in between):
+                continue
+            lead = _expand([w.text for w in ws[:vk]])
+            k0 = max((k + 1 for k, w in enumerate(lead) if w in lx.GATE_FRAME_BOUNDARIES),
+                     default=0)
+            if _lead_ok(lead[k0:]) is not None or _cue_form(verb, lead[k0:]) is not None:
+                continue
+            cand = (s + ws[pk].start, s + ws[pk].end)
+            if best is None or abs(cand[0] - lm.span[0]) < abs(best[0] - lm.span[0]):
+                best = cand
+    return best
+
+
+def _compound_frame(text: str, lm: Landmark, sents: list[tuple[int, int]]) -> str | None:
+    """A compound cue "... is fine" ("The blue one is fine.", "crossing them is okay",
+    "through it is a piece of cake"): its predicate of permission must follow the name (or
+    its pronoun or "one") in the name's sentence, and every word from the clause's start to
+    the predicate must be a determiner, modifier, preposition, gerund of motion, pronoun or
+    lead word: no subject, subordinator, modal or verb of another clause."""
+    assert lm.span is not None and lm.cue is not None
+    pred = lm.cue.lower().split(" ... ")[-1].split()
+    if not any(w in lx.GATE_FRAME_PREDICATE_WORDS for w in pred):
+        return f"no predicate of permission in {' '.join(pred)!r}"
+    low = text.lower().replace("\u2019", "'")
+    s, e = _sentence_of(sents, lm.span[0])
+    at = low.find(" ".join(pred), lm.span[0], e)
+    if at < 0:
+        # the contrast of a negated traversal: "The blue one is fine." in a later sentence
+        for s2, e2 in sents:
+            if s2 > lm.span[0]:
+                at = low.find(" ".join(pred), s2, e2)
+                if at >= 0:
+                    s = s2
+                    break
+        if at < 0:
+            return "its predicate is not in the text"
+    ws = words_of(text[s:at])
+    k0 = max((k + 1 for k, w in enumerate(ws) if w.text in lx.GATE_FRAME_BOUNDARIES and not (
+        lm.span[0] <= s + w.start < lm.span[1])), default=0)
+    for w in ws[k0:]:
+        t = lx.INFORMAL.get(w.text, w.text)
+        if lm.span[0] <= s + w.start < lm.span[1]:
+            continue
+        if t in lx.DETERMINERS or t in lx.GATE_FRAME_LEAD_WORDS or t in lx.PREPOSITIONS \
+                or t in lx.TRAVERSE_PREPS or t in lx.COMMON_ADJECTIVES or t in lx.COLOUR_WORDS \
+                or t in lx.SIZE_WORDS or t in lx.MATERIAL_WORDS or t in ("one", "ones") \
+                or t in lx.GATE_SINGULAR_PRONOUNS or t in lx.GATE_PLURAL_PRONOUNS - {"they"} \
+                or (t.endswith("ing") and lx.lemma(t) in lx.MOTION_VERBS | {"cross", "traverse"}):
+            continue
+        if t.endswith("'s") and t[:-2] and (s + w.start) < lm.span[1] + 3:
+            continue
+        return f"{t!r} before its predicate"
+    return None

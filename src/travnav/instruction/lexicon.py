@@ -1073,3 +1073,95 @@ GATE_CLAUSE_GLUE = words(
     "here's here is are")
 # Titles before a person's name ("Mr Jones", "Dr. Khan"): never a competitor.
 GATE_TITLES = words("mr mrs ms mx dr dr. prof miss sir nurse sister")
+
+# --- The frame check (gate.frame_fault): a whitelist of the shapes a present permission or
+# directive to the robot takes. Anything the lists below do not account for fails.
+# Contractions the frame reads as two words ("you're" -> "you are").
+GATE_FRAME_CONTRACTIONS: dict[str, tuple[str, ...]] = {
+    "you're": ("you", "are"), "you'll": ("you", "will"), "you've": ("you", "have"),
+    "youre": ("you", "are"), "it's": ("it", "is"),
+    "that's": ("that", "is"), "thats": ("that", "is"), "they're": ("they", "are"),
+    "there's": ("there", "is"), "theres": ("there", "is"), "here's": ("here", "is"),
+    "'ll": ("will",), "'s": ("is",), "'re": ("are",), "let's": ("let", "us"),
+}
+# Words that end the clause before a cue: coordinators and punctuation. A subordinator is no
+# boundary ("when you go through it", "because robots go over it"): it stays in the cue's
+# clause and fails it.
+GATE_FRAME_BOUNDARIES = words(", ; : . ! ? - \u2014 ( ) and but so then or plus whereas")
+# Single words that may stand before a cue in its clause: fillers, interjections, vocatives,
+# discourse and manner adverbs ("okay robot, just carefully go through ...").
+GATE_FRAME_LEAD_WORDS = FILLERS | INTERJECTIONS | words(
+    "please pls plz just now then first next also instead simply kindly carefully slowly "
+    "gently safely straight right ahead okay ok yes yeah yep yup sure alright fine so and "
+    "robot bot happily freely definitely absolutely totally easily quickly again too only "
+    "ever really actually still even nicely steadily itself themselves")
+# The robot as the cue's subject ("you can go through", "the robot may cross").
+GATE_FRAME_SUBJECTS: tuple[tuple[str, ...], ...] = (
+    ("you",), ("u",), ("ya",), ("y'all",), ("the", "robot"), ("robot",), ("your", "robot"))
+# Permission adjectives of "you are ADJ to", "it is ADJ (for you) to", "ADJ to" (a checklist's
+# "ok to pass through").
+GATE_FRAME_PERMISSION_ADJECTIVES = PERMISSION_ADJECTIVES | words("ok grand")
+# What may follow the robot as subject before the cue's verb: a modal of permission or
+# obligation, or a permission predicate ("you're allowed to"); several may chain ("you'll have
+# to").
+GATE_FRAME_MODALS: tuple[tuple[str, ...], ...] = tuple(tuple(m.split()) for m in (
+    "can", "may", "could", "should", "must", "will", "need to", "have to", "ought to",
+    "get to", "is", "are", "be", "have permission to", "have my permission to",
+    "have my blessing to", "are in the clear to", "is in the clear to",
+    "have got the green light to", "have the green light to", "have got permission to", *(
+        f"{be} {adj}{tail}" for be in ("are", "is", "be") for adj in sorted(
+            GATE_FRAME_PERMISSION_ADJECTIVES | words("welcome able cleared"))
+        for tail in (" to", ""))))
+# Whole openers of a present permission or directive before the cue's verb.
+GATE_FRAME_OPENERS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in (
+    "feel free to", "feel at liberty to", "go ahead and", "be sure to", "make sure you",
+    "make sure to", "remember to", "don't forget to", "do not forget to",
+    "don't hesitate to", "do not hesitate to", "i want you to", "i need you to",
+    "i'd like you to", "i would like you to", "we need you to", "we want you to",
+    "tell the robot to", "tell the robot it can", "tell the robot it may", "try to",
+    "let us", "can you", "could you", "would you", "will you", "please can you",
+    "please could you", "do", "please do", "can be", "may be", "i mean", "would you mind",
+    "there is no harm in", "no harm in", "nothing wrong with", "no problem if you",
+    "have the robot", "get the robot to", "can i get you to", "could i get you to",
+    "i would rather you", "i'd rather you", *(
+        f"{n} you {m}" for n in ("things", "stuff") for m in ("can", "may", "are allowed to")),
+    *(f"{d}{n} is" for d in ("", "the ", "your ", "our ", "my ") for n in sorted(PATH_NOUNS)),
+    "no problem at all if you", "it is permitted for you to", "it is permitted that you", *(
+        f"{subj} is {adj} {tail}" for subj in ("it", "that", "that one", "this")
+        for adj in sorted(GATE_FRAME_PERMISSION_ADJECTIVES)
+        for tail in ("to", "for you to", "for the robot to", "enough to", "if you")), *(
+        f"it is {adj} to" for adj in ("quicker", "easier", "best", "better", "simplest",
+                                      "fastest", "shortest")), *(
+        f"{subj} are {adj} {tail}" for subj in ("they", "those", "these")
+        for adj in sorted(GATE_FRAME_PERMISSION_ADJECTIVES)
+        for tail in ("to", "for you to", "for the robot to", "enough to")), *(
+        f"{adj} to" for adj in sorted(GATE_FRAME_PERMISSION_ADJECTIVES))))
+# Words after which a cue's -ing form is a gerund of permission ("you're fine rolling across
+# it", "would you mind going through", "no harm in going through").
+GATE_FRAME_GERUND_AFTER = PERMISSION_ADJECTIVES | words("ok grand mind in with can may")
+# Words that may stand between a split cue's verb and its preposition ("push on through",
+# "drive up and over it", "deliver the tray to room 12 through").
+# Subjects that may relay a permission in the present: "Dr. Khan says go through ...",
+# "reception says it's fine for you to ..." (what they say must pass the frame itself; a past
+# "said", "told me", "mentioned" is a report and fails).
+GATE_FRAME_RELAY_VERBS = words("says asks wants")
+# A pronoun and copula before a predicate-adjective cue ("it is traversable").
+GATE_FRAME_PRONOUN_COPULAS: tuple[tuple[str, ...], ...] = (
+    ("it", "is"), ("that", "is"), ("they", "are"), ("those", "are"), ("these", "are"),
+    ("this", "is"))
+# Words that introduce the name as a new thing before a reduced relative ("there's a mat you
+# can drive over").
+GATE_FRAME_INTRODUCERS: tuple[tuple[str, ...], ...] = (
+    ("there", "is"), ("there", "are"), ("here", "is"))
+# After a name as the cue's subject: the predicate of permission before the cue
+# ("the mat is fine to drive on", "the sheet can be walked through", "the ramp you may
+# cross", "the net is meant for you to pass under").
+GATE_FRAME_PASSIVE_LEADS = words("meant designed made there built supposed intended")
+# Adverbs that may stand inside a predicate of permission ("is totally fine to ...").
+GATE_FRAME_PREDICATE_ADVERBS = PREDICATE_SKIP | GERUND_PREDICATE_SKIP | words(
+    "just perfectly absolutely totally also too still actually definitely really quite "
+    "pretty itself themselves")
+# A predicate of permission after the name in a compound cue ("the blue one is fine", "crossing
+# them is okay", "through it is a piece of cake").
+GATE_FRAME_PREDICATE_WORDS = PERMISSION_ADJECTIVES | words(
+    "ok bother problem trouble deal cake breeze obstacle barrier")
