@@ -454,6 +454,10 @@ def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
             last.endswith("ed") and not last.endswith("eed") and len(last) > 4
             and last not in lx.ED_NOUNS and last not in lx.ING_ED_NOUNS)):
         return f"a verb {last!r} as its last word"  # "nurse said", "cushions fell"
+    spoken = next((ph for ph in lx.SPOKEN_PUNCTUATION if any(
+        tuple(ws[k:k + len(ph)]) == ph for k in range(len(ws)))), None)
+    if spoken is not None:
+        return f"read-out punctuation {' '.join(spoken)!r} inside it"  # "bead curtain comma"
     if head in lx.PLACEHOLDER_HEADS or head in lx.PLACEHOLDER_NOUNS:
         return f"a placeholder head {head!r}"  # a prompt "thing" finds anything
     if lm.name.lower() not in text.lower():
@@ -1030,11 +1034,49 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
         return why
     if cue[1] <= span[0] and _sentence_of(sents, span[0]) == (s, e):
         gap = [w.text for w in words_of(text[cue[1]:span[0]])]
-        if any(w in lx.HARD_PUNCT or w in (",", "and", "but", "so", "then") for w in gap) \
-                and not listed:
-            return None  # the name is in a later clause: a pronoun's or topic's cue
+        if any(w in lx.HARD_PUNCT or w in (",", "and", "but", "so", "then", "or") for w in gap):
+            why = _fragment_fault(text, lm, span, cue[1])
+            if why is not None or not listed:
+                return why
         if not _gap_ok(text, lm, cue[1], span[0], listed):
             return f"words between the cue and the name ({' '.join(gap)!r})"
+    return None
+
+
+def _fragment_fault(text: str, lm: Landmark, span: tuple[int, int], after: int) -> str | None:
+    """The name stands in a later clause than its cue, as a verbless fragment (an apposition
+    or list item: "go through the curtain, the green one", "..., then the door"): that
+    fragment must open with a comma, "and", "or" or "then" (not "but", "not", "except": an
+    exception), hold only determiners, modifiers and fillers before the name, with a
+    determiner unless the name is plural, and no article right after it ("a void the box":
+    "void" is a verb)."""
+    ws = words_of(text[after:span[0]])
+    k = max((k for k, w in enumerate(ws) if w.text in lx.GATE_FRAME_BOUNDARIES
+             or w.text in lx.GATE_EXCLUDERS), default=-1)
+    if k < 0:
+        return None
+    opener = ws[k].text
+    frag = [lx.INFORMAL.get(w.text, w.text) for w in ws[k + 1:]]
+    if opener not in (",", "and", "or", "then", ";", "-", "\u2014", "(", ":") and not (
+            opener == "but" and frag[:1] in (["only"], ["just"])):
+        return f"the name after {opener!r}"  # "any curtain but the red one": an exception
+    # a correction's own words ("..., I mean the red one", "or rather the striped one"):
+    # the correction check reads them
+    frag = [w for w in frag if w not in lx.GATE_FRAME_CORRECTION_WORDS]
+    bad = next((w for w in frag if not (
+        w in lx.DETERMINERS or w in lx.GATE_FRAME_LEAD_WORDS or w in lx.COMMON_ADJECTIVES
+        or w in lx.COLOUR_WORDS or w in lx.SIZE_WORDS or w in lx.MATERIAL_WORDS
+        or w in lx.QUANTIFIERS or w in ("one", "ones", "of", "then", "also") or w in lx.FILLERS
+        or w in lx.TRAVERSE_PREPS
+        or w.endswith("'s"))), None)
+    if bad is not None:
+        return f"{bad!r} before the name in its own clause"
+    if not _plural(lm.name) and not any(w in lx.DETERMINERS or w.endswith("'s")
+                                        for w in frag):
+        return "a singular name without a determiner in its own clause"
+    nxt = [w.text for w in words_of(text[span[1]:span[1] + 20])][:1]
+    if nxt and nxt[0] in lx.GATE_ARTICLES:
+        return f"an article {nxt[0]!r} right after the name"
     return None
 
 

@@ -1141,6 +1141,10 @@ GATE_FRAME_OPENERS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p i
 GATE_FRAME_GERUND_AFTER = PERMISSION_ADJECTIVES | words("ok grand mind in with can may")
 # Words that may stand between a split cue's verb and its preposition ("push on through",
 # "drive up and over it", "deliver the tray to room 12 through").
+# A correction's words inside a later fragment naming the landmark ("..., I mean the red
+# one", "or rather the striped one", "sorry, the curtain").
+GATE_FRAME_CORRECTION_WORDS = words(
+    "i mean meant rather sorry no wait ugh oops actually correction hang on aka")
 # Subjects that may relay a permission in the present: "Dr. Khan says go through ...",
 # "reception says it's fine for you to ..." (what they say must pass the frame itself; a past
 # "said", "told me", "mentioned" is a report and fails).
