@@ -998,11 +998,11 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
     if pre and not s + pre[0].start <= span[0] < cue[0]:
         # the name said again inside the cue's clause ("avoid the drape, ..., the drape is
         # fine to go through"): that mention carries the cue
-        low = text.lower()
         for nm in (lm.name.lower(), head_and_modifiers(lm.name)[0]):
-            at = low.rfind(nm, s + pre[0].start, cue[0]) if nm else -1
-            if at >= 0:
-                span = (at, at + len(nm))
+            hits = list(re.finditer(r"\b" + re.escape(nm) + r"(?:s|es)?\b",
+                                    text[s + pre[0].start:cue[0]], re.IGNORECASE)) if nm else []
+            if hits:
+                span = (s + pre[0].start + hits[-1].start(), s + pre[0].start + hits[-1].end())
                 break
     cue_words = [w.text for w in words_of(text[cue[0]:cue[1]])]
     w0 = lx.INFORMAL.get(cue_words[0], cue_words[0]) if cue_words else ""
@@ -1166,8 +1166,8 @@ def _predicate_ok(ws: Sequence[str], w0: str = "") -> str | None:
         j = next((j for j in range(2, min(len(ws), 5)) if (
             ws[j].endswith("ed") or ws[j] in lx.IRREGULAR_PAST
             or ws[j] in lx.IRREGULAR_PARTICIPLES)), None)
-        if j is not None and ws[j] not in lx.SPEECH_VERBS and lx.lemma(ws[j]) not in \
-                lx.MOTION_VERBS and not any(_verbish(x) for x in ws[1:j]):
+        if j is not None and ws[j] not in lx.SPEECH_VERBS and not (
+                j + 1 < len(ws) and ws[j + 1] in lx.TRAVERSE_PREPS) and not any(_verbish(x) for x in ws[1:j]):
             k = j + 1
             while k < len(ws) and ws[k] in ("yesterday", "today", "earlier", "last", "night",
                                              "this", "morning", "week"):
@@ -1254,6 +1254,15 @@ def _split_cue(text: str, lm: Landmark, sents: list[tuple[int, int]]) -> tuple[i
             if vk is None:
                 continue
             between = [w.text for w in ws[vk + 1:pk]]
+            if verb in lx.PATH_NOUNS:
+                # a path predicate: "(the) route is over the rubber ramp"
+                if between in (["is"], ["'s"]) and all(
+                        w.text in lx.DETERMINERS or w.text in lx.GATE_FRAME_LEAD_WORDS
+                        for w in ws[:vk]):
+                    cand = (s + ws[pk].start, s + ws[pk].end)
+                    if best is None or abs(cand[0] - lm.span[0]) < abs(best[0] - lm.span[0]):
+                        best = cand
+                continue
             if any(w in lx.SUBJECT_PRONOUNS or w in lx.RELATIVE_PRONOUNS or w in lx.SUBORDINATORS
                    or w in lx.MODALS or w in lx.COPULA or w in lx.AUXILIARIES or _negator(w)
                    or w.endswith("'s") or w in ("'", '"') for w in between):
