@@ -1167,7 +1167,8 @@ def _predicate_ok(ws: Sequence[str], w0: str = "") -> str | None:
             ws[j].endswith("ed") or ws[j] in lx.IRREGULAR_PAST
             or ws[j] in lx.IRREGULAR_PARTICIPLES)), None)
         if j is not None and ws[j] not in lx.SPEECH_VERBS and not (
-                j + 1 < len(ws) and ws[j + 1] in lx.TRAVERSE_PREPS) and not any(_verbish(x) for x in ws[1:j]):
+                j + 1 < len(ws) and ws[j + 1] in lx.TRAVERSE_PREPS) and not any(
+                _verbish(x) for x in ws[1:j]):
             k = j + 1
             while k < len(ws) and ws[k] in ("yesterday", "today", "earlier", "last", "night",
                                              "this", "morning", "week"):
