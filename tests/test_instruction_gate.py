@@ -223,3 +223,121 @@ def test_warnings_pass_nothing(text: str) -> None:
 
 def test_gerund_subject_with_permission_passes() -> None:
     assert attrs("Going through the bead curtain is fine.") == {"bead curtain": True}
+
+
+# ------------------------------------------------------------------ the frame check (whitelist)
+# Generated probes: each template is filled with 5 cues (base, past and third-person forms)
+# x 4 objects. The must-fail shapes are reports, hearsay, third persons, the past, questions,
+# conditionals, quotations and clauses governed by a verb the whitelist does not know; the
+# must-pass shapes are the whitelisted permissions and directives.
+_FRAME_CUES = [("go through", "went through", "goes through", "going through"),
+         ("drive over", "drove over", "drives over", "driving over"),
+         ("push through", "pushed through", "pushes through", "pushing through"),
+         ("roll across", "rolled across", "rolls across", "rolling across"),
+         ("cross", "crossed", "crosses", "crossing")]
+_FRAME_OBJECTS = ["bead curtain", "rubber mat", "cable cover", "strip door"]
+
+_MUST_FAIL = [
+    # reports of the past and of others
+    "I told the porter to {cue} the {obj}.", "The cleaner {past} the {obj} this morning.",
+    "Last week you {past} the {obj}.", "The other robot {past} the {obj} and it broke.",
+    "You {past} the {obj} yesterday.", "We {past} the {obj}.",
+    "Yesterday the robot {past} the {obj}.", "The trolley {past} the {obj}.",
+    "Dave says he {past} the {obj}.", "The robot that {past} the {obj} broke down.",
+    "You were told to {cue} the {obj}.", "I used to {cue} the {obj}.",
+    # hearsay
+    "Apparently you can {cue} the {obj}.", "I heard robots {cue} the {obj}.",
+    "Someone said you could {cue} the {obj}.", "The manual says robots {cue} the {obj}.",
+    "I reckon the porters {cue} the {obj}.",
+    # third persons and habits
+    "The porters {cue} the {obj} every day.", "Visitors often {cue} the {obj}.",
+    "The cat {s} the {obj}.", "She always {s} the {obj}.", "The porter is {ing} the {obj}.",
+    "They keep {ing} the {obj}.", "Whoever {s} the {obj} gets stuck.",
+    "Robots that {cue} the {obj} break.",
+    # questions and doubt
+    "Can I {cue} the {obj}?", "Should the robot {cue} the {obj}?",
+    "Is it safe to {cue} the {obj}?", "Why would you {cue} the {obj}?",
+    "Do you think you could {cue} the {obj}?", "Would it be wise to {cue} the {obj}?",
+    "I'm not sure you can {cue} the {obj}.", "I doubt you should {cue} the {obj}.",
+    # conditions and subordinate clauses
+    "If the light is green, {cue} the {obj}.", "{Cue} the {obj} if the nurse agrees.",
+    "Unless it's wet, {cue} the {obj}.", "When the door opens, {cue} the {obj}.",
+    "Before you {cue} the {obj}, wait for me.",
+    # a verb the whitelist does not know governs the cue
+    "My son likes to {cue} the {obj}.", "They refused to {cue} the {obj}.",
+    "He pretended to {cue} the {obj}.", "We hope to {cue} the {obj} someday.",
+    "The kids love to {cue} the {obj}.", "The nurse wanted to {cue} the {obj}.",
+    "The technician tried to {cue} the {obj} but got stuck.",
+    "I wonder whether to {cue} the {obj}.", "Nobody knows how to {cue} the {obj}.",
+    "I was going to say {cue} the {obj}.", "Mum asked whether you could {cue} the {obj}.",
+    # quotations
+    'The sign says "{cue} the {obj}".', "He shouted '{cue} the {obj}' at the old robot.",
+]
+
+_MUST_PASS = [
+    "{Cue} the {obj}.", "You can {cue} the {obj}.", "Please {cue} the {obj}.",
+    "Feel free to {cue} the {obj}.", "The {obj} is fine to {cue}.", "You may {cue} the {obj}.",
+    "It's okay to {cue} the {obj}.", "Just {cue} the {obj}, please.",
+    "You're allowed to {cue} the {obj}.", "The {obj} is safe to {cue}.",
+    "Go ahead and {cue} the {obj}.", "Could you {cue} the {obj}, please?",
+    "Avoid the vase and {cue} the {obj}.", "The {obj}, you can {cue} it.",
+    "The {obj} by the lift is fine to {cue}.",
+]
+
+
+def _fill(template: str, forms: tuple[str, str, str, str], obj: str) -> str:
+    cue, past, third, ing = forms
+    return template.format(cue=cue, Cue=cue[0].upper() + cue[1:], past=past, s=third, ing=ing,
+                           obj=obj)
+
+
+@pytest.mark.parametrize("template", _MUST_FAIL)
+def test_frame_rejects_what_is_no_present_permission(template: str) -> None:
+    for forms in _FRAME_CUES:
+        for obj in _FRAME_OBJECTS:
+            text = _fill(template, forms, obj)
+            assert not any(attrs(text).values()), (text, attrs(text))
+
+
+@pytest.mark.parametrize("template", _MUST_PASS)
+def test_frame_accepts_whitelisted_permissions(template: str) -> None:
+    for forms in _FRAME_CUES:
+        for obj in _FRAME_OBJECTS:
+            text = _fill(template, forms, obj)
+            assert attrs(text).get(obj) is True, (text, attrs(text))
+
+
+def test_the_frame_is_what_catches_unknown_governing_verbs() -> None:
+    """Without the frame check the rest of the gate lets these through (measured: 252 of the
+    1,020 must-fail probes); with it, none."""
+    from travnav.instruction.rules import RulesParser
+
+    rules = RulesParser(evidence_gate=False)
+    without = 0
+    for template in ("My son likes to {cue} the {obj}.", "They refused to {cue} the {obj}.",
+                     "Visitors often {cue} the {obj}.", "They keep {ing} the {obj}."):
+        for forms in _FRAME_CUES:
+            text = _fill(template, forms, "bead curtain")
+            a = rules.analyse(text)
+            rest = gate(text, a.result.landmarks, a.nouns, a.clauses, CHECKS - {"frame"})
+            full = gate(text, a.result.landmarks, a.nouns, a.clauses, CHECKS)
+            without += any(lm.traversable for lm in rest)
+            assert not any(lm.traversable for lm in full), text
+    assert without > 0
+
+
+@pytest.mark.parametrize(("text", "reason"), [
+    ("The porter likes to go through the bead curtain.", "governs the cue"),
+    ("You went through the bead curtain.", "a past verb 'went'"),
+    ("The robot goes through the bead curtain.", "a third-person verb 'goes'"),
+    ("The mat the porter said is fine to cross.", "the predicate"),
+    ("The sign says 'go through the bead curtain'.", "a quotation"),
+])
+def test_frame_reasons(text: str, reason: str) -> None:
+    """The frame check alone, with the reason it gives (``--explain`` prints it)."""
+    from travnav.instruction.rules import RulesParser
+
+    a = RulesParser(evidence_gate=False).analyse(text)
+    out = gate(text, a.result.landmarks, a.nouns, a.clauses, frozenset({"frame"}))
+    assert out and not any(lm.traversable for lm in out)
+    assert any(reason in (lm.cue or "") for lm in out), [lm.cue for lm in out]

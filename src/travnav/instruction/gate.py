@@ -968,7 +968,7 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
         split = True
     s, e = _sentence_of(sents, cue[0])
     if sum(text[s:cue[0]].count(q) for q in ('"', "\u201c", "\u201d")) % 2 or (re.search(
-            r"(^|\s)'\w", text[s:cue[0]]) and not re.search(r"\w'(\s|$|[.,!?])",
+            r"(^|\s)'(\w|$)", text[s:cue[0]]) and not re.search(r"\w'(\s|$|[.,!?])",
                                                             text[s:cue[0]])):
         return "a quotation"  # the cue inside quotation marks: someone's words, quoted
     ws = words_of(text[s:cue[0]])
