@@ -270,8 +270,12 @@ _MUST_FAIL = [
     "The technician tried to {cue} the {obj} but got stuck.",
     "I wonder whether to {cue} the {obj}.", "Nobody knows how to {cue} the {obj}.",
     "I was going to say {cue} the {obj}.", "Mum asked whether you could {cue} the {obj}.",
-    # quotations
+    # quotations, and reported speech without quotation marks
     'The sign says "{cue} the {obj}".', "He shouted '{cue} the {obj}' at the old robot.",
+    "My mum said, {cue} the {obj}.", "The porter was like, just {cue} the {obj}.",
+    "Someone told me: {cue} the {obj}.", "I remember thinking, {cue} the {obj}.",
+    "{Cue} the {obj}, she said.", "{Cue} the {obj}, the porter told the old robot.",
+    "Last time I said, {cue} the {obj}, and it broke.",
 ]
 
 _MUST_PASS = [
@@ -309,7 +313,7 @@ def test_frame_accepts_whitelisted_permissions(template: str) -> None:
 
 def test_the_frame_is_what_catches_unknown_governing_verbs() -> None:
     """Without the frame check the rest of the gate lets these through (measured: 252 of the
-    1,020 must-fail probes); with it, none."""
+    first 1,020 must-fail probes); with it, none."""
     from travnav.instruction.rules import RulesParser
 
     rules = RulesParser(evidence_gate=False)

@@ -982,6 +982,9 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
                     for a, _ in listed):
                 continue
             k0 = k + 1
+    why = _reported(text, ws, k0, s, e, span=lm.span)
+    if why is not None:
+        return why
     pre = ws[k0:]
     # a run-on transcript ("avoid the bin go through the flap"): an imperative's object right
     # before a base-form cue verb ends that imperative's clause
@@ -1040,6 +1043,40 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
                 return why
         if not _gap_ok(text, lm, cue[1], span[0], listed):
             return f"words between the cue and the name ({' '.join(gap)!r})"
+    return None
+
+
+def _reported(text: str, ws: Sequence[Word], k0: int, s: int, e: int,
+              span: tuple[int, int]) -> str | None:
+    """Reported speech without quotation marks: the clause before the cue's ends in a
+    reporting verb ("My mum said, go through ...", "The porter was like, ...", "He shouted:
+    ..."), or a tag after the name names a speaker and a reporting verb ("Go through the
+    curtain, she said.", "..., the porter told the old robot")."""
+    prev: list[str] = []
+    if k0 >= 2 and ws[k0 - 1].text in (",", ":", "-", "\u2014"):
+        prev = [w.text for w in ws[max(0, k0 - 4):k0 - 1]]
+    elif k0 == 0 and text[:s].rstrip().endswith(":"):
+        prev = [w.text for w in words_of(text[max(0, s - 40):s])][-4:-1]  # "He shouted: ..."
+    if prev:
+        while prev and prev[-1] in ("me", "us", "you", "him", "her", "them", "robot", "the",
+                                    "it", "to", "that"):
+            prev.pop()
+        if prev and prev[-1] in lx.GATE_FRAME_REPORTING_VERBS and not (
+                prev[-1] == "like" and not (len(prev) > 1 and prev[-2] in lx.COPULA)):
+            return f"reported speech ({prev[-1]!r} ...)"
+    tail = [w.text for w in words_of(text[span[1]:e])]
+    for k, w in enumerate(tail):
+        if w not in (",", "-", "\u2014"):
+            continue
+        rest = tail[k + 1:k + 6]
+        j = next((j for j, x in enumerate(rest) if x in lx.GATE_FRAME_REPORTING_VERBS
+                  or x in ("says",)), None)
+        if j is not None and 0 < j <= 3 and all(
+                x in lx.DETERMINERS or x in lx.SUBJECT_PRONOUNS or x in lx.GATE_TITLES
+                or (x.isalpha() and x not in lx.KNOWN_LEMMAS and x not in lx.COPULA
+                and x not in lx.MODALS and not _negator(x)) for x in rest[:j]) \
+                and rest[j] != "says" and rest[0] not in ("you", "u"):
+            return f"reported speech (a tag '{' '.join(rest[:j + 1])}')"
     return None
 
 

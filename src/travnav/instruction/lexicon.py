@@ -1145,6 +1145,16 @@ GATE_FRAME_GERUND_AFTER = PERMISSION_ADJECTIVES | words("ok grand mind in with c
 # one", "or rather the striped one", "sorry, the curtain").
 GATE_FRAME_CORRECTION_WORDS = words(
     "i mean meant rather sorry no wait ugh oops actually correction hang on aka")
+# Verbs that report speech or thought: a clause they introduce ("My mum said, go through
+# ...", "The porter was like, ...", "He shouted: ...") or tag ("Go through the curtain, she
+# said.") is someone's words, no instruction of the speaker's now. The present "says" relays
+# (GATE_FRAME_RELAY_VERBS) and is not here.
+GATE_FRAME_REPORTING_VERBS = words(
+    "said told asked shouted yelled screamed whispered wrote replied answered explained "
+    "mentioned goes went thought thinking reckoned heard hears like suggested claimed "
+    "insisted warned joked added muttered ordered instructed commanded tells told reads read "
+    "wrote writes announced declared advised remember remembered recalled recall tweeted "
+    "texted emailed messaged posted ask asks tell shout yell")
 # Subjects that may relay a permission in the present: "Dr. Khan says go through ...",
 # "reception says it's fine for you to ..." (what they say must pass the frame itself; a past
 # "said", "told me", "mentioned" is a report and fails).
