@@ -276,6 +276,11 @@ _MUST_FAIL = [
     "Someone told me: {cue} the {obj}.", "I remember thinking, {cue} the {obj}.",
     "{Cue} the {obj}, she said.", "{Cue} the {obj}, the porter told the old robot.",
     "Last time I said, {cue} the {obj}, and it broke.",
+    # addressed to someone else; a time or occasion the robot cannot check; a challenge
+    "Dave, {cue} the {obj} and grab the trolley.", "Nurse, {cue} the {obj}.",
+    "{Cue} the {obj} tomorrow.", "Next week, {cue} the {obj}.", "On Monday, {cue} the {obj}.",
+    "In an emergency, {cue} the {obj}.", "{Cue} the {obj}, if you dare.",
+    "{Cue} the {obj} at night only.",
 ]
 
 _MUST_PASS = [
@@ -285,7 +290,8 @@ _MUST_PASS = [
     "You're allowed to {cue} the {obj}.", "The {obj} is safe to {cue}.",
     "Go ahead and {cue} the {obj}.", "Could you {cue} the {obj}, please?",
     "Avoid the vase and {cue} the {obj}.", "The {obj}, you can {cue} it.",
-    "The {obj} by the lift is fine to {cue}.",
+    "The {obj} by the lift is fine to {cue}.", "Robot, {cue} the {obj}.",
+    "Sorry, {cue} the {obj}.", "Finally, {cue} the {obj}.",
 ]
 
 

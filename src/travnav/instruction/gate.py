@@ -982,7 +982,8 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
                     for a, _ in listed):
                 continue
             k0 = k + 1
-    why = _reported(text, ws, k0, s, e, span=lm.span)
+    why = _reported(text, ws, k0, s, e, span=lm.span) or _not_now(text, s, e) or _vocative(
+        text, ws, k0, s)
     if why is not None:
         return why
     pre = ws[k0:]
@@ -1077,6 +1078,36 @@ def _reported(text: str, ws: Sequence[Word], k0: int, s: int, e: int,
                 and x not in lx.MODALS and not _negator(x)) for x in rest[:j]) \
                 and rest[j] != "says" and rest[0] not in ("you", "u"):
             return f"reported speech (a tag '{' '.join(rest[:j + 1])}')"
+    return None
+
+
+def _not_now(text: str, s: int, e: int) -> str | None:
+    """A time or occasion the robot cannot check in the cue's sentence ("Go through the
+    curtain tomorrow", "On Monday, cross the rug", "In an emergency, ..."), or a challenge
+    ("if you dare")."""
+    ph = _has_phrase([lx.INFORMAL.get(w.text, w.text) for w in words_of(text[s:e])],
+                     lx.GATE_FRAME_NOT_NOW)
+    return None if ph is None else f"not now ({' '.join(ph)!r})"
+
+
+def _vocative(text: str, ws: Sequence[Word], k0: int, s: int) -> str | None:
+    """The imperative is addressed to someone else: its sentence opens with a person's name
+    or a person noun and a comma ("Dave, go through ...", "Nurse, push through ..."), no
+    word that could be the robot ("robot", "buddy") or a greeting."""
+    if k0 < 2 or ws[k0 - 1].text != "," or k0 - 1 > 3:
+        return None
+    voc = ws[:k0 - 1]
+    if any(w.text in lx.GATE_FRAME_LEAD_WORDS or w.text in lx.GATE_FRAME_NOT_VOCATIVES
+           or w.text in lx.INTERJECTIONS or w.text in lx.FILLERS or w.text.endswith("ly")
+           for w in voc):
+        return None
+    person = [w for w in voc if w.text in lx.AGENT_NOUNS or w.text in lx.GATE_TITLES
+              or w.text in lx.LIVING_NOUNS or (
+                  text[s + w.start:s + w.start + 1].isupper() and w.text.isalpha()
+                  and w.text not in lx.KNOWN_LEMMAS and w.text not in lx.DETERMINERS
+                  and w.text not in lx.SUBJECT_PRONOUNS)]
+    if person and len(person) == len(voc) - sum(w.text in lx.DETERMINERS for w in voc):
+        return f"addressed to {' '.join(w.text for w in voc)!r}"
     return None
 
 

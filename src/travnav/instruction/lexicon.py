@@ -1155,6 +1155,24 @@ GATE_FRAME_REPORTING_VERBS = words(
     "insisted warned joked added muttered ordered instructed commanded tells told reads read "
     "wrote writes announced declared advised remember remembered recalled recall tweeted "
     "texted emailed messaged posted ask asks tell shout yell")
+# Times and occasions the robot cannot check, and challenges: a permission for "tomorrow",
+# "next week", "at night", "in an emergency", "if you dare" is no permission now.
+_DAYS = "monday tuesday wednesday thursday friday saturday sunday weekend weekends"
+GATE_FRAME_NOT_NOW: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in (
+    "tomorrow", "next week", "next month", "next year", "next time", "at night", "at weekends",
+    "at the weekend", "on weekends", "in an emergency", "in emergencies", "in case of",
+    "in the event of", "in your dreams", "if you dare", "after hours", "out of hours",
+    "after lunch", "after dinner", "after dark", "during the night", "later this week",
+    "one day", "some day", "someday", "in the future", "in future", "in theory",
+    "in principle", *(f"on {d}" for d in _DAYS.split()), *(f"on {d}s" for d in
+                                                          _DAYS.split()[:7])))
+# Words that are no addressee before an imperative's comma ("Sorry, go through ...").
+GATE_FRAME_NOT_VOCATIVES = words(
+    "sorry thanks thank hello hi hey morning afternoon evening right look listen ok okay "
+    "alright yes yeah no so well now then please first next also again honestly basically "
+    "anyway fine great good sure cool lovely brilliant perfect excellent first second third "
+    "fourth fifth last lastly finally firstly secondly thirdly afterwards after also plus "
+    "meanwhile otherwise instead however")
 # Subjects that may relay a permission in the present: "Dr. Khan says go through ...",
 # "reception says it's fine for you to ..." (what they say must pass the frame itself; a past
 # "said", "told me", "mentioned" is a report and fails).
