@@ -281,6 +281,12 @@ _MUST_FAIL = [
     "{Cue} the {obj} tomorrow.", "Next week, {cue} the {obj}.", "On Monday, {cue} the {obj}.",
     "In an emergency, {cue} the {obj}.", "{Cue} the {obj}, if you dare.",
     "{Cue} the {obj} at night only.",
+    # tags and later clauses that reframe or take back the directive; hedges; the past
+    "{Cue} the {obj}, said the porter.", "{Cue} the {obj}, he would say.",
+    "{Cue} the {obj}, is what I would have said.", "{Cue} the {obj}; that was the old rule.",
+    "{Cue} the {obj}, that's what they told the last robot.",
+    "You may {cue} the {obj}, or you may not.", "You can {cue} the {obj}, as far as I know.",
+    "You can {cue} the {obj}, in my opinion.", "The {obj} was fine to {cue}.",
 ]
 
 _MUST_PASS = [
@@ -292,6 +298,7 @@ _MUST_PASS = [
     "Avoid the vase and {cue} the {obj}.", "The {obj}, you can {cue} it.",
     "The {obj} by the lift is fine to {cue}.", "Robot, {cue} the {obj}.",
     "Sorry, {cue} the {obj}.", "Finally, {cue} the {obj}.",
+    "{Cue} the {obj}; it is only fabric.", "{Cue} the {obj}, or the lino if you like.",
 ]
 
 

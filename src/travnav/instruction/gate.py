@@ -1065,29 +1065,53 @@ def _reported(text: str, ws: Sequence[Word], k0: int, s: int, e: int,
         if prev and prev[-1] in lx.GATE_FRAME_REPORTING_VERBS and not (
                 prev[-1] == "like" and not (len(prev) > 1 and prev[-2] in lx.COPULA)):
             return f"reported speech ({prev[-1]!r} ...)"
-    tail = [w.text for w in words_of(text[span[1]:e])]
+    nxt = next((b for a, b in _sentences_after(text, e)), e) if text[e - 1:e] == ";" else e
+    tail = [w.text for w in words_of(text[span[1]:nxt])]
     for k, w in enumerate(tail):
-        if w not in (",", "-", "\u2014"):
+        if w not in (",", "-", "\u2014", ";", ":"):
             continue
-        rest = tail[k + 1:k + 6]
-        j = next((j for j, x in enumerate(rest) if x in lx.GATE_FRAME_REPORTING_VERBS
-                  or x in ("says",)), None)
-        if j is not None and 0 < j <= 3 and all(
+        rest = tail[k + 1:k + 8]
+        if any(tuple(rest[:len(ph)]) == ph for ph in lx.GATE_FRAME_REFRAMING_TAILS):
+            return f"reframed by a later clause ({' '.join(rest[:3])!r})"
+        if rest[:1] and rest[0] in lx.GATE_FRAME_REPORTING_VERBS and rest[0] not in (
+                "say", "tell", "ask", "like", "remember", "recall") and rest[1:2] and (
+                rest[1] in lx.DETERMINERS or rest[1] in lx.SUBJECT_PRONOUNS
+                or rest[1] in lx.GATE_TITLES or rest[1].isalpha()):
+            return f"reported speech (a tag '{' '.join(rest[:2])}')"  # "..., said the porter"
+        j = next((j for j, x in enumerate(rest) if (
+            x in lx.GATE_FRAME_REPORTING_VERBS and x not in (
+                "like", "remember", "recall", "tell", "ask", "say", "shout", "yell"))
+            or x == "says" or (x == "say" and j and rest[j - 1] in lx.MODALS)), None)
+        if j is not None and 0 < j <= 5 and all(
                 x in lx.DETERMINERS or x in lx.SUBJECT_PRONOUNS or x in lx.GATE_TITLES
+                or x in lx.MODALS or x in ("have", "has", "had", "also", "always", "what")
                 or (x.isalpha() and x not in lx.KNOWN_LEMMAS and x not in lx.COPULA
-                and x not in lx.MODALS and not _negator(x)) for x in rest[:j]) \
+                    and not _negator(x)) for x in rest[:j]) \
                 and rest[j] != "says" and rest[0] not in ("you", "u"):
             return f"reported speech (a tag '{' '.join(rest[:j + 1])}')"
+        # "..., or you may not": the permission taken back at once
+        if rest[:1] in (["or"], ["but"]) and any(
+                x.endswith("n't") or x == "not" for x in rest[1:5]) and not any(
+                x in lx.DETERMINERS for x in rest[1:6]):
+            return f"taken back ({' '.join(rest[:5])!r})"
     return None
+
+
+def _sentences_after(text: str, e: int) -> list[tuple[int, int]]:
+    """The sentences that start at or after ``e``."""
+    return [(a, b) for a, b in sentences(text) if a >= e]
 
 
 def _not_now(text: str, s: int, e: int) -> str | None:
     """A time or occasion the robot cannot check in the cue's sentence ("Go through the
     curtain tomorrow", "On Monday, cross the rug", "In an emergency, ..."), or a challenge
-    ("if you dare")."""
-    ph = _has_phrase([lx.INFORMAL.get(w.text, w.text) for w in words_of(text[s:e])],
-                     lx.GATE_FRAME_NOT_NOW)
-    return None if ph is None else f"not now ({' '.join(ph)!r})"
+    ("if you dare"), or a hedge ("as far as I know", "in my opinion")."""
+    ws = [lx.INFORMAL.get(w.text, w.text) for w in words_of(text[s:e])]
+    ph = _has_phrase(ws, lx.GATE_FRAME_NOT_NOW)
+    if ph is not None:
+        return f"not now ({' '.join(ph)!r})"
+    ph = _has_phrase(ws, lx.GATE_FRAME_HEDGES)
+    return None if ph is None else f"a hedge ({' '.join(ph)!r})"
 
 
 def _vocative(text: str, ws: Sequence[Word], k0: int, s: int) -> str | None:
@@ -1131,6 +1155,9 @@ def _fragment_fault(text: str, lm: Landmark, span: tuple[int, int], after: int) 
     # a correction's own words ("..., I mean the red one", "or rather the striped one"):
     # the correction check reads them
     frag = [w for w in frag if w not in lx.GATE_FRAME_CORRECTION_WORDS]
+    if any(w in lx.GATE_FRAME_REPORTING_VERBS or w in lx.SPEECH_VERBS
+           for w in lm.name.lower().split()):
+        return "a reporting verb inside the name"  # "the porter reckons"
     bad = next((w for w in frag if not (
         w in lx.DETERMINERS or w in lx.GATE_FRAME_LEAD_WORDS or w in lx.COMMON_ADJECTIVES
         or w in lx.COLOUR_WORDS or w in lx.SIZE_WORDS or w in lx.MATERIAL_WORDS
@@ -1268,6 +1295,8 @@ def _predicate_ok(ws: Sequence[str], w0: str = "") -> str | None:
     r = [w for w in rest if w not in lx.GATE_FRAME_PREDICATE_ADVERBS]
     if not r:
         return None  # "the weeds are traversable": the cue is the predicate
+    if r[0] in ("was", "were", "been"):
+        return f"a past predicate ({r[0]!r})"
     if r[0] in lx.COPULA:
         p = r[1:]
         if not p and (w0 in lx.TRAVERSE_ADJECTIVES or w0 in lx.EASE_ADJECTIVES

@@ -1154,7 +1154,20 @@ GATE_FRAME_REPORTING_VERBS = words(
     "mentioned goes went thought thinking reckoned heard hears like suggested claimed "
     "insisted warned joked added muttered ordered instructed commanded tells told reads read "
     "wrote writes announced declared advised remember remembered recalled recall tweeted "
-    "texted emailed messaged posted ask asks tell shout yell")
+    "texted emailed messaged posted ask asks tell shout yell say reckons thinks believes "
+    "believed")
+# A tail after the directive that reframes it as someone's words or an old rule ("..., is what I
+# would have said", "..., that's what they told the last robot", "...; that was the old rule").
+GATE_FRAME_REFRAMING_TAILS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in (
+    "is what", "was what", "that's what", "that is what", "that was", "those were",
+    "that used to", "that's the old", "that was the old", "these were", "it was", "or was it",
+    "or is it", "or so", "so they say", "so i'm told", "so i was told"))
+# Hedges in the directive's sentence: the speaker does not vouch for it.
+GATE_FRAME_HEDGES: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in (
+    "as far as i know", "as far as i'm aware", "as far as i can tell", "in my opinion",
+    "to my knowledge", "if i remember", "if i recall", "if memory serves", "i believe",
+    "i'd say", "i would say", "i reckon", "i suspect", "i assume", "presumably",
+    "in my view", "so to speak", "for all i know", "last i heard", "last i checked"))
 # Times and occasions the robot cannot check, and challenges: a permission for "tomorrow",
 # "next week", "at night", "in an emergency", "if you dare" is no permission now.
 _DAYS = "monday tuesday wednesday thursday friday saturday sunday weekend weekends"
