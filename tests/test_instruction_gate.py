@@ -287,6 +287,9 @@ _MUST_FAIL = [
     "{Cue} the {obj}, that's what they told the last robot.",
     "You may {cue} the {obj}, or you may not.", "You can {cue} the {obj}, as far as I know.",
     "You can {cue} the {obj}, in my opinion.", "The {obj} was fine to {cue}.",
+    # the robot's action inside a temporal clause: a presupposition, no permission
+    "When you {cue} the {obj}, you will get stuck.", "As you {cue} the {obj}, the alarm goes off.",
+    "While you {cue} the {obj}, the cat attacks.", "When you {cue} the {obj} you break it.",
 ]
 
 _MUST_PASS = [
@@ -299,6 +302,9 @@ _MUST_PASS = [
     "The {obj} by the lift is fine to {cue}.", "Robot, {cue} the {obj}.",
     "Sorry, {cue} the {obj}.", "Finally, {cue} the {obj}.",
     "{Cue} the {obj}; it is only fabric.", "{Cue} the {obj}, or the lino if you like.",
+    "It's easier if you {cue} the {obj}.",
+    "Just to say, you can {cue} the {obj}.", "The {obj} that covers the drain is fine to {cue}.",
+    "To reach the ward you'll have to {cue} the {obj}.",
 ]
 
 

@@ -880,6 +880,13 @@ def _lead_ok(ws: Sequence[str]) -> str | None:
                     break
                 k += len(md) if md else 1
             continue
+        # a purpose clause before the robot's own modal: "to reach the sluice room you'll
+        # have to go through ...", "to get to the lockers you'll go through ..."
+        if w == "to" and ws[k + 1:k + 2] and ws[k + 1] in ("get", "reach", "access"):
+            j = next((j for j in range(k + 2, len(ws)) if ws[j] in ("you", "u")), None)
+            if j is not None and not any(_verbish(x) or x in lx.COPULA for x in ws[k + 2:j]):
+                k = j
+                continue
         # a present relay: "Dr. Khan says", "reception says" (a short noun phrase)
         j = next((j for j in range(k, min(k + 4, len(ws)))
                   if ws[j] in lx.GATE_FRAME_RELAY_VERBS), None)
@@ -921,7 +928,8 @@ def _cue_form(w0: str, before: Sequence[str]) -> str | None:
 
 
 def _verbish(w: str) -> bool:
-    """A word that may head a clause of its own inside a noun phrase's modifier."""
+    """A word that may head a clause of its own inside a noun phrase's modifier ("made"
+    before "of" is a material: callers drop that pair first)."""
     return w in lx.SUBJECT_PRONOUNS or w in lx.RELATIVE_PRONOUNS or _negator(w) \
         or w in lx.AUXILIARIES or w in lx.MODALS or w in lx.SPEECH_VERBS \
         or w in lx.IRREGULAR_PAST or w in ("'", '"') \
@@ -1063,7 +1071,8 @@ def _reported(text: str, ws: Sequence[Word], k0: int, s: int, e: int,
                                     "it", "to", "that"):
             prev.pop()
         if prev and prev[-1] in lx.GATE_FRAME_REPORTING_VERBS and not (
-                prev[-1] == "like" and not (len(prev) > 1 and prev[-2] in lx.COPULA)):
+                prev[-1] == "like" and not (len(prev) > 1 and prev[-2] in lx.COPULA)) and not (
+                len(prev) > 1 and prev[-2] == "to"):  # "just to say, ..." is the speaker's
             return f"reported speech ({prev[-1]!r} ...)"
     nxt = next((b for a, b in _sentences_after(text, e)), e) if text[e - 1:e] == ";" else e
     tail = [w.text for w in words_of(text[span[1]:nxt])]
@@ -1204,6 +1213,15 @@ def _clause_lead(lead: list[str], w0: str, text: str, lm: Landmark, start: int,
         own_ok = not own or own in (["one"], ["ones"]) or (
             own[0] in lx.POSTMODIFIER_PREPS and not any(_verbish(x) for x in own))
         tail = between[c + 1:] if c >= 0 else []
+        # "the dog bed, the grey one, is fine to go over": the name's own clause is an
+        # apposition and the comma clause after it its predicate
+        own_clause = [w.text for w in words_of(text[s0:lm.span[0]])]
+        cut = max((k + 1 for k, w in enumerate(own_clause) if w in lx.GATE_FRAME_BOUNDARIES),
+                  default=0)
+        apposition = between == [","] and lead[:1] != ["which"] and cut > 0 and _before_name(
+            _expand(own_clause[cut:]), rel, text, sents, _sentence_of(sents, lm.span[0])) is None
+        if s0 <= start and c >= 0 and own_ok and apposition:
+            return None
         if s0 <= start and c >= 0 and own_ok and (
                 (lead[:1] == ["which"] and not tail) or (
                     tail[:1] in (["which"], ["the"], ["that"]) and not any(
@@ -1231,6 +1249,8 @@ def _before_name(before: list[str], after: list[str], text: str,
         b = b[2:]
     elif b[:1] in (["is"], ["are"]) and _answered(text, sents, sent):
         b = b[1:]
+    elif b[:1] in [[v] for v in lx.GATE_FRAME_RELAY_VERBS]:
+        b = b[1 + (b[1:2] == ["that"]):]  # "Mr Jones, the caretaker, says the mat is fine"
     elif len(b) >= 3 and b[0] in ("it", "that", "this", "they") and b[1] in lx.COPULA and (
             after[:1] == ["you"]):
         # "it is next to the drape you can push through": the name inside a location phrase,
@@ -1255,6 +1275,19 @@ def _predicate_ok(ws: Sequence[str], w0: str = "") -> str | None:
     k = 0
     if ws[:1] == ["that"] and ws[1:2] == ["you"]:
         k = 1  # a cleft's "that": "it's the pink drape that you go through"
+    # a relative clause that describes the name in the present ("the sheet that covers the
+    # sofa", "the mat that the dog sleeps on"): no speech, modal, negation or traversal of its
+    # own, then the predicate
+    if ws[:1] in (["that"], ["which"]) and ws[1:2] != ["you"]:
+        j = next((j for j in range(2, min(len(ws), 9)) if ws[j] in lx.COPULA
+                  or ws[j] in lx.MODALS), None)
+        body = list(ws[1:j]) if j is not None else []
+        if j is not None and body and not any(
+                x in lx.SPEECH_VERBS or x in lx.GATE_FRAME_REPORTING_VERBS or x in lx.MODALS
+                or _negator(x) or x in lx.TRAVERSE_PREPS or x in lx.IRREGULAR_PAST
+                or x in lx.GATE_PAST_MOTION or x.endswith("ed") or x in lx.SUBJECT_PRONOUNS
+                for x in body):
+            k = j
     # an object relative that only describes the name ("the streamers the children made"):
     # a determiner, a noun or two, a past verb that is no speech or motion verb, a time word
     if ws[:1] in (["the"], ["a"], ["my"], ["our"]):
@@ -1271,8 +1304,10 @@ def _predicate_ok(ws: Sequence[str], w0: str = "") -> str | None:
     # the name's own location phrase ("the mat in front of the sink is fine to ..."), or a
     # posture participle with one ("the hosepipe coiled on the patio", "hanging down")
     first = ws[k] if k < len(ws) else ""
-    participle = first.endswith(("ing", "ed")) and first not in lx.PASSIVE_TRAVERSE \
-        and k + 1 < len(ws) and (
+    ws = [w for j, w in enumerate(ws) if not (w == "made" and ws[j + 1:j + 2] == ["of"])]
+    first = ws[k] if k < len(ws) else ""
+    participle = (first.endswith(("ing", "ed")) or first in lx.IRREGULAR_PARTICIPLES) \
+        and first not in lx.PASSIVE_TRAVERSE and k + 1 < len(ws) and (
             ws[k + 1] in lx.POSTMODIFIER_PREPS or ws[k + 1] in lx.PARTICLES
             or ws[k + 1] in lx.PREPOSITIONS)
     if first in lx.POSTMODIFIER_PREPS or first in lx.LOCATING_PREPS or participle or first in (

@@ -1120,7 +1120,9 @@ GATE_FRAME_OPENERS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p i
     "i'd like you to", "i would like you to", "we need you to", "we want you to",
     "tell the robot to", "tell the robot it can", "tell the robot it may", "try to",
     "let us", "can you", "could you", "would you", "will you", "please can you",
-    "please could you", "do", "please do", "can be", "may be", "i mean", "would you mind",
+    "please could you", "can your robot", "could your robot", "will your robot",
+    "would your robot", "just to say", "just to let you know", "to let you know", "do",
+    "please do", "can be", "may be", "i mean", "would you mind",
     "there is no harm in", "no harm in", "nothing wrong with", "no problem if you",
     "have the robot", "get the robot to", "can i get you to", "could i get you to",
     "i would rather you", "i'd rather you", *(
@@ -1130,8 +1132,9 @@ GATE_FRAME_OPENERS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p i
         f"{subj} is {adj} {tail}" for subj in ("it", "that", "that one", "this")
         for adj in sorted(GATE_FRAME_PERMISSION_ADJECTIVES)
         for tail in ("to", "for you to", "for the robot to", "enough to", "if you")), *(
-        f"it is {adj} to" for adj in ("quicker", "easier", "best", "better", "simplest",
-                                      "fastest", "shortest")), *(
+        f"it is {adj} {tail}" for adj in ("quicker", "easier", "best", "better", "simplest",
+                                          "fastest", "shortest") for tail in ("to", "if you")),
+    *(
         f"{subj} are {adj} {tail}" for subj in ("they", "those", "these")
         for adj in sorted(GATE_FRAME_PERMISSION_ADJECTIVES)
         for tail in ("to", "for you to", "for the robot to", "enough to")), *(
