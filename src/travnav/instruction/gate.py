@@ -1396,9 +1396,12 @@ def _split_cue(text: str, lm: Landmark, sents: list[tuple[int, int]]) -> tuple[i
                     if best is None or abs(cand[0] - lm.span[0]) < abs(best[0] - lm.span[0]):
                         best = cand
                 continue
-            if any(w in lx.SUBJECT_PRONOUNS or w in lx.RELATIVE_PRONOUNS or w in lx.SUBORDINATORS
-                   or w in lx.MODALS or w in lx.COPULA or w in lx.AUXILIARIES or _negator(w)
-                   or w.endswith("'s") or w in ("'", '"') for w in between):
+            if any((w in lx.SUBJECT_PRONOUNS or w in lx.RELATIVE_PRONOUNS
+                    or w in lx.SUBORDINATORS or w in lx.MODALS or w in lx.COPULA
+                    or w in lx.AUXILIARIES or _negator(w) or w.endswith("'s")
+                    or w in ("'", '"')) and not (w == "that" and m and between[m - 1] in (
+                        "of", "all", "past", "round", "around"))  # "go around all of that and"
+                   for m, w in enumerate(between)):
                 continue
             lead = _expand([w.text for w in ws[:vk]])
             k0 = max((k + 1 for k, w in enumerate(lead) if w in lx.GATE_FRAME_BOUNDARIES),

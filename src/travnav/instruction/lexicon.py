@@ -1083,6 +1083,7 @@ GATE_FRAME_CONTRACTIONS: dict[str, tuple[str, ...]] = {
     "that's": ("that", "is"), "thats": ("that", "is"), "they're": ("they", "are"),
     "there's": ("there", "is"), "theres": ("there", "is"), "here's": ("here", "is"),
     "'ll": ("will",), "'s": ("is",), "'re": ("are",), "let's": ("let", "us"),
+    "one's": ("one", "is"), "ones're": ("ones", "are"),
 }
 # Words that end the clause before a cue: coordinators and punctuation. A subordinator is no
 # boundary ("when you go through it", "because robots go over it"): it stays in the cue's
