@@ -22,9 +22,14 @@ default (segmentation treats it as an obstacle). A landmark stays traversable on
    past participle after its first word ("curtain marked B"), and no modifier of the text's
    noun phrase is dropped ("the little wooden bridge" named "wooden bridge");
 5. **no elliptical "the X one" is left unresolved** while the name lacks X ("yes, that blue
-   one" with the landmark "curtain").
+   one" with the landmark "curtain");
+6. **the clause that carries its cue is a whitelisted frame** (:func:`frame_fault`): a
+   present permission or directive addressed to the robot ("go through X", "you can/may ...",
+   "feel free to ...", "X is fine to go through", "X can be pushed through"), its verb in a
+   base form, every word between cue and name accounted for, no quotation, reported speech,
+   other addressee, time, hedge or tag around it. Anything the whitelist does not know fails.
 
-Measured on every labelled file and on the 81 false traversables the first runs of the fresh
+Measured on every labelled file and on the 93 false traversables the first runs of the fresh
 files showed: see ``docs/instruction.md``.
 """
 
