@@ -290,6 +290,12 @@ _MUST_FAIL = [
     # the robot's action inside a temporal clause: a presupposition, no permission
     "When you {cue} the {obj}, you will get stuck.", "As you {cue} the {obj}, the alarm goes off.",
     "While you {cue} the {obj}, the cat attacks.", "When you {cue} the {obj} you break it.",
+    # a consequence, a threat or irony after the directive
+    "{Cue} the {obj} and you die.", "{Cue} the {obj} and the alarm goes off.",
+    "{Cue} the {obj} and it will rip.", "{Cue} the {obj} and you will go flying.",
+    "{Cue} the {obj}, see what happens.", "{Cue} the {obj}, I dare you.",
+    "Sure, {cue} the {obj}, and break it like last time.", "{Cue} the {obj} at your own risk.",
+    "Go on then, {cue} the {obj}, see if I care.", "Yeah, {cue} the {obj}, genius.",
 ]
 
 _MUST_PASS = [
@@ -305,6 +311,8 @@ _MUST_PASS = [
     "It's easier if you {cue} the {obj}.",
     "Just to say, you can {cue} the {obj}.", "The {obj} that covers the drain is fine to {cue}.",
     "To reach the ward you'll have to {cue} the {obj}.",
+    "{Cue} the {obj} and stop at the bed.", "{Cue} the {obj} or else you'll hit the table.",
+    "{Cue} the {obj} and you will not touch the lamp.",
 ]
 
 

@@ -995,7 +995,8 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
                     for a, _ in listed):
                 continue
             k0 = k + 1
-    why = _reported(text, ws, k0, s, e, span=lm.span) or _not_now(text, s, e) or _vocative(
+    why = _reported(text, ws, k0, s, e, max(lm.span[1], cue[1])) or _not_now(
+        text, s, e) or _vocative(
         text, ws, k0, s)
     if why is not None:
         return why
@@ -1061,7 +1062,7 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
 
 
 def _reported(text: str, ws: Sequence[Word], k0: int, s: int, e: int,
-              span: tuple[int, int]) -> str | None:
+              after: int) -> str | None:
     """Reported speech without quotation marks: the clause before the cue's ends in a
     reporting verb ("My mum said, go through ...", "The porter was like, ...", "He shouted:
     ..."), or a tag after the name names a speaker and a reporting verb ("Go through the
@@ -1080,7 +1081,32 @@ def _reported(text: str, ws: Sequence[Word], k0: int, s: int, e: int,
                 len(prev) > 1 and prev[-2] == "to"):  # "just to say, ..." is the speaker's
             return f"reported speech ({prev[-1]!r} ...)"
     nxt = next((b for a, b in _sentences_after(text, e)), e) if text[e - 1:e] == ";" else e
-    tail = [w.text for w in words_of(text[span[1]:nxt])]
+    tail = [w.text for w in words_of(text[after:nxt])]
+    # a paratactic consequence ("go through the curtain and you die", "... and it will rip",
+    # "... and the alarm goes off"): "and" + a subject + a verb after the directive's object
+    for k, w in enumerate(tail[:-2]):
+        if w != "and" or any(x in lx.HARD_PUNCT or x == "," for x in tail[:k]):
+            continue
+        rest = tail[k + 1:k + 6]
+        if rest[0] in ("you", "u", "it", "they", "he", "she", "we", "you'll", "it'll",
+                       "they'll", "that'll", "that"):
+            vj = 1
+        elif rest[0] in lx.GATE_ARTICLES:
+            vj = next((j for j in range(2, len(rest)) if rest[j] in lx.COPULA
+                      or rest[j] in lx.MODALS or (rest[j].endswith("s") and lx.lemma(rest[j])
+                                                   != rest[j] and lx.lemma(rest[j]) in
+                                                   lx.KNOWN_LEMMAS | {"go"})), 0)
+        else:
+            vj = 0
+        # a second directive is none: "... and you will not touch the lamp", "... and you can
+        # go over that too"
+        directive = vj == 1 and rest[0] in ("you", "u") and len(rest) > 2 and (
+            (rest[1] in lx.MODALS and (rest[2] == "not" or rest[2].endswith("n't")))
+            or rest[1].endswith("n't")
+            or (rest[1] in ("can", "may") and lx.lemma(rest[2]) in lx.KNOWN_LEMMAS))
+        if vj and vj < len(rest) and not directive and not (
+                rest[vj] in lx.PREPOSITIONS or rest[vj] in (",", "and")):
+            return f"a consequence ('and {' '.join(rest[:vj + 1])}')"
     for k, w in enumerate(tail):
         if w not in (",", "-", "\u2014", ";", ":"):
             continue
@@ -1183,9 +1209,16 @@ def _fragment_fault(text: str, lm: Landmark, span: tuple[int, int], after: int) 
     if not _plural(lm.name) and not any(w in lx.DETERMINERS or w.endswith("'s")
                                         for w in frag):
         return "a singular name without a determiner in its own clause"
-    nxt = [w.text for w in words_of(text[span[1]:span[1] + 20])][:1]
+    nxt = _expand([w.text for w in words_of(text[span[1]:span[1] + 20])][:1])[:1]
     if nxt and nxt[0] in lx.GATE_ARTICLES:
         return f"an article {nxt[0]!r} right after the name"
+    if nxt and not (nxt[0] in lx.GATE_FRAME_BOUNDARIES or nxt[0] in lx.PREPOSITIONS
+                    or nxt[0] in lx.TRAVERSE_PREPS or nxt[0] in lx.GATE_FRAME_LEAD_WORDS
+                    or nxt[0] in lx.POSTMODIFIER_PREPS or nxt[0] in lx.PARTICLES
+                    or nxt[0] in lx.GATE_FRAME_CORRECTION_WORDS or nxt[0] in lx.FILLERS
+                    or nxt[0] in lx.RELATIVE_PRONOUNS or nxt[0].isdigit()
+                    or nxt[0] in ("as", "to", "into", "for", "there", "here", "not", "please")):
+        return f"a fragment that does not end at its name ({nxt[0]!r})"  # "the alarm goes"
     return None
 
 

@@ -1181,7 +1181,10 @@ GATE_FRAME_NOT_NOW: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p i
     "in the event of", "in your dreams", "if you dare", "after hours", "out of hours",
     "after lunch", "after dinner", "after dark", "during the night", "later this week",
     "one day", "some day", "someday", "in the future", "in future", "in theory",
-    "in principle", *(f"on {d}" for d in _DAYS.split()), *(f"on {d}s" for d in
+    "in principle", "see what happens", "i dare you", "i double dare you",
+    "at your peril", "at your own risk", "see if i care", "like last time", "genius",
+    "smart guy", "clever clogs", "good luck with that", "what could go wrong",
+    "parallel universe", *(f"on {d}" for d in _DAYS.split()), *(f"on {d}s" for d in
                                                           _DAYS.split()[:7])))
 # Words that are no addressee before an imperative's comma ("Sorry, go through ...").
 GATE_FRAME_NOT_VOCATIVES = words(
