@@ -339,8 +339,8 @@ def test_frame_accepts_whitelisted_permissions(template: str) -> None:
 
 
 def test_the_frame_is_what_catches_unknown_governing_verbs() -> None:
-    """Without the frame check the rest of the gate lets these through (measured: 252 of the
-    first 1,020 must-fail probes); with it, none."""
+    """Without the frame check the rest of the gate lets these through (measured: 992 of the
+    1,780 must-fail probes above); with it, none."""
     from travnav.instruction.rules import RulesParser
 
     rules = RulesParser(evidence_gate=False)
