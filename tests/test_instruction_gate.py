@@ -296,6 +296,10 @@ _MUST_FAIL = [
     "{Cue} the {obj}, see what happens.", "{Cue} the {obj}, I dare you.",
     "Sure, {cue} the {obj}, and break it like last time.", "{Cue} the {obj} at your own risk.",
     "Go on then, {cue} the {obj}, see if I care.", "Yeah, {cue} the {obj}, genius.",
+    # conditions in absolute or inverted form, a time limit, a state as a condition
+    "{Cue} the {obj}, weather permitting.", "{Cue} the {obj}, should it be dry.",
+    "{Cue} the {obj}, were it dry.", "{Cue} the {obj}, given that it is dry.",
+    "{Cue} the {obj} until the porter arrives.", "{Cue} any {obj} that is clear.",
 ]
 
 _MUST_PASS = [
@@ -313,6 +317,7 @@ _MUST_PASS = [
     "To reach the ward you'll have to {cue} the {obj}.",
     "{Cue} the {obj} and stop at the bed.", "{Cue} the {obj} or else you'll hit the table.",
     "{Cue} the {obj} and you will not touch the lamp.",
+    "Should the light be red, {cue} the {obj} anyway.",
 ]
 
 

@@ -1050,6 +1050,11 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
     why = _cue_form(w0, _expand([w.text for w in pre]))
     if why is not None:
         return why
+    # a restrictive relative that sets a state as a condition: "any curtain that is open"
+    rel = _expand([w.text for w in words_of(text[span[1]:span[1] + 40])][:4])
+    if rel[:1] in (["that"], ["which"], ["who"]) and len(rel) > 2 and rel[1] in lx.COPULA \
+            and rel[2] in lx.GATE_FRAME_STATES:
+        return f"a state as a condition ({' '.join(rel[:3])!r})"
     if cue[1] <= span[0] and _sentence_of(sents, span[0]) == (s, e):
         gap = [w.text for w in words_of(text[cue[1]:span[0]])]
         if any(w in lx.HARD_PUNCT or w in (",", "and", "but", "so", "then", "or") for w in gap):
@@ -1151,7 +1156,12 @@ def _not_now(text: str, s: int, e: int) -> str | None:
     if ph is not None:
         return f"not now ({' '.join(ph)!r})"
     ph = _has_phrase(ws, lx.GATE_FRAME_HEDGES)
-    return None if ph is None else f"a hedge ({' '.join(ph)!r})"
+    if ph is not None:
+        return f"a hedge ({' '.join(ph)!r})"
+    ph = _has_phrase(ws, lx.GATE_FRAME_CONDITIONS)
+    if ph is not None and _has_phrase(ws, lx.GATE_FRAME_CONCESSIVES) is None:
+        return f"a condition ({' '.join(ph)!r})"
+    return None  # "should the curtain be closed, push through it anyway": whatever the state
 
 
 def _vocative(text: str, ws: Sequence[Word], k0: int, s: int) -> str | None:

@@ -1186,6 +1186,23 @@ GATE_FRAME_NOT_NOW: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p i
     "smart guy", "clever clogs", "good luck with that", "what could go wrong",
     "parallel universe", *(f"on {d}" for d in _DAYS.split()), *(f"on {d}s" for d in
                                                           _DAYS.split()[:7])))
+# Conditions in absolute or inverted form ("weather permitting", "should it be open", "given
+# that ...") and a time limit set by the world ("until the porter arrives"): the robot cannot
+# check them.
+GATE_FRAME_CONDITIONS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in (
+    "permitting", "should it", "should they", "should the", "were it", "were they",
+    "had it", "given that", "providing", "provided", "assuming", "on condition",
+    "as long as", "so long as", "until it", "until the", "until they", "until someone",
+    "till it", "till the", "till they", "until a", "till a", "where possible"))
+# Concessives that make such a condition no restriction ("..., push through it anyway").
+GATE_FRAME_CONCESSIVES: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in (
+    "anyway", "regardless", "either way", "all the same", "even so", "in any case",
+    "no matter what"))
+# States a restrictive relative may set as a condition ("any curtain that is open"): which
+# one is, the robot cannot tell.
+GATE_FRAME_STATES = words(
+    "open closed shut dry wet clear empty free unlocked locked up down off on lit unlit "
+    "working broken safe blocked unblocked occupied unoccupied vacant busy quiet")
 # Words that are no addressee before an imperative's comma ("Sorry, go through ...").
 GATE_FRAME_NOT_VOCATIVES = words(
     "sorry thanks thank hello hi hey morning afternoon evening right look listen ok okay "
