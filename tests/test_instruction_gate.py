@@ -300,6 +300,11 @@ _MUST_FAIL = [
     "{Cue} the {obj}, weather permitting.", "{Cue} the {obj}, should it be dry.",
     "{Cue} the {obj}, were it dry.", "{Cue} the {obj}, given that it is dry.",
     "{Cue} the {obj} until the porter arrives.", "{Cue} any {obj} that is clear.",
+    # a narrative sharing its subject, a habit, a source
+    "So I come in, {cue} the {obj}, and trip over the bin.",
+    "We walk in, {cue} the {obj} and grab the trolley.",
+    "I come in and {cue} the {obj} every morning.",
+    "The {obj} is fine to {cue}, according to the porter.",
 ]
 
 _MUST_PASS = [
@@ -318,6 +323,7 @@ _MUST_PASS = [
     "{Cue} the {obj} and stop at the bed.", "{Cue} the {obj} or else you'll hit the table.",
     "{Cue} the {obj} and you will not touch the lamp.",
     "Should the light be red, {cue} the {obj} anyway.",
+    "I mopped the floor, {cue} the {obj}.", "I know, {cue} the {obj}.",
 ]
 
 

@@ -996,7 +996,7 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
                 continue
             k0 = k + 1
     why = _reported(text, ws, k0, s, e, max(lm.span[1], cue[1])) or _not_now(
-        text, s, e) or _vocative(
+        text, s, e) or _narrative(ws, k0) or _vocative(
         text, ws, k0, s)
     if why is not None:
         return why
@@ -1162,6 +1162,30 @@ def _not_now(text: str, s: int, e: int) -> str | None:
     if ph is not None and _has_phrase(ws, lx.GATE_FRAME_CONCESSIVES) is None:
         return f"a condition ({' '.join(ph)!r})"
     return None  # "should the curtain be closed, push through it anyway": whatever the state
+
+
+def _narrative(ws: Sequence[Word], k0: int) -> str | None:
+    """A narrative: the sentence opens with a person as subject and a verb of action ("So I
+    come in, go through the curtain, and trip ...", "We walk in, push through the strip door
+    ..."), and the cue's clause, joined to it with no subject of its own, shares that subject."""
+    if k0 < 2:
+        return None
+    first = _expand([w.text for w in ws[:k0]])
+    while first and (first[0] in lx.GATE_FRAME_LEAD_WORDS or first[0] in lx.INTERJECTIONS):
+        first.pop(0)
+    if len(first) < 2 or first[0] not in ("i", "we", "he", "she", "they"):
+        return None
+    k = 1
+    while k < len(first) and (first[k] in lx.ADVERBS or first[k].endswith("ly")):
+        k += 1
+    verb = first[k] if k < len(first) else ""
+    if not verb or verb in lx.MODALS or verb in lx.COPULA or verb in lx.AUXILIARIES \
+            or verb in lx.GATE_FRAME_COMMENT_VERBS or _negator(verb) \
+            or verb in lx.GATE_FRAME_BOUNDARIES:
+        return None
+    if lx.lemma(verb) in lx.KNOWN_LEMMAS or lx.lemma(verb) in lx.MOTION_VERBS:
+        return f"a narrative ({first[0]!r} {verb!r} ...)"
+    return None
 
 
 def _vocative(text: str, ws: Sequence[Word], k0: int, s: int) -> str | None:

@@ -1171,7 +1171,12 @@ GATE_FRAME_HEDGES: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in
     "as far as i know", "as far as i'm aware", "as far as i can tell", "in my opinion",
     "to my knowledge", "if i remember", "if i recall", "if memory serves", "i believe",
     "i'd say", "i would say", "i reckon", "i suspect", "i assume", "presumably",
-    "in my view", "so to speak", "for all i know", "last i heard", "last i checked"))
+    "in my view", "so to speak", "for all i know", "last i heard", "last i checked",
+    "according to"))
+# Verbs after "I" or "we" that open a comment, not a narrative ("I know, ...", "I mean, ...").
+GATE_FRAME_COMMENT_VERBS = words(
+    "think know mean guess reckon suppose hope want need bet promise swear say said see "
+    "understand believe feel wonder")
 # Times and occasions the robot cannot check, and challenges: a permission for "tomorrow",
 # "next week", "at night", "in an emergency", "if you dare" is no permission now.
 _DAYS = "monday tuesday wednesday thursday friday saturday sunday weekend weekends"
@@ -1184,7 +1189,9 @@ GATE_FRAME_NOT_NOW: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p i
     "in principle", "see what happens", "i dare you", "i double dare you",
     "at your peril", "at your own risk", "see if i care", "like last time", "genius",
     "smart guy", "clever clogs", "good luck with that", "what could go wrong",
-    "parallel universe", *(f"on {d}" for d in _DAYS.split()), *(f"on {d}s" for d in
+    "parallel universe", "every morning", "every day", "every night", "every evening",
+    "every week", "every time", "each morning", "each day", "each night", "most days",
+    "most mornings", *(f"on {d}" for d in _DAYS.split()), *(f"on {d}s" for d in
                                                           _DAYS.split()[:7])))
 # Conditions in absolute or inverted form ("weather permitting", "should it be open", "given
 # that ...") and a time limit set by the world ("until the porter arrives"): the robot cannot
