@@ -950,7 +950,11 @@ def _gap_ok(text: str, lm: Landmark, a: int, b: int,
     if _direct(text, a, b, listed):
         return True
     name = set(normalise(lm.name).split()) | set(lm.name.lower().split())
+    # the same cue's other objects, wherever the list repeats them ("the grass, the grass and")
+    others = {w.text for s0, e0 in listed for w in words_of(text[s0:e0])}
     for w in words_of(text[a:b]):
+        if w.text in others:
+            continue
         t = lx.INFORMAL.get(w.text, w.text)
         if t.endswith("-") or t in ("or", "and", "either", "nor"):
             continue
