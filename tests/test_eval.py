@@ -426,10 +426,10 @@ def test_ablation_tokens_map_to_existing_knobs():
     assert old.costmap(CostmapConfig()).evidence_undetected_hit == 2.0
     assert default.costmap(CostmapConfig()).evidence_undetected_hit == 0.5
     assert old.label() == "no-seam-gap,condemn-undetected" and old.run_flags() is None
-    assert default.segmentation().gap_abstains and default.observe
-    late = Ablation.parse(["no-gap-abstain,no-observe"])
-    assert not late.segmentation().gap_abstains and not late.observe
-    assert late.label() == "no-gap-abstain,no-observe" and late.run_flags() is None
+    assert default.segmentation().gap_abstains and not default.observe
+    late = Ablation.parse(["no-gap-abstain,observe"])
+    assert not late.segmentation().gap_abstains and late.observe
+    assert late.label() == "no-gap-abstain,observe" and late.run_flags() is None
     assert not Ablation.parse(["no-gates"]).segmentation().gap_abstains  # the paper's rule
     paper = Ablation.parse(["paper-evidence", "condemn-undetected"]).costmap(CostmapConfig())
     assert paper.evidence_undetected_hit == paper.evidence_untraversable_hit == 1.0

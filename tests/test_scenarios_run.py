@@ -51,7 +51,7 @@ def test_baseline_finds_no_path_and_action_aware_reaches_the_goal(name):
     assert [a for a in base.recoveries if a not in exploring] == actions
     assert base.steps == len(base.recoveries) + 1
     assert sum(base.recoveries.count(a) for a in exploring) <= sc.sim.max_explore_steps
-    assert base.recoveries.count("observe") <= sc.sim.observe_steps * len(sc.objects)
+    assert "observe" not in base.recoveries  # looking longer gains a plain costmap nothing
     assert actions.count("look") == 2 * look_turns(sc)[0] and "back_up" in actions
     # each step within the yaw-rate limit (looks turn through two full circles in all)
     yaws = np.unwrap([p[2] for p in base.trajectory])

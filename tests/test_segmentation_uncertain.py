@@ -104,14 +104,15 @@ def test_depth_gated_points_are_condemned() -> None:
 
 
 def test_a_missed_strip_between_two_found_abstains_a_wider_gap_does_not() -> None:
-    """Two strips of a strip door boxed at u [8, 20) and [28, 40): the 8 px between them
-    (no wider than either strip) is a strip the detector missed, so its points abstain
+    """Two strips of a strip door boxed at u [8, 20) and [32, 44): the 12 px between them
+    (no wider than either strip) is a strip the detector missed, so its points beyond the
+    trust margin (4 px) of both boxes abstain
     instead of counting as undetected; a gap wider than the narrower box (a wall between
     two doorways), a gap on other rows, or ``gap_abstains=False`` leaves them undetected."""
     attr = {"strip door": True}
     strips = [Detection("strip door", 14, 24, 12, 30, score=0.9),
-              Detection("strip door", 34, 24, 12, 30, score=0.9)]
-    proj = _proj([24.0, 24.0, 60.0], [24.0, 45.0, 24.0])  # in the gap, below it, far right
+              Detection("strip door", 38, 24, 12, 30, score=0.9)]
+    proj = _proj([25.0, 25.0, 60.0], [24.0, 45.0, 24.0])  # in the gap, below it, far right
     seg = segment(proj, strips, attr, SAFE)
     np.testing.assert_array_equal(seg.uncertain, [True, False, False])
     np.testing.assert_array_equal(seg.undetected, [False, True, True])
@@ -120,23 +121,38 @@ def test_a_missed_strip_between_two_found_abstains_a_wider_gap_does_not() -> Non
     wide = [strips[0], Detection("strip door", 48, 24, 12, 30, score=0.9)]  # 22 px apart
     assert segment(proj, wide, attr, SAFE).undetected[0]
     # boxes of two different landmarks are no gap of one
-    other = [strips[0], Detection("curtain", 34, 24, 12, 30, score=0.9)]
+    other = [strips[0], Detection("curtain", 38, 24, 12, 30, score=0.9)]
     assert segment(proj, other, {"strip door": True, "curtain": True}, SAFE).undetected[0]
     # never in the paper's rule
     assert not SegmentationOptions.paper().gap_abstains
+    # the gap is measured against the narrower box: a 4 px sliver and a 12 px strip 8 px
+    # apart are no missed strip between them
+    sliver = [Detection("strip door", 6, 24, 4, 30, score=0.9),  # [4, 8) and [18, 30):
+              Detection("strip door", 24, 24, 12, 30, score=0.9)]  # 10 px, wider than 4
+    assert segment(_proj([13.0], [24.0]), sliver, attr, SAFE).undetected[0]
+    # within the trust margin of a box the gap stays undetected (a solid edge touching it)
+    edge = segment(_proj([21.0, 30.0], [24.0, 24.0]), strips, attr, SAFE)
+    np.testing.assert_array_equal(edge.undetected, [True, True])
+    # a point behind the camera whose (u, v) falls in the gap was never judged
+    behind = Projection.from_uv(np.array([25.0]), np.array([24.0]), np.array([-1.0]), W, H)
+    assert not segment(behind, strips, attr, SAFE).uncertain[0]
 
 
-def _in_gap(dets: list[Detection], u: float, v: float) -> bool:
-    """A plain transcription of the gap rule: between two boxes of one label on shared rows,
-    the gap no wider than the narrower box."""
+def _in_gap(dets: list[Detection], u: float, v: float, margin: float) -> bool:
+    """A plain transcription of the gap rule: between two boxes of one label (clipped to the
+    image's columns) on shared rows, the gap no wider than the narrower box, more than the
+    trust margin from either."""
     for a in dets:
         for b in dets:
             if a.label != b.label:
                 continue
             ax0, ay0, ax1, ay1 = a.xyxy
             bx0, by0, bx1, by1 = b.xyxy
+            ax0, ax1, bx0, bx1 = (min(max(x, 0.0), W) for x in (ax0, ax1, bx0, bx1))
+            if ax1 <= ax0 or bx1 <= bx0:
+                continue
             gap = bx0 - ax1
-            if 0 < gap <= min(ax1 - ax0, bx1 - bx0) and ax1 <= u < bx0 \
+            if 0 < gap <= min(ax1 - ax0, bx1 - bx0) and ax1 + margin <= u < bx0 - margin \
                     and max(ay0, by0) <= v < min(ay1, by1):
                 return True
     return False
@@ -189,7 +205,7 @@ def test_uncertain_matches_its_definition(dets, seed, opts) -> None:
         condemned = seg.decided_by[i] >= 0 and ATTR.get(dets[seg.decided_by[i]].label) is not True
         grow = int(np.ceil(opts.trust_margin_px)) if opts.rim_abstains else 0
         in_raw = any(_in_box(d, u[i], v[i], grow) for d in trav_dets) or (
-            opts.gap_abstains and _in_gap(trav_dets, u[i], v[i]))
+            opts.gap_abstains and _in_gap(trav_dets, u[i], v[i], opts.trust_margin_px))
         expect = bool(seg.untraversable[i]) and not condemned and (not survived or in_raw)
         assert bool(seg.uncertain[i]) is expect, (i, u[i], v[i])
     assert not (seg.uncertain & seg.traversable).any()

@@ -285,6 +285,8 @@ def test_arrived_before_a_landmark_with_no_path_the_robot_observes_it(monkeypatc
 
     d = yaml.safe_load(scenario_path("lab_far_curtain").read_text())
     d["world"]["walls"] = [{"start": [9.0, 0.0], "end": [9.0, 4.0]}]
+    assert parse_scenario(d, "test").sim.observe_steps == 0  # off by default
+    d["sim"]["observe_steps"] = 4
     sc = parse_scenario(d, "test")
     res = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
                        detector=sim_detector(sc))

@@ -54,8 +54,8 @@ class Ablation:
     ``weak_undetected`` (False: an undetected hit weighs as a condemnation,
     ``evidence_undetected_hit = evidence_untraversable_hit``), ``gap_abstains`` (False: the
     segmentation's ``gap_abstains`` off, a gap between two boxes of a landmark is
-    undetected), ``observe`` (False: ``sim.observe_steps`` 0, the robot does not stop to
-    look at a landmark it explored up to)."""
+    undetected), ``observe`` (True: ``sim.observe_steps`` 4 where a scenario has 0, the
+    robot stops to look at a landmark it explored up to; off by default)."""
 
     masks: bool = False
     gates: bool = True
@@ -67,7 +67,7 @@ class Ablation:
     seam_gap: bool = True
     weak_undetected: bool = True
     gap_abstains: bool = True
-    observe: bool = True
+    observe: bool = False
 
     @field_validator("depth_gate_m")
     @classmethod
@@ -78,13 +78,13 @@ class Ablation:
 
     TOKENS = ("default", "masks", "no-gates", "no-avoid", "depth-gate=M", "no-depth-gate",
               "paper-evidence", "no-thickness", "rim-abstain", "no-seam-gap",
-              "condemn-undetected", "no-gap-abstain", "no-observe")
+              "condemn-undetected", "no-gap-abstain", "observe")
     _FLAGS: ClassVar[dict[str, tuple[str, Any]]] = {
         "masks": ("masks", True), "no-gates": ("gates", False), "no-avoid": ("avoid", False),
         "no-depth-gate": ("depth_gate_m", 0.0), "paper-evidence": ("paper_evidence", True),
         "no-thickness": ("thickness", False), "rim-abstain": ("rim_abstains", True),
         "no-seam-gap": ("seam_gap", False), "condemn-undetected": ("weak_undetected", False),
-        "no-gap-abstain": ("gap_abstains", False), "no-observe": ("observe", False)}
+        "no-gap-abstain": ("gap_abstains", False), "observe": ("observe", True)}
 
     @classmethod
     def parse(cls, tokens: Sequence[str]) -> Ablation:
@@ -125,7 +125,7 @@ class Ablation:
         parts += [] if self.seam_gap else ["no-seam-gap"]
         parts += [] if self.weak_undetected else ["condemn-undetected"]
         parts += [] if self.gap_abstains else ["no-gap-abstain"]
-        parts += [] if self.observe else ["no-observe"]
+        parts += ["observe"] if self.observe else []
         return ",".join(parts) or "default"
 
     def segmentation(self):  # -> SegmentationOptions (imported lazily: workers import late)
@@ -158,7 +158,7 @@ class Ablation:
         """``travnav run`` flags that reproduce this ablation, or None if it has none."""
         if (not self.gates or self.depth_gate_m is not None or self.paper_evidence
                 or not self.thickness or self.rim_abstains or not self.seam_gap
-                or not self.weak_undetected or not self.gap_abstains or not self.observe):
+                or not self.weak_undetected or not self.gap_abstains or self.observe):
             return None
         return (["--masks"] if self.masks else []) + ([] if self.avoid else ["--avoid", "''"])
 
@@ -332,8 +332,8 @@ def _episode_records(options: EvalOptions, index: int, folder: Path) -> list[dic
     ep = generate_episode(options.seed, index, options.size, map_dir=folder)
     path = write_episode(ep, folder)
     sc = load_scenario(path)  # exactly what `travnav run FILE` reads
-    if not options.ablation.observe:
-        sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"observe_steps": 0})})
+    if options.ablation.observe and sc.sim.observe_steps == 0:
+        sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"observe_steps": 4})})
     gt = ground_truth(sc, allowed_indices(ep.plan, ep.data["objects"])).to_dict()
     ab = options.ablation
     parse = get_parser(options.parser).parse(sc.instruction)

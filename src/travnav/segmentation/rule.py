@@ -72,8 +72,8 @@ class SegmentationOptions:
 
     ``gap_abstains`` (on by default): points in the horizontal gap between two boxes of one
     traversable landmark on the same rows, no wider than the narrower box, abstain (the
-    strip or panel the detector missed in this frame between two it found); wider gaps stay
-    undetected.
+    strip or panel the detector missed in this frame between two it found), except within
+    the trust margin of either box; wider gaps stay undetected.
 
     ``use_masks`` (off by default): use a detection's pixel mask instead of its box where it
     has one.
@@ -171,7 +171,8 @@ class Segmentation:
     trust-margin band, a score under the gate), with ``rim_abstains`` also within the trust
     margin outside its box (a box's rim is uncertain both ways: a jittered box that ends 2 px
     short of a curtain's edge in one frame is no evidence that the edge is solid), or
-    anywhere in a frame in which no
+    with ``gap_abstains`` also in the gap between two boxes of one landmark (a strip missed
+    between two found), or anywhere in a frame in which no
     traversable detection survived the rules (a missed detection). They stay untraversable
     (the obstacle layer marks them) but carry no evidence against traversability over time
     (the action-aware layer abstains on them), so a missed frame does not undo what earlier
@@ -514,21 +515,28 @@ def _uncertain(projection: Projection, detections: Sequence[Detection],
                       y1=np.where(box, np.minimum(raw.y1 + grow, projection.height), raw.y1))
     in_raw, _, _ = _run(projection, raw, raw_order)
     if opts.gap_abstains:
-        in_raw |= _between(projection, trav_dets, _Attributes(attributes))
+        in_raw |= _between(projection, trav_dets, _Attributes(attributes),
+                           opts.trust_margin_px)
     return candidates & in_raw
 
 
 def _between(projection: Projection, detections: Sequence[Detection],
-             lookup: _Attributes) -> np.ndarray:
+             lookup: _Attributes, margin: float) -> np.ndarray:
     """Points in the horizontal gap between two boxes of one landmark on the same rows, where
-    the gap is no wider than the narrower box: a strip or a panel the detector missed in this
-    frame between two it found (a missing strip's width). Wider gaps (a wall between two
-    doorways) stay undetected."""
+    the gap is no wider than the narrower box (both clipped to the image): a strip or a panel
+    the detector missed in this frame between two it found (a missing strip's width). The gap
+    is taken ``margin`` pixels (the trust margin) away from each box, so a solid edge touching
+    a box shares no cell with the box's trusted points and keeps voting as undetected. A gap
+    wider than the narrower box stays undetected; a wall between two doorways whose soft
+    objects share a prompt abstains only when it is narrower than both of them in the image."""
     out = np.zeros(projection.pixel.shape[0], dtype=np.bool_)
     boxes: dict[object, list[tuple[float, float, float, float]]] = {}
+    w = float(projection.width)
     for d in detections:
-        boxes.setdefault(lookup.key(d), []).append(
-            (d.cx - d.w / 2, d.cx + d.w / 2, d.cy - d.h / 2, d.cy + d.h / 2))
+        x0, x1 = max(d.cx - d.w / 2, 0.0), min(d.cx + d.w / 2, w)
+        if x1 > x0:
+            boxes.setdefault(lookup.key(d), []).append(
+                (x0, x1, d.cy - d.h / 2, d.cy + d.h / 2))
     u, v = projection.u, projection.v
     for group in boxes.values():
         for a in group:
@@ -538,7 +546,7 @@ def _between(projection: Projection, detections: Sequence[Detection],
                     continue
                 y0, y1 = max(a[2], b[2]), min(a[3], b[3])
                 if y1 > y0:
-                    out |= (u >= a[1]) & (u < b[0]) & (v >= y0) & (v < y1)
+                    out |= (u >= a[1] + margin) & (u < b[0] - margin) & (v >= y0) & (v < y1)
     return out & projection.valid
 
 

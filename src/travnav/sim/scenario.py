@@ -318,9 +318,11 @@ class SimSettings(_Model):
     # stops sooner when 10 steps in a row make no progress (sim.loop._Progress).
     max_explore_steps: Annotated[int, Field(ge=0)] = 120
     # Having explored up to a traversable landmark with still no path, the robot turns to
-    # face it and senses this many cycles before exploring on (0 = never): one or two frames
-    # with a missed or jittered box cannot build the evidence that clears it, a few more can.
-    observe_steps: Annotated[int, Field(ge=0)] = 4
+    # face it and senses up to this many cycles before exploring on (0 = never, the default:
+    # on the eval suite 4 helped under detector noise and cost runs and a bump without it,
+    # docs/eval.md); it stops after a look that cleared nothing more, or once 80 % of the
+    # cells of the landmark's latest hits are cleared; the baseline never observes.
+    observe_steps: Annotated[int, Field(ge=0)] = 0
 
 
 @raise_config_errors  # built directly (Scenario(**data)) a bad value is a ConfigError too
