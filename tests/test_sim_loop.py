@@ -324,6 +324,9 @@ def test_seen_cleared_is_the_fraction_of_the_hits_cells_held_free():
     layer.cleared[20, 17] = True  # 8 of 10: OBSERVED
     assert seen_cleared(layered, seen)
     assert seen_cleared(layered, np.array([[-100.0, -100.0]]))  # off the map: nothing to see
+    # each cell counts once: many hits on one cleared cell do not outvote two blocked ones
+    crowd = np.vstack([np.repeat(seen[:1], 20, axis=0), seen[8:]])  # cells 10 (x20), 18, 19
+    assert not seen_cleared(layered, crowd)
     plain = LayeredCostmap(generate_static_map(sc), costmap_config(sc, False))
     assert seen_cleared(plain, seen)  # no action-aware layer: looking longer gains nothing
 

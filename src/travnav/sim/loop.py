@@ -476,14 +476,16 @@ def _explore(nav: Navigator, layered: LayeredCostmap, pose: tuple[float, float, 
 
 
 OBSERVED = 0.8
-"""Observing a landmark ends once this fraction of the cells of its latest traversable hits
-is cleared (:func:`seen_cleared`)."""
+"""Observing a landmark ends once this fraction of the cells of its latest hits is cleared
+(:func:`seen_cleared`)."""
 
 
 def seen_cleared(layered: LayeredCostmap, seen: np.ndarray) -> bool:
-    """Whether the cells of a landmark's latest hits ``seen`` (world xy) are, all but a
-    fifth, held free by the action-aware layer: then looking at it longer gains nothing (and
-    without the layer, as the baseline runs, nothing ever does)."""
+    """Whether the cells of a landmark's latest hits ``seen`` (world xy: its traversable
+    hits, or the hits its boxes held when the gates judged none traversable) are, all but a
+    fifth, held free by the action-aware layer, each cell counted once however many hits it
+    holds: then looking at it longer gains nothing (and without the layer, as the baseline
+    runs, nothing ever does)."""
     if not layered.action_aware:
         return True
     m = layered.costmap
@@ -491,7 +493,8 @@ def seen_cleared(layered: LayeredCostmap, seen: np.ndarray) -> bool:
                                     m.size_y)
     if not inside.any():
         return True
-    return float(layered.cleared[my[inside], mx[inside]].mean()) >= OBSERVED
+    cells = np.unique(np.stack([my[inside], mx[inside]], axis=1), axis=0)
+    return float(layered.cleared[cells[:, 0], cells[:, 1]].mean()) >= OBSERVED
 
 
 def _face(pose: tuple[float, float, float], target: np.ndarray,
