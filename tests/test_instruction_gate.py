@@ -305,6 +305,9 @@ _MUST_FAIL = [
     "We walk in, {cue} the {obj} and grab the trolley.",
     "I come in and {cue} the {obj} every morning.",
     "The {obj} is fine to {cue}, according to the porter.",
+    # a condition on what the robot is or holds; a permission for other people
+    "You can {cue} the {obj} if you are a porter.", "You can {cue} the {obj} if you have a pass.",
+    "{Cue} the {obj}, porters only.", "The {obj} is for staff only, {cue} it.",
 ]
 
 _MUST_PASS = [
@@ -324,6 +327,8 @@ _MUST_PASS = [
     "{Cue} the {obj} and you will not touch the lamp.",
     "Should the light be red, {cue} the {obj} anyway.",
     "I mopped the floor, {cue} the {obj}.", "I know, {cue} the {obj}.",
+    "{Cue} the {obj} if you have to.",
+    "The desk is staff only, but you may {cue} the {obj}.",
 ]
 
 

@@ -1000,7 +1000,7 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
                 continue
             k0 = k + 1
     why = _reported(text, ws, k0, s, e, max(lm.span[1], cue[1])) or _not_now(
-        text, s, e) or _narrative(ws, k0) or _vocative(
+        text, s, e, cue[0]) or _narrative(ws, k0) or _vocative(
         text, ws, k0, s)
     if why is not None:
         return why
@@ -1151,7 +1151,7 @@ def _sentences_after(text: str, e: int) -> list[tuple[int, int]]:
     return [(a, b) for a, b in sentences(text) if a >= e]
 
 
-def _not_now(text: str, s: int, e: int) -> str | None:
+def _not_now(text: str, s: int, e: int, cue_at: int | None = None) -> str | None:
     """A time or occasion the robot cannot check in the cue's sentence ("Go through the
     curtain tomorrow", "On Monday, cross the rug", "In an emergency, ..."), or a challenge
     ("if you dare"), or a hedge ("as far as I know", "in my opinion")."""
@@ -1165,7 +1165,20 @@ def _not_now(text: str, s: int, e: int) -> str | None:
     ph = _has_phrase(ws, lx.GATE_FRAME_CONDITIONS)
     if ph is not None and _has_phrase(ws, lx.GATE_FRAME_CONCESSIVES) is None:
         return f"a condition ({' '.join(ph)!r})"
-    return None  # "should the curtain be closed, push through it anyway": whatever the state
+    # a permission restricted to other people: "porters only", "for staff (only)", in the
+    # cue's own part of the sentence (not "..., that's staff only, but you may go through")
+    cut = [k for k, w in enumerate(ws) if w in ("but", "whereas", "however")]
+    at = len(words_of(text[s:cue_at])) if cue_at is not None else 0
+    lo = max((k for k in cut if k < at), default=-1) + 1
+    hi = min((k for k in cut if k >= at), default=len(ws))
+    part = ws[lo:hi]
+    for k, w in enumerate(part[:-1]):
+        if k and part[k - 1] in lx.LABEL_PARTICIPLES:
+            continue  # "the flap marked staff only": the name's label
+        if (w in lx.GATE_FRAME_OTHER_PEOPLE and part[k + 1] == "only") or (
+                w == "for" and part[k + 1] in lx.GATE_FRAME_OTHER_PEOPLE):
+            return f"restricted to others ({w!r} {part[k + 1]!r})"
+    return None
 
 
 def _narrative(ws: Sequence[Word], k0: int) -> str | None:

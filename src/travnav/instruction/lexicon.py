@@ -1200,7 +1200,14 @@ GATE_FRAME_CONDITIONS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for 
     "permitting", "should it", "should they", "should the", "were it", "were they",
     "had it", "given that", "providing", "provided", "assuming", "on condition",
     "as long as", "so long as", "until it", "until the", "until they", "until someone",
-    "till it", "till the", "till they", "until a", "till a", "where possible"))
+    "till it", "till the", "till they", "until a", "till a", "where possible",
+    # a condition on what the robot is or holds, which it cannot show
+    "if you are", "if you're", "if you have a", "if you have the", "if you have clearance",
+    "if you have permission", "if you've got", "if you hold", "if you carry", "if you were",
+    "if you had", "with permission", "with clearance", "with a pass"))
+# People a permission may be restricted to ("porters only", "for staff"): not the robot.
+GATE_FRAME_OTHER_PEOPLE = AGENT_NOUNS | LIVING_NOUNS | words(
+    "humans human employees personnel authorised authorized members adults grown-ups")
 # Concessives that make such a condition no restriction ("..., push through it anyway").
 GATE_FRAME_CONCESSIVES: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in (
     "anyway", "regardless", "either way", "all the same", "even so", "in any case",
