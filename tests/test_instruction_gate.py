@@ -355,8 +355,8 @@ def test_frame_accepts_whitelisted_permissions(template: str) -> None:
 
 
 def test_the_frame_is_what_catches_unknown_governing_verbs() -> None:
-    """Without the frame check the rest of the gate lets these through (measured: 1,192 of the
-    1,980 must-fail probes above); with it, none."""
+    """Without the frame check the rest of the gate lets these through (measured: 1,272 of the
+    2,060 must-fail probes above); with it, none."""
     from travnav.instruction.rules import RulesParser
 
     rules = RulesParser(evidence_gate=False)
