@@ -77,7 +77,6 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
 #: (text prefix, landmark) pairs); each is an open safety bug, named in docs/instruction.md.
 OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {
     "instructions_heldout_fresh21.jsonl": {
-        ("Roll over the red hose, er, the green one", "red hose"),
         ("See that bead screen by the till?", "plastic beads"),
     },
 }

@@ -159,6 +159,12 @@ def clean(tokens: list[Token]) -> list[Token]:
     n = len(toks)
     while k < n:
         t = toks[k]
+        if t.norm in lx.FILLERS and _self_repair(toks, k, out):
+            # "the red hose, er, the green one": a hesitation before "the X one" is a
+            # spoken correction, read as one ("sorry"), not dropped
+            out.append(Token(t.text, "sorry", t.start, t.end))
+            k += 1
+            continue
         if t.norm in lx.FILLERS:
             # "X, um, Y" -> "X, Y": the comma after the filler goes with it
             k += 1
@@ -205,6 +211,29 @@ def clean(tokens: list[Token]) -> list[Token]:
         result.append(t)
         k += 1
     return result
+
+
+def _self_repair(toks: list[Token], k: int, out: list[Token]) -> bool:
+    """A filler between commas after a noun phrase, followed by an elliptical "the X one"
+    ("the red hose, er, the green one", "that mat, um, no, the blue one"): the speaker
+    repairs the name just said."""
+    n = len(toks)
+    if not out or not _is_soft(out[-1]) or len(out) < 2 or out[-2].is_punct:
+        return False
+    j = k + 1
+    while j < n and (_is_soft(toks[j]) or toks[j].norm in lx.FILLERS):
+        j += 1
+    if j >= n or toks[j].norm not in _REPAIR_DETERMINERS:
+        return False
+    for m in range(j + 1, min(j + 5, n)):
+        if toks[m].is_punct:
+            return False
+        if toks[m].norm in ("one", "ones"):
+            return m > j + 1  # at least one attribute: "the green one"
+    return False
+
+
+_REPAIR_DETERMINERS = lx.words("the that this")
 
 
 # Words whose repetition across a comma is a restart, not a list ("the, the curtain").

@@ -47,6 +47,19 @@ class TopicRules(CautionRules):
                     self.begin_group((Mode.AVOID, False, "contrast"))
                     self.assign(m, False, f"contrast with {e.name!r}")
             return
+        if c.mode in (None, Mode.LOC) and c.subjects and not permits:
+            # "roll over the red hose, the green one, the red one's got water in it": a
+            # description of "the X one" that names an earlier alternative of a later
+            # restated name gives the reason not to pass it
+            for m in c.subjects:
+                e = self.entries.get(m.refines.lower()) if m.refines else None
+                f = self.entries.get(m.name.lower())
+                if e is not None and f is not None and f is not e and e.traversable and \
+                        f.traversable and f.span[0] < e.span[0] and \
+                        singular(e.name.split()[-1]) == \
+                        singular(f.name.split()[-1]):
+                    self.begin_group((Mode.AVOID, False, "contrast"))
+                    self.assign(m, False, f"contrast with {e.name!r}")
         if c.mode == Mode.GOAL and c.neg and not c.cue_has_object:
             # "the pallet is not to be driven into", "the door is open, don't go in": an
             # obstacle (a positive caution, not a lifted one)

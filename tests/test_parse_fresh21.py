@@ -1,0 +1,56 @@
+"""Twenty-first fresh set (``instructions_heldout_fresh21.jsonl``): the classes of the two
+strict false traversables its first run showed (benchmarks/results/
+instructions_fresh21_first_run.txt: 44/80 exact, 2 strict false traversables), each fixed as a
+class and tested here on new wordings (none of these sentences is in a labelled file)."""
+
+from __future__ import annotations
+
+import pytest
+
+from travnav.instruction import parse_instruction
+
+
+def attrs(text: str) -> dict[str, bool]:
+    return parse_instruction(text).attributes
+
+
+def check(text: str, expected: dict[str, bool]) -> None:
+    """Every expected name has its value and nothing else is traversable."""
+    got = attrs(text)
+    for name, value in expected.items():
+        assert got.get(name, False) == value, (text, got)
+    assert not any(v for k, v in got.items() if k not in expected), (text, got)
+
+
+# ----------------------------------------------- a hesitation before "the X one" repairs
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Drive over the blue mat, um, the grey one.", {"blue mat": False, "grey mat": True}),
+    ("Go through the velvet drape, erm, the cotton one, the velvet one is heavy.",
+     {"velvet drape": False, "cotton drape": True}),
+    ("Push through the yellow flap, uh, that orange one.",
+     {"yellow flap": False, "orange flap": True}),
+    ("Cross the wool rug, er, the jute one, please.", {"wool rug": False, "jute rug": True}),
+    # a hesitation before "the X one" of a name without that kind of attribute still
+    # restates it
+    ("Go over the mat, um, the blue one.", {"blue mat": True}),
+])
+def test_hesitation_before_the_x_one_is_a_correction(text: str,
+                                                      expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+# ----------------------------------------------- a later description of the first alternative
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Go through the blue curtain, the green one, the blue one is torn.",
+     {"blue curtain": False, "green curtain": True}),
+    ("Roll over the black cable, the white one, the black one's got a kink in it.",
+     {"black cable": False, "white cable": True}),
+    ("Push through the plastic flap, the rubber one, the plastic one has a crack.",
+     {"plastic flap": False, "rubber flap": True}),
+    # a permission about the first keeps it
+    ("Go through the blue curtain, the green one, the blue one is fine too.",
+     {"blue curtain": True, "green curtain": True}),
+])
+def test_description_of_the_earlier_alternative_keeps_it_out(
+        text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
