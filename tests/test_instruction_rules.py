@@ -76,9 +76,6 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
 #: Strict false traversables a first run found and no class fix has removed yet (file ->
 #: (text prefix, landmark) pairs); each is an open safety bug, named in docs/instruction.md.
 OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {
-    "instructions_heldout_fresh21.jsonl": {
-        ("See that bead screen by the till?", "plastic beads"),
-    },
 }
 
 

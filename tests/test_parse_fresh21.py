@@ -54,3 +54,37 @@ def test_hesitation_before_the_x_one_is_a_correction(text: str,
 def test_description_of_the_earlier_alternative_keeps_it_out(
         text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- an implicit object takes the pointed topic
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Can you see that ribbon curtain near the lift? Push on through, it's just ribbons.",
+     {"ribbon curtain": True}),
+    ("That felt drape by the stage? Go through, it's only felt.", {"felt drape": True}),
+    ("See that paper screen? Go on through, it's only paper.", {"paper screen": True}),
+    ("See that string curtain by the bar, push on through, it's just string.",
+     {"string curtain": True}),
+    # the predicate does not describe the pointed thing: which one is meant?
+    ("See that bin by the curtain? Go through, it's only beads.", {}),
+    ("See that stool by the curtain? Go through.", {}),
+    # a question about it is no pointing
+    ("See that bead screen by the till, is it safe? Go on through, it's only beads.", {}),
+])
+def test_implicit_object_takes_the_pointed_topic(text: str,
+                                                 expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "Go on through, it's only plastic beads.",
+    "Push through, it's just strips of vinyl.",
+    "See that paper screen? Go on through, it's only paper.",
+    "That felt drape by the stage? Go through, it's only felt.",
+])
+def test_predicate_noun_of_its_only_is_no_landmark(text: str) -> None:
+    got = attrs(text)
+    assert not {"plastic beads", "beads", "vinyl", "strips", "paper", "felt"} & set(got), got
+
+
+def test_article_predicate_still_names_an_implicit_object_without_topic() -> None:
+    check("Go straight through, it's only a rope curtain.", {"rope curtain": True})

@@ -114,7 +114,7 @@ def doubt_marker(text: str, start: int, end: int, question: bool = True) -> str 
     hearsay or uncertainty (see the module docstring)."""
     seg = text[start:end]
     ws = [w.text for w in words_of(seg)]
-    if question and "?" in seg and not _request(ws):
+    if question and "?" in seg and not _request(ws) and not _pointing(ws):
         return "a question"
     for k, w in enumerate(ws):
         nxt = ws[k + 1:k + 4]
@@ -207,6 +207,25 @@ def _request(ws: Sequence[str]) -> bool:
         tail = before[-1:] if before else []
         if tail and tail[0] in lx.GATE_QUESTION_TAGS and len(before) > 2:
             return True
+    return False
+
+
+def _pointing(ws: Sequence[str]) -> bool:
+    """A question that only points at a thing ("See that bead screen by the till?", "That
+    felt drape?"): a verb of seeing, a demonstrative and a noun phrase, no other verb,
+    subject or alternative; it asks nothing about passing it."""
+    content = [w for w in ws if w not in lx.FILLERS and w not in lx.INTERJECTIONS]
+    if content[-1:] != ["?"] or content.count("?") != 1:
+        return False
+    for lead in lx.GATE_POINTING_LEADS:
+        n = len(lead)
+        if tuple(content[:n]) == lead and content[n:n + 1] and \
+                content[n] in lx.GATE_DEMONSTRATIVES:
+            rest = content[n + 1:-1]
+            return bool(rest) and not any(
+                w in lx.AUXILIARIES or w in lx.GATE_ROBOT_SUBJECTS or w in lx.PRONOUNS_REF
+                or w in lx.GATE_SPEAKER_SUBJECTS or w in ("or", "if", ",", "not", "no")
+                or "'" in w for w in rest)
     return False
 
 

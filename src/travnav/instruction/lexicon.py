@@ -362,6 +362,15 @@ AVOID_PREDICATES: tuple[tuple[str, ...], ...] = (
     ("blocked", "off"), ("cordoned", "off"), ("taped", "off"), ("fenced", "off"),
 )
 
+# A demonstrative that points at a thing ("see that bead screen"), and what may come before
+# it in a sentence that only points ("See that X?", "Can you see that X?", "That X.").
+DEMONSTRATIVES = words("that this those these")
+POINTING_LEADS: frozenset[tuple[str, ...]] = frozenset({
+    (), ("see",), ("you", "see"), ("can", "you", "see"), ("do", "you", "see"), ("spot",),
+    ("notice",), ("look", "at"), ("you", "'ll", "see"), ("you'll", "see"), ("you", "see"),
+    ("see", "there"), ("right", "see"), ("ok", "see"), ("okay", "see"),
+})
+
 # Words that start a correction of what was just said.
 CORRECTION_STARTS = words("actually sorry correction wait oops")
 # "wait" is the verb, not a correction, after these ("then wait", "and wait", "please wait")
@@ -967,6 +976,12 @@ GATE_DIRECT_FILLERS = words(
     "the a an that this those these any all of right straight just my your our its their "
     "his her some both each every either whole entire ,") | words("'s")
 # Words that open a new clause inside a sentence: candidates before one are not competitors.
+# A question that only points at a thing: "See that bead screen by the till?"
+GATE_DEMONSTRATIVES = words("that this those these")
+GATE_POINTING_LEADS: tuple[tuple[str, ...], ...] = (
+    ("can", "you", "see"), ("do", "you", "see"), ("you", "see"), ("see",), ("spot",),
+    ("notice",), ("look", "at"), (),
+)
 GATE_CLAUSE_OPENERS = words("but whereas though although however while so")
 # A question that starts with one of these and the robot is a request ("could you ...?").
 GATE_REQUEST_MODALS = words("can could would will might may")

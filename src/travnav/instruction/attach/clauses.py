@@ -28,6 +28,7 @@ from travnav.instruction.attach.state import (
     HARD,
     SOFT_PUNCT,
     Clause,
+    Mention,
 )
 from travnav.instruction.chunker import (
     chunk_at,
@@ -38,6 +39,31 @@ from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
 
 class ClauseRules(PredicateRules):
     """Layer: clause boundaries (see the module docstring)."""
+
+    def pointing_topic(self) -> tuple[Mention, bool] | None:
+        """The thing the sentence that ends here only points at ("See that bead screen by
+        the till?", "That drape over there."): its one outer noun phrase, with a
+        demonstrative, after nothing but a verb of seeing; it states nothing. Returned with
+        whether no other noun of the sentence could be meant (a location noun could)."""
+        ms = self.mentions[self.sent_first_mention:]
+        if any(m.role not in (Role.SUBJECT, Role.NONE, Role.LOC) for m in ms):
+            return None
+        outer = [m for m in ms if not m.inner and m.role != Role.LOC]
+        if len(outer) != 1 or self.c.neg or self.c.neg_signal:
+            return None
+        m = outer[0]
+        k = next((k for k, t in enumerate(self.toks) if t.start >= m.span[0]), None)
+        if k is None or k < 1 or self.norm(k - 1) not in lx.DEMONSTRATIVES:
+            return None
+        j = k - 1
+        while j > 0 and self.norm(j - 1) not in HARD:
+            j -= 1
+        lead = tuple(self.norm(x) for x in range(j, k - 1))
+        if lead not in lx.POINTING_LEADS:
+            return None
+        others = [o for o in ms if o is not m and o.role != Role.AGENT and not o.describes
+                  and o.head not in lx.GROUND_NOUNS]
+        return m, not others
 
     def new_clause(self, soft: bool = False, start: int = 0) -> None:
         """End the clause. A clause that only negates retracts the latest statement
@@ -69,6 +95,8 @@ class ClauseRules(PredicateRules):
         if old.mentions or old.subjects or old.mode in LANDMARK_MODES:
             self.sentence_content = True
         if not soft:
+            self.pointed = self.pointing_topic()
+            self.unclear_topic = None
             self.sentence_content = False
             self.implicit_pending = None
             if self.norm(start - 1) != ":":  # "Curtains: go through." keeps its topic

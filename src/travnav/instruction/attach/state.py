@@ -115,6 +115,14 @@ class AttachmentState:
         # an object-less traversal with no topic ("Go straight through, it's only a bead
         # curtain"): a predicate noun of "it" later in the sentence names its object
         self.implicit_pending: tuple[Mode, bool, str | None] | None = None
+        # the thing the previous sentence pointed at ("See that bead screen by the till?"),
+        # with whether no other noun of that sentence could be meant; a topic for an implicit
+        # object of the next sentence
+        self.pointed: tuple[Mention, bool] | None = None
+        # a topic an implicit traversal could not safely take (another noun competes): a
+        # later "it's only Y" whose Y shares a word with it confirms it ("..., it's only
+        # plastic beads" for "that bead screen by the till")
+        self.unclear_topic: Mention | None = None
         self.sentence_content = False  # an earlier clause of this sentence said something
         self.pos = 0  # token being processed
         self.c = Clause()

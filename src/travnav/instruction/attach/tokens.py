@@ -507,6 +507,9 @@ class Attachment(ObjectRules):
         if bare and is_participle(n) and self.norm(b - 1) in lx.PERFECT_AUXILIARIES:
             c.has_verb = True  # "the roll has fallen off the shelf": a perfect, no noun
             return i + 1
+        if after_copula and bare and one_word and self.norm(b - 2) == "it" and \
+                self.confirm_topic(i, i):
+            return i + 1  # "See that felt drape? Go through, it's only felt."
         if after_copula and bare and one_word:
             c.coord_ok = False  # predicate adjective: "the vines are harmless"
             c.pred_adj = n
@@ -523,11 +526,21 @@ class Attachment(ObjectRules):
                 n in lx.DETERMINERS and pred.head not in ("one", "ones") and (
                     pred.clause_after or n in ("a", "an"))  # "that's a glass floor panel"
             # ("that's the fire blanket hanging there, leave it": a phrase introduced)
-            if pred is not None and not shown and self.implicit_pending is not None and \
-                    self.norm(b - 2) == "it" and not pred.elliptical and \
-                    pred.head not in ("one", "ones") and not pred.clause_after:
-                # "Go straight through, it's only a bead curtain": the predicate names the
-                # traversal's implicit object
+            describes_topic = pred is not None and not shown and \
+                self.implicit_pending is not None and self.norm(b - 2) == "it" and \
+                not pred.elliptical and pred.head not in ("one", "ones") and \
+                not pred.clause_after
+            if describes_topic and pred is not None and self.confirm_topic(pred.first,
+                                                                           pred.last):
+                # "See that bead screen by the till? Go on through, it's only plastic
+                # beads.": the predicate describes the topic, which is the implicit object;
+                # the predicate noun is no landmark of its own
+                return pred.last + 1
+            if describes_topic and pred is not None and self.unclear_topic is None and \
+                    self.norm(pred.first) in ("a", "an"):
+                # "Go straight through, it's only a bead curtain": with no topic, a predicate
+                # with an article names the traversal's implicit object ("it's only plastic
+                # beads", "it's just fabric" describe a material: no object)
                 self.inherit, self.implicit_pending = self.implicit_pending, None
                 return self.noun_phrase(pred)
             if pred is not None and not shown:

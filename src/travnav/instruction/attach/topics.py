@@ -139,7 +139,20 @@ class TopicRules(CautionRules):
             topic = [m for m in self.sent_subjects if m.role == Role.SUBJECT][-1:]
             if topic and c.mode == Mode.TRAVERSE and not c.neg and \
                     not self.clear_topic(topic[0]):
-                return []  # "there's a chair by the curtain, go through": which one?
+                # "there's a chair by the curtain, go through": which one? (unless the topic
+                # was pointed at, "see that X by the Y, go through", and a later "it's only
+                # Y" describes it)
+                if self.pointed_at(topic[0]):
+                    self.unclear_topic = topic[0]
+                return []
+            if not topic and self.pointed is not None and c.mode == Mode.TRAVERSE and \
+                    not c.neg and not self.mentions[self.sent_first_mention:]:
+                # "See that bead screen? Go on through.": the thing pointed at
+                pointed, clear = self.pointed
+                if clear:
+                    return [pointed]
+                self.unclear_topic = pointed  # "See that stool by the drape? Go through."
+                return []
             return topic
         return []
 
@@ -160,6 +173,33 @@ class TopicRules(CautionRules):
         # (a noun the sentence already said to avoid is not what "go through" means)
         # ("that rug, the striped one, you can cross": the noun it refines is the same one)
         return not others
+
+    def pointed_at(self, m: Mention) -> bool:
+        """The mention has a demonstrative: "that bead screen"."""
+        k = next((k for k, t in enumerate(self.toks) if t.start >= m.span[0]), 0)
+        return k > 0 and self.norm(k - 1) in lx.DEMONSTRATIVES
+
+    def confirm_topic(self, first: int, last: int) -> bool:
+        """A predicate of "it" (tokens ``first``..``last``: "it's only plastic beads") after
+        an implicit traversal whose topic another noun competed with: when it shares a word
+        that is no adjective with that topic ("that bead screen by the till"), it describes
+        the topic, which becomes the traversal's object; the predicate names nothing."""
+        topic, pending = self.unclear_topic, self.implicit_pending
+        if topic is None or pending is None:
+            return False
+        def bag(names: list[str]) -> set[str]:
+            return {singular(w) for w in names
+                    if w not in lx.COMMON_ADJECTIVES and w not in lx.DETERMINERS and
+                    w not in lx.ADVERBS}
+        said = [self.norm(k) for k in range(first, last + 1)]
+        if not bag(topic.name.lower().split()) & bag(said):
+            return False
+        mode, negated, cue = pending
+        self.implicit_pending = self.unclear_topic = None
+        self.begin_group((mode, negated, cue))
+        self.assign(topic, mode == Mode.TRAVERSE and not negated, cue)
+        self.c.coord_ok = False
+        return True
 
     def make_subject(self, m: Mention) -> None:
         """``m`` (the head a participle or location phrase modified) is the subject of the
