@@ -67,8 +67,12 @@ def test_description_of_the_earlier_alternative_keeps_it_out(
     # the predicate does not describe the pointed thing: which one is meant?
     ("See that bin by the curtain? Go through, it's only beads.", {}),
     ("See that stool by the curtain? Go through.", {}),
-    # a question about it is no pointing
-    ("See that bead screen by the till, is it safe? Go on through, it's only beads.", {}),
+    # the cue's own clause still has to pass the gate
+    ("See that bead screen by the till? Maybe go on through, it's only beads.", {}),
+    ("See that bead screen by the till? If it's open, go on through, it's only beads.", {}),
+    ("See that bead screen by the till? Tomorrow, go on through, it's only beads.", {}),
+    ("See that bead screen by the till? My son goes through, it's only beads.", {}),
+    ("See that bead screen by the till? Don't go through, it's only beads.", {}),
 ])
 def test_implicit_object_takes_the_pointed_topic(text: str,
                                                  expected: dict[str, bool]) -> None:

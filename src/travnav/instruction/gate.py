@@ -41,6 +41,7 @@ from dataclasses import dataclass, replace
 
 from travnav.instruction import lexicon as lx
 from travnav.instruction.chunker import is_participle
+from travnav.instruction.matching import singular
 from travnav.instruction.merge import is_landmark_name
 from travnav.instruction.types import Landmark
 from travnav.names import head_and_modifiers, normalise
@@ -225,6 +226,7 @@ def _pointing(ws: Sequence[str]) -> bool:
             return bool(rest) and not any(
                 w in lx.AUXILIARIES or w in lx.GATE_ROBOT_SUBJECTS or w in lx.PRONOUNS_REF
                 or w in lx.GATE_SPEAKER_SUBJECTS or w in ("or", "if", ",", "not", "no")
+                or w in lx.TRAVERSE_PREPS or lx.lemma(w) in lx.MOTION_VERBS
                 or "'" in w for w in rest)
     return False
 
@@ -399,8 +401,12 @@ def competitors(text: str, lm: Landmark, nouns: Sequence[Noun], cue: tuple[int, 
             w in lx.COPULA or w in lx.AUXILIARIES or w in lx.MODALS or w.endswith("'s")
             or is_participle(w) or w in lx.STATE_VERBS_S for w in gap[:upto]) and upto > 1
     head, lm_mods = head_and_modifiers(lm.name)
+    described = _described_after(text, cue[1], _sentence_of(sents, cue[0])[1])
     out = []
     for n in nouns:
+        if described and _content_words(lm.name) & described and \
+                not _content_words(n.name) & described:
+            continue  # "See that bead screen by the till? Go on through, it's only beads."
         if not (s0 <= n.span[0] < hi) or n.span == lm.span \
                 or (n.inner and not (object_of_verb and n.span[0] > lm.span[0])) \
                 or n.describes or _robots(text, n.span[0]) \
@@ -431,6 +437,29 @@ def competitors(text: str, lm: Landmark, nouns: Sequence[Noun], cue: tuple[int, 
             continue
         out.append(n.name)
     return out
+
+
+def _content_words(name: str) -> set[str]:
+    return {singular(w) for w in name.lower().split()
+            if w not in lx.COMMON_ADJECTIVES and w not in lx.DETERMINERS}
+
+
+def _described_after(text: str, start: int, end: int) -> set[str]:
+    """The words of a predicate of "it" right after an implicit object's cue ("go on through,
+    it's only plastic beads"): what the speaker says the thing gone through is."""
+    ws = [w.text for w in words_of(text[start:end])]
+    ws = _expand(ws)
+    if ws[:1] != [","] or ws[1:3] != ["it", "is"]:
+        return set()
+    rest = ws[3:]
+    while rest and rest[0] in ("only", "just", "simply", "merely", "a", "an", "some"):
+        rest = rest[1:]
+    out = []
+    for w in rest:
+        if not w[:1].isalnum():
+            break
+        out.append(w)
+    return _content_words(" ".join(out)) if 0 < len(out) <= 3 else set()
 
 
 def _in_predicate_nominal(text: str, name_end: int, noun_start: int) -> bool:
@@ -1381,6 +1410,14 @@ def _predicate_ok(ws: Sequence[str], w0: str = "") -> str | None:
     "are safe for you to", "is soft enough to", "can be", "is meant (for you) to (be)",
     "you may", "is" before "the way through"; else why not."""
     k = 0
+    # a coordinated subject ("the grass and the shower curtain is fine to go through"): the
+    # list's other names, joined by "and" (never "or": a choice), with no verb, negation,
+    # pronoun or speech of their own, before the predicate
+    j = next((j for j, w in enumerate(ws) if w in lx.COPULA or w in lx.MODALS), None)
+    if j and "and" in ws[:j] and (ws[0] == "and" or ws[0] in lx.DETERMINERS) and not any(
+            _verbish(x) or _negator(x) or x in lx.SUBJECT_PRONOUNS or x in lx.SPEECH_VERBS
+            or x in lx.TRAVERSE_PREPS or x == "or" for x in ws[:j] if x != "and"):
+        k = j
     if ws[:1] == ["that"] and ws[1:2] == ["you"]:
         k = 1  # a cleft's "that": "it's the pink drape that you go through"
     # a relative clause that describes the name in the present ("the sheet that covers the

@@ -61,6 +61,9 @@ class ClauseRules(PredicateRules):
         lead = tuple(self.norm(x) for x in range(j, k - 1))
         if lead not in lx.POINTING_LEADS:
             return None
+        if any(self.norm(x) in SOFT_PUNCT or self.norm(x) in lx.AUXILIARIES or
+               self.norm(x) in lx.PRONOUNS_REF for x in range(k, self.pos)):
+            return None  # "See that X, is it safe?": more than a pointing
         others = [o for o in ms if o is not m and o.role != Role.AGENT and not o.describes
                   and o.head not in lx.GROUND_NOUNS]
         return m, not others

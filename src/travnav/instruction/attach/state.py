@@ -119,6 +119,7 @@ class AttachmentState:
         # with whether no other noun of that sentence could be meant; a topic for an implicit
         # object of the next sentence
         self.pointed: tuple[Mention, bool] | None = None
+        self.implicit_literal: str | None = None  # the pending cue as written
         # a topic an implicit traversal could not safely take (another noun competes): a
         # later "it's only Y" whose Y shares a word with it confirms it ("..., it's only
         # plastic beads" for "that bead screen by the till")

@@ -84,6 +84,13 @@ class TopicRules(CautionRules):
         if not topics:
             if c.mode == Mode.TRAVERSE and not c.optional and c.cue is not None:
                 self.implicit_pending = (c.mode, c.neg, c.cue)
+                # the cue as written ("go on through"), for the gate to find it
+                last = self.pos - 1
+                while last > c.cue_at and self.is_punct(last):
+                    last -= 1
+                self.implicit_literal = self.span_text(c.cue_at, last) if c.cue_at >= 0 and \
+                    last - c.cue_at <= 3 and self.norm(last) == c.cue.split()[-1].lower() \
+                    else None
             return
         # "X is soft enough to drive through" yes; "X is too thick / impossible to ..." no
         ok = c.pred_adj is None or (c.pred_adj in lx.EASE_ADJECTIVES and not c.pred_too)
@@ -195,6 +202,7 @@ class TopicRules(CautionRules):
         if not bag(topic.name.lower().split()) & bag(said):
             return False
         mode, negated, cue = pending
+        cue = self.implicit_literal or cue
         self.implicit_pending = self.unclear_topic = None
         self.begin_group((mode, negated, cue))
         self.assign(topic, mode == Mode.TRAVERSE and not negated, cue)
