@@ -185,9 +185,8 @@ def test_retractions_and_contrasts(text: str, expected: dict[str, bool]) -> None
     ("Push through the drape, the velvet one I mean, not the white.",
      {"velvet drape": True, "white drape": False}),
     # coordinated colour adjectives share the head noun that follows them
-    # the frame check: "lilac" is a modifier of a name the text never spells out (safe miss)
     ("The lilac and the teal flaps are fine to push through.",
-     {"lilac flaps": False, "teal flaps": True}),
+     {"lilac flaps": True, "teal flaps": True}),
     ("Roll across the grey, the white and the brown mats.",
      {"grey mats": True, "white mats": True, "brown mats": True}),
 ])

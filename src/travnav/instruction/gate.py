@@ -881,8 +881,10 @@ def fault(text: str, lm: Landmark, nouns: Sequence[Noun], clause: str | None,
     if "frame" in checks and lm.cue:  # an LLM's flag has no cue: the other checks vet it
         same = [o.span for o in landmarks if o is not lm and o.traversable and o.cue == lm.cue
                 and o.span is not None]
+        known = frozenset(w for o in landmarks if o is not lm and o.traversable
+                          for w in normalise(o.name).split())
         why = frame_fault(text, lm, cue, sents, [o.span for o in listed if o.span is not None]
-                          + same)
+                          + same, known)
         if why is not None and cue is not None and taken_up(text, lm, cue, nouns):
             why = None  # "yesterday you went over it, so go over it again": the imperative
         if why is not None:
@@ -990,18 +992,19 @@ def _verbish(w: str) -> bool:
 
 
 def _gap_ok(text: str, lm: Landmark, a: int, b: int,
-            listed: Sequence[tuple[int, int]]) -> bool:
+            listed: Sequence[tuple[int, int]], known: frozenset[str] = frozenset()) -> bool:
     """Every word between a cue (ending at ``a``) and its object (at ``b``) is accounted
-    for: determiners, intensifiers, fillers, the same cue's other listed objects, or the
-    name's own words with a location preposition ("the curtain (the blue one)", "the lane on
-    the left" for "left lane")."""
+    for: determiners, intensifiers, fillers, the same cue's other listed objects, words of
+    another traversable landmark's name (``known``: "the curtain" restated by "the red
+    curtain" elsewhere), or the name's own words with a location preposition ("the curtain
+    (the blue one)", "the lane on the left" for "left lane")."""
     if _direct(text, a, b, listed):
         return True
     name = set(normalise(lm.name).split()) | set(lm.name.lower().split())
     # the same cue's other objects, wherever the list repeats them ("the grass, the grass and")
     others = {w.text for s0, e0 in listed for w in words_of(text[s0:e0])}
     for w in words_of(text[a:b]):
-        if w.text in others:
+        if w.text in others or normalise(w.text) in known:
             continue
         t = lx.INFORMAL.get(w.text, w.text)
         if t.endswith("-") or t in ("or", "and", "either", "nor"):
@@ -1018,7 +1021,8 @@ def _gap_ok(text: str, lm: Landmark, a: int, b: int,
 
 def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
                 sents: list[tuple[int, int]],
-                listed: Sequence[tuple[int, int]] = ()) -> str | None:
+                listed: Sequence[tuple[int, int]] = (),
+                known: frozenset[str] = frozenset()) -> str | None:
     """The whitelist: a traversable flag passes only when the clause that carries its cue is
     a recognised shape of a present permission or directive addressed to the robot (see
     ``docs/instruction.md``); else the reason it is not."""
@@ -1040,8 +1044,11 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
     k0 = 0
     for k, w in enumerate(ws):
         if w.text in lx.GATE_FRAME_BOUNDARIES:
-            # "the blind or the bamboo blind can be ...": a list of the cue's subjects
-            if w.text in ("and", "or") and text[lm.span[1]:s + w.start].strip() == "" and any(
+            # "the blind or the bamboo blind can be ...", "the curtain, the drape and the
+            # mat are fine to ...": a list of the cue's subjects
+            if w.text in ("and", "or", ",") and any(
+                    text[end:s + w.start].strip() == ""
+                    for end in (lm.span[1], *(b for _, b in listed))) and any(
                     s + w.end <= a <= s + w.end + 5 + len(text[s + w.end:a].strip()) < cue[0]
                     and all(x.text in lx.DETERMINERS for x in words_of(text[s + w.end:a]))
                     for a, _ in listed):
@@ -1113,7 +1120,7 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
             why = _fragment_fault(text, lm, span, cue[1])
             if why is not None or not listed:
                 return why
-        if not _gap_ok(text, lm, cue[1], span[0], listed):
+        if not _gap_ok(text, lm, cue[1], span[0], listed, known):
             return f"words between the cue and the name ({' '.join(gap)!r})"
     return None
 
@@ -1414,9 +1421,9 @@ def _predicate_ok(ws: Sequence[str], w0: str = "") -> str | None:
     # list's other names, joined by "and" (never "or": a choice), with no verb, negation,
     # pronoun or speech of their own, before the predicate
     j = next((j for j, w in enumerate(ws) if w in lx.COPULA or w in lx.MODALS), None)
-    if j and "and" in ws[:j] and (ws[0] == "and" or ws[0] in lx.DETERMINERS) and not any(
+    if j and "and" in ws[:j] and (ws[0] in ("and", ",") or ws[0] in lx.DETERMINERS) and not any(
             _verbish(x) or _negator(x) or x in lx.SUBJECT_PRONOUNS or x in lx.SPEECH_VERBS
-            or x in lx.TRAVERSE_PREPS or x == "or" for x in ws[:j] if x != "and"):
+            or x in lx.TRAVERSE_PREPS or x == "or" for x in ws[:j] if x not in ("and", ",")):
         k = j
     if ws[:1] == ["that"] and ws[1:2] == ["you"]:
         k = 1  # a cleft's "that": "it's the pink drape that you go through"
