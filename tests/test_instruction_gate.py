@@ -6,13 +6,9 @@ from __future__ import annotations
 
 import pytest
 
-from travnav.instruction import parse_instruction
+from parsekit import attrs
 from travnav.instruction.gate import CHECKS, doubt_marker, gate, sentences
 from travnav.instruction.types import Landmark
-
-
-def attrs(text: str) -> dict[str, bool]:
-    return parse_instruction(text).attributes
 
 
 @pytest.mark.parametrize(("text", "expected"), [

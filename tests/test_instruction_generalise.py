@@ -8,13 +8,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from parsekit import attrs
 from travnav.instruction import parse_instruction
 from travnav.instruction.segment import clean, tokenize
 from travnav.names import covers
-
-
-def attrs(text: str) -> dict[str, bool]:
-    return parse_instruction(text).attributes
 
 
 def norms(text: str) -> list[str]:

@@ -9,6 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from parsekit import attrs
 from travnav.errors import ConfigError, InputError
 from travnav.instruction import ParseResult, check_text, get_parser, parse_instruction
 from travnav.instruction.chunker import chunk_at, tokenize
@@ -19,10 +20,6 @@ DATA = Path(__file__).parent / "data"
 # The shared dev set (../shared/data/instructions_dev.jsonl), copied into the repository so a
 # fresh clone reproduces the README's figures.
 DEV = DATA / "instructions_dev.jsonl"
-
-
-def attrs(text: str) -> dict[str, bool]:
-    return parse_instruction(text).attributes
 
 
 def _rows(path: Path) -> list[dict]:

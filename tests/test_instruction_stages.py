@@ -11,6 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
+from parsekit import attrs
 from travnav.cli import app
 from travnav.instruction import Landmark, parse_instruction
 from travnav.instruction import negation as neg
@@ -21,10 +22,6 @@ from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
 from travnav.instruction.rules import RulesParser
 from travnav.instruction.segment import clean, tokenize
 from travnav.names import covers
-
-
-def attrs(text: str) -> dict[str, bool]:
-    return parse_instruction(text).attributes
 
 
 def norms(text: str) -> list[str]:

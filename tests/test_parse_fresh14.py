@@ -6,12 +6,8 @@ from __future__ import annotations
 
 import pytest
 
-from travnav.instruction import parse_instruction
+from parsekit import attrs
 from travnav.instruction.segment import clean, tokenize
-
-
-def attrs(text: str) -> dict[str, bool]:
-    return parse_instruction(text).attributes
 
 
 def norms(text: str) -> list[str]:

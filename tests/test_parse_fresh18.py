@@ -7,11 +7,8 @@ from __future__ import annotations
 
 import pytest
 
+from parsekit import attrs
 from travnav.instruction import parse_instruction
-
-
-def attrs(text: str) -> dict[str, bool]:
-    return parse_instruction(text).attributes
 
 
 # ----------------------------------------------- false traversables at the first run

@@ -7,11 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from travnav.instruction import parse_instruction
-
-
-def attrs(text: str) -> dict[str, bool]:
-    return parse_instruction(text).attributes
+from parsekit import attrs
 
 
 # ----------------------------------------------- false traversables at the first run

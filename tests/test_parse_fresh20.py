@@ -7,19 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from travnav.instruction import parse_instruction
-
-
-def attrs(text: str) -> dict[str, bool]:
-    return parse_instruction(text).attributes
-
-
-def check(text: str, expected: dict[str, bool]) -> None:
-    """Every expected name has its value and nothing else is traversable."""
-    got = attrs(text)
-    for name, value in expected.items():
-        assert got.get(name, False) == value, (text, got)
-    assert not any(v for k, v in got.items() if k not in expected), (text, got)
+from parsekit import attrs, check
 
 
 # ----------------------------------------------- idioms around a cue
