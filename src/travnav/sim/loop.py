@@ -668,7 +668,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                         observing = sc.sim.observe_steps  # arrived before it: look at it first
                         observe_at = np.median(soft_seen, axis=0)
                         observe_cleared = -1  # the first look is always taken
-                n_cleared = int(np.count_nonzero(layered.cleared))
+                n_cleared = int(np.count_nonzero(layered.cleared)) if observing > 0 else 0
                 if action == "explore" and observing > 0 and (
                         n_cleared <= observe_cleared
                         or (soft_seen is not None and seen_cleared(layered, soft_seen))):
