@@ -330,6 +330,12 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("take", "it", "easy", "with"): Mode.AVOID, ("take", "it", "slow", "around"): Mode.AVOID,
     ("go", "easy", "around"): Mode.AVOID, ("go", "easy", "on"): Mode.AVOID,
     ("go", "easy", "near"): Mode.AVOID,
+    # "steer (well) away from the tank", "take care near the stairs": caution
+    ("steer", "away", "from"): Mode.AVOID, ("steer", "away"): Mode.AVOID,
+    ("take", "care", "near"): Mode.AVOID, ("take", "care", "by"): Mode.AVOID,
+    ("take", "care", "beside"): Mode.AVOID, ("take", "care", "next", "to"): Mode.AVOID,
+    ("take", "care", "on"): Mode.AVOID, ("take", "care", "round"): Mode.AVOID,
+    ("no", "contact", "with"): Mode.AVOID,
     ("head", "for"): Mode.GOAL, ("make", "your", "way", "to"): Mode.GOAL,
     ("return", "to"): Mode.GOAL, ("come", "back", "to"): Mode.GOAL, ("go", "back", "to"): Mode.GOAL,
 }
