@@ -33,3 +33,47 @@ def test_caution_phrases(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_caution_phrases_never_traverse(text: str) -> None:
     assert not any(attrs(text).values()), (text, attrs(text))
+
+
+# ----------------------------------------------- "X; the Y is fine." after a negated traversal
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Don't drive across the verge; the gravel path is fine.",
+     {"verge": False, "gravel path": True}),
+    ("Never push through the glass panel; the felt screen is fine.",
+     {"glass panel": False, "felt screen": True}),
+    ("The hose is charged, so don't roll over it; the rubber mat beside it is fine.",
+     {"hose": False, "rubber mat": True}),
+    ("Please do not go across the wet tiles; the carpet runner is okay!",
+     {"wet tiles": False, "carpet runner": True}),
+])
+def test_semicolon_contrast_after_negated_traversal(text: str,
+                                                   expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    # a full stop or a comma is no contrast (only the same head or "but" makes one)
+    "Don't drive on the rug. The path is fine.",
+    "Don't drive on the rug, the path is fine.",
+    # the prohibition is no traversal
+    "Don't touch the vase; the mat is fine.",
+    "Keep away from the bins; the mat is fine.",
+    # doubt, a question, the past, a time, other people, hearsay, a condition
+    "Don't drive on the lawn; the path is fine, I think.",
+    "Don't drive on the lawn; maybe the path is fine.",
+    "Don't drive on the lawn; the path is fine?",
+    "Don't drive on the lawn; the path was fine.",
+    "Don't drive on the lawn; the path is fine tomorrow.",
+    "Don't drive on the lawn; the path is fine for porters only.",
+    "Don't drive on the lawn; the porter said the path is fine.",
+    "Don't drive on the lawn; apparently the path is fine.",
+    "Don't drive on the lawn; the path is fine if it's dry.",
+    "Don't drive on the lawn; the path is not fine.",
+    "Don't drive on the lawn; the path isn't fine either.",
+    # a person is never traversable
+    "Don't drive on the lawn; the gardener is fine.",
+])
+def test_semicolon_contrast_probes_stay_untraversable(text: str) -> None:
+    got = attrs(text)
+    assert not any(v for k, v in got.items() if k != "lawn" and k != "rug"), (text, got)
+    assert not got.get("lawn") and not got.get("rug"), (text, got)

@@ -135,7 +135,8 @@ class CorrectionRules(TopicRules):
             cue, neg, heads = self.trav_cue
             same_head = any(singular(m.head) in heads for m in c.subjects)
             # a contrast word before or right after: "The doormat's fine though."
-            contrast = c.contrast or self.norm(k + 1) in lx.TRAILING_CONTRAST
+            contrast = c.contrast or self.norm(k + 1) in lx.TRAILING_CONTRAST or \
+                self.semicolon_contrast(i, k)
             if neg and (same_head or contrast):
                 text = f"{cue} ... {self.span_text(i, k)}" if cue else self.span_text(i, k)
                 self.begin_group((Mode.TRAVERSE, False, text))
@@ -143,6 +144,25 @@ class CorrectionRules(TopicRules):
                     self.assign(m, not c.forced_neg, text, explicit=True)
         c.subjects = []
         return k + 1
+
+    def semicolon_contrast(self, i: int, end: int) -> bool:
+        """The clause of the predicate at ``i`` (its last word at ``end``) follows a
+        semicolon and closes its sentence, and the latest (negated) traversal cue stands
+        before the semicolon with no other sentence end between: "Don't drive on the verge;
+        the path is fine." (a semicolon joining a prohibition and "X is fine" is the
+        contrast "but" would mark). Across a full stop, after a comma, or with more said
+        after it ("...; the mat is fine, go over it": the cue that follows decides) it is
+        not."""
+        nxt = self.norm(end + 1)
+        if nxt and nxt not in (".", "!"):
+            return False
+        k = self.c.start - 1
+        while k >= 0 and (self.norm(k) in SOFT_PUNCT or self.norm(k) in lx.CONJUNCTIONS) \
+                and self.norm(k) != ";":
+            k -= 1
+        if k < 0 or self.norm(k) != ";" or not 0 <= self.trav_cue_at < k:
+            return False
+        return not any(self.norm(j) in HARD for j in range(self.trav_cue_at, k))
 
     def material_ellipsis(self, np: NounPhrase) -> bool:
         """A bare material after a correction stands for the antecedent's head: "go through

@@ -133,6 +133,7 @@ class AttachmentState:
         self.last_np_end = -2  # token index where the latest noun phrase/pronoun ended
         self.fragment_cued = False  # the latest statement was a bare fragment's
         self.trav_cue: tuple[str | None, bool, set[str]] | None = None  # latest traversal
+        self.trav_cue_at = -1  # token index of the latest traversal cue
         self.clauses: dict[str, str] = {}
         self.pred_adj_at = -2  # token index of the latest predicate adjective
         self.sentence_negated = False  # an ironic marker: nothing in the sentence passes

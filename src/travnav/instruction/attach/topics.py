@@ -260,6 +260,7 @@ class TopicRules(CautionRules):
         self.begin_group((mode, neg, cue))
         if mode == Mode.TRAVERSE:
             self.trav_cue = (cue, c.neg, set())
+            self.trav_cue_at = c.cue_at
 
 
 __all__ = ["TopicRules"]
