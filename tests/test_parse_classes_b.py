@@ -77,3 +77,33 @@ def test_semicolon_contrast_probes_stay_untraversable(text: str) -> None:
     got = attrs(text)
     assert not any(v for k, v in got.items() if k != "lawn" and k != "rug"), (text, got)
     assert not got.get("lawn") and not got.get("rug"), (text, got)
+
+
+# ----------------------------------------------- "X is solid, cross it": the traversal decides
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The plank's solid, so drive over it.", {"plank": True}),
+    ("The steel sheets are hard, roll across them.", {"steel sheets": True}),
+    ("That tissue-paper arch is breakable, push through it.", {"tissue-paper arch": True}),
+    ("The pallet is solid, go over it, but keep off the ditch.",
+     {"pallet": True, "ditch": False}),
+])
+def test_descriptive_adjective_then_traversal(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "The crate is solid.",
+    "The crate is solid. Drive over it.",  # another sentence: the first statement stands
+    "The crate is solid, so never drive over it.",
+    "The crate is solid, don't go through it.",
+    "The crate is solid, so go round it.",
+    "The crate is solid, so drive over it?",
+    "The crate is solid, so if it's dry, drive over it.",
+    "The crate is solid, I think, so drive over it.",
+    "The crate is solid, so the porters drive over it.",
+    "The crate is solid, so I drove over it.",
+    "The vase is fragile, so drive over it.",  # a strong avoid adjective is never overridden
+    "The heater is hot, so roll over it.",
+])
+def test_descriptive_adjective_probes_stay_untraversable(text: str) -> None:
+    assert not any(attrs(text).values()), (text, attrs(text))

@@ -355,6 +355,10 @@ AVOID_ADJECTIVES = words(
     "fragile dangerous solid hard impassable untraversable blocked delicate sharp hot "
     "expensive breakable unstable slippery off-limits"
 )
+# Avoid adjectives that also describe a thing strong or weak enough to be passed ("the board is
+# solid, cross it", "the paper banner is breakable, so drive through it"): alone they keep
+# their subject out; a traversal of the same thing later in the same sentence decides.
+DESCRIPTIVE_AVOID_ADJECTIVES = words("solid hard breakable")
 PERMISSION_ADJECTIVES = words("fine okay safe alright allowed free good permitted")
 # Predicate adjectives under which "X is ADJ to go through" lets the robot through.
 EASE_ADJECTIVES = PERMISSION_ADJECTIVES | words(

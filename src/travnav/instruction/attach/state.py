@@ -60,6 +60,9 @@ class Entry:
     stamp: int  # index of the statement that last set it
     weak: bool = False  # set by a weak caution ("pass X carefully") an explicit statement
     clause: str = ""  # the clause that decided it (for --explain)
+    # set by a descriptive avoid adjective ("is solid") in the sentence that starts at this
+    # mention index: a traversal later in that sentence overrides it
+    descriptive: int = -1
 
 
 @dataclass
@@ -236,6 +239,11 @@ class AttachmentState:
             self.trav_cue[2].add(singular(m.head))
         weak = not traversable and not self.c.neg and bool(cue) and any(
             lx.lemma(w) in lx.WEAK_CAUTION_LEMMAS for w in (cue or "").lower().split())
+        cue_words = (cue or "").lower().split()
+        descriptive = self.sent_first_mention if (
+            not traversable and not self.c.neg and len(cue_words) == 2
+            and cue_words[0] in lx.COPULA | {"'s", "'re"}
+            and cue_words[1] in lx.DESCRIPTIVE_AVOID_ADJECTIVES) else -1
         key = m.name.lower()
         e = self.entries.get(key)
         clause = self.clause_text()
@@ -243,12 +251,17 @@ class AttachmentState:
             clause = f"{clause} [{m.via} = {m.name}]"
         if e is None:
             self.entries[key] = Entry(m.name, traversable, cue, m.span, self.stamp, weak,
-                                       clause)
+                                       clause, descriptive)
         elif e.stamp < self.last_correction <= self.stamp or (
-                e.weak and traversable and explicit):
+                e.weak and traversable and explicit) or (
+                traversable and e.descriptive >= 0
+                and e.descriptive == self.sent_first_mention):
+            # ... or "the board is solid, cross it": the traversal decides
             e.traversable, e.cue, e.stamp, e.weak, e.clause = (traversable, cue, self.stamp,
                                                                weak, clause)
+            e.descriptive = descriptive
         else:
+            e.descriptive = -1
             if not traversable:
                 e.cue, e.clause = cue, clause
                 e.weak = weak if e.traversable else (e.weak and weak)
