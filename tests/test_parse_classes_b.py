@@ -107,3 +107,46 @@ def test_descriptive_adjective_then_traversal(text: str, expected: dict[str, boo
 ])
 def test_descriptive_adjective_probes_stay_untraversable(text: str) -> None:
     assert not any(attrs(text).values()), (text, attrs(text))
+
+
+# ----------------------------------------------- pseudo-clefts: "X is what you drive over"
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The rubber mat is what you can drive over.", {"rubber mat": True}),
+    ("The grey runner is what you roll across.", {"grey runner": True}),
+    ("The felt flap is the one you push through.", {"felt flap": True}),
+    ("The striped awning is the one that you may go under.", {"striped awning": True}),
+    ("Keep off the lawn, the brick path is what you're allowed on.",
+     {"lawn": False, "brick path": True}),
+    ("The felt flap is what you can push through, not the glass door.",
+     {"felt flap": True, "glass door": False}),
+])
+def test_pseudo_cleft_permission(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "The rubber mat is what you can't drive over.",
+    "The rubber mat is what you should never drive over.",
+    "The rubber mat isn't the one you go over.",
+    "The rubber mat is not what you drive over.",
+    "The rubber mat is what the porters drive over.",
+    "The rubber mat is what nobody drives over.",
+    "The rubber mat is what you drove over.",
+    "The rubber mat was what you could drive over.",
+    "The rubber mat is what you used to drive over.",
+    "The rubber mat is what you'd drive over.",
+    "The rubber mat is what you might drive over.",
+    "The rubber mat is what you'd drive over if it were dry.",
+    "If it's dry, the rubber mat is what you can drive over.",
+    "Is the rubber mat what you can drive over?",
+    "The rubber mat is what you can drive over, I think.",
+    "The rubber mat is what you can drive over, the porter said.",
+    "My mum says the rubber mat is what you can drive over.",
+    "Apparently the rubber mat is what you can drive over.",
+    "The rubber mat is what you drive over tomorrow.",
+    "The rubber mat is the one you went over.",
+    "The rubber mat is the one you'd go over.",
+    "The rubber mat is what porters only drive over.",
+])
+def test_pseudo_cleft_probes_stay_untraversable(text: str) -> None:
+    assert not any(attrs(text).values()), (text, attrs(text))

@@ -60,6 +60,12 @@ class PredicateRules(CorrectionRules):
                 self.assign(m, False, self.span_text(i, j - 1))
             c.subjects = []
             return j
+        if is_copula and not neg and self.norm(j) == "what" and c.subjects and (
+                self.norm(j + 1) == "you" or (self.norm(j + 1) in lx.CONTRACTED_PRONOUNS
+                                              and self.norm(j + 1).startswith("you"))):
+            # "the rubber mat is what you (can) drive over": a pseudo-cleft; the cue that
+            # follows without an object applies to the subject (as after "is fine to")
+            return j + 1
         if is_copula and self.norm(j) in ("how", "where", "what", "why", "when") and c.subjects:
             # "the tunnel curtain is how the players come out": the clause describes it
             return self.inner_until_break(j + 1)
