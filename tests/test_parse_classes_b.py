@@ -150,3 +150,40 @@ def test_pseudo_cleft_permission(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_pseudo_cleft_probes_stay_untraversable(text: str) -> None:
     assert not any(attrs(text).values()), (text, attrs(text))
+
+
+# ----------------------------------------------- "X, not Y, is fine to ...": a parenthesis
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The felt flap, not the glass door, is fine to go through.",
+     {"felt flap": True, "glass door": False}),
+    ("The jute mat, not the wool rug, is what you can roll over.",
+     {"jute mat": True, "wool rug": False}),
+    ("The side flap, not the heavy fire door, is the one you push through.",
+     {"side flap": True, "heavy fire door": False}),
+    ("The bead screen, not the glass panel, can be pushed through.",
+     {"bead screen": True, "glass panel": False}),
+    # the subject's own negative predicate still wins
+    ("The felt flap, not the glass door, is not passable.",
+     {"felt flap": False, "glass door": False}),
+])
+def test_exclusion_parenthesis_before_predicate(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "The felt flap, not the glass door, is what you can't push through.",
+    "The felt flap, not the glass door, is the one you can't go through.",
+    "The felt flap, not the glass door, was fine to go through.",
+    "The felt flap, not the glass door, is fine to go through tomorrow.",
+    "The felt flap, not the glass door, is fine to go through, the porter said.",
+    "The felt flap, not the glass door that I broke, is fine to go through.",
+    "The felt flap, not the glass door I think, is fine to go through.",
+    "The felt flap, not the glass door, is maybe fine to go through.",
+    "If it's open, the felt flap, not the glass door, is fine to go through.",
+    "The felt flap, not the glass door, is fine for the porters to go through.",
+    "The felt flap, not the glass door, is fine to go through?",
+    "Apparently the felt flap, not the glass door, is fine to go through.",
+    "The felt flap, not the glass door, is what the porters push through.",
+])
+def test_exclusion_parenthesis_probes_stay_untraversable(text: str) -> None:
+    assert not any(attrs(text).values()), (text, attrs(text))

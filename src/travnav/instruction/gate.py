@@ -1041,8 +1041,11 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
                                                             text[s:cue[0]])):
         return "a quotation"  # the cue inside quotation marks: someone's words, quoted
     ws = words_of(text[s:cue[0]])
+    paren = _exclusion_parenthesis(text, lm.span[1], cue[0])
     k0 = 0
     for k, w in enumerate(ws):
+        if paren and lm.span[1] <= s + w.start < paren:
+            continue  # "the felt flap, not the glass door, is fine to ...": a parenthesis
         if w.text in lx.GATE_FRAME_BOUNDARIES:
             # "the blind or the bamboo blind can be ...", "the curtain, the drape and the
             # mat are fine to ...": a list of the cue's subjects
@@ -1086,7 +1089,7 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
     in_pre = bool(pre) and s + pre[0].start <= span[0] < cue[0]
     if in_pre:
         before = _expand([w.text for w in pre if s + w.end <= span[0]])
-        after_words = [w.text for w in pre if s + w.start >= span[1]]
+        after_words = [w.text for w in pre if s + w.start >= max(span[1], paren)]
         # a contraction on the name's last word ("the doormat's"): its copula
         tail = [w for w in pre if s + w.start < span[1] < s + w.end]
         if tail:
@@ -1123,6 +1126,24 @@ def frame_fault(text: str, lm: Landmark, cue: tuple[int, int] | None,
         if not _gap_ok(text, lm, cue[1], span[0], listed, known):
             return f"words between the cue and the name ({' '.join(gap)!r})"
     return None
+
+
+def _exclusion_parenthesis(text: str, name_end: int, cue_start: int) -> int:
+    """Where an exclusion between commas right after a subject name ends ("the felt flap,
+    not the glass door, is fine to go through": the position after the second comma), or 0
+    when there is none: "not", a determiner, then only modifiers and a noun (no verb,
+    pronoun, negator, or word a clause could start with)."""
+    m = re.match(r"\s*,\s*not\s+([^,]*?)\s*,\s*", text[name_end:cue_start])
+    if m is None:
+        return 0
+    inner = _expand([w.text for w in words_of(m.group(1))])
+    if len(inner) < 2 or inner[0] not in lx.DETERMINERS or not all(
+            re.fullmatch(r"[a-z][a-z'-]*", w) and not (
+                _verbish(w) or _negator(w) or w in lx.COPULA or w in lx.MODALS
+                or w in lx.PRONOUNS_OTHER or w in lx.CONJUNCTIONS or w in lx.PREPOSITIONS
+                or w in lx.RELATIVE_PRONOUNS) for w in inner[1:]):
+        return 0
+    return name_end + m.end()
 
 
 def _reported(text: str, ws: Sequence[Word], k0: int, s: int, e: int,

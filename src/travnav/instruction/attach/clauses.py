@@ -146,6 +146,14 @@ class ClauseRules(PredicateRules):
             k += 1
         if self.c.subjects and set(words) <= (SOFT_PUNCT | lx.PARENTHETICAL) and \
                 self.norm(k) in lx.AUXILIARIES:
+            if self.c.from_exclusion and set(words) <= SOFT_PUNCT:
+                # "the felt flap, not the glass door, is fine to go through": the exclusion
+                # was a parenthesis; the subject's predicate is a clause of its own, out of
+                # the exclusion's negation
+                subjects = [m for m in self.c.subjects if m.role != Role.AVOID]
+                self.new_clause(soft=True, start=k)
+                self.c.subjects = subjects
+                self.sent_subjects = [m for m in self.sent_subjects if m.role != Role.AVOID]
             return k  # "the metal partition, though, is not passable": one clause
         coordinating = all(w in SOFT_PUNCT or w in COORD_WORDS or w in ("as", "well")
                            for w in words) and self.match_phrase(j, lx.RETRACTION_PHRASES) is None

@@ -472,6 +472,12 @@ class ObjectRules(ClauseRules):
         if head in ("one", "ones") or np.elliptical:
             # "the blue one" means a thing, not the porter named last
             refs = self.antecedent(plural=False, living=False)
+            if head == "one" and not mods and c.subjects and self.norm(np.first - 1) in COPULA \
+                    and c.subjects[-1].role != Role.AVOID:
+                # "the felt flap, not the glass door, is the one ...": a bare "the one" after
+                # the copula is its subject, not the noun named last
+                refs = [c.subjects[-1]]
+                span = refs[0].span  # and stands for it where it was named
             if np.elliptical:  # "not the blue" -> "blue <antecedent's head>"
                 mods, name = (head,), name
             if refs:
