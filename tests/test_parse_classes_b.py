@@ -187,3 +187,17 @@ def test_exclusion_parenthesis_before_predicate(text: str, expected: dict[str, b
 ])
 def test_exclusion_parenthesis_probes_stay_untraversable(text: str) -> None:
     assert not any(attrs(text).values()), (text, attrs(text))
+
+
+# ----------------------------------------------- a term of address at a sentence's end
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Could you roll over the bath mat, pet?", {"bath mat": True}),
+    ("Go round the laundry basket, pal.", {"laundry basket": False}),
+    ("Mind the cat bowl, duck!", {"cat bowl": False}),
+    ("Push through the bead curtain, petal", {"bead curtain": True}),
+    # a noun after a determiner is still a noun
+    ("Please avoid the pet and the lamp.", {"pet": False, "lamp": False}),
+])
+def test_vocative_at_sentence_end(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert not {"pet", "pal", "duck", "petal"} & set(attrs(text)) - set(expected)

@@ -556,16 +556,18 @@ PREDICATIVE_ADJECTIVES = words("asleep awake alive ajar ablaze afloat aglow alon
 # Spoken disfluencies, dropped before anything else reads the text.
 FILLERS = words("um umm uh uhh uhm er erm ehm hmm mm mhm")
 # Fillers only between commas: "could you, like, go", "the curtain, you know, the red one".
+# Terms of address: "mind the commode, love, and ...", and at a sentence's end after a comma
+# ("hop over the lead, pet?"): a vocative, never a landmark.
+VOCATIVE_FILLERS: tuple[tuple[str, ...], ...] = (
+    ("love",), ("dear",), ("mate",), ("darling",), ("sweetheart",), ("hun",), ("petal",),
+    ("pet",), ("duck",), ("buddy",), ("pal",))
 COMMA_FILLERS: tuple[tuple[str, ...], ...] = (("like",), ("you", "know"), ("i", "guess"),
                                               ("kind", "of"), ("sort", "of"),
                                               ("what", "'s", "it", "called"),
                                               ("what", "is", "it", "called"),
                                               ("what", "do", "you", "call", "it"),
                                               ("what", "'s", "the", "word"),
-                                              # vocatives: "mind the commode, love, and ..."
-                                              ("love",), ("dear",), ("mate",), ("darling",),
-                                              ("sweetheart",), ("hun",), ("petal",),
-                                              ("pet",), ("duck",), ("buddy",), ("pal",))
+                                              *VOCATIVE_FILLERS)
 # A speaker's restart after a bare determiner: "the, I mean the screen", "the, what's it
 # called, the ramp" -> "the screen", "the ramp" (nothing was said that "I mean" corrects).
 RESTART_PHRASES: tuple[tuple[str, ...], ...] = (("i", "mean"), ("sorry",),

@@ -177,6 +177,11 @@ def clean(tokens: list[Token]) -> list[Token]:
                 out.append(t)
                 k = hit + 1  # ", like," -> ","
                 continue
+            if hit is not None and toks[k + 1:hit] and (
+                    tuple(x.norm for x in toks[k + 1:hit]) in lx.VOCATIVE_FILLERS) and (
+                    hit == n or toks[hit].norm in (".", "!", "?")):
+                k = hit  # "..., pet?" -> "...?": a term of address ends the sentence
+                continue
         # "thr- through": a cut-off start of the next word
         if (k + 2 < n and toks[k + 1].norm == "-" and toks[k + 2].norm.startswith(t.norm)
                 and toks[k + 2].norm != t.norm and t.norm[:1].isalpha()
