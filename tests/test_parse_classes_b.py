@@ -201,3 +201,29 @@ def test_exclusion_parenthesis_probes_stay_untraversable(text: str) -> None:
 def test_vocative_at_sentence_end(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
     assert not {"pet", "pal", "duck", "petal"} & set(attrs(text)) - set(expected)
+
+
+# ----------------------------------------------- a heading before a colon names the scene
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Playground: the foam tiles on the floor, roll across.", {"foam tiles": True}),
+    ("Garden: the rubber mat, drive over, but keep off the pond.",
+     {"rubber mat": True, "pond": False}),
+    ("Porter's note: the strip curtain, go through.", {"strip curtain": True}),
+    ("Kitchen corner: the bin, avoid; the mat, roll over it.", {"bin": False, "mat": True}),
+])
+def test_heading_before_colon(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    # a heading that is a thing (no area, no note) still competes with what follows
+    "Bead curtain: the lamp, go through.",
+    "The curtain: the lamp is behind it, go through it.",
+    # the colon's clause is read as before: a condition, a negation, a question
+    "Lounge: if the rug is dry, roll over it.",
+    "Lounge: the rug, don't roll over it.",
+    "Lounge: the rug, can you roll over it?",
+    "Kitchen: the vase by the mat, push through it.",
+])
+def test_heading_probes_stay_untraversable(text: str) -> None:
+    assert not any(attrs(text).values()), (text, attrs(text))

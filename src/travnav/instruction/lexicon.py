@@ -1091,6 +1091,11 @@ GATE_AREA_NOUNS = GROUND_NOUNS | words(
     "stairwell landing aisle gym office lounge bathroom bedroom playground car park carpark "
     "forecourt warehouse stockroom studio theatre deck decks patio terrace porch veranda "
     "concourse atrium platform site premises shopfloor")
+# Heads of a heading before a colon that names the scene ("Greenhouse: the seed trays ...",
+# "Kids' corner: the foam letters ...", "Site note: the ..."): an area or a note, never a topic
+# or antecedent of what follows the colon.
+HEADING_NOUNS = GATE_AREA_NOUNS | words(
+    "corner corners greenhouse shop shops store note notes rules instructions update")
 # Past tenses without -ed that end no name ("the nurse said yes": "nurse said" is no object).
 GATE_PAST_VERBS = words("said told made put kept built laid brought thought found sent")
 GATE_ROBOT_POSSESSIVES = words("robot's bot's your yer ur")

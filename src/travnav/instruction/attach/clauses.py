@@ -102,8 +102,19 @@ class ClauseRules(PredicateRules):
             self.unclear_topic = None
             self.sentence_content = False
             self.implicit_pending = None
-            if self.norm(start - 1) != ":":  # "Curtains: go through." keeps its topic
-                self.sent_subjects = []
+            heading = self.norm(start - 1) == ":" and self.norm(start) in lx.DETERMINERS \
+                and bool(old.subjects) and not old.has_verb and old.mode in (None, Mode.LOC) \
+                and not old.neg_signal and all(m in old.subjects for m in old.mentions) \
+                and all(m.head in lx.HEADING_NOUNS for m in old.subjects)
+            if heading:
+                # "Greenhouse: the seed trays ...", "Kids' corner: the foam letters ...": a
+                # heading of an area or a note names the scene, not a topic (an area is never
+                # what a pronoun or implicit object means); what follows the colon is read
+                # alone
+                for m in old.subjects:
+                    m.inner, m.role = True, Role.LOC
+            if self.norm(start - 1) != ":" or heading:  # "Curtains: go through." keeps its
+                self.sent_subjects = []                # topic
                 self.sent_first_mention = len(self.mentions)
         self.c = Clause(start=start)
         self.c.carry_neg = soft and pending
