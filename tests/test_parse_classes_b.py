@@ -227,3 +227,18 @@ def test_heading_before_colon(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_heading_probes_stay_untraversable(text: str) -> None:
     assert not any(attrs(text).values()), (text, attrs(text))
+
+
+# ----------------------------------------------- "The X? Absolutely not.": a refused topic
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The ball pit? Absolutely not.", {"ball pit": False}),
+    ("That hedge? Off limits, it's full of thorns.", {"hedge": False}),
+    ("The paddling pool? No way, it's full.", {"paddling pool": False}),
+    ("The piano? Out of bounds.", {"piano": False}),
+    # an answer that permits still permits, and an asked cue is still retracted
+    ("The rubber mat? Yes, roll over it.", {"rubber mat": True}),
+    ("Through the flap? Absolutely not.", {"flap": False}),
+])
+def test_refused_question_topic(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert set(attrs(text)) == set(expected), (text, attrs(text))

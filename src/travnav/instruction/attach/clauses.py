@@ -89,6 +89,9 @@ class ClauseRules(PredicateRules):
             for m in self.prev_topic_only:
                 self.assign(m, False, cue)
             bare = pending = False
+        elif bare and self.answers_question(old) and self.question_topic:
+            # "The bouncy castle? Absolutely not.": the refusal is about the thing asked about
+            self.refuse_question_topic(self.span_text(old.start, max(old.start, self.pos - 1)))
         elif bare and (not soft or self.sentence_content or self.answers_question(old)):
             self.retract_last()  # ... also "Through the hatch? Absolutely not, ..."
 
@@ -98,6 +101,11 @@ class ClauseRules(PredicateRules):
         if old.mentions or old.subjects or old.mode in LANDMARK_MODES:
             self.sentence_content = True
         if not soft:
+            self.question_topic = list(old.subjects) if (
+                self.norm(start - 1) == "?" and old.subjects and not old.has_verb
+                and old.mode in (None, Mode.LOC) and not old.neg_signal
+                and all(m in old.subjects for m in old.mentions)
+                and not any(m.name.lower() in self.entries for m in old.subjects)) else []
             self.pointed = self.pointing_topic()
             self.unclear_topic = None
             self.sentence_content = False
@@ -122,6 +130,15 @@ class ClauseRules(PredicateRules):
             self.sentence_negated = False
         elif self.sentence_negated:
             self.c.forced_neg = True
+
+    def refuse_question_topic(self, cue: str) -> None:
+        """The thing the previous sentence only asked about ("That curtain?") is refused by
+        a bare answer ("No.", "Off limits.", "No way, ..."): untraversable."""
+        self.begin_group((Mode.AVOID, True, cue))
+        for m in self.question_topic:
+            m.role = Role.AVOID
+            self.assign(m, False, cue)
+        self.question_topic = []
 
     def answers_question(self, old: Clause) -> bool:
         """Whether the clause ``old`` opens the sentence right after a question: a bare

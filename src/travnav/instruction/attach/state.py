@@ -141,6 +141,10 @@ class AttachmentState:
         self.pred_adj_at = -2  # token index of the latest predicate adjective
         self.sentence_negated = False  # an ironic marker: nothing in the sentence passes
         self.prev_topic_only: list[Mention] = []  # the last clause only named a topic
+        # the previous sentence only asked about a thing ("The bouncy castle?", "That
+        # curtain?"): a bare refusal that answers it ("Absolutely not.", "Off limits.") is
+        # about that thing
+        self.question_topic: list[Mention] = []
         self.ing_nouns: set[str] = set()  # "the rigging": an -ing head after a determiner
         self.quantified_np = False  # the latest noun phrase began "any/all/every"
         self.last_possessed: NounPhrase | None = None  # "bay 3B's curtain" -> "curtain"

@@ -366,6 +366,8 @@ class Attachment(ObjectRules):
             k += 1  # "..., which it isn't now."
         if k is not None and not c.has_verb and not c.mentions and not c.subjects and (
                 k >= len(self.toks) or self.is_punct(k) or self.norm(k) in lx.CONJUNCTIONS):
+            if self.question_topic and self.answers_question(c):
+                self.refuse_question_topic(self.span_text(i, k - 1))  # "The X? No way."
             self.retract_last()  # "Go through the curtain? Better not."
             c.has_verb = True
             return k
@@ -376,7 +378,16 @@ class Attachment(ObjectRules):
         return None
 
     def checklist_predicate(self, i: int) -> int | None:
-        """"floor mats, traversable": see ``verbless_predicate``."""
+        """"floor mats, traversable": see ``verbless_predicate``; "That curtain? Off
+        limits.": an avoid predicate alone refuses the thing the question only named."""
+        end = self.match_phrase(i, lx.AVOID_PREDICATES)
+        if end is not None and self.norm(i - 1) == "?" and self.question_topic and \
+                self.answers_question(self.c) and (
+                    not self.norm(end) or self.norm(end) in HARD
+                    or self.norm(end) in SOFT_PUNCT):
+            self.refuse_question_topic(self.span_text(i, end - 1))
+            self.c.has_verb = True
+            return end
         return self.verbless_predicate(i)
 
     def run_on(self, i: int) -> int | None:
