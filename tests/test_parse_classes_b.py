@@ -242,3 +242,24 @@ def test_heading_probes_stay_untraversable(text: str) -> None:
 def test_refused_question_topic(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
     assert set(attrs(text)) == set(expected), (text, attrs(text))
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The rubber path is the bit you can drive on.", {"rubber path": True}),
+    ("The low ramp is the part that you roll over, not the kerb.",
+     {"low ramp": True, "kerb": False}),
+])
+def test_pseudo_cleft_bit_and_part(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "The rubber path is the part you can't drive on.",
+    "The rubber path is the bit you drove on.",
+    "The rubber path is the bit you'd drive on.",
+    "The rubber path is the bit the porters drive on.",
+    "The rubber path was the bit you could drive on.",
+    "The rubber path is the bit you can drive on, apparently.",
+])
+def test_pseudo_cleft_bit_probes_stay_untraversable(text: str) -> None:
+    assert not any(attrs(text).values()), (text, attrs(text))

@@ -1515,7 +1515,7 @@ def _predicate_ok(ws: Sequence[str], w0: str = "") -> str | None:
                 ["enough", "to"], ["enough", "for", "you", "to"]):
             return None
         q = p[1:] if p[:1] == ["what"] else p[2 + (p[2:3] == ["that"]):] \
-            if p[:2] == ["the", "one"] else []
+            if p[:1] == ["the"] and p[1:2] in (["one"], ["bit"], ["part"]) else []
         if q[:1] in (["you"], ["u"]) and _lead_ok(q) is None:
             return None  # a pseudo-cleft: "is what you can drive over", "is the one you ..."
         if p and p[0] in lx.GATE_FRAME_PASSIVE_LEADS and (
