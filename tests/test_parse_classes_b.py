@@ -263,3 +263,26 @@ def test_pseudo_cleft_bit_and_part(text: str, expected: dict[str, bool]) -> None
 ])
 def test_pseudo_cleft_bit_probes_stay_untraversable(text: str) -> None:
     assert not any(attrs(text).values()), (text, attrs(text))
+
+
+# ----------------------------------------------- "X, which is made of Y, is fine to ..."
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The screen, which is made of paper, is easy to push through.", {"screen": True}),
+    ("The drape, which is just thin cotton, is fine to go through.", {"drape": True}),
+    ("The mats, which are foam, are safe to roll over.", {"mats": True}),
+])
+def test_describing_relative_before_predicate(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "The screen, which is open, is fine to push through.",  # a state: a condition
+    "The screen, which is not safe, is fine to push through.",
+    "The screen, which is locked, is fine to push through.",
+    "The screen, which is made of paper, was fine to push through.",
+    "The screen, which is made of paper, is fine to push through if it's dry.",
+    "The screen, which is paper, is fine for the porters to push through.",
+    "The screen, which is made of paper, is fine to push through, they said.",
+])
+def test_describing_relative_probes_stay_untraversable(text: str) -> None:
+    assert not any(attrs(text).values()), (text, attrs(text))

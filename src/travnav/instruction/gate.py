@@ -1132,8 +1132,23 @@ def _exclusion_parenthesis(text: str, name_end: int, cue_start: int) -> int:
     """Where an exclusion between commas right after a subject name ends ("the felt flap,
     not the glass door, is fine to go through": the position after the second comma), or 0
     when there is none: "not", a determiner, then only modifiers and a noun (no verb,
-    pronoun, negator, or word a clause could start with)."""
+    pronoun, negator, or word a clause could start with); or a describing relative ("the
+    curtain, which is made of beads, is ...") whose words are a material or description
+    only (no state a condition could name: "which is open")."""
     m = re.match(r"\s*,\s*not\s+([^,]*?)\s*,\s*", text[name_end:cue_start])
+    rel = re.match(r"\s*,\s*(?:which|that)\s+(?:is|are|'s)\s+(?:made\s+of\s+|just\s+|only\s+)?"
+                   r"([^,]*?)\s*,\s*", text[name_end:cue_start], re.IGNORECASE)
+    if m is None and rel is not None:
+        # "the curtain, which is made of beads, is easy to pass through": a describing
+        # relative, its own words only a material or a description
+        inner = _expand([w.text for w in words_of(rel.group(1))])
+        if inner and all(re.fullmatch(r"[a-z][a-z'-]*", w) and not (
+                _verbish(w) or _negator(w) or w in lx.COPULA or w in lx.MODALS
+                or w in lx.PRONOUNS_OTHER or w in lx.CONJUNCTIONS or w in lx.PREPOSITIONS
+                or w in lx.RELATIVE_PRONOUNS or w in lx.GATE_FRAME_STATES
+                or w.endswith("ed")) for w in inner):
+            return name_end + rel.end()
+        return 0
     if m is None:
         return 0
     inner = _expand([w.text for w in words_of(m.group(1))])
