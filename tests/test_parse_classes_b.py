@@ -286,3 +286,27 @@ def test_describing_relative_before_predicate(text: str, expected: dict[str, boo
 ])
 def test_describing_relative_probes_stay_untraversable(text: str) -> None:
     assert not any(attrs(text).values()), (text, attrs(text))
+
+
+# ----------------------------------------------- "..., but the X along the Y is fine"
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Don't drive on the verge; the path along the wall is fine.",
+     {"verge": False, "path": True}),
+    ("Never go through the glass door, but the flap beside the bins is fine.",
+     {"glass door": False, "flap": True}),
+])
+def test_bare_permission_with_location(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert set(attrs(text)) == set(expected), (text, attrs(text))
+
+
+@pytest.mark.parametrize("text", [
+    "Don't drive on the verge; the path the porters use is fine.",
+    "Don't drive on the verge, but the path by the lamp that's broken is fine.",
+    "Don't drive on the verge; the path along the wall is fine, I think.",
+    "Don't drive on the verge; the path along the wall was fine.",
+    "Don't drive on the verge; the path along the wall is fine?",
+])
+def test_bare_permission_with_location_probes(text: str) -> None:
+    got = attrs(text)
+    assert not got.get("path"), (text, got)

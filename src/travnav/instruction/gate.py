@@ -1632,9 +1632,17 @@ def _compound_frame(text: str, lm: Landmark, sents: list[tuple[int, int]]) -> st
     ws = words_of(text[s:at])
     k0 = max((k + 1 for k, w in enumerate(ws) if w.text in lx.GATE_FRAME_BOUNDARIES and not (
         lm.span[0] <= s + w.start < lm.span[1])), default=0)
+    # the name's own location phrase ("the felt runner along the gallery is fine"): a
+    # preposition right after the name, then only determiners and the words of a noun
+    tail = [w for w in ws if s + w.start >= lm.span[1]]
+    tt = [lx.INFORMAL.get(w.text, w.text) for w in tail]
+    located = bool(tt) and tt[0] in lx.POSTMODIFIER_PREPS | lx.LOCATING_PREPS and len(tt) <= 6 \
+        and not any(_verbish(t) or _negator(t) or t in lx.COPULA or t in lx.MODALS
+                    or t in lx.PRONOUNS_OTHER or t in lx.CONJUNCTIONS or t in ("'", '"')
+                    or not re.fullmatch(r"[a-z][a-z'-]*", t) for t in tt[1:])
     for w in ws[k0:]:
         t = lx.INFORMAL.get(w.text, w.text)
-        if lm.span[0] <= s + w.start < lm.span[1]:
+        if lm.span[0] <= s + w.start < lm.span[1] or (located and s + w.start >= lm.span[1]):
             continue
         if t in lx.DETERMINERS or t in lx.GATE_FRAME_LEAD_WORDS or t in lx.PREPOSITIONS \
                 or t in lx.TRAVERSE_PREPS or t in lx.COMMON_ADJECTIVES or t in lx.COLOUR_WORDS \
