@@ -310,3 +310,29 @@ def test_bare_permission_with_location(text: str, expected: dict[str, bool]) -> 
 def test_bare_permission_with_location_probes(text: str) -> None:
     got = attrs(text)
     assert not got.get("path"), (text, got)
+
+
+# ----------------------------------------------- "..., but the Y can (be)." an elided permission
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The fire door must never be pushed through; the bead screen next to it can be.",
+     {"bead screen": True}),
+    ("The hedge can't be driven through, but the gap can.", {"hedge": False, "gap": True}),
+    ("The metal gate must not be crossed, but the wooden stile may be.",
+     {"metal gate": False, "wooden stile": True}),
+])
+def test_elided_permission_contrast(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "The hedge can't be driven through. The gap can.",  # another sentence, another head
+    "The hedge can't be driven through, the gap can.",  # a comma is no contrast
+    "The hedge can't be driven through; the gap can be?",
+    "The hedge can't be driven through; maybe the gap can.",
+    "Go round the vase; the gap can be.",  # no negated traversal to contrast
+    "The hedge can be driven through; the gap can.",
+    "The hedge can't be driven through; the gardener can.",
+])
+def test_elided_permission_probes(text: str) -> None:
+    got = attrs(text)
+    assert not got.get("gap") and not got.get("gardener"), (text, got)

@@ -1614,7 +1614,8 @@ def _compound_frame(text: str, lm: Landmark, sents: list[tuple[int, int]]) -> st
     lead word: no subject, subordinator, modal or verb of another clause."""
     assert lm.span is not None and lm.cue is not None
     pred = lm.cue.lower().split(" ... ")[-1].split()
-    if not any(w in lx.GATE_FRAME_PREDICATE_WORDS for w in pred):
+    if not any(w in lx.GATE_FRAME_PREDICATE_WORDS for w in pred) and pred not in (
+            ["can"], ["can", "be"], ["may"], ["may", "be"]):  # "..., the curtain can be."
         return f"no predicate of permission in {' '.join(pred)!r}"
     low = text.lower().replace("\u2019", "'")
     s, e = _sentence_of(sents, lm.span[0])

@@ -48,6 +48,16 @@ class PredicateRules(CorrectionRules):
             return i + 1
         if neg and not is_copula:
             return None  # "can't be crossed": the cue that follows finds the negation
+        elided_end = i + 1 if nxt == "be" else i
+        elided_next = self.norm(elided_end + 1)
+        if not neg and not c.forced_neg and self.norm(i) in ("can", "may") and (
+                not elided_next or elided_next in HARD or elided_next in SOFT_PUNCT) and \
+                c.subjects and \
+                not any(m.head in lx.LIVING_NOUNS for m in c.subjects):
+            # "the glass door must never be pushed through; the curtain can (be).": an
+            # elided permission, read like "X is fine" (only as a negated traversal's
+            # contrast)
+            return self.bare_permission(i, elided_end)
         j = i + 1
         if self.norm(j) in lx.NEGATORS:
             neg = True
