@@ -430,6 +430,9 @@ def test_ablation_tokens_map_to_existing_knobs():
     late = Ablation.parse(["no-gap-abstain,observe"])
     assert not late.segmentation().gap_abstains and late.observe
     assert late.label() == "no-gap-abstain,observe" and late.run_flags() is None
+    dwell = Ablation.parse(["dwell"])
+    assert dwell.dwell and not default.dwell and not late.dwell
+    assert dwell.label() == "dwell" and dwell.run_flags() is None
     assert not Ablation.parse(["no-gates"]).segmentation().gap_abstains  # the paper's rule
     paper = Ablation.parse(["paper-evidence", "condemn-undetected"]).costmap(CostmapConfig())
     assert paper.evidence_undetected_hit == paper.evidence_untraversable_hit == 1.0

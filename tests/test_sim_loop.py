@@ -311,6 +311,33 @@ def test_arrived_before_a_landmark_with_no_path_the_robot_observes_it(monkeypatc
             assert all(abs(p[2]) < 0.2 for p in poses[1:])  # facing the curtain (+x)
 
 
+def test_with_no_path_the_robot_dwells_while_its_view_still_adds_evidence():
+    """lab_curtain_1 starts facing the curtain: the first frame scores its cells +1, short of
+    clearing (2), so no path exists yet. With ``sim.dwell_steps`` the robot senses again from
+    the same pose (the second frame clears the curtain) instead of turning away on its look
+    around; without it the first recovery is a look. A blank wall adds no evidence: no dwell."""
+    d = yaml.safe_load(scenario_path("lab_curtain_1").read_text())
+    assert parse_scenario(d, "test").sim.dwell_steps == 0  # off by default
+    runs = {}
+    for n in (0, 3):
+        d["sim"]["dwell_steps"] = n
+        sc = parse_scenario(d, "test")
+        runs[n] = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                               detector=sim_detector(sc))
+    assert runs[0].reached_goal and runs[3].reached_goal
+    assert runs[0].recoveries[0] == "look" and "dwell" not in runs[0].recoveries
+    assert runs[3].recoveries[0] == "dwell"
+    assert runs[3].trajectory[1] == runs[3].trajectory[0]  # in place, still facing it
+    assert runs[3].steps < runs[0].steps
+    # the curtain's direction blocked by a wall the instruction does not name: nothing to gain
+    d["sim"]["dwell_steps"] = 3
+    d["instruction"] = "Go to the goal."
+    sc = parse_scenario(d, "test")
+    res = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                       detector=sim_detector(sc))
+    assert "dwell" not in res.recoveries and not res.reached_goal
+
+
 def test_seen_cleared_is_the_fraction_of_the_hits_cells_held_free():
     sc = _scenario()
     layered = LayeredCostmap(generate_static_map(sc), costmap_config(sc, True))

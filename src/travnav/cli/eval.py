@@ -27,7 +27,7 @@ def eval_(
     ablation: Annotated[list[str] | None, typer.Option(
         "--ablation", help="masks, no-gates, no-avoid, depth-gate=M, no-depth-gate, "
                            "paper-evidence, no-thickness, rim-abstain, no-seam-gap, "
-                           "condemn-undetected, no-gap-abstain, observe (repeatable or "
+                           "condemn-undetected, no-gap-abstain, observe, dwell (repeatable or "
                            "comma-separated)")] = None,
     parser: Annotated[str, typer.Option("--parser", help="instruction parser backend")] = "rules",
     workers: Annotated[int, typer.Option("--workers", min=1, help="parallel workers")] = 1,

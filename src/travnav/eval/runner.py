@@ -55,7 +55,9 @@ class Ablation:
     ``evidence_undetected_hit = evidence_untraversable_hit``), ``gap_abstains`` (False: the
     segmentation's ``gap_abstains`` off, a gap between two boxes of a landmark is
     undetected), ``observe`` (True: ``sim.observe_steps`` 4 where a scenario has 0, the
-    robot stops to look at a landmark it explored up to; off by default)."""
+    robot stops to look at a landmark it explored up to; off by default), ``dwell`` (True:
+    ``sim.dwell_steps`` 3 where a scenario has 0, with no path the robot senses again while a
+    view of a traversable landmark still adds evidence)."""
 
     masks: bool = False
     gates: bool = True
@@ -68,6 +70,7 @@ class Ablation:
     weak_undetected: bool = True
     gap_abstains: bool = True
     observe: bool = False
+    dwell: bool = False
 
     @field_validator("depth_gate_m")
     @classmethod
@@ -78,13 +81,14 @@ class Ablation:
 
     TOKENS = ("default", "masks", "no-gates", "no-avoid", "depth-gate=M", "no-depth-gate",
               "paper-evidence", "no-thickness", "rim-abstain", "no-seam-gap",
-              "condemn-undetected", "no-gap-abstain", "observe")
+              "condemn-undetected", "no-gap-abstain", "observe", "dwell")
     _FLAGS: ClassVar[dict[str, tuple[str, Any]]] = {
         "masks": ("masks", True), "no-gates": ("gates", False), "no-avoid": ("avoid", False),
         "no-depth-gate": ("depth_gate_m", 0.0), "paper-evidence": ("paper_evidence", True),
         "no-thickness": ("thickness", False), "rim-abstain": ("rim_abstains", True),
         "no-seam-gap": ("seam_gap", False), "condemn-undetected": ("weak_undetected", False),
-        "no-gap-abstain": ("gap_abstains", False), "observe": ("observe", True)}
+        "no-gap-abstain": ("gap_abstains", False), "observe": ("observe", True),
+        "dwell": ("dwell", True)}
 
     @classmethod
     def parse(cls, tokens: Sequence[str]) -> Ablation:
@@ -126,6 +130,7 @@ class Ablation:
         parts += [] if self.weak_undetected else ["condemn-undetected"]
         parts += [] if self.gap_abstains else ["no-gap-abstain"]
         parts += ["observe"] if self.observe else []
+        parts += ["dwell"] if self.dwell else []
         return ",".join(parts) or "default"
 
     def segmentation(self):  # -> SegmentationOptions (imported lazily: workers import late)
@@ -158,7 +163,7 @@ class Ablation:
         """``travnav run`` flags that reproduce this ablation, or None if it has none."""
         if (not self.gates or self.depth_gate_m is not None or self.paper_evidence
                 or not self.thickness or self.rim_abstains or not self.seam_gap
-                or not self.weak_undetected or not self.gap_abstains or self.observe):
+                or not self.weak_undetected or not self.gap_abstains or self.observe or self.dwell):
             return None
         return (["--masks"] if self.masks else []) + ([] if self.avoid else ["--avoid", "''"])
 
@@ -334,6 +339,8 @@ def _episode_records(options: EvalOptions, index: int, folder: Path) -> list[dic
     sc = load_scenario(path)  # exactly what `travnav run FILE` reads
     if options.ablation.observe and sc.sim.observe_steps == 0:
         sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"observe_steps": 4})})
+    if options.ablation.dwell and sc.sim.dwell_steps == 0:
+        sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"dwell_steps": 3})})
     gt = ground_truth(sc, allowed_indices(ep.plan, ep.data["objects"])).to_dict()
     ab = options.ablation
     parse = get_parser(options.parser).parse(sc.instruction)

@@ -348,6 +348,11 @@ class _Recovery:
         self._i += 1
         return self._actions[self._i - 1]
 
+    def looking(self) -> bool:
+        """Is the next action a look (a turn on the spot), not exploring, backing up or
+        waiting?"""
+        return self._i < len(self._actions) and self._actions[self._i] == "look"
+
     def _after_explore(self) -> int:
         rest = self._actions[self._i:]
         return sum(1 for a in rest if a != "explore")
@@ -599,6 +604,8 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     approached: list[np.ndarray] = []  # landmarks explored up to (not approached again)
     observing, observe_at = 0, np.zeros(2)  # cycles left facing the landmark just approached
     observe_cleared = -1  # cells cleared when the last look was taken
+    evidence = 0.0  # the action-aware layer's positive evidence, capped at clearing
+    dwelt = 0  # frames in a row sensed again from one pose (sim.dwell_steps)
     stage_ms: dict[str, float] = {}
     dt_ns = round(sc.sim.dt * 1e9)
     with SimWorld(sc) as world:
@@ -626,6 +633,12 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
             if recorder is not None:
                 recorder.step(m, fr.detections)
             ever_cleared |= layered.cleared
+            gained = False
+            if sc.sim.dwell_steps > 0 and layered.action_aware_layer is not None:
+                layer = layered.action_aware_layer  # evidence still short of clearing
+                now = float(np.clip(layer.score, 0.0, layer.evidence[4]).sum())
+                gained = now > evidence + 1e-9 and bool(np.any(fr.hit & fr.traversable))
+                evidence = now
             seen = fr.points_world[fr.hit & fr.traversable][:, :2]
             if not len(seen):
                 seen = boxed_hits(fr, passable, segmentation_options.min_traversable_score)
@@ -646,7 +659,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                     res.first_plan = result.waypoints.copy()
                 res.last_plan = result.waypoints.copy()
                 recovery = _Recovery(sc)
-                observing = 0
+                observing = dwelt = 0
                 new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
                 new_pose, passed = _bumper(nav, res, mon, sc, parse, pose, new_pose, passed,
                                            layered.costmap)
@@ -654,8 +667,12 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                 driven += float(np.sum(np.hypot(*np.diff(passed, axis=0).T))) if len(passed) > 1 \
                     else 0.0
                 pose = new_pose
+            elif gained and dwelt < sc.sim.dwell_steps and aware and recovery.looking():
+                dwelt += 1  # looking round, this view still adds evidence: sense it again
+                res.recoveries.append("dwell")
             else:
                 # no path: look, explore, back up, wait, look, give up
+                dwelt = 0
                 action = recovery.next(budget - step)
                 if action is None:
                     res.gave_up = getattr(result, "reason", "no_path")

@@ -323,6 +323,12 @@ class SimSettings(_Model):
     # docs/eval.md); it stops after a look that cleared nothing more, or once 80 % of the
     # cells of the landmark's latest hits are cleared; the baseline never observes.
     observe_steps: Annotated[int, Field(ge=0)] = 0
+    # Dwell while it pays: looking round with no path, when the frame just taken shows a
+    # traversable landmark and raised the action-aware layer's evidence short of clearing,
+    # the robot senses again from the same pose instead of turning on (at most this many
+    # cycles in a row; 0 = never). Each frame of a noisy detector is another vote, so the
+    # frames go where they still add; exploring, backing up and waiting are not held.
+    dwell_steps: Annotated[int, Field(ge=0)] = 0
 
 
 @raise_config_errors  # built directly (Scenario(**data)) a bad value is a ConfigError too
