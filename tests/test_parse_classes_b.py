@@ -336,3 +336,23 @@ def test_elided_permission_contrast(text: str, expected: dict[str, bool]) -> Non
 def test_elided_permission_probes(text: str) -> None:
     got = attrs(text)
     assert not got.get("gap") and not got.get("gardener"), (text, got)
+
+
+# ----------------------------------------------- "by all means" is a permission, not a verb
+@pytest.mark.parametrize(("text", "expected"), [
+    ("By all means go through the bead curtain.", {"bead curtain": True}),
+    ("You can by all means drive over the rubber mat.", {"rubber mat": True}),
+])
+def test_by_all_means(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "By all means don't go through the bead curtain.",
+    "The porters by all means go through the bead curtain.",
+    "By all means go through the bead curtain tomorrow.",
+    "If it's open, by all means go through the bead curtain.",
+    "By all means go through the bead curtain, said the porter.",
+])
+def test_by_all_means_probes(text: str) -> None:
+    assert not any(attrs(text).values()), (text, attrs(text))

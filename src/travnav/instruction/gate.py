@@ -716,8 +716,9 @@ def other_agent(text: str, cue: tuple[int, int]) -> str | None:
     no instruction."""
     first = words_of(text[cue[0]:cue[1]])
     before = [w.text for w in words_of(text[:cue[0]])]
-    while before and (before[-1] in lx.CUE_PREFIX_ADVERBS or before[-1] in lx.ADVERBS):
-        before.pop()
+    while before and (before[-1] in lx.CUE_PREFIX_ADVERBS or before[-1] in lx.ADVERBS
+                      or tuple(before[-3:]) == ("by", "all", "means")):
+        del before[-3 if tuple(before[-3:]) == ("by", "all", "means") else -1:]
     prev = before[-1] if before else ""
     w0 = first[0].text if first else ""
     if w0.endswith("ing") and (not before or prev in (",", ";", ":", ".", "!", "?")):

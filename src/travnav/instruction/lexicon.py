@@ -1158,7 +1158,7 @@ GATE_FRAME_OPENERS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p i
     "please do", "can be", "may be", "i mean", "would you mind",
     "there is no harm in", "no harm in", "nothing wrong with", "no problem if you",
     "have the robot", "get the robot to", "can i get you to", "could i get you to",
-    "i would rather you", "i'd rather you", *(
+    "i would rather you", "i'd rather you", "by all means", *(
         f"{n} you {m}" for n in ("things", "stuff") for m in ("can", "may", "are allowed to")),
     *(f"{d}{n} is" for d in ("", "the ", "your ", "our ", "my ") for n in sorted(PATH_NOUNS)),
     "no problem at all if you", "it is permitted for you to", "it is permitted that you", *(
