@@ -356,3 +356,24 @@ def test_by_all_means(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_by_all_means_probes(text: str) -> None:
     assert not any(attrs(text).values()), (text, attrs(text))
+
+
+# ----------------------------------------------- "the Y is fine any time"
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Don't push through the glass screen; the felt curtain is fine any time.",
+     {"glass screen": False, "felt curtain": True}),
+    ("Never drive on the lawn, but the gravel path is okay anytime.",
+     {"lawn": False, "gravel path": True}),
+])
+def test_bare_permission_any_time(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "Don't drive on the lawn. The path is fine any time.",  # no contrast across a full stop
+    "Don't drive on the lawn; the path is fine any time, I think.",
+    "Don't drive on the lawn; the path is fine any time after six.",
+    "Don't drive on the lawn; the path was fine any time.",
+])
+def test_bare_permission_any_time_probes(text: str) -> None:
+    assert not attrs(text).get("path"), (text, attrs(text))

@@ -98,6 +98,9 @@ class PredicateRules(CorrectionRules):
                     neg = not neg
                 k += 1
             word = self.norm(k)
+            # "is fine any time": a bare permission that holds whenever
+            kk = k + 2 if (self.norm(k + 1), self.norm(k + 2)) == ("any", "time") else \
+                k + 1 if self.norm(k + 1) == "anytime" else k
             mode = None
             if word in lx.TRAVERSE_ADJECTIVES:
                 mode = Mode.TRAVERSE
@@ -109,9 +112,10 @@ class PredicateRules(CorrectionRules):
                 mode = Mode.TRAVERSE if neg else Mode.AVOID
                 neg = False
             elif word in lx.BARE_PERMISSION and not neg and (
-                    not self.norm(k + 1) or self.norm(k + 1) in HARD
-                    or self.norm(k + 1) in SOFT_PUNCT or self.norm(k + 1) in lx.TRAILING_CONTRAST):
-                return self.bare_permission(i, k)
+                    not self.norm(kk + 1) or self.norm(kk + 1) in HARD
+                    or self.norm(kk + 1) in SOFT_PUNCT
+                    or self.norm(kk + 1) in lx.TRAILING_CONTRAST):
+                return self.bare_permission(i, kk)
             elif word in lx.PERMISSION_ADJECTIVES and neg and (
                     not self.norm(k + 1) or self.norm(k + 1) in HARD
                     or self.norm(k + 1) in SOFT_PUNCT):
