@@ -377,3 +377,29 @@ def test_bare_permission_any_time(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_bare_permission_any_time_probes(text: str) -> None:
     assert not attrs(text).get("path"), (text, attrs(text))
+
+
+# ----------------------------------------------- "is also off limits", "are for staff only"
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Keep away from the server rack; the printer is also off limits.",
+     {"server rack": False, "printer": False}),
+    ("The spiral stairs are for staff only.", {"spiral stairs": False}),
+    ("The revolving door is for visitors, use the side flap.",
+     {"revolving door": False}),
+    # a permission later in the sentence decides
+    ("The low rope is for the cleaners, and you're allowed to drive under it.",
+     {"low rope": True}),
+])
+def test_avoid_predicates_for_others(text: str, expected: dict[str, bool]) -> None:
+    got = attrs(text)
+    for name, value in expected.items():
+        assert got.get(name) == value, (text, got)
+
+
+@pytest.mark.parametrize("text", [
+    "The low rope is for the cleaners.",
+    "The low rope is for the cleaners, and you can't drive under it.",
+    "The low rope is for the cleaners to drive under.",
+])
+def test_avoid_predicates_for_others_probes(text: str) -> None:
+    assert not any(attrs(text).values()), (text, attrs(text))

@@ -372,6 +372,9 @@ AVOID_PREDICATES: tuple[tuple[str, ...], ...] = (
     ("blocked", "off"), ("cordoned", "off"), ("taped", "off"), ("fenced", "off"),
 )
 
+# Adverbs between a copula and an avoid predicate: "is also off limits", "is still out of
+# bounds".
+AVOID_PREDICATE_ADVERBS = words("also still totally completely absolutely definitely")
 # A demonstrative that points at a thing ("see that bead screen"), and what may come before
 # it in a sentence that only points ("See that X?", "Can you see that X?", "That X.").
 DEMONSTRATIVES = words("that this those these")

@@ -22,6 +22,7 @@ from travnav.instruction.attach.state import (
     SOFT_PUNCT,
     Mention,
 )
+from travnav.instruction.matching import singular
 from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
 
 
@@ -82,7 +83,28 @@ class PredicateRules(CorrectionRules):
         if is_copula and self.norm(j) in lx.POSTMODIFIER_PREPS and self.norm(j) != "of":
             for m in c.subjects:
                 m.located = True  # "the lamp is behind the curtain": a location, no statement
-        if is_copula and not neg and (end := self.match_phrase(j, lx.AVOID_PREDICATES)):
+        ja = j
+        while self.norm(ja) in lx.AVOID_PREDICATE_ADVERBS:
+            ja += 1  # "is also off limits"
+        jf = ja + 1 if self.norm(ja) == "for" and self.norm(ja + 1) == "the" else ja
+        if is_copula and not neg and self.norm(ja) == "for" and (
+                self.norm(jf + 1) in lx.LIVING_NOUNS and (
+                    singular(self.norm(jf + 1)) != self.norm(jf + 1)
+                    or self.norm(jf + 1) in ("staff", "people", "children", "men", "women"))) \
+                and self.norm(jf + 2) in ("only", "", *HARD, *SOFT_PUNCT):
+            # "the turnstiles are for people", "the stairs are for staff only", "the gate is
+            # for the porters": for others, not the robot
+            end_ = jf + 2 + (self.norm(jf + 2) == "only")
+            cue = self.span_text(i, end_ - 1)
+            self.begin_group((Mode.AVOID, False, cue))
+            for m in c.subjects:
+                # a permission later in the sentence decides ("..., and you're allowed to
+                # drive under it")
+                self.assign(m, False, cue, descriptive=True)
+            c.subjects = []
+            c.mode = None
+            return end_
+        if is_copula and not neg and (end := self.match_phrase(ja, lx.AVOID_PREDICATES)):
             cue = self.span_text(i, end - 1)  # "is off limits", "is out of bounds"
             self.begin_group((Mode.AVOID, False, cue))
             for m in c.subjects:

@@ -60,8 +60,9 @@ class Entry:
     stamp: int  # index of the statement that last set it
     weak: bool = False  # set by a weak caution ("pass X carefully") an explicit statement
     clause: str = ""  # the clause that decided it (for --explain)
-    # set by a descriptive avoid adjective ("is solid") in the sentence that starts at this
-    # mention index: a traversal later in that sentence overrides it
+    # set by a descriptive avoid statement ("is solid", "is for the cleaners") in the
+    # sentence that starts at this mention index: a traversal later in that sentence
+    # overrides it
     descriptive: int = -1
 
 
@@ -227,7 +228,7 @@ class AttachmentState:
         self.assign(m, False, cue)
 
     def assign(self, m: Mention, traversable: bool, cue: str | None,
-               explicit: bool = False) -> None:
+               explicit: bool = False, descriptive: bool = False) -> None:
         """Merge one statement about ``m`` into its entry: a name stated twice stays
         traversable only if every statement says so, unless a correction came between (the
         later wins) or the earlier was a weak caution and this an explicit statement of
@@ -244,10 +245,10 @@ class AttachmentState:
         weak = not traversable and not self.c.neg and bool(cue) and any(
             lx.lemma(w) in lx.WEAK_CAUTION_LEMMAS for w in (cue or "").lower().split())
         cue_words = (cue or "").lower().split()
-        descriptive = self.sent_first_mention if (
-            not traversable and not self.c.neg and len(cue_words) == 2
+        descr = self.sent_first_mention if not traversable and (descriptive or (
+            not self.c.neg and len(cue_words) == 2
             and cue_words[0] in lx.COPULA | {"'s", "'re"}
-            and cue_words[1] in lx.DESCRIPTIVE_AVOID_ADJECTIVES) else -1
+            and cue_words[1] in lx.DESCRIPTIVE_AVOID_ADJECTIVES)) else -1
         key = m.name.lower()
         e = self.entries.get(key)
         clause = self.clause_text()
@@ -255,7 +256,7 @@ class AttachmentState:
             clause = f"{clause} [{m.via} = {m.name}]"
         if e is None:
             self.entries[key] = Entry(m.name, traversable, cue, m.span, self.stamp, weak,
-                                       clause, descriptive)
+                                       clause, descr)
         elif e.stamp < self.last_correction <= self.stamp or (
                 e.weak and traversable and explicit) or (
                 traversable and e.descriptive >= 0
@@ -263,7 +264,7 @@ class AttachmentState:
             # ... or "the board is solid, cross it": the traversal decides
             e.traversable, e.cue, e.stamp, e.weak, e.clause = (traversable, cue, self.stamp,
                                                                weak, clause)
-            e.descriptive = descriptive
+            e.descriptive = descr
         else:
             e.descriptive = -1
             if not traversable:
