@@ -403,3 +403,15 @@ def test_avoid_predicates_for_others(text: str, expected: dict[str, bool]) -> No
 ])
 def test_avoid_predicates_for_others_probes(text: str) -> None:
     assert not any(attrs(text).values()), (text, attrs(text))
+
+
+# ----------------------------------------------- a negated verb's pronoun after people's clause
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The children left their crayons by the sofa, don't crush them.", {"crayons": False}),
+    ("The builders left their tools on the step, please don't knock them.", {"tools": False}),
+    # a person alone is still the pronoun's antecedent
+    ("The children are napping, don't wake them.", {"children": False}),
+])
+def test_negated_verb_pronoun_after_people(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert set(attrs(text)) == set(expected), (text, attrs(text))

@@ -403,7 +403,10 @@ class ObjectRules(ClauseRules):
         refs = self.antecedent(plural=plural or n in ("them", "those", "these", "ones"),
                                living=c.mode != Mode.TRAVERSE,
                                agree=n in ("them", "those", "these"),
-                               avoid=c.mode == Mode.AVOID or (c.mode == Mode.TRAVERSE and c.neg))
+                               avoid=c.mode == Mode.AVOID or (c.mode == Mode.TRAVERSE and c.neg)
+                               or (c.neg_verb is not None and 0 < i - c.neg_verb_at <= 3))
+        # ... a negated verb that is no cue too ("the kids left their toys by the box, don't
+        # squash them": the toys)
         nxt = self.norm(i + 1)
         if c.postmod_of is not None and c.mode == Mode.LOC:
             return i + 1  # "the grass mat around it": a location
