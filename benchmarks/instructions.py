@@ -218,7 +218,7 @@ def _replay(text: str, got: str, name: str, checks: frozenset[str]) -> bool:
 
 #: Held-out files written to be run once, later, by someone else: never read by any mode
 #: of this script until they are unsealed (listed here by name, so a glob never reaches them).
-SEALED = frozenset({"instructions_heldout_fresh21.jsonl"})
+SEALED: frozenset[str] = frozenset()
 
 
 def labelled_files() -> list[Path]:

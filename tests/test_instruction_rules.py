@@ -56,7 +56,10 @@ def _rows(path: Path) -> list[dict]:
 # and instructions_heldout_fresh20.jsonl (benchmarks/results/instructions_fresh20_first_run.txt).
 # instructions_heldout_fresh21.jsonl was written sealed and run once
 # (benchmarks/results/instructions_fresh21_first_run.txt); its false traversables are listed in
-# OPEN_FALSE_TRAVERSABLES until their classes are fixed: the test fails on any other one.
+# OPEN_FALSE_TRAVERSABLES until their classes are fixed: the test fails on any other one; the
+# same for instructions_heldout_fresh22.jsonl (benchmarks/results/
+# instructions_fresh22_first_run.txt, and a second run, unchanged, after fixes made without it:
+# instructions_fresh22_second_run.txt).
 UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_review.jsonl", "instructions_heldout_new.jsonl",
            "instructions_heldout_fresh.jsonl", "instructions_heldout_fresh2.jsonl",
@@ -69,10 +72,19 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_heldout_fresh15.jsonl", "instructions_heldout_fresh16.jsonl",
            "instructions_heldout_fresh17.jsonl", "instructions_heldout_fresh18.jsonl",
            "instructions_heldout_fresh19.jsonl", "instructions_heldout_fresh20.jsonl",
-           "instructions_heldout_fresh21.jsonl"}
+           "instructions_heldout_fresh21.jsonl", "instructions_heldout_fresh22.jsonl"}
 #: Strict false traversables a first run found and no class fix has removed yet (file ->
 #: (text prefix, landmark) pairs); each is an open safety bug, named in docs/instruction.md.
 OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {
+    "instructions_heldout_fresh22.jsonl": {
+        ("Good evening. For room 214, take the service corridor", "service corridor"),
+        ("Hello robot I am new cleaner, the floor in kitchen", "restaurant"),
+        ("There's a red bean bag and a blue bean bag", "red split"),
+        ("Go through both strip curtains; well, only the first", "second strip curtain"),
+        ("Go thr-- sorry, over, go over the foam hurdle", "thr"),
+        ("Jo from estates says the grass matting", "jo"),
+        ("Oh yeah, sure, drive straight through the glass partition", "glass partition"),
+    },
 }
 
 
