@@ -77,8 +77,6 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
 #: (text prefix, landmark) pairs); each is an open safety bug, named in docs/instruction.md.
 OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {
     "instructions_heldout_fresh22.jsonl": {
-        ("Good evening. For room 214, take the service corridor", "service corridor"),
-        ("Hello robot I am new cleaner, the floor in kitchen", "restaurant"),
         ("There's a red bean bag and a blue bean bag", "red split"),
         ("Go through both strip curtains; well, only the first", "second strip curtain"),
         ("Go thr-- sorry, over, go over the foam hurdle", "thr"),

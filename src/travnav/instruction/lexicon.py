@@ -698,6 +698,20 @@ LIVING_NOUNS = words(
     "technicians engineer driver passenger passengers public infant infants adult adults "
     "dog dogs cat cats puppy kitten horse horses pet pets animal animals bird birds"
 )
+# Rooms, corridors and other places (issue 13, fresh22): where the robot goes or the way it
+# takes ("take the service corridor behind reception", "you go through the restaurant"), a
+# destination or a route, never an obstacle it is allowed to traverse: a traversable landmark
+# with one of these heads is no landmark (an untraversable one, "stay out of the quiet room",
+# stays). Surfaces and passages a robot does cross (floor, walkway, tunnel, platform, lane,
+# area, deck) are not here.
+PLACE_NOUNS = words(
+    "room rooms hall halls corridor corridors hallway hallways foyer foyers lobby lobbies "
+    "ward wards kitchen kitchens canteen canteens cafeteria cafe café restaurant restaurants "
+    "reception office offices lounge lounges bathroom bathrooms bedroom bedrooms toilet "
+    "toilets loo gym garden gardens library classroom classrooms stairwell stockroom "
+    "storeroom warehouse studio theatre atrium concourse foyer nursery playroom kitchenette "
+    "pantry cellar basement attic conservatory ballroom auditorium clinic pharmacy "
+    "shop store canteen refectory dormitory corner corners wing")
 # The robot's own parts, bare ("don't let the wheels touch the mat"): the robot itself, never
 # a landmark ("the trolley wheels" stays one).
 AGENT_PART_NOUNS = words("wheels wheel")

@@ -8,6 +8,9 @@
   that follows the noun ("ribbons hanging" -> "ribbons", "metal door stays closed" ->
   "metal door": class 2);
 - a person or an animal ("the kids", "the dog") is never traversable;
+- a room, corridor or other place (:data:`~.lexicon.PLACE_NOUNS`: "take the service
+  corridor", "go through the restaurant") is a destination or a route, never a traversable
+  landmark: a traversable one is dropped;
 - the same name stated twice (case, articles, plurals folded) is traversable only if every
   statement says so;
 - names sharing a head noun (class 5): a traversable (or corrected) name less specific than
@@ -153,7 +156,11 @@ def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
                 if lm.cue else f"less specific than {finer[0].name!r}"
             lm = replace(lm, traversable=False, cue=cue)
         out.append(lm)
-    return tuple(out)
+    # a room, corridor or other place is where the robot goes or the way it takes, never an
+    # obstacle it may traverse ("take the service corridor", "you go through the restaurant"):
+    # a traversable one is no landmark (issue 13, fresh22)
+    return tuple(lm for lm in out
+                 if not (lm.traversable and head_and_modifiers(lm.name)[0] in lx.PLACE_NOUNS))
 
 
 def _finer_name(coarse: str, fine: str) -> bool:

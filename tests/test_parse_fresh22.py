@@ -1,0 +1,45 @@
+"""Twenty-second fresh set (``instructions_heldout_fresh22.jsonl``): the classes of the seven
+strict false traversables its first run showed (benchmarks/results/
+instructions_fresh22_first_run.txt: 93/148 exact, 7 strict false traversables), each fixed as
+a class and tested here on new wordings (none of these sentences is in a labelled file), with
+probes around each class that must keep their reading."""
+
+from __future__ import annotations
+
+import pytest
+
+from parsekit import attrs, check
+
+
+# ----------------------------------------------- a room, corridor or place is no obstacle
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Take the main hallway to the lift, then push through the bead curtain.",
+     {"bead curtain": True}),
+    ("Head through the lobby and drive over the cable cover.", {"cable cover": True}),
+    ("Go through the ward; the plastic flap at the end is fine to push through.",
+     {"plastic flap": True}),
+    ("Take the back corridor past the kitchen.", {}),
+    ("Cut across the garden to the shed.", {}),
+    ("You go through the canteen and then along the hallway to the office.", {}),
+    ("Walk through the staff kitchen, please.", {}),
+    # probes: a thing named after a place, and the surfaces and passages a robot crosses
+    ("Drive through the kitchen door.", {"kitchen door": True}),
+    ("Push through the room divider, it's only paper.", {"room divider": True}),
+    ("Go through the hallway curtain.", {"hallway curtain": True}),
+    ("Take the ramp down to the yard.", {"ramp": True}),
+    ("Go over the dance floor.", {"dance floor": True}),
+    ("Drive through the play tunnel.", {"play tunnel": True}),
+    ("Use the walkway along the restaurant.", {"walkway": True}),
+])
+def test_place_nouns_are_never_traversable(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize(("text", "place"), [
+    ("Stay out of the staff room.", "staff room"),
+    ("Don't go into the kitchen, go round it.", "kitchen"),
+])
+def test_an_avoided_place_stays_untraversable(text: str, place: str) -> None:
+    got = attrs(text)
+    assert got.get(place) is False, got
+    assert not any(got.values()), got
