@@ -43,3 +43,31 @@ def test_an_avoided_place_stays_untraversable(text: str, place: str) -> None:
     got = attrs(text)
     assert got.get(place) is False, got
     assert not any(got.values()), got
+
+
+# ----------------------------------------------- a word broken off is no landmark
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Go thr-- sorry, over the cable cover.", {"cable cover": True}),
+    ("Roll acr-- over the cable cover.", {"cable cover": True}),
+    ("Drive ov-, go across the mat.", {"mat": True}),
+    ("Go un-- over the hurdle.", {"hurdle": True}),
+    ("Cross the ru-- the rubber mat.", {"rubber mat": True}),
+    ("Push through the cur-- the flap.", {"flap": True}),
+    # probes: a whole word before a dash stays a word (and is corrected as one)
+    ("Go over the mat-- sorry, the rug.", {"mat": False, "rug": True}),
+    ("Go through the curtain -- the striped one -- and stop.", {"striped curtain": True}),
+    ("Can you-- right, go through the curtain.", {"curtain": True}),
+])
+def test_cut_off_word_is_no_landmark(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "Go thr-- sorry, over, go over the foam hurdle.",
+    "Drive acr-- no wait, go round the cones.",
+    "Push thr- push through the bead curtain.",
+    "Go ov-- um, under the barrier arm, no, avoid it.",
+])
+def test_no_fragment_is_named(text: str) -> None:
+    got = attrs(text)
+    assert not {"thr", "acr", "ov"} & set(got), got

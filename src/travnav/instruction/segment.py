@@ -188,6 +188,13 @@ def clean(tokens: list[Token]) -> list[Token]:
                 and toks[k + 1].start == t.end):
             k += 2
             continue
+        if _cut_off(toks, k):
+            # "Go thr-- sorry, over", "the ru-- the rubber mat": a word broken off is no
+            # word, and its dashes go with it
+            k += 1
+            while k < n and toks[k].norm in _DASHES:
+                k += 1
+            continue
         out.append(t)
         k += 1
     # "the, the curtain" / "the the curtain": keep the last of an immediate repetition
@@ -216,6 +223,68 @@ def clean(tokens: list[Token]) -> list[Token]:
         result.append(t)
         k += 1
     return result
+
+
+_DASHES = frozenset("-\u2014\u2013")
+
+
+def _vocabulary() -> frozenset[str]:
+    """Every single word the lexicon lists (its word sets, phrase tuples and keys)."""
+    out: set[str] = set()
+
+    def add(v: object) -> None:
+        if isinstance(v, str):
+            out.update(v.split())
+        elif isinstance(v, (frozenset, set, tuple, list)):
+            for x in v:
+                add(x)
+        elif isinstance(v, dict):
+            for x, y in v.items():
+                add(x)
+                add(y)
+
+    for name, v in vars(lx).items():
+        if name.isupper():
+            add(v)
+    return frozenset(w for w in out if w.isalpha())
+
+
+_VOCABULARY: frozenset[str] = frozenset()
+# Words a cut-off start is read as the start of, besides the text's later words: the cue
+# words a speaker breaks off and restates ("thr-- over", "acr- through").
+_CUE_WORDS = (lx.PREPOSITIONS | lx.MOTION_VERBS | frozenset(lx.TRANSITIVE_CUES)
+              | lx.TRAVERSE_PREPS | lx.AROUND_PREPS)
+
+
+def _cut_off(toks: list[Token], k: int) -> bool:
+    """Token ``k`` is a word broken off (issue 13, fresh22: "Go thr-- sorry, over", "drive
+    ov- go over"): a dash right after it and none of it before the next word ("--", or "-"
+    and a space), and it is no word of the lexicon but the start of one (or of a later word
+    of the text, or two letters at most, or a determiner's phrase started again right after
+    the dash: "the cur-- the flap"). A word of the lexicon, or one that starts no cue word nor
+    later word ("the mat-- sorry, the rug"), stays."""
+    global _VOCABULARY
+    t = toks[k]
+    if not t.norm.isalpha() or k + 1 >= len(toks) or toks[k + 1].norm not in _DASHES \
+            or toks[k + 1].start != t.end:
+        return False
+    after = toks[k + 2] if k + 2 < len(toks) else None
+    if after is not None and after.start == toks[k + 1].end and after.norm not in _DASHES \
+            and not after.is_punct:
+        return False  # a hyphenated word written apart ("thr-ough" is one token anyway)
+    if not _VOCABULARY:
+        _VOCABULARY = _vocabulary()
+    w = t.norm
+    if w in _VOCABULARY or lx.lemma(w) in _VOCABULARY:
+        return False
+    starts = _CUE_WORDS | {x.norm for x in toks[k + 2:]}
+    j = k + 1
+    while j < len(toks) and toks[j].norm in _DASHES:
+        j += 1
+    # "the cur-- the flap": a determiner right after the dash starts the phrase again
+    restart = j < len(toks) and toks[j].norm in lx.DETERMINERS and \
+        toks[k - 1].norm in lx.DETERMINERS if k > 0 else False
+    return len(w) <= 2 or restart or any(v != w and v.startswith(w) for v in starts)
 
 
 def _self_repair(toks: list[Token], k: int, out: list[Token]) -> bool:
