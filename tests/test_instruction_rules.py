@@ -80,7 +80,6 @@ OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {
         ("There's a red bean bag and a blue bean bag", "red split"),
         ("Go through both strip curtains; well, only the first", "second strip curtain"),
         ("Jo from estates says the grass matting", "jo"),
-        ("Oh yeah, sure, drive straight through the glass partition", "glass partition"),
     },
 }
 

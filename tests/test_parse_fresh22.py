@@ -71,3 +71,36 @@ def test_cut_off_word_is_no_landmark(text: str, expected: dict[str, bool]) -> No
 def test_no_fragment_is_named(text: str) -> None:
     got = attrs(text)
     assert not {"thr", "acr", "ov"} & set(got), got
+
+
+# ----------------------------------------------- sarcasm: an ironic lead or tail negates
+@pytest.mark.parametrize("text", [
+    "Oh, sure, push through the glass door.",
+    "Oh yeah, sure, just roll over the fresh concrete.",
+    "Yeah, right, go through the hedge.",
+    "Oh absolutely, drive across the flower bed.",
+    "Roll over the wet paint, brilliant idea.",
+    "Drive over the cables, what could go wrong.",
+    "Go through the fire door, said no one ever.",
+    "Push through the glass screen, great idea, not.",
+    "Squeeze under the shelving, great plan.",
+])
+def test_ironic_sentence_allows_nothing(text: str) -> None:
+    assert not any(attrs(text).values()), attrs(text)
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # probes: a sincere lead, an aside that is not the sentence's tail, another sentence
+    ("Sure, go through the bead curtain.", {"bead curtain": True}),
+    ("Yeah, sure, you can go through the curtain.", {"curtain": True}),
+    ("Oh, and go through the curtain.", {"curtain": True}),
+    ("Go through the plastic flap; great idea, it saves time.", {"plastic flap": True}),
+    ("Oh sure, drive through the glass door, genius. No! Go round it. The bead curtain is "
+     "fine to go through.", {"glass door": False, "bead curtain": True}),
+])
+def test_sincere_sentences_keep_their_permission(text: str,
+                                                 expected: dict[str, bool]) -> None:
+    got = attrs(text)
+    for name, value in expected.items():
+        assert got.get(name, False) == value, got
+    assert not any(v for k, v in got.items() if k not in expected), got

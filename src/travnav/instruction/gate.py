@@ -9,8 +9,10 @@ default (segmentation treats it as an obstacle). A landmark stays traversable on
 1. **no doubt marker** stands in the sentence of its cue (or of its name): a question
    ("Through the hatch?"), a condition the robot cannot check ("if the door is open", "once
    it's dry", "unless"), a hypothetical ("I wouldn't ... if I were you"), reported speech or
-   hearsay ("Dr Khan says", "apparently") or uncertainty ("maybe", "I think", "should be").
-   A condition about the robot's own choice ("if you need to", "if you like") is no doubt;
+   hearsay ("Dr Khan says", "apparently"), uncertainty ("maybe", "I think", "should be") or
+   irony, a lead that opens the sentence or a tail that ends it ("Oh yeah, sure, drive
+   through ...", "..., great idea": :func:`irony_marker`). A condition about the robot's own
+   choice ("if you need to", "if you like") is no doubt;
 2. **no later correction** takes it back: a correction or change-of-mind marker after the
    statement ("..., oh, hang on, ...", "scratch that", "instead") leaves it traversable only
    when the name is said again after the marker;
@@ -137,6 +139,27 @@ def doubt_marker(text: str, start: int, end: int, question: bool = True) -> str 
         ph = _has_phrase(ws, group)
         if ph is not None:
             return f"{what} ({' '.join(ph)!r})"
+    return None
+
+
+def irony_marker(text: str, start: int, end: int) -> str | None:
+    """Irony in the sentence ``text[start:end]`` (issue 13, fresh22): an ironic lead that
+    opens it, commas ignored ("Oh yeah, sure, drive straight through the glass partition"), or
+    an ironic tail after a comma that ends it ("..., great idea.", "..., what could possibly
+    go wrong"): what it says is meant the other way round."""
+    ws = [w.text for w in words_of(text[start:end])]
+    while ws and ws[-1] in lx.HARD_PUNCT:
+        ws.pop()
+    lead = [w for w in ws if w != ","]
+    while lead and lead[0] in lx.FILLERS:
+        lead.pop(0)
+    for ph in lx.GATE_IRONIC_LEADS:
+        if tuple(lead[:len(ph)]) == ph:
+            return f"irony ({' '.join(ph)!r})"
+    for ph in lx.GATE_IRONIC_TAILS:
+        n = len(ph)
+        if len(ws) > n and tuple(ws[-n:]) == ph and ws[-n - 1] == ",":
+            return f"irony ({' '.join(ph)!r})"
     return None
 
 
@@ -844,6 +867,9 @@ def fault(text: str, lm: Landmark, nouns: Sequence[Noun], clause: str | None,
         if cue is None or not s <= cue[0] < e:
             where.append((_clause_start(text, s, lm.span[0]), e, cue is None))
         for s, e, question in where:
+            why = irony_marker(text, *_sentence_of(sents, s))
+            if why is not None:
+                return why
             if _answered(text, sents, _sentence_of(sents, s)):
                 continue  # "I think X is fine? Yes, ..."
             if "?" not in text[s:e]:

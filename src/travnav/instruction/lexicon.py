@@ -643,7 +643,28 @@ IRONY_MARKERS: tuple[tuple[str, ...], ...] = (
     ("it", "'s", "untrue", "that"), ("it", "is", "untrue", "that"),
     ("don't", "believe", "anyone", "who", "says"), ("ignore", "anyone", "who", "says"),
     ("don't", "listen", "to", "anyone", "who", "says"),
+    # issue 13, fresh22: the same leads with a comma inside ("Oh yeah, sure, drive ...")
+    ("oh", "yeah", ",", "sure"), ("oh", ",", "sure"), ("oh", "yes", ",", "sure"),
+    ("oh", "yeah", ",", "right"), ("yeah", ",", "right"), ("oh", "yeah", "right"),
+    ("oh", "yeah", ",", "totally"), ("oh", "totally"), ("sure", ",", "sure"),
 )
+# The same irony as the evidence gate reads it (issue 13, fresh22), on a whole sentence: a lead
+# that opens it (commas ignored: "Oh yeah, sure, drive straight through ...") or a tail that
+# ends it ("..., great idea.", "..., what could possibly go wrong."). Safety first: a sincere
+# "great idea" loses a permission.
+GATE_IRONIC_LEADS: tuple[tuple[str, ...], ...] = (
+    ("oh", "sure"), ("oh", "yeah", "sure"), ("oh", "yes", "sure"), ("yeah", "right"),
+    ("oh", "yeah", "right"), ("oh", "absolutely"), ("oh", "totally"), ("oh", "definitely"),
+    ("oh", "great"), ("oh", "brilliant"), ("oh", "yeah", "totally"), ("sure", "sure"),
+    ("oh", "of", "course"), ("as", "if"),
+)
+GATE_IRONIC_TAILS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in (
+    "great idea", "brilliant idea", "genius idea", "fantastic idea", "wonderful idea",
+    "excellent idea", "super idea", "smart idea", "great plan", "brilliant plan", "genius",
+    "yeah right", "as if", "what could go wrong", "what could possibly go wrong",
+    "what's the worst that could happen", "what is the worst that could happen",
+    "said no one ever", "said nobody ever", "i don't think so", "not",
+))
 # Subjects that name a path, not an object: "the route is via the flaps", "the strip curtain
 # is the way through".
 PATH_NOUNS = words("route way path shortcut passage")
