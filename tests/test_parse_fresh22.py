@@ -104,3 +104,36 @@ def test_sincere_sentences_keep_their_permission(text: str,
     for name, value in expected.items():
         assert got.get(name, False) == value, got
     assert not any(v for k, v in got.items() if k not in expected), got
+
+
+# ----------------------------------------------- a person who says something is no landmark
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Priya from the ward said the rubber mat is fine, so roll over it.", {"rubber mat": True}),
+    ("Tom from security reckons the cable cover is rated, so drive over it.",
+     {"cable cover": True}),
+    ("Kemi from housekeeping says the runner's fine, so drive over it.", {"runner": True}),
+    ("The porter from estates says the grass matting is rated for vehicles, so go over it.",
+     {"grass matting": True}),
+    ("Jo from estates told me the grass matting is rated for vehicles, so go over it.",
+     {"grass matting": True}),
+    ("Jo from estates says go over the grass matting.", {"grass matting": True}),
+    # probes: what the person says is still read as it is said
+    ("Jo from estates says the grass matting might be wet, so go over it.",
+     {"grass matting": False}),
+    ("Jo from estates says don't go over the grass matting.", {"grass matting": False}),
+    ("Jo from estates says the grass matting is soaked, so avoid it.", {"grass matting": False}),
+    ("Jo from estates says avoid the grass matting.", {"grass matting": False}),
+])
+def test_speaker_is_never_a_landmark(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "Jo from estates says go over it.",
+    "Priya from the ward said the rubber mat is fine, so roll over it.",
+    "Sam from facilities said the rubber mat is fine to cross, so drive over it.",
+    "The lad from maintenance said the cable cover is rated, go over it.",
+])
+def test_speaker_is_never_the_antecedent(text: str) -> None:
+    got = attrs(text)
+    assert not {"jo", "priya", "sam", "lad"} & set(got), got

@@ -340,12 +340,16 @@ def _complement_verb_before(tokens: list[Token], i: int) -> bool:
 
 def speech_clause_at(tokens: list[Token], j: int) -> bool:
     """What a speaker said starts at ``j``: a determiner, a subject pronoun, a negator or
-    "to" ("said the ramp is fine", "said you can", "said never to")."""
+    "to" ("said the ramp is fine", "said you can", "said never to"), an imperative ("says go
+    over it"), also after "me"/"us" ("told me the ramp is fine")."""
     if j >= len(tokens):
         return False
     w = tokens[j].norm
+    if w in ("me", "us") and j + 1 < len(tokens) and tokens[j + 1].norm != "to":
+        return speech_clause_at(tokens, j + 1)  # "told me the matting is ..."
     return w in lx.DETERMINERS or w in lx.SUBJECT_PRONOUNS or w in lx.NEGATORS or \
-        w in ("to", "it", "it's", "that", "there's", "you're", "yes", "no")
+        w in ("to", "it", "it's", "that", "there's", "you're", "yes", "no") or (
+            w in lx.MOTION_VERBS or w in lx.TRANSITIVE_CUES)  # "says go over it"
 
 
 def _plural_word(norm: str) -> bool:

@@ -776,6 +776,11 @@ ACTIVITY_VERBS = words(
 # never to ..."): the speaker is no landmark, and what they said is a clause of its own.
 SPEECH_VERBS = words(
     "said says told tells reckons reckoned thinks thought mentioned reckon think say")
+# Finite reporting verbs that end a speaker's location phrase ("Jo from estates says ...",
+# issue 13, fresh22).
+REPORTING_VERBS = words(
+    "said says told tells reckons reckoned thinks thought mentioned reckon reports reported "
+    "confirmed confirms reckons insists insisted promised promises swears swore")
 # Position adjectives that, after a locating preposition, name a part ("down the middle", "at
 # the back"), no elliptical "middle one".
 PART_ADJECTIVES = words("middle front back rear upper lower inner outer near far")

@@ -33,6 +33,7 @@ from travnav.instruction.attach.state import (
 from travnav.instruction.chunker import (
     chunk_at,
     is_content,
+    speech_clause_at,
 )
 from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
 
@@ -360,6 +361,17 @@ class ClauseRules(PredicateRules):
             if head is not None:
                 self.make_subject(head)
             return None  # predicate() reads the auxiliary
+        if n in lx.REPORTING_VERBS and c.postmod_of is not None and \
+                c.postmod_of in c.subjects and c.mode in (None, Mode.LOC) and \
+                speech_clause_at(self.toks, i + 1):
+            # "Jo from estates says the grass matting ...", "the porter from facilities told
+            # me ...", "Jo from estates says go over it": the speaker's location phrase ends at
+            # the reporting verb; what is reported is read as usual
+            head = c.postmod_of
+            c.modifier_of = c.postmod_of = None
+            self.speaker(head)
+            self.new_clause(soft=True, start=i + 1)
+            return i + 1
         if c.modifier_of is None:
             return None  # a location phrase: noun_phrase()/pronoun() see postmod_of
         if n in lx.PRONOUNS_REF and not (i + 1 < len(self.toks) and
@@ -372,6 +384,14 @@ class ClauseRules(PredicateRules):
                 self.inner_mention(np)
                 return np.last + 1
         return i + 1
+
+    def speaker(self, m: Mention) -> None:
+        """``m`` says what follows ("Jo from estates says ...", "the day staff said ..."): a
+        person, never a landmark, topic or antecedent (issue 13, fresh22)."""
+        m.inner, m.role = True, Role.LOC
+        for lst in (self.c.subjects, self.sent_subjects):
+            if m in lst:
+                lst.remove(m)
 
     def run_on_clause(self, i: int) -> bool:
         """A transcript without punctuation ("do not go through the glass door go through the
