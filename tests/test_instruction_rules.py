@@ -78,7 +78,6 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
 OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {
     "instructions_heldout_fresh22.jsonl": {
         ("There's a red bean bag and a blue bean bag", "red split"),
-        ("Go through both strip curtains; well, only the first", "second strip curtain"),
     },
 }
 

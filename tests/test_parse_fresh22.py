@@ -137,3 +137,31 @@ def test_speaker_is_never_a_landmark(text: str, expected: dict[str, bool]) -> No
 def test_speaker_is_never_the_antecedent(text: str) -> None:
     got = attrs(text)
     assert not {"jo", "priya", "sam", "lad"} & set(got), got
+
+
+# ----------------------------------------------- "only the first X" narrows a plural
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Roll over both cable covers; actually, only the grey cable cover, the black cable "
+     "cover is broken.", {"grey cable cover": True, "black cable cover": False}),
+    ("Go through both flaps; only the left flap, the right flap is broken.",
+     {"left flap": True, "right flap": False}),
+    ("Push through both bead curtains. Well, only the red bead curtain; the blue one is "
+     "jammed.", {"red bead curtain": True, "blue bead curtain": False}),
+    ("Go through both curtains; only the first curtain.", {"first curtain": True}),
+    # a thing stated jammed, stuck or broken is untraversable
+    ("Go through the strip curtain, the second strip curtain's jammed.",
+     {"second strip curtain": False}),
+    ("The side door is jammed, go through the strip curtain.",
+     {"side door": False, "strip curtain": True}),
+    ("The gate is broken, so squeeze through the hedge gap.",
+     {"gate": False, "hedge gap": True}),
+    # probes: a narrowing of a caution permits nothing; a later, finer noun phrase about
+    # someone else is no restatement of the plural
+    ("Avoid both curtains; well, only the first curtain.", {}),
+    ("Go through both curtains. Only the staff use the first curtain.", {}),
+    ("Go through both doors; only the first door is open.", {}),
+    ("Go through the first strip curtain, not the second strip curtain.",
+     {"first strip curtain": True, "second strip curtain": False}),
+])
+def test_only_the_first_narrows_the_plural(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -353,7 +353,9 @@ TRAVERSE_ADJECTIVES = words(
 UNTRAVERSABLE_ADJECTIVES = words("impassable untraversable non-traversable impenetrable")
 AVOID_ADJECTIVES = words(
     "fragile dangerous solid hard impassable untraversable blocked delicate sharp hot "
-    "expensive breakable unstable slippery off-limits"
+    "expensive breakable unstable slippery off-limits "
+    # issue 13, fresh22: "the second strip curtain's jammed"
+    "jammed stuck broken"
 )
 # Avoid adjectives that also describe a thing strong or weak enough to be passed ("the board is
 # solid, cross it", "the paper banner is breakable, so drive through it"): alone they keep
@@ -665,6 +667,9 @@ GATE_IRONIC_TAILS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in
     "what's the worst that could happen", "what is the worst that could happen",
     "said no one ever", "said nobody ever", "i don't think so", "not",
 ))
+# Words before a narrowing "only" at a clause's start ("...; well, only the first strip
+# curtain, ...": issue 13, fresh22).
+NARROWING_LEADS = words("well , no but or actually sorry oh ok okay")
 # Subjects that name a path, not an object: "the route is via the flaps", "the strip curtain
 # is the way through".
 PATH_NOUNS = words("route way path shortcut passage")

@@ -132,9 +132,12 @@ def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
                            if ref is not None and normalise(ref) == normalise(lm.name)]
                 if len(refined) == 1 and len(fine) == 1:  # "..., they're those plastic ones"
                     lm = replace(lm, name=refined[0][0], span=refined[0][1])
-                elif len({normalise(m) for m, _, _ in fine}) == 1:
+                elif len({normalise(m) for m, _, _ in fine}) == 1 and (
+                        lm.span is None or all(sp[0] < lm.span[0] for _, _, sp in fine)):
                     # "the steel plate ... is rated, roll over the plate": the one finer noun
-                    # phrase, about which nothing else was stated, is the one meant
+                    # phrase, about which nothing else was stated, is the one meant (one said
+                    # after it is another thing: "go through both curtains. Only the staff
+                    # use the first curtain": issue 13, fresh22)
                     lm = replace(lm, name=fine[0][0])
                 else:
                     lm = replace(lm, traversable=False,

@@ -23,7 +23,7 @@ from travnav.instruction.attach.state import (
     Mention,
 )
 from travnav.instruction.attach.topics import TopicRules
-from travnav.instruction.chunker import NounPhrase, is_content
+from travnav.instruction.chunker import NounPhrase, chunk_at, is_content
 from travnav.instruction.matching import singular
 from travnav.instruction.roles import Mode
 
@@ -70,6 +70,30 @@ class CorrectionRules(TopicRules):
         while self.norm(k) in ("no", ",", "-", "\u2014", "wait", "sorry", "actually"):
             k += 1
         return k
+
+    def narrowing(self, i: int) -> int | None:
+        """"Go through both strip curtains; well, only the first strip curtain, ...": an
+        "only" that opens a clause and names, more specifically, one of the things the latest
+        traversal allowed is a correction that restricts it (issue 13, fresh22): the earlier
+        statement is retracted and only the named one takes its cue (what is said of the
+        others after it, "the second strip curtain's jammed", stands). The index of the noun
+        phrase, else None."""
+        if self.norm(i) != "only" or self.last_group_mode is None or \
+                self.last_group_mode[0] != Mode.TRAVERSE or self.last_group_mode[1]:
+            return None
+        b = i - 1
+        while b >= 0 and self.norm(b) in lx.NARROWING_LEADS:
+            b -= 1
+        if b >= 0 and self.norm(b) not in HARD and self.norm(b) != ",":
+            return None
+        np = chunk_at(self.toks, i + 1, text=self.text)
+        if np is None or np.elliptical or not np.modifiers or np.head in ("one", "ones"):
+            return None
+        head = singular(np.head)
+        wider = [e for key in self.last_group if (e := self.entries[key]).traversable
+                 and singular(e.name.lower().split()[-1]) == head
+                 and not set(np.modifiers) <= set(e.name.lower().split()[:-1])]
+        return i + 1 if wider else None
 
     def retract_last(self) -> None:
         """The latest statement is taken back: its landmarks become untraversable."""

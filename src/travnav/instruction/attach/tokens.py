@@ -262,7 +262,8 @@ class Attachment(ObjectRules):
         """A correction marker retracts the latest statement."""
         k = self.match_correction(i)
         if k is None:
-            return None
+            k = self.narrowing(i)
+            return None if k is None else self.correct(k)
         if self.fragment_cued and (k >= len(self.toks) or self.norm(k) in HARD):
             return k  # "..., the grey one, sorry." / "..., the curtain, I mean."
         last = self.mentions[-1] if self.mentions else None
