@@ -75,11 +75,9 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_heldout_fresh21.jsonl", "instructions_heldout_fresh22.jsonl"}
 #: Strict false traversables a first run found and no class fix has removed yet (file ->
 #: (text prefix, landmark) pairs); each is an open safety bug, named in docs/instruction.md.
-OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {
-    "instructions_heldout_fresh22.jsonl": {
-        ("There's a red bean bag and a blue bean bag", "red split"),
-    },
-}
+#: None is open: fresh22's seven were fixed as classes (session 2026-12-25 c,
+#: tests/test_parse_fresh22.py).
+OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {}
 
 
 def _labelled_files(untuned: bool = False) -> list[Path]:

@@ -165,3 +165,38 @@ def test_speaker_is_never_the_antecedent(text: str) -> None:
 ])
 def test_only_the_first_narrows_the_plural(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- "the X one" of a contrasted pair
+@pytest.mark.parametrize(("text", "expected"), [
+    ("We have a large crash mat and a small crash mat by the wall. The large one has a rip "
+     "in it, so stay off it, but the small one you can roll over.",
+     {"large crash mat": False, "small crash mat": True}),
+    ("There's a grey cushion and a green cushion. The grey one has a hole in it, keep off "
+     "it, but the green one you can drive over.",
+     {"grey cushion": False, "green cushion": True}),
+    ("I put a blue tarp and a green tarp down. The green one's got a hole, avoid it, but "
+     "roll over the blue one.", {"green tarp": False, "blue tarp": True}),
+    # probes: a contrasted antecedent keeps its own head; a colour another noun was named
+    # with leaves the one meant unclear
+    ("Avoid the red curtain. Go through the blue drape, not the red one.",
+     {"red curtain": False, "blue drape": True, "red drape": False}),
+    ("Go through the red curtain, not the blue one.",
+     {"red curtain": True, "blue curtain": False}),
+    ("There's a red bean bag by the blue curtain. Go through the blue one.", {}),
+])
+def test_the_x_one_means_the_contrasted_compound(text: str,
+                                                 expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "The blue one's got a split in it, so keep off it.",
+    "The mat has a tear in it, so avoid it.",
+    "There's a red bean bag and a blue bean bag. The blue one's got a split in it, but the "
+    "red one you can drive over.",
+    "The plain rug's got a stain on it; roll over the striped rug.",
+])
+def test_a_defect_is_no_landmark(text: str) -> None:
+    got = attrs(text)
+    assert not {"split", "tear", "stain", "red split", "blue split"} & set(got), got

@@ -667,6 +667,14 @@ GATE_IRONIC_TAILS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in
     "what's the worst that could happen", "what is the worst that could happen",
     "said no one ever", "said nobody ever", "i don't think so", "not",
 ))
+# Defects a thing has ("the blue one's got a split in it", "the mat has a tear in it", "with a
+# crack"): after a possession word, a description of the thing, never a landmark or an
+# antecedent (issue 13, fresh22).
+DEFECT_NOUNS = words(
+    "split splits crack cracks tear tears rip rips hole holes dent dents leak leaks stain "
+    "stains chip chips puncture punctures snag snags fray burn scratch scratches break "
+    "kink kinks bulge lump lumps")
+POSSESSION_WORDS = words("got has have had with 've")
 # Words before a narrowing "only" at a clause's start ("...; well, only the first strip
 # curtain, ...": issue 13, fresh22).
 NARROWING_LEADS = words("well , no but or actually sorry oh ok okay")

@@ -441,6 +441,38 @@ class ObjectRules(ClauseRules):
         c.coord_ok = bool(refs)
         return i + 1
 
+    def contrasted(self, mods: tuple[str, ...], refs: list[Mention]) -> Mention | None:
+        """The contrasted compound "the X one" means (issue 13, fresh22): "There's a red bean
+        bag and a blue bean bag ... The blue one's got a split in it, ..., but the red one
+        you can drive over": an earlier noun phrase with the attribute X and a namesake of
+        another attribute of X's kind (so a pair told apart by it), while the antecedent
+        found has no attribute of that kind (the split has no colour); else None."""
+        kinds = {_kind(w) for w in mods} - {None}
+        if not mods or not kinds:
+            return None
+        if refs and any(_kind(w) in kinds for w in refs[0].modifiers):
+            return None  # "the blue drape, not the red one": the antecedent is contrasted
+        for m in reversed(self.mentions):
+            if m.role == Role.AGENT or m.head in lx.LIVING_NOUNS or \
+                    not set(mods) <= set(m.modifiers) or (refs and m is refs[0]):
+                continue
+            if any(o is not m and o.head == m.head and any(
+                    _kind(w) in kinds and w not in mods for w in o.modifiers)
+                   for o in self.mentions):
+                return m
+        return None
+
+    def named_with(self, mods: tuple[str, ...], refs: list[Mention]) -> bool:
+        """Whether "the X one" could mean a noun phrase the text named with X other than the
+        antecedent found, whose own attribute of X's kind differs ("a red bean bag by the
+        blue curtain ... the blue one")."""
+        kinds = {_kind(w) for w in mods} - {None}
+        if not refs or not kinds or set(mods) <= set(refs[0].modifiers) or not any(
+                _kind(w) in kinds for w in refs[0].modifiers):
+            return False
+        return any(m is not refs[0] and m.head != refs[0].head and set(mods) <= set(m.modifiers)
+                   and m.role != Role.AGENT for m in self.mentions)
+
     def noun_phrase(self, np: NounPhrase) -> int:
         name, head, mods, span = np.name, np.head, np.modifiers, np.span
         c = self.c
@@ -450,6 +482,13 @@ class ObjectRules(ClauseRules):
         poss = self.possessive(np)
         if poss is not None:
             return poss
+        if np.head in lx.DEFECT_NOUNS and not np.elliptical and (
+                self.norm(np.first - 1) in lx.POSSESSION_WORDS
+                or self.norm(np.first) in lx.POSSESSION_WORDS):
+            # "the blue one's got a split in it", "the mat has a tear": a defect of the thing
+            # named before, which describes it; never a landmark, topic or antecedent
+            self.inner_mention(np)
+            return np.last + 1
         if self.material_ellipsis(np):  # "the red curtain, no wait, the glass."
             np = replace(np, elliptical=True)
         if np.elliptical and np.head in ("left", "right") and \
@@ -483,6 +522,13 @@ class ObjectRules(ClauseRules):
                 span = refs[0].span  # and stands for it where it was named
             if np.elliptical:  # "not the blue" -> "blue <antecedent's head>"
                 mods, name = (head,), name
+            pair = self.contrasted(mods, refs)
+            if pair is not None:
+                refs = [pair]
+            elif self.named_with(mods, refs):
+                # "There's a red bean bag by the blue curtain. Go through the blue one.": the
+                # blue thing the text named is another noun; which is meant is unclear
+                np = replace(np, partial=True)
             if refs:
                 ref = refs[0]
                 # "the red one" after "curtains" -> "red curtain"
