@@ -22,6 +22,7 @@ from parsekit import attrs, check
     ("Cut across the garden to the shed.", {}),
     ("You go through the canteen and then along the hallway to the office.", {}),
     ("Walk through the staff kitchen, please.", {}),
+    ("Cut through the car park.", {}),
     # probes: a thing named after a place, and the surfaces and passages a robot crosses
     ("Drive through the kitchen door.", {"kitchen door": True}),
     ("Push through the room divider, it's only paper.", {"room divider": True}),
@@ -200,3 +201,29 @@ def test_the_x_one_means_the_contrasted_compound(text: str,
 def test_a_defect_is_no_landmark(text: str) -> None:
     got = attrs(text)
     assert not {"split", "tear", "stain", "red split", "blue split"} & set(got), got
+
+
+# ----------------------------------------------- a person's name inside a sentence
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Okay, Jo from estates says the grass matting is fine, so go over it.",
+     {"grass matting": True}),
+    ("Well, the porter from estates says the grass matting is fine, so go over it.",
+     {"grass matting": True}),
+    ("Tell Priya the mat is fine, then go over it.", {"mat": True}),
+    ("Go over the mat, Sam.", {"mat": True}),
+    # probes: a capitalised thing after a determiner is still a landmark
+    ("Avoid the Lego.", {"lego": False}),
+    ("Go past Reception and through the flap.", {"reception": False, "flap": True}),
+])
+def test_person_name_inside_a_sentence(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "Ask Jo from estates about the matting; go over it.",
+    "Ask Amir about the cables, then drive over them.",
+    "I saw Kemi by the curtain, go through it.",
+])
+def test_person_name_is_no_landmark(text: str) -> None:
+    got = attrs(text)
+    assert not {"jo", "amir", "kemi"} & set(got), got

@@ -745,7 +745,7 @@ PLACE_NOUNS = words(
     "toilets loo gym garden gardens library classroom classrooms stairwell stockroom "
     "storeroom warehouse studio theatre atrium concourse foyer nursery playroom kitchenette "
     "pantry cellar basement attic conservatory ballroom auditorium clinic pharmacy "
-    "shop store canteen refectory dormitory corner corners wing")
+    "shop store canteen refectory dormitory corner corners wing park carpark")
 # The robot's own parts, bare ("don't let the wheels touch the mat"): the robot itself, never
 # a landmark ("the trolley wheels" stays one).
 AGENT_PART_NOUNS = words("wheels wheel")

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from functools import cache
 
 from travnav.instruction import lexicon as lx
 
@@ -228,7 +229,8 @@ def clean(tokens: list[Token]) -> list[Token]:
 _DASHES = frozenset("-\u2014\u2013")
 
 
-def _vocabulary() -> frozenset[str]:
+@cache
+def vocabulary() -> frozenset[str]:
     """Every single word the lexicon lists (its word sets, phrase tuples and keys)."""
     out: set[str] = set()
 
@@ -249,7 +251,6 @@ def _vocabulary() -> frozenset[str]:
     return frozenset(w for w in out if w.isalpha())
 
 
-_VOCABULARY: frozenset[str] = frozenset()
 # Words a cut-off start is read as the start of, besides the text's later words: the cue
 # words a speaker breaks off and restates ("thr-- over", "acr- through").
 _CUE_WORDS = (lx.PREPOSITIONS | lx.MOTION_VERBS | frozenset(lx.TRANSITIVE_CUES)
@@ -263,7 +264,6 @@ def _cut_off(toks: list[Token], k: int) -> bool:
     of the text, or two letters at most, or a determiner's phrase started again right after
     the dash: "the cur-- the flap"). A word of the lexicon, or one that starts no cue word nor
     later word ("the mat-- sorry, the rug"), stays."""
-    global _VOCABULARY
     t = toks[k]
     if not t.norm.isalpha() or k + 1 >= len(toks) or toks[k + 1].norm not in _DASHES \
             or toks[k + 1].start != t.end:
@@ -272,10 +272,8 @@ def _cut_off(toks: list[Token], k: int) -> bool:
     if after is not None and after.start == toks[k + 1].end and after.norm not in _DASHES \
             and not after.is_punct:
         return False  # a hyphenated word written apart ("thr-ough" is one token anyway)
-    if not _VOCABULARY:
-        _VOCABULARY = _vocabulary()
     w = t.norm
-    if w in _VOCABULARY or lx.lemma(w) in _VOCABULARY:
+    if w in vocabulary() or lx.lemma(w) in vocabulary():
         return False
     starts = _CUE_WORDS | {x.norm for x in toks[k + 2:]}
     j = k + 1
@@ -346,4 +344,4 @@ def _comma_filler(toks: list[Token], k: int) -> int | None:
     return None
 
 
-__all__ = ["Token", "clean", "drop_quotes", "spoken_punctuation", "tokenize"]
+__all__ = ["Token", "clean", "drop_quotes", "spoken_punctuation", "tokenize", "vocabulary"]

@@ -362,7 +362,8 @@ class ClauseRules(PredicateRules):
                 self.make_subject(head)
             return None  # predicate() reads the auxiliary
         if n in lx.REPORTING_VERBS and c.postmod_of is not None and \
-                c.postmod_of in c.subjects and c.mode in (None, Mode.LOC) and \
+                (c.postmod_of in c.subjects or c.postmod_of.inner) and \
+                c.mode in (None, Mode.LOC) and \
                 speech_clause_at(self.toks, i + 1):
             # "Jo from estates says the grass matting ...", "the porter from facilities told
             # me ...", "Jo from estates says go over it": the speaker's location phrase ends at

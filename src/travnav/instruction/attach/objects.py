@@ -34,6 +34,7 @@ from travnav.instruction.chunker import (
 )
 from travnav.instruction.matching import singular
 from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
+from travnav.instruction.segment import vocabulary
 
 
 def contrastable(word: str) -> bool:
@@ -462,6 +463,23 @@ class ObjectRules(ClauseRules):
                 return m
         return None
 
+    def person_name(self, np: NounPhrase) -> bool:
+        """A bare capitalised word no list of the lexicon knows, inside a sentence (not its
+        first word, which a capital tells nothing about): a person's name ("ask Jo", "tell
+        Priya"). A sentence's first word ("Jo from estates says ...") is the reporting rule's
+        (:meth:`speaker`)."""
+        if np.first != np.last or np.elliptical:
+            return False
+        t = self.toks[np.first]
+        w = t.text
+        if not (w[:1].isupper() and w[1:].islower() and w.isalpha()) or \
+                t.norm in vocabulary() or lx.lemma(t.norm) in vocabulary():
+            return False
+        k = np.first - 1
+        while k >= 0 and self.toks[k].norm in ('"', "'"):
+            k -= 1
+        return k >= 0 and not (self.norm(k) in HARD or self.norm(k) in ("\u2014", "-"))
+
     def named_with(self, mods: tuple[str, ...], refs: list[Mention]) -> bool:
         """Whether "the X one" could mean a noun phrase the text named with X other than the
         antecedent found, whose own attribute of X's kind differs ("a red bean bag by the
@@ -482,6 +500,12 @@ class ObjectRules(ClauseRules):
         poss = self.possessive(np)
         if poss is not None:
             return poss
+        if self.person_name(np) and c.mode in (None, Mode.LOC) and self.exclude_cue is None:
+            # "Ask Jo from estates about the matting; go over it": a person no cue governs,
+            # never a landmark, topic or antecedent (issue 13, fresh22; "not over Rex" keeps
+            # its caution)
+            self.inner_mention(np)
+            return np.last + 1
         if np.head in lx.DEFECT_NOUNS and not np.elliptical and (
                 self.norm(np.first - 1) in lx.POSSESSION_WORDS
                 or self.norm(np.first) in lx.POSSESSION_WORDS):
