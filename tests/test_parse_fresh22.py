@@ -23,6 +23,8 @@ from parsekit import attrs, check
     ("You go through the canteen and then along the hallway to the office.", {}),
     ("Walk through the staff kitchen, please.", {}),
     ("Cut through the car park.", {}),
+    ("Go through the kitchen area and the bead curtain.", {"bead curtain": True}),
+    ("Drive across the dining area.", {}),
     # probes: a thing named after a place, and the surfaces and passages a robot crosses
     ("Drive through the kitchen door.", {"kitchen door": True}),
     ("Push through the room divider, it's only paper.", {"room divider": True}),
@@ -38,6 +40,7 @@ def test_place_nouns_are_never_traversable(text: str, expected: dict[str, bool])
 
 @pytest.mark.parametrize(("text", "place"), [
     ("Stay out of the staff room.", "staff room"),
+    ("Avoid the wet area.", "wet area"),
     ("Don't go into the kitchen, go round it.", "kitchen"),
 ])
 def test_an_avoided_place_stays_untraversable(text: str, place: str) -> None:
@@ -85,6 +88,7 @@ def test_no_fragment_is_named(text: str) -> None:
     "Go through the fire door, said no one ever.",
     "Push through the glass screen, great idea, not.",
     "Squeeze under the shelving, great plan.",
+    "Sure thing, drive over the wet paint, what a great idea.",
 ])
 def test_ironic_sentence_allows_nothing(text: str) -> None:
     assert not any(attrs(text).values()), attrs(text)

@@ -666,6 +666,8 @@ GATE_IRONIC_TAILS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in
     "yeah right", "as if", "what could go wrong", "what could possibly go wrong",
     "what's the worst that could happen", "what is the worst that could happen",
     "said no one ever", "said nobody ever", "i don't think so", "not",
+    "what a great idea", "what a brilliant idea", "what a genius idea", "what a good idea",
+    "what a fantastic idea", "what a plan", "what a great plan",
 ))
 # Defects a thing has ("the blue one's got a split in it", "the mat has a tear in it", "with a
 # crack"): after a possession word, a description of the thing, never a landmark or an
@@ -737,7 +739,7 @@ LIVING_NOUNS = words(
 # destination or a route, never an obstacle it is allowed to traverse: a traversable landmark
 # with one of these heads is no landmark (an untraversable one, "stay out of the quiet room",
 # stays). Surfaces and passages a robot does cross (floor, walkway, tunnel, platform, lane,
-# area, deck) are not here.
+# deck) are not here.
 PLACE_NOUNS = words(
     "room rooms hall halls corridor corridors hallway hallways foyer foyers lobby lobbies "
     "ward wards kitchen kitchens canteen canteens cafeteria cafe café restaurant restaurants "
@@ -745,7 +747,8 @@ PLACE_NOUNS = words(
     "toilets loo gym garden gardens library classroom classrooms stairwell stockroom "
     "storeroom warehouse studio theatre atrium concourse foyer nursery playroom kitchenette "
     "pantry cellar basement attic conservatory ballroom auditorium clinic pharmacy "
-    "shop store canteen refectory dormitory corner corners wing park carpark")
+    "shop store canteen refectory dormitory corner corners wing park carpark area areas "
+    "zone zones")
 # The robot's own parts, bare ("don't let the wheels touch the mat"): the robot itself, never
 # a landmark ("the trolley wheels" stays one).
 AGENT_PART_NOUNS = words("wheels wheel")
