@@ -160,6 +160,9 @@ def test_speaker_is_never_the_antecedent(text: str) -> None:
      {"side door": False, "strip curtain": True}),
     ("The gate is broken, so squeeze through the hedge gap.",
      {"gate": False, "hedge gap": True}),
+    # ... but "jammed open" is no obstacle
+    ("The gate's jammed open, so drive through it.", {"gate": True}),
+    ("The curtain is stuck open, go through it.", {"curtain": True}),
     # probes: a narrowing of a caution permits nothing; a later, finer noun phrase about
     # someone else is no restatement of the plural
     ("Avoid both curtains; well, only the first curtain.", {}),
@@ -189,6 +192,12 @@ def test_only_the_first_narrows_the_plural(text: str, expected: dict[str, bool])
     ("Go through the red curtain, not the blue one.",
      {"red curtain": True, "blue curtain": False}),
     ("There's a red bean bag by the blue curtain. Go through the blue one.", {}),
+    ("We have a red mat and a blue mat and a red rug. Drive over the red one.", {}),
+    ("The red bin is by the curtains; go through the blue one.", {}),
+    ("The red curtain near the bin is heavy, go through the blue one.",
+     {"blue curtain": True}),
+    ("Don't go through the red curtain by the lockers, the blue one's fine to go through.",
+     {"red curtain": False, "blue curtain": True}),
 ])
 def test_the_x_one_means_the_contrasted_compound(text: str,
                                                  expected: dict[str, bool]) -> None:

@@ -357,6 +357,9 @@ AVOID_ADJECTIVES = words(
     # issue 13, fresh22: "the second strip curtain's jammed"
     "jammed stuck broken"
 )
+# ... but "jammed open", "stuck open" is no obstacle.
+STUCK_ADJECTIVES = words("jammed stuck")
+OPEN_WORDS = words("open ajar wide")
 # Avoid adjectives that also describe a thing strong or weak enough to be passed ("the board is
 # solid, cross it", "the paper banner is breakable, so drive through it"): alone they keep
 # their subject out; a traversal of the same thing later in the same sentence decides.

@@ -485,11 +485,20 @@ class ObjectRules(ClauseRules):
         antecedent found, whose own attribute of X's kind differs ("a red bean bag by the
         blue curtain ... the blue one")."""
         kinds = {_kind(w) for w in mods} - {None}
-        if not refs or not kinds or set(mods) <= set(refs[0].modifiers) or not any(
-                _kind(w) in kinds for w in refs[0].modifiers):
+        if not refs or not kinds or not any(_kind(w) in kinds for w in refs[0].modifiers):
             return False
-        return any(m is not refs[0] and m.head != refs[0].head and set(mods) <= set(m.modifiers)
-                   and m.role != Role.AGENT for m in self.mentions)
+        ref = refs[0]
+        if any(m is not ref and m.head != ref.head and set(mods) <= set(m.modifiers)
+               and m.role != Role.AGENT for m in self.mentions):
+            return True
+        # "The red bin is by the curtains; go through the blue one": a thing of another kind
+        # named after the contrasted antecedent, not inside its noun phrase ("the red curtain
+        # by the lockers"), could as well be meant
+        return not set(mods) <= set(ref.modifiers) and any(
+            m.span[0] > ref.span[1] and not m.inner and m.head != ref.head and singular(m.head)
+            != singular(ref.head) and m.role != Role.AGENT and m.head not in lx.LIVING_NOUNS
+            and m.head not in lx.GATE_AREA_NOUNS and m.head not in lx.PLACE_NOUNS
+            and not m.describes for m in self.mentions)
 
     def noun_phrase(self, np: NounPhrase) -> int:
         name, head, mods, span = np.name, np.head, np.modifiers, np.span

@@ -126,8 +126,9 @@ class PredicateRules(CorrectionRules):
             mode = None
             if word in lx.TRAVERSE_ADJECTIVES:
                 mode = Mode.TRAVERSE
-            elif word in lx.AVOID_ADJECTIVES or word in lx.UNTRAVERSABLE_ADJECTIVES:
-                mode = Mode.AVOID
+            elif (word in lx.AVOID_ADJECTIVES or word in lx.UNTRAVERSABLE_ADJECTIVES) and not (
+                    word in lx.STUCK_ADJECTIVES and self.norm(k + 1) in lx.OPEN_WORDS):
+                mode = Mode.AVOID  # ("the gate's jammed open": no obstacle)
             elif word in lx.OBSTACLE_NOUNS or (
                     self.norm(k + 1) in lx.OBSTACLE_NOUNS and word not in lx.PREDICATE_SKIP):
                 k += 0 if word in lx.OBSTACLE_NOUNS else 1  # "a trip hazard", "a fire risk"
