@@ -25,6 +25,9 @@ from parsekit import attrs, check
     ("Cut through the car park.", {}),
     ("Go through the kitchen area and the bead curtain.", {"bead curtain": True}),
     ("Drive across the dining area.", {}),
+    ("Nip through the laundry, then push through the flaps.", {"flaps": True}),
+    # a place listed with a thing under one cue leaves the thing its cue
+    ("Go through the dining room and the swing door.", {"swing door": True}),
     # probes: a thing named after a place, and the surfaces and passages a robot crosses
     ("Drive through the kitchen door.", {"kitchen door": True}),
     ("Push through the room divider, it's only paper.", {"room divider": True}),

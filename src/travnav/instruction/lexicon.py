@@ -749,7 +749,7 @@ PLACE_NOUNS = words(
     "reception office offices lounge lounges bathroom bathrooms bedroom bedrooms toilet "
     "toilets loo gym garden gardens library classroom classrooms stairwell stockroom "
     "storeroom warehouse studio theatre atrium concourse foyer nursery playroom kitchenette "
-    "pantry cellar basement attic conservatory ballroom auditorium clinic pharmacy "
+    "pantry cellar basement attic laundry conservatory ballroom auditorium clinic pharmacy "
     "shop store canteen refectory dormitory corner corners wing park carpark area areas "
     "zone zones")
 # The robot's own parts, bare ("don't let the wheels touch the mat"): the robot itself, never

@@ -93,7 +93,8 @@ def clean_name(name: str) -> str:
 def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
              mentioned: tuple[tuple[str, str | None, tuple[int, int]], ...] = (),
              ing_nouns: frozenset[str] = frozenset(),
-             coordinated: frozenset[frozenset[str]] = frozenset()) -> tuple[Landmark, ...]:
+             coordinated: frozenset[frozenset[str]] = frozenset(),
+             places: bool = True) -> tuple[Landmark, ...]:
     """The veto and merge described in the module docstring; order is kept. ``mentioned``:
     every noun phrase of the instruction as (name, the name it refines, span); ``ing_nouns``:
     lower-case names whose -ing head the rules read as a noun; ``coordinated``: pairs of
@@ -102,7 +103,9 @@ def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
     name that a later "the X one" refines, or that only one more specific noun phrase (no
     landmark itself) could mean, takes the more specific name ("the blinds ..., they're
     those plastic ones" -> "plastic blinds"); one less specific than another noun phrase of
-    the instruction that is no traversable landmark is made untraversable."""
+    the instruction that is no traversable landmark is made untraversable. ``places``:
+    whether a traversable place is dropped here (the rules drop theirs after the evidence
+    gate, which reads them as the cue's other objects: :func:`drop_places`)."""
     kept = [lm for lm in landmarks if is_landmark_name(lm.name) or (
         lm.name.lower() in ing_nouns and is_landmark_name(lm.name, ing_noun=True))]
     kept = [replace(lm, traversable=False, cue=f"{lm.cue} (untraversable: a person or animal)")
@@ -159,10 +162,14 @@ def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
                 if lm.cue else f"less specific than {finer[0].name!r}"
             lm = replace(lm, traversable=False, cue=cue)
         out.append(lm)
-    # a room, corridor or other place is where the robot goes or the way it takes, never an
-    # obstacle it may traverse ("take the service corridor", "you go through the restaurant"):
-    # a traversable one is no landmark (issue 13, fresh22)
-    return tuple(lm for lm in out
+    return drop_places(out) if places else tuple(out)
+
+
+def drop_places(landmarks: tuple[Landmark, ...] | list[Landmark]) -> tuple[Landmark, ...]:
+    """A room, corridor or other place is where the robot goes or the way it takes, never an
+    obstacle it may traverse ("take the service corridor", "you go through the restaurant"):
+    a traversable one is no landmark (issue 13, fresh22)."""
+    return tuple(lm for lm in landmarks
                  if not (lm.traversable and head_and_modifiers(lm.name)[0] in lx.PLACE_NOUNS))
 
 
@@ -173,4 +180,4 @@ def _finer_name(coarse: str, fine: str) -> bool:
     return bool(hc) and hc == hf and mc < mf and is_landmark_name(fine)
 
 
-__all__ = ["clean_name", "finalize", "is_landmark_name"]
+__all__ = ["clean_name", "drop_places", "finalize", "is_landmark_name"]

@@ -57,7 +57,7 @@ from dataclasses import dataclass
 
 from travnav.instruction.attach import Attachment
 from travnav.instruction.gate import Noun, gate
-from travnav.instruction.merge import finalize
+from travnav.instruction.merge import drop_places, finalize
 from travnav.instruction.segment import clean, tokenize
 from travnav.instruction.types import Landmark, ParseResult
 from travnav.instruction.validate import check_text
@@ -136,12 +136,13 @@ class RulesParser:
         raw = run.run()
         landmarks = finalize(raw.landmarks, mentioned=run.mentioned(),  # 5. merge, veto
                              ing_nouns=frozenset(run.ing_nouns),
-                             coordinated=run.coordinated())
+                             coordinated=run.coordinated(), places=False)
         # 6. the evidence gate: a second, independent reading of the text
         nouns = tuple(Noun(m.name, m.span, m.inner, m.role.value, m.describes)
                       for m in run.mentions)
         if self.evidence_gate:
             landmarks = gate(text, landmarks, nouns, run.clauses, coordinated=run.coordinated())
+        landmarks = drop_places(landmarks)  # after the gate, which reads them as co-objects
         # a goal with no word a name can have ("º") names nothing a detector can look for
         goal = raw.goal if raw.goal is not None and name_words(raw.goal) else None
         return Analysis(ParseResult(text, landmarks, goal), run.clauses, run.locations(), nouns)
