@@ -243,3 +243,21 @@ def test_person_name_inside_a_sentence(text: str, expected: dict[str, bool]) -> 
 def test_person_name_is_no_landmark(text: str) -> None:
     got = attrs(text)
     assert not {"jo", "amir", "kemi"} & set(got), got
+
+
+# ----------------------------------------------- "X, not <another preposition> it": a manner
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Go over the foam hurdle, not under it.", {"foam hurdle": True}),
+    ("Go under the barrier arm, not over it.", {"barrier arm": True}),
+    ("Push through the hedge, not over it.", {"hedge": True}),
+    ("Go thr-- sorry, over, go over the low bench, not under it.", {"low bench": True}),
+    # probes: the same preposition refused, a caution, a verb negated, doubt
+    ("Go over the hurdle, not over it.", {"hurdle": False}),
+    ("Please go round the desks, not under them.", {"desks": False}),
+    ("Go over the cable, don't drive under it.", {"cable": False}),
+    ("Maybe go over the hurdle, not under it.", {"hurdle": False}),
+    ("Go over the hurdle and not under it.", {"hurdle": False}),
+])
+def test_another_preposition_refused_is_a_manner(text: str,
+                                                 expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -726,6 +726,11 @@ def negated_after(text: str, lm: Landmark, cue: tuple[int, int], nouns: Sequence
         if j is None or j == 0 or any(x in lx.AROUND_PREPS or x in lx.DETERMINERS
                                       or x in lx.HARD_PUNCT or x == "," for x in rest[:j]):
             continue
+        cue_prep = (text[cue[0]:cue[1]].lower().split() or [""])[-1]
+        if w.text == "not" and k > 0 and ws[k - 1].text == "," and j == 1 and \
+                rest[0] in lx.TRAVERSE_PREPS and cue_prep in lx.TRAVERSE_PREPS and \
+                rest[0] != cue_prep:
+            continue  # "go over the foam hurdle, not under it": a manner, not a refusal
         at = after + w.start
         if any(after <= n.span[0] < at and n.span != lm.span for n in nouns):
             return None

@@ -122,6 +122,11 @@ class CorrectionRules(TopicRules):
                 if nxt in lx.AROUND_PREPS and self.norm(j + m + 1) in ("it", "them") and \
                         phrase in manner:
                     return j + m + 2  # "through the curtain rather than round it": a manner
+                if nxt in lx.TRAVERSE_PREPS and self.norm(j + m + 1) in ("it", "them") and \
+                        phrase in manner and self.other_traverse_prep(nxt):
+                    # "go over the foam hurdle, not under it": the way across, a manner
+                    # (issue 13, fresh22); the thing is still traversed
+                    return j + m + 2
                 if lx.lemma(nxt) in lx.MOTION_VERBS and phrase in manner and \
                         self.norm(j + m + 1) in lx.AROUND_PREPS and \
                         self.norm(j + m + 2) in ("it", "them"):
@@ -139,6 +144,16 @@ class CorrectionRules(TopicRules):
                         return None
                     return j + m
         return None
+
+    def other_traverse_prep(self, prep: str) -> bool:
+        """The clause is a positive traversal of an object just named, by a traversal
+        preposition other than ``prep`` ("go over the hurdle" before "not under it")."""
+        c = self.c
+        words = (c.cue or "").lower().split()
+        return c.mode == Mode.TRAVERSE and not c.neg and c.cue_has_object and \
+            not c.forced_neg and not c.carry_neg and bool(words) and \
+            words[-1] in lx.TRAVERSE_PREPS and words[-1] != prep and \
+            self.last_np_end == self.pos - 1
 
     def bare_name_at(self, k: int) -> bool:
         """A single content word that is no verb, adverb or adjective and ends its clause:
