@@ -261,3 +261,19 @@ def test_person_name_is_no_landmark(text: str) -> None:
 def test_another_preposition_refused_is_a_manner(text: str,
                                                  expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- a thing with a defect is kept out
+@pytest.mark.parametrize(("text", "expected"), [
+    ("We've got a big blue crash mat and a small red crash mat in the PE hall; the small "
+     "one's fine to go over, the big one's got a tear.",
+     {"big blue crash mat": False, "small red crash mat": True}),
+    ("There's a long grey runner and a short green runner; the short one is fine to cross, "
+     "the long one has a rip in it.", {"long grey runner": False, "short green runner": True}),
+    ("The tarp has a tear, so don't go over it.", {"tarp": False}),
+    # probes: a permission later in the sentence decides; the speaker's own things
+    ("The doormat has a hole in it but you can drive over it.", {"doormat": True}),
+    ("I've got a hole in my sock, go over the mat.", {"mat": True}),
+])
+def test_a_defect_keeps_its_owner_out(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -35,6 +35,7 @@ from travnav.instruction.chunker import (
 from travnav.instruction.matching import singular
 from travnav.instruction.roles import LANDMARK_MODES, Mode, Role
 from travnav.instruction.segment import vocabulary
+from travnav.names import normalise
 
 
 def contrastable(word: str) -> bool:
@@ -480,6 +481,17 @@ class ObjectRules(ClauseRules):
             k -= 1
         return k >= 0 and not (self.norm(k) in HARD or self.norm(k) in ("\u2014", "-"))
 
+    def as_named(self, name: str, mods: tuple[str, ...], head: str) -> str:
+        """The name "the X one" resolved to, as the text named that thing: "a big blue crash
+        mat and a small red crash mat ...; the small one's fine ..., the big one's got a
+        tear" -> "big blue crash mat", not "big red crash mat" (issue 13, fresh22): when no
+        noun phrase was named ``name`` but exactly one of the head was named with X."""
+        if not mods or any(normalise(m.name) == normalise(name) for m in self.mentions):
+            return name
+        same = {m.name for m in self.mentions if m.role != Role.AGENT
+                and singular(m.head) == singular(head) and set(mods) <= set(m.modifiers)}
+        return same.pop() if len(same) == 1 else name
+
     def named_with(self, mods: tuple[str, ...], refs: list[Mention]) -> bool:
         """Whether "the X one" could mean a noun phrase the text named with X other than the
         antecedent found, whose own attribute of X's kind differs ("a red bean bag by the
@@ -519,8 +531,16 @@ class ObjectRules(ClauseRules):
                 self.norm(np.first - 1) in lx.POSSESSION_WORDS
                 or self.norm(np.first) in lx.POSSESSION_WORDS):
             # "the blue one's got a split in it", "the mat has a tear": a defect of the thing
-            # named before, which describes it; never a landmark, topic or antecedent
+            # named before, which describes it; never a landmark, topic or antecedent. The
+            # clause's subject is kept out ("the big one's got a tear"); a traversal later in
+            # the sentence decides ("the doormat has a hole in it but you can drive over it")
             self.inner_mention(np)
+            subjects = [m for m in c.subjects if not m.inner and m.head not in lx.LIVING_NOUNS]
+            if subjects and c.mode in (None, Mode.LOC) and not c.neg:
+                cue = self.span_text(np.first - 1, np.last)
+                self.begin_group((Mode.AVOID, False, cue))
+                for m in subjects:
+                    self.assign(m, False, cue, descriptive=True)
             return np.last + 1
         if self.material_ellipsis(np):  # "the red curtain, no wait, the glass."
             np = replace(np, elliptical=True)
@@ -584,6 +604,7 @@ class ObjectRules(ClauseRules):
                     name = " ".join([*_ordered([*name.split()[:-1], *keep]), ref_head]) \
                         if mods else ref.name
                 head = ref_head
+                name = self.as_named(name, mods, ref_head)
             elif not mods or np.elliptical:
                 return np.last + 1
         elif (head in lx.NEVER_LANDMARK and not placeholder_named(head, mods)) or (
