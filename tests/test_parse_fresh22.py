@@ -41,6 +41,19 @@ def test_place_nouns_are_never_traversable(text: str, expected: dict[str, bool])
     check(text, expected)
 
 
+@pytest.mark.parametrize(("text", "expected"), [
+    ("You go through the canteen, there's a ribbon curtain, you can go through it.",
+     {"ribbon curtain": True}),
+    ("Go through the lobby, there is a bead curtain, push through it.",
+     {"bead curtain": True}),
+    ("In the kitchen there's a bead curtain, go through it.", {"bead curtain": True}),
+    # probe: a place named after the thing could be what "it" means
+    ("There's a mat in the hall, go through it.", {}),
+])
+def test_place_before_the_topic_is_no_rival(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
 @pytest.mark.parametrize(("text", "place"), [
     ("Stay out of the staff room.", "staff room"),
     ("Avoid the wet area.", "wet area"),

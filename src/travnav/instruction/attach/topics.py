@@ -225,8 +225,12 @@ class TopicRules(CautionRules):
         names = {r.name for r in refs}
         starts = [k for k, m in enumerate(self.mentions) if any(m is r for r in refs)]
         first = min([self.sent_first_mention, *starts])
+        # a place named before the antecedent ("you go through the canteen, there's a ribbon
+        # curtain, you can go through it") is where the new topic is, never what is meant
+        begin = min((r.span[0] for r in refs), default=0)
         return any(m.name not in names and m.role != Role.AGENT and not m.describes and
-                   m.head not in lx.GROUND_NOUNS and (
+                   m.head not in lx.GROUND_NOUNS and not (
+                       m.head in lx.PLACE_NOUNS and m.span[0] < begin) and (
             plural is None or (singular(m.head) != m.head) == plural)
             for m in self.mentions[first:])
 
