@@ -26,6 +26,11 @@ from parsekit import attrs, check
     ("Go through the kitchen area and the bead curtain.", {"bead curtain": True}),
     ("Drive across the dining area.", {}),
     ("Nip through the laundry, then push through the flaps.", {"flaps": True}),
+    ("Cross the courtyard and go through the arch.", {"arch": True}),
+    ("Cross the playground to the gate.", {}),
+    ("Go across the field, then over the stile.", {"stile": True}),
+    # a queue is people
+    ("Go through the queue.", {}),
     # a place listed with a thing under one cue leaves the thing its cue
     ("Go through the dining room and the swing door.", {"swing door": True}),
     # probes: a thing named after a place, and the surfaces and passages a robot crosses

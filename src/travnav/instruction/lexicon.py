@@ -735,7 +735,8 @@ LIVING_NOUNS = words(
     "crowd audience surgeon surgeons carer carers parent parents owner neighbour "
     "officer chef waiter waitress housekeeper receptionist technician "
     "technicians engineer driver passenger passengers public infant infants adult adults "
-    "dog dogs cat cats puppy kitten horse horses pet pets animal animals bird birds"
+    "dog dogs cat cats puppy kitten horse horses pet pets animal animals bird birds "
+    "queue queues"
 )
 # Rooms, corridors and other places (issue 13, fresh22): where the robot goes or the way it
 # takes ("take the service corridor behind reception", "you go through the restaurant"), a
@@ -751,7 +752,8 @@ PLACE_NOUNS = words(
     "storeroom warehouse studio theatre atrium concourse foyer nursery playroom kitchenette "
     "pantry cellar basement attic laundry conservatory ballroom auditorium clinic pharmacy "
     "shop store canteen refectory dormitory corner corners wing park carpark area areas "
-    "zone zones")
+    "zone zones courtyard courtyards playground playgrounds yard yards forecourt plaza "
+    "field fields paddock paddocks meadow woods forest")
 # The robot's own parts, bare ("don't let the wheels touch the mat"): the robot itself, never
 # a landmark ("the trolley wheels" stays one).
 AGENT_PART_NOUNS = words("wheels wheel")
