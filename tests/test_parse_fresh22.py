@@ -110,6 +110,8 @@ def test_no_fragment_is_named(text: str) -> None:
     "Push through the glass screen, great idea, not.",
     "Squeeze under the shelving, great plan.",
     "Sure thing, drive over the wet paint, what a great idea.",
+    "Feel free to go through the hedge, if you want to get stuck.",
+    "Drive over the netting if you fancy getting tangled.",
 ])
 def test_ironic_sentence_allows_nothing(text: str) -> None:
     assert not any(attrs(text).values()), attrs(text)
@@ -121,6 +123,8 @@ def test_ironic_sentence_allows_nothing(text: str) -> None:
     ("Yeah, sure, you can go through the curtain.", {"curtain": True}),
     ("Oh, and go through the curtain.", {"curtain": True}),
     ("Go through the plastic flap; great idea, it saves time.", {"plastic flap": True}),
+    ("Go through the curtain if you want to get there quicker.", {"curtain": True}),
+    ("Go through the curtain; if you get stuck, call me.", {"curtain": True}),
     ("Oh sure, drive through the glass door, genius. No! Go round it. The bead curtain is "
      "fine to go through.", {"glass door": False, "bead curtain": True}),
 ])
@@ -295,3 +299,12 @@ def test_another_preposition_refused_is_a_manner(text: str,
 ])
 def test_a_defect_keeps_its_owner_out(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "Go through the curtain, or not, your call.",
+    "Drive over the mat or round it, your choice.",
+])
+def test_your_call_is_no_landmark(text: str) -> None:
+    got = attrs(text)
+    assert not {"call", "choice"} & set(got), got

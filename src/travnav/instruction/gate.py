@@ -146,7 +146,8 @@ def irony_marker(text: str, start: int, end: int) -> str | None:
     """Irony in the sentence ``text[start:end]`` (issue 13, fresh22): an ironic lead that
     opens it, commas ignored ("Oh yeah, sure, drive straight through the glass partition"), or
     an ironic tail after a comma that ends it ("..., great idea.", "..., what could possibly
-    go wrong"): what it says is meant the other way round."""
+    go wrong"), or a wish for a bad outcome ("..., if you want to get stuck"): what it says
+    is meant the other way round."""
     ws = [w.text for w in words_of(text[start:end])]
     while ws and ws[-1] in lx.HARD_PUNCT:
         ws.pop()
@@ -160,6 +161,12 @@ def irony_marker(text: str, start: int, end: int) -> str | None:
         n = len(ph)
         if len(ws) > n and tuple(ws[-n:]) == ph and ws[-n - 1] == ",":
             return f"irony ({' '.join(ph)!r})"
+    for k in range(len(ws) - 2):
+        if ws[k] == "if" and ws[k + 1] in lx.GATE_ROBOT_SUBJECTS and \
+                ws[k + 2] in lx.GATE_IRONIC_WISHES:
+            bad = next((w for w in ws[k + 3:k + 8] if w in lx.GATE_BAD_OUTCOMES), None)
+            if bad is not None:  # "..., if you want to get stuck"
+                return f"irony ('if {ws[k + 1]} {ws[k + 2]} ... {bad}')"
     return None
 
 

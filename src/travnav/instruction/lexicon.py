@@ -602,6 +602,8 @@ IDIOMS: tuple[tuple[str, ...], ...] = (
     ("if", "possible"), ("as", "well"), ("all", "right"), ("by", "the", "way"),
     ("at", "the", "end"), ("in", "a", "minute"), ("for", "now"), ("of", "course"),
     ("mind", "you"), ("no", "harm", "in"), ("not", "only"), ("a", "touch"), ("a", "tad"),
+    # "..., or not, your call": a choice left to the robot, no noun (issue 13, fresh22)
+    ("your", "call"), ("your", "choice"), ("up", "to", "you"),
 )
 # Idioms that are a whole predicate ("don't beat around the bush", "break a leg"): skipped
 # like IDIOMS, and the clause counts as having a verb, so a negator before one is spent on
@@ -663,6 +665,12 @@ GATE_IRONIC_LEADS: tuple[tuple[str, ...], ...] = (
     ("oh", "great"), ("oh", "brilliant"), ("oh", "yeah", "totally"), ("sure", "sure"),
     ("oh", "of", "course"), ("as", "if"),
 )
+# "..., if you want to get stuck", "if you fancy getting tangled": a wish for a bad outcome
+# after a permission is irony (the gate, like the tails).
+GATE_IRONIC_WISHES = words("want wanna fancy like")
+GATE_BAD_OUTCOMES = words(
+    "stuck tangled trapped broken hurt damaged wrecked smashed squashed electrocuted "
+    "soaked caught crushed killed scrapped binned fired shattered")
 GATE_IRONIC_TAILS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in (
     "great idea", "brilliant idea", "genius idea", "fantastic idea", "wonderful idea",
     "excellent idea", "super idea", "smart idea", "great plan", "brilliant plan", "genius",
