@@ -308,3 +308,13 @@ def test_a_defect_keeps_its_owner_out(text: str, expected: dict[str, bool]) -> N
 def test_your_call_is_no_landmark(text: str) -> None:
     got = attrs(text)
     assert not {"call", "choice"} & set(got), got
+
+
+@pytest.mark.parametrize("text", [
+    "Go through the curtain, cheers mate.",
+    "Push through the curtain, bless you.",
+    "Push through the curtain, bye.",
+])
+def test_a_sign_off_is_no_landmark(text: str) -> None:
+    got = attrs(text)
+    assert got == {"curtain": True}, got

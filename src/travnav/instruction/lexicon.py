@@ -586,7 +586,9 @@ INTERJECTIONS = words(
     "yo psst ahem hiya dear love mate darling sweetheart hun buddy pal lol omg "
     "basically literally anyway anyhow tbh imo imho btw idk fr ngl smh lmao lmfao rofl brb "
     "everywhere somewhere anywhere avast "
-    "fyi bro dude shh negative affirmative roger wilco"
+    "fyi bro dude shh negative affirmative roger wilco "
+    # thanks and sign-offs ("..., cheers mate", "..., bless you"): issue 13, fresh22
+    "cheers bless ciao bye goodbye"
 )
 # Idioms around cues: skipped whole, so none of their words becomes a landmark or a cue
 # ("feel free to go", "no worries", "take your time", "watch your speed").
