@@ -314,6 +314,10 @@ def test_your_call_is_no_landmark(text: str) -> None:
     "Go through the curtain, cheers mate.",
     "Push through the curtain, bless you.",
     "Push through the curtain, bye.",
+    "Go through the curtain, merry Christmas.",
+    "Go through the curtain, happy new year.",
+    "Go through the curtain, touch wood.",
+    "Go through the curtain, good luck.",
 ])
 def test_a_sign_off_is_no_landmark(text: str) -> None:
     got = attrs(text)

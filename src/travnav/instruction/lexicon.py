@@ -606,6 +606,10 @@ IDIOMS: tuple[tuple[str, ...], ...] = (
     ("mind", "you"), ("no", "harm", "in"), ("not", "only"), ("a", "touch"), ("a", "tad"),
     # "..., or not, your call": a choice left to the robot, no noun (issue 13, fresh22)
     ("your", "call"), ("your", "choice"), ("up", "to", "you"),
+    # greetings and wishes ("..., merry Christmas" made "merry christmas" traversable)
+    ("merry", "christmas"), ("happy", "christmas"), ("happy", "new", "year"),
+    ("happy", "birthday"), ("happy", "holidays"), ("happy", "easter"), ("touch", "wood"),
+    ("fingers", "crossed"), ("good", "luck"), ("best", "of", "luck"),
 )
 # Idioms that are a whole predicate ("don't beat around the bush", "break a leg"): skipped
 # like IDIOMS, and the clause counts as having a verb, so a negator before one is spent on
