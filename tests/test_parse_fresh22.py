@@ -322,3 +322,28 @@ def test_your_call_is_no_landmark(text: str) -> None:
 def test_a_sign_off_is_no_landmark(text: str) -> None:
     got = attrs(text)
     assert got == {"curtain": True}, got
+
+
+# ----------------------------------------------- more conditions the gate reads
+@pytest.mark.parametrize("text", [
+    "Were the gate open, you could go through it.",
+    "So, were the barrier up, you could drive under it.",
+    "Had the floor been dry, you could have crossed it.",
+    "In the event the flap is unlocked, push through it.",
+    "Cross the lawn, subject to the gardener's say-so.",
+    "Cross the lawn, pending approval.",
+])
+def test_condition_allows_nothing(text: str) -> None:
+    assert not any(attrs(text).values()), attrs(text)
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # a subordinator is no part of a noun phrase
+    ("Go through the curtain whenever you like.", {"curtain": True}),
+    # probes: "had a look", a question, and "should ... anyway" (fresh14's permission)
+    ("Should the drape be closed, push through it anyway, it's just fabric.",
+     {"drape": True}),
+    ("The mats were the problem; go over the rug.", {"mats": False, "rug": True}),
+])
+def test_condition_probes(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

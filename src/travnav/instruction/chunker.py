@@ -54,7 +54,7 @@ def is_adverb(norm: str) -> bool:
 def is_closed_class(norm: str) -> bool:
     return (norm in lx.DETERMINERS or norm in lx.PREPOSITIONS or norm in lx.CONJUNCTIONS
             or norm in lx.AUXILIARIES or norm in lx.PRONOUNS_OTHER or norm in lx.NEGATORS
-            or norm in lx.PRONOUNS_REF)
+            or norm in lx.PRONOUNS_REF or norm in lx.SUBORDINATORS)
 
 
 def is_content(tok: Token) -> bool:

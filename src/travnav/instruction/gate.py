@@ -170,6 +170,20 @@ def irony_marker(text: str, start: int, end: int) -> str | None:
     return None
 
 
+def inverted_condition(text: str, start: int, end: int) -> str | None:
+    """A sentence that opens with an inverted condition (issue 13, fresh22): "Were the gate
+    open, you could go through it", "Had the floor been dry, ...": a hypothetical."""
+    ws = [w.text for w in words_of(text[start:end]) if w.text != ","]
+    while ws and (ws[0] in lx.FILLERS or ws[0] in lx.GATE_CLAUSE_GLUE):
+        ws.pop(0)
+    verb = {"had": "been"}.get(ws[0] if ws else "")
+    if len(ws) > 2 and ws[0] in lx.GATE_INVERTED_CONDITIONALS and (
+            ws[1] in lx.DETERMINERS or ws[1] in ("it", "they", "that", "this")) and \
+            "?" not in text[start:end] and (verb is None or verb in ws[2:7]):
+        return f"a hypothetical ({ws[0]} {ws[1]} ...)"  # not "had a look at it"
+    return None
+
+
 def _clause_end(text: str, pos: int, end: int) -> int:
     """Where the clause at ``pos`` ends: before a contrast word after it ("..., but the gate
     after it stays shut" is another clause), unless that word brings a restriction of its own
@@ -879,7 +893,8 @@ def fault(text: str, lm: Landmark, nouns: Sequence[Noun], clause: str | None,
         if cue is None or not s <= cue[0] < e:
             where.append((_clause_start(text, s, lm.span[0]), e, cue is None))
         for s, e, question in where:
-            why = irony_marker(text, *_sentence_of(sents, s))
+            why = irony_marker(text, *_sentence_of(sents, s)) or \
+                inverted_condition(text, *_sentence_of(sents, s))
             if why is not None:
                 return why
             if _answered(text, sents, _sentence_of(sents, s)):

@@ -965,10 +965,17 @@ GATE_CONDITIONALS = words(
 GATE_CONDITIONAL_PHRASES: tuple[tuple[str, ...], ...] = (
     ("as", "long", "as"), ("so", "long", "as"), ("in", "case"), ("only", "when"),
     ("on", "condition"), ("depending", "on"), ("as", "soon", "as"),
+    # issue 13, fresh22: "in the event the flap is unlocked", "subject to the gardener's
+    # say-so", "pending approval"
+    ("in", "the", "event"), ("subject", "to"), ("pending",),
 )
 # "once/when/whenever/after" + a subject other than the robot state a condition on the world
 # ("once it's dry", "when the door opens"); "when you get there" sequences the robot's route.
 GATE_STATE_TEMPORALS = words("once when whenever")
+# A sentence opening "Were the gate open, ...", "Had the floor been dry, ...": an inverted
+# condition (the gate's doubt check; "Should the curtain be closed, push through it anyway" is
+# labelled a permission in fresh14).
+GATE_INVERTED_CONDITIONALS = words("were had")
 # "once" before these counts, no condition ("been through it once today", "once more").
 GATE_FREQUENCY_AFTER_ONCE = words(
     "today tonight more again already before yesterday this per every or twice")
