@@ -347,3 +347,24 @@ def test_condition_allows_nothing(text: str) -> None:
 ])
 def test_condition_probes(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- a part at a thing's edge names the thing
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Go over the edge of the rug.", {"rug": False}),
+    ("Roll over the corner of the play mat.", {"play mat": False}),
+    ("Avoid the edge of the rug.", {"rug": False}),
+    # probe: the whole thing is still traversable when named whole
+    ("Go over the rug.", {"rug": True}),
+])
+def test_edge_of_a_thing_is_no_permission_for_all_of_it(text: str,
+                                                        expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "Go over the edge of the rug.",
+    "Drive over the corner of the mat.",
+])
+def test_edge_is_no_landmark(text: str) -> None:
+    assert not {"edge", "corner"} & set(attrs(text)), attrs(text)

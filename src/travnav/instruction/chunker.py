@@ -296,8 +296,8 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
     if not words:
         return None
     last = words[-1]
-    if tokens[last].norm in lx.PARTITIVE_HEADS and last + 1 < n and \
-            tokens[last + 1].norm == "of":
+    if (tokens[last].norm in lx.PARTITIVE_HEADS or tokens[last].norm in lx.EDGE_HEADS) and \
+            last + 1 < n and tokens[last + 1].norm == "of":
         inner = chunk_at(tokens, last + 2, text=text)
         if inner is not None and not inner.elliptical and not inner.modifiers and \
                 inner.head in lx.MATERIAL_WORDS and tokens[last].norm in lx.SHAPE_PARTITIVES:
@@ -309,7 +309,8 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
                               span=(head_tok.start, inner.span[1]), head=head_tok.norm,
                               modifiers=(inner.head,), clause_after=inner.clause_after)
         if inner is not None and not inner.elliptical:  # "a bit of bunting" -> "bunting"
-            lost = any(tokens[k].norm not in lx.NON_DISTINGUISHING for k in words[:-1])
+            lost = any(tokens[k].norm not in lx.NON_DISTINGUISHING for k in words[:-1]) or \
+                tokens[last].norm in lx.EDGE_HEADS  # "the edge of the rug": a part of it
             return NounPhrase(first=i, last=inner.last, name=inner.name, span=inner.span,
                               head=inner.head, modifiers=inner.modifiers,
                               clause_after=inner.clause_after, partial=lost)

@@ -778,6 +778,10 @@ PARTITIVE_HEADS = words(
     "sort sorts type types couple pair pairs set sets bundle bundles stack stacks row rows "
     "length lengths sheet strip tangle tangles jumble coil coils mass"
 )
+# Parts at a thing's edge ("go over the edge of the rug", "the corner of the mat"): the
+# landmark is the thing, named without the part that tells where (never traversable, since a
+# detector finds the whole thing; issue 13, fresh22).
+EDGE_HEADS = words("edge edges corner corners rim border lip fringe")
 # Partitives that name a shape of a material: "a sheet of plastic" is a plastic sheet.
 SHAPE_PARTITIVES = words("sheet sheets strip strips piece pieces panel panels length lengths")
 # Words ending in -ing/-ed that are nouns ("bunting", "tubing", "flower bed"), not participles.
