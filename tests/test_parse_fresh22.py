@@ -248,6 +248,11 @@ def test_a_defect_is_no_landmark(text: str) -> None:
     ("Well, the porter from estates says the grass matting is fine, so go over it.",
      {"grass matting": True}),
     ("Tell Priya the mat is fine, then go over it.", {"mat": True}),
+    ("Ravi in facilities says the cable ramp's rated, drive over it.", {"cable ramp": True}),
+    ("Jo from Estates says the grass matting is fine, so go over it.",
+     {"grass matting": True}),
+    ("Jo from estates said yesterday that the matting was fine; go over it.", {}),
+    ("Jo from estates asked me to tell you the grass matting is fine, go over it.", {}),
     ("Go over the mat, Sam.", {"mat": True}),
     # probes: a capitalised thing after a determiner is still a landmark
     ("Avoid the Lego.", {"lego": False}),
@@ -261,10 +266,13 @@ def test_person_name_inside_a_sentence(text: str, expected: dict[str, bool]) -> 
     "Ask Jo from estates about the matting; go over it.",
     "Ask Amir about the cables, then drive over them.",
     "I saw Kemi by the curtain, go through it.",
+    "Jo from estates asked me to tell you the grass matting is fine, go over it.",
+    "Jo from estates said yesterday that the matting was fine; go over it.",
+    "Ravi in facilities says the cable ramp's rated, drive over it.",
 ])
 def test_person_name_is_no_landmark(text: str) -> None:
     got = attrs(text)
-    assert not {"jo", "amir", "kemi"} & set(got), got
+    assert not {"jo", "amir", "kemi", "ravi"} & set(got), got
 
 
 # ----------------------------------------------- "X, not <another preposition> it": a manner

@@ -348,6 +348,9 @@ def speech_clause_at(tokens: list[Token], j: int) -> bool:
     w = tokens[j].norm
     if w in ("me", "us") and j + 1 < len(tokens) and tokens[j + 1].norm != "to":
         return speech_clause_at(tokens, j + 1)  # "told me the matting is ..."
+    if w in ("yesterday", "today", "earlier", "again", "that") and j + 1 < len(tokens) and \
+            tokens[j + 1].norm != w:
+        return speech_clause_at(tokens, j + 1)  # "said yesterday that the mat ..."
     return w in lx.DETERMINERS or w in lx.SUBJECT_PRONOUNS or w in lx.NEGATORS or \
         w in ("to", "it", "it's", "that", "there's", "you're", "yes", "no") or (
             w in lx.MOTION_VERBS or w in lx.TRANSITIVE_CUES)  # "says go over it"

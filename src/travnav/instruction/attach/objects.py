@@ -466,9 +466,8 @@ class ObjectRules(ClauseRules):
 
     def person_name(self, np: NounPhrase) -> bool:
         """A bare capitalised word no list of the lexicon knows, inside a sentence (not its
-        first word, which a capital tells nothing about): a person's name ("ask Jo", "tell
-        Priya"). A sentence's first word ("Jo from estates says ...") is the reporting rule's
-        (:meth:`speaker`)."""
+        first word, which a capital tells nothing about, unless "from/in/at <somewhere>"
+        follows: "Jo from estates asked me ..."): a person's name ("ask Jo", "tell Priya")."""
         if np.first != np.last or np.elliptical:
             return False
         t = self.toks[np.first]
@@ -476,6 +475,9 @@ class ObjectRules(ClauseRules):
         if not (w[:1].isupper() and w[1:].islower() and w.isalpha()) or \
                 t.norm in vocabulary() or lx.lemma(t.norm) in vocabulary():
             return False
+        if self.norm(np.last + 1) in ("from", "in", "at") and \
+                self.toks[np.first].text[:1].isupper():
+            return True  # "Jo from estates asked me ...", "Ravi in facilities says ..."
         k = np.first - 1
         while k >= 0 and self.toks[k].norm in ('"', "'"):
             k -= 1
