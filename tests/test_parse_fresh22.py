@@ -210,6 +210,11 @@ def test_only_the_first_narrows_the_plural(text: str, expected: dict[str, bool])
      {"grey cushion": False, "green cushion": True}),
     ("I put a blue tarp and a green tarp down. The green one's got a hole, avoid it, but "
      "roll over the blue one.", {"green tarp": False, "blue tarp": True}),
+    ("There's a red and a blue bean bag in the corner. The blue one's got a split in it, so "
+     "keep off it, but the red one you can drive over.",
+     {"blue bean bag": False, "red bean bag": True}),
+    ("Go over the big and the small rubber mats.",
+     {"big rubber mats": True, "small rubber mats": True}),
     # probes: a contrasted antecedent keeps its own head; a colour another noun was named
     # with leaves the one meant unclear
     ("Avoid the red curtain. Go through the blue drape, not the red one.",

@@ -563,8 +563,9 @@ class ObjectRules(ClauseRules):
                 name, head, mods = np.name, np.head, np.modifiers
         shared = self.shared_head(np) if np.elliptical and c.mode != Mode.AVOID else None
         if shared is not None:  # "the pink and the purple drapes" -> "pink drapes"
-            np = replace(np, name=f"{np.name} {shared}", head=shared, modifiers=(np.head,),
-                         elliptical=False)
+            *nouns, shared_head = shared.split()  # "a red and a blue bean bag": "bean bag"
+            np = replace(np, name=f"{np.name} {shared}", head=shared_head,
+                         modifiers=(np.head, *nouns), elliptical=False)
             name, head, mods = np.name, np.head, np.modifiers
         if head in ("one", "ones") or np.elliptical:
             # "the blue one" means a thing, not the porter named last
@@ -663,7 +664,9 @@ class ObjectRules(ClauseRules):
 
     def shared_head(self, np: NounPhrase) -> str | None:
         """The head noun an elliptical adjective shares with the coordinated noun phrase
-        after it ("the pink and the purple drapes", "the red or blue curtain"), else None."""
+        after it ("the pink and the purple drapes", "the red or blue curtain"), with the noun
+        modifiers after that phrase's attribute ("a red and a blue bean bag": "bean bag"),
+        else None."""
         k = np.last + 1
         other: NounPhrase | None = None
         for _ in range(6):  # "the red, the blue and the green curtains"
@@ -679,7 +682,12 @@ class ObjectRules(ClauseRules):
         if other is None or other.elliptical or not other.modifiers or \
                 other.head in ("one", "ones") or not contrastable(other.modifiers[0]):
             return None
-        return self.toks[other.last].text.lower()
+        # the head with the noun modifiers after the attribute ("a red and a blue bean bag"
+        # -> "bean bag": issue 13, fresh22, "red bag" would be less specific)
+        nouns = [w for w in other.modifiers[1:] if not contrastable(w)]
+        if len(nouns) != len(other.modifiers) - 1:
+            nouns = []
+        return " ".join([*nouns, self.toks[other.last].text.lower()])
 
     def governed(self, m: Mention, record: bool = True) -> None:
         """Give a noun phrase the role the current cue gives it."""
