@@ -381,3 +381,18 @@ def test_edge_of_a_thing_is_no_permission_for_all_of_it(text: str,
 ])
 def test_edge_is_no_landmark(text: str) -> None:
     assert not {"edge", "corner"} & set(attrs(text)), attrs(text)
+
+
+# ----------------------------------------------- a conditional aside conditions nothing
+@pytest.mark.parametrize(("text", "expected"), [
+    ("If anybody asks, you're allowed over the rubber matting.", {"rubber matting": True}),
+    ("In case you're wondering, the bead curtain is fine to push through.",
+     {"bead curtain": True}),
+    ("If you must know, the felt drape is fine to go through.", {"felt drape": True}),
+    # probes: a real condition after the aside, or an aside that is one
+    ("If anyone asks, go through the curtain if it's open.", {}),
+    ("If anyone asks you to, go through the curtain.", {}),
+    ("In case the door is locked, go through the curtain.", {}),
+])
+def test_conditional_aside_is_no_condition(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -116,7 +116,7 @@ def doubt_marker(text: str, start: int, end: int, question: bool = True) -> str 
     not "if you need to" or "if you go through it", the robot's own action), a hypothetical,
     hearsay or uncertainty (see the module docstring)."""
     seg = text[start:end]
-    ws = [w.text for w in words_of(seg)]
+    ws = _without_asides([w.text for w in words_of(seg)])
     if question and "?" in seg and not _request(ws) and not _pointing(ws):
         return "a question"
     for k, w in enumerate(ws):
@@ -140,6 +140,22 @@ def doubt_marker(text: str, start: int, end: int, question: bool = True) -> str 
         if ph is not None:
             return f"{what} ({' '.join(ph)!r})"
     return None
+
+
+def _without_asides(ws: list[str]) -> list[str]:
+    """``ws`` without a conditional aside that conditions nothing, before a comma ("If anyone
+    asks, ...", "In case you were wondering, ...": issue 13, fresh22)."""
+    out: list[str] = []
+    k = 0
+    while k < len(ws):
+        ph = next((p for p in lx.GATE_ASIDES if tuple(ws[k:k + len(p)]) == p
+                   and k + len(p) < len(ws) and ws[k + len(p)] == ","), None)
+        if ph is not None:
+            k += len(ph) + 1
+            continue
+        out.append(ws[k])
+        k += 1
+    return out
 
 
 def irony_marker(text: str, start: int, end: int) -> str | None:
@@ -1224,6 +1240,8 @@ def _reported(text: str, ws: Sequence[Word], k0: int, s: int, e: int,
     prev: list[str] = []
     if k0 >= 2 and ws[k0 - 1].text in (",", ":", "-", "\u2014"):
         prev = [w.text for w in ws[max(0, k0 - 4):k0 - 1]]
+        if not _without_asides([w.text for w in ws[:k0]]):
+            prev = []  # "If anybody asks, you're allowed ...": an aside, no speaker
     elif k0 == 0 and text[:s].rstrip().endswith(":"):
         prev = [w.text for w in words_of(text[max(0, s - 40):s])][-4:-1]  # "He shouted: ..."
     if prev:

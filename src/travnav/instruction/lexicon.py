@@ -973,6 +973,13 @@ GATE_CONDITIONAL_PHRASES: tuple[tuple[str, ...], ...] = (
     # say-so", "pending approval"
     ("in", "the", "event"), ("subject", "to"), ("pending",),
 )
+# Conditional asides that condition nothing ("If anyone asks, yes, you're allowed through
+# ...", "In case you were wondering, the reed screen is fine"): before a comma, no doubt.
+GATE_ASIDES: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p in (
+    "if anyone asks", "if anybody asks", "if someone asks", "in case anyone asks",
+    "in case you were wondering", "in case you're wondering", "in case you are wondering",
+    "if you were wondering", "if you're wondering", "if you must know",
+))
 # "once/when/whenever/after" + a subject other than the robot state a condition on the world
 # ("once it's dry", "when the door opens"); "when you get there" sequences the robot's route.
 GATE_STATE_TEMPORALS = words("once when whenever")
