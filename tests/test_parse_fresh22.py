@@ -396,3 +396,17 @@ def test_edge_is_no_landmark(text: str) -> None:
 ])
 def test_conditional_aside_is_no_condition(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- a floating quantifier in the predicate
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The beanbags piled by the window are all fine to roll over.", {"beanbags": True}),
+    ("The door mats are both fine to drive over.", {"door mats": True}),
+    ("The plastic curtain in the laboratory, you can go through it.",
+     {"plastic curtain": True}),
+    # probes: an avoid adjective after "all" keeps them out
+    ("The mats are all slippery, drive over them.", {"mats": False}),
+    ("The cushions are all fragile.", {"cushions": False}),
+])
+def test_floating_quantifier_in_the_predicate(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -483,7 +483,7 @@ def competitors(text: str, lm: Landmark, nouns: Sequence[Noun], cue: tuple[int, 
         if normalise(n.name) in listed or (n.span[1] <= lm.span[0] and _corrected_between(
                 text, n.span[1], lm.span[0])):
             continue  # the same cue's other object; a name corrected into this one
-        if (n.inner or n.role == "loc") and h in lx.GATE_AREA_NOUNS:
+        if (n.inner or n.role == "loc") and (h in lx.GATE_AREA_NOUNS or h in lx.PLACE_NOUNS):
             continue  # "the tape measure on the floor, go over it": the robot is on the floor
         if n.span[0] > lm.span[1] and _in_predicate_nominal(text, lm.span[1], n.span[0]):
             continue  # "the screen is just fabric on a frame, so nudge through it"

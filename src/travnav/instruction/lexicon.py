@@ -767,7 +767,7 @@ PLACE_NOUNS = words(
     "pantry cellar basement attic laundry conservatory ballroom auditorium clinic pharmacy "
     "shop store canteen refectory dormitory corner corners wing park carpark area areas "
     "zone zones courtyard courtyards playground playgrounds yard yards forecourt plaza "
-    "field fields paddock paddocks meadow woods forest")
+    "field fields paddock paddocks meadow woods forest laboratory laboratories lab labs")
 # The robot's own parts, bare ("don't let the wheels touch the mat"): the robot itself, never
 # a landmark ("the trolley wheels" stays one).
 AGENT_PART_NOUNS = words("wheels wheel")
@@ -1371,7 +1371,10 @@ GATE_FRAME_PASSIVE_LEADS = words("meant designed made there built supposed inten
 # Adverbs that may stand inside a predicate of permission ("is totally fine to ...").
 GATE_FRAME_PREDICATE_ADVERBS = PREDICATE_SKIP | GERUND_PREDICATE_SKIP | words(
     "just perfectly absolutely totally also too still actually definitely really quite "
-    "pretty itself themselves")
+    "pretty itself themselves "
+    # a floating quantifier of a plural subject ("the floor cushions ... are all fine to drive
+    # over": issue 13, fresh22)
+    "all both")
 # A predicate of permission after the name in a compound cue ("the blue one is fine", "crossing
 # them is okay", "through it is a piece of cake").
 GATE_FRAME_PREDICATE_WORDS = PERMISSION_ADJECTIVES | words(

@@ -115,7 +115,8 @@ class PredicateRules(CorrectionRules):
         if is_copula:
             k = j
             while self.norm(k) in ("a", "an", "no", "very", "really", "quite", "totally",
-                                   "completely", "easily", "safely"):
+                                   "completely", "easily", "safely") or (
+                    self.norm(k) in ("all", "both") and k == j):  # "are all slippery"
                 if self.norm(k) == "no":
                     neg = not neg
                 k += 1
