@@ -410,3 +410,16 @@ def test_conditional_aside_is_no_condition(text: str, expected: dict[str, bool])
 ])
 def test_floating_quantifier_in_the_predicate(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- "the first one" of a group
+@pytest.mark.parametrize(("text", "expected"), [
+    ("There are two curtains; go through the first one.", {}),
+    ("There's a cable cover and a bead curtain; the first one you can go over.", {}),
+    # probes: an ordinal with a noun names it; "the second one" takes the ordinal
+    ("Go through the first curtain.", {"first curtain": True}),
+    ("There are two curtains; go through the second one.", {"second curtain": True}),
+    ("There are two curtains; avoid the first one.", {"curtains": False}),
+])
+def test_the_first_one_of_a_group(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -254,7 +254,9 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
                                                                                       "ones"):
             return NounPhrase(first=i, last=j, name=_surface(t), span=(t.start, t.end),
                               head=t.norm, modifiers=(), elliptical=True)
-        if (t.norm in ("left", "right", "back") or (t.norm == "first" and had_det)) and \
+        if (t.norm in ("left", "right", "back") or (
+                t.norm == "first" and had_det and j + 1 < n
+                and tokens[j + 1].norm not in ("one", "ones"))) and \
                 j + 1 < n and (is_content(tokens[j + 1]) or tokens[j + 1].norm in (
                     "one", "ones")) and (had_det or words):
             words.append(j)  # "the left door", "the first strip curtain" (no adverb there)

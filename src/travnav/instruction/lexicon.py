@@ -778,6 +778,9 @@ PARTITIVE_HEADS = words(
     "sort sorts type types couple pair pairs set sets bundle bundles stack stacks row rows "
     "length lengths sheet strip tangle tangles jumble coil coils mass"
 )
+# Ordinals that are adverbs elsewhere ("go first"): before "one" they pick one of a group
+# ("go through the first one"), which the group's name does not tell apart.
+ORDINAL_ADVERBS = words("first")
 # Parts at a thing's edge ("go over the edge of the rug", "the corner of the mat"): the
 # landmark is the thing, named without the part that tells where (never traversable, since a
 # detector finds the whole thing; issue 13, fresh22).

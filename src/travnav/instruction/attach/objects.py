@@ -413,6 +413,15 @@ class ObjectRules(ClauseRules):
         if c.postmod_of is not None and c.mode == Mode.LOC:
             return i + 1  # "the grass mat around it": a location
         via = self.toks[i].text
+        if n in ("one", "ones") and self.norm(i - 1) in lx.ORDINAL_ADVERBS and refs and \
+                c.mode == Mode.TRAVERSE:
+            # "There are two curtains; go through the first one": one of them, which the
+            # antecedent's name does not tell apart (issue 13, fresh22)
+            c.cue_has_object = True
+            for m in refs:
+                self.assign(replace(m, via=via), False,
+                            f"{c.cue} (untraversable: 'the {self.norm(i - 1)} one')")
+            return i + 1
         if refs and nxt in lx.AUXILIARIES and nxt not in ("do", "does", "don't", "doesn't"):
             first = replace(refs[0], via=via)
             if self.gerund_subject(first, i + 1):  # "crossing them is okay"
