@@ -874,3 +874,49 @@ def test_group_ids_are_checked_and_any_valid_ids_give_the_same_result() -> None:
     with pytest.raises(InputError, match="groups"):
         lc.update(np.array([1.0, 2.0, 0.3]), pts, np.ones(len(pts), bool),
                   groups=np.full(len(pts), -2, dtype=np.int64))
+
+
+def _curtain_before_wall_end() -> Costmap2D:
+    """A curtain 2 cells thick (columns 60-61, rows 10..70) hung in a doorway (rows 30..50)
+    of a wall 3 cells thick behind it (columns 62-64), which runs on past the curtain's end
+    (rows 1..10): a SLAM map joins curtain and wall into one blob."""
+    static = room(curtain_x=None)
+    static.data[10:70, 60:62] = LETHAL_OBSTACLE
+    static.data[1:30, 62:65] = LETHAL_OBSTACLE
+    static.data[50:79, 62:65] = LETHAL_OBSTACLE
+    return static
+
+
+def test_a_view_of_only_a_curtains_end_before_a_wall_clears_none_of_the_wall() -> None:
+    """Seen whole, the curtain shows its depth (one hidden cell, then the doorway's free
+    space); a later frame that sees only its end, where it hangs before the wall, shows
+    curtain and wall as one object 4 cells deep. The layer remembers the landmark's depth
+    in that blob, and a deeper walk passes only cells with support beside them: the wall
+    cells have unexplained wall beside them (the wall runs on), so they stay lethal."""
+    lc = LayeredCostmap(_curtain_before_wall_end(), CostmapConfig(traversable_depth_m=0.3))
+    pts = fan(START, 60 * RES + 0.001, n=721)
+    rows = np.floor(pts[:, 1] / RES).astype(int)
+    whole = (rows >= 10) & (rows < 70)
+    for _ in range(2):
+        lc.update(np.array([*START, 0.3]), pts, whole, landmarks=np.where(whole, 0, -1))
+    assert lc.cleared[32:48, 60:62].all()
+    assert not lc.cleared[:, 62:65].any()
+    end = pts[(rows >= 10) & (rows < 12)]
+    assert len(end) >= 4
+    for _ in range(3):
+        lc.update(np.array([*START, 0.3]), end, np.ones(len(end), bool),
+                  landmarks=np.zeros(len(end), dtype=np.int64))
+    assert not lc.cleared[:, 62:65].any()
+    assert lc.cleared[32:48, 60:62].all()
+    # a new instruction forgets the depth with the evidence
+    lc.action_aware_layer.reset()
+    assert not lc.action_aware_layer._depth_seen
+
+
+@pytest.mark.parametrize("bad", [np.zeros(3, dtype=np.int64), np.full(5, -2),
+                                 np.zeros(5, dtype=float)])
+def test_landmark_ids_are_checked(bad: np.ndarray) -> None:
+    lc = LayeredCostmap(room(), CostmapConfig())
+    pts = np.array([[60 * RES + 0.001, (y + 0.5) * RES, 0.3] for y in range(20, 25)])
+    with pytest.raises(InputError, match="landmarks"):
+        lc.update(np.array([1.0, 2.0, 0.3]), pts, np.ones(len(pts), bool), landmarks=bad)

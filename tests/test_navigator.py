@@ -308,3 +308,18 @@ def test_labels_find_their_prompt_whatever_the_case_article_or_plural():
         det.script[id(img)] = [Detection(label, 50, 50, 100, 100)]
         fr = pipe.process(img, _scan(), np.eye(4))
         assert not fr.traversable.any() and fr.detections[0].prompt_index is None, label
+
+
+def test_points_carry_the_landmark_of_the_detection_that_decided_them() -> None:
+    """The action-aware layer reads an object's depth per landmark across frames, so each
+    point gets its deciding detection's prompt index: two boxes of one prompt (a strip door
+    detected strip by strip) are one landmark; no detection or no prompt is -1."""
+    from travnav.navigator import _landmark_of
+    from travnav.perception.types import Detection
+
+    dets = [Detection("strip door", 10, 10, 4, 4, prompt_index=1),
+            Detection("strip door", 30, 10, 4, 4, prompt_index=1),
+            Detection("chair", 50, 10, 4, 4, prompt_index=None)]
+    got = _landmark_of(dets, np.array([0, 1, -1, 2, 1]))
+    np.testing.assert_array_equal(got, [1, 1, -1, -1, 1])
+    assert _landmark_of([], np.array([-1, -1])).tolist() == [-1, -1]

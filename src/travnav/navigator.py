@@ -48,6 +48,14 @@ INSTRUCTION_LAYERS: tuple[str, ...] = ("action_aware_layer",)
 DetectionMode = Literal["sync", "pending", "late", "unjudged"]
 
 
+def _landmark_of(dets: Sequence[Detection], decided_by: np.ndarray) -> np.ndarray:
+    """The prompt index of the detection that decided each point (-1: none or unmatched)."""
+    det_lm = np.array([-1 if d.prompt_index is None else int(d.prompt_index) for d in dets]
+                      + [-1], dtype=np.int64)  # the last entry answers decided_by == -1
+    by = np.asarray(decided_by, dtype=np.int64)
+    return det_lm[np.where(by >= 0, by, len(dets))]
+
+
 @dataclass(frozen=True)
 class FrameResult:
     """What one frame did: its detections, the per-point projection and traversability (of
@@ -270,7 +278,8 @@ class Navigator:
         pts_w = apply_transform(frame.T_world_lidar, pts)
         stats = self.costmap.update(frame.T_world_lidar[:3, 3], pts_w, trav, hit=hits,
                                     uncertain=seg.uncertain, groups=seg.decided_by,
-                                    undetected=seg.undetected)
+                                    undetected=seg.undetected,
+                                    landmarks=_landmark_of(dets, seg.decided_by))
         t3 = time.perf_counter()
         self._last_judged_ns = int(frame.stamp_ns)
         return FrameResult(stamp_ns=int(frame.stamp_ns), detections=dets, projection=proj,
@@ -358,7 +367,8 @@ class Navigator:
         stats = self.costmap.update(frame.T_world_lidar[:3, 3], entry.points_world, trav,
                                     hit=hits, observed_by=self._judged_layers,
                                     uncertain=seg.uncertain, groups=seg.decided_by,
-                                    undetected=seg.undetected)
+                                    undetected=seg.undetected,
+                                    landmarks=_landmark_of(dets, seg.decided_by))
         t2 = time.perf_counter()
         self._last_judged_ns = int(frame.stamp_ns)
         self._applied += 1

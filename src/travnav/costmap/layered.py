@@ -304,7 +304,8 @@ class LayeredCostmap:
                observed_by: Collection[str] | None = None,
                uncertain: np.ndarray | None = None,
                groups: np.ndarray | None = None,
-               undetected: np.ndarray | None = None) -> UpdateStats:
+               undetected: np.ndarray | None = None,
+               landmarks: np.ndarray | None = None) -> UpdateStats:
         """Fold one segmented sensor frame (map-frame points) into the costmap.
 
         ``points`` (N, 3) in metres in the map frame; ``traversable`` (N,) from segmentation;
@@ -324,6 +325,9 @@ class LayeredCostmap:
         untraversable points in the image that no detection region holds
         (:attr:`travnav.segmentation.Segmentation.undetected`); the action-aware layer weighs
         them with ``evidence_undetected_hit`` instead of ``evidence_untraversable_hit``.
+        ``landmarks`` (N,) ints, default ``groups``: the landmark (prompt index) of the
+        detection each traversable point is in; the action-aware layer reads an object's
+        depth from all detections of its landmark in the frame.
         """
         t0 = time.perf_counter()
         if observed_by is not None:
@@ -362,6 +366,16 @@ class LayeredCostmap:
                 raise InputError(f"costmap update: groups must be detection indices >= -1 "
                                  f"(-1: none), got {grp.min()}..{grp.max()}")
             grp = grp.astype(np.int64)
+        lms = None
+        if landmarks is not None:
+            lms = np.asarray(landmarks)
+            if lms.shape != (n,) or lms.dtype.kind not in "iu":
+                raise InputError(f"costmap update: landmarks must be ({n},) integers, got "
+                                 f"{lms.shape} {lms.dtype}")
+            if lms.size and (lms.min() < -1 or lms.max() > np.iinfo(np.int64).max // 2):
+                raise InputError(f"costmap update: landmarks must be prompt indices >= -1 "
+                                 f"(-1: none), got {lms.min()}..{lms.max()}")
+            lms = lms.astype(np.int64)
         finite = np.isfinite(pts).all(axis=1)
         c = self.config
         in_height = (pts[:, 2] >= c.min_obstacle_height) & (pts[:, 2] <= c.max_obstacle_height)
@@ -371,11 +385,12 @@ class LayeredCostmap:
             unsure = None if unsure is None else unsure[keep]
             missed = None if missed is None else missed[keep]
             grp = None if grp is None else grp[keep]
+            lms = None if lms is None else lms[keep]
         if not self.action_aware:
             trav = np.zeros(pts.shape[0], dtype=np.bool_)
         pts = np.ascontiguousarray(pts)
         obs = Observation(origin=origin, points=pts, traversable=trav, hit=hits,
-                          uncertain=unsure, groups=grp, undetected=missed)
+                          uncertain=unsure, groups=grp, undetected=missed, landmarks=lms)
         bounds = self._update(obs, observed_by)
         ol, al = self.obstacle_layer, self.action_aware_layer
         stats = UpdateStats(

@@ -50,7 +50,15 @@ update's vote: with the default evidence a stray frame clears nothing, so it len
 with lateral support, and only as deep as the object shows itself: per detection and update,
 a walk longer than the shortest walk that reached free space by more than one cell ran on
 into something the map joins to the object (the wall a drape hangs before) and carries
-nothing. Cells with untraversable evidence resist through their own score.
+nothing. The layer also remembers, per landmark and mapped blob, the shortest such walk any
+frame has shown (``Observation.landmarks``): a walk deeper than that plus one cell passes
+its deeper cells only where each has support across the walk (cleared, mapped free, on a
+walk or voted traversable in this update). A frame that sees only the end of a curtain
+hung against a wall's end, or a strip door's last strip detected alone before the wall
+beside the doorway, shows curtain and wall as one object of the wall's depth; the wall's
+cells there have wall beside them that no walk explains. This trims such a view where the
+wall runs on past the object; a wide stretch of wall covered by walks still relies on the
+per-detection depth. Cells with untraversable evidence resist through their own score.
 
 **Hits before another mapped object.** A box also reaches down over whatever stands before
 the soft object (a trolley before a curtain, the camera seeing the curtain above it). A
@@ -104,7 +112,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
                     depth: float, bb: np.ndarray, flags: np.ndarray, stamp: np.ndarray,
                     update: int, gain: float, loss: float, weak_loss: float, lo: float,
                     hi: float, on: float, keep: float, groups: np.ndarray,
-                    slack: int) -> tuple[int, int]:
+                    slack: int, seen: np.ndarray, walk_k: np.ndarray) -> tuple[int, int]:
     size_y, size_x = cleared.shape
     max_sq = max_range * max_range
     min_sq = min_range * min_range
@@ -112,7 +120,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
     cells = int(math.floor(depth / res + 1e-9)) + 1 if depth > 0.0 else 0
     touched = np.empty((points.shape[0] + 1, 2), dtype=np.int64)
     walks = np.empty((points.shape[0] * cells + 1, 2), dtype=np.int64)
-    fronts = np.empty((points.shape[0] + 1, 7), dtype=np.int64)  # x, y, end, sx, sy, k, g
+    fronts = np.empty((points.shape[0] + 1, 8), dtype=np.int64)  # x, y, end, sx, sy, k, g, i
     pend = np.empty((points.shape[0] + 1, 4), dtype=np.int64)  # x, y, k, g: deferred votes
     npend = 0
     walk = np.empty((cells + 1, 2), dtype=np.int64)
@@ -187,6 +195,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
             k += 1
         if not through:
             continue
+        walk_k[i] = k
         pend[npend, 0] = mx
         pend[npend, 1] = my
         pend[npend, 2] = k
@@ -204,6 +213,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
             fronts[nf, 4] = sy
             fronts[nf, 5] = k
             fronts[nf, 6] = groups[i] + 1  # 0: no group
+            fronts[nf, 7] = i
             nf += 1
     # The object's own depth is what it shows where free space follows it: per detection,
     # the shortest walk of this update. A walk deeper than that by more than ``slack`` cells
@@ -270,6 +280,27 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
             if not (cleared[ly, lx] or static[ly, lx] == FREE_SPACE
                     or (stamp[ly, lx] == update and flags[ly, lx] & 4)):
                 ok = False
+        # A walk deeper than the object has ever shown itself (``seen``: the shortest walk of
+        # its landmark into this mapped blob in any frame so far) passes its deeper cells only
+        # where each has support across the walk (cleared, mapped free, on a walk or voted
+        # traversable in this update): a view of only the end of a curtain hung against a
+        # wall's end shows curtain and wall as one deep object, but the wall's cells have
+        # wall beside them that nothing explains.
+        limit = min(seen[fronts[f, 7]], shortest[fronts[f, 6]]) + slack
+        for j in range(start + limit, end):
+            if not ok:
+                break
+            for side in (-1, 1):
+                lx = walks[j, 0] + side * fronts[f, 4]
+                ly = walks[j, 1] + side * fronts[f, 3]
+                if not (0 <= lx < size_x and 0 <= ly < size_y):
+                    ok = False
+                    break
+                g = flags[ly, lx] if stamp[ly, lx] == update else 0
+                if not (cleared[ly, lx] or static[ly, lx] == FREE_SPACE or g & 4
+                        or (g & 1 and not g & 10)):
+                    ok = False
+                    break
         if ok:
             for j in range(start, end):
                 x = walks[j, 0]
@@ -352,6 +383,7 @@ class ActionAwareLayer(Layer):
                          float(evidence_keep))
         self.evidence_undetected_hit = float(evidence_undetected_hit)
         self.depth_slack_cells = 1
+        self._depth_seen: dict[tuple[int, int], int] = {}  # (landmark, blob) -> shortest walk
         self.last_cleared = 0
         self.last_uncleared = 0
 
@@ -388,6 +420,8 @@ class ActionAwareLayer(Layer):
         else:  # compact ids, -1 kept as "none": the kernel sizes a table by the largest
             ids, inverse = np.unique(np.asarray(observation.groups), return_inverse=True)
             groups = inverse.astype(np.int64) - (1 if ids.size and ids[0] == -1 else 0)
+        keys, seen = self._depth_seen_at(observation.points, observation.landmarks)
+        walk_k = np.full(observation.points.shape[0], -1, dtype=np.int64)
         undetected = (mark & observation.undetected if observation.undetected is not None
                       else np.zeros(observation.points.shape[0], dtype=np.bool_))
         self.last_cleared, self.last_uncleared = _apply_evidence(
@@ -396,8 +430,43 @@ class ActionAwareLayer(Layer):
             clear, mark, undetected, self.origin_x, self.origin_y, self.resolution,
             self.obstacle_min_range, self.obstacle_max_range, self.traversable_depth_m, bb,
             self._flags, self._stamp, self._update, gain, loss, self.evidence_undetected_hit,
-            lo, hi, on, keep, groups, self.depth_slack_cells)
+            lo, hi, on, keep, groups, self.depth_slack_cells, seen, walk_k)
+        if keys is not None:
+            lm, blob = keys
+            sel = (walk_k >= 0) & (lm >= 0) & (blob > 0)
+            if sel.any():
+                pairs, inv = np.unique(np.stack([lm[sel], blob[sel]], axis=1), axis=0,
+                                       return_inverse=True)
+                mins = np.full(len(pairs), np.iinfo(np.int64).max, dtype=np.int64)
+                np.minimum.at(mins, inv.reshape(-1), walk_k[sel])
+                for (a, b), k in zip(pairs.tolist(), mins.tolist(), strict=True):
+                    self._depth_seen[(a, b)] = min(k, self._depth_seen.get((a, b), k))
         return bounds.union(Bounds(int(bb[0]), int(bb[1]), int(bb[2]), int(bb[3])))
+
+    def _depth_cells(self) -> int:
+        """The most cells a walk may pass behind a hit (the kernel's ``cells``)."""
+        d = self.traversable_depth_m
+        return int(math.floor(d / self.resolution + 1e-9)) + 1 if d > 0.0 else 0
+
+    def _depth_seen_at(self, points: np.ndarray, landmarks: np.ndarray | None
+                       ) -> tuple[tuple[np.ndarray, np.ndarray] | None, np.ndarray]:
+        """Each point's landmark and SLAM-map blob (None without landmarks: detection
+        indices are the frame's own), and the shortest walk its landmark has shown into that
+        blob in any earlier frame (one more than the depth walks may take where none)."""
+        n = points.shape[0]
+        none = self._depth_cells() + 1
+        seen = np.full(n, none, dtype=np.int64)
+        if landmarks is None:
+            return None, seen
+        size_y, size_x = self.mapped.shape
+        mx, my, on = world_to_cells(points[:, :2], self.origin_x, self.origin_y,
+                                    self.resolution, size_x, size_y)
+        blob = np.zeros(n, dtype=np.int64)
+        blob[on] = self.mapped[my[on], mx[on]]
+        lm = np.asarray(landmarks, dtype=np.int64)
+        for (a, b), k in self._depth_seen.items():
+            seen[(lm == a) & (blob == b)] = k
+        return (lm, blob), seen
 
     def update_costs(self, master: np.ndarray, bounds: Bounds) -> None:
         if self.enabled:
@@ -498,3 +567,4 @@ class ActionAwareLayer(Layer):
         self.cleared[:] = False
         self.score[:] = 0.0
         self.depth_only[:] = False
+        self._depth_seen.clear()

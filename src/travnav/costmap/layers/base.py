@@ -74,7 +74,10 @@ class Observation:
     each traversable point, the detection that cleared it (-1 none), so a layer can judge a
     detection's points together. ``undetected`` (N,) or None: untraversable points in the
     image that no detection region holds: weaker evidence against traversability (a
-    detector misses a landmark in some frames, and its box may end short).
+    detector misses a landmark in some frames, and its box may end short). ``landmarks``
+    (N,) int or None: for each traversable point, the landmark (prompt) of the detection
+    that cleared it (-1 none), so a layer can judge all detections of one landmark together
+    (a strip door detected strip by strip is one object of one depth).
     """
 
     origin: np.ndarray
@@ -84,6 +87,7 @@ class Observation:
     uncertain: np.ndarray | None = None
     groups: np.ndarray | None = None
     undetected: np.ndarray | None = None
+    landmarks: np.ndarray | None = None
 
 
 class Layer(ABC):
