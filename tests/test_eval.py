@@ -433,6 +433,9 @@ def test_ablation_tokens_map_to_existing_knobs():
     dwell = Ablation.parse(["dwell"])
     assert dwell.dwell and not default.dwell and not late.dwell
     assert dwell.label() == "dwell" and dwell.run_flags() is None
+    once = Ablation.parse(["no-retries"])
+    assert default.retries and not once.retries and dwell.retries
+    assert once.label() == "no-retries" and once.run_flags() is None
     assert not Ablation.parse(["no-gates"]).segmentation().gap_abstains  # the paper's rule
     paper = Ablation.parse(["paper-evidence", "condemn-undetected"]).costmap(CostmapConfig())
     assert paper.evidence_undetected_hit == paper.evidence_untraversable_hit == 1.0

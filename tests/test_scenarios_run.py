@@ -45,12 +45,17 @@ def test_baseline_finds_no_path_and_action_aware_reaches_the_goal(name):
     assert not base.reached_goal and base.collisions == 0
     assert base.gave_up == "disconnected"  # it tried to recover (bounded) before giving up
     # look around, explore while that makes progress (observing a landmark it explored up
-    # to takes explore steps), back up, wait, look again, give up
+    # to takes explore steps), back up, wait, look again; that whole sequence again while it
+    # fits in the budget, at most sim.recovery_retries times (nav2's RecoveryNode); give up
     exploring = ("explore", "observe")
     actions = [a for a in recovery_actions(sc) if a not in exploring]
-    assert [a for a in base.recoveries if a not in exploring] == actions
+    seq = [a for a in base.recoveries if a not in exploring]
+    passes = len(seq) // len(actions)
+    assert 1 <= passes <= 1 + sc.sim.recovery_retries and seq == actions * passes
+    assert passes == 1 + sc.sim.recovery_retries or (
+        STEPS - base.steps <= len(actions) + 1)  # fewer passes only where no more fit
     assert base.steps == len(base.recoveries) + 1
-    assert sum(base.recoveries.count(a) for a in exploring) <= sc.sim.max_explore_steps
+    assert sum(base.recoveries.count(a) for a in exploring) <= sc.sim.max_explore_steps * passes
     assert "observe" not in base.recoveries  # looking longer gains a plain costmap nothing
     assert actions.count("look") == 2 * look_turns(sc)[0] and "back_up" in actions
     # each step within the yaw-rate limit (looks turn through two full circles in all)

@@ -38,6 +38,7 @@ from travnav.sim.loop import (
     explore_target,
     look_turns,
     parse_instruction_text,
+    recovery_actions,
     run_scenario,
     seen_cleared,
     sim_detector,
@@ -184,7 +185,7 @@ def test_no_look_turns_when_disabled():
 
 def test_baseline_look_around_respects_the_yaw_limit():
     sc = _scenario(lambda d: d["sim"].update(max_look_turns=2, recovery_wait_steps=0,
-                                             max_explore_steps=0))
+                                             max_explore_steps=0, recovery_retries=0))
     run = run_scenario(sc, "baseline", parse_instruction_text(sc.instruction),
                        detector=sim_detector(sc), max_steps=20)
     yaws = np.unwrap([p[2] for p in run.trajectory])
@@ -460,7 +461,7 @@ def test_the_recovery_back_up_gets_out_of_an_inscribed_band_it_stands_in():
 def test_exploring_gives_up_before_the_step_budget_ends():
     """An explore step is taken only while the rest of the recovery (back up, wait, look)
     still fits in the steps left: a run with no path gives up, it does not run out."""
-    sc = _scenario()
+    sc = _scenario(lambda d: d.setdefault("sim", {}).update(recovery_retries=0))
     rec = _Recovery(sc)
     looks, _ = look_turns(sc)
     rest = 1 + sc.sim.recovery_wait_steps + looks  # back up, waits, looks after exploring
@@ -470,3 +471,29 @@ def test_exploring_gives_up_before_the_step_budget_ends():
     assert rec.next(rest + 1) == "back_up"  # no room for another explore step
     left = [rec.next(1000) for _ in range(rest - 1)]
     assert left[-1] == "look" and rec.next(1000) is None
+
+
+def test_the_recovery_sequence_is_retried_while_it_fits_in_the_budget():
+    """nav2's RecoveryNode: after the whole sequence the robot tries it again, up to
+    ``sim.recovery_retries`` times, but a pass starts only while its non-exploring actions
+    still fit in the steps left, so a run with no path gives up before its budget ends."""
+    sc = _scenario(lambda d: d.setdefault("sim", {}).update(recovery_retries=2))
+    base = [a for a in recovery_actions(sc) if a != "explore"]
+
+    def one_pass(rec: _Recovery) -> list[str | None]:
+        seq: list[str | None] = []
+        while len(seq) < len(base):
+            a = rec.next(1000)
+            if a == "explore":
+                rec.stop_exploring()  # as the loop does when exploring gets nowhere
+            else:
+                seq.append(a)
+        return seq
+
+    rec = _Recovery(sc)
+    assert [one_pass(rec) for _ in range(3)] == [base] * 3  # the sequence and two retries
+    assert rec.next(1000) is None  # then it gives up
+    for steps_left, first in ((len(base) + 1, None), (len(base) + 2, "look")):
+        rec = _Recovery(sc)
+        one_pass(rec)
+        assert rec.next(steps_left) == first  # a retry only where a whole pass still fits

@@ -57,7 +57,8 @@ class Ablation:
     undetected), ``observe`` (True: ``sim.observe_steps`` 4 where a scenario has 0, the
     robot stops to look at a landmark it explored up to; off by default), ``dwell`` (True:
     ``sim.dwell_steps`` 3 where a scenario has 0, with no path the robot senses again while a
-    view of a traversable landmark still adds evidence)."""
+    view of a traversable landmark still adds evidence), ``retries`` (False:
+    ``sim.recovery_retries`` 0, the recovery sequence runs once before giving up)."""
 
     masks: bool = False
     gates: bool = True
@@ -71,6 +72,7 @@ class Ablation:
     gap_abstains: bool = True
     observe: bool = False
     dwell: bool = False
+    retries: bool = True
 
     @field_validator("depth_gate_m")
     @classmethod
@@ -81,14 +83,14 @@ class Ablation:
 
     TOKENS = ("default", "masks", "no-gates", "no-avoid", "depth-gate=M", "no-depth-gate",
               "paper-evidence", "no-thickness", "rim-abstain", "no-seam-gap",
-              "condemn-undetected", "no-gap-abstain", "observe", "dwell")
+              "condemn-undetected", "no-gap-abstain", "observe", "dwell", "no-retries")
     _FLAGS: ClassVar[dict[str, tuple[str, Any]]] = {
         "masks": ("masks", True), "no-gates": ("gates", False), "no-avoid": ("avoid", False),
         "no-depth-gate": ("depth_gate_m", 0.0), "paper-evidence": ("paper_evidence", True),
         "no-thickness": ("thickness", False), "rim-abstain": ("rim_abstains", True),
         "no-seam-gap": ("seam_gap", False), "condemn-undetected": ("weak_undetected", False),
         "no-gap-abstain": ("gap_abstains", False), "observe": ("observe", True),
-        "dwell": ("dwell", True)}
+        "dwell": ("dwell", True), "no-retries": ("retries", False)}
 
     @classmethod
     def parse(cls, tokens: Sequence[str]) -> Ablation:
@@ -131,6 +133,7 @@ class Ablation:
         parts += [] if self.gap_abstains else ["no-gap-abstain"]
         parts += ["observe"] if self.observe else []
         parts += ["dwell"] if self.dwell else []
+        parts += [] if self.retries else ["no-retries"]
         return ",".join(parts) or "default"
 
     def segmentation(self):  # -> SegmentationOptions (imported lazily: workers import late)
@@ -163,7 +166,8 @@ class Ablation:
         """``travnav run`` flags that reproduce this ablation, or None if it has none."""
         if (not self.gates or self.depth_gate_m is not None or self.paper_evidence
                 or not self.thickness or self.rim_abstains or not self.seam_gap
-                or not self.weak_undetected or not self.gap_abstains or self.observe or self.dwell):
+                or not self.weak_undetected or not self.gap_abstains or self.observe or self.dwell
+                or not self.retries):
             return None
         return (["--masks"] if self.masks else []) + ([] if self.avoid else ["--avoid", "''"])
 
@@ -341,6 +345,8 @@ def _episode_records(options: EvalOptions, index: int, folder: Path) -> list[dic
         sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"observe_steps": 4})})
     if options.ablation.dwell and sc.sim.dwell_steps == 0:
         sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"dwell_steps": 3})})
+    if not options.ablation.retries:
+        sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"recovery_retries": 0})})
     gt = ground_truth(sc, allowed_indices(ep.plan, ep.data["objects"])).to_dict()
     ab = options.ablation
     parse = get_parser(options.parser).parse(sc.instruction)

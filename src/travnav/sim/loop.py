@@ -321,13 +321,16 @@ class _Recovery:
     explore (drive towards what the SLAM map shows beyond what the sensors have seen, while
     that makes progress; arrived before a traversable landmark, first face it and sense for
     ``sim.observe_steps`` of those steps), then, when ``sim.recovery_wait_steps`` > 0, back up
-    once, wait that many cycles sensing in place and look around once more; then give up. A
-    found path starts it over (the loop builds a new one)."""
+    once, wait that many cycles sensing in place and look around once more; then, up to
+    ``sim.recovery_retries`` times while it fits in the budget left, the whole sequence
+    again; then give up. A found path starts it over (the loop builds a new one)."""
 
     def __init__(self, sc: Scenario) -> None:
         self._actions = recovery_actions(sc)
         self._i = 0
-        self._progress = _Progress(sc.robot.max_speed * sc.sim.dt)
+        self._step_m = sc.robot.max_speed * sc.sim.dt
+        self._progress = _Progress(self._step_m)
+        self._retries = sc.sim.recovery_retries
 
     def explored(self, kind: str, remaining_m: float) -> None:
         """An exploration step that moved along a plan of ``kind`` with ``remaining_m`` left:
@@ -343,6 +346,12 @@ class _Recovery:
                 and self._actions[self._i] == "explore"
                 and steps_left <= self._after_explore() + 1):
             self.stop_exploring()
+        if self._i >= len(self._actions) and self._retries > 0 and (
+                steps_left is None
+                or steps_left > sum(1 for a in self._actions if a != "explore") + 1):
+            self._retries -= 1  # nav2's RecoveryNode: the sequence once more, from the start
+            self._i = 0
+            self._progress = _Progress(self._step_m)
         if self._i >= len(self._actions):
             return None
         self._i += 1

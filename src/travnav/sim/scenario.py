@@ -329,6 +329,12 @@ class SimSettings(_Model):
     # cycles in a row; 0 = never). Each frame of a noisy detector is another vote, so the
     # frames go where they still add; exploring, backing up and waiting are not held.
     dwell_steps: Annotated[int, Field(ge=0)] = 0
+    # nav2's RecoveryNode ``number_of_retries`` (6 in its default behaviour tree): run the
+    # whole recovery sequence again this many times before giving up, a pass only while it
+    # fits in the step budget left (so a run with no path still gives up before its budget
+    # ends); a found path starts over. On the eval suite under detector noise 0 -> 6 gained
+    # 10 runs and cost none (docs/eval.md); a blocked run gives up later.
+    recovery_retries: Annotated[int, Field(ge=0)] = 6
 
 
 @raise_config_errors  # built directly (Scenario(**data)) a bad value is a ConfigError too
