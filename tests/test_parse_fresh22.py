@@ -423,3 +423,17 @@ def test_floating_quantifier_in_the_predicate(text: str, expected: dict[str, boo
 ])
 def test_the_first_one_of_a_group(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- a pointed thing's material predicate
+@pytest.mark.parametrize(("text", "expected"), [
+    ("That flap by the fence is only rubber, push on through.", {"flap": True}),
+    ("That drape at the back of the stage is just velvet, go on through.", {"drape": True}),
+    # probes: no demonstrative, no material, a negated cue
+    ("The vase by the curtain is only plastic, push on through.", {}),
+    ("That flap by the fence is heavy, push on through.", {}),
+    ("That flap by the fence is only rubber, but don't push through.", {"flap": False}),
+    ("There's a stool by the drape, go through.", {}),
+])
+def test_pointed_topic_with_its_material(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -19,6 +19,8 @@ from __future__ import annotations
 from travnav.instruction import lexicon as lx
 from travnav.instruction.attach.cautions import CautionRules
 from travnav.instruction.attach.state import (
+    COPULA,
+    HARD,
     Mention,
 )
 from travnav.instruction.matching import singular
@@ -179,7 +181,27 @@ class TopicRules(CautionRules):
                   and not (topic.refines is not None and m.name == topic.refines)]
         # (a noun the sentence already said to avoid is not what "go through" means)
         # ("that rug, the striped one, you can cross": the noun it refines is the same one)
+        if others and all(m.inner for m in others) and self.pointed_at(topic) and \
+                self.only_material(topic):
+            # "That flap at the bottom of the fence is only rubber, shove on through": the
+            # thing pointed at has its own predicate saying what it is made of; its location
+            # names no rival (issue 13, fresh22; "the vase by the curtain is only plastic,
+            # push on through" still names nothing)
+            return True
         return not others
+
+    def only_material(self, topic: Mention) -> bool:
+        """The topic's own predicate, before the current token, is "is only/just <material>"
+        ("the flap ... is only rubber")."""
+        k = next((k for k, t in enumerate(self.toks) if t.start >= topic.span[1]), None)
+        while k is not None and k + 2 < self.pos and self.norm(k) not in HARD:
+            if (self.norm(k) in COPULA or self.norm(k) in ("'s",)) and \
+                    self.norm(k + 1) in lx.PREDICATE_NOMINAL_SKIP and \
+                    self.norm(k + 2) in lx.MATERIAL_WORDS and (
+                        self.is_punct(k + 3) or self.norm(k + 3) in lx.CONJUNCTIONS):
+                return True
+            k += 1
+        return False
 
     def pointed_at(self, m: Mention) -> bool:
         """The mention has a demonstrative: "that bead screen"."""
