@@ -437,3 +437,15 @@ def test_the_first_one_of_a_group(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_pointed_topic_with_its_material(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- "X is yours to cross"
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The foam tiles are yours to drive over.", {"foam tiles": True}),
+    ("Go ahead, the rubber runner is yours to cross.", {"rubber runner": True}),
+    # probes: negated, conditional
+    ("The yoga mats are not yours to cross.", {"yoga mats": False}),
+    ("The yoga mats are yours to cross if they are dry.", {"yoga mats": False}),
+])
+def test_yours_to_cross(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -368,7 +368,9 @@ PERMISSION_ADJECTIVES = words("fine okay safe alright allowed free good permitte
 # Predicate adjectives under which "X is ADJ to go through" lets the robot through.
 EASE_ADJECTIVES = PERMISSION_ADJECTIVES | words(
     "easy soft light thin flimsy harmless loose low possible passable traversable chill cool "
-    "grand")
+    "grand "
+    # "the yoga mats are yours to cross" (issue 13, fresh22)
+    "yours")
 OBSTACLE_NOUNS = words("obstacle obstacles hazard hazards problem no-go barrier barriers")
 # Predicates that put their subject out of reach: "the ball pit is out of bounds".
 AVOID_PREDICATES: tuple[tuple[str, ...], ...] = (
