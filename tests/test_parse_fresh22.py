@@ -449,3 +449,15 @@ def test_pointed_topic_with_its_material(text: str, expected: dict[str, bool]) -
 ])
 def test_yours_to_cross(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- "nothing wrong with X"
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Nothing wrong with the rug, go over it.", {"rug": True}),
+    ("There's nothing wrong with the bead curtain, push through it.", {"bead curtain": True}),
+    # probes: a caution after it, something wrong
+    ("There's nothing wrong with the rug but don't go over it.", {"rug": False}),
+    ("There's something wrong with the rug, don't go over it.", {"rug": False}),
+])
+def test_nothing_wrong_with(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

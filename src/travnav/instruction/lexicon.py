@@ -612,6 +612,9 @@ IDIOMS: tuple[tuple[str, ...], ...] = (
     ("merry", "christmas"), ("happy", "christmas"), ("happy", "new", "year"),
     ("happy", "birthday"), ("happy", "holidays"), ("happy", "easter"), ("touch", "wood"),
     ("fingers", "crossed"), ("good", "luck"), ("best", "of", "luck"),
+    # "There's nothing wrong with the foam tiles, drive across them": no noun "wrong"
+    ("nothing", "wrong", "with"), ("nowt", "wrong", "with"), ("something", "wrong", "with"),
+    ("anything", "wrong", "with"),
 )
 # Idioms that are a whole predicate ("don't beat around the bush", "break a leg"): skipped
 # like IDIOMS, and the clause counts as having a verb, so a negator before one is spent on
