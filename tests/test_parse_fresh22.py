@@ -461,3 +461,17 @@ def test_yours_to_cross(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_nothing_wrong_with(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- ", the Y next to it, no." refuses Y alone
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Go through the bead curtain, the glass door beside it, no.",
+     {"bead curtain": True, "glass door": False}),
+    ("Roll over the rubber mat, the coir mat next to it, no.",
+     {"rubber mat": True, "coir mat": False}),
+    # probes: a bare listed alternative, a correction that names another thing
+    ("Go through the bead curtain, the glass door, no.", {}),
+    ("Go through the bead curtain, the glass door next to it, no, the flap.", {"flap": True}),
+])
+def test_located_alternative_refused(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -273,7 +273,34 @@ class Attachment(ObjectRules):
             return k  # "the curtain, the green one I mean, ...": it confirms the refinement
         if self.topic_refused(i, k):
             return k
+        if self.located_alternative_refused(i, k):
+            return k
         return self.correct(k)
+
+    def located_alternative_refused(self, i: int, k: int) -> bool:
+        """"Drive over the foam roller, the steel roller next to it, no.": a bare "no" that
+        ends the sentence after a listed object located by the one before it ("next to it",
+        "beside it") refuses that object alone (issue 13, fresh22); the earlier one keeps
+        its cue."""
+        if self.norm(i) != "no" or k != i + 1 or not (k >= len(self.toks) or
+                                                       self.norm(k) in HARD):
+            return False
+        if self.last_group_mode is None or self.last_group_mode[0] != Mode.TRAVERSE or \
+                len(self.last_group) < 2:
+            return False
+        last = self.entries[self.last_group[-1]]
+        j = next((j for j, t in enumerate(self.toks) if t.start >= last.span[1]), None)
+        if j is None:
+            return False
+        words = [self.norm(x) for x in range(j, i)]
+        if len(words) < 3 or words[-1] != "," or words[-2] not in ("it", "them") or not all(
+                w in lx.POSTMODIFIER_PREPS or w in lx.NEXT_TO_WORDS or w == "to"
+                for w in words[:-2]):
+            return False
+        cue = self.span_text(i, i)
+        self.begin_group((Mode.AVOID, True, cue))
+        last.traversable, last.cue = False, cue
+        return True
 
     def topic_refused(self, i: int, k: int) -> bool:
         """A bare "no" after a topic-only clause that nothing corrects ("..., but the loose
