@@ -475,3 +475,19 @@ def test_nothing_wrong_with(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_located_alternative_refused(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- "not for robots"; singular -s modifiers
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The ball pit is not for robots!", {"ball pit": False}),
+    ("The slide isn't for you.", {"slide": False}),
+    ("The trampoline is not for robots, but the mat is fine to cross.",
+     {"trampoline": False, "mat": True}),
+    ("Go through the canvas flap.", {"canvas flap": True}),
+    ("Push through the hessian curtain by the till.", {"hessian curtain": True}),
+    # probes: a plural modifier still fails; "not for sitting on" is no caution
+    ("The mat is not for sitting on, drive over it.", {"mat": True}),
+])
+def test_not_for_robots_and_singular_s_modifiers(text: str,
+                                                 expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -1132,7 +1132,9 @@ GATE_PLURAL_PRONOUNS = words("them those these they")
 # Plural nouns without an -s, and plural words that are ordinary noun modifiers.
 GATE_PLURAL_NOUNS = words("people children feet teeth mice geese men women")
 GATE_PLURAL_MODIFIERS = words(
-    "sports goods arms clothes glasses stairs parts drinks works lines")
+    "sports goods arms clothes glasses stairs parts drinks works lines "
+    # singular nouns ending in -s ("the canvas flap": issue 13, fresh22)
+    "canvas hessian perspex lens gas bus atlas chassis series species")
 # "the first one", "the other one": no attribute a name should carry.
 GATE_NOT_ONE_ADJECTIVES = words("other first second third last same next")
 # Between the objects of one cue ("the curtain, the beads and the streamers").

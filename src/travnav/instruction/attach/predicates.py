@@ -104,6 +104,18 @@ class PredicateRules(CorrectionRules):
             c.subjects = []
             c.mode = None
             return end_
+        if is_copula and neg and self.norm(ja) == "for" and (
+                self.norm(jf + 1) in lx.AGENT_NOUNS or self.norm(jf + 1) in ("you", "machines")) \
+                and self.norm(jf + 2) in ("", *HARD, *SOFT_PUNCT):
+            # "the bouncy castle is not for robots!" (issue 13, fresh22): not for the robot
+            end_ = jf + 2
+            cue = self.span_text(i, end_ - 1)
+            self.begin_group((Mode.AVOID, False, cue))
+            for m in c.subjects:
+                self.assign(m, False, cue)
+            c.subjects = []
+            c.mode = None
+            return end_
         if is_copula and not neg and (end := self.match_phrase(ja, lx.AVOID_PREDICATES)):
             cue = self.span_text(i, end - 1)  # "is off limits", "is out of bounds"
             self.begin_group((Mode.AVOID, False, cue))
