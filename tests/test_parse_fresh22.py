@@ -491,3 +491,33 @@ def test_located_alternative_refused(text: str, expected: dict[str, bool]) -> No
 def test_not_for_robots_and_singular_s_modifiers(text: str,
                                                  expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------------------------- a cue after "than" is a comparison
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The ramp is easier than going over the step, use it.", {"ramp": True}),
+    ("Go through the curtain, it's quicker than going round the hedge.", {"curtain": True}),
+    ("Go over the mat, it's better than driving through the glass.", {"mat": True}),
+    # probes: "rather than" is still a manner or an exclusion
+    ("Go round the hedge rather than going through it.", {"hedge": False}),
+    ("Go through the curtain rather than round it.", {"curtain": True}),
+])
+def test_cue_after_than_is_a_comparison(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "Why don't you go through the curtain?",  # a question still fails the gate
+    "Don't you dare go through the curtain.",
+    "Why don't you ever go round the hedge?",
+])
+def test_why_dont_you_is_never_a_bare_permission(text: str) -> None:
+    assert not any(attrs(text).values()), attrs(text)
+
+
+def test_why_dont_you_is_a_suggestion_for_the_rules() -> None:
+    from travnav.instruction.rules import RulesParser
+    got = RulesParser(evidence_gate=False).parse(
+        "Why don't you nip through the fly screen, it's quicker than going all the way "
+        "round.").attributes
+    assert got == {"fly screen": True}, got

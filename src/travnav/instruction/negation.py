@@ -48,6 +48,13 @@ def cue_negated(norm: Norm, i: int, *, clause_negated: bool,
     return negator_near(norm, i, start) or negator_in_clause(norm, i, next_is_punct, start)
 
 
+def suggestion(norm: Norm, j: int) -> bool:
+    """The negator at ``j`` asks "why don't you ...?": a suggestion, no negation ("Why don't
+    you nip through the fly screen": issue 13, fresh22)."""
+    return norm(j - 1) == "why" and norm(j) in ("don't", "dont", "not") and \
+        norm(j + 1) in ("you", "u", "we", "ya")
+
+
 def negator_near(norm: Norm, i: int, start: int = 0) -> bool:
     """A negator at most six auxiliary/gap words before token ``i`` (not before ``start``)."""
     j = i - 1
@@ -55,7 +62,7 @@ def negator_near(norm: Norm, i: int, start: int = 0) -> bool:
     while j >= start and steps < 6:
         n = norm(j)
         if n in lx.NEGATORS or (n == "no" and steps == 0):
-            return norm(j + 1) not in lx.NEGATION_CANCELLERS
+            return norm(j + 1) not in lx.NEGATION_CANCELLERS and not suggestion(norm, j)
         if n in lx.NEGATION_GAP or (n in lx.AUXILIARIES and n not in lx.NEGATORS) \
                 or n in ("do", "please") or (
                     n == "and" and lx.lemma(norm(j - 1)) in lx.PSEUDO_COORD_VERBS):
@@ -80,7 +87,7 @@ def negator_in_clause(norm: Norm, i: int, next_is_punct: Callable[[int], bool],
                 n in lx.CORRECTION_STARTS:
             return False
         if (n in lx.NEGATORS or (n == "no" and not next_is_punct(j + 1))) and \
-                norm(j + 1) not in lx.NEGATION_CANCELLERS:
+                norm(j + 1) not in lx.NEGATION_CANCELLERS and not suggestion(norm, j):
             return True
         if n in lx.PROHIBITIVE or lx.lemma(n) in lx.AVOIDING_VERBS:
             return True

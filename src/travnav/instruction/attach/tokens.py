@@ -452,8 +452,13 @@ class Attachment(ObjectRules):
         return j
 
     def cue(self, i: int) -> int | None:
-        """A cue phrase: sets the clause's cue."""
-        return self.match_cue(i)
+        """A cue phrase: sets the clause's cue. After "than" it is a comparison ("it's quicker
+        than going all the way round"): it states nothing (issue 13, fresh22)."""
+        k = self.match_cue(i)
+        if k is not None and self.norm(i - 1) == "than" and \
+                self.norm(i - 2) not in ("rather", "other"):
+            self.c.conditional = True
+        return k
 
     def preposition_rule(self, i: int) -> int | None:
         """A preposition outside a cue phrase."""
