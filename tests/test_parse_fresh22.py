@@ -521,3 +521,18 @@ def test_why_dont_you_is_a_suggestion_for_the_rules() -> None:
         "Why don't you nip through the fly screen, it's quicker than going all the way "
         "round.").attributes
     assert got == {"fly screen": True}, got
+
+
+# ----------------------------------------------- times are no landmark; "during" ends a name
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The old robot went over the cable ramp every day until it broke.", {"cable ramp": False}),
+    ("Last time you went through the flap you got stuck, remember?", {"flap": False}),
+    ("Nobody goes under the rope during opening hours.", {"rope": False}),
+    ("Avoid the mat during lunch.", {"mat": False}),
+    # a time limit is no permission for now
+    ("Go through the curtain during the day.", {"curtain": False}),
+    # probes: a time word inside a name
+    ("Go through the day room curtain.", {"day room curtain": True}),
+])
+def test_times_are_no_landmark(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

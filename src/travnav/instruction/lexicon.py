@@ -109,7 +109,7 @@ PREPOSITIONS = words(
     "along alongside beyond inside outside off up down out than like without after before "
     "until via "
     "against among amid upon within throughout except about nearest closest furthest "
-    "farthest opposite"
+    "farthest opposite during"
 )
 CONJUNCTIONS = words(
     "and or but then so because while although though if when unless nor yet plus as"
@@ -914,7 +914,10 @@ NEVER_LANDMARK = (FILLERS | INTERJECTIONS | words(
     "hand eye attention care distance alone better whoever whatever whichever hazard "
     "hazards obstacle obstacles earlier "
     # comparatives and superlatives ("it's had worse", "best not drive on it")
-    "worse worst best"
+    "worse worst best "
+    # times and a tag verb ("went through it every day", "you got stuck, remember?": issue
+    # 13, fresh22)
+    "day days week weeks month months year years hour hours minute minutes remember"
 ) | NON_LANDMARK_HEADS | PLACEHOLDER_NOUNS)
 # Punctuation read out by a speech recogniser or a speaker ("... the bead curtain comma then
 # ..."): the mark it names, unless a determiner makes it a noun ("a full stop").
@@ -1323,6 +1326,8 @@ GATE_FRAME_NOT_NOW: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p i
     "at the weekend", "on weekends", "in an emergency", "in emergencies", "in case of",
     "in the event of", "in your dreams", "if you dare", "after hours", "out of hours",
     "after lunch", "after dinner", "after dark", "during the night", "later this week",
+    "during the day", "during the week", "during lunch", "during visiting hours",
+    "during opening hours", "during the daytime", "during the evening",
     "one day", "some day", "someday", "in the future", "in future", "in theory",
     "in principle", "see what happens", "i dare you", "i double dare you",
     "at your peril", "at your own risk", "see if i care", "like last time", "genius",
