@@ -536,3 +536,12 @@ def test_why_dont_you_is_a_suggestion_for_the_rules() -> None:
 ])
 def test_times_are_no_landmark(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "Oh sure, roll right over the wet paint, genius.",
+    "Totally, roll over the spilled glass, genius.",
+])
+def test_genius_is_no_landmark(text: str) -> None:
+    got = attrs(text)
+    assert "genius" not in got and not any(got.values()), got

@@ -917,7 +917,9 @@ NEVER_LANDMARK = (FILLERS | INTERJECTIONS | words(
     "worse worst best "
     # times and a tag verb ("went through it every day", "you got stuck, remember?": issue
     # 13, fresh22)
-    "day days week weeks month months year years hour hours minute minutes remember"
+    "day days week weeks month months year years hour hours minute minutes remember "
+    # an ironic address ("drive right through the glass door, genius.")
+    "genius"
 ) | NON_LANDMARK_HEADS | PLACEHOLDER_NOUNS)
 # Punctuation read out by a speech recogniser or a speaker ("... the bead curtain comma then
 # ..."): the mark it names, unless a determiner makes it a noun ("a full stop").
