@@ -545,3 +545,18 @@ def test_times_are_no_landmark(text: str, expected: dict[str, bool]) -> None:
 def test_genius_is_no_landmark(text: str) -> None:
     got = attrs(text)
     assert "genius" not in got and not any(got.values()), got
+
+
+# ----------------------------------------------- "either" before a verb is no determiner
+@pytest.mark.parametrize("text", [
+    "Either cross the rug or go round it, whichever's easier.",
+    "Either go through the curtain or round it.",
+    "Neither cross the rug nor the mat.",
+])
+def test_either_before_a_verb_names_no_verb(text: str) -> None:
+    got = attrs(text)
+    assert not {"cross", "go"} & set(got) and not any(got.values()), got
+
+
+def test_either_before_a_noun_is_a_determiner() -> None:
+    check("Either curtain is fine to go through.", {"curtain": True})

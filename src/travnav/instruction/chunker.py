@@ -231,6 +231,10 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
     """
     j = i
     n = len(tokens)
+    if i + 2 < n and tokens[i].norm in ("either", "neither") and (
+            tokens[i + 1].norm in lx.MOTION_VERBS or tokens[i + 1].norm in lx.TRANSITIVE_CUES) \
+            and (tokens[i + 2].norm in lx.DETERMINERS or tokens[i + 2].norm in lx.PREPOSITIONS):
+        return None  # "Either cross the rug or go round it": a conjunction before a verb
     had_det = False
     while j < n and (tokens[j].norm in lx.DETERMINERS or tokens[j].norm in lx.QUANTIFIERS
                      or tokens[j].norm.isdigit()):
