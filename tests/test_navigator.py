@@ -319,7 +319,8 @@ def test_points_carry_the_landmark_of_the_detection_that_decided_them() -> None:
 
     dets = [Detection("strip door", 10, 10, 4, 4, prompt_index=1),
             Detection("strip door", 30, 10, 4, 4, prompt_index=1),
-            Detection("chair", 50, 10, 4, 4, prompt_index=None)]
-    got = _landmark_of(dets, np.array([0, 1, -1, 2, 1]))
-    np.testing.assert_array_equal(got, [1, 1, -1, -1, 1])
+            Detection("chair", 50, 10, 4, 4, prompt_index=None),
+            Detection("curtain", 70, 10, 4, 4, prompt_index=-2)]  # a bad third-party index
+    got = _landmark_of(dets, np.array([0, 1, -1, 2, 1, 3]))
+    np.testing.assert_array_equal(got, [1, 1, -1, -1, 1, -1])
     assert _landmark_of([], np.array([-1, -1])).tolist() == [-1, -1]

@@ -330,8 +330,16 @@ def test_with_no_path_the_robot_dwells_while_its_view_still_adds_evidence():
     assert runs[3].recoveries[0] == "dwell"
     assert runs[3].trajectory[1] == runs[3].trajectory[0]  # in place, still facing it
     assert runs[3].steps < runs[0].steps
-    # the curtain's direction blocked by a wall the instruction does not name: nothing to gain
+    # a dwell is taken only while the rest of the recovery pass still fits in the budget (a
+    # run with no path must still give up before its budget ends)
     d["sim"]["dwell_steps"] = 3
+    sc = parse_scenario(d, "test")
+    rest = sum(1 for a in recovery_actions(sc) if a != "explore")
+    for budget, first in ((rest + 1, "look"), (rest + 2, "dwell")):
+        run = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                           detector=sim_detector(sc), max_steps=budget)
+        assert run.recoveries[0] == first
+    # the curtain's direction blocked by a wall the instruction does not name: nothing to gain
     d["instruction"] = "Go to the goal."
     sc = parse_scenario(d, "test")
     res = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),

@@ -49,8 +49,10 @@ DetectionMode = Literal["sync", "pending", "late", "unjudged"]
 
 
 def _landmark_of(dets: Sequence[Detection], decided_by: np.ndarray) -> np.ndarray:
-    """The prompt index of the detection that decided each point (-1: none or unmatched)."""
-    det_lm = np.array([-1 if d.prompt_index is None else int(d.prompt_index) for d in dets]
+    """The prompt index of the detection that decided each point (-1: none, unmatched, or an
+    index no prompt has: a third-party detector's bad index is no landmark, not an error)."""
+    det_lm = np.array([-1 if d.prompt_index is None or int(d.prompt_index) < 0
+                       else int(d.prompt_index) for d in dets]
                       + [-1], dtype=np.int64)  # the last entry answers decided_by == -1
     by = np.asarray(decided_by, dtype=np.int64)
     return det_lm[np.where(by >= 0, by, len(dets))]

@@ -325,9 +325,10 @@ class LayeredCostmap:
         untraversable points in the image that no detection region holds
         (:attr:`travnav.segmentation.Segmentation.undetected`); the action-aware layer weighs
         them with ``evidence_undetected_hit`` instead of ``evidence_untraversable_hit``.
-        ``landmarks`` (N,) ints, default ``groups``: the landmark (prompt index) of the
-        detection each traversable point is in; the action-aware layer reads an object's
-        depth from all detections of its landmark in the frame.
+        ``landmarks`` (N,) ints, default none: the landmark (prompt index, -1 none) of the
+        detection each traversable point is in; the action-aware layer remembers each
+        landmark's depth across frames (without them it judges each frame's depth alone:
+        detection indices are the frame's own).
         """
         t0 = time.perf_counter()
         if observed_by is not None:

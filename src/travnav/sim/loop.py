@@ -357,6 +357,10 @@ class _Recovery:
         self._i += 1
         return self._actions[self._i - 1]
 
+    def rest(self) -> int:
+        """The actions left in this pass that take a step whatever happens (not exploring)."""
+        return sum(1 for a in self._actions[self._i:] if a != "explore")
+
     def looking(self) -> bool:
         """Is the next action a look (a turn on the spot), not exploring, backing up or
         waiting?"""
@@ -676,7 +680,8 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                 driven += float(np.sum(np.hypot(*np.diff(passed, axis=0).T))) if len(passed) > 1 \
                     else 0.0
                 pose = new_pose
-            elif gained and dwelt < sc.sim.dwell_steps and aware and recovery.looking():
+            elif (gained and dwelt < sc.sim.dwell_steps and aware and recovery.looking()
+                  and budget - step > recovery.rest() + 1):  # the rest must still fit
                 dwelt += 1  # looking round, this view still adds evidence: sense it again
                 res.recoveries.append("dwell")
             else:

@@ -326,8 +326,9 @@ class SimSettings(_Model):
     # Dwell while it pays: looking round with no path, when the frame just taken shows a
     # traversable landmark and raised the action-aware layer's evidence short of clearing,
     # the robot senses again from the same pose instead of turning on (at most this many
-    # cycles in a row; 0 = never). Each frame of a noisy detector is another vote, so the
-    # frames go where they still add; exploring, backing up and waiting are not held.
+    # cycles in a row; 0 = never), and only while the rest of the recovery pass still fits in
+    # the step budget. Each frame of a noisy detector is another vote, so the frames go where
+    # they still add; exploring, backing up and waiting are not held.
     dwell_steps: Annotated[int, Field(ge=0)] = 0
     # nav2's RecoveryNode ``number_of_retries`` (6 in its default behaviour tree): run the
     # whole recovery sequence again this many times before giving up, a pass only while it
