@@ -331,6 +331,7 @@ class _Recovery:
         self._step_m = sc.robot.max_speed * sc.sim.dt
         self._progress = _Progress(self._step_m)
         self._retries = sc.sim.recovery_retries
+        self._pass_steps = self.rest()  # a whole pass's steps that are not exploring
 
     def explored(self, kind: str, remaining_m: float) -> None:
         """An exploration step that moved along a plan of ``kind`` with ``remaining_m`` left:
@@ -344,11 +345,10 @@ class _Recovery:
         path still gives up before its budget ends."""
         if (steps_left is not None and self._i < len(self._actions)
                 and self._actions[self._i] == "explore"
-                and steps_left <= self._after_explore() + 1):
+                and steps_left <= self.rest() + 1):
             self.stop_exploring()
         if self._i >= len(self._actions) and self._retries > 0 and (
-                steps_left is None
-                or steps_left > sum(1 for a in self._actions if a != "explore") + 1):
+                steps_left is None or steps_left > self._pass_steps + 1):
             self._retries -= 1  # nav2's RecoveryNode: the sequence once more, from the start
             self._i = 0
             self._progress = _Progress(self._step_m)
@@ -365,10 +365,6 @@ class _Recovery:
         """Is the next action a look (a turn on the spot), not exploring, backing up or
         waiting?"""
         return self._i < len(self._actions) and self._actions[self._i] == "look"
-
-    def _after_explore(self) -> int:
-        rest = self._actions[self._i:]
-        return sum(1 for a in rest if a != "explore")
 
     def stop_exploring(self) -> None:
         """Exploring made no progress: skip the rest of its steps."""
