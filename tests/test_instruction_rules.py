@@ -59,7 +59,8 @@ def _rows(path: Path) -> list[dict]:
 # OPEN_FALSE_TRAVERSABLES until their classes are fixed: the test fails on any other one; the
 # same for instructions_heldout_fresh22.jsonl (benchmarks/results/
 # instructions_fresh22_first_run.txt, and a second run, unchanged, after fixes made without it:
-# instructions_fresh22_second_run.txt).
+# instructions_fresh22_second_run.txt) and instructions_heldout_fresh23.jsonl (benchmarks/
+# results/instructions_fresh23_first_run.txt).
 UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_review.jsonl", "instructions_heldout_new.jsonl",
            "instructions_heldout_fresh.jsonl", "instructions_heldout_fresh2.jsonl",
@@ -72,12 +73,18 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_heldout_fresh15.jsonl", "instructions_heldout_fresh16.jsonl",
            "instructions_heldout_fresh17.jsonl", "instructions_heldout_fresh18.jsonl",
            "instructions_heldout_fresh19.jsonl", "instructions_heldout_fresh20.jsonl",
-           "instructions_heldout_fresh21.jsonl", "instructions_heldout_fresh22.jsonl"}
+           "instructions_heldout_fresh21.jsonl", "instructions_heldout_fresh22.jsonl",
+           "instructions_heldout_fresh23.jsonl"}
 #: Strict false traversables a first run found and no class fix has removed yet (file ->
 #: (text prefix, landmark) pairs); each is an open safety bug, named in docs/instruction.md.
 #: None is open: fresh22's seven were fixed as classes (session 2026-12-25 c,
 #: tests/test_parse_fresh22.py).
-OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {}
+OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {
+    "instructions_heldout_fresh23.jsonl": {
+        ("Hanging streamers in the doorway, you can brush", "streamers"),
+        ("Not the rug, please, it's my grandmother's", "tiles"),
+    },
+}
 
 
 def _labelled_files(untuned: bool = False) -> list[Path]:
