@@ -436,6 +436,9 @@ def test_ablation_tokens_map_to_existing_knobs():
     once = Ablation.parse(["no-retries"])
     assert default.retries and not once.retries and dwell.retries
     assert once.label() == "no-retries" and once.run_flags() is None
+    hasty = Ablation.parse(["no-hold"])
+    assert default.hold and not hasty.hold and hasty.label() == "no-hold"
+    assert hasty.run_flags() is None
     assert not Ablation.parse(["no-gates"]).segmentation().gap_abstains  # the paper's rule
     paper = Ablation.parse(["paper-evidence", "condemn-undetected"]).costmap(CostmapConfig())
     assert paper.evidence_undetected_hit == paper.evidence_untraversable_hit == 1.0

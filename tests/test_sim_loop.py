@@ -505,3 +505,22 @@ def test_the_recovery_sequence_is_retried_while_it_fits_in_the_budget():
         rec = _Recovery(sc)
         one_pass(rec)
         assert rec.next(steps_left) == first  # a retry only where a whole pass still fits
+
+
+def test_a_lost_path_is_held_before_the_recovery_turns_away():
+    """lab_curtain_thick: the plan through the thick curtain is lost for a frame on the way.
+    With ``sim.hold_steps`` (2 by default) the robot senses again from where it lost the
+    path, without turning, and goes on; with 0 the recovery starts at once (a look)."""
+    d = yaml.safe_load(scenario_path("lab_curtain_thick").read_text())
+    runs = {}
+    for n in (0, 2):
+        d.setdefault("sim", {})["hold_steps"] = n
+        sc = parse_scenario(d, "test")
+        runs[n] = run_scenario(sc, "action_aware", parse_instruction_text(sc.instruction),
+                               detector=sim_detector(sc))
+    assert parse_scenario(yaml.safe_load(scenario_path("lab_curtain_thick").read_text()),
+                          "test").sim.hold_steps == 2
+    assert runs[0].reached_goal and runs[2].reached_goal
+    assert "hold" not in runs[0].recoveries and "hold" in runs[2].recoveries
+    marks = "".join("h" if a == "hold" else "." for a in runs[2].recoveries)
+    assert "hhh" not in marks  # at most hold_steps in a row

@@ -27,8 +27,8 @@ def eval_(
     ablation: Annotated[list[str] | None, typer.Option(
         "--ablation", help="masks, no-gates, no-avoid, depth-gate=M, no-depth-gate, "
                            "paper-evidence, no-thickness, rim-abstain, no-seam-gap, "
-                           "condemn-undetected, no-gap-abstain, observe, dwell, no-retries "
-                           "(repeatable or comma-separated)")] = None,
+                           "condemn-undetected, no-gap-abstain, observe, dwell, no-retries, "
+                           "no-hold (repeatable or comma-separated)")] = None,
     parser: Annotated[str, typer.Option("--parser", help="instruction parser backend")] = "rules",
     workers: Annotated[int, typer.Option("--workers", min=1, help="parallel workers")] = 1,
     ray_address: Annotated[str | None, typer.Option(

@@ -58,7 +58,8 @@ class Ablation:
     robot stops to look at a landmark it explored up to; off by default), ``dwell`` (True:
     ``sim.dwell_steps`` 3 where a scenario has 0, with no path the robot senses again while a
     view of a traversable landmark still adds evidence), ``retries`` (False:
-    ``sim.recovery_retries`` 0, the recovery sequence runs once before giving up)."""
+    ``sim.recovery_retries`` 0, the recovery sequence runs once before giving up), ``hold``
+    (False: ``sim.hold_steps`` 0, a lost path starts the recovery at once)."""
 
     masks: bool = False
     gates: bool = True
@@ -73,6 +74,7 @@ class Ablation:
     observe: bool = False
     dwell: bool = False
     retries: bool = True
+    hold: bool = True
 
     @field_validator("depth_gate_m")
     @classmethod
@@ -83,14 +85,15 @@ class Ablation:
 
     TOKENS = ("default", "masks", "no-gates", "no-avoid", "depth-gate=M", "no-depth-gate",
               "paper-evidence", "no-thickness", "rim-abstain", "no-seam-gap",
-              "condemn-undetected", "no-gap-abstain", "observe", "dwell", "no-retries")
+              "condemn-undetected", "no-gap-abstain", "observe", "dwell", "no-retries", "no-hold")
     _FLAGS: ClassVar[dict[str, tuple[str, Any]]] = {
         "masks": ("masks", True), "no-gates": ("gates", False), "no-avoid": ("avoid", False),
         "no-depth-gate": ("depth_gate_m", 0.0), "paper-evidence": ("paper_evidence", True),
         "no-thickness": ("thickness", False), "rim-abstain": ("rim_abstains", True),
         "no-seam-gap": ("seam_gap", False), "condemn-undetected": ("weak_undetected", False),
         "no-gap-abstain": ("gap_abstains", False), "observe": ("observe", True),
-        "dwell": ("dwell", True), "no-retries": ("retries", False)}
+        "dwell": ("dwell", True), "no-retries": ("retries", False),
+        "no-hold": ("hold", False)}
 
     @classmethod
     def parse(cls, tokens: Sequence[str]) -> Ablation:
@@ -134,6 +137,7 @@ class Ablation:
         parts += ["observe"] if self.observe else []
         parts += ["dwell"] if self.dwell else []
         parts += [] if self.retries else ["no-retries"]
+        parts += [] if self.hold else ["no-hold"]
         return ",".join(parts) or "default"
 
     def segmentation(self):  # -> SegmentationOptions (imported lazily: workers import late)
@@ -167,7 +171,7 @@ class Ablation:
         if (not self.gates or self.depth_gate_m is not None or self.paper_evidence
                 or not self.thickness or self.rim_abstains or not self.seam_gap
                 or not self.weak_undetected or not self.gap_abstains or self.observe or self.dwell
-                or not self.retries):
+                or not self.retries or not self.hold):
             return None
         return (["--masks"] if self.masks else []) + ([] if self.avoid else ["--avoid", "''"])
 
@@ -347,6 +351,8 @@ def _episode_records(options: EvalOptions, index: int, folder: Path) -> list[dic
         sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"dwell_steps": 3})})
     if not options.ablation.retries:
         sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"recovery_retries": 0})})
+    if not options.ablation.hold:
+        sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"hold_steps": 0})})
     gt = ground_truth(sc, allowed_indices(ep.plan, ep.data["objects"])).to_dict()
     ab = options.ablation
     parse = get_parser(options.parser).parse(sc.instruction)

@@ -615,6 +615,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
     observe_cleared = -1  # cells cleared when the last look was taken
     evidence = 0.0  # the action-aware layer's positive evidence, capped at clearing
     dwelt = 0  # frames in a row sensed again from one pose (sim.dwell_steps)
+    held, lost = 0, False  # frames held since the path was lost (sim.hold_steps)
     stage_ms: dict[str, float] = {}
     dt_ns = round(sc.sim.dt * 1e9)
     with SimWorld(sc) as world:
@@ -668,7 +669,8 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                     res.first_plan = result.waypoints.copy()
                 res.last_plan = result.waypoints.copy()
                 recovery = _Recovery(sc)
-                observing = dwelt = 0
+                observing = dwelt = held = 0
+                lost = True
                 new_pose, passed = _follow(pose, result, sc, layered.costmap, sc.sim.dt)
                 new_pose, passed = _bumper(nav, res, mon, sc, parse, pose, new_pose, passed,
                                            layered.costmap)
@@ -676,6 +678,10 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
                 driven += float(np.sum(np.hypot(*np.diff(passed, axis=0).T))) if len(passed) > 1 \
                     else 0.0
                 pose = new_pose
+            elif (lost and held < sc.sim.hold_steps and aware
+                  and budget - step > recovery.rest() + 1):
+                held += 1  # the path was just lost: sense again where it was, facing it
+                res.recoveries.append("hold")
             elif (gained and dwelt < sc.sim.dwell_steps and aware and recovery.looking()
                   and budget - step > recovery.rest() + 1):  # the rest must still fit
                 dwelt += 1  # looking round, this view still adds evidence: sense it again
@@ -683,6 +689,7 @@ def run_scenario(sc: Scenario, mode: str, parse: ParseResult, *, detector: Detec
             else:
                 # no path: look, explore, back up, wait, look, give up
                 dwelt = 0
+                lost = False
                 action = recovery.next(budget - step)
                 if action is None:
                     res.gave_up = getattr(result, "reason", "no_path")

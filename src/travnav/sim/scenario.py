@@ -336,6 +336,13 @@ class SimSettings(_Model):
     # ends); a found path starts over. On the eval suite under detector noise 0 -> 6 gained
     # 10 runs and cost none (docs/eval.md); a blocked run gives up later.
     recovery_retries: Annotated[int, Field(ge=0)] = 6
+    # Hold after losing the path: when the plan followed in the last step is gone (a missed
+    # or jittered detection re-blocked the curtain ahead), sense again from where it was lost,
+    # facing the way it went, for up to this many cycles before the recovery sequence turns
+    # the robot away (0 = never); only while the rest of the recovery still fits in the
+    # budget. On the eval suite under noise 2 gained 3 runs and cost none; 4 gained one more
+    # and added a bump (docs/eval.md).
+    hold_steps: Annotated[int, Field(ge=0)] = 2
 
 
 @raise_config_errors  # built directly (Scenario(**data)) a bad value is a ConfigError too
