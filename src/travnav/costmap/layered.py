@@ -174,6 +174,18 @@ def _point_flags(values: np.ndarray, name: str, n: int) -> np.ndarray:
     return _as_flags(arr, name)
 
 
+def _point_ids(values: np.ndarray, name: str, what: str, n: int) -> np.ndarray:
+    """One index per point (-1: none) as int64, or an InputError naming ``name``."""
+    ids = np.asarray(values)
+    if ids.shape != (n,) or ids.dtype.kind not in "iu":
+        raise InputError(f"costmap update: {name} must be ({n},) integers, got "
+                         f"{ids.shape} {ids.dtype}")
+    if ids.size and (ids.min() < -1 or ids.max() > np.iinfo(np.int64).max // 2):
+        raise InputError(f"costmap update: {name} must be {what} indices >= -1 "
+                         f"(-1: none), got {ids.min()}..{ids.max()}")
+    return ids.astype(np.int64)
+
+
 def _static_layer(m: Costmap2D, c: CostmapConfig) -> Layer:
     return StaticLayer(m)
 
@@ -357,26 +369,8 @@ class LayeredCostmap:
             missed = _point_flags(undetected, "undetected", n) & ~trav
             if unsure is not None:
                 missed &= ~unsure
-        grp = None
-        if groups is not None:
-            grp = np.asarray(groups)
-            if grp.shape != (n,) or grp.dtype.kind not in "iu":
-                raise InputError(f"costmap update: groups must be ({n},) integers, got "
-                                 f"{grp.shape} {grp.dtype}")
-            if grp.size and (grp.min() < -1 or grp.max() > np.iinfo(np.int64).max // 2):
-                raise InputError(f"costmap update: groups must be detection indices >= -1 "
-                                 f"(-1: none), got {grp.min()}..{grp.max()}")
-            grp = grp.astype(np.int64)
-        lms = None
-        if landmarks is not None:
-            lms = np.asarray(landmarks)
-            if lms.shape != (n,) or lms.dtype.kind not in "iu":
-                raise InputError(f"costmap update: landmarks must be ({n},) integers, got "
-                                 f"{lms.shape} {lms.dtype}")
-            if lms.size and (lms.min() < -1 or lms.max() > np.iinfo(np.int64).max // 2):
-                raise InputError(f"costmap update: landmarks must be prompt indices >= -1 "
-                                 f"(-1: none), got {lms.min()}..{lms.max()}")
-            lms = lms.astype(np.int64)
+        grp = None if groups is None else _point_ids(groups, "groups", "detection", n)
+        lms = None if landmarks is None else _point_ids(landmarks, "landmarks", "prompt", n)
         finite = np.isfinite(pts).all(axis=1)
         c = self.config
         in_height = (pts[:, 2] >= c.min_obstacle_height) & (pts[:, 2] <= c.max_obstacle_height)
