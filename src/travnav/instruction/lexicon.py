@@ -824,10 +824,9 @@ ACTIVITY_VERBS = words(
 SPEECH_VERBS = words(
     "said says told tells reckons reckoned thinks thought mentioned reckon think say")
 # Finite reporting verbs that end a speaker's location phrase ("Jo from estates says ...",
-# issue 13, fresh22).
-REPORTING_VERBS = words(
-    "said says told tells reckons reckoned thinks thought mentioned reckon reports reported "
-    "confirmed confirms reckons insists insisted promised promises swears swore")
+# issue 13, fresh22): the verbs of saying but their bare "think"/"say", and more.
+REPORTING_VERBS = (SPEECH_VERBS - words("think say")) | words(
+    "reports reported confirmed confirms insists insisted promised promises swears swore")
 # Position adjectives that, after a locating preposition, name a part ("down the middle", "at
 # the back"), no elliptical "middle one".
 PART_ADJECTIVES = words("middle front back rear upper lower inner outer near far")
