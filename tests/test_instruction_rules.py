@@ -81,7 +81,6 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
 #: tests/test_parse_fresh22.py).
 OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {
     "instructions_heldout_fresh23.jsonl": {
-        ("Hanging streamers in the doorway, you can brush", "streamers"),
         ("Not the rug, please, it's my grandmother's", "tiles"),
     },
 }

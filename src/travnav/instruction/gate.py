@@ -618,6 +618,17 @@ def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
                     or w in lx.PATTERN_WORDS) and w not in normalise(lm.name).split() \
                     and raw_before[0].end >= lm.span[0] - 1:
                 return f"the modifier {w!r} dropped"
+            # a participle that opens the name's noun phrase ("Hanging streamers in the
+            # doorway, ..." named "streamers", "through swinging doors" named "doors"): the
+            # name is less specific than the phrase the instruction used (issue 13, fresh23)
+            lead = words_of(text[:raw_before[0].start])[-1:]
+            p0 = lead[0].text if lead else ""
+            if (is_participle(w) or w in lx.IRREGULAR_PARTICIPLES) \
+                    and w not in normalise(lm.name).split() \
+                    and raw_before[0].end >= lm.span[0] - 1 and (
+                        not p0 or not p0[0].isalnum() or p0 in lx.DETERMINERS
+                        or p0 in lx.PREPOSITIONS or p0 in lx.COPULA):
+                return f"the participle {w!r} of its noun phrase dropped"
     if not is_landmark_name(lm.name, ing_noun=True):
         return "no noun phrase (an adjective, adverb, pronoun, filler or idiom word)"
     return None

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 from travnav.instruction import lexicon as lx
 from travnav.instruction import negation as neg
-from travnav.instruction.chunker import NounPhrase, chunk_at, is_content
+from travnav.instruction.chunker import NounPhrase, chunk_at, is_content, is_participle
 from travnav.instruction.matching import singular
 from travnav.instruction.roles import Mode, Role
 from travnav.instruction.segment import Token
@@ -167,8 +167,52 @@ class AttachmentState:
             return False
         if n in lx.DETERMINERS or n in lx.PRONOUNS_REF or n.isdigit() or n in lx.QUANTIFIERS:
             return True
+        if self.participle_modifier(i):
+            return True  # "Hanging streamers in the doorway, ...", "through swinging doors"
         return is_content(self.toks[i]) and lx.lemma(n) not in lx.KNOWN_LEMMAS and \
             n not in lx.CAREFUL_WORDS and n not in lx.CORRECTION_STARTS
+
+    def participle_modifier(self, i: int) -> bool:
+        """Whether token ``i``, a participle of a known verb ("hanging", "swinging",
+        "broken"), is the first modifier of a bare noun phrase rather than a verb (issue 13,
+        fresh23: "Hanging streamers in the doorway, you can brush right through them" named
+        "streamers"): a bare noun follows, and the participle stands where a noun phrase
+        does: after a traversal preposition ("go through swinging doors"), after "there
+        are/is" ("there are hanging streamers"), or at the start of a sentence or clause
+        whose words up to the next punctuation have no verb of their own ("Swinging doors
+        ahead, ..."; a gerund subject keeps its verb: "Crossing cables is dangerous",
+        "Pushing trolleys through the doors is fine")."""
+        n = self.norm(i)
+        lem = lx.lemma(n)
+        if not (is_participle(n) and lem != n and (lem in lx.KNOWN_LEMMAS or
+                                                   n in lx.IRREGULAR_PARTICIPLES)):
+            return False
+        if i + 1 >= len(self.toks) or not is_content(self.toks[i + 1]):
+            return False
+        nxt = self.norm(i + 1)
+        if lx.lemma(nxt) in lx.KNOWN_LEMMAS or is_participle(nxt) or any(
+                len(ph) > 1 and ph[0] == lem and all(self.norm(i + k) == ph[k]
+                                                     for k in range(1, len(ph)))
+                for ph in lx.PHRASE_CUES):
+            return False  # ... not a cue phrase: ", taking care around the cart"
+        prev = self.norm(i - 1)
+        if prev in lx.TRAVERSE_PREPS:
+            return True
+        if prev in ("are", "is", "'s", "'re") and self.norm(i - 2) in lx.PRESENTATIVES:
+            return True
+        if i > 0 and not self.is_punct(i - 1):
+            return False
+        if i > 0 and self.norm(i - 1) not in HARD and lem in lx.TRANSITIVE_CUES:
+            return False  # after a comma a cue's participle is a verb: ", avoiding cables"
+        k = i + 1
+        while k < len(self.toks) and not self.is_punct(k):
+            w = self.norm(k)
+            if (w in lx.AUXILIARIES or w in COPULA or w in lx.MODALS or w in NEG_COPULA
+                    or w in lx.SUBJECT_PRONOUNS or w in lx.PRONOUNS_REF
+                    or w in lx.NEGATORS) and w not in ("are", "were", "'re"):
+                return False
+            k += 1
+        return True
 
     def negated_before(self, i: int) -> bool:
         """Whether the cue at token i is negated: :func:`negation.cue_negated`."""

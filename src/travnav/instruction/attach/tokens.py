@@ -454,6 +454,8 @@ class Attachment(ObjectRules):
     def cue(self, i: int) -> int | None:
         """A cue phrase: sets the clause's cue. After "than" it is a comparison ("it's quicker
         than going all the way round"): it states nothing (issue 13, fresh22)."""
+        if self.participle_modifier(i):
+            return None  # "Hanging streamers in the doorway": a modifier, no verb
         k = self.match_cue(i)
         if k is not None and self.norm(i - 1) == "than" and \
                 self.norm(i - 2) not in ("rather", "other"):

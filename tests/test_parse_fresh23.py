@@ -1,0 +1,67 @@
+"""Twenty-third fresh set (``instructions_heldout_fresh23.jsonl``): the classes of the two
+strict false traversables its first run showed (benchmarks/results/
+instructions_fresh23_first_run.txt: 67/90 exact, 2 strict false traversables) and of the
+misses found near them, each fixed as a class and tested here on new wordings (none of these
+sentences is in a labelled file), with probes around each class that must keep their
+reading."""
+
+from __future__ import annotations
+
+import pytest
+
+from parsekit import check
+from travnav.instruction.gate import name_fault
+from travnav.instruction.types import Landmark
+
+
+# ------------------------------------ a participle that opens a bare noun phrase is its modifier
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Swinging doors ahead, push through them.", {"swinging doors": True}),
+    ("Rolling shutters at the end, you can go under them.", {"rolling shutters": True}),
+    ("Sliding doors by the lift, drive through them.", {"sliding doors": True}),
+    ("Floating balloons in the hall, push through them, they're harmless.",
+     {"floating balloons": True}),
+    ("There are hanging beads over the arch, brush through them.", {"hanging beads": True}),
+    ("Go through swinging doors at the end of the ward.", {"swinging doors": True}),
+    ("Drive through hanging plastic strips.", {"hanging plastic strips": True}),
+    ("Hanging ribbons are fine to brush through.", {"hanging ribbons": True}),
+    ("Swinging saloon doors, push through them.", {"swinging saloon doors": True}),
+    ("Hanging tinsel in the doorway, don't go through it.", {"hanging tinsel": False}),
+    ("Broken glass on the floor, stay away from it.", {"broken glass": False}),
+    # probes that keep their reading: adjectives, a determiner, a participle after the noun,
+    # a gerund subject with its verb, a participle clause after a comma
+    ("Dangling ribbons by the door, you can push through them.", {"dangling ribbons": True}),
+    ("Loose flaps at the entrance, you can push through them.", {"loose flaps": True}),
+    ("Go through the hanging beads.", {"hanging beads": True}),
+    ("The streamers hanging in the doorway, brush through them.", {"streamers": True}),
+    ("Crossing the lawn is fine.", {"lawn": True}),
+    ("Crossing cables is dangerous.", {"cables": False}),
+    ("Proceed through the swinging doors, taking care around the trolley.",
+     {"swinging doors": True, "trolley": False}),
+])
+def test_leading_participle_stays_in_the_name(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize(("text", "dropped"), [
+    ("Hanging streamers in the doorway, brush through them.", "streamers"),
+    ("Go through swinging doors.", "doors"),
+    ("There are rolling shutters, go under them.", "shutters"),
+    ("Go through the hanging streamers.", "streamers"),
+    ("Broken glass, drive over it.", "glass"),
+])
+def test_gate_refuses_a_name_without_its_participle(text: str, dropped: str) -> None:
+    """The gate's own reading: a traversable name that left out the participle opening its
+    noun phrase is less specific than the phrase the instruction used."""
+    a = text.lower().rindex(dropped)
+    assert name_fault(text, Landmark(dropped, True, "x", (a, a + len(dropped)))) is not None
+
+
+@pytest.mark.parametrize(("text", "name"), [
+    ("Go through the streamers.", "streamers"),
+    ("Keep going through the curtain.", "curtain"),
+    ("Go through the hanging streamers.", "hanging streamers"),
+])
+def test_gate_keeps_a_name_with_nothing_dropped(text: str, name: str) -> None:
+    a = text.lower().rindex(name)
+    assert name_fault(text, Landmark(name, True, "x", (a, a + len(name)))) is None
