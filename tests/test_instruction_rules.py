@@ -79,11 +79,7 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
 #: (text prefix, landmark) pairs); each is an open safety bug, named in docs/instruction.md.
 #: None is open: fresh22's seven were fixed as classes (session 2026-12-25 c,
 #: tests/test_parse_fresh22.py).
-OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {
-    "instructions_heldout_fresh23.jsonl": {
-        ("Not the rug, please, it's my grandmother's", "tiles"),
-    },
-}
+OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {}
 
 
 def _labelled_files(untuned: bool = False) -> list[Path]:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import pytest
 
 from parsekit import check
+from travnav.instruction import parse_instruction
 from travnav.instruction.gate import name_fault
 from travnav.instruction.types import Landmark
 
@@ -65,3 +66,33 @@ def test_gate_refuses_a_name_without_its_participle(text: str, dropped: str) -> 
 def test_gate_keeps_a_name_with_nothing_dropped(text: str, name: str) -> None:
     a = text.lower().rindex(name)
     assert name_fault(text, Landmark(name, True, "x", (a, a + len(name)))) is None
+
+
+# ------------------------------------------ the bare floor named as the route is no landmark
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Keep off the runner, please, go on the tiles instead.", {"runner": False}),
+    ("Walk on the floor, not the rug.", {"rug": False}),
+    ("Don't cross the lawn, roll on the tarmac instead.", {"lawn": False}),
+    ("Stay off the mat and go over the tiles.", {"mat": False}),
+    ("Keep off the carpet, drive on the floorboards instead.", {"carpet": False}),
+    ("Go over the concrete, not the seedlings.", {"seedlings": False}),
+    ("Drive across the ground to the shed.", {}),
+    # probes that keep their reading: a named surface, a mat or rug on the floor, a cable
+    # cover, grass and carpet (labelled traversable in the files), an avoided floor
+    ("Drive over the cable cover.", {"cable cover": True}),
+    ("Go over the rubber tiles.", {"rubber tiles": True}),
+    ("Cross the tiled floor.", {"tiled floor": True}),
+    ("Drive on the grass, not the flowerbed.", {"grass": True, "flowerbed": False}),
+    ("You can go on the carpet.", {"carpet": True}),
+    ("Drive on the mats only.", {"mats": True}),
+    ("Stay off the tiles, they're wet.", {"tiles": False}),
+    ("Don't drive on the floor by the sinks, it's wet.", {"floor": False}),
+])
+def test_bare_floor_route_is_no_landmark(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+def test_avoided_floor_stays_a_landmark() -> None:
+    assert parse_instruction("Stay off the tiles, they're wet.").attributes == {"tiles": False}
+    got = parse_instruction("Keep off the runner, please, go on the tiles instead.").attributes
+    assert "tiles" not in got

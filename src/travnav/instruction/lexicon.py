@@ -773,6 +773,14 @@ PLACE_NOUNS = words(
     "shop store canteen refectory dormitory corner corners wing park carpark area areas "
     "zone zones courtyard courtyards playground playgrounds yard yards forecourt plaza "
     "field fields paddock paddocks meadow woods forest laboratory laboratories lab labs")
+# The floor the robot drives on, named bare (issue 13, fresh23: "Not the rug, please, ...,
+# go on the tiles instead" made "tiles" traversable): a route, never an obstacle it may
+# traverse, and a detector's mask of "the floor" or "the tiles" lies under every obstacle
+# standing on it: a traversable bare one is no landmark (an untraversable one, "stay off the
+# tiles, they're wet", stays; a named surface, "the tiled floor", "the rubber tiles", "the
+# stage floor", is a landmark like any other).
+FLOOR_SURFACE_NOUNS = GROUND_NOUNS | words(
+    "tiles tile floorboards floorboard flooring tarmac concrete asphalt")
 # The robot's own parts, bare ("don't let the wheels touch the mat"): the robot itself, never
 # a landmark ("the trolley wheels" stays one).
 AGENT_PART_NOUNS = words("wheels wheel")

@@ -168,9 +168,14 @@ def finalize(landmarks: tuple[Landmark, ...] | list[Landmark],
 def drop_places(landmarks: tuple[Landmark, ...] | list[Landmark]) -> tuple[Landmark, ...]:
     """A room, corridor or other place is where the robot goes or the way it takes, never an
     obstacle it may traverse ("take the service corridor", "you go through the restaurant"):
-    a traversable one is no landmark (issue 13, fresh22)."""
-    return tuple(lm for lm in landmarks
-                 if not (lm.traversable and head_and_modifiers(lm.name)[0] in lx.PLACE_NOUNS))
+    a traversable one is no landmark (issue 13, fresh22). So is the bare floor it drives on
+    ("go on the tiles instead", "walk on the floor": :data:`~.lexicon.FLOOR_SURFACE_NOUNS`,
+    issue 13, fresh23); a named surface ("the tiled floor", "the rubber tiles") stays."""
+    def route(lm: Landmark) -> bool:
+        head, mods = head_and_modifiers(lm.name)
+        return head in lx.PLACE_NOUNS or (head in lx.FLOOR_SURFACE_NOUNS and not mods)
+
+    return tuple(lm for lm in landmarks if not (lm.traversable and route(lm)))
 
 
 def _finer_name(coarse: str, fine: str) -> bool:
