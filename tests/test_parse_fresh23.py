@@ -29,6 +29,11 @@ from travnav.instruction.types import Landmark
     ("Swinging saloon doors, push through them.", {"swinging saloon doors": True}),
     ("Hanging tinsel in the doorway, don't go through it.", {"hanging tinsel": False}),
     ("Broken glass on the floor, stay away from it.", {"broken glass": False}),
+    ("Go through the curtain and hanging beads.", {"curtain": True, "hanging beads": True}),
+    ("You'll see hanging tinsel, go through it.", {"hanging tinsel": True}),
+    ("Cross folded mats, then stop.", {"folded mats": True}),
+    ("Avoid trailing cables.", {"trailing cables": False}),
+    ("Flattened boxes in the aisle, you can roll over them.", {"flattened boxes": True}),
     # probes that keep their reading: adjectives, a determiner, a participle after the noun,
     # a gerund subject with its verb, a participle clause after a comma
     ("Dangling ribbons by the door, you can push through them.", {"dangling ribbons": True}),
@@ -50,6 +55,8 @@ def test_leading_participle_stays_in_the_name(text: str, expected: dict[str, boo
     ("There are rolling shutters, go under them.", "shutters"),
     ("Go through the hanging streamers.", "streamers"),
     ("Broken glass, drive over it.", "glass"),
+    ("You'll see hanging tinsel, go through it.", "tinsel"),
+    ("There's hanging bunting, go under it.", "bunting"),
 ])
 def test_gate_refuses_a_name_without_its_participle(text: str, dropped: str) -> None:
     """The gate's own reading: a traversable name that left out the participle opening its
@@ -58,14 +65,18 @@ def test_gate_refuses_a_name_without_its_participle(text: str, dropped: str) -> 
     assert name_fault(text, Landmark(dropped, True, "x", (a, a + len(dropped)))) is not None
 
 
-@pytest.mark.parametrize(("text", "name"), [
-    ("Go through the streamers.", "streamers"),
-    ("Keep going through the curtain.", "curtain"),
-    ("Go through the hanging streamers.", "hanging streamers"),
+@pytest.mark.parametrize(("text", "name", "cue"), [
+    ("Go through the streamers.", "streamers", "Go through"),
+    ("Keep going through the curtain.", "curtain", "going through"),
+    ("Go through the hanging streamers.", "hanging streamers", "Go through"),
+    # a subject's verb is no modifier, nor a gerund cue
+    ("We've hung sheets to split the room; the robot is allowed through them.", "sheets",
+     "allowed through"),
+    ("Traversing grass is fine.", "grass", "Traversing ... is fine"),
 ])
-def test_gate_keeps_a_name_with_nothing_dropped(text: str, name: str) -> None:
+def test_gate_keeps_a_name_with_nothing_dropped(text: str, name: str, cue: str) -> None:
     a = text.lower().rindex(name)
-    assert name_fault(text, Landmark(name, True, "x", (a, a + len(name)))) is None
+    assert name_fault(text, Landmark(name, True, cue, (a, a + len(name)))) is None
 
 
 # ------------------------------------------ the bare floor named as the route is no landmark

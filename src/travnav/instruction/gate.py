@@ -618,16 +618,25 @@ def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
                     or w in lx.PATTERN_WORDS) and w not in normalise(lm.name).split() \
                     and raw_before[0].end >= lm.span[0] - 1:
                 return f"the modifier {w!r} dropped"
-            # a participle that opens the name's noun phrase ("Hanging streamers in the
-            # doorway, ..." named "streamers", "through swinging doors" named "doors"): the
-            # name is less specific than the phrase the instruction used (issue 13, fresh23)
-            lead = words_of(text[:raw_before[0].start])[-1:]
-            p0 = lead[0].text if lead else ""
+            # a participle right before the name that is not its cue ("Hanging streamers in
+            # the doorway, ..." named "streamers", "through swinging doors" named "doors",
+            # "you'll see hanging tinsel, go through it" named "tinsel"): a modifier the name
+            # left out (less specific than the phrase the instruction used), or a verb of its
+            # own that governs it; either way no clean evidence (issue 13, fresh23). A
+            # gerund cue keeps its object ("Traversing grass is fine").
+            # A subject's verb is no modifier ("We've hung sheets to split the room"), nor is
+            # a gerund cue with its object ("Traversing grass is fine").
+            cue_words = {lx.lemma(x) for x in re.findall(r"[a-z']+", (lm.cue or "").lower())}
+            lead = words_of(text[:raw_before[0].start])[-2:]
+            p0 = lead[-1].text if lead else ""
+            presentative = (len(lead) > 1 and lead[0].text in lx.PRESENTATIVES) or \
+                p0.startswith(("there'", "here'"))
+            finite = not presentative and (
+                p0 in lx.SUBJECT_PRONOUNS or p0 in lx.AUXILIARIES or p0 in lx.MODALS
+                or p0 in lx.PERFECT_AUXILIARIES or p0.endswith(("'ve", "'re", "'s", "'d")))
             if (is_participle(w) or w in lx.IRREGULAR_PARTICIPLES) \
-                    and w not in normalise(lm.name).split() \
-                    and raw_before[0].end >= lm.span[0] - 1 and (
-                        not p0 or not p0[0].isalnum() or p0 in lx.DETERMINERS
-                        or p0 in lx.PREPOSITIONS or p0 in lx.COPULA):
+                    and w not in normalise(lm.name).split() and not finite \
+                    and raw_before[0].end >= lm.span[0] - 1 and lx.lemma(w) not in cue_words:
                 return f"the participle {w!r} of its noun phrase dropped"
     if not is_landmark_name(lm.name, ing_noun=True):
         return "no noun phrase (an adjective, adverb, pronoun, filler or idiom word)"

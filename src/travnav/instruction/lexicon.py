@@ -773,6 +773,8 @@ PLACE_NOUNS = words(
     "shop store canteen refectory dormitory corner corners wing park carpark area areas "
     "zone zones courtyard courtyards playground playgrounds yard yards forecourt plaza "
     "field fields paddock paddocks meadow woods forest laboratory laboratories lab labs")
+# Verbs of finding whose object a participle may open: "you'll see hanging tinsel".
+PERCEPTION_VERBS = words("see spot notice find meet")
 # The floor the robot drives on, named bare (issue 13, fresh23: "Not the rug, please, ...,
 # go on the tiles instead" made "tiles" traversable): a route, never an obstacle it may
 # traverse, and a detector's mask of "the floor" or "the tiles" lies under every obstacle

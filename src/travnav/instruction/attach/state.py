@@ -196,8 +196,11 @@ class AttachmentState:
                 for ph in lx.PHRASE_CUES):
             return False  # ... not a cue phrase: ", taking care around the cart"
         prev = self.norm(i - 1)
-        if prev in lx.TRAVERSE_PREPS:
-            return True
+        if prev in lx.TRAVERSE_PREPS or lx.lemma(prev) in lx.TRANSITIVE_CUES or \
+                lx.lemma(prev) in lx.PERCEPTION_VERBS:
+            return True  # "cross folded mats", "you'll see hanging tinsel"
+        if prev in ("and", "or") and self.c.cue_has_object and self.last_np_end == i - 2:
+            return True  # a listed object: "go through the curtain and hanging beads"
         if prev in ("are", "is", "'s", "'re") and self.norm(i - 2) in lx.PRESENTATIVES:
             return True
         if i > 0 and not self.is_punct(i - 1):
