@@ -34,6 +34,12 @@ from travnav.instruction.types import Landmark
     ("Cross folded mats, then stop.", {"folded mats": True}),
     ("Avoid trailing cables.", {"trailing cables": False}),
     ("Flattened boxes in the aisle, you can roll over them.", {"flattened boxes": True}),
+    # a state adjective that is also a verb: a modifier where no imperative can stand
+    ("There are open flaps at the door, go through them.", {"open flaps": True}),
+    ("Go through open flaps.", {"open flaps": True}),
+    ("Open mesh curtain ahead, push through it.", {"mesh curtain": False}),
+    ("Open the flap and go through it.", {"flap": True}),
+    ("Drive through the open door.", {"open door": True}),
     # probes that keep their reading: adjectives, a determiner, a participle after the noun,
     # a gerund subject with its verb, a participle clause after a comma
     ("Dangling ribbons by the door, you can push through them.", {"dangling ribbons": True}),

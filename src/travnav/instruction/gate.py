@@ -615,7 +615,8 @@ def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
         if raw_before:
             w = raw_before[0].text
             if (w in lx.COLOUR_WORDS or w in lx.SIZE_WORDS or w in lx.MATERIAL_WORDS
-                    or w in lx.PATTERN_WORDS) and w not in normalise(lm.name).split() \
+                    or w in lx.PATTERN_WORDS or w in lx.STATE_ADJECTIVE_VERBS) \
+                    and w not in normalise(lm.name).split() \
                     and raw_before[0].end >= lm.span[0] - 1:
                 return f"the modifier {w!r} dropped"
             # a participle right before the name that is not its cue ("Hanging streamers in

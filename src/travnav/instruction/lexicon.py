@@ -774,6 +774,9 @@ PLACE_NOUNS = words(
     "zone zones courtyard courtyards playground playgrounds yard yards forecourt plaza "
     "field fields paddock paddocks meadow woods forest laboratory laboratories lab labs")
 # Verbs of finding whose object a participle may open: "you'll see hanging tinsel".
+# Adjectives of state that are also verbs: "go through open flaps" (a modifier), "open the
+# flap" (a verb).
+STATE_ADJECTIVE_VERBS = words("open")
 PERCEPTION_VERBS = words("see spot notice find meet")
 # The floor the robot drives on, named bare (issue 13, fresh23: "Not the rug, please, ...,
 # go on the tiles instead" made "tiles" traversable): a route, never an obstacle it may

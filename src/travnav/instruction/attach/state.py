@@ -184,8 +184,11 @@ class AttachmentState:
         "Pushing trolleys through the doors is fine")."""
         n = self.norm(i)
         lem = lx.lemma(n)
-        if not (is_participle(n) and lem != n and (lem in lx.KNOWN_LEMMAS or
-                                                   n in lx.IRREGULAR_PARTICIPLES)):
+        # a state adjective that is also a verb ("there are open flaps") only where no
+        # imperative can stand ("Open door, go through": the verb, not a modifier)
+        state = n in lx.STATE_ADJECTIVE_VERBS and i > 0 and not self.is_punct(i - 1)
+        if not state and not (is_participle(n) and lem != n and (
+                lem in lx.KNOWN_LEMMAS or n in lx.IRREGULAR_PARTICIPLES)):
             return False
         if i + 1 >= len(self.toks) or not is_content(self.toks[i + 1]):
             return False
