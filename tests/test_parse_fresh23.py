@@ -113,3 +113,21 @@ def test_avoided_floor_stays_a_landmark() -> None:
     assert parse_instruction("Stay off the tiles, they're wet.").attributes == {"tiles": False}
     got = parse_instruction("Keep off the runner, please, go on the tiles instead.").attributes
     assert "tiles" not in got
+
+
+# ------------------------------------ an avoiding verb's word after a determiner is a noun
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The strip curtain behind the bar is fine to push through.", {"strip curtain": True}),
+    ("Go past the bar and through the ribbon curtain.", {"ribbon curtain": True}),
+    ("The plastic flaps at the bar are fine to drive through.", {"plastic flaps": True}),
+    ("The bead curtain at the bus stop is fine to go through.", {"bead curtain": True}),
+    # probes that keep their reading: the verbs still negate the cue after them
+    ("Avoid going through the curtain.", {"curtain": False}),
+    ("Refrain from crossing the lawn.", {"lawn": False}),
+    ("Stop going over the rug.", {"rug": False}),
+    ("Please stop driving over the cables.", {"cables": False}),
+    ("Prevent it from going through the hedge.", {"hedge": False}),
+    ("Make the robot stop crossing the lawn.", {"lawn": False}),
+])
+def test_avoiding_verb_word_as_noun(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

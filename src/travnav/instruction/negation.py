@@ -38,8 +38,9 @@ def cue_negated(norm: Norm, i: int, *, clause_negated: bool,
     while norm(j) in lx.CUE_PREFIX_ADVERBS:
         j -= 1
     prev = norm(j)
-    if lx.lemma(prev) in lx.AVOIDING_VERBS or (
-            prev == "from" and lx.lemma(norm(j - 1)) in lx.AVOIDING_VERBS):
+    if (lx.lemma(prev) in lx.AVOIDING_VERBS and not _noun_use(norm, j)) or (
+            prev == "from" and lx.lemma(norm(j - 1)) in lx.AVOIDING_VERBS
+            and not _noun_use(norm, j - 1)):
         return True
     for phrase in lx.EXCLUDING_BEFORE_CUE:  # "without going", "instead of crossing"
         m = len(phrase)
@@ -89,10 +90,21 @@ def negator_in_clause(norm: Norm, i: int, next_is_punct: Callable[[int], bool],
         if (n in lx.NEGATORS or (n == "no" and not next_is_punct(j + 1))) and \
                 norm(j + 1) not in lx.NEGATION_CANCELLERS and not suggestion(norm, j):
             return True
-        if n in lx.PROHIBITIVE or lx.lemma(n) in lx.AVOIDING_VERBS:
+        if n in lx.PROHIBITIVE or (lx.lemma(n) in lx.AVOIDING_VERBS and not _noun_use(norm, j)):
             return True
         j -= 1
     return False
+
+
+def _noun_use(norm: Norm, j: int) -> bool:
+    """An avoiding verb's word after a determiner is a noun ("the beaded curtain at the bar is
+    fine to go through", "at the bus stop"): no negation (issue 13, fresh23)."""
+    prev = norm(j - 1)
+    return prev in lx.DETERMINERS or (
+        norm(j - 2) in lx.DETERMINERS and prev.isalpha() and lx.lemma(prev) not in lx.KNOWN_LEMMAS
+        and prev not in lx.ADVERBS and prev not in lx.NEGATORS and prev not in lx.AUXILIARIES
+        and prev not in lx.AGENT_NOUNS and prev not in lx.GATE_ROBOT_NOUNS
+        and prev not in lx.LIVING_NOUNS)  # "the bus stop", not "the robot stop"
 
 
 def is_negation_signal(norm: Norm, i: int, next_is_punct: Callable[[int], bool]) -> bool:
