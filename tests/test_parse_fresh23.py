@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import pytest
 
-from parsekit import check
+from parsekit import attrs, check
 from travnav.instruction import parse_instruction
 from travnav.instruction.gate import name_fault
 from travnav.instruction.types import Landmark
@@ -131,3 +131,20 @@ def test_avoided_floor_stays_a_landmark() -> None:
 ])
 def test_avoiding_verb_word_as_noun(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ---------------------------------- an indefinite person as a cue's object names no landmark
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Take the service lift, and don't bump anyone.", {}),
+    ("Go over the mat and don't hit anybody.", {"mat": True}),
+    ("Cross the rug, but mind everyone.", {"rug": True}),
+    ("Take the ramp and don't bump into anyone.", {"ramp": True}),
+    ("Push through the flaps, and watch out for everybody.", {"flaps": True}),
+    ("The hedge, avoid it, and don't hit anyone.", {"hedge": False}),
+    # probes: a named person stays a person (never traversable), a negation still counts
+    ("The rug, don't let anyone go over it.", {"rug": False}),
+    ("Don't bump the porter.", {"porter": False}),
+])
+def test_indefinite_person_object(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert not {"anyone", "anybody", "everyone", "everybody"} & set(attrs(text))

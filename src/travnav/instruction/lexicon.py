@@ -773,6 +773,8 @@ PLACE_NOUNS = words(
     "shop store canteen refectory dormitory corner corners wing park carpark area areas "
     "zone zones courtyard courtyards playground playgrounds yard yards forecourt plaza "
     "field fields paddock paddocks meadow woods forest laboratory laboratories lab labs")
+# Indefinite pronouns of people: a cue's object that names no landmark ("don't bump anyone").
+INDEFINITE_PERSONS = words("anyone anybody someone somebody everyone everybody")
 # Verbs of finding whose object a participle may open: "you'll see hanging tinsel".
 # Adjectives of state that are also verbs: "go through open flaps" (a modifier), "open the
 # flap" (a verb).

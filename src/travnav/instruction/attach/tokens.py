@@ -493,6 +493,13 @@ class Attachment(ObjectRules):
         """A reference word ("it", "them", "the red one"), not a demonstrative determiner
         ("that curtain")."""
         n = self.norm(i)
+        if n in lx.INDEFINITE_PERSONS and self.c.mode in (Mode.TRAVERSE, Mode.AVOID) and \
+                not self.c.cue_has_object:
+            # "use the lift, and don't bump anyone": people, the cue's object; no landmark,
+            # and no implicit object (the lift) either (issue 13, fresh23)
+            self.c.cue_has_object = True
+            self.last_np_end = i
+            return i + 1
         demonstrative_det = n in ("that", "this", "those", "these") and i + 1 < len(self.toks) \
             and is_content(self.toks[i + 1])
         if n in lx.PRONOUNS_REF and not demonstrative_det:
