@@ -148,3 +148,20 @@ def test_avoiding_verb_word_as_noun(text: str, expected: dict[str, bool]) -> Non
 def test_indefinite_person_object(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
     assert not {"anyone", "anybody", "everyone", "everybody"} & set(attrs(text))
+
+
+# --------------------------------- the person a negated (or carried) "ask" names is no landmark
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The rubber mat might be fine to cross, I'm not sure, ask the caretaker.",
+     {"rubber mat": False}),
+    ("The grille is probably okay to go over, not sure though, ask the porter.",
+     {"grille": False}),
+    ("Don't tell the nurse, but go through the curtain.", {"curtain": True}),
+    ("Don't call the porter, just push through the flaps.", {"flaps": True}),
+    # probes: other negated verbs still mark their object, doubt still refuses
+    ("Don't ram the door.", {"door": False}),
+    ("I'm not sure, go through the curtain.", {"curtain": False}),
+])
+def test_consulted_person_is_no_landmark(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert not {"caretaker", "porter", "nurse"} & set(attrs(text))

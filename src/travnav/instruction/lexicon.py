@@ -773,6 +773,9 @@ PLACE_NOUNS = words(
     "shop store canteen refectory dormitory corner corners wing park carpark area areas "
     "zone zones courtyard courtyards playground playgrounds yard yards forecourt plaza "
     "field fields paddock paddocks meadow woods forest laboratory laboratories lab labs")
+# Verbs of asking someone: a negated one (or one after a carried negation: "I'm not sure, ask
+# the foreman") has a person to consult as its object, nothing to keep away from.
+CONSULT_VERBS = words("ask tell call phone ring text email consult")
 # Indefinite pronouns of people: a cue's object that names no landmark ("don't bump anyone").
 INDEFINITE_PERSONS = words("anyone anybody someone somebody everyone everybody")
 # Verbs of finding whose object a participle may open: "you'll see hanging tinsel".

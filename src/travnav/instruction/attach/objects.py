@@ -839,6 +839,8 @@ class ObjectRules(ClauseRules):
         """A negated verb that is no cue ("do not ram", "don't even think about"): its object
         is something to keep away from."""
         n = self.norm(i)
+        if lx.lemma(n) in lx.CONSULT_VERBS:
+            return  # "I'm not sure, ask the foreman": a person to ask, nothing to avoid
         if n not in lx.AUXILIARIES and lx.lemma(n) not in lx.NEGATION_CANCELLERS | {"be"} and \
                 self.negated_before(i):
             self.c.neg_verb, self.c.neg_verb_at = self._cue_text(i, i), i
