@@ -165,3 +165,21 @@ def test_indefinite_person_object(text: str, expected: dict[str, bool]) -> None:
 def test_consulted_person_is_no_landmark(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
     assert not {"caretaker", "porter", "nurse"} & set(attrs(text))
+
+
+# ------------------------------------------ "Porter here, ..." introduces the speaker
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Porter here, the flaps are fine to push through.", {"flaps": True}),
+    ("Caretaker here, the ramp and the mat are fine to cross.", {"ramp": True, "mat": True}),
+    ("Teacher here: the foam mats are fine to roll over.", {"foam mats": True}),
+    ("Nurse here. Avoid the drip stand.", {"drip stand": False}),
+    ("Cleaner here, the runner is fine to drive on, the bucket is not.",
+     {"runner": True, "bucket": False}),
+    # probes: a thing pointed at stays, a person named in the instruction stays a person
+    ("The dog here, avoid it.", {"dog": False}),
+    ("Mind the porter, then go through the flaps.", {"porter": False, "flaps": True}),
+])
+def test_speaker_introduction(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert not {"porter", "caretaker", "teacher", "nurse", "cleaner"} & set(attrs(text)) - \
+        set(expected)

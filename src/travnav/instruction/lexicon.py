@@ -755,7 +755,9 @@ LIVING_NOUNS = words(
     "officer chef waiter waitress housekeeper receptionist technician "
     "technicians engineer driver passenger passengers public infant infants adult adults "
     "dog dogs cat cats puppy kitten horse horses pet pets animal animals bird birds "
-    "queue queues"
+    "queue queues "
+    "caretaker caretakers janitor janitors manager managers supervisor supervisors foreman "
+    "foremen teacher teachers volunteer volunteers"
 )
 # Rooms, corridors and other places (issue 13, fresh22): where the robot goes or the way it
 # takes ("take the service corridor behind reception", "you go through the restaurant"), a

@@ -685,6 +685,18 @@ class Attachment(ObjectRules):
         if lx.lemma(n) in lx.KNOWN_LEMMAS:
             c.has_verb = True
             self.note_negated_verb(i)
+        if n == "here" and self.last_np_end == i - 1 and c.mentions and c.mode is None and \
+                (self.is_punct(i + 1) or self.norm(i + 1) in ("speaking", "again")):
+            m = c.mentions[-1]
+            k = next((k for k, t in enumerate(self.toks) if t.start == m.span[0]), None)
+            if k is not None and (k == 0 or self.norm(k - 1) in HARD) and \
+                    m.head in lx.LIVING_NOUNS and len(c.mentions) == 1:
+                # "Cleaner here, the floor rug ... is fine": the speaker introduces
+                # themselves; no landmark, topic or subject (issue 13, fresh23)
+                self.speaker(m)
+                c.mentions.remove(m)
+                self.last_np_end = i
+                return i + 1
         if n in lx.LOCATIVE_ADVERBS and self.last_np_end == i - 1:
             self.last_np_end = i
             return i + 1
