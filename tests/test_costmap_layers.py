@@ -920,3 +920,75 @@ def test_landmark_ids_are_checked(bad: np.ndarray) -> None:
     pts = np.array([[60 * RES + 0.001, (y + 0.5) * RES, 0.3] for y in range(20, 25)])
     with pytest.raises(InputError, match="landmarks"):
         lc.update(np.array([1.0, 2.0, 0.3]), pts, np.ones(len(pts), bool), landmarks=bad)
+
+
+def _noisy(pts: np.ndarray, origin: tuple[float, float], seed: int, std: float = 0.002
+           ) -> np.ndarray:
+    """Points moved along their beams by Gaussian range noise (the simulator's LiDAR's)."""
+    d = pts[:, :2] - np.asarray(origin)
+    r = np.hypot(d[:, 0], d[:, 1])
+    k = 1.0 + np.random.default_rng(seed).normal(0.0, std, len(r)) / r
+    return np.column_stack([origin[0] + d[:, 0] * k, origin[1] + d[:, 1] * k, pts[:, 2]])
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_tilted_thick_panel_seen_by_dense_noisy_beams_clears_through_its_depth(seed) -> None:
+    """A panel 5 cells thick at a tilt (its map rows step a cell every 10 rows), its front
+    seen by 1441 beams a few millimetres apart with 2 mm range noise: the surface's tangent
+    from the next beams alone turns with the noise, and a walk along the face from a step's
+    corner reaches free space in 0-1 cells, which set the detection's shortest walk and
+    rejected every true 4-cell walk (episode 9 of ``travnav eval --seed 0``). Tangents from
+    hits a cell apart keep the walks across the panel."""
+    static = room(curtain_x=None)
+    for r in range(1, 79):
+        c = 60 + (r - 1) // 10
+        static.data[r, c:c + 5] = LETHAL_OBSTACLE
+    ang = np.linspace(-0.9, 0.9, 1441)
+    dx, dy = np.cos(ang), np.sin(ang)
+    t = (3.0 - 0.005 - START[0] + START[1] / 10) / (dx - dy / 10)  # x - y/10 = 2.995
+    pts = np.stack([START[0] + t * dx, START[1] + t * dy, np.full(t.shape, 0.3)], axis=1)
+    pts = _noisy(pts[(pts[:, 1] > 0.1) & (pts[:, 1] < 3.85)], START, seed)
+    lc = LayeredCostmap(static, CostmapConfig(traversable_depth_m=0.3))
+    for _ in range(2):
+        lc.update(np.array([*START, 0.3]), pts, np.ones(len(pts), bool),
+                  landmarks=np.zeros(len(pts), dtype=np.int64))
+    panel = static.data[10:70, 60:70] == LETHAL_OBSTACLE
+    assert lc.cleared[10:70, 60:70][panel].mean() > 0.95
+    assert connected(lc.costmap, START, GOAL)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_dense_noisy_beams_on_a_drape_before_a_wall_clear_none_of_the_wall(seed) -> None:
+    """The drape-before-a-wall case above, seen by dense beams with range noise: wider
+    tangents must not let a walk through the drape run on into the wall."""
+    static = room(curtain_x=None)
+    static.data[10:70, 60:62] = LETHAL_OBSTACLE
+    static.data[1:30, 62:65] = LETHAL_OBSTACLE
+    static.data[50:79, 62:65] = LETHAL_OBSTACLE
+    lc = LayeredCostmap(static, CostmapConfig(traversable_depth_m=0.3))
+    pts = _noisy(fan(START, 60 * RES + 0.001, n=1441), START, seed)
+    rows = np.floor(pts[:, 1] / RES).astype(int)
+    trav = (rows >= 10) & (rows < 70)
+    for _ in range(3):
+        lc.update(np.array([*START, 0.3]), pts, trav, landmarks=np.where(trav, 0, -1))
+    assert lc.cleared[32:48, 60:62].all()
+    assert not lc.cleared[:, 62:65].any()
+
+
+def test_a_wide_view_of_a_curtains_part_before_a_wall_clears_none_of_the_wall() -> None:
+    """As above, but the later frame sees 8 rows of the curtain where it hangs before the
+    wall: the walks into the wall lie side by side, and one walk beside another is no
+    support for cells deeper than the landmark has shown itself (episode 182 of ``travnav
+    eval --seed 0`` cleared 8 wall cells so)."""
+    lc = LayeredCostmap(_curtain_before_wall_end(), CostmapConfig(traversable_depth_m=0.3))
+    pts = fan(START, 60 * RES + 0.001, n=721)
+    rows = np.floor(pts[:, 1] / RES).astype(int)
+    whole = (rows >= 10) & (rows < 70)
+    for _ in range(2):
+        lc.update(np.array([*START, 0.3]), pts, whole, landmarks=np.where(whole, 0, -1))
+    part = pts[(rows >= 12) & (rows < 20)]
+    for _ in range(3):
+        lc.update(np.array([*START, 0.3]), part, np.ones(len(part), bool),
+                  landmarks=np.zeros(len(part), dtype=np.int64))
+    assert not lc.cleared[:, 62:65].any()
+    assert lc.cleared[32:48, 60:62].all()

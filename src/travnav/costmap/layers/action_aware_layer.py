@@ -104,6 +104,26 @@ def _vote(flags: np.ndarray, stamp: np.ndarray, touched: np.ndarray, n: int, x: 
 
 
 @njit(cache=True)
+def _baseline_end(points: np.ndarray, clear: np.ndarray, i: int, step: int, res: float,
+                  near: float) -> int:
+    """The traversable hit, stepping from ``i`` in scan order, that is a cell or more away
+    from it (the nearest one within ``near`` if none is), over traversable hits only; -1
+    where the surface breaks off first. Dense beams hit a few millimetres apart, so their
+    neighbours' range noise alone would turn the surface's tangent."""
+    best = -1
+    j = i + step
+    while 0 <= j < points.shape[0] and clear[j]:
+        d2 = (points[j, 0] - points[i, 0]) ** 2 + (points[j, 1] - points[i, 1]) ** 2
+        if d2 > near * near:
+            break
+        best = j
+        if d2 >= res * res:
+            break
+        j += step
+    return best
+
+
+@njit(cache=True)
 def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarray,
                     no_depth: np.ndarray, static: np.ndarray, origin: np.ndarray,
                     points: np.ndarray, clear: np.ndarray, mark: np.ndarray,
@@ -147,18 +167,18 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
         # the box (a doorway's jamb before a strip door) has the whole wall behind it.
         px = points[i, 0]
         py = points[i, 1]
-        # Walk along the surface normal, from the neighbouring beams' hits (points come in
-        # scan order): a beam grazing the surface would otherwise run on into whatever the
-        # surface meets (the wall a doorway curtain hangs in). No traversable neighbours
-        # within three cells on both sides: no surface to trust, no walk.
-        if i == 0 or i + 1 >= points.shape[0] or not (clear[i - 1] and clear[i + 1]):
-            continue
+        # Walk along the surface normal, from the neighbouring beams' hits a cell or more
+        # away on either side (points come in scan order): a beam grazing the surface would
+        # otherwise run on into whatever the surface meets (the wall a doorway curtain hangs
+        # in). No traversable neighbours within three cells on both sides: no surface to
+        # trust, no walk.
         near = 3.0 * res
-        if ((points[i + 1, 0] - px) ** 2 + (points[i + 1, 1] - py) ** 2 > near * near
-                or (points[i - 1, 0] - px) ** 2 + (points[i - 1, 1] - py) ** 2 > near * near):
+        a = _baseline_end(points, clear, i, -1, res, near)
+        b = _baseline_end(points, clear, i, 1, res, near)
+        if a < 0 or b < 0:
             continue
-        tx = points[i + 1, 0] - points[i - 1, 0]
-        ty = points[i + 1, 1] - points[i - 1, 1]
+        tx = points[b, 0] - points[a, 0]
+        ty = points[b, 1] - points[a, 1]
         norm = math.sqrt(tx * tx + ty * ty)
         if norm == 0.0:
             continue
@@ -282,10 +302,10 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
                 ok = False
         # A walk deeper than the object has ever shown itself (``seen``: the shortest walk of
         # its landmark into this mapped blob in any frame so far) passes its deeper cells only
-        # where each has support across the walk (cleared, mapped free, on a walk or voted
-        # traversable in this update): a view of only the end of a curtain hung against a
-        # wall's end shows curtain and wall as one deep object, but the wall's cells have
-        # wall beside them that nothing explains.
+        # where each has cleared or mapped free cells across the walk: a view of only the
+        # end of a curtain hung against a wall's end shows curtain and wall as one deep
+        # object, but the wall's cells have wall beside them. Other walks of the same view
+        # are no support: three walks side by side into the wall would vouch for each other.
         limit = min(seen[fronts[f, 7]], shortest[fronts[f, 6]]) + slack
         for j in range(start + limit, end):
             if not ok:
@@ -296,9 +316,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
                 if not (0 <= lx < size_x and 0 <= ly < size_y):
                     ok = False
                     break
-                g = flags[ly, lx] if stamp[ly, lx] == update else 0
-                if not (cleared[ly, lx] or static[ly, lx] == FREE_SPACE or g & 4
-                        or (g & 1 and not g & 10)):
+                if not (cleared[ly, lx] or static[ly, lx] == FREE_SPACE):
                     ok = False
                     break
         if ok:
