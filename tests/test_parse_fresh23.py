@@ -183,3 +183,20 @@ def test_speaker_introduction(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
     assert not {"porter", "caretaker", "teacher", "nurse", "cleaner"} & set(attrs(text)) - \
         set(expected)
+
+
+# --------------------------------------- "it's not a Y." is a predicate noun, no exclusion
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Avoid the crate, it's not a ramp.", {"crate": False}),
+    ("Keep away from the beanbag, it's not a seat.", {"beanbag": False}),
+    ("The bag is not a cushion, avoid it.", {"bag": False}),
+    ("Go through the curtain, it's not a wall.", {"curtain": True}),
+    ("Don't go over the box, it isn't a step.", {"box": False}),
+    # probes: an exclusion, a phrase with its own relative clause, a contrast with "the"
+    ("Go over the mat, not a rug.", {"mat": True, "rug": False}),
+    ("That is not a curtain you should go through.", {"curtain": False}),
+    ("Go through the curtain, not the door.", {"curtain": True, "door": False}),
+])
+def test_negated_predicate_noun(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert not {"ramp", "seat", "cushion", "wall", "step"} & set(attrs(text)) - set(expected)

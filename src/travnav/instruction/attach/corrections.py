@@ -142,8 +142,20 @@ class CorrectionRules(TopicRules):
                 if nxt in lx.DETERMINERS or nxt in lx.PRONOUNS_REF or bare_name:
                     if phrase == ("not",) and self.norm(j - 1) in ("do", "does", "did"):
                         return None
+                    if phrase == ("not",) and j == i and self.norm(j - 1) in lx.COPULA and \
+                            nxt in ("a", "an") and self.predicate_noun_ends(j + 1):
+                        return None  # "it's not a cushion.": a negated predicate noun
                     return j + m
         return None
+
+    def predicate_noun_ends(self, k: int) -> bool:
+        """The noun phrase at ``k`` ends its clause ("it's not a cushion.", "..., so"): a
+        predicate noun, not a phrase with a relative clause of its own ("That is not a
+        curtain you should go through")."""
+        np = chunk_at(self.toks, k, text=self.text)
+        e = np.last + 1 if np is not None else k
+        return np is not None and (e >= len(self.toks) or self.is_punct(e) or
+                                   self.norm(e) in lx.CONJUNCTIONS)
 
     def other_traverse_prep(self, prep: str) -> bool:
         """The clause is a positive traversal of an object just named, by a traversal
