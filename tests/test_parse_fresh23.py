@@ -200,3 +200,19 @@ def test_speaker_introduction(text: str, expected: dict[str, bool]) -> None:
 def test_negated_predicate_noun(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
     assert not {"ramp", "seat", "cushion", "wall", "step"} & set(attrs(text)) - set(expected)
+
+
+# --------------------------------------------- what a thing lacks ("has no cover") is no landmark
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Avoid the bin, it's got no lid.", {"bin": False}),
+    ("Keep off the drain, it has no grate.", {"drain": False}),
+    ("The cable has no cover, so don't drive over it.", {"cable": False}),
+    ("The mat has no edges, drive over it.", {"mat": True}),
+    ("Stay away from the hole, it has got no cover.", {"hole": False}),
+    # probes: a possessed defect still describes its owner, a thing named after "no" stays
+    ("The doormat has a tear in it, avoid it.", {"doormat": False}),
+    ("No, not the cable, drive over the mat.", {"cable": False, "mat": True}),
+])
+def test_lacked_part_is_no_landmark(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert not {"lid", "grate", "cover", "edges"} & set(attrs(text))

@@ -553,6 +553,12 @@ class ObjectRules(ClauseRules):
                 for m in subjects:
                     self.assign(m, False, cue, descriptive=True)
             return np.last + 1
+        if self.norm(np.first - 1) == "no" and self.norm(np.first - 2) in lx.POSSESSION_WORDS \
+                and not np.elliptical:
+            # "the extension cord, it has no cover", "it's got no lid": what the thing lacks
+            # describes it; nothing there to name (issue 13, fresh23)
+            self.inner_mention(np)
+            return np.last + 1
         if self.material_ellipsis(np):  # "the red curtain, no wait, the glass."
             np = replace(np, elliptical=True)
         if np.elliptical and np.head in ("left", "right") and \
