@@ -216,3 +216,18 @@ def test_negated_predicate_noun(text: str, expected: dict[str, bool]) -> None:
 def test_lacked_part_is_no_landmark(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
     assert not {"lid", "grate", "cover", "edges"} & set(attrs(text))
+
+
+# ------------------------------------------------------------------ "skip it" avoids it
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The bath mat looks soggy, maybe skip it.", {"bath mat": False}),
+    ("Skip the rug, go over the mat.", {"rug": False, "mat": True}),
+    ("The foam wedge, skip it, go round.", {"foam wedge": False}),
+    ("Skip going through the curtain.", {"curtain": False}),
+    # probes: the noun ("a builders' skip") stays a noun
+    ("Avoid the skip.", {"skip": False}),
+    ("Skips along the wall, don't hit them; drive over the plates.",
+     {"skips": False, "plates": True}),
+])
+def test_skip_avoids(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

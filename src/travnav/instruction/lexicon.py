@@ -233,7 +233,7 @@ TRANSITIVE_CUES: dict[str, Mode] = {
     "cross": Mode.TRAVERSE, "traverse": Mode.TRAVERSE, "penetrate": Mode.TRAVERSE,
     # caution
     "avoid": Mode.AVOID, "mind": Mode.AVOID, "dodge": Mode.AVOID, "evade": Mode.AVOID,
-    "bypass": Mode.AVOID,
+    "bypass": Mode.AVOID, "skip": Mode.AVOID,
     "circumvent": Mode.AVOID, "skirt": Mode.AVOID, "hit": Mode.AVOID, "touch": Mode.AVOID,
     "bump": Mode.AVOID, "collide": Mode.AVOID, "crash": Mode.AVOID, "knock": Mode.AVOID,
     "damage": Mode.AVOID,
@@ -474,6 +474,8 @@ IRREGULAR_LEMMAS: dict[str, str] = {
     "trod": "tread", "trodden": "tread", "dropped": "drop", "dropping": "drop", "hopping": "hop",
     "slipped": "slip", "slipping": "slip", "plodded": "plod", "forbidden": "forbid",
     "forbade": "forbid", "prohibited": "prohibit", "banned": "ban", "barred": "bar",
+    # a noun first ("Skips along the left, don't hit them": builders' skips), so no verb form
+    "skips": "skips",
 }
 
 def adjective_bases(word: str) -> list[str]:
