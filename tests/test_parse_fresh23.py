@@ -231,3 +231,18 @@ def test_lacked_part_is_no_landmark(text: str, expected: dict[str, bool]) -> Non
 ])
 def test_skip_avoids(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ------------------------------------- a room or corridor is nothing to drive over or under
+@pytest.mark.parametrize(("text", "expected"), [
+    ("There's a cable protector across the hallway. Drive over it.", {"cable protector": True}),
+    ("There's a rope across the corridor, duck under it.", {"rope": True}),
+    ("There's a threshold strip in the office; roll over it.",
+     {"threshold strip": True}),
+    ("There's a hose on the forecourt, you can go over it.", {"hose": True}),
+    # probes: "through it" could mean the place, so it still competes; a thing still does
+    ("There's a curtain across the corridor, go through it.", {"curtain": False}),
+    ("There's a mat by the bin, drive over it.", {"mat": False}),
+])
+def test_place_is_no_rival_for_over_or_under(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -439,7 +439,9 @@ class ObjectRules(ClauseRules):
             self.inherit = (c.mode, c.neg, c.cue)
             return i + 1
         if c.mode == Mode.TRAVERSE and any(r.existential or r.located for r in refs) and \
-                self.competing(refs, plural=n in ("them", "those", "these")):
+                self.competing(refs, plural=n in ("them", "those", "these"),
+                               places=(c.cue or "").lower().split()[-1:] not in (
+                                   ["over"], ["under"], ["onto"])):
             # "there's a bed by the curtain, go through it", "the lamp is behind the curtain;
             # go through it": which one? neither passes
             c.cue_has_object = True

@@ -239,11 +239,14 @@ class TopicRules(CautionRules):
             if m not in self.c.subjects:
                 self.c.subjects.append(m)
 
-    def competing(self, refs: list[Mention], plural: bool | None = None) -> bool:
+    def competing(self, refs: list[Mention], plural: bool | None = None,
+                  places: bool = True) -> bool:
         """Whether the sentence (from the antecedent's own mention on, which may be in the
         sentence before: "the lamp is behind the curtain; go through it") names another noun
         (not one describing the topic) that a pronoun could also mean. ``plural``: the
-        pronoun's number ("them" cannot mean "the floor"); None: any noun competes."""
+        pronoun's number ("them" cannot mean "the floor"); None: any noun competes.
+        ``places``: whether a room or corridor could be meant (not by "drive over it":
+        "There's a cable cover across the corridor. Drive over it", issue 13, fresh23)."""
         names = {r.name for r in refs}
         starts = [k for k, m in enumerate(self.mentions) if any(m is r for r in refs)]
         first = min([self.sent_first_mention, *starts])
@@ -252,7 +255,7 @@ class TopicRules(CautionRules):
         begin = min((r.span[0] for r in refs), default=0)
         return any(m.name not in names and m.role != Role.AGENT and not m.describes and
                    m.head not in lx.GROUND_NOUNS and not (
-                       m.head in lx.PLACE_NOUNS and m.span[0] < begin) and (
+                       m.head in lx.PLACE_NOUNS and (m.span[0] < begin or not places)) and (
             plural is None or (singular(m.head) != m.head) == plural)
             for m in self.mentions[first:])
 
