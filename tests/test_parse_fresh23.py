@@ -246,3 +246,20 @@ def test_skip_avoids(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_place_is_no_rival_for_over_or_under(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ---------------------------- an ironic lead refuses the sentence's destination too
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Oh great, sure, drive straight into the fish tank, that'll be fun.",
+     {"fish tank": False}),
+    ("Oh brilliant, go right into the glass cabinet.", {"glass cabinet": False}),
+    ("Oh yeah, right, head into the pond.", {"pond": False}),
+    ("Oh, sure, roll over the seedlings.", {"seedlings": False}),
+    ("Oh absolutely, drive through the hedge, what could possibly go wrong.", {"hedge": False}),
+    # probes: no irony, an ironic word later in the sentence is no lead
+    ("Drive into the lift, then over the mat.", {"mat": True}),
+])
+def test_ironic_lead_refuses_destination(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert parse_instruction(text).goal in (None, "lift")
+    assert "wrong" not in attrs(text)

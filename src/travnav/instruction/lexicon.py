@@ -940,7 +940,9 @@ NEVER_LANDMARK = (FILLERS | INTERJECTIONS | words(
     # 13, fresh22)
     "day days week weeks month months year years hour hours minute minutes remember "
     # an ironic address ("drive right through the glass door, genius.")
-    "genius"
+    "genius "
+    # an adjective after "go" ("what could possibly go wrong": issue 13, fresh23)
+    "wrong"
 ) | NON_LANDMARK_HEADS | PLACEHOLDER_NOUNS)
 # Punctuation read out by a speech recogniser or a speaker ("... the bead curtain comma then
 # ..."): the mark it names, unless a determiner makes it a noun ("a full stop").

@@ -187,10 +187,31 @@ class Attachment(ObjectRules):
         """"Yeah right, ...", "Oh sure, ...": nothing in the sentence is traversable."""
         k = self.match_phrase(i, lx.IRONY_MARKERS)
         if k is None:
+            k = self.ironic_lead(i)
+        if k is None:
             return None
         self.sentence_negated = True
         self.c.forced_neg = True
         return k
+
+    def ironic_lead(self, i: int) -> int | None:
+        """The gate's ironic leads opening a sentence, commas ignored ("Oh great, sure, drive
+        right into the glass cabinet": issue 13, fresh23): the index after the lead, so the
+        sentence's destination is refused too, not only its traversals."""
+        if i > 0 and self.norm(i - 1) not in HARD:
+            return None
+        for ph in lx.GATE_IRONIC_LEADS:
+            k, ok = i, True
+            for w in ph:
+                while self.norm(k) == ",":
+                    k += 1
+                if self.norm(k) != w:
+                    ok = False
+                    break
+                k += 1
+            if ok:
+                return k
+        return None
 
     def modifier_phrase(self, i: int) -> int | None:
         """Inside a participle, relative or location phrase after a noun."""
