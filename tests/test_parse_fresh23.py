@@ -263,3 +263,20 @@ def test_ironic_lead_refuses_destination(text: str, expected: dict[str, bool]) -
     check(text, expected)
     assert parse_instruction(text).goal in (None, "lift")
     assert "wrong" not in attrs(text)
+
+
+# ------------------------------- a placeholder named at once after a comma: the name is the object
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Push through the, the thing, the ribbon curtain, then stop.", {"ribbon curtain": True}),
+    ("Go through the thing, the bead curtain.", {"bead curtain": True}),
+    ("Roll over the thingy, the cable protector.", {"cable protector": True}),
+    ("Avoid the whatsit, the fire extinguisher.", {"fire extinguisher": False}),
+    ("Don't go through the thing, the glass door.", {"glass door": False}),
+    ("If it's open, go through the thing, the bead curtain.", {"bead curtain": False}),
+    # probes: a placeholder alone names nothing; a predicate after it is no object
+    ("Go through the thing.", {}),
+    ("Go over the stuff, the cables are fragile.", {"cables": False}),
+])
+def test_placeholder_then_name(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert not {"thing", "thingy", "whatsit", "stuff"} & set(attrs(text))

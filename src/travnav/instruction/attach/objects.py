@@ -629,7 +629,11 @@ class ObjectRules(ClauseRules):
                 return np.last + 1
         elif (head in lx.NEVER_LANDMARK and not placeholder_named(head, mods)) or (
                 head in lx.COMMON_ADJECTIVES and not mods):
-            c.coord_ok = False
+            # a placeholder a cue governs, named at once after a comma ("go through the, the
+            # thing, the bead curtain": issue 13, fresh23): the name is the cue's object
+            c.coord_ok = (head in lx.PLACEHOLDER_HEADS or head in lx.PLACEHOLDER_NOUNS) and \
+                c.mode in LANDMARK_MODES and not c.cue_has_object and not mods and \
+                self.norm(np.last + 1) == "," and self.norm(np.last + 2) in ("the", "a", "an")
             return np.last + 1  # "a bit cluttered", "no worries": no landmark
         if head in lx.AGENT_NOUNS or (head in lx.AGENT_PART_NOUNS and not mods):
             # "the robot can go through it", "don't let the wheels touch the mat"
