@@ -280,3 +280,18 @@ def test_ironic_lead_refuses_destination(text: str, expected: dict[str, bool]) -
 def test_placeholder_then_name(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
     assert not {"thing", "thingy", "whatsit", "stuff"} & set(attrs(text))
+
+
+# ------------------------- a corrected cue's alternative with a location by a pronoun
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Go through the glass door, no, not the glass door, the flap beside it.",
+     {"glass door": False, "flap": True}),
+    ("Drive over the rug, er, no, not the rug, the mat next to it.", {"rug": False, "mat": True}),
+    ("Push through the hedge, no, the gap by it.", {"hedge": False, "gap": True}),
+    # probes: the alternative's own predicate still decides; a plain correction still reads
+    ("Go through the curtain, no, the door next to it is locked.", {"curtain": False}),
+    ("Go through the netting, no, not the netting, the canvas flap.",
+     {"netting": False, "canvas flap": True}),
+])
+def test_located_alternative_after_correction(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -234,6 +234,12 @@ class CorrectionRules(TopicRules):
         """The mention is a bare phrase clause ("..., actually no, the blue one."): it is
         followed by a boundary or the end, so it can take over a corrected cue."""
         k = next((k for k, t in enumerate(self.toks) if t.start >= m.span[1]), len(self.toks))
+        # ... also with a location by a pronoun ("not the netting, the canvas flap next to
+        # it.": issue 13, fresh23)
+        loc = k + 2 if self.norm(k) in lx.NEXT_TO_WORDS and self.norm(k + 1) == "to" else \
+            k + 1 if self.norm(k) in ("beside", "behind", "by", "near", "past") else None
+        if loc is not None and self.norm(loc) in ("it", "them"):
+            k = loc + 1
         nxt = self.norm(k)
         return not nxt or nxt in HARD or nxt in SOFT_PUNCT or nxt in lx.CONJUNCTIONS
 
