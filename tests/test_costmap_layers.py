@@ -992,3 +992,24 @@ def test_a_wide_view_of_a_curtains_part_before_a_wall_clears_none_of_the_wall() 
                   landmarks=np.zeros(len(part), dtype=np.int64))
     assert not lc.cleared[:, 62:65].any()
     assert lc.cleared[32:48, 60:62].all()
+
+
+def test_a_wall_end_behind_a_panels_first_cell_is_not_cleared_as_its_depth() -> None:
+    """A panel 5 cells thick whose front protrudes one cell past its end, where a wall 3
+    cells thick ends against it (a tilted grass panel's rasterised corner, episode 105 of
+    ``travnav eval --seed 0``): the walk from that front cell runs through the wall's end at
+    a depth within the panel's own, so the depth rule alone passes it; the wall's cells have
+    unexplained wall beside them, and stay lethal while the panel opens whole."""
+    static = room(curtain_x=None)
+    static.data[20:61, 60:65] = LETHAL_OBSTACLE
+    static.data[19, 60] = LETHAL_OBSTACLE
+    static.data[1:20, 61:64] = LETHAL_OBSTACLE
+    lc = LayeredCostmap(static, CostmapConfig(traversable_depth_m=0.3))
+    pts = fan(START, 60 * RES + 0.001, n=721)
+    rows = np.floor(pts[:, 1] / RES).astype(int)
+    pts, rows = pts[rows >= 19], rows[rows >= 19]
+    for _ in range(3):
+        lc.update(np.array([*START, 0.3]), pts, rows < 61, landmarks=np.where(rows < 61, 0, -1))
+    assert not lc.cleared[1:20, 61:64].any()
+    assert lc.cleared[20:61, 60:65].all()
+    assert connected(lc.costmap, START, GOAL)

@@ -300,14 +300,17 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
             if not (cleared[ly, lx] or static[ly, lx] == FREE_SPACE
                     or (stamp[ly, lx] == update and flags[ly, lx] & 4)):
                 ok = False
-        # A walk deeper than the object has ever shown itself (``seen``: the shortest walk of
-        # its landmark into this mapped blob in any frame so far) passes its deeper cells only
-        # where each has cleared or mapped free cells across the walk: a view of only the
-        # end of a curtain hung against a wall's end shows curtain and wall as one deep
-        # object, but the wall's cells have wall beside them. Other walks of the same view
-        # are no support: three walks side by side into the wall would vouch for each other.
+        # Every hidden cell needs support across the walk too: cleared, mapped free, on a
+        # walk or voted traversable in this update (a wall's end that a tilted panel's first
+        # cell stands before has unexplained wall beside it, episode 105). A walk deeper than
+        # the object has ever shown itself (``seen``: the shortest walk of its landmark into
+        # this mapped blob in any frame so far) passes its deeper cells only where each has
+        # cleared or mapped free cells across the walk: a view of only the end of a curtain
+        # hung against a wall's end shows curtain and wall as one deep object, but the wall's
+        # cells have wall beside them. Other walks of the same view are no support there:
+        # three walks side by side into the wall would vouch for each other.
         limit = min(seen[fronts[f, 7]], shortest[fronts[f, 6]]) + slack
-        for j in range(start + limit, end):
+        for j in range(start, end):
             if not ok:
                 break
             for side in (-1, 1):
@@ -316,9 +319,13 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
                 if not (0 <= lx < size_x and 0 <= ly < size_y):
                     ok = False
                     break
-                if not (cleared[ly, lx] or static[ly, lx] == FREE_SPACE):
-                    ok = False
-                    break
+                if cleared[ly, lx] or static[ly, lx] == FREE_SPACE:
+                    continue
+                g = flags[ly, lx] if stamp[ly, lx] == update else 0
+                if j < start + limit and (g & 4 or (g & 1 and not g & 10)):
+                    continue
+                ok = False
+                break
         if ok:
             for j in range(start, end):
                 x = walks[j, 0]
