@@ -295,3 +295,23 @@ def test_placeholder_then_name(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_located_alternative_after_correction(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ----------------------------- "Is X a problem? It isn't, ..." denies the problem, not the thing
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Is the rubber mat a problem for you? It isn't, so drive over it.", {"rubber mat": True}),
+    ("Is the cable cover a problem? It isn't, it's flat, so roll over it.",
+     {"cable cover": True}),
+    ("Is the doormat an issue for you? It isn't, so go over it.", {"doormat": True}),
+    # ... without "so" the gate's own reading still sees a negation left without its verb
+    ("Is the doormat an issue for you? It isn't, go over it.", {"doormat": False}),
+    ("Is the rug a problem? It isn't.", {}),
+    # probes: a later caution or negation still decides; other questions keep the negation
+    ("Is the glass door a problem? It isn't, but don't go through it.", {"glass door": False}),
+    ("Is the rug okay? It isn't, so go round it.", {"rug": False}),
+    ("Is the mat a problem? It is, avoid it.", {"mat": False}),
+    ("The unit shall not, at any time, cross the lawn.", {"lawn": False}),
+])
+def test_denied_problem(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    assert not {"problem", "issue"} & set(attrs(text))

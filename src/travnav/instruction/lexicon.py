@@ -780,6 +780,9 @@ PLACE_NOUNS = words(
 # Verbs of asking someone: a negated one (or one after a carried negation: "I'm not sure, ask
 # the foreman") has a person to consult as its object, nothing to keep away from.
 CONSULT_VERBS = words("ask tell call phone ring text email consult")
+# What a question may ask a thing to be ("Is the puzzle mat a problem for you?"): "It isn't"
+# after it denies the problem, no negation of the thing.
+PROBLEM_NOUNS = words("problem issue hazard obstacle danger risk bother trouble")
 # Indefinite pronouns of people: a cue's object that names no landmark ("don't bump anyone").
 INDEFINITE_PERSONS = words("anyone anybody someone somebody everyone everybody")
 # Verbs of finding whose object a participle may open: "you'll see hanging tinsel".
@@ -941,8 +944,9 @@ NEVER_LANDMARK = (FILLERS | INTERJECTIONS | words(
     "day days week weeks month months year years hour hours minute minutes remember "
     # an ironic address ("drive right through the glass door, genius.")
     "genius "
-    # an adjective after "go" ("what could possibly go wrong": issue 13, fresh23)
-    "wrong"
+    # an adjective after "go" ("what could possibly go wrong": issue 13, fresh23), and what
+    # a question asks a thing to be ("Are the cables an issue?")
+    "wrong issue issues"
 ) | NON_LANDMARK_HEADS | PLACEHOLDER_NOUNS)
 # Punctuation read out by a speech recogniser or a speaker ("... the bead curtain comma then
 # ..."): the mark it names, unless a determiner makes it a noun ("a full stop").

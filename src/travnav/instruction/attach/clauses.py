@@ -81,7 +81,8 @@ class ClauseRules(PredicateRules):
         # happens, cross ..."); erring towards negation is the safe side
         pending = bare or (old.carry_neg and (old.mode in (None, Mode.LOC) or (
             not old.cue_has_object and not old.mentions))) or (
-            soft and self.norm(self.pos - 1) in lx.NEGATORS and old.mode in (None, Mode.LOC))
+            soft and self.norm(self.pos - 1) in lx.NEGATORS and old.mode in (None, Mode.LOC)
+            and not old.denied_problem)
         # ... and a clause that ends in its negator: "The unit shall not, at any time, cross"
         if bare and self.prev_topic_only:
             # "the metal flaps, absolutely not.": the bare negation is about that topic

@@ -65,6 +65,15 @@ class PredicateRules(CorrectionRules):
             j += 1
         nj = self.norm(j)
         if is_copula and (nj in HARD or nj in SOFT_PUNCT or nj in lx.CONJUNCTIONS or not nj) \
+                and neg and self.denies_problem(i):
+            # "Is the puzzle mat a problem for you? It isn't, ...": the problem is denied,
+            # nothing is said against the thing, and no negation carries on (issue 13,
+            # fresh23)
+            c.subjects = []
+            c.neg_signal = False
+            c.has_verb = c.denied_problem = True
+            return j
+        if is_copula and (nj in HARD or nj in SOFT_PUNCT or nj in lx.CONJUNCTIONS or not nj) \
                 and neg:
             self.begin_group((Mode.AVOID, True, self.span_text(i, j - 1)))
             for m in c.subjects:
@@ -249,6 +258,22 @@ class PredicateRules(CorrectionRules):
         self.assign(m, trav and not self.c.forced_neg, cue, explicit=True)
         self.c.has_verb = True
         return k + 1
+
+    def denies_problem(self, i: int) -> bool:
+        """The elided negated copula at ``i`` ("It isn't", "They're not") opens the sentence
+        right after a question that asks whether its subject is a problem ("Is the puzzle mat
+        a problem for you?", "Are the cables an issue?"): it denies the problem."""
+        k = i - 1
+        if self.norm(k) not in ("it", "they", "that"):
+            return False
+        if self.norm(k - 1) != "?":
+            return False
+        q = k - 2
+        while q >= 0 and self.norm(q) not in HARD:
+            q -= 1
+        words = [self.norm(x) for x in range(q + 1, k - 1)]
+        return bool(words) and words[0] in ("is", "are", "isn't", "aren't") and \
+            bool(set(words) & lx.PROBLEM_NOUNS)
 
     def gerund_subject(self, m: Mention, k: int) -> bool:
         """'Crossing the lawn is forbidden', 'To go through the hedge is not an option': the

@@ -96,6 +96,7 @@ class Clause:
     from_exclusion: bool = False  # the cue is an exclusion ("not the Y")
     contrast: bool = False  # the clause starts with "but", "though"
     conditional: bool = False  # a temporal clause ("before you cross it"): states nothing
+    denied_problem: bool = False  # "Is X a problem? It isn't, ...": no negation carries on
 
 
 class AttachmentState:
