@@ -55,6 +55,18 @@ def test_leading_participle_stays_in_the_name(text: str, expected: dict[str, boo
     check(text, expected)
 
 
+@pytest.mark.parametrize(("text", "goal"), [
+    ("Go to the ward, brushing curtains aside.", "ward"),
+    ("Drive to the bay, nudging streamers aside.", "bay"),
+    ("Go to the lab, pushing curtains aside as you go.", "lab"),
+])
+def test_participle_after_a_comma_opens_a_clause(text: str, goal: str) -> None:
+    """After a comma a participle opens a participle clause, no noun phrase: the goal keeps
+    its name and nothing is traversable."""
+    r = parse_instruction(text)
+    assert r.goal == goal and not any(lm.traversable for lm in r.landmarks), r
+
+
 @pytest.mark.parametrize(("text", "dropped"), [
     ("Hanging streamers in the doorway, brush through them.", "streamers"),
     ("Go through swinging doors.", "doors"),

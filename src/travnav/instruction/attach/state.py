@@ -179,10 +179,11 @@ class AttachmentState:
         fresh23: "Hanging streamers in the doorway, you can brush right through them" named
         "streamers"): a bare noun follows, and the participle stands where a noun phrase
         does: after a traversal preposition ("go through swinging doors"), after "there
-        are/is" ("there are hanging streamers"), or at the start of a sentence or clause
+        are/is" ("there are hanging streamers"), or at the start of a sentence
         whose words up to the next punctuation have no verb of their own ("Swinging doors
         ahead, ..."; a gerund subject keeps its verb: "Crossing cables is dangerous",
-        "Pushing trolleys through the doors is fine")."""
+        "Pushing trolleys through the doors is fine"; after a comma it opens a participle
+        clause: "Go to the ward, brushing curtains aside")."""
         n = self.norm(i)
         lem = lx.lemma(n)
         # a state adjective that is also a verb ("there are open flaps") only where no
@@ -207,10 +208,9 @@ class AttachmentState:
             return True  # a listed object: "go through the curtain and hanging beads"
         if prev in ("are", "is", "'s", "'re") and self.norm(i - 2) in lx.PRESENTATIVES:
             return True
-        if i > 0 and not self.is_punct(i - 1):
-            return False
-        if i > 0 and self.norm(i - 1) not in HARD and lem in lx.TRANSITIVE_CUES:
-            return False  # after a comma a cue's participle is a verb: ", avoiding cables"
+        if i > 0 and self.norm(i - 1) not in HARD:
+            return False  # after a comma a participle opens a clause of its own: "Go to the
+            # ward, brushing curtains aside", ", avoiding cables"
         k = i + 1
         while k < len(self.toks) and not self.is_punct(k):
             w = self.norm(k)
