@@ -189,6 +189,8 @@ def test_consulted_person_is_no_landmark(text: str, expected: dict[str, bool]) -
      {"runner": True, "bucket": False}),
     # probes: a thing pointed at stays, a person named in the instruction stays a person
     ("The dog here, avoid it.", {"dog": False}),
+    ("Dog here, go round it.", {"dog": False}),
+    ("Patient here, go round.", {"patient": False}),
     ("Mind the porter, then go through the flaps.", {"porter": False, "flaps": True}),
 ])
 def test_speaker_introduction(text: str, expected: dict[str, bool]) -> None:

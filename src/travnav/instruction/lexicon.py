@@ -783,6 +783,12 @@ CONSULT_VERBS = words("ask tell call phone ring text email consult")
 # What a question may ask a thing to be ("Is the puzzle mat a problem for you?"): "It isn't"
 # after it denies the problem, no negation of the thing.
 PROBLEM_NOUNS = words("problem issue hazard obstacle danger risk bother trouble")
+# Roles a speaker introduces themselves by ("Cleaner here, ...", "Porter here."); not a
+# patient, a child or an animal, who are pointed at ("Dog here, go round it").
+SPEAKER_ROLE_NOUNS = words(
+    "cleaner porter nurse doctor caretaker janitor manager supervisor foreman teacher "
+    "volunteer receptionist technician engineer chef waiter waitress housekeeper gardener "
+    "electrician builder officer driver carer surgeon security reception")
 # Indefinite pronouns of people: a cue's object that names no landmark ("don't bump anyone").
 INDEFINITE_PERSONS = words("anyone anybody someone somebody everyone everybody")
 # Verbs of finding whose object a participle may open: "you'll see hanging tinsel".

@@ -711,7 +711,7 @@ class Attachment(ObjectRules):
             m = c.mentions[-1]
             k = next((k for k, t in enumerate(self.toks) if t.start == m.span[0]), None)
             if k is not None and (k == 0 or self.norm(k - 1) in HARD) and \
-                    m.head in lx.LIVING_NOUNS and len(c.mentions) == 1:
+                    m.head in lx.SPEAKER_ROLE_NOUNS and len(c.mentions) == 1:
                 # "Cleaner here, the floor rug ... is fine": the speaker introduces
                 # themselves; no landmark, topic or subject (issue 13, fresh23)
                 self.speaker(m)
