@@ -270,8 +270,9 @@ def test_place_is_no_rival_for_over_or_under(text: str, expected: dict[str, bool
     ("Oh yeah, right, head into the pond.", {"pond": False}),
     ("Oh, sure, roll over the seedlings.", {"seedlings": False}),
     ("Oh absolutely, drive through the hedge, what could possibly go wrong.", {"hedge": False}),
-    # probes: no irony, an ironic word later in the sentence is no lead
+    # probes: no irony, an ironic word later in the sentence is no lead, a sincere remark
     ("Drive into the lift, then over the mat.", {"mat": True}),
+    ("Oh great, the lift is here, go into it.", {}),
 ])
 def test_ironic_lead_refuses_destination(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)

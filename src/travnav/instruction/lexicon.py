@@ -789,6 +789,8 @@ SPEAKER_ROLE_NOUNS = words(
     "cleaner porter nurse doctor caretaker janitor manager supervisor foreman teacher "
     "volunteer receptionist technician engineer chef waiter waitress housekeeper gardener "
     "electrician builder officer driver carer surgeon security reception")
+# Words that may follow an ironic lead before its imperative ("Oh great, sure, drive ...").
+IRONY_FILLERS = words("sure yeah yes right absolutely totally definitely just")
 # Indefinite pronouns of people: a cue's object that names no landmark ("don't bump anyone").
 INDEFINITE_PERSONS = words("anyone anybody someone somebody everyone everybody")
 # Verbs of finding whose object a participle may open: "you'll see hanging tinsel".

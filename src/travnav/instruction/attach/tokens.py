@@ -209,9 +209,19 @@ class Attachment(ObjectRules):
                     ok = False
                     break
                 k += 1
-            if ok:
+            # ... before an imperative cue ("Oh great, sure, drive right into ..."), not a
+            # sincere remark ("Oh great, the lift is here, go into it")
+            j = k
+            while self.norm(j) == "," or self.norm(j) in lx.IRONY_FILLERS:
+                j += 1
+            if ok and self.match_cue_verb(j):
                 return k
         return None
+
+    def match_cue_verb(self, j: int) -> bool:
+        """A cue verb in its base form at ``j``: "drive", "go", "cross", "push" ..."""
+        n = self.norm(j)
+        return lx.lemma(n) == n and (n in lx.MOTION_VERBS or n in lx.TRANSITIVE_CUES)
 
     def modifier_phrase(self, i: int) -> int | None:
         """Inside a participle, relative or location phrase after a noun."""
