@@ -330,3 +330,21 @@ def test_located_alternative_after_correction(text: str, expected: dict[str, boo
 def test_denied_problem(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
     assert not {"problem", "issue"} & set(attrs(text))
+
+
+# ------------------------------------------------ a speaker's verb is no part of a name
+@pytest.mark.parametrize("text", [
+    "My son says open streamers by the lift, you can push through them.",
+    "The nurse says open curtains, go through them.",
+])
+def test_speech_verb_inside_a_name_never_passes(text: str) -> None:
+    assert not any(lm.traversable for lm in parse_instruction(text).landmarks)
+
+
+@pytest.mark.parametrize(("name", "ok"), [("son says", False), ("nurse told", False),
+                                          ("bead curtain", True)])
+def test_gate_name_with_speech_verb(name: str, ok: bool) -> None:
+    text = f"Go through the {name}."
+    a = text.index(name)
+    assert (name_fault(text, Landmark(name, True, "Go through", (a, a + len(name)))) is None) \
+        == ok

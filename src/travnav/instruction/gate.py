@@ -567,6 +567,11 @@ def name_fault(text: str, lm: Landmark, landmarks: Sequence[Landmark] = (),
             last.endswith("ed") and not last.endswith("eed") and len(last) > 4
             and last not in lx.ED_NOUNS and last not in lx.ING_ED_NOUNS)):
         return f"a verb {last!r} as its last word"  # "nurse said", "cushions fell"
+    speech = next((w for w in ws if w in lx.SPEECH_VERBS), None)
+    if len(ws) > 1 and speech is not None:
+        # "My son says open streamers ..., push through them" named "son says": a speaker's
+        # verb is no part of a name (issue 13, fresh23 probes)
+        return f"a speech verb {speech!r} inside it"
     spoken = next((ph for ph in lx.SPOKEN_PUNCTUATION if any(
         tuple(ws[k:k + len(ph)]) == ph for k in range(len(ws)))), None)
     if spoken is not None:
