@@ -975,12 +975,20 @@ def test_dense_noisy_beams_on_a_drape_before_a_wall_clear_none_of_the_wall(seed)
     assert not lc.cleared[:, 62:65].any()
 
 
-def test_a_wide_view_of_a_curtains_part_before_a_wall_clears_none_of_the_wall() -> None:
+@pytest.mark.parametrize("wall_cells", [3, 2])
+def test_a_wide_view_of_a_curtains_part_before_a_wall_clears_none_of_the_wall(wall_cells
+                                                                              ) -> None:
     """As above, but the later frame sees 8 rows of the curtain where it hangs before the
     wall: the walks into the wall lie side by side, and one walk beside another is no
     support for cells deeper than the landmark has shown itself (episode 182 of ``travnav
-    eval --seed 0`` cleared 8 wall cells so)."""
-    lc = LayeredCostmap(_curtain_before_wall_end(), CostmapConfig(traversable_depth_m=0.3))
+    eval --seed 0`` cleared 8 wall cells so). With a wall 2 cells thick the walk is 3 cells,
+    one past the remembered depth plus its slack: the first cell that needs the stricter
+    support."""
+    static = room(curtain_x=None)
+    static.data[10:70, 60:62] = LETHAL_OBSTACLE
+    static.data[1:30, 62:62 + wall_cells] = LETHAL_OBSTACLE
+    static.data[50:79, 62:62 + wall_cells] = LETHAL_OBSTACLE
+    lc = LayeredCostmap(static, CostmapConfig(traversable_depth_m=0.3))
     pts = fan(START, 60 * RES + 0.001, n=721)
     rows = np.floor(pts[:, 1] / RES).astype(int)
     whole = (rows >= 10) & (rows < 70)
@@ -1013,3 +1021,22 @@ def test_a_wall_end_behind_a_panels_first_cell_is_not_cleared_as_its_depth() -> 
     assert not lc.cleared[1:20, 61:64].any()
     assert lc.cleared[20:61, 60:65].all()
     assert connected(lc.costmap, START, GOAL)
+
+
+@pytest.mark.xfail(strict=True, reason="known limit (docs/eval.md): a walk of a rejected "
+                   "row still supports its neighbour's, so a wall end behind 2 or more "
+                   "protruding rows of a panel clears all but the outer row")
+def test_a_wall_end_behind_three_protruding_rows_of_a_panel_is_not_cleared() -> None:
+    """The case above with the panel's front protruding for 3 rows (a tilted panel's
+    rasterised corner can): only the outer row has unexplained wall beside it."""
+    static = room(curtain_x=None)
+    static.data[20:61, 60:65] = LETHAL_OBSTACLE
+    static.data[17:20, 60] = LETHAL_OBSTACLE
+    static.data[1:20, 61:64] = LETHAL_OBSTACLE
+    lc = LayeredCostmap(static, CostmapConfig(traversable_depth_m=0.3))
+    pts = fan(START, 60 * RES + 0.001, n=721)
+    rows = np.floor(pts[:, 1] / RES).astype(int)
+    pts, rows = pts[rows >= 17], rows[rows >= 17]
+    for _ in range(3):
+        lc.update(np.array([*START, 0.3]), pts, rows < 61, landmarks=np.where(rows < 61, 0, -1))
+    assert not lc.cleared[1:20, 61:64].any()

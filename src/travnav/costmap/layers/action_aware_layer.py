@@ -41,24 +41,27 @@ blob are no evidence either way.
 
 **Thick objects.** The LiDAR sees only a soft object's front face, but the SLAM map marks
 its whole depth occupied. ``traversable_depth_m`` carries a traversable hit's vote on into
-the object, cell by cell along the dominant axis of the surface normal its neighbouring hits
-give, through the cells the static
+the object, cell by cell along the dominant axis of the surface normal that the nearest
+traversable hits a cell or more away on either side give, through the cells the static
 map marks lethal, but only when the walk comes out into mapped free space within that depth:
 it stops at the first free cell (never past it), and a walk that runs on into a wall or into
 unknown carries nothing; only from a hit cell the map marks occupied and that is cleared (after this
 update's vote: with the default evidence a stray frame clears nothing, so it lends nothing),
-with lateral support, and only as deep as the object shows itself: per detection and update,
+with lateral support (beside the hit and beside every hidden cell: cleared, mapped free, on
+a walk or voted traversable in this update), and only as deep as the object shows itself:
+per detection and update,
 a walk longer than the shortest walk that reached free space by more than one cell ran on
 into something the map joins to the object (the wall a drape hangs before) and carries
 nothing. The layer also remembers, per landmark and mapped blob, the shortest such walk any
 frame has shown (``Observation.landmarks``): a walk deeper than that plus one cell passes
-its deeper cells only where each has support across the walk (cleared, mapped free, on a
-walk or voted traversable in this update). A frame that sees only the end of a curtain
+its deeper cells only where each has cleared or mapped free cells across the walk (another
+walk of the same view is no support there). A frame that sees only the end of a curtain
 hung against a wall's end, or a strip door's last strip detected alone before the wall
 beside the doorway, shows curtain and wall as one object of the wall's depth; the wall's
-cells there have wall beside them that no walk explains. This trims such a view where the
-wall runs on past the object; a wide stretch of wall covered by walks still relies on the
-per-detection depth. Cells with untraversable evidence resist through their own score.
+cells there have wall beside them. Lateral support trims the edge of what a wall joined to
+the object shows: a wall's end behind two or more protruding rows of a tilted panel still
+clears all but its outer row (each row's walk supports the next; a known limit, pinned by
+an xfail test). Cells with untraversable evidence resist through their own score.
 
 **Hits before another mapped object.** A box also reaches down over whatever stands before
 the soft object (a trolley before a curtain, the camera seeing the curtain above it). A
@@ -106,10 +109,11 @@ def _vote(flags: np.ndarray, stamp: np.ndarray, touched: np.ndarray, n: int, x: 
 @njit(cache=True)
 def _baseline_end(points: np.ndarray, clear: np.ndarray, i: int, step: int, res: float,
                   near: float) -> int:
-    """The traversable hit, stepping from ``i`` in scan order, that is a cell or more away
-    from it (the nearest one within ``near`` if none is), over traversable hits only; -1
-    where the surface breaks off first. Dense beams hit a few millimetres apart, so their
-    neighbours' range noise alone would turn the surface's tangent."""
+    """The first traversable hit, stepping from ``i`` in scan order over traversable hits,
+    that is a cell or more away from it; the last one within ``near`` if the run ends first;
+    -1 if the very next hit is not traversable or lies beyond ``near``. Dense beams hit a
+    few millimetres apart, so their neighbours' range noise alone would turn the surface's
+    tangent."""
     best = -1
     j = i + step
     while 0 <= j < points.shape[0] and clear[j]:
