@@ -348,3 +348,19 @@ def test_gate_name_with_speech_verb(name: str, ok: bool) -> None:
     a = text.index(name)
     assert (name_fault(text, Landmark(name, True, "Go through", (a, a + len(name)))) is None) \
         == ok
+
+
+# ----------------------------- "don't get (too) close to X or Y" keeps away from both
+@pytest.mark.parametrize(("text", "expected", "goal"), [
+    ("Don't get too close to the kids or the bin.", {"kids": False, "bin": False}, None),
+    ("Don't get close to the oven or the fryer.", {"oven": False, "fryer": False}, None),
+    ("The guests are on the terrace, don't get too close to them or the heater.",
+     {"guests": False, "heater": False}, None),
+    ("Never go too close to the pond.", {"pond": False}, None),
+    # probe: positive, it approaches its object
+    ("Get close to the bed.", {}, "bed"),
+])
+def test_get_close_to(text: str, expected: dict[str, bool], goal: str | None) -> None:
+    check(text, expected)
+    assert set(attrs(text)) == set(expected)
+    assert parse_instruction(text).goal == goal

@@ -250,6 +250,11 @@ TRANSITIVE_CUES: dict[str, Mode] = {
 PLACEMENT_VERBS = words("put place")
 # Multi-word cue phrases (lemma of the first word, rest literal) -> mode. Longest match wins.
 PHRASE_CUES: dict[tuple[str, ...], Mode] = {
+    # "get (too) close to X" approaches X; negated, it keeps away from X and every object
+    # listed after it ("don't get too close to them or the coffee table": issue 13, fresh23)
+    ("get", "too", "close", "to"): Mode.GOAL, ("come", "too", "close", "to"): Mode.GOAL,
+    ("go", "too", "close", "to"): Mode.GOAL, ("get", "close", "to"): Mode.GOAL,
+    ("come", "close", "to"): Mode.GOAL,
     ("watch", "out", "for"): Mode.AVOID, ("watch", "out", "of"): Mode.AVOID,
     ("watch", "out"): Mode.AVOID, ("mind", "out"): Mode.AVOID, ("mind", "out", "for"): Mode.AVOID,
     ("go", "left", "of"): Mode.AVOID, ("go", "right", "of"): Mode.AVOID,
