@@ -364,3 +364,14 @@ def test_get_close_to(text: str, expected: dict[str, bool], goal: str | None) ->
     check(text, expected)
     assert set(attrs(text)) == set(expected)
     assert parse_instruction(text).goal == goal
+
+
+# ------------------------- a plural head after a question's inverted copula is no verb
+@pytest.mark.parametrize(("text", "name"), [
+    ("Are the foam tiles a problem for you? They aren't, they're soft, so go over them.",
+     "foam tiles"),
+    ("Are the rubber mats an issue? No, drive over them.", "rubber mats"),
+    ("Were the plastic strips a nuisance? Avoid them.", "plastic strips"),
+])
+def test_plural_head_after_inverted_copula(text: str, name: str) -> None:
+    assert name in attrs(text), attrs(text)

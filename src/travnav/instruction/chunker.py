@@ -250,7 +250,8 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
             j += 1
             break
         if words and starts_modifier_clause(tokens, j, subject) and not (
-                t.norm in lx.PARTITIVE_HEADS and j + 1 < n and tokens[j + 1].norm == "of"):
+                t.norm in lx.PARTITIVE_HEADS and j + 1 < n and tokens[j + 1].norm == "of") \
+                and not _plural_after_inverted_copula(tokens, i, j):
             break  # "the ribbons hanging from ...", "the metal door stays closed"
         if had_det and not words and t.norm in lx.ELLIPTICAL_ADJECTIVES and (
                 j + 1 >= n or not is_content(tokens[j + 1])) and tokens[j + 1 if j + 1 < n
@@ -329,6 +330,16 @@ def chunk_at(tokens: list[Token], i: int, *, text: str,
                       clause_after=starts_modifier_clause(tokens, words[-1] + 1, subject) or (
                           words[-1] + 1 < n and tokens[words[-1] + 1].norm in
                           lx.RELATIVE_PRONOUNS))
+
+
+def _plural_after_inverted_copula(tokens: list[Token], i: int, j: int) -> bool:
+    """Token ``j``, an -s word in a phrase opened at ``i`` right after a question's plural
+    copula, is the plural head, no verb: "Are the foam tiles a problem for you?" (issue 13,
+    fresh23: it named "foam")."""
+    t = tokens[j].norm
+    return i > 0 and tokens[i - 1].norm in ("are", "were", "aren't", "weren't") and \
+        (i == 1 or tokens[i - 2].is_punct) and t.endswith("s") and not t.endswith("ss") and \
+        lx.lemma(t) == t
 
 
 def _complement_verb_before(tokens: list[Token], i: int) -> bool:
