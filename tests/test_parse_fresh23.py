@@ -321,6 +321,8 @@ def test_located_alternative_after_correction(text: str, expected: dict[str, boo
     # ... without "so" the gate's own reading still sees a negation left without its verb
     ("Is the doormat an issue for you? It isn't, go over it.", {"doormat": False}),
     ("Is the rug a problem? It isn't.", {}),
+    ("Are the rubber mats a problem? They aren't, so drive over them.", {"rubber mats": True}),
+    ("Are the cables a problem? They aren't, but don't drive over them.", {"cables": False}),
     # probes: a later caution or negation still decides; other questions keep the negation
     ("Is the glass door a problem? It isn't, but don't go through it.", {"glass door": False}),
     ("Is the rug okay? It isn't, so go round it.", {"rug": False}),

@@ -84,6 +84,11 @@ class ClauseRules(PredicateRules):
             soft and self.norm(self.pos - 1) in lx.NEGATORS and old.mode in (None, Mode.LOC)
             and not old.denied_problem)
         # ... and a clause that ends in its negator: "The unit shall not, at any time, cross"
+        if bare and self.norm(old.start + 1) in lx.NEG_COPULA and \
+                self.denies_problem(old.start + 1):
+            # "Are the rubber mats a problem? They aren't, so drive over them": the problem
+            # is denied, nothing is (issue 13, fresh23)
+            bare = pending = False
         if bare and self.prev_topic_only:
             # "the metal flaps, absolutely not.": the bare negation is about that topic
             cue = self.span_text(old.start, max(old.start, self.pos - 1))
