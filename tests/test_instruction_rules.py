@@ -59,8 +59,9 @@ def _rows(path: Path) -> list[dict]:
 # OPEN_FALSE_TRAVERSABLES until their classes are fixed: the test fails on any other one; the
 # same for instructions_heldout_fresh22.jsonl (benchmarks/results/
 # instructions_fresh22_first_run.txt, and a second run, unchanged, after fixes made without it:
-# instructions_fresh22_second_run.txt) and instructions_heldout_fresh23.jsonl (benchmarks/
-# results/instructions_fresh23_first_run.txt).
+# instructions_fresh22_second_run.txt), instructions_heldout_fresh23.jsonl (benchmarks/
+# results/instructions_fresh23_first_run.txt) and instructions_heldout_fresh24.jsonl
+# (benchmarks/results/instructions_fresh24_first_run.txt).
 UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_review.jsonl", "instructions_heldout_new.jsonl",
            "instructions_heldout_fresh.jsonl", "instructions_heldout_fresh2.jsonl",
@@ -74,12 +75,23 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
            "instructions_heldout_fresh17.jsonl", "instructions_heldout_fresh18.jsonl",
            "instructions_heldout_fresh19.jsonl", "instructions_heldout_fresh20.jsonl",
            "instructions_heldout_fresh21.jsonl", "instructions_heldout_fresh22.jsonl",
-           "instructions_heldout_fresh23.jsonl"}
+           "instructions_heldout_fresh23.jsonl", "instructions_heldout_fresh24.jsonl"}
 #: Strict false traversables a first run found and no class fix has removed yet (file ->
 #: (text prefix, landmark) pairs); each is an open safety bug, named in docs/instruction.md.
-#: None is open: fresh22's seven were fixed as classes (session 2026-12-25 c,
-#: tests/test_parse_fresh22.py).
-OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {}
+#: fresh22's seven and fresh23's two were fixed as classes (tests/test_parse_fresh22.py,
+#: tests/test_parse_fresh23.py). fresh24's first run found six; three are polite requests
+#: phrased as questions, which fresh24 labels 0 and the other files label 1 (a labelling
+#: convention conflict, docs/instruction.md).
+OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {
+    "instructions_heldout_fresh24.jsonl": {
+        ("Feel free to say no, but could you go through", "lace curtain"),
+        ("There's a hedge and a row of bushes by the gate", "latter"),
+        ("Only go through the paper screen when I'm standing", "paper screen"),
+        ("The revolving door is off-limits for you", "side entrance"),
+        ("Can you go through the tarp for me?", "tarp"),
+        ("Would you mind going through the blackout blind?", "blackout blind"),
+    },
+}
 
 
 def _labelled_files(untuned: bool = False) -> list[Path]:
