@@ -824,6 +824,12 @@ PARTITIVE_HEADS = words(
 # Ordinals that are adverbs elsewhere ("go first"): before "one" they pick one of a group
 # ("go through the first one"), which the group's name does not tell apart.
 ORDINAL_ADVERBS = words("first")
+# "the former ... the latter" after two things named together (issue 13, fresh24): which of
+# the two (0 the first, 1 the second) the word means; never a landmark itself.
+# "the first" / "the second" alone read so too when two things were named ("a mat and a
+# cable: the first you can cross"); with one named they pick one of its group.
+PAIR_ORDINALS = words("first second")
+PAIR_REFERENCES: dict[str, int] = {"former": 0, "latter": 1, "first": 0, "second": 1}
 # Parts at a thing's edge ("go over the edge of the rug", "the corner of the mat"): the
 # landmark is the thing, named without the part that tells where (never traversable, since a
 # detector finds the whole thing; issue 13, fresh22).

@@ -525,6 +525,28 @@ class ObjectRules(ClauseRules):
             and m.head not in lx.GATE_AREA_NOUNS and m.head not in lx.PLACE_NOUNS
             and not m.describes for m in self.mentions)
 
+    def pair_reference(self, np: NounPhrase) -> Mention | None:
+        """The mention "the former" / "the latter" (:data:`~.lexicon.PAIR_REFERENCES`) means:
+        of the last two distinct things named before it (no inner location or the robot; a
+        person or animal is never made traversable, :func:`~.merge.finalize`; a name said
+        again counts where it was first said), the first or the second; None when fewer than
+        two were named."""
+        names: list[Mention] = []
+        for m in self.mentions:
+            if m.span[0] >= np.span[0] or m.inner or m.role == Role.AGENT or \
+                    m.head in lx.PAIR_REFERENCES:
+                continue
+            if any(n.name.lower() == m.name.lower() for n in names):
+                continue  # named again, or by "the former" itself
+            names.append(m)
+        if len(names) < 2:
+            return None
+        if np.head in lx.PAIR_ORDINALS and (
+                singular(names[-1].head) == singular(names[-2].head)
+                or any(set(m.modifiers) & lx.PAIR_ORDINALS for m in names)):
+            return None  # "two curtains; go through the first, not the second": of a group
+        return names[-2] if lx.PAIR_REFERENCES[np.head] == 0 else names[-1]
+
     def noun_phrase(self, np: NounPhrase) -> int:
         name, head, mods, span = np.name, np.head, np.modifiers, np.span
         c = self.c
@@ -534,6 +556,20 @@ class ObjectRules(ClauseRules):
         poss = self.possessive(np)
         if poss is not None:
             return poss
+        if head in lx.PAIR_REFERENCES and not mods and self.norm(np.first) == "the" and \
+                np.last == np.first + 1 and (np.elliptical or head not in lx.PAIR_ORDINALS):
+            # "There's a hedge and a row of bushes. The former is thorny, ...; the latter you
+            # may push through", "a mat and a cable: the first you can cross, the second stay
+            # off": the first or second of the two things just named (issue 13, fresh24);
+            # "the former/latter" is never a landmark itself; "the first/second" with one
+            # thing named is one of a group ("two curtains; go through the first")
+            ref = self.pair_reference(np)
+            if ref is not None:
+                return self.noun_phrase(replace(np, name=ref.name, head=ref.head,
+                                                modifiers=ref.modifiers, elliptical=False))
+            if head not in lx.PAIR_ORDINALS:
+                self.inner_mention(np)
+                return np.last + 1
         if self.person_name(np) and c.mode in (None, Mode.LOC) and self.exclude_cue is None:
             # "Ask Jo from estates about the matting; go over it": a person no cue governs,
             # never a landmark, topic or antecedent (issue 13, fresh22; "not over Rex" keeps

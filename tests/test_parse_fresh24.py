@@ -1,0 +1,66 @@
+"""Twenty-fourth fresh set (``instructions_heldout_fresh24.jsonl``): the classes of the strict
+false traversables its first run showed (benchmarks/results/instructions_fresh24_first_run.txt:
+101/165 exact, 6 strict false traversables, three of them polite requests phrased as questions,
+a labelling-convention conflict left open), each fixed as a class and tested here on new
+wordings (none of these sentences is in a labelled file), with probes around each class that
+must keep their reading."""
+
+from __future__ import annotations
+
+import pytest
+
+from parsekit import attrs, check
+
+
+# ------------------------------- "the former ... the latter": one of the two things just named
+@pytest.mark.parametrize(("text", "expected"), [
+    ("There's a glass door and a bead curtain. Avoid the former, go through the latter.",
+     {"glass door": False, "bead curtain": True}),
+    ("You'll see a rug and a cable. The former you can drive over; keep off the latter.",
+     {"rug": True, "cable": False}),
+    ("There's a tarp and a fence; the former is fine to cross, stay away from the latter.",
+     {"tarp": True, "fence": False}),
+    ("We've got a foam mat and an extension lead here. The latter is live, so avoid it, but "
+     "the former you can roll over.", {"extension lead": False, "foam mat": True}),
+    ("Two things by the lift: a plastic curtain and a fire door. You may go through the "
+     "former, not the latter.", {"plastic curtain": True, "fire door": False}),
+    ("There's a dust sheet and a paint tray. The former you can drive over, the latter don't "
+     "touch.", {"dust sheet": True, "paint tray": False}),
+    ("By the lift there's a bead curtain and a glass screen. Go through the former, never the "
+     "latter.", {"bead curtain": True, "glass screen": False}),
+    ("There's a rug and a dog. Avoid the latter, you can cross the former.",
+     {"rug": True, "dog": False}),
+    # "the first" / "the second" after two different things
+    ("A mat and a cable: the first you can cross, keep off the second.",
+     {"mat": True, "cable": False}),
+    ("A door and a curtain. The first is locked, the second you can push through.",
+     {"curtain": True}),
+    # a person or animal named as the one meant stays untraversable
+    ("There's a curtain and a cat. Go through the latter.", {"cat": False}),
+])
+def test_former_latter_resolve_to_the_pair(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+
+
+@pytest.mark.parametrize("text", [
+    "The latter is fine, go through it.",
+    "The former you can push through.",
+    "Avoid the latter.",
+])
+def test_former_latter_without_a_pair_name_nothing(text: str) -> None:
+    got = attrs(text)
+    assert not any(got.values()), got
+    assert not {"former", "latter"} & set(got), got
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # must not change: "the first / the second" of one group, ordinals before a noun
+    ("There are two curtains; go through the first, not the second.",
+     {"first curtain": True, "second curtain": False}),
+    ("Go through the first curtain, not the second.",
+     {"first curtain": True, "second curtain": False}),
+    ("Go through the second door.", {"second door": True}),
+    ("Wait a second, go through the curtain.", {"curtain": True}),
+])
+def test_ordinals_of_one_group_keep_their_reading(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
