@@ -64,3 +64,34 @@ def test_former_latter_without_a_pair_name_nothing(text: str) -> None:
 ])
 def test_ordinals_of_one_group_keep_their_reading(text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ------------------ "only ... when/if/once/while" + a person or the world: a condition, no pass
+@pytest.mark.parametrize(("text", "name"), [
+    ("Only push through the curtain if I'm with you.", "curtain"),
+    ("You can only go through the flap once I've unlocked it.", "flap"),
+    ("Go through the bead curtain only while I'm holding it open.", "bead curtain"),
+    ("Go through the bead curtain only when I'm holding it open.", "bead curtain"),
+    ("Go through the bead curtain, but only while I'm here.", "bead curtain"),
+    ("Only drive over the mat if we're in a hurry.", "mat"),
+    ("Only go through the screen whenever I say so.", "screen"),
+    ("Go through the bead curtain only while the light is green.", "bead curtain"),
+    ("Only roll over the hose when the porter has turned it off.", "hose"),
+])
+def test_only_with_a_condition_on_others_is_no_permission(text: str, name: str) -> None:
+    check(text, {name: False})
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # must not change: the robot's own choice or route, a frequency, no "only"
+    ("Only cross the mat if you need to.", {"mat": True}),
+    ("Only go through the curtain when you get to the ward.", {"curtain": True}),
+    ("Only go over the rug once you're past the desk.", {"rug": True}),
+    ("Only go through the flap, once, then stop.", {"flap": True}),
+    ("Only go through the screen if necessary.", {"screen": True}),
+    ("You can go over the mat while I'm mopping, it's fine.", {"mat": True}),
+    ("You've only been through the curtain once, go through it again.", {"curtain": True}),
+])
+def test_only_with_the_robots_own_choice_keeps_the_permission(
+        text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -121,6 +121,17 @@ def doubt_marker(text: str, start: int, end: int, question: bool = True) -> str 
         return "a question"
     for k, w in enumerate(ws):
         nxt = ws[k + 1:k + 4]
+        if w in lx.GATE_RESTRICTED_CONDITIONALS and nxt and any(
+                x in lx.GATE_RESTRICTORS for x in ws[:k]) and \
+                nxt[0] not in lx.GATE_ROBOT_ONLY_SUBJECTS and nxt[0] not in lx.HARD_PUNCT \
+                and nxt[0] != "," and not (
+                    w == "once" and nxt[0] in lx.GATE_FREQUENCY_AFTER_ONCE) and \
+                not any(tuple(nxt[:len(ph)]) == ph for ph in lx.GATE_OWN_CHOICE):
+            # "Only go through the paper screen when I'm standing next to it", "only while
+            # the light is green": a permission restricted to a state of a person or the world
+            # the robot cannot check (issue 13, fresh24; "only if you need to", "only when you
+            # get there" are the robot's own)
+            return f"a condition (only ... {w} {nxt[0]!r})"
         if w in lx.GATE_CONDITIONALS:
             if w == "if" and ((nxt[:1] and nxt[0] in lx.GATE_ROBOT_SUBJECTS) or any(
                     tuple(nxt[:len(ph)]) == ph for ph in lx.GATE_OWN_CHOICE)):
@@ -206,7 +217,8 @@ def _clause_end(text: str, pos: int, end: int) -> int:
     ("..., but only if nobody is there")."""
     ws = words_of(text[pos:end])
     for k, w in enumerate(ws):
-        if w.text in lx.GATE_CLAUSE_OPENERS and w.text != "so":
+        if w.text in lx.GATE_CLAUSE_OPENERS and w.text != "so" and not (
+                k and ws[k - 1].text in lx.GATE_RESTRICTORS):  # "only while I'm ..."
             nxt = {x.text for x in ws[k + 1:k + 3]}
             if not nxt & (lx.GATE_CONDITIONALS | lx.GATE_STATE_TEMPORALS
                           | lx.GATE_CLAUSE_TEMPORALS | {"only", "not", "maybe", "perhaps"}):

@@ -1156,6 +1156,15 @@ GATE_ROBOT_NOUNS = words("your")
 # The speaker as a question's subject: "can I ask, is the mat okay ...?" asks, requests nothing
 # (unless the robot is asked to act: "can I get you to go through ...?").
 GATE_SPEAKER_SUBJECTS = words("i i'm we we're")
+# A permission restricted by "only ... when/if/once/while" + anyone but the robot ("Only go
+# through the paper screen when I'm standing next to it", "only while the light is green",
+# "only if I'm with you"): a condition on a person or the world the robot cannot check,
+# untraversable (issue 13, fresh24); "only when you get there" and "only if you need to" are
+# the robot's own (GATE_ROBOT_SUBJECTS counts "i" and "we" as the robot's party for an
+# unrestricted "if/when").
+GATE_RESTRICTORS = words("only")
+GATE_RESTRICTED_CONDITIONALS = words("if when whenever once while")
+GATE_ROBOT_ONLY_SUBJECTS = words("you u ya you're you've you'll you'd yourself")
 # A question with one of these asks for an opinion: no request ("could it fit, do you think?").
 GATE_OPINION_TAGS: tuple[tuple[str, ...], ...] = (
     ("do", "you", "think"), ("d'you", "think"), ("do", "you", "reckon"), ("d'you", "reckon"),
