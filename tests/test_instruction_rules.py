@@ -85,7 +85,6 @@ UNTUNED = {"instructions_heldout3.jsonl", "instructions_heldout4.jsonl",
 OPEN_FALSE_TRAVERSABLES: dict[str, set[tuple[str, str]]] = {
     "instructions_heldout_fresh24.jsonl": {
         ("Feel free to say no, but could you go through", "lace curtain"),
-        ("The revolving door is off-limits for you", "side entrance"),
         ("Can you go through the tarp for me?", "tarp"),
         ("Would you mind going through the blackout blind?", "blackout blind"),
     },

@@ -95,3 +95,39 @@ def test_only_with_a_condition_on_others_is_no_permission(text: str, name: str) 
 def test_only_with_the_robots_own_choice_keeps_the_permission(
         text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ---------------------- an entrance, doorway or opening used or taken is a route, no landmark
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The main door's locked, use the back entrance instead.", {}),
+    ("Take the main entrance, not the lift.", {"lift": False}),
+    ("Use the doorway on the left, then go over the mat.", {"mat": True}),
+    ("Take the archway, it's quicker.", {}),
+    ("The side entrance is open, use that.", {}),
+    ("Take the opening on the left, it's wide enough.", {}),
+    ("Use the side entrance, and the mat by the door is fine to go over.", {"mat": True}),
+    ("Use the back entrance and go through the strip curtain.", {"strip curtain": True}),
+    ("Take the entrance by the plastic curtain, and push through the curtain.",
+     {"plastic curtain": True}),
+])
+def test_an_opening_used_is_a_route(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    got = attrs(text)
+    assert not any(v for k, v in got.items()
+                   if k.split()[-1] in ("entrance", "doorway", "archway", "opening")), got
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # must not change: a door used (a fire exit too), a negated route, an opening gone
+    # through by a preposition, a gap (the labelled files name it)
+    ("Use the side door.", {"side door": True}),
+    ("The lift is broken, take the fire exit.", {"fire exit": True}),
+    ("Don't use the fire exit.", {"fire exit": False}),
+    ("Never take the back entrance.", {"back entrance": False}),
+    ("Go through the doorway and avoid the boxes.", {"doorway": True, "boxes": False}),
+    ("Don't drive under the boom; use the pedestrian gap next to it, which you can pass "
+     "through.", {"boom": False, "pedestrian gap": True}),
+])
+def test_a_door_used_or_a_route_refused_keeps_its_reading(
+        text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)

@@ -720,6 +720,15 @@ TAKE_PATH_NOUNS = words(
     # passages a robot goes through ("use the flap"); not a curtain: "use the curtain
     # instead" is labelled no permission in instructions_heldout.jsonl
     "flap flaps hatch opening runner runners gates")
+# Openings "use the X" / "take the X" goes through (issue 13, fresh24: "use the side entrance"
+# made "side entrance" traversable): a route, like a place, no landmark; a door, gate or flap
+# is a thing the robot pushes through ("use the side door" stays traversable), and the
+# labelled files name a gap a landmark ("use the pedestrian gap beside it, which you can pass
+# through", fresh10); an exit is left out while tests/test_parse_fresh18.py has "use the fire
+# exit" traversable (a fire exit is a door).
+ROUTE_OPENING_NOUNS = words(
+    "entrance entrances entry entries doorway doorways archway archways opening openings "
+    "way-in way-out")
 # Adjectives between "the" and a path noun: "the only way across", "the best route through".
 PATH_ADJECTIVES = words("only best quickest safest shortest easiest usual right")
 # Reflexives between a motion verb and its preposition: "get yourself through".

@@ -216,6 +216,9 @@ class ObjectRules(ClauseRules):
                 or self.norm(i + 2) in lx.CONJUNCTIONS or self.norm(i + 2) in lx.ADVERBS):
             refs = self.antecedent(plural=self.norm(i + 1) in ("them", "those", "these"),
                                    living=False)
+            if refs and all(r.head in lx.ROUTE_OPENING_NOUNS for r in refs) and \
+                    not self.negated_before(i):
+                return i + 1  # "the side entrance is open, use that": a route (fresh24)
             if refs and all(singular(r.head) in lx.TAKE_PATH_NOUNS or r.head in
                             lx.TAKE_PATH_NOUNS for r in refs):
                 # "the dog gate's open, use that", "the runner ..., you can use that"
@@ -223,6 +226,15 @@ class ObjectRules(ClauseRules):
                 return i + 1
         if lem in ("take", "use") and self.norm(i + 1) in lx.DETERMINERS:
             np = chunk_at(self.toks, i + 1, text=self.text)
+            if np is not None and np.head in lx.ROUTE_OPENING_NOUNS and not np.elliptical \
+                    and not self.negated_before(i):
+                # "use the side entrance", "take the fire exit": an opening the robot goes
+                # through is a route, no landmark (issue 13, fresh24; "go through the
+                # doorway" names one, as the labelled files have it): never a landmark, topic
+                # or antecedent
+                c.has_verb = True
+                self.inner_mention(np)
+                return np.last + 1
             if np is not None and np.head in lx.TAKE_PATH_NOUNS and not np.elliptical:
                 # "take the gentle ramp", "use the walkway": the path is traversed
                 neg = self.negated_before(i)
