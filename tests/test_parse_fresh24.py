@@ -10,6 +10,7 @@ from __future__ import annotations
 import pytest
 
 from parsekit import attrs, check
+from travnav.instruction import parse_instruction
 
 
 # ------------------------------- "the former ... the latter": one of the two things just named
@@ -131,3 +132,19 @@ def test_an_opening_used_is_a_route(text: str, expected: dict[str, bool]) -> Non
 def test_a_door_used_or_a_route_refused_keeps_its_reading(
         text: str, expected: dict[str, bool]) -> None:
     check(text, expected)
+
+
+# ---------------------- closed-class words and sentence adverbials never a landmark or a goal
+@pytest.mark.parametrize(("text", "expected"), [
+    ("I can't say whether you're allowed through that partition.", {"partition": False}),
+    ("Nobody told me whether the gate is safe to go through.", {"gate": False}),
+    ("Go over the mat, to be honest it's fine.", {"mat": True}),
+    ("To be fair, the rug is fine to cross.", {"rug": True}),
+    ("To be honest, don't go over the cable.", {"cable": False}),
+    ("Push through the curtain, I'm not sure, to be frank.", {"curtain": False}),
+])
+def test_whether_and_to_be_honest_name_nothing(text: str, expected: dict[str, bool]) -> None:
+    check(text, expected)
+    got = attrs(text)
+    assert not {"whether", "honest", "fair", "frank"} & set(got), got
+    assert parse_instruction(text).goal not in ("fair", "honest", "frank"), text

@@ -622,6 +622,10 @@ IDIOMS: tuple[tuple[str, ...], ...] = (
     # "There's nothing wrong with the foam tiles, drive across them": no noun "wrong"
     ("nothing", "wrong", "with"), ("nowt", "wrong", "with"), ("something", "wrong", "with"),
     ("anything", "wrong", "with"),
+    # sentence adverbials ("Maybe go through the cloth partition? I'm not sure, to be honest"
+    # named "honest", "To be fair, ..." made "fair" the goal: issue 13, fresh24)
+    ("to", "be", "honest"), ("to", "be", "fair"), ("to", "be", "frank"),
+    ("to", "be", "truthful"),
 )
 # Idioms that are a whole predicate ("don't beat around the bush", "break a leg"): skipped
 # like IDIOMS, and the clause counts as having a verb, so a negator before one is spent on
@@ -963,7 +967,7 @@ MODIFIABLE_NON_LANDMARK_HEADS = words("case cases")
 NEVER_LANDMARK = (FILLERS | INTERJECTIONS | words(
     "free worries worry problem problems ages reason time speed favour favor way thing stuff "
     "something anything everything nothing lot bit please thanks sorry okay plan idea "
-    "hand eye attention care distance alone better whoever whatever whichever hazard "
+    "hand eye attention care distance alone better whoever whatever whichever whether hazard "
     "hazards obstacle obstacles earlier "
     # comparatives and superlatives ("it's had worse", "best not drive on it")
     "worse worst best "
