@@ -1040,3 +1040,49 @@ def test_a_wall_end_behind_three_protruding_rows_of_a_panel_is_not_cleared() -> 
     for _ in range(3):
         lc.update(np.array([*START, 0.3]), pts, rows < 61, landmarks=np.where(rows < 61, 0, -1))
     assert not lc.cleared[1:20, 61:64].any()
+
+
+def _box_hits(origin: tuple[float, float], angles: np.ndarray,
+              boxes: list[tuple[float, float, float, float]]) -> np.ndarray:
+    """Each beam's nearest hit on the axis-aligned boxes (x0, x1, y0, y1), in scan order."""
+    out = []
+    for th in angles:
+        dx, dy = math.cos(th), math.sin(th)
+        best = math.inf
+        for x0, x1, y0, y1 in boxes:
+            for t in ([(xe - origin[0]) / dx for xe in (x0, x1)] if dx else []) + (
+                    [(ye - origin[1]) / dy for ye in (y0, y1)] if dy else []):
+                x, y = origin[0] + t * dx, origin[1] + t * dy
+                if t > 0 and x0 - 1e-9 <= x <= x1 + 1e-9 and y0 - 1e-9 <= y <= y1 + 1e-9:
+                    best = min(best, t)
+        if math.isfinite(best):
+            out.append((origin[0] + best * dx, origin[1] + best * dy, 0.3))
+    return np.array(out)
+
+
+def test_a_folded_thick_panel_clears_whole_in_either_scan_direction() -> None:
+    """Two halves of a panel 5 cells thick, the second set back a cell (a fold, or two
+    panels side by side): hits on either side of the range step are a cell apart, so a
+    tangent taken across the step turns along the face and its walks miss the panel (the
+    first version of the wide tangent left 3 rows of it lethal). The tangent stops at a
+    range step; and the result does not depend on the scan's direction."""
+    static = room(curtain_x=None)
+    static.data[20:41, 60:65] = LETHAL_OBSTACLE
+    static.data[41:61, 61:66] = LETHAL_OBSTACLE
+    e = 0.006  # hits a hair inside the mapped cells
+    pts = _box_hits(START, np.linspace(-0.6, 0.6, 181),
+                    [(60 * RES + e, 65 * RES - e, 20 * RES + e, 41 * RES - e),
+                     (61 * RES + e, 66 * RES - e, 41 * RES + e, 61 * RES - e)])
+    grids = []
+    for p in (pts, pts[::-1].copy()):
+        lc = LayeredCostmap(static, CostmapConfig(traversable_depth_m=0.3))
+        for _ in range(3):
+            lc.update(np.array([*START, 0.3]), p, np.ones(len(p), bool),
+                      landmarks=np.zeros(len(p), dtype=np.int64))
+        grids.append(lc.cleared.copy())
+    rows = np.zeros_like(static.data, dtype=bool)
+    rows[25:56] = True  # the rows the fan covers
+    panel = (static.data == LETHAL_OBSTACLE) & rows
+    panel[:, :58] = panel[:, 70:] = False
+    assert grids[0][panel].all()
+    assert (grids[0] == grids[1]).all()

@@ -110,16 +110,21 @@ def _vote(flags: np.ndarray, stamp: np.ndarray, touched: np.ndarray, n: int, x: 
 def _baseline_end(points: np.ndarray, clear: np.ndarray, i: int, step: int, res: float,
                   near: float) -> int:
     """The first traversable hit, stepping from ``i`` in scan order over traversable hits,
-    that is a cell or more away from it; the last one within ``near`` if the run ends first;
-    -1 if the very next hit is not traversable or lies beyond ``near``. Dense beams hit a
-    few millimetres apart, so their neighbours' range noise alone would turn the surface's
-    tangent."""
+    that is a cell or more away from it; the last one before the run ends (a hit that is
+    not traversable, one beyond ``near``, or a range step of more than half a cell between
+    two consecutive hits: the surface folds there); -1 if the very next hit is not
+    traversable or lies beyond ``near``. Dense beams hit a few millimetres apart, so their
+    neighbours' range noise alone would turn the surface's tangent."""
     best = -1
     j = i + step
+    half = 0.25 * res * res
     while 0 <= j < points.shape[0] and clear[j]:
         d2 = (points[j, 0] - points[i, 0]) ** 2 + (points[j, 1] - points[i, 1]) ** 2
         if d2 > near * near:
             break
+        if best >= 0 and ((points[j, 0] - points[best, 0]) ** 2
+                          + (points[j, 1] - points[best, 1]) ** 2) > half:
+            break  # a range step (a fold, an occlusion edge): the surface ends here
         best = j
         if d2 >= res * res:
             break
@@ -289,6 +294,7 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
     # lends its depth only with lateral support: each neighbour across the walk is cleared,
     # mapped free, or on a walk of its own, so the last cell of a curtain that meets a wall
     # does not walk into the wall's end.
+    lends = np.zeros(nf + 1, dtype=np.bool_)
     start = 0
     for f in range(nf):
         fx = fronts[f, 0]
@@ -330,7 +336,16 @@ def _apply_evidence(cleared: np.ndarray, score: np.ndarray, depth_only: np.ndarr
                     continue
                 ok = False
                 break
-        if ok:
+        lends[f] = ok
+        start = end
+    # Lend after every walk is judged: a walk cleared earlier in this update is no support
+    # for another (the order of the hits would decide).
+    start = 0
+    for f in range(nf):
+        fx = fronts[f, 0]
+        fy = fronts[f, 1]
+        end = fronts[f, 2]
+        if lends[f]:
             for j in range(start, end):
                 x = walks[j, 0]
                 y = walks[j, 1]
