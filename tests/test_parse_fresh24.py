@@ -148,3 +148,23 @@ def test_whether_and_to_be_honest_name_nothing(text: str, expected: dict[str, bo
     got = attrs(text)
     assert not {"whether", "honest", "fair", "frank"} & set(got), got
     assert parse_instruction(text).goal not in ("fair", "honest", "frank"), text
+
+
+# ------------------------------- a caution's distance or berth phrase ends its object's name
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Stay a good two metres off the reach truck and the racking.",
+     {"reach truck": False, "racking": False}),
+    ("Push through the strip curtain, that's fine, but stay a good two metres off the forklift.",
+     {"strip curtain": True, "forklift": False}),
+    ("Keep a good 3 metres away from the forklift.", {"forklift": False}),
+    ("Keep a good metre away from the bin.", {"bin": False}),
+    ("Give the cart room.", {"cart": False}),
+    ("Give the cart plenty of room.", {"cart": False}),
+    ("Give the tea trolley some space, then go through the curtain.",
+     {"tea trolley": False, "curtain": True}),
+    # must not change
+    ("Give the oxygen cylinder a wide berth.", {"oxygen cylinder": False}),
+    ("Stay two metres off the reach truck.", {"reach truck": False}),
+])
+def test_distance_and_berth_phrases(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

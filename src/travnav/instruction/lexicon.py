@@ -755,6 +755,8 @@ MEASURE_COUNTS = words("a an one two three four five six few couple half")
 MEASURE_UNITS = words(
     "metre metres meter meters m foot feet ft yard yards inch inches cm centimetres "
     "centimeters arm arms length lengths step steps pace paces mile miles")
+# "a good two metres", "a solid metre": a hedge before a distance's count.
+MEASURE_HEDGES = words("good solid full clear further")
 # Plural units that make a distance alone: "stay miles away from", "keep metres back".
 BARE_MEASURE_UNITS = words("miles metres meters yards feet inches")
 # Homophones a speech recogniser writes for "one" after "the <adjective>": "the white won".

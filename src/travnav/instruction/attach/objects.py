@@ -138,6 +138,16 @@ class ObjectRules(ClauseRules):
         gap = 0  # "stay well clear of", "keep far away from", "keep a metre off"
         while self.norm(i + 1 + gap) in lx.PHRASE_CUE_INTENSIFIERS:
             gap += 1
+        if self.norm(i + 1 + gap) in ("a", "an") and \
+                self.norm(i + 2 + gap) in lx.MEASURE_HEDGES and (
+                    self.norm(i + 3 + gap) in lx.MEASURE_COUNTS
+                    or self.norm(i + 3 + gap).isdigit()) and \
+                self.norm(i + 4 + gap) in lx.MEASURE_UNITS:
+            gap += 2  # "stay a good two metres off" (issue 13, fresh24)
+        elif self.norm(i + 1 + gap) in ("a", "an") and \
+                self.norm(i + 2 + gap) in lx.MEASURE_HEDGES and \
+                self.norm(i + 3 + gap) in lx.MEASURE_UNITS:
+            gap += 3  # "keep a good metre from"
         if (self.norm(i + 1 + gap) in lx.MEASURE_COUNTS or self.norm(i + 1 + gap).isdigit()) \
                 and self.norm(i + 2 + gap) in lx.MEASURE_UNITS:
             gap += 2

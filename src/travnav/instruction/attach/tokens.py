@@ -639,8 +639,12 @@ class Attachment(ObjectRules):
             c.has_verb = True  # "I misspoke", "do not attempt to": a verb, not a noun
             self.note_negated_verb(i)
             return i + 1
-        np = chunk_at(self.toks, i, text=self.text,
-                      subject=c.mode is None and not c.has_verb and not c.mentions)
+        subject = c.mode is None and not c.has_verb and not c.mentions
+        np = chunk_at(self.toks, i, text=self.text, subject=subject)
+        if np is not None and self.skip is not None and np.first < self.skip[0] <= np.last:
+            # "give the cart room", "give the cart plenty of room": the berth phrase a cue
+            # already read ends the object (issue 13, fresh24)
+            np = chunk_at(self.toks[:self.skip[0]], i, text=self.text, subject=subject)
         if np is None:
             return None
         nxt = self.norm(np.last + 1)
