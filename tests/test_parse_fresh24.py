@@ -168,3 +168,17 @@ def test_whether_and_to_be_honest_name_nothing(text: str, expected: dict[str, bo
 ])
 def test_distance_and_berth_phrases(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ------------------------------------------- "keep/stay behind X": stay on this side of it
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Keep behind the rope barrier.", {"rope barrier": False}),
+    ("Stay behind the yellow line.", {"yellow line": False}),
+    ("Keep behind the barrier, then go through the curtain.",
+     {"barrier": False, "curtain": True}),
+    ("Please stay behind the cordon and don't go near the display stands.",
+     {"cordon": False, "display stands": False}),
+    ("Stay behind me.", {}),
+])
+def test_keep_behind_is_a_caution(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

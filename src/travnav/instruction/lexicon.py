@@ -271,6 +271,8 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("get", "away", "from"): Mode.AVOID, ("move", "away", "from"): Mode.AVOID,
     ("stay", "clear", "of"): Mode.AVOID, ("keep", "clear", "of"): Mode.AVOID,
     ("steer", "clear", "of"): Mode.AVOID, ("stay", "off"): Mode.AVOID, ("keep", "off"): Mode.AVOID,
+    # "keep behind the rope barrier": stay on this side of it (issue 13, fresh24)
+    ("keep", "behind"): Mode.AVOID, ("stay", "behind"): Mode.AVOID,
     ("stay", "out", "of"): Mode.AVOID, ("keep", "out", "of"): Mode.AVOID,
     ("go", "slow", "near"): Mode.AVOID, ("go", "slow", "around"): Mode.AVOID,
     ("go", "slow", "by"): Mode.AVOID, ("slow", "down", "near"): Mode.AVOID,
