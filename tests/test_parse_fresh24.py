@@ -182,3 +182,17 @@ def test_distance_and_berth_phrases(text: str, expected: dict[str, bool]) -> Non
 ])
 def test_keep_behind_is_a_caution(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# --------------------------- "..., and (well) away from X": a caution whose verb was left out
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Stay off the grass and away from the fence.", {"grass": False, "fence": False}),
+    ("Keep clear of the cart, and well away from the bins.", {"cart": False, "bins": False}),
+    ("Stay out of the pond, and far away from the reeds.", {"pond": False, "reeds": False}),
+    ("Go through the curtain, but away from the bins.", {"curtain": True, "bins": False}),
+    # must not change: "away from" that only locates, a whole caution phrase
+    ("The lift is away from the desk, go through the curtain.", {"curtain": True}),
+    ("Stay away from the bins.", {"bins": False}),
+])
+def test_away_from_after_a_coordinator(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

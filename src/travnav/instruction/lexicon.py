@@ -273,6 +273,9 @@ PHRASE_CUES: dict[tuple[str, ...], Mode] = {
     ("steer", "clear", "of"): Mode.AVOID, ("stay", "off"): Mode.AVOID, ("keep", "off"): Mode.AVOID,
     # "keep behind the rope barrier": stay on this side of it (issue 13, fresh24)
     ("keep", "behind"): Mode.AVOID, ("stay", "behind"): Mode.AVOID,
+    # a caution's verb left out after "and": "Stay out of the barley, and well away from the
+    # electric fence" (issue 13, fresh24)
+    ("away", "from"): Mode.AVOID,  # only after a coordinator: ELLIPTICAL_CUE_STARTS
     ("stay", "out", "of"): Mode.AVOID, ("keep", "out", "of"): Mode.AVOID,
     ("go", "slow", "near"): Mode.AVOID, ("go", "slow", "around"): Mode.AVOID,
     ("go", "slow", "by"): Mode.AVOID, ("slow", "down", "near"): Mode.AVOID,
@@ -757,6 +760,9 @@ MEASURE_COUNTS = words("a an one two three four five six few couple half")
 MEASURE_UNITS = words(
     "metre metres meter meters m foot feet ft yard yards inch inches cm centimetres "
     "centimeters arm arms length lengths step steps pace paces mile miles")
+# Phrase cues without their verb, read only after "and", "or", "but" or a comma ("..., and
+# well away from the electric fence"; "the lift is away from the desk" locates).
+ELLIPTICAL_CUE_STARTS = words("away")
 # "a good two metres", "a solid metre": a hedge before a distance's count.
 MEASURE_HEDGES = words("good solid full clear further")
 # Plural units that make a distance alone: "stay miles away from", "keep metres back".

@@ -155,6 +155,8 @@ class ObjectRules(ClauseRules):
             gap += 1  # "stay miles away from"
         for phrase, mode in lx.PHRASE_CUES.items():
             m = len(phrase)
+            if phrase[0] in lx.ELLIPTICAL_CUE_STARTS and not self.after_coordinator(i):
+                continue  # "..., and well away from the fence"; not "the lift is away from"
             for g in {0, gap}:
                 if lem == phrase[0] and all(self.norm(i + g + k) == phrase[k]
                                             for k in range(1, m)) and (
@@ -289,6 +291,14 @@ class ObjectRules(ClauseRules):
         while self.norm(k) in lx.PARTICLES:
             k += 1
         return self.norm(k) in lx.PREPOSITIONS and self.norm(k + 1) in lx.DETERMINERS
+
+    def after_coordinator(self, i: int) -> bool:
+        """Token ``i`` follows "and", "or", "but" or a comma, intensifiers between ("...,
+        and well away from"): where a left-out verb is the previous clause's."""
+        k = i - 1
+        while k >= 0 and self.norm(k) in lx.PHRASE_CUE_INTENSIFIERS:
+            k -= 1
+        return k >= 0 and (self.norm(k) in lx.COORD_WORDS or self.norm(k) in ("but", ","))
 
     def give_berth(self, i: int) -> int | None:
         """'give the oxygen cylinder a wide berth', 'give them plenty of room': an avoid cue
