@@ -196,3 +196,21 @@ def test_keep_behind_is_a_caution(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_away_from_after_a_coordinator(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ------------------ frames of permission: "I don't mind if you", "you've got my permission to"
+@pytest.mark.parametrize(("text", "expected"), [
+    ("I don't mind if you roll over the doormat.", {"doormat": True}),
+    ("We don't mind if you push through the bead curtain, it's old.", {"bead curtain": True}),
+    ("You have my permission to push through the curtain.", {"curtain": True}),
+    ("You've got our permission to drive over the cable cover.", {"cable cover": True}),
+    ("Let's have you go over the foam mat, then stop.", {"foam mat": True}),
+    ("Let's have you roll across the rug.", {"rug": True}),
+    # must not change: a condition, a negation or a caution inside the frame
+    ("I don't mind if you drive across the tarp when it's dry.", {"tarp": False}),
+    ("I don't mind if you don't drive across the tarp.", {"tarp": False}),
+    ("I don't mind if you go round the rug.", {"rug": False}),
+    ("I'd mind if you drove across the tarp.", {"tarp": False}),
+])
+def test_frames_of_permission(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

@@ -1347,7 +1347,12 @@ GATE_FRAME_OPENERS: tuple[tuple[str, ...], ...] = tuple(tuple(p.split()) for p i
     "please do", "can be", "may be", "i mean", "would you mind",
     "there is no harm in", "no harm in", "nothing wrong with", "no problem if you",
     "have the robot", "get the robot to", "can i get you to", "could i get you to",
-    "i would rather you", "i'd rather you", "by all means", *(
+    "i would rather you", "i'd rather you", "by all means",
+    # issue 13, fresh24: "I don't mind if you drive across the tarp", "You've got my
+    # permission to roll across ...", "Let's have you go through ..."
+    "i don't mind if you", "i do not mind if you", "we don't mind if you",
+    "we do not mind if you", "you have my permission to", "you have got my permission to",
+    "you have our permission to", "you have got our permission to", "let us have you", *(
         f"{n} you {m}" for n in ("things", "stuff") for m in ("can", "may", "are allowed to")),
     *(f"{d}{n} is" for d in ("", "the ", "your ", "our ", "my ") for n in sorted(PATH_NOUNS)),
     "no problem at all if you", "it is permitted for you to", "it is permitted that you", *(
