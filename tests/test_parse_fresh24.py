@@ -214,3 +214,20 @@ def test_away_from_after_a_coordinator(text: str, expected: dict[str, bool]) -> 
 ])
 def test_frames_of_permission(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# --------------------- "upstairs" / "downstairs": a side attribute "the X one" replaces
+@pytest.mark.parametrize(("text", "expected"), [
+    ("The upstairs bead curtain you can go through, the downstairs one is torn, avoid it.",
+     {"upstairs bead curtain": True, "downstairs bead curtain": False}),
+    ("Go through the upstairs curtain, not the downstairs one.",
+     {"upstairs curtain": True, "downstairs curtain": False}),
+    ("The downstairs curtain is fine to go through.", {"downstairs curtain": True}),
+    ("Avoid the downstairs rug, the upstairs one you can roll over.",
+     {"downstairs rug": False, "upstairs rug": True}),
+    # must not change
+    ("Go upstairs and through the curtain.", {"curtain": True}),
+    ("Go downstairs, then go over the mat.", {"mat": True}),
+])
+def test_upstairs_downstairs_tell_things_apart(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

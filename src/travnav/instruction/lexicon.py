@@ -939,7 +939,7 @@ COLOUR_WORDS = words(
 SIZE_WORDS = words("big small large little tall short wide narrow thick thin huge tiny long")
 SIDE_WORDS = words(
     "left right first second third last near far upper lower inner outer front rear middle "
-    "left-hand right-hand")
+    "left-hand right-hand upstairs downstairs")
 PATTERN_WORDS = words("striped plain spotted dotted checked patterned floral tartan chequered")
 ATTRIBUTE_KINDS: tuple[frozenset[str], ...] = (COLOUR_WORDS, SIZE_WORDS, SIDE_WORDS,
                                                PATTERN_WORDS)
@@ -949,7 +949,7 @@ ELLIPTICAL_ADJECTIVES = words(
     "short wide narrow thick thin striped plain spotted dotted checked patterned floral "
     "first second third last other new old near far upper lower inner outer front rear "
     "middle lilac teal navy maroon magenta mauve khaki olive tan ochre amber crimson scarlet "
-    "indigo lavender burgundy charcoal ivory tartan chequered polka-dot"
+    "indigo lavender burgundy charcoal ivory tartan chequered polka-dot upstairs downstairs"
 )
 # Adjectives (predicates or modifiers) that are never a noun head: a landmark named by one of
 # these alone is dropped (the safety veto, also on LLM output).
@@ -1217,7 +1217,9 @@ GATE_PLURAL_NOUNS = words("people children feet teeth mice geese men women")
 GATE_PLURAL_MODIFIERS = words(
     "sports goods arms clothes glasses stairs parts drinks works lines "
     # singular nouns ending in -s ("the canvas flap": issue 13, fresh22)
-    "canvas hessian perspex lens gas bus atlas chassis series species")
+    "canvas hessian perspex lens gas bus atlas chassis series species "
+    # adjectives ending in -s ("the upstairs strip curtain": issue 13, fresh24)
+    "upstairs downstairs")
 # "the first one", "the other one": no attribute a name should carry.
 GATE_NOT_ONE_ADJECTIVES = words("other first second third last same next")
 # Between the objects of one cue ("the curtain, the beads and the streamers").
