@@ -231,3 +231,17 @@ def test_frames_of_permission(text: str, expected: dict[str, bool]) -> None:
 ])
 def test_upstairs_downstairs_tell_things_apart(text: str, expected: dict[str, bool]) -> None:
     assert attrs(text) == expected
+
+
+# ------------------------------------------------ a term of address is never a landmark
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Sir, the robot, no, it mustn't go through the velvet drape, it's antique!",
+     {"velvet drape": False}),
+    ("Sir, mind the sofa.", {"sofa": False}),
+    ("Madam, please keep off the rug.", {"rug": False}),
+    ("Excuse me sir, mind the cable.", {"cable": False}),
+    # must not change: a traversal addressed to a person is still refused by the gate
+    ("Madam, the robot can go through the curtain.", {"curtain": False}),
+])
+def test_term_of_address_names_nothing(text: str, expected: dict[str, bool]) -> None:
+    assert attrs(text) == expected

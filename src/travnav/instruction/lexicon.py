@@ -988,7 +988,10 @@ NEVER_LANDMARK = (FILLERS | INTERJECTIONS | words(
     "genius "
     # an adjective after "go" ("what could possibly go wrong": issue 13, fresh23), and what
     # a question asks a thing to be ("Are the cables an issue?")
-    "wrong issue issues"
+    "wrong issue issues "
+    # terms of address ("Sir, the robot, no, it mustn't go through the tapestry" named "sir":
+    # issue 13, fresh24)
+    "sir madam ma'am"
 ) | NON_LANDMARK_HEADS | PLACEHOLDER_NOUNS)
 # Punctuation read out by a speech recogniser or a speaker ("... the bead curtain comma then
 # ..."): the mark it names, unless a determiner makes it a noun ("a full stop").
