@@ -1002,22 +1002,31 @@ def test_a_wide_view_of_a_curtains_part_before_a_wall_clears_none_of_the_wall(wa
     assert lc.cleared[32:48, 60:62].all()
 
 
+def _panel_protruding_before_a_wall_end(protruding_rows: int) -> LayeredCostmap:
+    """A panel 5 cells thick (columns 60-64, rows 20..60) whose front cell protrudes for
+    ``protruding_rows`` rows past its end, where a wall 3 cells thick (columns 61-63, rows
+    1..19) ends against it; seen by a fan on its front for three updates."""
+    first = 20 - protruding_rows
+    static = room(curtain_x=None)
+    static.data[20:61, 60:65] = LETHAL_OBSTACLE
+    static.data[first:20, 60] = LETHAL_OBSTACLE
+    static.data[1:20, 61:64] = LETHAL_OBSTACLE
+    lc = LayeredCostmap(static, CostmapConfig(traversable_depth_m=0.3))
+    pts = fan(START, 60 * RES + 0.001, n=721)
+    rows = np.floor(pts[:, 1] / RES).astype(int)
+    pts, rows = pts[rows >= first], rows[rows >= first]
+    for _ in range(3):
+        lc.update(np.array([*START, 0.3]), pts, rows < 61, landmarks=np.where(rows < 61, 0, -1))
+    return lc
+
+
 def test_a_wall_end_behind_a_panels_first_cell_is_not_cleared_as_its_depth() -> None:
     """A panel 5 cells thick whose front protrudes one cell past its end, where a wall 3
     cells thick ends against it (a tilted grass panel's rasterised corner, episode 105 of
     ``travnav eval --seed 0``): the walk from that front cell runs through the wall's end at
     a depth within the panel's own, so the depth rule alone passes it; the wall's cells have
     unexplained wall beside them, and stay lethal while the panel opens whole."""
-    static = room(curtain_x=None)
-    static.data[20:61, 60:65] = LETHAL_OBSTACLE
-    static.data[19, 60] = LETHAL_OBSTACLE
-    static.data[1:20, 61:64] = LETHAL_OBSTACLE
-    lc = LayeredCostmap(static, CostmapConfig(traversable_depth_m=0.3))
-    pts = fan(START, 60 * RES + 0.001, n=721)
-    rows = np.floor(pts[:, 1] / RES).astype(int)
-    pts, rows = pts[rows >= 19], rows[rows >= 19]
-    for _ in range(3):
-        lc.update(np.array([*START, 0.3]), pts, rows < 61, landmarks=np.where(rows < 61, 0, -1))
+    lc = _panel_protruding_before_a_wall_end(1)
     assert not lc.cleared[1:20, 61:64].any()
     assert lc.cleared[20:61, 60:65].all()
     assert connected(lc.costmap, START, GOAL)
@@ -1029,16 +1038,7 @@ def test_a_wall_end_behind_a_panels_first_cell_is_not_cleared_as_its_depth() -> 
 def test_a_wall_end_behind_three_protruding_rows_of_a_panel_is_not_cleared() -> None:
     """The case above with the panel's front protruding for 3 rows (a tilted panel's
     rasterised corner can): only the outer row has unexplained wall beside it."""
-    static = room(curtain_x=None)
-    static.data[20:61, 60:65] = LETHAL_OBSTACLE
-    static.data[17:20, 60] = LETHAL_OBSTACLE
-    static.data[1:20, 61:64] = LETHAL_OBSTACLE
-    lc = LayeredCostmap(static, CostmapConfig(traversable_depth_m=0.3))
-    pts = fan(START, 60 * RES + 0.001, n=721)
-    rows = np.floor(pts[:, 1] / RES).astype(int)
-    pts, rows = pts[rows >= 17], rows[rows >= 17]
-    for _ in range(3):
-        lc.update(np.array([*START, 0.3]), pts, rows < 61, landmarks=np.where(rows < 61, 0, -1))
+    lc = _panel_protruding_before_a_wall_end(3)
     assert not lc.cleared[1:20, 61:64].any()
 
 

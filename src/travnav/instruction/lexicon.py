@@ -821,10 +821,10 @@ SPEAKER_ROLE_NOUNS = words(
 IRONY_FILLERS = words("sure yeah yes right absolutely totally definitely just")
 # Indefinite pronouns of people: a cue's object that names no landmark ("don't bump anyone").
 INDEFINITE_PERSONS = words("anyone anybody someone somebody everyone everybody")
-# Verbs of finding whose object a participle may open: "you'll see hanging tinsel".
 # Adjectives of state that are also verbs: "go through open flaps" (a modifier), "open the
 # flap" (a verb).
 STATE_ADJECTIVE_VERBS = words("open")
+# Verbs of finding whose object a participle may open: "you'll see hanging tinsel".
 PERCEPTION_VERBS = words("see spot notice find meet")
 # The floor the robot drives on, named bare (issue 13, fresh23: "Not the rug, please, ...,
 # go on the tiles instead" made "tiles" traversable): a route, never an obstacle it may
