@@ -28,7 +28,7 @@ from travnav.eval.instructions import allowed_indices, phrase_covers
 from travnav.eval.metrics import entered, mean_ci, parse_allows, spl, wilson
 from travnav.eval.runner import Ablation, EvalOptions, noise_text
 from travnav.perception.sim_detector import DetectorNoise
-from travnav.sim.scenario import load_scenario, parse_scenario, scenario_path
+from travnav.sim.scenario import SimSettings, load_scenario, parse_scenario, scenario_path
 from travnav.sim.static_map import generate_static_map, solid_mask, static_map_for
 
 # --- an independent geometry: distances from the scenario mapping, not travnav.sim.shapes ---
@@ -439,6 +439,11 @@ def test_ablation_tokens_map_to_existing_knobs():
     hasty = Ablation.parse(["no-hold"])
     assert default.hold and not hasty.hold and hasty.label() == "no-hold"
     assert hasty.run_flags() is None
+    sim = SimSettings()  # the loop knobs each ablation sets on a scenario's sim settings
+    assert default.sim(sim) is sim
+    assert (late.sim(sim).observe_steps, dwell.sim(sim).dwell_steps) == (4, 3)
+    assert (once.sim(sim).recovery_retries, hasty.sim(sim).hold_steps) == (0, 0)
+    assert dwell.sim(sim.model_copy(update={"dwell_steps": 1})).dwell_steps == 1
     assert not Ablation.parse(["no-gates"]).segmentation().gap_abstains  # the paper's rule
     paper = Ablation.parse(["paper-evidence", "condemn-undetected"]).costmap(CostmapConfig())
     assert paper.evidence_undetected_hit == paper.evidence_untraversable_hit == 1.0

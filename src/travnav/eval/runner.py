@@ -31,6 +31,7 @@ from travnav.eval.generator import Size, derived_seed
 
 if TYPE_CHECKING:
     from travnav.costmap import CostmapConfig
+    from travnav.sim.scenario import SimSettings
 
 Executor = Literal["auto", "ray", "pool", "serial"]
 MODES = ("baseline", "action_aware")
@@ -165,6 +166,19 @@ class Ablation:
             update["evidence_undetected_hit"] = update.get(
                 "evidence_untraversable_hit", config.evidence_untraversable_hit)
         return config.model_copy(update=update) if update else config
+
+    def sim(self, settings: SimSettings) -> SimSettings:
+        """A scenario's ``sim`` settings with this ablation's loop knobs."""
+        update: dict[str, Any] = {}
+        if self.observe and settings.observe_steps == 0:
+            update["observe_steps"] = 4
+        if self.dwell and settings.dwell_steps == 0:
+            update["dwell_steps"] = 3
+        if not self.retries:
+            update["recovery_retries"] = 0
+        if not self.hold:
+            update["hold_steps"] = 0
+        return settings.model_copy(update=update) if update else settings
 
     def run_flags(self) -> list[str] | None:
         """``travnav run`` flags that reproduce this ablation, or None if it has none."""
@@ -345,14 +359,9 @@ def _episode_records(options: EvalOptions, index: int, folder: Path) -> list[dic
     ep = generate_episode(options.seed, index, options.size, map_dir=folder)
     path = write_episode(ep, folder)
     sc = load_scenario(path)  # exactly what `travnav run FILE` reads
-    if options.ablation.observe and sc.sim.observe_steps == 0:
-        sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"observe_steps": 4})})
-    if options.ablation.dwell and sc.sim.dwell_steps == 0:
-        sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"dwell_steps": 3})})
-    if not options.ablation.retries:
-        sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"recovery_retries": 0})})
-    if not options.ablation.hold:
-        sc = sc.model_copy(update={"sim": sc.sim.model_copy(update={"hold_steps": 0})})
+    sim = options.ablation.sim(sc.sim)
+    if sim is not sc.sim:
+        sc = sc.model_copy(update={"sim": sim})
     gt = ground_truth(sc, allowed_indices(ep.plan, ep.data["objects"])).to_dict()
     ab = options.ablation
     parse = get_parser(options.parser).parse(sc.instruction)
